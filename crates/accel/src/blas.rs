@@ -1,0 +1,130 @@
+//! Bottom level: one BVH per distinct mesh, in object space.
+
+use std::time::{Duration, Instant};
+
+use glam::{Vec3, Vec3A};
+use obvhs::{BvhBuildParams, bvh2::builder::build_bvh2_from_tris, triangle::Triangle as ObvhsTri};
+use scene::Mesh;
+
+use crate::layout::{Node, Triangle, TriangleNormals};
+
+/// obvhs build presets, fastest to slowest (issue: "BVH build quality").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum BuildQuality {
+    Fastest,
+    VeryFast,
+    Fast,
+    #[default]
+    Medium,
+    Slow,
+    VerySlow,
+}
+
+impl BuildQuality {
+    pub const ALL: [BuildQuality; 6] = [
+        BuildQuality::Fastest,
+        BuildQuality::VeryFast,
+        BuildQuality::Fast,
+        BuildQuality::Medium,
+        BuildQuality::Slow,
+        BuildQuality::VerySlow,
+    ];
+
+    pub fn params(self) -> BvhBuildParams {
+        match self {
+            BuildQuality::Fastest => BvhBuildParams::fastest_build(),
+            BuildQuality::VeryFast => BvhBuildParams::very_fast_build(),
+            BuildQuality::Fast => BvhBuildParams::fast_build(),
+            BuildQuality::Medium => BvhBuildParams::medium_build(),
+            BuildQuality::Slow => BvhBuildParams::slow_build(),
+            BuildQuality::VerySlow => BvhBuildParams::very_slow_build(),
+        }
+    }
+}
+
+/// A mesh's BVH, flattened with node and triangle indices local to the mesh
+/// (the scene adds its offsets when it concatenates meshes).
+#[derive(Clone, Debug, Default)]
+pub struct MeshBvh {
+    pub nodes: Vec<Node>,
+    pub triangles: Vec<Triangle>,
+    pub normals: Vec<TriangleNormals>,
+    /// Object-space bounds; `None` for a mesh without triangles.
+    pub bounds: Option<(Vec3, Vec3)>,
+    /// Longest root-to-leaf path, counting both ends (obvhs `depth(0)`).
+    pub depth: u32,
+    pub build_time: Duration,
+}
+
+impl MeshBvh {
+    pub fn build(mesh: &Mesh, quality: BuildQuality) -> MeshBvh {
+        if mesh.triangles.is_empty() {
+            return MeshBvh::default();
+        }
+        let start = Instant::now();
+        let tris: Vec<ObvhsTri> = mesh
+            .triangles
+            .iter()
+            .map(|t| ObvhsTri {
+                v0: Vec3A::from(mesh.positions[t[0] as usize]),
+                v1: Vec3A::from(mesh.positions[t[1] as usize]),
+                v2: Vec3A::from(mesh.positions[t[2] as usize]),
+            })
+            .collect();
+        let bvh = build_bvh2_from_tris(&tris, quality.params(), &mut Duration::default());
+        let build_time = start.elapsed();
+
+        // Reorder triangles per primitive_indices so leaves index them
+        // directly (spatial pre-splits may list a triangle more than once).
+        let corner = |i: u32| {
+            let p = mesh.positions[i as usize];
+            [p.x, p.y, p.z, 0.0]
+        };
+        let normal = |i: u32| {
+            let n = mesh.normals[i as usize];
+            [n.x, n.y, n.z, 0.0]
+        };
+        let order = &bvh.primitive_indices;
+        let triangles = order
+            .iter()
+            .map(|&p| {
+                let t = mesh.triangles[p as usize];
+                Triangle {
+                    v0: corner(t[0]),
+                    v1: corner(t[1]),
+                    v2: corner(t[2]),
+                }
+            })
+            .collect();
+        let normals = order
+            .iter()
+            .map(|&p| {
+                let t = mesh.triangles[p as usize];
+                TriangleNormals {
+                    n0: normal(t[0]),
+                    n1: normal(t[1]),
+                    n2: normal(t[2]),
+                }
+            })
+            .collect();
+        let nodes: Vec<Node> = bvh
+            .nodes
+            .iter()
+            .map(|n| Node {
+                min: n.aabb.min.into(),
+                first: n.first_index,
+                max: n.aabb.max.into(),
+                count: n.prim_count,
+            })
+            .collect();
+        let root = nodes[0];
+        MeshBvh {
+            bounds: Some((root.min.into(), root.max.into())),
+            depth: bvh.depth(0) as u32,
+            nodes,
+            triangles,
+            normals,
+            build_time,
+        }
+    }
+}

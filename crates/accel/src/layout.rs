@@ -1,0 +1,117 @@
+//! The flattened scene layout: exactly the bytes the GPU uploads and the CPU
+//! reference tracer reads. Every struct here has a WGSL twin in
+//! `wgsl/layout.wgsl`; `tests/layout.rs` checks sizes and offsets against
+//! naga's reflection, so the two cannot drift.
+
+use bytemuck::{Pod, Zeroable};
+
+/// `Instance::link` of an instance that is not a portal.
+pub const NO_LINK: u32 = u32::MAX;
+/// At most this many point lights (the uniform holds a fixed array).
+pub const MAX_LIGHTS: usize = 4;
+
+/// A BVH2 node. Inner nodes (`count == 0`) have children at `first` and
+/// `first + 1`; leaves cover `count` primitives from `first`. Indices are
+/// global: bottom-level nodes and triangles of all meshes share one array
+/// each, and top-level leaves name instances.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Node {
+    pub min: [f32; 3],
+    pub first: u32,
+    pub max: [f32; 3],
+    pub count: u32,
+}
+
+/// A triangle's object-space vertices (`w` is unused and zero), stored in
+/// the order the bottom-level BVH's leaves refer to them.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Triangle {
+    pub v0: [f32; 4],
+    pub v1: [f32; 4],
+    pub v2: [f32; 4],
+}
+
+/// Object-space vertex normals of the triangle with the same index.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct TriangleNormals {
+    pub n0: [f32; 4],
+    pub n1: [f32; 4],
+    pub n2: [f32; 4],
+}
+
+/// An affine transform as three rows of a 3×4 matrix: `p' = rows · (p, 1)`.
+pub type Rows3x4 = [[f32; 4]; 3];
+
+/// One placed mesh.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Instance {
+    pub world_from_object: Rows3x4,
+    pub object_from_world: Rows3x4,
+    pub albedo: [f32; 3],
+    /// Index in the bottom-level node array of this mesh's root.
+    pub blas_root: u32,
+    /// Index into the link array, or [`NO_LINK`].
+    pub link: u32,
+    pub _pad: [u32; 3],
+}
+
+/// One direction of a portal pair: where a ray entering the owning instance
+/// continues. `exit_from_entry` is `M = X_exit · R_link · X_entry⁻¹`,
+/// composed in f64 and rounded once.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Link {
+    pub exit_from_entry: Rows3x4,
+    pub exit_instance: u32,
+    /// Figure 13's diffuse tint of the entry portal, 0..1.
+    pub tint: f32,
+    pub _pad: [u32; 2],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Light {
+    pub position: [f32; 3],
+    pub _pad0: u32,
+    pub colour: [f32; 3],
+    pub _pad1: u32,
+}
+
+/// Per-frame parameters: the GPU's uniform and the CPU tracer's input.
+///
+/// Primary ray for pixel (x, y), y = 0 at the top, sample (i, j) of an
+/// n×n grid (n = `samples_per_axis`):
+/// `u = 2 (x + (i + 0.5) / n) / width − 1`, `v = 1 − 2 (y + (j + 0.5) / n) / height`,
+/// `dir = normalize(forward + u · right + v · up)` where `right` and `up` are
+/// pre-scaled by `tan(fov / 2)` (and the aspect ratio for `right`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Frame {
+    pub eye: [f32; 3],
+    pub max_hops: u32,
+    pub forward: [f32; 3],
+    pub width: u32,
+    pub right: [f32; 3],
+    pub height: u32,
+    pub up: [f32; 3],
+    pub light_count: u32,
+    pub fog_colour: [f32; 3],
+    /// Fraction of the remaining view replaced by fog at each hop.
+    pub fog_per_hop: f32,
+    pub terminal_colour: [f32; 3],
+    pub ambient: f32,
+    /// A continued ray starts at `t_min = t_min_absolute + t_min_relative ·
+    /// max_abs_component(origin)`, so the offset scales with the coordinates.
+    pub t_min_relative: f32,
+    pub t_min_absolute: f32,
+    pub samples_per_axis: u32,
+    /// Möller–Trumbore accepts barycentrics down to `-edge_tolerance` (and
+    /// `u + v` up to `1 + edge_tolerance`) so rays through shared edges of
+    /// separately transformed meshes cannot slip between them. 0 is exact.
+    pub edge_tolerance: f32,
+    pub lights: [Light; MAX_LIGHTS],
+}

@@ -1,0 +1,487 @@
+//! Adapter choice and device creation.
+//!
+//! The backend comes from `--backend` (passed in), else the `WGPU_BACKEND`
+//! environment variable, else every backend compiled in. Among the adapters
+//! that can run the kernel the best kind wins: discrete > integrated >
+//! virtual > CPU > other, ties broken by backend (Vulkan, Metal, DX12, GL).
+
+use std::fmt::Write as _;
+use std::sync::{Arc, Mutex};
+
+use wgpu::{Adapter, Backends, DeviceType, Features, Limits};
+
+use crate::error::{GpuError, NO_ADAPTER_HELP};
+use crate::renderer::OUTPUT_FORMAT;
+
+/// Storage buffers the kernel binds in one stage (bindings 1–6 and 8).
+pub const KERNEL_STORAGE_BUFFERS: u32 = 7;
+
+/// A device ready to run the kernel. Cloning shares the device.
+#[derive(Clone)]
+pub struct GpuContext {
+    pub instance: wgpu::Instance,
+    pub adapter: Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    lost: Arc<Mutex<Option<String>>>,
+    uncaptured: Arc<Mutex<Vec<String>>>,
+}
+
+impl std::fmt::Debug for GpuContext {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GpuContext")
+            .field("adapter", &adapter_line(&self.info))
+            .finish()
+    }
+}
+
+/// Parses a comma-separated backend list (`vulkan`, `gl`, `metal`, `dx12`
+/// and wgpu's aliases `vk`, `gles`, `opengl`, `mtl`, `d3d12`).
+pub fn parse_backends(list: &str) -> Result<Backends, GpuError> {
+    let mut backends = Backends::empty();
+    for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        backends |= match name.to_ascii_lowercase().as_str() {
+            "vulkan" | "vk" => Backends::VULKAN,
+            "gl" | "gles" | "opengl" => Backends::GL,
+            "metal" | "mtl" => Backends::METAL,
+            "dx12" | "d3d12" => Backends::DX12,
+            _ => return Err(GpuError::UnknownBackend(name.to_string())),
+        };
+    }
+    if backends.is_empty() {
+        return Err(GpuError::UnknownBackend(list.to_string()));
+    }
+    Ok(backends)
+}
+
+/// The backends to try: `flag` (from `--backend`) wins over `WGPU_BACKEND`;
+/// neither means all.
+pub fn requested_backends(flag: Option<&str>) -> Result<Backends, GpuError> {
+    if let Some(flag) = flag {
+        return parse_backends(flag);
+    }
+    match std::env::var("WGPU_BACKEND") {
+        Ok(env) if !env.trim().is_empty() => parse_backends(&env),
+        _ => Ok(Backends::all()),
+    }
+}
+
+fn backend_names(backends: Backends) -> String {
+    let mut names = Vec::new();
+    for (b, n) in [
+        (Backends::VULKAN, "vulkan"),
+        (Backends::GL, "gl"),
+        (Backends::METAL, "metal"),
+        (Backends::DX12, "dx12"),
+        (Backends::BROWSER_WEBGPU, "webgpu"),
+    ] {
+        if backends.contains(b) {
+            names.push(n);
+        }
+    }
+    if names.is_empty() {
+        "none".to_string()
+    } else {
+        names.join(", ")
+    }
+}
+
+fn new_instance(
+    backends: Backends,
+    display: Option<Box<dyn wgpu::wgt::WgpuHasDisplayHandle>>,
+) -> wgpu::Instance {
+    wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends,
+        flags: wgpu::InstanceFlags::from_build_config().with_env(),
+        memory_budget_thresholds: Default::default(),
+        backend_options: wgpu::BackendOptions::from_env_or_default(),
+        display,
+    })
+}
+
+/// Why an adapter cannot run the kernel, if it cannot.
+pub fn unsuitable_reason(adapter: &Adapter) -> Option<String> {
+    let limits = adapter.limits();
+    let downlevel = adapter.get_downlevel_capabilities();
+    let mut reasons = Vec::new();
+    if !downlevel
+        .flags
+        .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
+    {
+        reasons.push("no compute shaders".to_string());
+    }
+    if limits.max_storage_buffers_per_shader_stage < KERNEL_STORAGE_BUFFERS {
+        reasons.push(format!(
+            "max_storage_buffers_per_shader_stage is {} (the kernel needs {KERNEL_STORAGE_BUFFERS})",
+            limits.max_storage_buffers_per_shader_stage
+        ));
+    }
+    if limits.max_storage_textures_per_shader_stage < 1 {
+        reasons.push("no storage textures in compute shaders".to_string());
+    }
+    let (wx, wy) = crate::shader::WORKGROUP_SIZE;
+    if limits.max_compute_workgroup_size_x < wx
+        || limits.max_compute_workgroup_size_y < wy
+        || limits.max_compute_invocations_per_workgroup < wx * wy
+    {
+        reasons.push(format!("workgroups of {wx}x{wy} are not supported"));
+    }
+    let format = adapter.get_texture_format_features(OUTPUT_FORMAT);
+    if !format
+        .allowed_usages
+        .contains(wgpu::TextureUsages::STORAGE_BINDING)
+    {
+        reasons.push(format!("{OUTPUT_FORMAT:?} cannot be a storage texture"));
+    }
+    if reasons.is_empty() {
+        None
+    } else {
+        Some(reasons.join(", "))
+    }
+}
+
+fn type_rank(t: DeviceType) -> u32 {
+    match t {
+        DeviceType::DiscreteGpu => 0,
+        DeviceType::IntegratedGpu => 1,
+        DeviceType::VirtualGpu => 2,
+        DeviceType::Cpu => 3,
+        DeviceType::Other => 4,
+    }
+}
+
+fn backend_rank(b: wgpu::Backend) -> u32 {
+    match b {
+        wgpu::Backend::Vulkan => 0,
+        wgpu::Backend::Metal => 1,
+        wgpu::Backend::Dx12 => 2,
+        wgpu::Backend::Gl => 3,
+        _ => 4,
+    }
+}
+
+/// Orders adapters best first (stable: enumeration order breaks ties).
+fn rank(adapters: &mut [Adapter]) {
+    adapters.sort_by_key(|a| {
+        let info = a.get_info();
+        (type_rank(info.device_type), backend_rank(info.backend))
+    });
+}
+
+/// The best suitable adapter, or why there is none.
+fn choose(adapters: Vec<Adapter>, backends: Backends) -> Result<Adapter, GpuError> {
+    if adapters.is_empty() {
+        return Err(GpuError::NoAdapter {
+            backends: backend_names(backends),
+        });
+    }
+    let mut adapters = adapters;
+    rank(&mut adapters);
+    let mut reasons = Vec::new();
+    for adapter in adapters {
+        match unsuitable_reason(&adapter) {
+            None => return Ok(adapter),
+            Some(r) => reasons.push(format!("{}: {r}", adapter_line(&adapter.get_info()))),
+        }
+    }
+    Err(GpuError::NoSuitableAdapter {
+        reasons: reasons.join("; "),
+    })
+}
+
+fn adapter_line(info: &wgpu::AdapterInfo) -> String {
+    let mut s = format!("{} ({:?}, {:?}", info.name, info.backend, info.device_type);
+    if !info.driver.is_empty() {
+        let _ = write!(s, ", {}", info.driver);
+        if !info.driver_info.is_empty() {
+            let _ = write!(s, " {}", info.driver_info);
+        }
+    }
+    s.push(')');
+    s
+}
+
+/// What the device asks for: TIMESTAMP_QUERY where available, and the
+/// adapter's own limits (so storage buffers may be as large as it allows).
+fn device_request(adapter: &Adapter) -> (Features, Limits) {
+    let wanted = Features::TIMESTAMP_QUERY;
+    (adapter.features() & wanted, adapter.limits())
+}
+
+impl GpuContext {
+    /// An offscreen context on the best adapter of the requested backends.
+    pub fn new(backend: Option<&str>) -> Result<GpuContext, GpuError> {
+        let backends = requested_backends(backend)?;
+        let instance = new_instance(backends, None);
+        let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+        let adapter = choose(adapters, backends)?;
+        Self::open(instance, adapter)
+    }
+
+    /// A context whose adapter can present to `window`, and the window's
+    /// surface (not yet configured).
+    pub fn with_window<W>(
+        backend: Option<&str>,
+        window: W,
+    ) -> Result<(GpuContext, wgpu::Surface<'static>), GpuError>
+    where
+        W: wgpu::rwh::HasWindowHandle
+            + wgpu::rwh::HasDisplayHandle
+            + std::fmt::Debug
+            + Clone
+            + Send
+            + Sync
+            + 'static,
+    {
+        let backends = requested_backends(backend)?;
+        let instance = new_instance(backends, Some(Box::new(window.clone())));
+        let surface = instance.create_surface(window)?;
+        let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+        let any = !adapters.is_empty();
+        let presentable: Vec<Adapter> = adapters
+            .into_iter()
+            .filter(|a| a.is_surface_supported(&surface))
+            .collect();
+        if any && presentable.is_empty() {
+            return Err(GpuError::NoSuitableAdapter {
+                reasons: "no adapter can present to this window".to_string(),
+            });
+        }
+        let adapter = choose(presentable, backends)?;
+        Ok((Self::open(instance, adapter)?, surface))
+    }
+
+    fn open(instance: wgpu::Instance, adapter: Adapter) -> Result<GpuContext, GpuError> {
+        let info = adapter.get_info();
+        let (required_features, required_limits) = device_request(&adapter);
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("raygate"),
+            required_features,
+            required_limits,
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|source| GpuError::RequestDevice {
+            adapter: adapter_line(&info),
+            source,
+        })?;
+
+        let lost = Arc::new(Mutex::new(None));
+        let lost_cb = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut l) = lost_cb.lock() {
+                *l = Some(format!("{reason:?}: {message}"));
+            }
+        });
+        // Errors outside an error scope are recorded, not panicked on; the
+        // renderer scopes everything it does, so these are unexpected.
+        let uncaptured = Arc::new(Mutex::new(Vec::new()));
+        let uncaptured_cb = uncaptured.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            log::error!("uncaptured wgpu error: {e}");
+            if let Ok(mut u) = uncaptured_cb.lock() {
+                u.push(e.to_string());
+            }
+        }));
+        log::info!("GPU adapter: {}", adapter_line(&info));
+        Ok(GpuContext {
+            instance,
+            adapter,
+            device,
+            queue,
+            info,
+            lost,
+            uncaptured,
+        })
+    }
+
+    /// One line naming the adapter, its backend, kind and driver.
+    pub fn adapter_description(&self) -> String {
+        adapter_line(&self.info)
+    }
+
+    /// Whether the device has GPU timestamp queries.
+    pub fn has_timestamps(&self) -> bool {
+        self.device.features().contains(Features::TIMESTAMP_QUERY)
+    }
+
+    /// Why the device was lost, once it has been.
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// Errors raised outside any error scope since the last call.
+    pub fn take_uncaptured_errors(&self) -> Vec<String> {
+        self.uncaptured
+            .lock()
+            .map(|mut u| std::mem::take(&mut *u))
+            .unwrap_or_default()
+    }
+
+    /// `Err(DeviceLost)` once the device is gone.
+    pub fn check_alive(&self) -> Result<(), GpuError> {
+        match self.lost() {
+            Some(reason) => Err(GpuError::DeviceLost(reason)),
+            None => Ok(()),
+        }
+    }
+}
+
+const KEY_FEATURES: [(Features, &str); 6] = [
+    (Features::TIMESTAMP_QUERY, "TIMESTAMP_QUERY"),
+    (
+        Features::TIMESTAMP_QUERY_INSIDE_ENCODERS,
+        "TIMESTAMP_QUERY_INSIDE_ENCODERS",
+    ),
+    (
+        Features::TIMESTAMP_QUERY_INSIDE_PASSES,
+        "TIMESTAMP_QUERY_INSIDE_PASSES",
+    ),
+    (Features::SHADER_F16, "SHADER_F16"),
+    (Features::SUBGROUP, "SUBGROUP"),
+    (Features::EXPERIMENTAL_RAY_QUERY, "EXPERIMENTAL_RAY_QUERY"),
+];
+
+fn describe_limits(out: &mut String, limits: &Limits) {
+    let rows: [(&str, u64); 8] = [
+        (
+            "max_storage_buffer_binding_size",
+            limits.max_storage_buffer_binding_size,
+        ),
+        ("max_buffer_size", limits.max_buffer_size),
+        (
+            "max_storage_buffers_per_shader_stage",
+            limits.max_storage_buffers_per_shader_stage.into(),
+        ),
+        (
+            "max_compute_workgroup_size_x",
+            limits.max_compute_workgroup_size_x.into(),
+        ),
+        (
+            "max_compute_workgroup_size_y",
+            limits.max_compute_workgroup_size_y.into(),
+        ),
+        (
+            "max_compute_invocations_per_workgroup",
+            limits.max_compute_invocations_per_workgroup.into(),
+        ),
+        (
+            "max_texture_dimension_2d",
+            limits.max_texture_dimension_2d.into(),
+        ),
+        (
+            "max_uniform_buffer_binding_size",
+            limits.max_uniform_buffer_binding_size,
+        ),
+    ];
+    for (name, value) in rows {
+        let _ = write!(out, "    {name:<40} {value}");
+        if value >= 1 << 20 {
+            let _ = write!(out, " ({:.1} MiB)", value as f64 / (1u64 << 20) as f64);
+        }
+        out.push('\n');
+    }
+}
+
+/// The report `raygate info` prints: every adapter on the requested
+/// backends, the one raygate would choose, its key limits and features.
+pub fn describe_adapters(backend: Option<&str>) -> String {
+    let mut out = String::new();
+    let backends = match requested_backends(backend) {
+        Ok(b) => b,
+        Err(e) => return format!("{e}\n"),
+    };
+    let _ = writeln!(
+        out,
+        "backends requested: {} (compiled in: {})",
+        backend_names(backends),
+        backend_names(wgpu::Instance::enabled_backend_features())
+    );
+    let instance = new_instance(backends, None);
+    let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));
+    if adapters.is_empty() {
+        let _ = writeln!(out, "{NO_ADAPTER_HELP}");
+        return out;
+    }
+    rank(&mut adapters);
+    let _ = writeln!(out, "adapters (best first):");
+    for (i, a) in adapters.iter().enumerate() {
+        let _ = write!(out, "  [{i}] {}", adapter_line(&a.get_info()));
+        if let Some(r) = unsuitable_reason(a) {
+            let _ = write!(out, " -- unusable: {r}");
+        }
+        out.push('\n');
+    }
+    let Some(chosen) = adapters.iter().find(|a| unsuitable_reason(a).is_none()) else {
+        let _ = writeln!(out, "no adapter can run the kernel; {NO_ADAPTER_HELP}");
+        return out;
+    };
+    let _ = writeln!(out, "chosen: {}", adapter_line(&chosen.get_info()));
+    let _ = writeln!(out, "  limits:");
+    describe_limits(&mut out, &chosen.limits());
+    let features = chosen.features();
+    let _ = writeln!(out, "  features:");
+    for (f, name) in KEY_FEATURES {
+        let _ = writeln!(
+            out,
+            "    {name:<40} {}",
+            if features.contains(f) { "yes" } else { "no" }
+        );
+    }
+    let _ = writeln!(out, "    all: {features:?}");
+    let (requested, _) = device_request(chosen);
+    let _ = writeln!(
+        out,
+        "  GPU timing: {}",
+        if requested.contains(Features::TIMESTAMP_QUERY) {
+            "timestamp queries around the dispatch"
+        } else {
+            "wall clock only (no TIMESTAMP_QUERY)"
+        }
+    );
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn backend_names_parse() {
+        assert_eq!(parse_backends("vulkan").unwrap(), Backends::VULKAN);
+        assert_eq!(parse_backends("GL").unwrap(), Backends::GL);
+        assert_eq!(
+            parse_backends("vulkan, gl").unwrap(),
+            Backends::VULKAN | Backends::GL
+        );
+        assert_eq!(parse_backends("metal").unwrap(), Backends::METAL);
+        assert_eq!(parse_backends("dx12").unwrap(), Backends::DX12);
+        let e = parse_backends("directx9").unwrap_err().to_string();
+        assert!(
+            e.contains("directx9") && e.contains("vulkan, gl, metal, dx12"),
+            "{e}"
+        );
+        assert!(parse_backends("").is_err());
+    }
+
+    #[test]
+    fn flag_wins_over_env() {
+        // Only the flag path: the environment is process-global.
+        assert_eq!(requested_backends(Some("gl")).unwrap(), Backends::GL);
+    }
+
+    #[test]
+    fn no_adapter_message_says_how_to_get_one() {
+        let msg = choose(Vec::new(), Backends::VULKAN)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.starts_with("no GPU adapter found"), "{msg}");
+        assert!(
+            msg.contains("sudo apt-get install mesa-vulkan-drivers"),
+            "{msg}"
+        );
+        assert!(msg.contains("WGPU_BACKEND=gl"), "{msg}");
+    }
+}

@@ -1,0 +1,21 @@
+//! raygate's GPU path: the flattened scene ([`accel::FlatScene`]) uploaded
+//! once into storage buffers, traced per pixel by the WGSL kernel in
+//! `wgsl/` (one compute invocation per pixel), read back as an image or left
+//! in a storage texture for the window to present.
+//!
+//! - [`shader`]: the composed kernel source and its naga validation.
+//! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`), device
+//!   creation, and `raygate info`'s adapter report.
+//! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
+
+pub mod context;
+mod error;
+pub mod renderer;
+pub mod shader;
+
+pub use context::{GpuContext, describe_adapters, requested_backends};
+pub use error::{GpuError, NO_ADAPTER_HELP};
+pub use renderer::{KernelOptions, OUTPUT_FORMAT, RenderOutput, Renderer, StatsSnapshot};
+
+/// Re-exported so callers (the window) use the same wgpu as this crate.
+pub use wgpu;

@@ -1,0 +1,164 @@
+//! The WGSL kernel: `wgsl/*.wgsl` concatenated in dependency order, and its
+//! validation with naga under the capabilities of a default wgpu device.
+
+/// The kernel's source files, in the order they are concatenated.
+pub const KERNEL_FILES: [(&str, &str); 7] = [
+    ("layout.wgsl", include_str!("../../../wgsl/layout.wgsl")),
+    ("camera.wgsl", include_str!("../../../wgsl/camera.wgsl")),
+    (
+        "intersect.wgsl",
+        include_str!("../../../wgsl/intersect.wgsl"),
+    ),
+    ("traverse.wgsl", include_str!("../../../wgsl/traverse.wgsl")),
+    ("shade.wgsl", include_str!("../../../wgsl/shade.wgsl")),
+    ("portal.wgsl", include_str!("../../../wgsl/portal.wgsl")),
+    ("main.wgsl", include_str!("../../../wgsl/main.wgsl")),
+];
+
+/// The compute entry point.
+pub const ENTRY_POINT: &str = "main";
+
+/// `@workgroup_size` of the entry point.
+pub const WORKGROUP_SIZE: (u32, u32) = (8, 8);
+
+/// Entries of each traversal stack (`const STACK_SIZE` in traverse.wgsl;
+/// a unit test checks the two agree).
+pub const STACK_SIZE: u32 = 64;
+
+/// The whole kernel. Each file is preceded by a comment naming it so naga's
+/// error locations can be traced back.
+pub fn kernel_source() -> String {
+    let mut out = String::new();
+    for (name, text) in KERNEL_FILES {
+        out.push_str("// ---- wgsl/");
+        out.push_str(name);
+        out.push_str(" ----\n");
+        out.push_str(text);
+        if !text.ends_with('\n') {
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// Maps a line of [`kernel_source`] (1-based) back to `file:line`.
+pub fn source_location(line: usize) -> String {
+    let mut first = 1;
+    for (name, text) in KERNEL_FILES {
+        // One header line, then the file's lines.
+        let lines = text.lines().count();
+        if line <= first + lines {
+            return if line == first {
+                format!("wgsl/{name} (header)")
+            } else {
+                format!("wgsl/{name}:{}", line - first)
+            };
+        }
+        first += lines + 1;
+    }
+    format!("line {line} (past the end)")
+}
+
+/// naga capabilities of a wgpu device created with no optional features on
+/// an adapter with the full set of downlevel flags (what wgpu-core grants
+/// every compliant device): f16-in-f32 packing, multisampled shading and
+/// cube array textures. The kernel must need nothing more.
+pub fn default_capabilities() -> naga::valid::Capabilities {
+    use naga::valid::Capabilities as C;
+    C::SHADER_FLOAT16_IN_FLOAT32 | C::MULTISAMPLED_SHADING | C::CUBE_ARRAY_TEXTURES
+}
+
+/// Parses and validates the kernel as wgpu would. The error is naga's
+/// report with source context, prefixed with the file the first error is in.
+pub fn validate() -> Result<naga::Module, String> {
+    validate_source(&kernel_source()).map(|(module, _)| module)
+}
+
+/// [`validate`] on any WGSL text; also returns the module info.
+pub fn validate_source(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| {
+        let located = e
+            .location(source)
+            .map(|l| format!("{}: ", source_location(l.line_number as usize)))
+            .unwrap_or_default();
+        format!(
+            "{located}{}",
+            e.emit_to_string_with_path(source, "kernel.wgsl")
+        )
+    })?;
+    let mut validator =
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), default_capabilities());
+    let info = validator.validate(&module).map_err(|e| {
+        let located = e
+            .location(source)
+            .map(|l| format!("{}: ", source_location(l.line_number as usize)))
+            .unwrap_or_default();
+        format!(
+            "{located}{}",
+            e.emit_to_string_with_path(source, "kernel.wgsl")
+        )
+    })?;
+    Ok((module, info))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernel_validates() {
+        if let Err(e) = validate() {
+            panic!("the WGSL kernel does not validate:\n{e}");
+        }
+    }
+
+    #[test]
+    fn kernel_has_the_entry_point_and_overrides() {
+        let module = validate().expect("validates");
+        let entry = module
+            .entry_points
+            .iter()
+            .find(|e| e.name == ENTRY_POINT)
+            .expect("entry point `main`");
+        assert_eq!(entry.stage, naga::ShaderStage::Compute);
+        assert_eq!(
+            entry.workgroup_size,
+            [WORKGROUP_SIZE.0, WORKGROUP_SIZE.1, 1]
+        );
+        for name in ["PORTALS", "FOG", "TINT"] {
+            assert!(
+                module
+                    .overrides
+                    .iter()
+                    .any(|(_, o)| o.name.as_deref() == Some(name)),
+                "override {name} missing"
+            );
+        }
+    }
+
+    #[test]
+    fn stack_size_matches_the_kernel() {
+        let module = validate().expect("validates");
+        let (_, c) = module
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some("STACK_SIZE"))
+            .expect("const STACK_SIZE in the kernel");
+        match module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => assert_eq!(v, STACK_SIZE),
+            ref other => panic!("STACK_SIZE is not a u32 literal: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn source_locations_map_back_to_files() {
+        let src = kernel_source();
+        for (i, line) in src.lines().enumerate() {
+            if let Some(name) = line.strip_prefix("// ---- wgsl/") {
+                let name = name.trim_end_matches(" ----");
+                assert_eq!(source_location(i + 1), format!("wgsl/{name} (header)"));
+                assert_eq!(source_location(i + 2), format!("wgsl/{name}:1"));
+            }
+        }
+    }
+}

@@ -1,0 +1,509 @@
+//! The kernel on a real adapter against the CPU reference tracer.
+//!
+//! These tests need a GPU adapter and FAIL when there is none (CI has
+//! Mesa's lavapipe): a missing driver must not look like a pass.
+
+use std::sync::{Mutex, OnceLock};
+
+use accel::layout::Frame;
+use accel::{BuildQuality, FlatScene, SceneAccel};
+use glam::{DAffine3, DMat3, DVec3, Vec3};
+use gpu::renderer::{POISON_RGBA, check_scene};
+use gpu::{GpuContext, GpuError, KernelOptions, Renderer};
+use image::RgbaImage;
+use scene::{Fog, Instance, Level, Mesh, PointLight, PortalLink};
+use trace::{Camera, RenderSettings};
+
+/// One device for the whole test binary; tests take turns on it (the CPU
+/// adapter has few cores and the parity checks time both tracers).
+fn gpu() -> std::sync::MutexGuard<'static, GpuContext> {
+    static CTX: OnceLock<Mutex<GpuContext>> = OnceLock::new();
+    CTX.get_or_init(|| {
+        let ctx = GpuContext::new(None).unwrap_or_else(|e| {
+            panic!("GPU tests need an adapter (they fail rather than skip): {e}")
+        });
+        eprintln!("adapter: {}", ctx.adapter_description());
+        Mutex::new(ctx)
+    })
+    .lock()
+    .unwrap_or_else(|p| p.into_inner())
+}
+
+/// A unit cube with flat faces (24 vertices).
+fn cube() -> Mesh {
+    let mut m = Mesh::default();
+    let faces: [(Vec3, Vec3, Vec3); 6] = [
+        (Vec3::X, Vec3::Y, Vec3::Z),
+        (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+        (Vec3::Y, Vec3::Z, Vec3::X),
+        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::Y, Vec3::X),
+    ];
+    for (n, a, b) in faces {
+        let base = m.positions.len() as u32;
+        for (s, t) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            m.positions.push(0.5 * (n + a * s + b * t));
+            m.normals.push(n);
+        }
+        // Counter-clockwise seen from outside.
+        let (i0, i1, i2, i3) = (base, base + 1, base + 2, base + 3);
+        if a.cross(b).dot(n) > 0.0 {
+            m.triangles.push([i0, i1, i2]);
+            m.triangles.push([i0, i2, i3]);
+        } else {
+            m.triangles.push([i0, i2, i1]);
+            m.triangles.push([i0, i3, i2]);
+        }
+    }
+    m
+}
+
+/// A unit quad in the XY plane facing +Z.
+fn quad() -> Mesh {
+    Mesh {
+        positions: vec![
+            Vec3::new(-0.5, -0.5, 0.0),
+            Vec3::new(0.5, -0.5, 0.0),
+            Vec3::new(0.5, 0.5, 0.0),
+            Vec3::new(-0.5, 0.5, 0.0),
+        ],
+        normals: vec![Vec3::Z; 4],
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+    }
+}
+
+fn place(mesh: usize, at: DVec3, yaw_deg: f64, scale: DVec3, albedo: Vec3) -> Instance {
+    Instance {
+        mesh,
+        world_from_object: DAffine3::from_scale_rotation_translation(
+            scale,
+            glam::DQuat::from_rotation_y(yaw_deg.to_radians()),
+            at,
+        ),
+        albedo,
+        is_portal: false,
+        tint: 0.0,
+        name: None,
+        line: 0,
+    }
+}
+
+/// Floor, two cubes and a linked portal pair (one tinted), two lights and
+/// per-hop fog: every feature the kernel has.
+fn tiny_level(with_portals: bool) -> Level {
+    let mut instances = vec![
+        place(
+            0,
+            DVec3::new(0.0, -1.1, -5.0),
+            0.0,
+            DVec3::new(12.0, 0.2, 14.0),
+            Vec3::splat(0.8),
+        ),
+        place(
+            0,
+            DVec3::new(-1.5, -0.5, -4.0),
+            20.0,
+            DVec3::splat(1.0),
+            Vec3::new(0.9, 0.2, 0.1),
+        ),
+        place(
+            0,
+            DVec3::new(3.5, -0.4, -9.5),
+            35.0,
+            DVec3::splat(1.2),
+            Vec3::new(0.1, 0.3, 0.9),
+        ),
+        place(
+            0,
+            DVec3::new(-3.0, 0.0, -11.0),
+            0.0,
+            DVec3::new(1.0, 2.0, 1.0),
+            Vec3::new(0.2, 0.8, 0.2),
+        ),
+    ];
+    let mut links = Vec::new();
+    if with_portals {
+        let mut a = place(
+            1,
+            DVec3::new(0.6, 0.0, -3.0),
+            0.0,
+            DVec3::new(1.4, 1.8, 1.0),
+            Vec3::ONE,
+        );
+        a.is_portal = true;
+        a.tint = 0.5;
+        let mut b = place(
+            1,
+            DVec3::new(1.0, 0.0, -9.0),
+            90.0,
+            DVec3::new(1.4, 1.8, 1.0),
+            Vec3::ONE,
+        );
+        b.is_portal = true;
+        instances.push(a);
+        instances.push(b);
+        links.push(PortalLink {
+            a: 4,
+            b: 5,
+            rotation: PortalLink::doorway_rotation(),
+        });
+    }
+    Level {
+        name: "tiny".into(),
+        meshes: vec![cube(), quad()],
+        mesh_names: vec!["cube".into(), "quad".into()],
+        instances,
+        links,
+        lights: vec![
+            PointLight {
+                position: DVec3::new(-2.0, 2.5, -2.0),
+                colour: Vec3::new(0.9, 0.85, 0.8),
+            },
+            PointLight {
+                position: DVec3::new(3.0, 1.5, -8.0),
+                colour: Vec3::new(0.3, 0.3, 0.5),
+            },
+        ],
+        ambient: 0.1,
+        fog: Fog {
+            colour: Vec3::new(0.3, 0.4, 0.5),
+            per_hop: if with_portals { 0.1 } else { 0.0 },
+        },
+        terminal: Vec3::new(1.0, 1.0, 0.0),
+        camera: None,
+    }
+}
+
+fn frame_for(level: &Level, accel: &SceneAccel, width: u32, height: u32) -> Frame {
+    let camera = Camera::look_at(DVec3::new(0.3, 0.2, 1.5), DVec3::new(0.3, -0.3, -4.0), 60.0);
+    let settings = RenderSettings {
+        width,
+        height,
+        max_hops: 4,
+        ..RenderSettings::default()
+    };
+    trace::frame(level, &camera, &settings, accel.origin())
+}
+
+/// Pixels with a channel more than 2/255 apart.
+fn differing(a: &RgbaImage, b: &RgbaImage) -> usize {
+    assert_eq!(a.dimensions(), b.dimensions());
+    a.pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2))
+        .count()
+}
+
+/// The parity tolerance: at most 0.1% of pixels differ by more than 2/255.
+fn assert_parity(gpu: &RgbaImage, cpu: &RgbaImage, what: &str) {
+    let bad = differing(gpu, cpu);
+    let allowed = (gpu.width() * gpu.height()) as usize / 1000;
+    if bad > allowed {
+        let dir = std::env::temp_dir();
+        let _ = gpu.save(dir.join(format!("raygate-{what}-gpu.png")));
+        let _ = cpu.save(dir.join(format!("raygate-{what}-cpu.png")));
+        panic!(
+            "{what}: {bad} pixels differ by more than 2/255 (allowed {allowed}); images in {}",
+            dir.display()
+        );
+    }
+}
+
+fn assert_all_written(image: &RgbaImage) {
+    let unwritten = image
+        .pixels()
+        .filter(|p| p.0 == POISON_RGBA || p.0[3] != 255)
+        .count();
+    assert_eq!(
+        unwritten, 0,
+        "{unwritten} pixels were not written by the kernel"
+    );
+}
+
+#[test]
+fn gpu_matches_cpu_on_a_tiny_portal_scene() {
+    let ctx = gpu();
+    let level = tiny_level(true);
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let frame = frame_for(&level, &accel, 96, 64);
+    let options = KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
+    assert_eq!(options, KernelOptions::ALL);
+    let mut renderer = Renderer::new(&ctx, &accel.flat, options, 96, 64).expect("renderer");
+    let out = renderer.render(&frame).expect("render");
+    let (cpu, stats) = trace::render(&accel.flat, &frame);
+    assert_all_written(&out.image);
+    assert_parity(&out.image, &cpu, "tiny-portals");
+    assert!(
+        stats.portal_pixels > 0,
+        "the view should look through the portal"
+    );
+    let close = |g: u64, c: u64| g.abs_diff(c) as f64 <= 0.002 * c as f64 + 2.0;
+    assert!(
+        close(out.rays, stats.rays),
+        "rays: GPU {} CPU {}",
+        out.rays,
+        stats.rays
+    );
+    assert!(
+        close(out.portal_pixels, stats.portal_pixels),
+        "portal pixels: GPU {} CPU {}",
+        out.portal_pixels,
+        stats.portal_pixels
+    );
+    assert!(out.wall_ms > 0.0);
+}
+
+#[test]
+fn gpu_matches_cpu_without_portals_and_features_off() {
+    let ctx = gpu();
+    let level = tiny_level(false);
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let frame = frame_for(&level, &accel, 64, 40);
+    let options = KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
+    assert_eq!(
+        options,
+        KernelOptions {
+            portals: false,
+            fog: false,
+            tint: false
+        }
+    );
+    let mut lean = Renderer::new(&ctx, &accel.flat, options, 64, 40).expect("renderer");
+    let lean_out = lean.render(&frame).expect("render");
+    let mut full = Renderer::new(&ctx, &accel.flat, KernelOptions::ALL, 64, 40).expect("renderer");
+    let full_out = full.render(&frame).expect("render");
+    let (cpu, stats) = trace::render(&accel.flat, &frame);
+    assert_all_written(&lean_out.image);
+    assert!(
+        lean_out.image == full_out.image,
+        "override constants changed the image"
+    );
+    assert_parity(&lean_out.image, &cpu, "tiny-plain");
+    assert_eq!(lean_out.portal_pixels, 0);
+    assert_eq!(stats.portal_pixels, 0);
+}
+
+#[test]
+fn every_pixel_is_written_at_sizes_that_are_not_workgroup_multiples() {
+    let ctx = gpu();
+    let level = tiny_level(true);
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut renderer =
+        Renderer::new(&ctx, &accel.flat, KernelOptions::ALL, 37, 23).expect("renderer");
+    for (w, h) in [(37, 23), (1, 1), (9, 17), (37, 23)] {
+        let out = renderer
+            .render(&frame_for(&level, &accel, w, h))
+            .expect("render");
+        assert_eq!(out.image.dimensions(), (w, h));
+        assert_all_written(&out.image);
+    }
+    assert_eq!(
+        renderer.output_generation(),
+        3,
+        "each size change recreates the texture once"
+    );
+}
+
+#[test]
+fn relinking_and_moving_rewrite_buffers_without_new_pipelines() {
+    let ctx = gpu();
+    let level = tiny_level(true);
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let (w, h) = (64, 48);
+    let mut renderer =
+        Renderer::new(&ctx, &accel.flat, KernelOptions::ALL, w, h).expect("renderer");
+    let before = renderer
+        .render(&frame_for(&level, &accel, w, h))
+        .expect("render");
+    assert_eq!(renderer.pipelines_built(), 1);
+
+    // Window mapping instead of the doorway.
+    accel.relink(vec![(4, 5, DMat3::IDENTITY)]);
+    renderer.update_links(&accel.flat).expect("update links");
+    let frame = frame_for(&level, &accel, w, h);
+    let relinked = renderer.render(&frame).expect("render");
+    assert_eq!(
+        renderer.pipelines_built(),
+        1,
+        "relinking rebuilt the pipeline"
+    );
+    assert!(relinked.image != before.image, "relinking changed nothing");
+    assert_parity(
+        &relinked.image,
+        &trace::render(&accel.flat, &frame).0,
+        "relinked",
+    );
+
+    // Move the red cube into view of the portal's far side.
+    let moved = DAffine3::from_translation(DVec3::new(0.5, -0.5, -7.0));
+    accel.move_instance(1, moved);
+    renderer
+        .update_instances(&accel.flat)
+        .expect("update instances");
+    renderer.update_tlas(&accel.flat).expect("update tlas");
+    let frame = frame_for(&level, &accel, w, h);
+    let after = renderer.render(&frame).expect("render");
+    assert_eq!(renderer.pipelines_built(), 1);
+    assert_parity(&after.image, &trace::render(&accel.flat, &frame).0, "moved");
+
+    // Unlinking entirely also keeps the pipeline (PORTALS stays on).
+    accel.relink(Vec::new());
+    renderer.update_dynamic(&accel.flat).expect("update");
+    let frame = frame_for(&level, &accel, w, h);
+    let unlinked = renderer.render(&frame).expect("render");
+    assert_eq!(renderer.pipelines_built(), 1);
+    assert_eq!(unlinked.portal_pixels, 0);
+    assert_parity(
+        &unlinked.image,
+        &trace::render(&accel.flat, &frame).0,
+        "unlinked",
+    );
+}
+
+#[test]
+fn a_scene_that_needs_more_features_gets_a_covering_pipeline() {
+    let ctx = gpu();
+    let plain = tiny_level(false);
+    let accel = SceneAccel::build(&plain, BuildQuality::default());
+    let options = KernelOptions::for_scene(&accel.flat, 0.0);
+    let mut renderer = Renderer::new(&ctx, &accel.flat, options, 48, 32).expect("renderer");
+    // Now link two cubes: the lean pipeline would shade them as walls.
+    let mut accel = accel;
+    accel.relink(vec![(1, 2, PortalLink::doorway_rotation())]);
+    renderer.update_links(&accel.flat).expect("update links");
+    let frame = frame_for(&plain, &accel, 48, 32);
+    let out = renderer.render(&frame).expect("render");
+    assert!(renderer.options().portals);
+    assert_parity(
+        &out.image,
+        &trace::render(&accel.flat, &frame).0,
+        "late-portals",
+    );
+}
+
+#[test]
+fn an_empty_scene_renders_fog_everywhere() {
+    let ctx = gpu();
+    let mut level = tiny_level(false);
+    level.instances.clear();
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let frame = frame_for(&level, &accel, 16, 16);
+    let fog = trace::render::to_rgba8(Vec3::from(frame.fog_colour));
+    for flat in [accel.flat.clone(), FlatScene::default()] {
+        let mut renderer =
+            Renderer::new(&ctx, &flat, KernelOptions::ALL, 16, 16).expect("renderer");
+        let out = renderer.render(&frame).expect("render");
+        assert!(
+            out.image.pixels().all(|p| p.0 == fog),
+            "an empty scene is not all fog"
+        );
+        assert_eq!(out.rays, 256);
+    }
+}
+
+#[test]
+fn timestamps_are_reported_where_the_device_has_them() {
+    let ctx = gpu();
+    let level = tiny_level(true);
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut renderer =
+        Renderer::new(&ctx, &accel.flat, KernelOptions::ALL, 32, 32).expect("renderer");
+    let out = renderer
+        .render(&frame_for(&level, &accel, 32, 32))
+        .expect("render");
+    eprintln!(
+        "{}: timestamps {}, gpu {:?} ms, wall {:.2} ms",
+        ctx.adapter_description(),
+        ctx.has_timestamps(),
+        out.gpu_ms,
+        out.wall_ms
+    );
+    if ctx.has_timestamps() {
+        let ms = out.gpu_ms.expect("TIMESTAMP_QUERY but no GPU time");
+        assert!(ms > 0.0 && ms < 60_000.0, "implausible GPU time {ms} ms");
+    } else {
+        assert!(out.gpu_ms.is_none());
+    }
+}
+
+#[test]
+fn too_deep_bvh_is_rejected_before_upload() {
+    let ctx = gpu();
+    let level = tiny_level(false);
+    let mut flat = SceneAccel::build(&level, BuildQuality::default()).flat;
+    flat.blas_depth = gpu::shader::STACK_SIZE + 1;
+    let err = Renderer::new(&ctx, &flat, KernelOptions::ALL, 8, 8).unwrap_err();
+    assert!(matches!(err, GpuError::BvhTooDeep { .. }), "{err}");
+    assert!(err.to_string().contains("STACK_SIZE is 64"), "{err}");
+}
+
+#[test]
+fn bad_image_sizes_are_errors() {
+    let ctx = gpu();
+    let flat = FlatScene::default();
+    let max = ctx.device.limits().max_texture_dimension_2d;
+    for (w, h) in [(0, 8), (8, 0), (max + 1, 8)] {
+        let err = Renderer::new(&ctx, &flat, KernelOptions::ALL, w, h).unwrap_err();
+        assert!(matches!(err, GpuError::BadImageSize { .. }), "{err}");
+    }
+    let mut renderer = Renderer::new(&ctx, &flat, KernelOptions::ALL, 8, 8).expect("renderer");
+    assert!(renderer.resize(0, 0).is_err());
+    assert_eq!(renderer.size(), (8, 8));
+}
+
+/// Limits are checked on the CPU with the scene's real byte sizes, so an
+/// oversized scene is a clear error naming the limit, never a wgpu panic.
+#[test]
+fn oversized_scenes_name_the_limit_without_a_gpu() {
+    let level = tiny_level(true);
+    let flat = SceneAccel::build(&level, BuildQuality::default()).flat;
+    let tri_bytes = (flat.triangles.len() * std::mem::size_of::<accel::layout::Triangle>()) as u64;
+    let limits = wgpu::Limits {
+        max_storage_buffer_binding_size: tri_bytes - 16,
+        ..wgpu::Limits::default()
+    };
+    let err = check_scene(&limits, &flat).unwrap_err().to_string();
+    assert!(err.contains("triangles"), "{err}");
+    assert!(err.contains("max_storage_buffer_binding_size"), "{err}");
+    assert!(err.contains(&(tri_bytes - 16).to_string()), "{err}");
+    assert!(err.contains(&tri_bytes.to_string()), "{err}");
+
+    let limits = wgpu::Limits {
+        max_buffer_size: 100,
+        ..wgpu::Limits::default()
+    };
+    let err = check_scene(&limits, &flat).unwrap_err().to_string();
+    assert!(err.contains("max_buffer_size is 100"), "{err}");
+
+    assert!(check_scene(&wgpu::Limits::default(), &flat).is_ok());
+}
+
+#[test]
+fn oversized_updates_are_errors_on_the_device() {
+    let ctx = gpu();
+    let level = tiny_level(true);
+    let mut flat = SceneAccel::build(&level, BuildQuality::default()).flat;
+    let mut renderer = Renderer::new(&ctx, &flat, KernelOptions::ALL, 8, 8).expect("renderer");
+    let limit = ctx.device.limits().max_storage_buffer_binding_size;
+    // One more instance than the binding can hold, without allocating it:
+    // check the arithmetic path directly through check_scene.
+    let per = std::mem::size_of::<accel::layout::Instance>() as u64;
+    if limit / per < 4_000_000 {
+        flat.instances = vec![flat.instances[0]; (limit / per + 1) as usize];
+        let err = renderer.update_instances(&flat).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                GpuError::SceneTooLarge {
+                    array: "instances",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+    // Growing within the limits recreates the buffer and keeps rendering.
+    flat.instances = vec![flat.instances[0]; 40];
+    renderer.update_instances(&flat).expect("grow");
+}

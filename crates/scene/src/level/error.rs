@@ -1,0 +1,103 @@
+//! Level errors. Everything found in the text names `file:line:column`
+//! (1-based; the column is that of the offending token) and says what was
+//! expected.
+
+use crate::mesh::MeshError;
+
+#[derive(Debug, thiserror::Error)]
+pub enum LevelError {
+    /// The level file itself could not be read.
+    #[error("{file}: cannot read level: {message}")]
+    Read { file: String, message: String },
+    #[error("{file}:{line}:{column}: {kind}")]
+    At {
+        file: String,
+        line: usize,
+        column: usize,
+        kind: LevelErrorKind,
+    },
+}
+
+impl LevelError {
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            LevelError::At { line, .. } => Some(*line),
+            LevelError::Read { .. } => None,
+        }
+    }
+
+    pub fn column(&self) -> Option<usize> {
+        match self {
+            LevelError::At { column, .. } => Some(*column),
+            LevelError::Read { .. } => None,
+        }
+    }
+
+    pub fn kind(&self) -> Option<&LevelErrorKind> {
+        match self {
+            LevelError::At { kind, .. } => Some(kind),
+            LevelError::Read { .. } => None,
+        }
+    }
+}
+
+/// What went wrong at a place in a level file.
+#[derive(Debug, thiserror::Error)]
+pub enum LevelErrorKind {
+    /// `found` is already quoted, or says "end of line".
+    #[error("expected {expected}, found {found}")]
+    Expected { expected: String, found: String },
+    #[error("expected UTF-8 text, found a byte that is not")]
+    NotUtf8,
+    #[error("expected a finite number for {what}, found \"{found}\"")]
+    NotFinite { what: String, found: String },
+    #[error("unknown model \"{model}\": expected {}", tried.join(" or "))]
+    UnknownModel { model: String, tried: Vec<String> },
+    // Shown inline rather than as `source()` so that it is printed once.
+    #[error("cannot load model \"{model}\": {error}")]
+    Mesh { model: String, error: MeshError },
+    #[error(
+        "unknown key \"{key}\": expected one of ModelCount, Link, Light, Ambient, Fog, Terminal, Camera"
+    )]
+    UnknownKey { key: String },
+    #[error("duplicate key {key}: expected it once, first given on line {first_line}")]
+    DuplicateKey { key: String, first_line: usize },
+    #[error(
+        "expected 9 numbers after the model name (position xyz, rotation xyz, scale xyz), found {found}"
+    )]
+    NumberCount { found: usize },
+    #[error("zero scale {axis}: expected a non-zero scale")]
+    ZeroScale { axis: char },
+    #[error("expected a finite, invertible transform, found one that over- or underflows")]
+    BadTransform,
+    #[error("bad attribute {attribute}: expected {expected}")]
+    BadAttribute { attribute: String, expected: String },
+    #[error(
+        "duplicate instance name \"{name}\": expected a unique name, first used on line {first_line}"
+    )]
+    DuplicateName { name: String, first_line: usize },
+    #[error("too many lights: expected at most {max} % Light: lines")]
+    TooManyLights { max: usize },
+    #[error("ModelCount is {declared} but the level has {found} instances: expected them to match")]
+    ModelCount { declared: usize, found: usize },
+    #[error("level has no instances: expected at least one model line")]
+    Empty,
+    #[error(
+        "unknown instance \"{reference}\": expected an instance name or a 0-based index below {count}"
+    )]
+    UnknownInstance { reference: String, count: usize },
+    #[error(
+        "{instance} is not a portal: expected a portal (model name starting with \"portal\", or portal=true)"
+    )]
+    NotAPortal { instance: String },
+    #[error("portal {portal} is linked to itself: expected two different portals")]
+    SelfLink { portal: String },
+    #[error(
+        "portal {portal} is already linked on line {first_line}: expected each portal in at most one link"
+    )]
+    LinkedTwice { portal: String, first_line: usize },
+    #[error(
+        "portal {portal} has no partner: expected an even number of portals not named by % Link:, found {unlinked}"
+    )]
+    UnpairedPortal { portal: String, unlinked: usize },
+}

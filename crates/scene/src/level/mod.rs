@@ -1,0 +1,114 @@
+//! Levels: the seed's text format (Figure 5) plus raygate's backward-compatible
+//! extensions. `levels/README.md` documents every key.
+
+use glam::{DAffine3, DMat3, DVec3, Vec3};
+
+use crate::mesh::Mesh;
+
+mod defaults;
+mod error;
+mod parse;
+
+pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
+pub use error::{LevelError, LevelErrorKind};
+pub use parse::MAX_LIGHTS;
+
+/// A loaded level, in engine coordinates (right-handed, Y up).
+#[derive(Clone, Debug)]
+pub struct Level {
+    /// From `# Scene Name:` when present, else the file stem.
+    pub name: String,
+    /// Distinct meshes; instances refer to them by index.
+    pub meshes: Vec<Mesh>,
+    /// Model name each mesh was loaded for (parallel to `meshes`).
+    pub mesh_names: Vec<String>,
+    pub instances: Vec<Instance>,
+    /// One entry per linked pair; each pair is traversable both ways.
+    pub links: Vec<PortalLink>,
+    /// Never empty after loading: a level without `% Light:` gets
+    /// [`Level::default_light`].
+    pub lights: Vec<PointLight>,
+    pub ambient: f32,
+    pub fog: Fog,
+    /// Colour of a pixel whose ray would pass through more than `max_hops`
+    /// portals. Defaults to the fog colour.
+    pub terminal: Vec3,
+    pub camera: Option<CameraSpec>,
+}
+
+/// One placed model.
+#[derive(Clone, Debug)]
+pub struct Instance {
+    pub mesh: usize,
+    /// Object to world, engine coordinates, kept in f64 so that link
+    /// transforms and far-from-origin placement lose nothing before upload.
+    pub world_from_object: DAffine3,
+    pub albedo: Vec3,
+    /// True when the model name starts with `portal` (any case) or the line sets
+    /// `portal=true`.
+    pub is_portal: bool,
+    /// Figure 13's diffuse tint on portal surfaces: 0 shows the far side
+    /// unshaded, 1 multiplies it fully by the portal's own diffuse lighting.
+    pub tint: f32,
+    /// Optional `name=` on the instance line; links may refer to it.
+    pub name: Option<String>,
+    /// 1-based line of the level file that placed this instance.
+    pub line: usize,
+}
+
+/// A linked portal pair. A ray entering `a` continues from `b` via
+/// `M = X_b · rotation · X_a⁻¹`; entering `b` continues from `a` via the
+/// inverse.
+#[derive(Clone, Debug)]
+pub struct PortalLink {
+    pub a: usize,
+    pub b: usize,
+    /// Rotation between the portals' object frames. The doorway mapping
+    /// (default) is a half turn about the object Y axis: what enters `a`'s
+    /// front leaves `b`'s front. The window mapping (seed Figure 10) is the
+    /// identity.
+    pub rotation: DMat3,
+}
+
+impl PortalLink {
+    pub fn doorway_rotation() -> DMat3 {
+        DMat3::from_rotation_y(std::f64::consts::PI)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    pub position: DVec3,
+    pub colour: Vec3,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fog {
+    /// Colour of rays that leave the scene and the colour fog fades to.
+    pub colour: Vec3,
+    /// Fraction of the remaining view replaced by fog at each portal hop
+    /// (0 disables per-hop fog).
+    pub per_hop: f32,
+}
+
+/// A camera in engine coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSpec {
+    pub eye: DVec3,
+    pub target: DVec3,
+    /// Vertical field of view, degrees.
+    pub fov_deg: f64,
+}
+
+impl Level {
+    /// Parses a level file and loads the models it names from the
+    /// `models/` folder beside it.
+    pub fn load(path: &std::path::Path) -> Result<Level, LevelError> {
+        parse::load(path)
+    }
+
+    /// Parses level text; models are looked up in `model_dir`.
+    pub fn parse(text: &str, file: &str, model_dir: &std::path::Path) -> Result<Level, LevelError> {
+        parse::parse(text, file, model_dir)
+    }
+}

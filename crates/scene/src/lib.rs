@@ -1,0 +1,14 @@
+//! Levels and meshes: everything raygate knows about a scene before it is
+//! flattened for tracing.
+//!
+//! Coordinates: the engine is right-handed, Y up, and a camera with no
+//! rotation looks down -Z. Level files are Unity exports (left-handed, Y up);
+//! [`unity`] converts them on load by negating Z, so a level looks as it did
+//! in Unity, not mirrored.
+
+pub mod level;
+pub mod mesh;
+pub mod unity;
+
+pub use level::{CameraSpec, Fog, Instance, Level, LevelError, PointLight, PortalLink};
+pub use mesh::{Mesh, MeshError};

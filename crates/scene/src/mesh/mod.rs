@@ -1,0 +1,125 @@
+//! Triangle meshes and their loaders.
+
+use std::path::Path;
+
+use glam::Vec3;
+
+mod normals;
+mod obj;
+mod ply;
+
+pub use normals::{drop_degenerate_triangles, smooth_vertex_normals};
+
+/// An indexed triangle mesh in its own object space.
+///
+/// Invariants (upheld by every loader): `normals.len() == positions.len()`,
+/// every index is `< positions.len()`, no triangle has zero area, and every
+/// coordinate and normal is finite.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// A model file that could not be turned into a [`Mesh`].
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    /// `line` is 0 where the format has no lines (binary PLY).
+    #[error("{path}:{line}: {message}")]
+    Parse {
+        path: String,
+        line: usize,
+        message: String,
+    },
+    #[error("{path}: unsupported model format (expected .obj or .ply)")]
+    UnsupportedFormat { path: String },
+}
+
+/// What loading did to a file's triangles, for logs and tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MeshStats {
+    /// Triangles the file describes once polygons are fanned and strips
+    /// decoded. Strip triangles with a repeated index only stitch strips
+    /// together and are not counted.
+    pub source_triangles: usize,
+    /// How many of those were dropped as degenerate; the mesh has the rest.
+    pub dropped_degenerate: usize,
+}
+
+impl Mesh {
+    /// Loads an OBJ or PLY file, chosen by extension.
+    pub fn load(path: &Path) -> Result<Mesh, MeshError> {
+        Self::load_with_stats(path).map(|(mesh, _)| mesh)
+    }
+
+    /// [`Mesh::load`], also reporting what was dropped.
+    pub fn load_with_stats(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+        {
+            Some(ext) if ext == "obj" => obj::load(path),
+            Some(ext) if ext == "ply" => ply::load(path),
+            _ => Err(MeshError::UnsupportedFormat {
+                path: path.display().to_string(),
+            }),
+        }
+    }
+}
+
+/// Coordinates beyond this are treated as corrupt: the tracer's `f32`
+/// arithmetic overflows on them long before.
+const MAX_COORD: f32 = 1e30;
+
+/// Whether a file coordinate is usable.
+pub(crate) fn valid_position(p: Vec3) -> bool {
+    p.is_finite() && p.abs().max_element() <= MAX_COORD
+}
+
+pub(crate) fn parse_error(path: &Path, line: usize, message: impl Into<String>) -> MeshError {
+    MeshError::Parse {
+        path: path.display().to_string(),
+        line,
+        message: message.into(),
+    }
+}
+
+pub(crate) fn io_error(path: &Path, err: &std::io::Error) -> MeshError {
+    MeshError::Io {
+        path: path.display().to_string(),
+        message: err.to_string(),
+    }
+}
+
+/// Shared tail of the loaders: drops degenerate triangles (logging how many)
+/// and settles the normals. Positions and indices must already be valid.
+pub(crate) fn finish(
+    path: &Path,
+    positions: Vec<Vec3>,
+    mut triangles: Vec<[u32; 3]>,
+    file_normals: Option<Vec<Vec3>>,
+) -> (Mesh, MeshStats) {
+    let source_triangles = triangles.len();
+    let dropped = drop_degenerate_triangles(&positions, &mut triangles);
+    if dropped > 0 {
+        log::warn!(
+            "{}: dropped {dropped} degenerate triangle(s) of {source_triangles}",
+            path.display()
+        );
+    }
+    let normals = normals::resolve_normals(&positions, &triangles, file_normals);
+    let mesh = Mesh {
+        positions,
+        normals,
+        triangles,
+    };
+    let stats = MeshStats {
+        source_triangles,
+        dropped_degenerate: dropped,
+    };
+    (mesh, stats)
+}

@@ -1,0 +1,118 @@
+//! Pinhole camera and the per-frame parameters (`accel::layout::Frame`).
+
+use accel::layout::{Frame, Light, MAX_LIGHTS};
+use glam::{DVec3, Vec3};
+use scene::{CameraSpec, Level};
+
+/// A pinhole camera in world (engine) coordinates; up is +Y.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    pub eye: DVec3,
+    /// Unit view direction.
+    pub forward: DVec3,
+    /// Vertical field of view, degrees.
+    pub fov_deg: f64,
+}
+
+impl Camera {
+    pub fn look_at(eye: DVec3, target: DVec3, fov_deg: f64) -> Camera {
+        let forward = (target - eye).try_normalize().unwrap_or(DVec3::NEG_Z);
+        Camera {
+            eye,
+            forward,
+            fov_deg,
+        }
+    }
+
+    pub fn from_spec(spec: &CameraSpec) -> Camera {
+        Camera::look_at(spec.eye, spec.target, spec.fov_deg)
+    }
+
+    /// Right and up unit vectors; a camera looking straight up or down
+    /// keeps a defined basis by borrowing -Z as its up reference.
+    pub fn basis(&self) -> (DVec3, DVec3) {
+        let reference = if self.forward.cross(DVec3::Y).length_squared() < 1e-12 {
+            DVec3::NEG_Z
+        } else {
+            DVec3::Y
+        };
+        let right = self.forward.cross(reference).normalize();
+        (right, right.cross(self.forward))
+    }
+}
+
+/// Image size and the accuracy knobs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub max_hops: u32,
+    /// Samples per pixel = this squared (a regular grid).
+    pub samples_per_axis: u32,
+    pub t_min_relative: f32,
+    pub t_min_absolute: f32,
+    pub edge_tolerance: f32,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            width: 1280,
+            height: 720,
+            max_hops: 16,
+            samples_per_axis: 1,
+            // ~80 ulps of the exit point's largest coordinate.
+            t_min_relative: 1e-5,
+            t_min_absolute: 0.0,
+            edge_tolerance: 1e-5,
+        }
+    }
+}
+
+/// The frame both tracers render. World coordinates are taken relative to
+/// `origin` (the flat scene's origin), in f64, before rounding to f32.
+pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: DVec3) -> Frame {
+    let f32x3 = |v: DVec3| v.as_vec3().to_array();
+    let (right, up) = camera.basis();
+    let half_height = (camera.fov_deg.to_radians() * 0.5).tan();
+    let aspect = settings.width as f64 / settings.height.max(1) as f64;
+    let mut lights = [Light::default(); MAX_LIGHTS];
+    for (dst, src) in lights.iter_mut().zip(&level.lights) {
+        dst.position = f32x3(src.position - origin);
+        dst.colour = src.colour.to_array();
+    }
+    Frame {
+        eye: f32x3(camera.eye - origin),
+        max_hops: settings.max_hops,
+        forward: f32x3(camera.forward),
+        width: settings.width,
+        right: f32x3(right * half_height * aspect),
+        height: settings.height,
+        up: f32x3(up * half_height),
+        light_count: level.lights.len().min(MAX_LIGHTS) as u32,
+        fog_colour: level.fog.colour.to_array(),
+        fog_per_hop: level.fog.per_hop,
+        terminal_colour: level.terminal.to_array(),
+        ambient: level.ambient,
+        t_min_relative: settings.t_min_relative,
+        t_min_absolute: settings.t_min_absolute,
+        samples_per_axis: settings.samples_per_axis.max(1),
+        edge_tolerance: settings.edge_tolerance,
+        lights,
+    }
+}
+
+/// The primary ray through sample (i, j) of pixel (x, y); see
+/// [`accel::layout::Frame`] for the convention.
+pub fn primary_ray(frame: &Frame, x: u32, y: u32, i: u32, j: u32) -> crate::Ray {
+    let n = frame.samples_per_axis as f32;
+    let u = 2.0 * (x as f32 + (i as f32 + 0.5) / n) / frame.width as f32 - 1.0;
+    let v = 1.0 - 2.0 * (y as f32 + (j as f32 + 0.5) / n) / frame.height as f32;
+    let dir = Vec3::from(frame.forward) + Vec3::from(frame.right) * u + Vec3::from(frame.up) * v;
+    crate::Ray {
+        origin: Vec3::from(frame.eye),
+        dir: dir.normalize(),
+        t_min: 0.0,
+        t_max: f32::MAX,
+    }
+}

@@ -1,0 +1,17 @@
+//! The CPU reference tracer. It reads exactly the [`accel::FlatScene`] arrays
+//! the GPU uploads and implements the WGSL kernel's semantics formula for
+//! formula (`wgsl/` mirrors these modules one to one), so it is the oracle
+//! the GPU is tested against and the engine's ray-query API.
+
+pub mod camera;
+pub mod intersect;
+pub mod portal;
+pub mod render;
+pub mod shade;
+pub mod traverse;
+mod vec;
+
+pub use camera::{Camera, RenderSettings, frame, primary_ray};
+pub use portal::{PathStats, trace_path};
+pub use render::{RenderStats, render};
+pub use traverse::{Hit, NO_INSTANCE, Ray, closest_hit};

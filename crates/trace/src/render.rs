@@ -1,0 +1,67 @@
+//! Whole images, parallel over rows.
+
+use accel::FlatScene;
+use accel::layout::Frame;
+use glam::Vec3;
+use image::RgbaImage;
+use rayon::prelude::*;
+
+use crate::camera::primary_ray;
+use crate::portal::trace_path;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    pub rays: u64,
+    /// Pixels whose first sample's primary ray entered a portal.
+    pub portal_pixels: u64,
+}
+
+/// Linear colour to 8 bits, as the GPU's rgba8unorm store does.
+pub fn to_rgba8(c: Vec3) -> [u8; 4] {
+    let q = |x: f32| (x.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
+    [q(c.x), q(c.y), q(c.z), 255]
+}
+
+/// The colour of pixel (x, y): the mean over its sample grid.
+pub fn pixel(scene: &FlatScene, frame: &Frame, x: u32, y: u32) -> (Vec3, u32, bool) {
+    let n = frame.samples_per_axis;
+    let mut sum = Vec3::ZERO;
+    let mut rays = 0;
+    let mut portal = false;
+    for j in 0..n {
+        for i in 0..n {
+            let (c, stats) = trace_path(scene, frame, primary_ray(frame, x, y, i, j), |_| {});
+            sum += c;
+            rays += stats.rays;
+            portal |= i == 0 && j == 0 && stats.hops > 0;
+        }
+    }
+    (sum / (n * n) as f32, rays, portal)
+}
+
+pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
+    let (w, h) = (frame.width, frame.height);
+    let rows: Vec<(Vec<u8>, RenderStats)> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            let mut row = Vec::with_capacity(w as usize * 4);
+            let mut stats = RenderStats::default();
+            for x in 0..w {
+                let (c, rays, portal) = pixel(scene, frame, x, y);
+                row.extend_from_slice(&to_rgba8(c));
+                stats.rays += rays as u64;
+                stats.portal_pixels += portal as u64;
+            }
+            (row, stats)
+        })
+        .collect();
+    let mut stats = RenderStats::default();
+    let mut bytes = Vec::with_capacity((w * h * 4) as usize);
+    for (row, s) in rows {
+        bytes.extend_from_slice(&row);
+        stats.rays += s.rays;
+        stats.portal_pixels += s.portal_pixels;
+    }
+    let image = RgbaImage::from_raw(w, h, bytes).expect("rows cover the image");
+    (image, stats)
+}

@@ -1,0 +1,81 @@
+//! Command-line interface.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use glam::DVec3;
+
+#[derive(Parser, Debug)]
+#[command(name = "raygate", version, about = "Real-time ray-traced portals")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a level to a PNG.
+    Render(RenderArgs),
+}
+
+/// A vector `x,y,z`. Values starting with a minus sign also work as
+/// `--eye=-3.5,0,2` (or `--eye -3.5,0,2`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vector(pub DVec3);
+
+impl std::str::FromStr for Vector {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        let [x, y, z] = parts[..] else {
+            return Err(format!(
+                "expected x,y,z (three comma-separated numbers), found {s:?}"
+            ));
+        };
+        let num = |p: &str| -> Result<f64, String> {
+            match p.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(format!("expected a finite number in {s:?}, found {p:?}")),
+            }
+        };
+        Ok(Vector(DVec3::new(num(x)?, num(y)?, num(z)?)))
+    }
+}
+
+/// Camera and quality flags shared by `render` and `play`.
+#[derive(Args, Debug, Clone)]
+pub struct ViewArgs {
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Camera position in the level's own coordinates, e.g. `--eye=-3.5,0,2`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub eye: Option<Vector>,
+    /// Point to look at, level coordinates, e.g. `--target=-3.5,-1,8`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub target: Option<Vector>,
+    /// Vertical field of view in degrees.
+    #[arg(long)]
+    pub fov: Option<f64>,
+    /// Portals a ray may pass through before it gets the terminal colour.
+    #[arg(long)]
+    pub max_hops: Option<u32>,
+    /// Samples per pixel along each axis (n x n grid).
+    #[arg(long)]
+    pub samples: Option<u32>,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Level file (e.g. levels/scene0.txt).
+    pub level: PathBuf,
+    /// Output PNG.
+    #[arg(short, long, default_value = "out.png")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub view: ViewArgs,
+    /// Use the CPU reference tracer.
+    #[arg(long)]
+    pub cpu: bool,
+}

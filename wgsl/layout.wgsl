@@ -1,0 +1,122 @@
+// The flattened scene (crates/accel/src/layout.rs): the same bytes the CPU
+// reference tracer reads. crates/gpu/tests/layout.rs checks every struct here
+// against its Rust twin with naga.
+
+const NO_LINK: u32 = 0xffffffffu;
+const NO_INSTANCE: u32 = 0xffffffffu;
+const MAX_LIGHTS: u32 = 4u;
+const F32_MAX: f32 = 3.40282347e38;
+
+// Features a scene may not need; the host turns them off so the kernel
+// carries no code the scene does not use.
+override PORTALS: bool = true;
+override FOG: bool = true;
+override TINT: bool = true;
+
+struct Node {
+    min: vec3<f32>,
+    first: u32,
+    max: vec3<f32>,
+    count: u32,
+}
+
+struct Triangle {
+    v0: vec4<f32>,
+    v1: vec4<f32>,
+    v2: vec4<f32>,
+}
+
+struct TriangleNormals {
+    n0: vec4<f32>,
+    n1: vec4<f32>,
+    n2: vec4<f32>,
+}
+
+// Affine transforms are three rows of a 3x4 matrix: p' = rows . (p, 1).
+struct Instance {
+    world_from_object: array<vec4<f32>, 3>,
+    object_from_world: array<vec4<f32>, 3>,
+    albedo: vec3<f32>,
+    blas_root: u32,
+    link: u32,
+    _pad: vec3<u32>,
+}
+
+struct Link {
+    exit_from_entry: array<vec4<f32>, 3>,
+    exit_instance: u32,
+    tint: f32,
+    _pad: vec2<u32>,
+}
+
+struct Light {
+    position: vec3<f32>,
+    _pad0: u32,
+    colour: vec3<f32>,
+    _pad1: u32,
+}
+
+struct Frame {
+    eye: vec3<f32>,
+    max_hops: u32,
+    forward: vec3<f32>,
+    width: u32,
+    right: vec3<f32>,
+    height: u32,
+    up: vec3<f32>,
+    light_count: u32,
+    fog_colour: vec3<f32>,
+    fog_per_hop: f32,
+    terminal_colour: vec3<f32>,
+    ambient: f32,
+    t_min_relative: f32,
+    t_min_absolute: f32,
+    samples_per_axis: u32,
+    edge_tolerance: f32,
+    lights: array<Light, 4>,
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<storage, read> tlas_nodes: array<Node>;
+@group(0) @binding(2) var<storage, read> blas_nodes: array<Node>;
+@group(0) @binding(3) var<storage, read> triangles: array<Triangle>;
+@group(0) @binding(4) var<storage, read> normals: array<TriangleNormals>;
+@group(0) @binding(5) var<storage, read> instances: array<Instance>;
+@group(0) @binding(6) var<storage, read> links: array<Link>;
+@group(0) @binding(7) var output: texture_storage_2d<rgba8unorm, write>;
+// 0: rays traced, 1: pixels whose primary ray entered a portal.
+@group(0) @binding(8) var<storage, read_write> stats: array<atomic<u32>, 4>;
+
+struct Ray {
+    origin: vec3<f32>,
+    dir: vec3<f32>,
+    t_min: f32,
+    t_max: f32,
+}
+
+fn transform_point(m: array<vec4<f32>, 3>, p: vec3<f32>) -> vec3<f32> {
+    let q = vec4<f32>(p, 1.0);
+    return vec3<f32>(dot(m[0], q), dot(m[1], q), dot(m[2], q));
+}
+
+fn transform_vector(m: array<vec4<f32>, 3>, d: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot(m[0].xyz, d), dot(m[1].xyz, d), dot(m[2].xyz, d));
+}
+
+// transpose(linear(object_from_world)) . n: object normals to world.
+fn transform_normal(m: array<vec4<f32>, 3>, n: vec3<f32>) -> vec3<f32> {
+    return m[0].xyz * n.x + m[1].xyz * n.y + m[2].xyz * n.z;
+}
+
+fn max_abs_component(p: vec3<f32>) -> f32 {
+    let a = abs(p);
+    return max(a.x, max(a.y, a.z));
+}
+
+fn normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
+    let len2 = dot(v, v);
+    if len2 > 0.0 {
+        return v * inverseSqrt(len2);
+    }
+    return vec3<f32>(0.0);
+}
