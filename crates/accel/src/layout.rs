@@ -23,6 +23,27 @@ pub struct Node {
     pub count: u32,
 }
 
+/// Relative padding of every node box: a ray that passes exactly through
+/// an edge shared by two separately transformed meshes may land a rounding
+/// error outside both triangles' exact boxes, and the kernel's edge
+/// tolerance can only catch it if the boxes let the ray reach the triangles.
+pub const BOX_PADDING: f32 = 1.0 / 32768.0;
+
+impl Node {
+    /// A node whose box is `[min, max]` grown by [`BOX_PADDING`] of its
+    /// largest extent on every side.
+    pub fn padded(min: [f32; 3], max: [f32; 3], first: u32, count: u32) -> Node {
+        let extent = (0..3).map(|i| max[i] - min[i]).fold(0.0f32, f32::max);
+        let pad = extent * BOX_PADDING;
+        Node {
+            min: min.map(|v| v - pad - v.abs() * f32::EPSILON),
+            first,
+            max: max.map(|v| v + pad + v.abs() * f32::EPSILON),
+            count,
+        }
+    }
+}
+
 /// A triangle's object-space vertices (`w` is unused and zero), stored in
 /// the order the bottom-level BVH's leaves refer to them.
 #[repr(C)]

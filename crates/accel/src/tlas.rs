@@ -85,12 +85,7 @@ pub fn build(bounds: &[(u32, Vec3A, Vec3A)]) -> (Vec<Node>, u32) {
                 assert_eq!(n.prim_count, 1, "top-level leaves hold one instance");
                 bounds[bvh.primitive_indices[n.first_index as usize] as usize].0
             };
-            Node {
-                min: n.aabb.min.into(),
-                first,
-                max: n.aabb.max.into(),
-                count: n.prim_count,
-            }
+            Node::padded(n.aabb.min.into(), n.aabb.max.into(), first, n.prim_count)
         })
         .collect();
     (nodes, bvh.depth(0) as u32)

@@ -534,6 +534,8 @@ fn hostile_inputs_do_not_panic() {
     assert!(Mesh::load(&empty_ply).is_err());
     let no_vertices = "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n3 0 1 2\n";
     assert!(Mesh::load(&tmp.file("nov.ply", no_vertices.as_bytes())).is_err());
+    let float_list = QUAD_PLY.replace("list uchar int", "list uchar float");
+    assert!(Mesh::load(&tmp.file("float.ply", float_list.as_bytes())).is_err());
     let bad_list = QUAD_PLY.replace("4 0 1 2 3", "4000000000 0 1 2 3");
     assert!(Mesh::load(&tmp.file("list.ply", bad_list.as_bytes())).is_err());
 

@@ -4,6 +4,7 @@
 //! the GPU is tested against and the engine's ray-query API.
 
 pub mod camera;
+pub mod diff;
 pub mod intersect;
 pub mod portal;
 pub mod render;

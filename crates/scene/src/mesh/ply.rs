@@ -8,7 +8,7 @@ use std::path::Path;
 use glam::Vec3;
 use ply_rs_bw::parser::{ParseError, Parser, Reader};
 use ply_rs_bw::ply::{
-    ElementDef, Encoding, Property, PropertyAccess, PropertyAccessResult, PropertyType,
+    ElementDef, Encoding, Property, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType,
 };
 
 use super::{Mesh, MeshError, MeshStats, finish, io_error, parse_error, valid_position};
@@ -115,8 +115,8 @@ fn list_values(property: &Property) -> Vec<i64> {
         Property::ListUShort(v) => wide(v),
         Property::ListInt(v) => wide(v),
         Property::ListUInt(v) => wide(v),
-        // Float index lists are malformed; -2 is out of range everywhere.
-        _ => vec![-2],
+        // Float lists are rejected from the header (`list_check`).
+        _ => Vec::new(),
     }
 }
 
@@ -188,14 +188,18 @@ fn list_check(path: &Path, def: &ElementDef, rows: Rows) -> Result<Rows, MeshErr
     let is_list = |n: &str| {
         def.properties
             .get(n)
-            .is_some_and(|p| matches!(p.data_type, PropertyType::List(..)))
+            .is_some_and(|p| matches!(&p.data_type, PropertyType::List(_, t) if is_integer(t)))
     };
     if is_list("vertex_indices") || is_list("vertex_index") {
         Ok(rows)
     } else {
-        let msg = format!("{} element lacks a vertex_indices list", def.name);
+        let msg = format!("{} element lacks an integer vertex_indices list", def.name);
         Err(parse_error(path, 0, msg))
     }
+}
+
+fn is_integer(t: &ScalarType) -> bool {
+    !matches!(t, ScalarType::Float | ScalarType::Double)
 }
 
 /// Fans a polygon into triangles; faces with fewer than 3 corners give none.
