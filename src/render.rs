@@ -33,7 +33,12 @@ pub fn resolve_view(level: &Level, view: &ViewArgs) -> (Camera, RenderSettings) 
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // Fail before the work, not after it.
     if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        anyhow::ensure!(dir.is_dir(), "cannot write {}: {} is not a folder", args.output.display(), dir.display());
+        anyhow::ensure!(
+            dir.is_dir(),
+            "cannot write {}: {} is not a folder",
+            args.output.display(),
+            dir.display()
+        );
     }
     let t0 = Instant::now();
     let level = Level::load(&args.level)?;

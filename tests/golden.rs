@@ -16,10 +16,26 @@ struct View {
 }
 
 const VIEWS: [View; 4] = [
-    View { name: "scene0-colour-start", level: "scene0-colour.txt", camera: None },
-    View { name: "scene0-default", level: "scene0.txt", camera: None },
-    View { name: "scene0-both-portals", level: "scene0-colour.txt", camera: Some(([-3.6, 0.9, 4.3], [-3.6, 0.0, 8.49], 70.0)) },
-    View { name: "corridor", level: "corridor.txt", camera: None },
+    View {
+        name: "scene0-colour-start",
+        level: "scene0-colour.txt",
+        camera: None,
+    },
+    View {
+        name: "scene0-default",
+        level: "scene0.txt",
+        camera: None,
+    },
+    View {
+        name: "scene0-both-portals",
+        level: "scene0-colour.txt",
+        camera: Some(([-3.6, 0.9, 4.3], [-3.6, 0.0, 8.49], 70.0)),
+    },
+    View {
+        name: "corridor",
+        level: "corridor.txt",
+        camera: None,
+    },
 ];
 
 fn render_view(v: &View) -> RgbaImage {
@@ -44,8 +60,15 @@ fn golden_views_match() {
         }
         let golden = load_png(&path);
         let d = trace::diff::diff(&img, &golden, trace::diff::PARITY_THRESHOLD);
-        println!("{}: {} of {} pixels differ by > 2/255 (max {})", v.name, d.differing, d.pixels, d.max_delta);
-        assert!(d.within(trace::diff::PARITY_FRACTION), "{} differs from its golden image: {d:?}", v.name);
+        println!(
+            "{}: {} of {} pixels differ by > 2/255 (max {})",
+            v.name, d.differing, d.pixels, d.max_delta
+        );
+        assert!(
+            d.within(trace::diff::PARITY_FRACTION),
+            "{} differs from its golden image: {d:?}",
+            v.name
+        );
     }
 }
 
@@ -55,7 +78,13 @@ fn comparator_rejects_a_wrong_image() {
     // The same view with the window mapping instead of the doorway mapping.
     let level = level("scene0-colour.txt");
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    accel.relink(level.links.iter().map(|l| (l.a, l.b, glam::DMat3::IDENTITY)).collect());
+    accel.relink(
+        level
+            .links
+            .iter()
+            .map(|l| (l.a, l.b, glam::DMat3::IDENTITY))
+            .collect(),
+    );
     let cam = trace::Camera::from_spec(&level.start_camera());
     let wrong = render(&mut cpu, &level, &accel, &cam, &settings(320, 180));
     assert!(!trace::diff::matches(&wrong, &golden));
@@ -64,7 +93,12 @@ fn comparator_rejects_a_wrong_image() {
     assert!(!trace::diff::matches(&shifted, &golden));
     let brighter = RgbaImage::from_fn(320, 180, |x, y| {
         let p = golden.get_pixel(x, y);
-        image::Rgba([p[0].saturating_add(3), p[1].saturating_add(3), p[2].saturating_add(3), 255])
+        image::Rgba([
+            p[0].saturating_add(3),
+            p[1].saturating_add(3),
+            p[2].saturating_add(3),
+            255,
+        ])
     });
     assert!(!trace::diff::matches(&brighter, &golden));
     assert!(trace::diff::matches(&golden, &golden));

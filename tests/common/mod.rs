@@ -26,7 +26,8 @@ pub fn level(name: &str) -> Level {
 
 /// Parses level text whose models come from `levels/models`.
 pub fn level_from_text(text: &str) -> Level {
-    Level::parse(text, "test-level", &repo().join("levels/models")).unwrap_or_else(|e| panic!("{e}"))
+    Level::parse(text, "test-level", &repo().join("levels/models"))
+        .unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn cpu(scene: &FlatScene, frame: &Frame) -> RgbaImage {
@@ -39,10 +40,20 @@ pub fn camera(eye: [f64; 3], target: [f64; 3], fov: f64) -> Camera {
 }
 
 pub fn settings(width: u32, height: u32) -> RenderSettings {
-    RenderSettings { width, height, ..RenderSettings::default() }
+    RenderSettings {
+        width,
+        height,
+        ..RenderSettings::default()
+    }
 }
 
-pub fn render(backend: Backend, level: &Level, accel: &SceneAccel, cam: &Camera, s: &RenderSettings) -> RgbaImage {
+pub fn render(
+    backend: Backend,
+    level: &Level,
+    accel: &SceneAccel,
+    cam: &Camera,
+    s: &RenderSettings,
+) -> RgbaImage {
     backend(&accel.flat, &trace::frame(level, cam, s, accel.origin()))
 }
 
@@ -103,8 +114,18 @@ pub fn closed_room_leaks(backend: Backend, size: u32, edge_tolerance: f32) -> (u
     level.fog.colour = SENTINEL;
     level.terminal = Vec3::new(0.0, 1.0, 0.0);
     let accel = SceneAccel::build(&level, BuildQuality::default());
-    let s = RenderSettings { edge_tolerance, ..settings(size, size) };
-    let dirs = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]];
+    let s = RenderSettings {
+        edge_tolerance,
+        ..settings(size, size)
+    };
+    let dirs = [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+    ];
     let (mut leaks, mut total) = (0, 0);
     for eye in scene0_interior_eyes() {
         for d in dirs {
@@ -126,7 +147,11 @@ pub fn doorway_vs_window(backend: Backend) -> (usize, usize) {
     let cam = camera([0.0, 0.25, 2.5], [0.0, 0.0, 8.49], 40.0);
     let s = settings(160, 120);
     let doorway = render(backend, &level, &accel, &cam, &s);
-    let pairs = level.links.iter().map(|l| (l.a, l.b, glam::DMat3::IDENTITY)).collect();
+    let pairs = level
+        .links
+        .iter()
+        .map(|l| (l.a, l.b, glam::DMat3::IDENTITY))
+        .collect();
     accel.relink(pairs);
     let window = render(backend, &level, &accel, &cam, &s);
     let orange = |img: &RgbaImage| img.pixels().filter(|p| is_orange(p)).count();
@@ -144,10 +169,29 @@ pub fn banana_juice(backend: Backend) -> (usize, usize) {
     let s = settings(160, 120);
     let a = level_from_text(&base);
     let b = level_from_text(&with_box);
-    let img_a = render(backend, &a, &SceneAccel::build(&a, BuildQuality::default()), &cam, &s);
-    let img_b = render(backend, &b, &SceneAccel::build(&b, BuildQuality::default()), &cam, &s);
-    let differing = img_a.pixels().zip(img_b.pixels()).filter(|(p, q)| p != q).count();
-    let green = img_b.pixels().filter(|p| p[1] > 150 && p[0] < 80 && p[2] < 80).count();
+    let img_a = render(
+        backend,
+        &a,
+        &SceneAccel::build(&a, BuildQuality::default()),
+        &cam,
+        &s,
+    );
+    let img_b = render(
+        backend,
+        &b,
+        &SceneAccel::build(&b, BuildQuality::default()),
+        &cam,
+        &s,
+    );
+    let differing = img_a
+        .pixels()
+        .zip(img_b.pixels())
+        .filter(|(p, q)| p != q)
+        .count();
+    let green = img_b
+        .pixels()
+        .filter(|p| p[1] > 150 && p[0] < 80 && p[2] < 80)
+        .count();
     (differing, green)
 }
 
@@ -158,7 +202,10 @@ pub fn corridor(backend: Backend, max_hops: u32) -> (RgbaImage, [u8; 4]) {
     level.terminal = SENTINEL;
     let accel = SceneAccel::build(&level, BuildQuality::default());
     let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
-    let s = RenderSettings { max_hops, ..settings(121, 81) };
+    let s = RenderSettings {
+        max_hops,
+        ..settings(121, 81)
+    };
     (render(backend, &level, &accel, &cam, &s), rgba(SENTINEL))
 }
 
@@ -206,7 +253,12 @@ planeforward 5 0 -2 0 20 0 1 1 1 portal=true name=b\n"
     let mut mask = Vec::new();
     for y in 0..s.height {
         for x in 0..s.width {
-            let (_, stats) = trace::trace_path(&accel.flat, &frame, trace::primary_ray(&frame, x, y, 0, 0), |_| {});
+            let (_, stats) = trace::trace_path(
+                &accel.flat,
+                &frame,
+                trace::primary_ray(&frame, x, y, 0, 0),
+                |_| {},
+            );
             mask.push(stats.hops > 0);
         }
     }
@@ -214,5 +266,7 @@ planeforward 5 0 -2 0 20 0 1 1 1 portal=true name=b\n"
 }
 
 pub fn load_png(path: &Path) -> RgbaImage {
-    image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8()
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgba8()
 }

@@ -110,7 +110,14 @@ impl MeshBvh {
         let nodes: Vec<Node> = bvh
             .nodes
             .iter()
-            .map(|n| Node::padded(n.aabb.min.into(), n.aabb.max.into(), n.first_index, n.prim_count))
+            .map(|n| {
+                Node::padded(
+                    n.aabb.min.into(),
+                    n.aabb.max.into(),
+                    n.first_index,
+                    n.prim_count,
+                )
+            })
             .collect();
         let root = nodes[0];
         MeshBvh {

@@ -25,6 +25,22 @@ pub struct FlatScene {
     pub blas_depth: u32,
 }
 
+impl FlatScene {
+    /// Checks that traversal stacks of `stack_size` entries can walk every
+    /// tree (the kernel's stacks are fixed-size private arrays).
+    pub fn check_depth(&self, stack_size: u32) -> Result<(), String> {
+        let deepest = self.tlas_depth.max(self.blas_depth);
+        if deepest > stack_size {
+            return Err(format!(
+                "a BVH is {deepest} levels deep (top level {}, deepest mesh {}) but the traversal stack holds {stack_size}; \
+                 use a faster-to-trace build quality or split the mesh",
+                self.tlas_depth, self.blas_depth
+            ));
+        }
+        Ok(())
+    }
+}
+
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BuildTimes {
     pub blas: Duration,

@@ -29,7 +29,11 @@ impl ImageDiff {
 pub fn diff(a: &RgbaImage, b: &RgbaImage, threshold: u8) -> ImageDiff {
     let pixels = a.width() as u64 * a.height() as u64;
     if a.dimensions() != b.dimensions() {
-        return ImageDiff { pixels, differing: pixels, max_delta: 255 };
+        return ImageDiff {
+            pixels,
+            differing: pixels,
+            max_delta: 255,
+        };
     }
     let mut differing = 0;
     let mut max_delta = 0;
@@ -38,7 +42,11 @@ pub fn diff(a: &RgbaImage, b: &RgbaImage, threshold: u8) -> ImageDiff {
         max_delta = max_delta.max(d);
         differing += (d > threshold) as u64;
     }
-    ImageDiff { pixels, differing, max_delta }
+    ImageDiff {
+        pixels,
+        differing,
+        max_delta,
+    }
 }
 
 /// The project's image tolerance: at most 0.1% of pixels may differ by
