@@ -43,8 +43,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let t0 = Instant::now();
     let level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
-    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
     let (camera, settings) = resolve_view(&level, &args.view);
+    // Camera-relative coordinates keep f32 precision far from the origin.
+    accel.set_origin(camera.eye);
     let frame = trace::frame(&level, &camera, &settings, accel.origin());
     let t1 = Instant::now();
     let (image, stats) = trace::render(&accel.flat, &frame);

@@ -41,13 +41,14 @@ fn moller_trumbore(tri: Triangle, origin: vec3<f32>, dir: vec3<f32>, t_min: f32,
     }
     let inv_det = 1.0 / det;
     let s = origin - v0;
+    // Written as "not inside" so that NaN (from overflowing input) misses.
     let u = dot(s, p) * inv_det;
-    if u < -tol || u > 1.0 + tol {
+    if !(u >= -tol && u <= 1.0 + tol) {
         return miss;
     }
     let q = cross(s, e1);
     let v = dot(dir, q) * inv_det;
-    if v < -tol || u + v > 1.0 + tol {
+    if !(v >= -tol && u + v <= 1.0 + tol) {
         return miss;
     }
     let t = dot(e2, q) * inv_det;

@@ -241,11 +241,7 @@ planeforward 5 0 -2 0 20 0 1 1 1 portal=true name=b\n"
     let m = portal_level.instances[b].world_from_object
         * glam::DAffine3::from_mat3(link.rotation)
         * portal_level.instances[a].world_from_object.inverse();
-    let moved = Camera {
-        eye: m.transform_point3(cam.eye),
-        forward: m.transform_vector3(cam.forward).normalize(),
-        fov_deg: cam.fov_deg,
-    };
+    let moved = cam.transformed(&m);
     let direct = render(backend, &direct_level, &direct_accel, &moved, &s);
 
     // Which pixels entered the portal, from the CPU ray-query API.

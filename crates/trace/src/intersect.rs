@@ -59,13 +59,14 @@ pub fn moller_trumbore(
     }
     let inv_det = 1.0 / det;
     let s = origin - v0;
+    // Written as "not inside" so that NaN (from overflowing input) misses.
     let u = s.dot(p) * inv_det;
-    if u < -edge_tolerance || u > 1.0 + edge_tolerance {
+    if !(u >= -edge_tolerance && u <= 1.0 + edge_tolerance) {
         return None;
     }
     let q = s.cross(e1);
     let v = dir.dot(q) * inv_det;
-    if v < -edge_tolerance || u + v > 1.0 + edge_tolerance {
+    if !(v >= -edge_tolerance && u + v <= 1.0 + edge_tolerance) {
         return None;
     }
     let t = e2.dot(q) * inv_det;
