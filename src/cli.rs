@@ -14,8 +14,16 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Render a level to a PNG.
+    /// Render a level to a PNG (GPU by default, `--cpu` for the reference).
     Render(RenderArgs),
+    /// Open a window on a level: WASD + mouse to move, Esc to quit.
+    Play(PlayArgs),
+    /// List GPU adapters, the one raygate picks, its limits and features.
+    Info {
+        /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else all).
+        #[arg(long)]
+        backend: Option<String>,
+    },
 }
 
 /// A vector `x,y,z`. Values starting with a minus sign also work as
@@ -76,6 +84,42 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub view: ViewArgs,
     /// Use the CPU reference tracer.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "gpu")]
     pub cpu: bool,
+    /// Require the GPU: fail instead of falling back to the CPU.
+    #[arg(long)]
+    pub gpu: bool,
+    /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else the best).
+    #[arg(long)]
+    pub backend: Option<String>,
+    /// Speed/accuracy preset; explicit flags override it.
+    #[arg(long, value_enum, default_value_t = Quality::Balanced)]
+    pub quality: Quality,
+}
+
+/// Presets picked from the measured Pareto front (BENCHMARKS.md).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quality {
+    Fast,
+    Balanced,
+    Exact,
+}
+
+#[derive(Args, Debug)]
+pub struct PlayArgs {
+    pub level: PathBuf,
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Render this many frames, then exit.
+    #[arg(long)]
+    pub frames: Option<u32>,
+    /// Save the last presented frame as a PNG.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    #[arg(long)]
+    pub backend: Option<String>,
+    #[arg(long, default_value_t = 16)]
+    pub max_hops: u32,
 }

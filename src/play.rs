@@ -74,10 +74,14 @@ fn fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 /// Runs the window until Esc, close, or `--frames` frames.
 pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
     let level = Level::load(&opts.level).with_context(|| format!("cannot load {}", opts.level.display()))?;
-    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
     let camera = Camera::from_spec(&level.start_camera());
+    // Camera-relative coordinates, as `raygate render` uses: f32 keeps its
+    // precision near the eye wherever the level sits.
+    accel.set_origin(camera.eye);
     let (lo, hi) = level.bounds();
-    let speed = ((hi - lo).length() * 0.15).max(0.5);
+    let size = (hi - lo).length();
+    let speed = (size * 0.15).max(0.5);
 
     let event_loop = EventLoop::new().map_err(|e| {
         anyhow::anyhow!(
@@ -92,6 +96,7 @@ pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
         accel,
         camera,
         speed,
+        reorigin_distance: (size * 0.05).max(1.0),
         gfx: None,
         error: None,
         input: Input::default(),
@@ -144,6 +149,8 @@ struct App {
     camera: Camera,
     /// World units per second.
     speed: f64,
+    /// Re-express the scene around the eye once it has moved this far.
+    reorigin_distance: f64,
     gfx: Option<Gfx>,
     error: Option<anyhow::Error>,
     input: Input,
@@ -367,8 +374,17 @@ impl App {
                 anyhow::bail!("the window surface reported a validation error");
             }
         };
+        if (self.camera.eye - self.accel.origin()).length() > self.reorigin_distance {
+            self.accel.set_origin(self.camera.eye);
+            gfx.renderer.update_dynamic(&self.accel.flat)?;
+        }
         let (w, h) = (gfx.config.width, gfx.config.height);
-        let settings = RenderSettings { width: w, height: h, max_hops: self.opts.max_hops, ..RenderSettings::default() };
+        let settings = RenderSettings {
+            width: w,
+            height: h,
+            max_hops: self.opts.max_hops,
+            ..RenderSettings::default()
+        };
         let frame = trace::frame(&self.level, &self.camera, &settings, self.accel.origin());
         let mut encoder = gfx.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),

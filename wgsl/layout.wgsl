@@ -39,7 +39,7 @@ struct Instance {
     albedo: vec3<f32>,
     blas_root: u32,
     link: u32,
-    _pad: vec3<u32>,
+    _pad: array<u32, 3>,
 }
 
 struct Link {

@@ -236,8 +236,12 @@ impl GpuContext {
     {
         let backends = requested_backends(backend)?;
         let instance = new_instance(backends, Some(Box::new(window.clone())));
-        let surface = instance.create_surface(window)?;
+        // No adapter at all is the how-to-get-one error, not a surface error.
         let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+        if adapters.is_empty() {
+            return Err(GpuError::NoAdapter { backends: backend_names(backends) });
+        }
+        let surface = instance.create_surface(window)?;
         let any = !adapters.is_empty();
         let presentable: Vec<Adapter> = adapters
             .into_iter()

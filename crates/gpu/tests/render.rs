@@ -394,8 +394,10 @@ fn an_empty_scene_renders_fog_everywhere() {
         let mut renderer =
             Renderer::new(&ctx, &flat, KernelOptions::ALL, 16, 16).expect("renderer");
         let out = renderer.render(&frame).expect("render");
+        // The GPU's unorm store may round a .5 tie the other way.
+        let near = |p: &image::Rgba<u8>| p.0.iter().zip(fog).all(|(a, b)| a.abs_diff(b) <= 1);
         assert!(
-            out.image.pixels().all(|p| p.0 == fog),
+            out.image.pixels().all(near),
             "an empty scene is not all fog"
         );
         assert_eq!(out.rays, 256);
@@ -506,4 +508,38 @@ fn oversized_updates_are_errors_on_the_device() {
     // Growing within the limits recreates the buffer and keeps rendering.
     flat.instances = vec![flat.instances[0]; 40];
     renderer.update_instances(&flat).expect("grow");
+}
+
+/// A backend with no adapters (Metal and DX12 do not exist on Linux) gives
+/// the how-to-get-an-adapter message.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_backend_without_adapters_says_how_to_get_one() {
+    let err = GpuContext::new(Some("metal")).unwrap_err();
+    assert!(matches!(err, GpuError::NoAdapter { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(msg.starts_with("no GPU adapter found"), "{msg}");
+    assert!(msg.contains("mesa-vulkan-drivers") && msg.contains("WGPU_BACKEND=gl"), "{msg}");
+    let report = gpu::describe_adapters(Some("metal"));
+    assert!(report.contains("no GPU adapter found"), "{report}");
+}
+
+#[test]
+fn info_report_names_the_chosen_adapter_and_its_limits() {
+    let ctx = gpu();
+    let report = gpu::describe_adapters(None);
+    eprintln!("{report}");
+    assert!(report.contains("chosen: "), "{report}");
+    assert!(report.contains(&ctx.info.name), "{report}");
+    for key in [
+        "max_storage_buffer_binding_size",
+        "max_storage_buffers_per_shader_stage",
+        "max_buffer_size",
+        "max_compute_workgroup_size_x",
+        "max_compute_workgroup_size_y",
+        "max_compute_invocations_per_workgroup",
+        "TIMESTAMP_QUERY",
+    ] {
+        assert!(report.contains(key), "{key} missing from:\n{report}");
+    }
 }

@@ -72,3 +72,81 @@ pub fn moller_trumbore(
     let t = e2.dot(q) * inv_det;
     (t > t_min && t < t_max).then_some(TriangleHit { t, u, v })
 }
+
+/// Woop, Benthin & Wald 2013, "Watertight Ray/Triangle Intersection"
+/// (JCGT 2(1)): the triangle is sheared into a frame where the ray runs
+/// along +z through the origin, and the 2D edge functions are evaluated
+/// there. A vertex's sheared coordinates depend only on the vertex and the
+/// ray, and an edge's function only on its two vertices, so triangles that
+/// share an edge compute exactly opposite values for it and a ray through
+/// the edge cannot slip between them. Edge functions that round to zero are
+/// recomputed in f64. Accepts `t_min < t < t_max`. CPU only, for measuring
+/// what Möller–Trumbore's edge tolerance buys (`tests/stability.rs`); the
+/// tracers do not use it.
+pub fn watertight(
+    tri: &Triangle,
+    origin: Vec3,
+    dir: Vec3,
+    t_min: f32,
+    t_max: f32,
+) -> Option<TriangleHit> {
+    // The dimension where the direction is largest becomes z; swapping x
+    // and y for a negative z keeps the winding.
+    let a = dir.abs();
+    let kz = if a.x > a.y {
+        if a.x > a.z { 0 } else { 2 }
+    } else if a.y > a.z {
+        1
+    } else {
+        2
+    };
+    let mut kx = (kz + 1) % 3;
+    let mut ky = (kx + 1) % 3;
+    if dir[kz] < 0.0 {
+        std::mem::swap(&mut kx, &mut ky);
+    }
+    if dir[kz] == 0.0 || !dir[kz].is_finite() {
+        return None;
+    }
+    let sx = dir[kx] / dir[kz];
+    let sy = dir[ky] / dir[kz];
+    let sz = 1.0 / dir[kz];
+
+    let pa = v3(tri.v0) - origin;
+    let pb = v3(tri.v1) - origin;
+    let pc = v3(tri.v2) - origin;
+    let (ax, ay) = (pa[kx] - sx * pa[kz], pa[ky] - sy * pa[kz]);
+    let (bx, by) = (pb[kx] - sx * pb[kz], pb[ky] - sy * pb[kz]);
+    let (cx, cy) = (pc[kx] - sx * pc[kz], pc[ky] - sy * pc[kz]);
+
+    // Edge functions: U for edge v1→v2 (weight of v0), V for v2→v0
+    // (weight of v1), W for v0→v1 (weight of v2).
+    let mut u = cx * by - cy * bx;
+    let mut v = ax * cy - ay * cx;
+    let mut w = bx * ay - by * ax;
+    if u == 0.0 || v == 0.0 || w == 0.0 {
+        let d = |p: f32, q: f32, r: f32, s: f32| (p as f64 * q as f64 - r as f64 * s as f64) as f32;
+        u = d(cx, by, cy, bx);
+        v = d(ax, cy, ay, cx);
+        w = d(bx, ay, by, ax);
+    }
+    // Written as "not inside" so that NaN misses.
+    let all_non_negative = u >= 0.0 && v >= 0.0 && w >= 0.0;
+    let all_non_positive = u <= 0.0 && v <= 0.0 && w <= 0.0;
+    if !(all_non_negative || all_non_positive) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let (az, bz, cz) = (sz * pa[kz], sz * pb[kz], sz * pc[kz]);
+    let t_scaled = u * az + v * bz + w * cz;
+    let inv_det = 1.0 / det;
+    let t = t_scaled * inv_det;
+    (t > t_min && t < t_max).then_some(TriangleHit {
+        t,
+        u: v * inv_det,
+        v: w * inv_det,
+    })
+}
