@@ -8,7 +8,10 @@ pub fn run(backend: Option<String>) -> anyhow::Result<()> {
     gpu::requested_backends(backend.as_deref())?;
     print!("{}", gpu::describe_adapters(backend.as_deref()));
     match gpu::shader::validate() {
-        Ok(_) => println!("kernel: {} bytes of WGSL, validates with naga", gpu::shader::kernel_source().len()),
+        Ok(_) => println!(
+            "kernel: {} bytes of WGSL, validates with naga",
+            gpu::shader::kernel_source().len()
+        ),
         Err(e) => println!("kernel: does NOT validate:\n{e}"),
     }
     Ok(())

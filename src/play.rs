@@ -73,7 +73,8 @@ fn fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 
 /// Runs the window until Esc, close, or `--frames` frames.
 pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
-    let level = Level::load(&opts.level).with_context(|| format!("cannot load {}", opts.level.display()))?;
+    let level = Level::load(&opts.level)
+        .with_context(|| format!("cannot load {}", opts.level.display()))?;
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
     let camera = Camera::from_spec(&level.start_camera());
     // Camera-relative coordinates, as `raygate render` uses: f32 keeps its
@@ -105,7 +106,9 @@ pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
         title: TitleStats::default(),
         finished: false,
     };
-    event_loop.run_app(&mut app).context("window event loop failed")?;
+    event_loop
+        .run_app(&mut app)
+        .context("window event loop failed")?;
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -164,7 +167,10 @@ struct App {
 /// where offered (second value false), else an sRGB one the blit decodes
 /// for (true).
 fn pick_format(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureFormat, bool)> {
-    let preferred = [wgpu::TextureFormat::Bgra8Unorm, wgpu::TextureFormat::Rgba8Unorm];
+    let preferred = [
+        wgpu::TextureFormat::Bgra8Unorm,
+        wgpu::TextureFormat::Rgba8Unorm,
+    ];
     if let Some(f) = preferred.iter().find(|f| formats.contains(f)) {
         return Some((*f, false));
     }
@@ -188,15 +194,20 @@ impl App {
         let attrs = Window::default_attributes()
             .with_title(format!("raygate - {}", self.level.name))
             .with_inner_size(PhysicalSize::new(w, h));
-        let window = Arc::new(event_loop.create_window(attrs).context("cannot create the window")?);
-        let (ctx, surface) = match GpuContext::with_window(self.opts.backend.as_deref(), window.clone()) {
-            Ok(pair) => pair,
-            Err(e @ (GpuError::NoAdapter { .. } | GpuError::NoSuitableAdapter { .. })) => {
-                eprintln!("raygate play: {e}");
-                return Ok(None);
-            }
-            Err(e) => return Err(e.into()),
-        };
+        let window = Arc::new(
+            event_loop
+                .create_window(attrs)
+                .context("cannot create the window")?,
+        );
+        let (ctx, surface) =
+            match GpuContext::with_window(self.opts.backend.as_deref(), window.clone()) {
+                Ok(pair) => pair,
+                Err(e @ (GpuError::NoAdapter { .. } | GpuError::NoSuitableAdapter { .. })) => {
+                    eprintln!("raygate play: {e}");
+                    return Ok(None);
+                }
+                Err(e) => return Err(e.into()),
+            };
         let caps = surface.get_capabilities(&ctx.adapter);
         let (format, srgb_target) =
             pick_format(&caps.formats).context("the surface offers no formats for this adapter")?;
@@ -209,15 +220,24 @@ impl App {
             height: size.height.max(1),
             present_mode: wgpu::PresentMode::AutoVsync,
             desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
             view_formats: vec![],
         };
         let minimised = size.width == 0 || size.height == 0;
         if !minimised {
             surface.configure(&ctx.device, &config);
         }
-        let renderer =
-            Renderer::new(&ctx, &self.accel.flat, KernelOptions::ALL, config.width, config.height)?;
+        let renderer = Renderer::new(
+            &ctx,
+            &self.accel.flat,
+            KernelOptions::ALL,
+            config.width,
+            config.height,
+        )?;
 
         let device = &ctx.device;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -278,8 +298,16 @@ impl App {
             self.level.name,
             ctx.adapter_description(),
             format,
-            if srgb_target { ", decoded in the blit" } else { "" },
-            if ctx.has_timestamps() { ", GPU timestamps" } else { "" }
+            if srgb_target {
+                ", decoded in the blit"
+            } else {
+                ""
+            },
+            if ctx.has_timestamps() {
+                ", GPU timestamps"
+            } else {
+                ""
+            }
         );
         Ok(Some(Gfx {
             window,
@@ -296,7 +324,9 @@ impl App {
     }
 
     fn resize(&mut self, size: PhysicalSize<u32>) -> anyhow::Result<()> {
-        let Some(gfx) = self.gfx.as_mut() else { return Ok(()) };
+        let Some(gfx) = self.gfx.as_mut() else {
+            return Ok(());
+        };
         if size.width == 0 || size.height == 0 {
             gfx.minimised = true;
             return Ok(());
@@ -319,7 +349,12 @@ impl App {
         let right_amount = axis(KeyCode::KeyD, KeyCode::KeyA);
         let up_amount = axis(KeyCode::Space, KeyCode::KeyC);
         let (dx, dy) = std::mem::take(&mut self.input.look);
-        if forward_amount == 0.0 && right_amount == 0.0 && up_amount == 0.0 && dx == 0.0 && dy == 0.0 {
+        if forward_amount == 0.0
+            && right_amount == 0.0
+            && up_amount == 0.0
+            && dx == 0.0
+            && dy == 0.0
+        {
             // Untouched: keep the start camera bit for bit.
             return;
         }
@@ -330,8 +365,11 @@ impl App {
             let sensitivity = 0.003;
             yaw += dx * sensitivity;
             pitch = (pitch - dy * sensitivity).clamp(-1.55, 1.55);
-            self.camera.forward =
-                DVec3::new(yaw.sin() * pitch.cos(), pitch.sin(), -yaw.cos() * pitch.cos());
+            self.camera.forward = DVec3::new(
+                yaw.sin() * pitch.cos(),
+                pitch.sin(),
+                -yaw.cos() * pitch.cos(),
+            );
         }
         let fast = keys.contains(&KeyCode::ShiftLeft) || keys.contains(&KeyCode::ShiftRight);
         let step = self.speed * dt * if fast { 3.0 } else { 1.0 };
@@ -345,10 +383,14 @@ impl App {
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
         let now = Instant::now();
-        let dt = self.last_frame.map_or(0.0, |t| (now - t).as_secs_f64().min(0.25));
+        let dt = self
+            .last_frame
+            .map_or(0.0, |t| (now - t).as_secs_f64().min(0.25));
         self.last_frame = Some(now);
         self.update_camera(dt);
-        let Some(gfx) = self.gfx.as_mut() else { return Ok(()) };
+        let Some(gfx) = self.gfx.as_mut() else {
+            return Ok(());
+        };
         if let Some(reason) = gfx.ctx.lost() {
             anyhow::bail!("the GPU device was lost ({reason}); restart raygate play");
         }
@@ -386,15 +428,20 @@ impl App {
             ..RenderSettings::default()
         };
         let frame = trace::frame(&self.level, &self.camera, &settings, self.accel.origin());
-        let mut encoder = gfx.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("frame"),
-        });
+        let mut encoder = gfx
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
         gfx.renderer.encode_frame(&mut encoder, &frame)?;
         if gfx.renderer.output_generation() != gfx.blit_generation {
             gfx.blit_group = blit_bind_group(&gfx.ctx.device, &gfx.blit_layout, &gfx.renderer);
             gfx.blit_generation = gfx.renderer.output_generation();
         }
-        let view = texture.texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let view = texture
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("blit"),
@@ -458,7 +505,9 @@ impl App {
         event_loop.exit();
         if let (Some(path), Some(gfx)) = (&self.opts.screenshot, &self.gfx) {
             let image = gfx.renderer.read_output()?;
-            image.save(path).with_context(|| format!("cannot write {}", path.display()))?;
+            image
+                .save(path)
+                .with_context(|| format!("cannot write {}", path.display()))?;
             eprintln!(
                 "raygate play: {} frames, screenshot {}x{} -> {}",
                 self.presented,
@@ -489,7 +538,11 @@ impl App {
     }
 }
 
-fn blit_bind_group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, renderer: &Renderer) -> wgpu::BindGroup {
+fn blit_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    renderer: &Renderer,
+) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("blit"),
         layout,
@@ -539,7 +592,13 @@ impl ApplicationHandler for App {
                 }
             }
             WindowEvent::KeyboardInput {
-                event: KeyEvent { physical_key: PhysicalKey::Code(code), state, repeat, .. },
+                event:
+                    KeyEvent {
+                        physical_key: PhysicalKey::Code(code),
+                        state,
+                        repeat,
+                        ..
+                    },
                 ..
             } => match (code, state) {
                 (KeyCode::Escape, ElementState::Pressed) => {
@@ -564,7 +623,11 @@ impl ApplicationHandler for App {
                     self.set_capture(false);
                 }
             }
-            WindowEvent::MouseInput { button: MouseButton::Left, state, .. } => {
+            WindowEvent::MouseInput {
+                button: MouseButton::Left,
+                state,
+                ..
+            } => {
                 self.input.looking = state == ElementState::Pressed;
             }
             WindowEvent::CursorMoved { position, .. } => {

@@ -16,17 +16,32 @@ use crate::cli::{Quality, RenderArgs, ViewArgs};
 pub fn preset(quality: Quality) -> RenderSettings {
     let base = RenderSettings::default();
     match quality {
-        Quality::Fast => RenderSettings { max_hops: 4, ..base },
+        Quality::Fast => RenderSettings {
+            max_hops: 4,
+            ..base
+        },
         Quality::Balanced => base,
-        Quality::Exact => RenderSettings { max_hops: 64, samples_per_axis: 4, ..base },
+        Quality::Exact => RenderSettings {
+            max_hops: 64,
+            samples_per_axis: 4,
+            ..base
+        },
     }
 }
 
 /// The camera and settings a view's flags ask for, in engine coordinates.
-pub fn resolve_view(level: &Level, view: &ViewArgs, base: RenderSettings) -> (Camera, RenderSettings) {
+pub fn resolve_view(
+    level: &Level,
+    view: &ViewArgs,
+    base: RenderSettings,
+) -> (Camera, RenderSettings) {
     let start = level.start_camera();
-    let eye = view.eye.map_or(start.eye, |v| scene::unity::point(v.0.to_array()));
-    let target = view.target.map_or(start.target, |v| scene::unity::point(v.0.to_array()));
+    let eye = view
+        .eye
+        .map_or(start.eye, |v| scene::unity::point(v.0.to_array()));
+    let target = view
+        .target
+        .map_or(start.target, |v| scene::unity::point(v.0.to_array()));
     let fov = view.fov.unwrap_or(start.fov_deg);
     let settings = RenderSettings {
         width: view.width.max(1),
@@ -46,7 +61,11 @@ struct Rendered {
     device: String,
 }
 
-fn render_gpu(accel: &SceneAccel, frame: &accel::layout::Frame, backend: Option<&str>) -> Result<Rendered, gpu::GpuError> {
+fn render_gpu(
+    accel: &SceneAccel,
+    frame: &accel::layout::Frame,
+    backend: Option<&str>,
+) -> Result<Rendered, gpu::GpuError> {
     let ctx = gpu::GpuContext::new(backend)?;
     let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
     let mut renderer = gpu::Renderer::new(&ctx, &accel.flat, options, frame.width, frame.height)?;
@@ -58,7 +77,15 @@ fn render_gpu(accel: &SceneAccel, frame: &accel::layout::Frame, backend: Option<
         rays: out.rays,
         portal_pixels: out.portal_pixels,
         ms: out.gpu_ms.unwrap_or(out.wall_ms),
-        device: format!("GPU ({}, {})", ctx.adapter_description(), if out.gpu_ms.is_some() { "GPU timestamps" } else { "wall time" }),
+        device: format!(
+            "GPU ({}, {})",
+            ctx.adapter_description(),
+            if out.gpu_ms.is_some() {
+                "GPU timestamps"
+            } else {
+                "wall time"
+            }
+        ),
     })
 }
 
@@ -77,7 +104,12 @@ fn render_cpu(accel: &SceneAccel, frame: &accel::layout::Frame) -> Rendered {
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // Fail before the work, not after it.
     if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        anyhow::ensure!(dir.is_dir(), "cannot write {}: {} is not a folder", args.output.display(), dir.display());
+        anyhow::ensure!(
+            dir.is_dir(),
+            "cannot write {}: {} is not a folder",
+            args.output.display(),
+            dir.display()
+        );
     }
     let t0 = Instant::now();
     let level = Level::load(&args.level)?;
@@ -88,15 +120,22 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     accel.set_origin(camera.eye);
     let frame = trace::frame(&level, &camera, &settings, accel.origin());
     // Both tracers walk the trees with fixed-size stacks.
-    accel.flat.check_depth(trace::traverse::STACK_SIZE as u32).map_err(anyhow::Error::msg)?;
+    accel
+        .flat
+        .check_depth(trace::traverse::STACK_SIZE as u32)
+        .map_err(anyhow::Error::msg)?;
 
     let rendered = if args.cpu {
         render_cpu(&accel, &frame)
     } else {
         match render_gpu(&accel, &frame, args.backend.as_deref()) {
             Ok(r) => r,
-            Err(e @ (gpu::GpuError::NoAdapter { .. } | gpu::GpuError::NoSuitableAdapter { .. })) if !args.gpu => {
-                eprintln!("note: {e}; rendering on the CPU reference instead (--gpu makes this an error)");
+            Err(
+                e @ (gpu::GpuError::NoAdapter { .. } | gpu::GpuError::NoSuitableAdapter { .. }),
+            ) if !args.gpu => {
+                eprintln!(
+                    "note: {e}; rendering on the CPU reference instead (--gpu makes this an error)"
+                );
                 render_cpu(&accel, &frame)
             }
             Err(e) => return Err(e.into()),

@@ -266,3 +266,72 @@ pub fn load_png(path: &Path) -> RgbaImage {
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .to_rgba8()
 }
+
+// ---------------------------------------------------------------------------
+// The GPU as a Backend
+
+/// Renders on the GPU kernel, keeping one renderer while the scene stays
+/// the same (so a test's many frames compile the pipeline once). Every
+/// frame starts from a poisoned texture; [`GpuBackend::unwritten`] counts
+/// pixels the kernel never wrote.
+pub struct GpuBackend {
+    pub ctx: gpu::GpuContext,
+    current: Option<(u64, gpu::Renderer)>,
+    pub unwritten: usize,
+    pub frames: usize,
+}
+
+fn scene_hash(scene: &FlatScene) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    bytemuck::cast_slice::<_, u8>(&scene.tlas_nodes).hash(&mut h);
+    bytemuck::cast_slice::<_, u8>(&scene.blas_nodes).hash(&mut h);
+    bytemuck::cast_slice::<_, u8>(&scene.triangles).hash(&mut h);
+    bytemuck::cast_slice::<_, u8>(&scene.instances).hash(&mut h);
+    bytemuck::cast_slice::<_, u8>(&scene.links).hash(&mut h);
+    h.finish()
+}
+
+impl GpuBackend {
+    /// Fails (never skips) when there is no adapter: CI has lavapipe.
+    pub fn new() -> GpuBackend {
+        let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| {
+            panic!("GPU tests need an adapter (they fail rather than skip): {e}")
+        });
+        eprintln!("adapter: {}", ctx.adapter_description());
+        GpuBackend {
+            ctx,
+            current: None,
+            unwritten: 0,
+            frames: 0,
+        }
+    }
+
+    pub fn render(&mut self, scene: &FlatScene, frame: &Frame) -> RgbaImage {
+        let hash = scene_hash(scene);
+        if self.current.as_ref().is_none_or(|(h, _)| *h != hash) {
+            let r = gpu::Renderer::new(
+                &self.ctx,
+                scene,
+                gpu::KernelOptions::ALL,
+                frame.width,
+                frame.height,
+            )
+            .unwrap_or_else(|e| panic!("{e}"));
+            self.current = Some((hash, r));
+        }
+        let renderer = &mut self.current.as_mut().unwrap().1;
+        if renderer.size() != (frame.width, frame.height) {
+            renderer.resize(frame.width, frame.height).unwrap();
+        }
+        renderer.poison = true;
+        let out = renderer.render(frame).unwrap_or_else(|e| panic!("{e}"));
+        self.unwritten += out
+            .image
+            .pixels()
+            .filter(|p| p.0 == gpu::renderer::POISON_RGBA)
+            .count();
+        self.frames += 1;
+        out.image
+    }
+}

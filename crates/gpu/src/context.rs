@@ -239,7 +239,9 @@ impl GpuContext {
         // No adapter at all is the how-to-get-one error, not a surface error.
         let adapters = pollster::block_on(instance.enumerate_adapters(backends));
         if adapters.is_empty() {
-            return Err(GpuError::NoAdapter { backends: backend_names(backends) });
+            return Err(GpuError::NoAdapter {
+                backends: backend_names(backends),
+            });
         }
         let surface = instance.create_surface(window)?;
         let any = !adapters.is_empty();

@@ -519,7 +519,10 @@ fn a_backend_without_adapters_says_how_to_get_one() {
     assert!(matches!(err, GpuError::NoAdapter { .. }), "{err}");
     let msg = err.to_string();
     assert!(msg.starts_with("no GPU adapter found"), "{msg}");
-    assert!(msg.contains("mesa-vulkan-drivers") && msg.contains("WGPU_BACKEND=gl"), "{msg}");
+    assert!(
+        msg.contains("mesa-vulkan-drivers") && msg.contains("WGPU_BACKEND=gl"),
+        "{msg}"
+    );
     let report = gpu::describe_adapters(Some("metal"));
     assert!(report.contains("no GPU adapter found"), "{report}");
 }

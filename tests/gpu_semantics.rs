@@ -1,0 +1,184 @@
+//! The WGSL kernel against the CPU reference: pixel parity on scene0 from
+//! several cameras and on the bunny/igea scene, then every portal semantics
+//! check of `tests/cpu_semantics.rs` on the GPU. Runs on whatever adapter
+//! wgpu finds (lavapipe in CI) and fails when there is none.
+
+mod common;
+
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+use accel::{BuildQuality, SceneAccel};
+use common::*;
+
+/// One device for the whole binary; tests take turns (the CPU adapter has
+/// few cores).
+fn gpu() -> MutexGuard<'static, GpuBackend> {
+    static GPU: OnceLock<Mutex<GpuBackend>> = OnceLock::new();
+    GPU.get_or_init(|| Mutex::new(GpuBackend::new()))
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+}
+
+fn assert_parity(level_name: &str, cam: trace::Camera, width: u32, height: u32) {
+    let level = level(level_name);
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    accel.set_origin(cam.eye);
+    let s = settings(width, height);
+    let mut g = gpu();
+    let before = g.unwritten;
+    let on_gpu = render(&mut |sc, f| g.render(sc, f), &level, &accel, &cam, &s);
+    let on_cpu = render(&mut cpu, &level, &accel, &cam, &s);
+    let d = trace::diff::diff(&on_gpu, &on_cpu, trace::diff::PARITY_THRESHOLD);
+    println!(
+        "{level_name} {cam:?}: {} of {} pixels differ by > 2/255 (max {})",
+        d.differing, d.pixels, d.max_delta
+    );
+    assert_eq!(g.unwritten, before, "the kernel left pixels unwritten");
+    assert!(
+        d.within(trace::diff::PARITY_FRACTION),
+        "{level_name}: GPU and CPU differ: {d:?}"
+    );
+}
+
+#[test]
+fn parity_scene0_start_camera() {
+    let level = level("scene0-colour.txt");
+    assert_parity(
+        "scene0-colour.txt",
+        trace::Camera::from_spec(&level.start_camera()),
+        320,
+        180,
+    );
+}
+
+#[test]
+fn parity_scene0_default_camera() {
+    let level = level("scene0.txt");
+    assert_parity(
+        "scene0.txt",
+        trace::Camera::from_spec(&level.start_camera()),
+        320,
+        180,
+    );
+}
+
+#[test]
+fn parity_scene0_through_both_portals() {
+    assert_parity(
+        "scene0-colour.txt",
+        camera([-3.6, 0.9, 4.3], [-3.6, 0.0, 8.49], 70.0),
+        320,
+        180,
+    );
+}
+
+#[test]
+fn parity_scene0_left_half_and_up_close() {
+    assert_parity(
+        "scene0-colour.txt",
+        camera([-8.5, -0.5, 3.0], [-7.27, 0.0, 8.49], 60.0),
+        240,
+        160,
+    );
+    // Nearly touching the right-hand sphere: most pixels hop, many twice.
+    assert_parity(
+        "scene0-colour.txt",
+        camera([0.0, 0.1, 7.2], [0.0, 0.0, 8.49], 60.0),
+        200,
+        150,
+    );
+}
+
+#[test]
+fn parity_facing_portal_corridor() {
+    assert_parity(
+        "corridor.txt",
+        camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0),
+        240,
+        160,
+    );
+    assert_parity(
+        "corridor.txt",
+        camera([0.4, 0.3, 2.0], [0.0, 0.0, 10.0], 75.0),
+        240,
+        160,
+    );
+}
+
+#[test]
+fn parity_bunny_and_igea() {
+    let level = level("bunny-igea.txt");
+    assert_parity(
+        "bunny-igea.txt",
+        trace::Camera::from_spec(&level.start_camera()),
+        320,
+        180,
+    );
+    assert_parity(
+        "bunny-portal.txt",
+        trace::Camera::from_spec(&self::level("bunny-portal.txt").start_camera()),
+        320,
+        180,
+    );
+}
+
+#[test]
+fn gpu_closed_room_has_no_leaks() {
+    let mut g = gpu();
+    let (leaks, total) = closed_room_leaks(
+        &mut |s, f| g.render(s, f),
+        48,
+        trace::RenderSettings::default().edge_tolerance,
+    );
+    println!("closed room on the GPU: {leaks} of {total} primary rays escaped");
+    assert_eq!(leaks, 0);
+}
+
+#[test]
+fn gpu_doorway_mapping_shows_the_pyramid_and_window_does_not() {
+    let mut g = gpu();
+    let (doorway, window) = doorway_vs_window(&mut |s, f| g.render(s, f));
+    assert!(
+        doorway > 50 && window == 0,
+        "doorway {doorway}, window {window}"
+    );
+}
+
+#[test]
+fn gpu_objects_behind_the_exit_portal_never_show() {
+    let mut g = gpu();
+    let (differing, green) = banana_juice(&mut |s, f| g.render(s, f));
+    assert_eq!((differing, green), (0, 0));
+}
+
+#[test]
+fn gpu_facing_portals_end_in_the_terminal_colour_deterministically() {
+    let mut g = gpu();
+    let (img, terminal) = corridor(&mut |s, f| g.render(s, f), 8);
+    let (w, h) = img.dimensions();
+    assert_eq!(img.get_pixel(w / 2, h / 2).0, terminal);
+    let (again, _) = corridor(&mut |s, f| g.render(s, f), 8);
+    assert_eq!(img.as_raw(), again.as_raw());
+    let (none, _) = corridor(&mut |s, f| g.render(s, f), 0);
+    assert!(count_colour(&none, terminal) > count_colour(&img, terminal));
+}
+
+#[test]
+fn gpu_view_through_a_portal_equals_the_direct_view_from_the_moved_camera() {
+    let mut g = gpu();
+    let (through, direct, mask) = through_portal_equivalence(&mut |s, f| g.render(s, f));
+    let portal_pixels = mask.iter().filter(|&&m| m).count();
+    let bad = mask
+        .iter()
+        .enumerate()
+        .filter(|&(i, &m)| {
+            let (x, y) = (i as u32 % through.width(), i as u32 / through.width());
+            let (a, b) = (through.get_pixel(x, y), direct.get_pixel(x, y));
+            m && (0..3).any(|c| a[c].abs_diff(b[c]) > 2)
+        })
+        .count();
+    assert!(
+        portal_pixels > 2000 && bad * 200 <= portal_pixels,
+        "{bad} of {portal_pixels}"
+    );
+}
