@@ -2,6 +2,9 @@
 //! these machines are noisy.
 #![allow(dead_code)]
 
+pub mod gpu;
+pub mod plot;
+
 use std::path::PathBuf;
 use std::time::Instant;
 
