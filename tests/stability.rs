@@ -981,18 +981,23 @@ fn levels_with_nothing_to_hit_render_the_fog() {
         stats.source_triangles,
         mesh.triangles.len()
     );
-    for (what, text) in [
-        (
-            "an empty mesh",
-            "% Fog: 0.2 0.3 0.4\nempty 0 0 0 0 0 0 1 1 1\n",
-        ),
-        ("no instances", "% Fog: 0.2 0.3 0.4\n"),
-    ] {
-        let level = Level::parse(text, "empty-test", &tmp.0).unwrap_or_else(|e| panic!("{e}"));
-        let hits = finite_render(&level, what);
-        println!("  level with {what}: {hits} of 8192 grid rays hit");
-        assert_eq!(hits, 0, "{what}: something was hit");
-    }
+    let level = Level::parse(
+        "% Fog: 0.2 0.3 0.4\nempty 0 0 0 0 0 0 1 1 1\n",
+        "empty-test",
+        &tmp.0,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let hits = finite_render(&level, "an empty mesh");
+    println!("  level with an empty mesh: {hits} of 8192 grid rays hit");
+    assert_eq!(hits, 0, "an empty mesh: something was hit");
+    // A level without any model line is refused with a clear error.
+    let err = Level::parse("% Fog: 0.2 0.3 0.4\n", "empty-test", &tmp.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("empty-test:1") && err.contains("no instances"),
+        "{err}"
+    );
 }
 
 // ---------------------------------------------------------------------------
@@ -1025,18 +1030,6 @@ fn surface_case(level: &Level, eye: DVec3, look: DVec3, what: &str) -> f64 {
     let accel = build(level);
     let s = settings(64, 64);
     let frame = trace::frame(level, &cam, &s, accel.origin());
-    {
-        let inst = &accel.flat.instances[level.links[0].a];
-        let m = accel::rows_to_affine(&inst.object_from_world);
-        let r = inst.object_from_world;
-        let e = glam::Vec3::from(frame.eye).extend(1.0);
-        let z = glam::Vec4::from(r[2]).dot(e);
-        eprintln!(
-            "DBG {what}: eye f32 {:?} object {:?} f32 z {z:e}",
-            frame.eye,
-            m.transform_point3(glam::Vec3::from(frame.eye).as_dvec3())
-        );
-    }
     let (first, stats) = trace::render(&accel.flat, &frame);
     let (second, _) = trace::render(&accel.flat, &frame);
     assert_eq!(
@@ -1054,10 +1047,12 @@ fn surface_case(level: &Level, eye: DVec3, look: DVec3, what: &str) -> f64 {
 #[test]
 fn camera_on_a_portal_surface_is_defined() {
     let level = surface_level([0.0; 3]);
-    // a's object frame: the plane z = 0, |x|, |y| ≤ 1 (scaled by 2); front
-    // at -z. `into` looks through the plane, `away` turns its back on it.
+    // a's object frame: the plane z = 0, |x|, |y| ≤ 1 (scaled by 2 in the
+    // world); front at -z. Looking +z from the front (or -z from behind)
+    // looks through the plane.
     let (into_from_front, into_from_back) = (DVec3::Z, DVec3::NEG_Z);
-    let e = 1e-4 / 1.0; // a's z scale is 1: object and world offsets agree
+    // a's z scale is 1, so object and world offsets agree.
+    let e = 1e-4;
     let inside = DVec3::new(0.15, 0.1, 0.0);
     let edge = DVec3::new(1.0, 0.1, 0.0);
     // (case, eye, look, expected fraction range)
@@ -1121,16 +1116,30 @@ fn camera_on_a_portal_surface_is_defined() {
         );
     }
     // Not asserted: a rotated portal, eye on its plane in f64. Rounding the
-    // eye and the transform to f32 leaves it a hair off the plane, so the
-    // outcome is whichever side that hair is on.
+    // eye and the transform to f32 leaves it on the plane or a hair off
+    // it, and the outcome is whichever side that hair is on.
     for rotation in [[0.0, 30.0, 0.0], [20.0, 30.0, 10.0]] {
         let level = surface_level(rotation);
-        for look in [DVec3::Z, DVec3::NEG_Z] {
-            let f = surface_case(&level, inside, look, "rotated");
-            println!(
-                "  rotated {rotation:?}, on the plane, looking {look}: {:>7.3}% (not asserted)",
-                f * 100.0
-            );
+        let mut outcomes = [0usize; 3]; // none enter, all enter, some
+        for i in 0..4 {
+            for j in 0..4 {
+                let eye = DVec3::new(-0.8 + 0.53 * i as f64, -0.7 + 0.47 * j as f64, 0.0);
+                for look in [DVec3::Z, DVec3::NEG_Z] {
+                    let f = surface_case(&level, eye, look, "rotated, on the plane");
+                    outcomes[if f == 0.0 {
+                        0
+                    } else if f == 1.0 {
+                        1
+                    } else {
+                        2
+                    }] += 1;
+                }
+            }
         }
+        println!(
+            "  rotated {rotation:?}, 16 eyes on the plane × 2 directions (not asserted): \
+             {} see past it, {} enter fully, {} partly",
+            outcomes[0], outcomes[1], outcomes[2]
+        );
     }
 }

@@ -18,11 +18,13 @@ impl Boundable for InstanceBounds {
     }
 }
 
-/// A node no ray enters: the root of a level with nothing to hit.
+/// A node no ray enters: the root of a level with nothing to hit. A point
+/// box at the largest float (an inverted box would not do: the slab test
+/// swaps the planes and every ray would enter it).
 const EMPTY_ROOT: Node = Node {
     min: [f32::MAX; 3],
     first: 0,
-    max: [-f32::MAX; 3],
+    max: [f32::MAX; 3],
     count: 0,
 };
 
