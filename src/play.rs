@@ -102,13 +102,25 @@ pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
         error: None,
         input: Input::default(),
         presented: 0,
+        presents: None,
         last_frame: None,
         title: TitleStats::default(),
         finished: false,
+        resize_script: resize_script()?,
+        script_minimised: false,
     };
     event_loop
         .run_app(&mut app)
         .context("window event loop failed")?;
+    if let Some((first, last)) = app.presents
+        && app.presented > 1
+    {
+        let ms = (last - first).as_secs_f64() * 1e3 / (app.presented - 1) as f64;
+        eprintln!(
+            "raygate play: {} frames presented, {ms:.1} ms/frame",
+            app.presented
+        );
+    }
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -131,16 +143,19 @@ struct TitleStats {
     frames: u32,
 }
 
+/// Fields drop in declaration order: GPU objects, then the surface, then
+/// the device, the window last (drivers crash tearing down a swapchain
+/// after its device or window).
 struct Gfx {
-    window: Arc<Window>,
-    ctx: GpuContext,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
     blit: wgpu::RenderPipeline,
     blit_layout: wgpu::BindGroupLayout,
     blit_group: wgpu::BindGroup,
     blit_generation: u64,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    ctx: GpuContext,
+    window: Arc<Window>,
     /// A zero-sized window: nothing is rendered until it comes back.
     minimised: bool,
 }
@@ -158,9 +173,37 @@ struct App {
     error: Option<anyhow::Error>,
     input: Input,
     presented: u32,
+    /// When the first and the latest frame were presented.
+    presents: Option<(Instant, Instant)>,
     last_frame: Option<Instant>,
     title: TitleStats,
     finished: bool,
+    /// Test hook (`RAYGATE_PLAY_SIZES`): sizes to resize to, one per
+    /// presented frame.
+    resize_script: std::collections::VecDeque<(u32, u32)>,
+    /// The script made the window "minimised" (zero size); the next tick
+    /// restores it.
+    script_minimised: bool,
+}
+
+/// `RAYGATE_PLAY_SIZES=WxH,WxH,...`: a test hook that resizes the window
+/// after each presented frame. `0x0` delivers the zero-size resize a
+/// minimised window reports (X11 cannot make one), restored on the next
+/// tick; other sizes are real window resizes.
+fn resize_script() -> anyhow::Result<std::collections::VecDeque<(u32, u32)>> {
+    let Ok(spec) = std::env::var("RAYGATE_PLAY_SIZES") else {
+        return Ok(Default::default());
+    };
+    spec.split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| {
+            let (w, h) = s
+                .trim()
+                .split_once('x')
+                .context("RAYGATE_PLAY_SIZES: expected WxH")?;
+            Ok((w.parse()?, h.parse()?))
+        })
+        .collect()
 }
 
 /// A surface format whose stored bytes are the shader's output: non-sRGB
@@ -331,11 +374,14 @@ impl App {
             gfx.minimised = true;
             return Ok(());
         }
+        // The storage texture first: it checks the size against the
+        // device limits, so an impossible size is an error, not a
+        // misconfigured surface.
+        gfx.renderer.resize(size.width, size.height)?;
         gfx.minimised = false;
         gfx.config.width = size.width;
         gfx.config.height = size.height;
         gfx.surface.configure(&gfx.ctx.device, &gfx.config);
-        gfx.renderer.resize(size.width, size.height)?;
         Ok(())
     }
 
@@ -397,13 +443,10 @@ impl App {
         if gfx.minimised {
             return Ok(());
         }
-        let texture = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) => t,
-            wgpu::CurrentSurfaceTexture::Suboptimal(t) => {
-                // Present this one, reconfigure for the next.
-                gfx.surface.configure(&gfx.ctx.device, &gfx.config);
-                t
-            }
+        let (texture, suboptimal) = match gfx.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) => (t, false),
+            // Present this one, reconfigure once it is gone.
+            wgpu::CurrentSurfaceTexture::Suboptimal(t) => (t, true),
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 let size = gfx.window.inner_size();
                 self.resize(size)?;
@@ -467,10 +510,17 @@ impl App {
         gfx.renderer.after_submit();
         gfx.window.pre_present_notify();
         gfx.ctx.queue.present(texture);
-        for e in gfx.ctx.take_uncaptured_errors() {
-            anyhow::bail!("GPU error: {e}");
+        if suboptimal {
+            gfx.surface.configure(&gfx.ctx.device, &gfx.config);
+        }
+        let errors = gfx.ctx.take_uncaptured_errors();
+        if !errors.is_empty() {
+            anyhow::bail!("GPU error: {}", errors.join("; "));
         }
         self.presented += 1;
+        let now_presented = Instant::now();
+        let first = self.presents.map_or(now_presented, |(first, _)| first);
+        self.presents = Some((first, now_presented));
 
         // Title: frame time and Mrays/s, twice a second.
         let stats = gfx.renderer.poll_stats();
@@ -493,6 +543,14 @@ impl App {
             t.since = Some(now);
         }
 
+        if let Some((w, h)) = self.resize_script.pop_front() {
+            if w == 0 || h == 0 {
+                self.script_minimised = true;
+                self.resize(PhysicalSize::new(0, 0))?;
+            } else if let Some(gfx) = &self.gfx {
+                let _ = gfx.window.request_inner_size(PhysicalSize::new(w, h));
+            }
+        }
         if self.opts.frames.is_some_and(|n| self.presented >= n) {
             self.finish(event_loop)?;
         }
@@ -654,7 +712,16 @@ impl ApplicationHandler for App {
         }
     }
 
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.script_minimised {
+            self.script_minimised = false;
+            std::thread::sleep(Duration::from_millis(16));
+            if let Some(size) = self.gfx.as_ref().map(|g| g.window.inner_size())
+                && let Err(e) = self.resize(size)
+            {
+                self.fail(event_loop, e);
+            }
+        }
         if let Some(gfx) = &self.gfx
             && !self.finished
         {

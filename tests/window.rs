@@ -1,10 +1,10 @@
-//! The real window: `raygate play` under Xvfb renders three frames, saves the
-//! last presented one, and that screenshot matches `raygate render --cpu`
-//! (the CPU reference) of the same view within the parity tolerance: at
-//! most 0.1% of pixels differ by more than 2/255.
+//! The real window: `raygate play` under Xvfb renders a few frames, saves
+//! the last presented one, and that screenshot matches `raygate render
+//! --cpu` (the CPU reference) of the same view within the parity
+//! tolerance: at most 0.1% of pixels differ by more than 2/255.
 //!
 //! Needs Xvfb (started here when DISPLAY is unset) and a GPU adapter (CI
-//! has lavapipe). Without an adapter this test FAILS rather than skips.
+//! has lavapipe). Without an adapter these tests FAIL rather than skip.
 
 #![cfg(target_os = "linux")]
 
@@ -17,27 +17,56 @@ const LEVEL: &str = "levels/scene0-colour.txt";
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
 
-/// An Xvfb server this test started; killed (by its own pid) on drop.
+/// An Xvfb server a test started; stopped (by its own pid) on drop.
 struct Xvfb {
     child: Child,
+    number: u32,
     display: String,
+    /// It came up, so the display's lock file and socket are its own.
+    up: bool,
 }
 
 impl Drop for Xvfb {
     fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        // SIGTERM lets Xvfb remove its lock file and socket; SIGKILL only
+        // if it does not go.
+        let _ = Command::new("kill")
+            .arg(self.child.id().to_string())
+            .status();
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while matches!(self.child.try_wait(), Ok(None)) && Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        if matches!(self.child.try_wait(), Ok(None)) {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+        let n = self.number;
+        if !self.up {
+            return;
+        }
+        let _ = std::fs::remove_file(format!("/tmp/.X{n}-lock"));
+        let _ = std::fs::remove_file(format!("/tmp/.X11-unix/X{n}"));
     }
 }
 
-fn start_xvfb() -> Xvfb {
-    // A display number nobody holds: no lock file and no socket.
-    let n = (90..200)
-        .find(|n| {
-            !Path::new(&format!("/tmp/.X{n}-lock")).exists()
-                && !Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
-        })
-        .expect("a free X display number");
+/// Starts Xvfb on the first display number from `first` it can hold; a
+/// number taken meanwhile (another test or process) just moves it on.
+fn start_xvfb(first: u32) -> Xvfb {
+    for n in first..first + 100 {
+        if Path::new(&format!("/tmp/.X{n}-lock")).exists()
+            || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
+        {
+            continue;
+        }
+        if let Some(x) = try_xvfb(n) {
+            return x;
+        }
+    }
+    panic!("could not start Xvfb on any display from :{first}");
+}
+
+fn try_xvfb(n: u32) -> Option<Xvfb> {
     let display = format!(":{n}");
     let child = Command::new("Xvfb")
         .args([
@@ -51,13 +80,18 @@ fn start_xvfb() -> Xvfb {
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
-        .expect("Xvfb must be installed for the window test (apt-get install xvfb)");
-    let mut xvfb = Xvfb { child, display };
+        .expect("Xvfb must be installed for the window tests (apt-get install xvfb)");
+    let mut xvfb = Xvfb {
+        child,
+        number: n,
+        display,
+        up: false,
+    };
     let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
     let deadline = Instant::now() + Duration::from_secs(20);
     while !socket.exists() {
-        if let Ok(Some(status)) = xvfb.child.try_wait() {
-            panic!("Xvfb {} exited at start: {status}", xvfb.display);
+        if let Ok(Some(_)) = xvfb.child.try_wait() {
+            return None;
         }
         assert!(
             Instant::now() < deadline,
@@ -66,9 +100,15 @@ fn start_xvfb() -> Xvfb {
         );
         std::thread::sleep(Duration::from_millis(50));
     }
-    // The socket exists slightly before the server accepts; give it a moment.
+    // The socket appears slightly before the server accepts.
     std::thread::sleep(Duration::from_millis(200));
-    xvfb
+    match xvfb.child.try_wait() {
+        Ok(None) => {
+            xvfb.up = true;
+            Some(xvfb)
+        }
+        _ => None,
+    }
 }
 
 /// Runs `cmd` to completion, killing it after `limit`.
@@ -86,11 +126,7 @@ fn run_with_limit(mut cmd: Command, limit: Duration, what: &str) -> Output {
         if Instant::now() > deadline {
             let _ = child.kill();
             let out = child.wait_with_output().expect("output");
-            panic!(
-                "{what} ran longer than {limit:?}\nstdout:\n{}\nstderr:\n{}",
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
-            );
+            panic!("{what} ran longer than {limit:?}\n{}", describe(&out));
         }
         std::thread::sleep(Duration::from_millis(50));
     }
@@ -105,76 +141,105 @@ fn describe(out: &Output) -> String {
     )
 }
 
-#[test]
-fn play_screenshot_matches_the_cpu_reference() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let dir =
-        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("window-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let runtime = dir.join("xdg-runtime");
-    std::fs::create_dir_all(&runtime).expect("runtime dir");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700));
+/// A scratch folder, an X display and the environment for `raygate`.
+struct Session {
+    dir: PathBuf,
+    runtime: PathBuf,
+    display: String,
+    _xvfb: Option<Xvfb>,
+}
+
+impl Session {
+    fn new(name: &str, first_display: u32) -> Session {
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("window-{name}-{}", std::process::id()));
+        let runtime = dir.join("xdg-runtime");
+        std::fs::create_dir_all(&runtime).expect("temp dir");
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700));
+        }
+        let xvfb = match std::env::var("DISPLAY") {
+            Ok(d) if !d.is_empty() => None,
+            _ => Some(start_xvfb(first_display)),
+        };
+        let display = match &xvfb {
+            Some(x) => x.display.clone(),
+            None => std::env::var("DISPLAY").unwrap(),
+        };
+        Session {
+            dir,
+            runtime,
+            display,
+            _xvfb: xvfb,
+        }
     }
-    let shot = dir.join("play.png");
-    let reference = dir.join("render.png");
-    let _ = std::fs::remove_file(&shot);
 
-    let xvfb = match std::env::var("DISPLAY") {
-        Ok(d) if !d.is_empty() => None,
-        _ => Some(start_xvfb()),
-    };
-    let display = xvfb
-        .as_ref()
-        .map(|x| x.display.clone())
-        .unwrap_or_else(|| std::env::var("DISPLAY").unwrap());
+    fn command(&self, args: &[&str]) -> Command {
+        let mut cmd = Command::new(BIN);
+        cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(args)
+            .env("DISPLAY", &self.display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("RAYGATE_PLAY_SIZES")
+            .env("XDG_RUNTIME_DIR", &self.runtime);
+        cmd
+    }
 
-    let mut play = Command::new(BIN);
-    play.current_dir(root)
-        .args(["play", LEVEL, "--frames", "3", "--screenshot"])
-        .arg(&shot)
-        .args([
+    /// `raygate play` to a screenshot; returns the log.
+    fn play(&self, shot: &Path, args: &[&str], env: &[(&str, &str)]) -> String {
+        let _ = std::fs::remove_file(shot);
+        let mut cmd = self.command(&["play", LEVEL, "--screenshot", shot.to_str().unwrap()]);
+        cmd.args(args);
+        for (k, v) in env {
+            cmd.env(k, v);
+        }
+        let out = run_with_limit(cmd, Duration::from_secs(300), "raygate play");
+        let log = describe(&out);
+        assert!(
+            !log.contains("no GPU adapter found") && !log.contains("no usable GPU adapter"),
+            "no GPU adapter: the window tests need one (install mesa-vulkan-drivers):\n{log}"
+        );
+        assert!(out.status.success(), "raygate play failed:\n{log}");
+        assert!(!log.contains("panicked"), "raygate play panicked:\n{log}");
+        assert!(shot.exists(), "raygate play wrote no screenshot:\n{log}");
+        log
+    }
+
+    /// The CPU reference of the level's start view at `WIDTH`×`HEIGHT`.
+    fn reference(&self, out: &Path) {
+        let size = [WIDTH.to_string(), HEIGHT.to_string()];
+        let cmd = self.command(&[
+            "render",
+            LEVEL,
+            "--cpu",
+            "--output",
+            out.to_str().unwrap(),
             "--width",
-            &WIDTH.to_string(),
+            &size[0],
             "--height",
-            &HEIGHT.to_string(),
-        ])
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .env("XDG_RUNTIME_DIR", &runtime);
-    let out = run_with_limit(play, Duration::from_secs(300), "raygate play");
-    let log = describe(&out);
-    assert!(out.status.success(), "raygate play failed:\n{log}");
-    assert!(!log.contains("panicked"), "raygate play panicked:\n{log}");
-    assert!(
-        !log.contains("no GPU adapter found") && !log.contains("no usable GPU adapter"),
-        "no GPU adapter: the window test needs one (install mesa-vulkan-drivers):\n{log}"
-    );
-    assert!(shot.exists(), "raygate play wrote no screenshot:\n{log}");
+            &size[1],
+        ]);
+        let out = run_with_limit(cmd, Duration::from_secs(300), "raygate render");
+        assert!(
+            out.status.success(),
+            "raygate render failed:\n{}",
+            describe(&out)
+        );
+    }
+}
 
-    let mut render = Command::new(BIN);
-    render
-        .current_dir(root)
-        .args(["render", LEVEL, "--cpu", "--output"])
-        .arg(&reference)
-        .args([
-            "--width",
-            &WIDTH.to_string(),
-            "--height",
-            &HEIGHT.to_string(),
-        ])
-        .env("XDG_RUNTIME_DIR", &runtime);
-    let out = run_with_limit(render, Duration::from_secs(300), "raygate render");
-    assert!(
-        out.status.success(),
-        "raygate render failed:\n{}",
-        describe(&out)
-    );
+impl Drop for Session {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+}
 
-    let a = image::open(&shot).expect("screenshot PNG").to_rgba8();
-    let b = image::open(&reference).expect("reference PNG").to_rgba8();
+fn assert_parity(shot: &Path, reference: &Path, log: &str) {
+    let a = image::open(shot).expect("screenshot PNG").to_rgba8();
+    let b = image::open(reference).expect("reference PNG").to_rgba8();
     assert_eq!(a.dimensions(), (WIDTH, HEIGHT), "screenshot size:\n{log}");
     assert_eq!(b.dimensions(), (WIDTH, HEIGHT), "reference size");
     let bad = a
@@ -190,6 +255,55 @@ fn play_screenshot_matches_the_cpu_reference() {
         shot.display(),
         reference.display()
     );
-    drop(xvfb);
-    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn play_screenshot_matches_the_cpu_reference() {
+    let s = Session::new("plain", 90);
+    let (shot, reference) = (s.dir.join("play.png"), s.dir.join("render.png"));
+    let size = [WIDTH.to_string(), HEIGHT.to_string()];
+    let log = s.play(
+        &shot,
+        &["--frames", "3", "--width", &size[0], "--height", &size[1]],
+        &[],
+    );
+    s.reference(&reference);
+    assert_parity(&shot, &reference, &log);
+}
+
+/// Real resizes and zero-size (minimised) resizes between frames recreate
+/// the surface and the storage texture without a crash; the frame after
+/// the last resize still matches the reference.
+#[test]
+fn play_survives_resizes_including_to_zero() {
+    let s = Session::new("resize", 140);
+    let (shot, reference) = (s.dir.join("play.png"), s.dir.join("render.png"));
+    let sizes = format!("0x0,200x120,0x0,96x54,0x0,{WIDTH}x{HEIGHT}");
+    let log = s.play(
+        &shot,
+        &["--frames", "9", "--width", "300", "--height", "170"],
+        &[("RAYGATE_PLAY_SIZES", &sizes)],
+    );
+    s.reference(&reference);
+    assert_parity(&shot, &reference, &log);
+}
+
+/// A backend with no adapters (Metal does not exist on Linux): the
+/// how-to-get-an-adapter message and a clean exit, not a crash.
+#[test]
+fn play_without_an_adapter_says_how_to_get_one() {
+    let s = Session::new("noadapter", 190);
+    let cmd = s.command(&["play", LEVEL, "--frames", "1", "--backend", "metal"]);
+    let out = run_with_limit(cmd, Duration::from_secs(120), "raygate play");
+    let log = describe(&out);
+    assert!(
+        out.status.success(),
+        "no adapter should exit cleanly:\n{log}"
+    );
+    assert!(log.contains("no GPU adapter found"), "{log}");
+    assert!(
+        log.contains("sudo apt-get install mesa-vulkan-drivers"),
+        "{log}"
+    );
+    assert!(!log.contains("panicked"), "{log}");
 }

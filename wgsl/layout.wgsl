@@ -77,8 +77,19 @@ struct Frame {
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var<storage, read> tlas_nodes: array<Node>;
-@group(0) @binding(2) var<storage, read> blas_nodes: array<Node>;
+// Node arrays are bound as pairs of vec4: CPU adapters (lavapipe) load a
+// storage buffer lane by lane once per load instruction, so two vec4 loads
+// beat one load per member. `node_at` rebuilds the Node.
+struct NodeWords {
+    min_first: vec4<f32>,
+    max_count: vec4<f32>,
+}
+@group(0) @binding(1) var<storage, read> tlas_nodes: array<NodeWords>;
+@group(0) @binding(2) var<storage, read> blas_nodes: array<NodeWords>;
+
+fn node_from(w: NodeWords) -> Node {
+    return Node(w.min_first.xyz, bitcast<u32>(w.min_first.w), w.max_count.xyz, bitcast<u32>(w.max_count.w));
+}
 @group(0) @binding(3) var<storage, read> triangles: array<Triangle>;
 @group(0) @binding(4) var<storage, read> normals: array<TriangleNormals>;
 @group(0) @binding(5) var<storage, read> instances: array<Instance>;

@@ -27,14 +27,14 @@ fn trace_path(primary: Ray) -> Path {
         if hit.instance == NO_INSTANCE {
             return Path(added + weight * frame.fog_colour, rays, hops);
         }
-        let inst = instances[hit.instance];
-        if !PORTALS || inst.link == NO_LINK {
+        let link_index = instances[hit.instance].link;
+        if !PORTALS || link_index == NO_LINK {
             return Path(added + weight * surface_colour(hit, ray.origin, ray.dir), rays, hops);
         }
         if hops == frame.max_hops {
             return Path(added + weight * frame.terminal_colour, rays, hops);
         }
-        let link = links[inst.link];
+        let link = links[link_index];
         let point = ray.origin + ray.dir * hit.t;
         if TINT && link.tint > 0.0 {
             let lit = irradiance(point, shading_normal(hit, ray.dir));

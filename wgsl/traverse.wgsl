@@ -1,8 +1,19 @@
-// Two-level closest-hit traversal (crates/trace/src/traverse.rs): the same
-// front-to-back order, stack discipline and culling as the CPU walk, so both
-// tracers pick the same triangle.
+// Two-level closest-hit traversal (crates/trace/src/traverse.rs). The CPU
+// walks the bottom level with a nested call; here one loop and one stack
+// serve both levels, because a private array is zero-initialised at every
+// declaration. The visiting order (front to back, far child pushed with its
+// entry distance, popped only while it lies before the best hit) is the
+// CPU's, so both tracers pick the same triangle.
+//
+// On CPU adapters (lavapipe) every storage load and private-array access at
+// lane-divergent addresses runs lane by lane; the while-while structure
+// (Aila & Laine 2009) walks inner nodes until each ray holds a leaf, so the
+// triangle tests of a SIMD group run together instead of interleaving with
+// node steps. Measured with callgrind on lavapipe: 215M instructions per
+// 160x90 frame of bunny-closeup against 243M for the nested form.
 
-// Entries per traversal stack; the host rejects deeper trees before upload.
+// Entries of the traversal stack, shared by the top level and the bottom
+// level in progress; the host rejects trees whose depths add up to more.
 const STACK_SIZE: u32 = 64u;
 
 struct Hit {
@@ -17,113 +28,130 @@ fn no_hit(t_max: f32) -> Hit {
     return Hit(t_max, 0.0, 0.0, NO_INSTANCE, 0u);
 }
 
-// Bottom level of one instance, in its object space (t is shared with world
-// space: the direction is transformed, not normalised). Lowers best.t.
-fn traverse_blas(instance: u32, world: Ray, best: ptr<function, Hit>) {
-    let inst = instances[instance];
-    let origin = transform_point(inst.object_from_world, world.origin);
-    let dir = transform_vector(inst.object_from_world, world.dir);
-    let inv_dir = safe_inverse(dir);
-    if ray_box(blas_nodes[inst.blas_root], origin, inv_dir, world.t_min, (*best).t) < 0.0 {
-        return;
+fn load_node(in_blas: bool, index: u32) -> Node {
+    if in_blas {
+        return node_from(blas_nodes[index]);
     }
-    var stack_node: array<u32, STACK_SIZE>;
-    var stack_t: array<f32, STACK_SIZE>;
-    var depth = 0u;
-    var index = inst.blas_root;
+    return node_from(tlas_nodes[index]);
+}
+
+// Traversal state of one ray: the shared stack and which level it is in.
+struct Walk {
+    depth: u32,
+    index: u32,
+    instance: u32,
+    blas_base: u32,
+}
+
+// The closest hit over the scene, ignoring instance `skip`. Inside an
+// instance the ray is in its object space; t is shared with world space
+// because the direction is transformed, not normalised.
+fn closest_hit(ray: Ray, skip: u32) -> Hit {
+    var best = no_hit(ray.t_max);
+    let world_inv = safe_inverse(ray.dir);
+    if ray_box(node_from(tlas_nodes[0]), ray.origin, world_inv, ray.t_min, best.t) < 0.0 {
+        return best;
+    }
+    // (node index, entry distance as bits); entries from `blas_base` up
+    // belong to the instance being traversed.
+    var stack: array<vec2<u32>, STACK_SIZE>;
+    var w = Walk(0u, 0u, NO_INSTANCE, 0u);
+    var origin = ray.origin;
+    var dir = ray.dir;
+    var inv_dir = world_inv;
     loop {
-        let node = blas_nodes[index];
-        var descended = false;
-        if node.count == 0u {
+        // Walk inner nodes until this ray holds a leaf, so that leaves are
+        // processed together (while-while, Aila & Laine 2009).
+        var leaf: Node;
+        var have_leaf = false;
+        loop {
+            let in_blas = w.instance != NO_INSTANCE;
+            let node = load_node(in_blas, w.index);
+            if node.count != 0u {
+                leaf = node;
+                have_leaf = true;
+                break;
+            }
             let a = node.first;
             let b = node.first + 1u;
-            let ta = ray_box(blas_nodes[a], origin, inv_dir, world.t_min, (*best).t);
-            let tb = ray_box(blas_nodes[b], origin, inv_dir, world.t_min, (*best).t);
+            let ta = ray_box(load_node(in_blas, a), origin, inv_dir, ray.t_min, best.t);
+            let tb = ray_box(load_node(in_blas, b), origin, inv_dir, ray.t_min, best.t);
             if ta >= 0.0 && tb >= 0.0 {
                 let a_first = ta <= tb;
-                stack_node[depth] = select(a, b, a_first);
-                stack_t[depth] = select(ta, tb, a_first);
-                depth += 1u;
-                index = select(b, a, a_first);
-                descended = true;
+                stack[w.depth] = vec2<u32>(select(a, b, a_first), bitcast<u32>(select(ta, tb, a_first)));
+                w.depth += 1u;
+                w.index = select(b, a, a_first);
+                continue;
             } else if ta >= 0.0 {
-                index = a;
-                descended = true;
+                w.index = a;
+                continue;
             } else if tb >= 0.0 {
-                index = b;
-                descended = true;
+                w.index = b;
+                continue;
+            }
+            // A dead end: pop (as after a leaf, below).
+            var found = false;
+            loop {
+                if w.instance != NO_INSTANCE && w.depth == w.blas_base {
+                    w.instance = NO_INSTANCE;
+                    origin = ray.origin;
+                    dir = ray.dir;
+                    inv_dir = world_inv;
+                }
+                if w.depth == 0u {
+                    break;
+                }
+                w.depth -= 1u;
+                let entry = stack[w.depth];
+                if bitcast<f32>(entry.y) <= best.t {
+                    w.index = entry.x;
+                    found = true;
+                    break;
+                }
+            }
+            if !found {
+                return best;
+            }
+        }
+        if w.instance == NO_INSTANCE {
+            let entered = leaf.first;
+            if entered != skip {
+                let inst = instances[entered];
+                origin = transform_point(inst.object_from_world, ray.origin);
+                dir = transform_vector(inst.object_from_world, ray.dir);
+                inv_dir = safe_inverse(dir);
+                if ray_box(node_from(blas_nodes[inst.blas_root]), origin, inv_dir, ray.t_min, best.t) >= 0.0 {
+                    w.instance = entered;
+                    w.blas_base = w.depth;
+                    w.index = inst.blas_root;
+                    continue;
+                }
             }
         } else {
-            for (var k = node.first; k < node.first + node.count; k += 1u) {
-                let h = moller_trumbore(triangles[k], origin, dir, world.t_min, (*best).t);
+            for (var k = leaf.first; k < leaf.first + leaf.count; k += 1u) {
+                let h = moller_trumbore(triangles[k], origin, dir, ray.t_min, best.t);
                 if h.hit {
-                    *best = Hit(h.t, h.u, h.v, instance, k);
+                    best = Hit(h.t, h.u, h.v, w.instance, k);
                 }
             }
         }
-        if descended {
-            continue;
-        }
-        // Pop the nearest pending node that still lies before the best hit.
+        // Pop the nearest pending node that still lies before the best
+        // hit, leaving the instance when its entries run out.
         var found = false;
-        while depth > 0u {
-            depth -= 1u;
-            if stack_t[depth] <= (*best).t {
-                index = stack_node[depth];
-                found = true;
+        loop {
+            if w.instance != NO_INSTANCE && w.depth == w.blas_base {
+                w.instance = NO_INSTANCE;
+                origin = ray.origin;
+                dir = ray.dir;
+                inv_dir = world_inv;
+            }
+            if w.depth == 0u {
                 break;
             }
-        }
-        if !found {
-            return;
-        }
-    }
-}
-
-// The closest hit over the scene, ignoring instance `skip`.
-fn closest_hit(ray: Ray, skip: u32) -> Hit {
-    var best = no_hit(ray.t_max);
-    let inv_dir = safe_inverse(ray.dir);
-    if ray_box(tlas_nodes[0], ray.origin, inv_dir, ray.t_min, best.t) < 0.0 {
-        return best;
-    }
-    var stack_node: array<u32, STACK_SIZE>;
-    var stack_t: array<f32, STACK_SIZE>;
-    var depth = 0u;
-    var index = 0u;
-    loop {
-        let node = tlas_nodes[index];
-        var descended = false;
-        if node.count == 0u {
-            let a = node.first;
-            let b = node.first + 1u;
-            let ta = ray_box(tlas_nodes[a], ray.origin, inv_dir, ray.t_min, best.t);
-            let tb = ray_box(tlas_nodes[b], ray.origin, inv_dir, ray.t_min, best.t);
-            if ta >= 0.0 && tb >= 0.0 {
-                let a_first = ta <= tb;
-                stack_node[depth] = select(a, b, a_first);
-                stack_t[depth] = select(ta, tb, a_first);
-                depth += 1u;
-                index = select(b, a, a_first);
-                descended = true;
-            } else if ta >= 0.0 {
-                index = a;
-                descended = true;
-            } else if tb >= 0.0 {
-                index = b;
-                descended = true;
-            }
-        } else if node.first != skip {
-            traverse_blas(node.first, ray, &best);
-        }
-        if descended {
-            continue;
-        }
-        var found = false;
-        while depth > 0u {
-            depth -= 1u;
-            if stack_t[depth] <= best.t {
-                index = stack_node[depth];
+            w.depth -= 1u;
+            let entry = stack[w.depth];
+            if bitcast<f32>(entry.y) <= best.t {
+                w.index = entry.x;
                 found = true;
                 break;
             }

@@ -68,6 +68,9 @@ pub fn requested_backends(flag: Option<&str>) -> Result<Backends, GpuError> {
 }
 
 fn backend_names(backends: Backends) -> String {
+    if backends == Backends::all() {
+        return "all".to_string();
+    }
     let mut names = Vec::new();
     for (b, n) in [
         (Backends::VULKAN, "vulkan"),

@@ -41,8 +41,9 @@ pub enum GpuError {
     },
 
     #[error(
-        "BVH too deep for the kernel's traversal stack: top-level depth {tlas_depth}, \
-         bottom-level depth {blas_depth}, but STACK_SIZE is {stack_size}"
+        "BVH too deep for the kernel's traversal stack: top-level depth {tlas_depth} plus \
+         bottom-level depth {blas_depth} exceeds STACK_SIZE {stack_size} (one stack serves \
+         both levels); use a faster-to-trace build quality or split the mesh"
     )]
     BvhTooDeep {
         tlas_depth: u32,

@@ -210,7 +210,8 @@ fn check_array(limits: &wgpu::Limits, array: &'static str, size: u64) -> Result<
 }
 
 fn check_depth(scene: &FlatScene) -> Result<(), GpuError> {
-    if scene.tlas_depth.max(scene.blas_depth) > shader::STACK_SIZE {
+    // One stack serves the top level and the bottom level in progress.
+    if scene.tlas_depth + scene.blas_depth > shader::STACK_SIZE {
         return Err(GpuError::BvhTooDeep {
             tlas_depth: scene.tlas_depth,
             blas_depth: scene.blas_depth,
@@ -222,7 +223,8 @@ fn check_depth(scene: &FlatScene) -> Result<(), GpuError> {
 
 /// Whether `scene` fits a device with `limits`: every array's byte size
 /// against `max_storage_buffer_binding_size` and `max_buffer_size`, and the
-/// BVH depths against the kernel's stack. Nothing is allocated.
+/// BVH depths (top plus bottom: the kernel shares one stack) against
+/// `STACK_SIZE`. Nothing is allocated.
 pub fn check_scene(limits: &wgpu::Limits, scene: &FlatScene) -> Result<(), GpuError> {
     check_depth(scene)?;
     for (name, bytes) in scene_arrays(scene) {
@@ -488,7 +490,7 @@ impl Renderer {
                 source: wgpu::ShaderSource::Wgsl(kernel.into()),
             })
         })
-        .map_err(|e| GpuError::Shader(e.to_string()))?;
+        .map_err(shader_error)?;
 
         let (scene_gpu, rest) = scoped(ctx, "uploading the scene", || {
             let scene_gpu = GpuScene::upload(ctx, scene)?;
@@ -660,7 +662,7 @@ impl Renderer {
                     cache: None,
                 })
             })
-            .map_err(|e| GpuError::Shader(e.to_string()))?;
+            .map_err(shader_error)?;
             self.pipelines.insert(options, pipeline);
         }
         self.options = options;
@@ -1012,6 +1014,14 @@ fn make_bind_group(
         layout,
         entries: &entries,
     })
+}
+
+/// A caught error while compiling the kernel, as [`GpuError::Shader`].
+fn shader_error(e: GpuError) -> GpuError {
+    match e {
+        GpuError::Wgpu { message, .. } => GpuError::Shader(message),
+        other => other,
+    }
 }
 
 /// Runs `f` inside validation and out-of-memory error scopes; a caught

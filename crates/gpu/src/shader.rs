@@ -21,8 +21,9 @@ pub const ENTRY_POINT: &str = "main";
 /// `@workgroup_size` of the entry point.
 pub const WORKGROUP_SIZE: (u32, u32) = (8, 8);
 
-/// Entries of each traversal stack (`const STACK_SIZE` in traverse.wgsl;
-/// a unit test checks the two agree).
+/// Entries of the kernel's traversal stack, shared by the top level and
+/// the bottom level in progress (`const STACK_SIZE` in traverse.wgsl; a
+/// unit test checks the two agree).
 pub const STACK_SIZE: u32 = 64;
 
 /// The whole kernel. Each file is preceded by a comment naming it so naga's

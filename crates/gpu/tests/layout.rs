@@ -207,7 +207,8 @@ fn array_strides_match_rust_sizes() {
         if let naga::TypeInner::Array { base, stride, .. } = ty.inner {
             let elem = module.types[base].name.as_deref().unwrap_or("");
             let rust = match elem {
-                "Node" => size_of::<Node>(),
+                // Nodes may also be bound as raw words of the same size.
+                "Node" | "NodeWords" => size_of::<Node>(),
                 "Triangle" => size_of::<Triangle>(),
                 "TriangleNormals" => size_of::<TriangleNormals>(),
                 "Instance" => size_of::<Instance>(),

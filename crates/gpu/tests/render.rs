@@ -437,7 +437,13 @@ fn too_deep_bvh_is_rejected_before_upload() {
     flat.blas_depth = gpu::shader::STACK_SIZE + 1;
     let err = Renderer::new(&ctx, &flat, KernelOptions::ALL, 8, 8).unwrap_err();
     assert!(matches!(err, GpuError::BvhTooDeep { .. }), "{err}");
-    assert!(err.to_string().contains("STACK_SIZE is 64"), "{err}");
+    assert!(err.to_string().contains("exceeds STACK_SIZE 64"), "{err}");
+    // Each level fits alone, but the shared stack holds both at once.
+    let half = gpu::shader::STACK_SIZE / 2;
+    flat.tlas_depth = half + 1;
+    flat.blas_depth = half;
+    let err = Renderer::new(&ctx, &flat, KernelOptions::ALL, 8, 8).unwrap_err();
+    assert!(matches!(err, GpuError::BvhTooDeep { .. }), "{err}");
 }
 
 #[test]

@@ -1,0 +1,49 @@
+//! Renders a level's start view N times on the GPU kernel and prints the
+//! median frame time: a probe for kernel work (run it under
+//! `valgrind --tool=callgrind` with N = 1 and N = 5 to count a frame's
+//! instructions on lavapipe, free of timing noise).
+//! `cargo run --release --example gpu_frames -- LEVEL WIDTH HEIGHT N`
+
+use std::path::PathBuf;
+
+use accel::{BuildQuality, SceneAccel};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let level = scene::Level::load(&PathBuf::from(&args[1])).unwrap_or_else(|e| panic!("{e}"));
+    let (w, h, n): (u32, u32, usize) = (
+        args[2].parse().unwrap(),
+        args[3].parse().unwrap(),
+        args[4].parse().unwrap(),
+    );
+    let cam = trace::Camera::from_spec(&level.start_camera());
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    accel.set_origin(cam.eye);
+    let settings = trace::RenderSettings {
+        width: w,
+        height: h,
+        ..Default::default()
+    };
+    let frame = trace::frame(&level, &cam, &settings, accel.origin());
+    let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
+    let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
+    // RAYGATE_TRAVERSE=file.wgsl swaps in another traversal for experiments.
+    let mut r = match std::env::var("RAYGATE_TRAVERSE") {
+        Ok(path) => {
+            let traverse = std::fs::read_to_string(path).unwrap();
+            let source =
+                gpu::shader::kernel_source().replace(gpu::shader::KERNEL_FILES[3].1, &traverse);
+            gpu::Renderer::with_kernel(&ctx, &accel.flat, options, w, h, &source)
+        }
+        Err(_) => gpu::Renderer::new(&ctx, &accel.flat, options, w, h),
+    }
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut times: Vec<f64> = (0..n)
+        .map(|_| {
+            let o = r.render(&frame).unwrap();
+            o.gpu_ms.unwrap_or(o.wall_ms)
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    println!("{} frames, median {:.2} ms", n, times[n / 2]);
+}
