@@ -7,8 +7,32 @@ use accel::{BuildQuality, SceneAccel};
 use support::*;
 use trace::{Camera, RenderSettings};
 
+/// Bottom-level build time of each distinct mesh, Medium quality.
+fn per_mesh(runs: usize) {
+    println!("## Bottom-level build per mesh (Medium, median of {runs})\n");
+    println!("| level | mesh | triangles | build ms |");
+    println!("|---|---|---|---|");
+    for name in ["scene0.txt", "bunny-igea.txt"] {
+        let level = level(name);
+        let mut total = 0.0;
+        for (mesh, model) in level.meshes.iter().zip(&level.mesh_names) {
+            let ms = median_ms(runs, || {
+                accel::MeshBvh::build(mesh, BuildQuality::Medium);
+            });
+            total += ms;
+            println!("| {name} | {model} | {} | {ms:.2} |", mesh.triangles.len());
+        }
+        println!(
+            "| {name} | all {} meshes | | {total:.2} |",
+            level.meshes.len()
+        );
+    }
+    println!();
+}
+
 fn main() {
     let runs = runs(5);
+    per_mesh(runs);
     println!(
         "# BVH build quality (CPU reference tracer, {}; median of {runs})\n",
         machine()

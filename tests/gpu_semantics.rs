@@ -182,3 +182,44 @@ fn gpu_view_through_a_portal_equals_the_direct_view_from_the_moved_camera() {
         "{bad} of {portal_pixels}"
     );
 }
+
+#[test]
+fn feature_switches_follow_what_each_scene_needs() {
+    let needs = |name: &str| {
+        let level = level(name);
+        let accel = SceneAccel::build(&level, BuildQuality::default());
+        (
+            gpu::KernelOptions::for_scene(&accel.flat, level.fog.per_hop),
+            level,
+            accel,
+        )
+    };
+    let (bunny, level, accel) = needs("bunny-igea.txt");
+    assert_eq!(
+        bunny,
+        gpu::KernelOptions {
+            portals: false,
+            fog: false,
+            tint: false,
+            smooth_normals: true
+        }
+    );
+    let (scene0, _, _) = needs("scene0-colour.txt");
+    assert!(scene0.portals && scene0.smooth_normals && !scene0.fog && !scene0.tint);
+    let (corridor, _, _) = needs("corridor.txt");
+    assert!(
+        corridor.portals && !corridor.smooth_normals,
+        "the corridor is flat-shaded: {corridor:?}"
+    );
+    // The lean pipeline renders exactly what the full one does.
+    let g = gpu();
+    let cam = trace::Camera::from_spec(&level.start_camera());
+    let frame = trace::frame(&level, &cam, &settings(160, 90), accel.origin());
+    let mut lean = gpu::Renderer::new(&g.ctx, &accel.flat, bunny, 160, 90).unwrap();
+    let mut full =
+        gpu::Renderer::new(&g.ctx, &accel.flat, gpu::KernelOptions::ALL, 160, 90).unwrap();
+    assert_eq!(
+        lean.render(&frame).unwrap().image,
+        full.render(&frame).unwrap().image
+    );
+}

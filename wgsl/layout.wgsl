@@ -12,6 +12,8 @@ const F32_MAX: f32 = 3.40282347e38;
 override PORTALS: bool = true;
 override FOG: bool = true;
 override TINT: bool = true;
+// Off when every triangle is flat: shade with the face normal.
+override SMOOTH_NORMALS: bool = true;
 
 struct Node {
     min: vec3<f32>,

@@ -2,9 +2,12 @@
 
 // Interpolated vertex normal in world space, facing the incoming ray.
 fn shading_normal(hit: Hit, dir: vec3<f32>) -> vec3<f32> {
-    let n = normals[hit.triangle];
-    let w = 1.0 - hit.u - hit.v;
-    var object = n.n0.xyz * w + n.n1.xyz * hit.u + n.n2.xyz * hit.v;
+    var object = vec3<f32>(0.0);
+    if SMOOTH_NORMALS {
+        let n = normals[hit.triangle];
+        let w = 1.0 - hit.u - hit.v;
+        object = n.n0.xyz * w + n.n1.xyz * hit.u + n.n2.xyz * hit.v;
+    }
     if dot(object, object) == 0.0 {
         let tri = triangles[hit.triangle];
         object = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);

@@ -59,6 +59,10 @@ pub struct KernelOptions {
     pub fog: bool,
     /// `TINT`: some link has a tint above zero.
     pub tint: bool,
+    /// `SMOOTH_NORMALS`: some triangle's vertex normals differ from its
+    /// face normal (without it the kernel shades with the face normal and
+    /// never reads the normal array).
+    pub smooth_normals: bool,
 }
 
 impl KernelOptions {
@@ -67,6 +71,7 @@ impl KernelOptions {
         portals: true,
         fog: true,
         tint: true,
+        smooth_normals: true,
     };
 
     /// What `scene` rendered with `fog_per_hop` needs.
@@ -75,6 +80,7 @@ impl KernelOptions {
             portals: !scene.links.is_empty(),
             fog: fog_per_hop != 0.0,
             tint: scene.links.iter().any(|l| l.tint > 0.0),
+            smooth_normals: has_smooth_normals(scene),
         }
     }
 
@@ -84,6 +90,7 @@ impl KernelOptions {
             portals: self.portals || other.portals,
             fog: self.fog || other.fog,
             tint: self.tint || other.tint,
+            smooth_normals: self.smooth_normals || other.smooth_normals,
         }
     }
 
@@ -92,14 +99,30 @@ impl KernelOptions {
         self.union(needed) == self
     }
 
-    fn constants(self) -> [(&'static str, f64); 3] {
+    fn constants(self) -> [(&'static str, f64); 4] {
         let b = |v: bool| if v { 1.0 } else { 0.0 };
         [
             ("PORTALS", b(self.portals)),
             ("FOG", b(self.fog)),
             ("TINT", b(self.tint)),
+            ("SMOOTH_NORMALS", b(self.smooth_normals)),
         ]
     }
+}
+
+/// Whether any triangle's vertex normals differ from its face normal by
+/// more than rounding (flat-shaded meshes such as cubes and the seed's
+/// planes do not need interpolation).
+fn has_smooth_normals(scene: &FlatScene) -> bool {
+    let v = |a: [f32; 4]| glam::Vec3::new(a[0], a[1], a[2]);
+    scene.triangles.iter().zip(&scene.normals).any(|(t, n)| {
+        let face = (v(t.v1) - v(t.v0))
+            .cross(v(t.v2) - v(t.v0))
+            .normalize_or_zero();
+        [n.n0, n.n1, n.n2]
+            .iter()
+            .any(|&c| v(c).normalize_or_zero().dot(face).abs() < 1.0 - 1e-6)
+    })
 }
 
 /// One offscreen frame.
@@ -775,6 +798,7 @@ impl Renderer {
             portals: false,
             fog: frame.fog_per_hop != 0.0,
             tint: false,
+            smooth_normals: false,
         });
         self.ensure_pipeline(needed)?;
         self.ctx

@@ -228,7 +228,14 @@ fn gpu_matches_cpu_on_a_tiny_portal_scene() {
     let accel = SceneAccel::build(&level, BuildQuality::default());
     let frame = frame_for(&level, &accel, 96, 64);
     let options = KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
-    assert_eq!(options, KernelOptions::ALL);
+    // Portals, fog and tint, on flat-shaded meshes only.
+    assert_eq!(
+        options,
+        KernelOptions {
+            smooth_normals: false,
+            ..KernelOptions::ALL
+        }
+    );
     let mut renderer = Renderer::new(&ctx, &accel.flat, options, 96, 64).expect("renderer");
     let out = renderer.render(&frame).expect("render");
     let (cpu, stats) = trace::render(&accel.flat, &frame);
@@ -266,7 +273,8 @@ fn gpu_matches_cpu_without_portals_and_features_off() {
         KernelOptions {
             portals: false,
             fog: false,
-            tint: false
+            tint: false,
+            smooth_normals: false,
         }
     );
     let mut lean = Renderer::new(&ctx, &accel.flat, options, 64, 40).expect("renderer");

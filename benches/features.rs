@@ -1,0 +1,124 @@
+//! Model only what a scene requires: what each optional kernel feature
+//! costs a scene that does not use it. The kernel's features are
+//! pipeline-overridable constants, so a lean pipeline has the feature's code
+//! folded away; the portal row also compares with a kernel whose source has
+//! no portal loop at all. `cargo bench --bench features`.
+
+mod support;
+
+use accel::{BuildQuality, SceneAccel};
+use support::gpu::GpuTimer;
+use support::*;
+use trace::{Camera, RenderSettings};
+
+/// portal.wgsl without the hop loop: one closest hit, then shade.
+const NO_PORTAL_CODE: &str = "
+struct Path { colour: vec3<f32>, rays: u32, hops: u32, }
+fn trace_path(primary: Ray) -> Path {
+    let hit = closest_hit(primary, NO_INSTANCE);
+    if hit.instance == NO_INSTANCE {
+        return Path(frame.fog_colour, 1u, 0u);
+    }
+    return Path(surface_colour(hit, primary.origin, primary.dir), 1u, 0u);
+}
+";
+
+fn main() {
+    let runs = runs(9);
+    let Some(gpu) = GpuTimer::new() else { return };
+    println!("# Cost of unused kernel features\n");
+    println!(
+        "Machine: {}. GPU adapter: {}. 640x360, median of {runs} frames (GPU timestamps).\n",
+        machine(),
+        gpu.adapter()
+    );
+    println!("| scene | pipeline | GPU ms/frame | vs lean |");
+    println!("|---|---|---|---|");
+    let settings = RenderSettings {
+        width: 640,
+        height: 360,
+        ..RenderSettings::default()
+    };
+    for name in ["bunny-igea.txt", "scene0-colour.txt", "corridor.txt"] {
+        let level = level(name);
+        let mut accel = SceneAccel::build(&level, BuildQuality::default());
+        let cam = Camera::from_spec(&level.start_camera());
+        accel.set_origin(cam.eye);
+        let frame = trace::frame(&level, &cam, &settings, accel.origin());
+        let lean = ::gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
+        let mut variants: Vec<(String, ::gpu::KernelOptions, Option<String>)> = vec![
+            (format!("lean {lean:?}"), lean, None),
+            ("all features on".into(), ::gpu::KernelOptions::ALL, None),
+        ];
+        if !lean.portals {
+            let src = ::gpu::shader::kernel_source()
+                .replace(::gpu::shader::KERNEL_FILES[5].1, NO_PORTAL_CODE);
+            variants.push(("no portal code in the source".into(), lean, Some(src)));
+        }
+        if !lean.fog {
+            variants.push((
+                "+ FOG".into(),
+                ::gpu::KernelOptions { fog: true, ..lean },
+                None,
+            ));
+        }
+        if !lean.tint && lean.portals {
+            variants.push((
+                "+ TINT".into(),
+                ::gpu::KernelOptions { tint: true, ..lean },
+                None,
+            ));
+        }
+        if lean.smooth_normals {
+            variants.push((
+                "- SMOOTH_NORMALS (face normals; image differs)".into(),
+                ::gpu::KernelOptions {
+                    smooth_normals: false,
+                    ..lean
+                },
+                None,
+            ));
+        } else {
+            variants.push((
+                "+ SMOOTH_NORMALS".into(),
+                ::gpu::KernelOptions {
+                    smooth_normals: true,
+                    ..lean
+                },
+                None,
+            ));
+        }
+        let mut renderers: Vec<::gpu::Renderer> = variants
+            .iter()
+            .map(|(_, options, source)| match source {
+                Some(src) => {
+                    ::gpu::Renderer::with_kernel(&gpu.ctx, &accel.flat, *options, 640, 360, src)
+                        .unwrap()
+                }
+                None => ::gpu::Renderer::new(&gpu.ctx, &accel.flat, *options, 640, 360).unwrap(),
+            })
+            .collect();
+        // Interleaved rounds, so that drift in the machine's load hits every
+        // variant alike; the median of each.
+        let mut times = vec![Vec::new(); renderers.len()];
+        for r in renderers.iter_mut() {
+            r.render(&frame).unwrap();
+        }
+        for _ in 0..runs {
+            for (r, t) in renderers.iter_mut().zip(&mut times) {
+                let out = r.render(&frame).unwrap();
+                t.push(out.gpu_ms.unwrap_or(out.wall_ms));
+            }
+        }
+        let medians: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
+        let base = medians[0];
+        let rows: Vec<(String, f64)> = variants.into_iter().map(|v| v.0).zip(medians).collect();
+        for (what, ms) in rows {
+            println!(
+                "| {name} | {what} | {ms:.1} | {:+.1}% |",
+                100.0 * (ms / base - 1.0)
+            );
+        }
+    }
+    println!();
+}
