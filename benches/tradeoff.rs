@@ -291,7 +291,7 @@ fn main() {
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("benches/tradeoff_{name}.png"));
         pareto(
             &plot,
-            &format!("{name}: GPU ms/frame against FLIP error ({adapter})"),
+            &format!("{name}: GPU ms/frame ({}) against mean FLIP", adapter.split(" (").next().unwrap_or("")),
             &points,
             &front,
         )

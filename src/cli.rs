@@ -72,6 +72,9 @@ pub struct ViewArgs {
     /// Samples per pixel along each axis (n x n grid).
     #[arg(long)]
     pub samples: Option<u32>,
+    /// Trace at this fraction of the size, then upscale (bilinear).
+    #[arg(long)]
+    pub scale: Option<f32>,
 }
 
 #[derive(Args, Debug)]

@@ -11,20 +11,24 @@ use trace::{Camera, RenderSettings};
 
 use crate::cli::{Quality, RenderArgs, ViewArgs};
 
-/// The settings a preset stands for (chosen from the measured Pareto front
-/// in BENCHMARKS.md); explicit flags override them.
-pub fn preset(quality: Quality) -> RenderSettings {
+/// A preset: tracer settings and the render scale.
+pub struct Preset {
+    pub settings: RenderSettings,
+    pub scale: f32,
+}
+
+/// The presets, read off the measured Pareto fronts (BENCHMARKS.md,
+/// "Speed against accuracy"): `fast` is the fronts' cheapest point (half
+/// resolution, upscaled), `balanced` their cheapest full-resolution point,
+/// `exact` their most accurate (16 samples per pixel, 64 hops).
+pub fn preset(quality: Quality) -> Preset {
     let base = RenderSettings::default();
     match quality {
-        Quality::Fast => RenderSettings {
-            max_hops: 4,
-            ..base
-        },
-        Quality::Balanced => base,
-        Quality::Exact => RenderSettings {
-            max_hops: 64,
-            samples_per_axis: 4,
-            ..base
+        Quality::Fast => Preset { settings: base, scale: 0.5 },
+        Quality::Balanced => Preset { settings: base, scale: 1.0 },
+        Quality::Exact => Preset {
+            settings: RenderSettings { max_hops: 64, samples_per_axis: 4, ..base },
+            scale: 1.0,
         },
     }
 }
@@ -115,7 +119,16 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    let (camera, settings) = resolve_view(&level, &args.view, preset(args.quality));
+    let preset = preset(args.quality);
+    let scale = args.view.scale.unwrap_or(preset.scale);
+    anyhow::ensure!(scale > 0.0 && scale <= 1.0, "--scale must be in (0, 1], found {scale}");
+    let (camera, settings) = resolve_view(&level, &args.view, preset.settings);
+    let (width, height) = (settings.width, settings.height);
+    let settings = RenderSettings {
+        width: ((width as f32 * scale).round() as u32).max(1),
+        height: ((height as f32 * scale).round() as u32).max(1),
+        ..settings
+    };
     // Camera-relative coordinates keep f32 precision far from the origin.
     accel.set_origin(camera.eye);
     let frame = trace::frame(&level, &camera, &settings, accel.origin());
@@ -141,13 +154,19 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             Err(e) => return Err(e.into()),
         }
     };
-    rendered
-        .image
+    let image = if (settings.width, settings.height) == (width, height) {
+        rendered.image
+    } else {
+        image::imageops::resize(&rendered.image, width, height, image::imageops::FilterType::Triangle)
+    };
+    image
         .save(&args.output)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     eprintln!(
-        "{}: {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
+        "{}: {}x{} traced at {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
         args.level.display(),
+        width,
+        height,
         settings.width,
         settings.height,
         rendered.device,
