@@ -87,7 +87,12 @@ fn main() {
                     // The kernel counts its own rays; a pixel on a portal's
                     // rim may round the other way, nothing more.
                     let drift = f.rays.abs_diff(stats.rays) as f64 / stats.rays as f64;
-                    assert!(drift < 1e-3, "GPU traced {} rays, CPU {}", f.rays, stats.rays);
+                    assert!(
+                        drift < 1e-3,
+                        "GPU traced {} rays, CPU {}",
+                        f.rays,
+                        stats.rays
+                    );
                     gpu_pts.push((d, f.ms));
                     format!("{:.1} | {:.2}", f.ms, f.rays as f64 / f.ms / 1e3)
                 }
@@ -116,7 +121,10 @@ fn main() {
     let plot = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/portal_distance.png");
     lines(
         &plot,
-        &format!("ms/frame against distance to the portal ({WIDTH}x{HEIGHT}, GPU: {})", adapter.split(" (").next().unwrap_or("")),
+        &format!(
+            "ms/frame against distance to the portal ({WIDTH}x{HEIGHT}, GPU: {})",
+            adapter.split(" (").next().unwrap_or("")
+        ),
         "camera distance to portal centre",
         "ms / frame",
         &series,

@@ -291,7 +291,10 @@ fn main() {
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("benches/tradeoff_{name}.png"));
         pareto(
             &plot,
-            &format!("{name}: GPU ms/frame ({}) against mean FLIP", adapter.split(" (").next().unwrap_or("")),
+            &format!(
+                "{name}: GPU ms/frame ({}) against mean FLIP",
+                adapter.split(" (").next().unwrap_or("")
+            ),
             &points,
             &front,
         )

@@ -24,10 +24,20 @@ pub struct Preset {
 pub fn preset(quality: Quality) -> Preset {
     let base = RenderSettings::default();
     match quality {
-        Quality::Fast => Preset { settings: base, scale: 0.5 },
-        Quality::Balanced => Preset { settings: base, scale: 1.0 },
+        Quality::Fast => Preset {
+            settings: base,
+            scale: 0.5,
+        },
+        Quality::Balanced => Preset {
+            settings: base,
+            scale: 1.0,
+        },
         Quality::Exact => Preset {
-            settings: RenderSettings { max_hops: 64, samples_per_axis: 4, ..base },
+            settings: RenderSettings {
+                max_hops: 64,
+                samples_per_axis: 4,
+                ..base
+            },
             scale: 1.0,
         },
     }
@@ -121,7 +131,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
     let preset = preset(args.quality);
     let scale = args.view.scale.unwrap_or(preset.scale);
-    anyhow::ensure!(scale > 0.0 && scale <= 1.0, "--scale must be in (0, 1], found {scale}");
+    anyhow::ensure!(
+        scale > 0.0 && scale <= 1.0,
+        "--scale must be in (0, 1], found {scale}"
+    );
     let (camera, settings) = resolve_view(&level, &args.view, preset.settings);
     let (width, height) = (settings.width, settings.height);
     let settings = RenderSettings {
@@ -157,7 +170,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let image = if (settings.width, settings.height) == (width, height) {
         rendered.image
     } else {
-        image::imageops::resize(&rendered.image, width, height, image::imageops::FilterType::Triangle)
+        image::imageops::resize(
+            &rendered.image,
+            width,
+            height,
+            image::imageops::FilterType::Triangle,
+        )
     };
     image
         .save(&args.output)

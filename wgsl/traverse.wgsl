@@ -89,45 +89,26 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
                 w.index = b;
                 continue;
             }
-            // A dead end: pop (as after a leaf, below).
-            var found = false;
-            loop {
-                if w.instance != NO_INSTANCE && w.depth == w.blas_base {
-                    w.instance = NO_INSTANCE;
-                    origin = ray.origin;
-                    dir = ray.dir;
-                    inv_dir = world_inv;
-                }
-                if w.depth == 0u {
-                    break;
-                }
-                w.depth -= 1u;
-                let entry = stack[w.depth];
-                if bitcast<f32>(entry.y) <= best.t {
-                    w.index = entry.x;
-                    found = true;
-                    break;
-                }
-            }
-            if !found {
-                return best;
-            }
+            // A dead end: pop below.
+            break;
         }
-        if w.instance == NO_INSTANCE {
+        if have_leaf && w.instance == NO_INSTANCE {
+            // A top-level leaf holds one instance: enter its bottom level.
             let entered = leaf.first;
             if entered != skip {
-                let inst = instances[entered];
-                origin = transform_point(inst.object_from_world, ray.origin);
-                dir = transform_vector(inst.object_from_world, ray.dir);
+                let m = instances[entered].object_from_world;
+                let root = instances[entered].blas_root;
+                origin = transform_point(m, ray.origin);
+                dir = transform_vector(m, ray.dir);
                 inv_dir = safe_inverse(dir);
-                if ray_box(node_from(blas_nodes[inst.blas_root]), origin, inv_dir, ray.t_min, best.t) >= 0.0 {
+                if ray_box(node_from(blas_nodes[root]), origin, inv_dir, ray.t_min, best.t) >= 0.0 {
                     w.instance = entered;
                     w.blas_base = w.depth;
-                    w.index = inst.blas_root;
+                    w.index = root;
                     continue;
                 }
             }
-        } else {
+        } else if have_leaf {
             for (var k = leaf.first; k < leaf.first + leaf.count; k += 1u) {
                 let h = moller_trumbore(triangles[k], origin, dir, ray.t_min, best.t);
                 if h.hit {

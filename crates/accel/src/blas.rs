@@ -76,37 +76,27 @@ impl MeshBvh {
 
         // Reorder triangles per primitive_indices so leaves index them
         // directly (spatial pre-splits may list a triangle more than once).
-        let corner = |i: u32| {
-            let p = mesh.positions[i as usize];
-            [p.x, p.y, p.z, 0.0]
-        };
-        let normal = |i: u32| {
-            let n = mesh.normals[i as usize];
-            [n.x, n.y, n.z, 0.0]
-        };
-        let order = &bvh.primitive_indices;
-        let triangles = order
+        let w0 = |v: Vec3| [v.x, v.y, v.z, 0.0];
+        let (triangles, normals) = bvh
+            .primitive_indices
             .iter()
             .map(|&p| {
-                let t = mesh.triangles[p as usize];
-                Triangle {
-                    v0: corner(t[0]),
-                    v1: corner(t[1]),
-                    v2: corner(t[2]),
-                }
+                let [a, b, c] = mesh.triangles[p as usize].map(|i| i as usize);
+                let (pos, nrm) = (&mesh.positions, &mesh.normals);
+                (
+                    Triangle {
+                        v0: w0(pos[a]),
+                        v1: w0(pos[b]),
+                        v2: w0(pos[c]),
+                    },
+                    TriangleNormals {
+                        n0: w0(nrm[a]),
+                        n1: w0(nrm[b]),
+                        n2: w0(nrm[c]),
+                    },
+                )
             })
-            .collect();
-        let normals = order
-            .iter()
-            .map(|&p| {
-                let t = mesh.triangles[p as usize];
-                TriangleNormals {
-                    n0: normal(t[0]),
-                    n1: normal(t[1]),
-                    n2: normal(t[2]),
-                }
-            })
-            .collect();
+            .unzip();
         let nodes: Vec<Node> = bvh
             .nodes
             .iter()
