@@ -27,7 +27,8 @@ pub struct FlatScene {
 
 impl FlatScene {
     /// Checks that traversal stacks of `stack_size` entries can walk every
-    /// tree (the kernel's stacks are fixed-size private arrays).
+    /// tree, one stack per level (the CPU tracer's fixed-size stacks; the
+    /// kernel shares one stack between the levels and checks the sum).
     pub fn check_depth(&self, stack_size: u32) -> Result<(), String> {
         let deepest = self.tlas_depth.max(self.blas_depth);
         if deepest > stack_size {
