@@ -1,0 +1,226 @@
+//! The scene's storage buffers: limits checked before allocation, one
+//! upload, and in-place rewrites when instances move or portals relink.
+
+use accel::FlatScene;
+use accel::layout::{Instance, Link, Node, Triangle, TriangleNormals};
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use super::KernelOptions;
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::shader;
+
+/// One storage buffer holding a scene array.
+#[derive(Debug)]
+pub(super) struct ArrayBuffer {
+    pub(super) name: &'static str,
+    pub(super) buffer: wgpu::Buffer,
+    /// Bytes allocated (at least one element, see [`padded_bytes`]).
+    pub(super) capacity: u64,
+}
+
+pub(super) fn padded_bytes<T: Pod + Zeroable>(items: &[T], pad: T) -> Vec<u8> {
+    if items.is_empty() {
+        bytemuck::bytes_of(&pad).to_vec()
+    } else {
+        bytemuck::cast_slice(items).to_vec()
+    }
+}
+
+/// A TLAS root that is never descended into: a leaf naming instance
+/// `u32::MAX`, which the kernel skips (its `skip` starts at `NO_INSTANCE`,
+/// and with no instances there are no portals to change it). Stands in for
+/// an empty top level.
+pub(super) const EMPTY_TLAS_ROOT: Node = Node {
+    min: [0.0; 3],
+    first: u32::MAX,
+    max: [0.0; 3],
+    count: 1,
+};
+
+/// The top-level node bytes to upload. A single inner root with no
+/// children (how an empty level may be flattened) would make the kernel
+/// read past the array, so it becomes [`EMPTY_TLAS_ROOT`].
+pub(super) fn tlas_bytes(nodes: &[Node]) -> Vec<u8> {
+    if nodes.is_empty() || (nodes.len() == 1 && nodes[0].count == 0) {
+        bytemuck::bytes_of(&EMPTY_TLAS_ROOT).to_vec()
+    } else {
+        bytemuck::cast_slice(nodes).to_vec()
+    }
+}
+
+pub(super) fn scene_arrays(scene: &FlatScene) -> [(&'static str, Vec<u8>); 6] {
+    [
+        ("tlas_nodes", tlas_bytes(&scene.tlas_nodes)),
+        (
+            "blas_nodes",
+            padded_bytes(&scene.blas_nodes, Node::zeroed()),
+        ),
+        (
+            "triangles",
+            padded_bytes(&scene.triangles, Triangle::zeroed()),
+        ),
+        (
+            "normals",
+            padded_bytes(&scene.normals, TriangleNormals::zeroed()),
+        ),
+        ("instances", instance_bytes(scene)),
+        ("links", padded_bytes(&scene.links, Link::zeroed())),
+    ]
+}
+
+pub(super) fn instance_bytes(scene: &FlatScene) -> Vec<u8> {
+    padded_bytes(&scene.instances, Instance::zeroed())
+}
+
+pub(super) fn check_array(
+    limits: &wgpu::Limits,
+    array: &'static str,
+    size: u64,
+) -> Result<(), GpuError> {
+    if size > limits.max_storage_buffer_binding_size {
+        return Err(GpuError::SceneTooLarge {
+            array,
+            size,
+            limit: "max_storage_buffer_binding_size",
+            limit_value: limits.max_storage_buffer_binding_size,
+        });
+    }
+    if size > limits.max_buffer_size {
+        return Err(GpuError::SceneTooLarge {
+            array,
+            size,
+            limit: "max_buffer_size",
+            limit_value: limits.max_buffer_size,
+        });
+    }
+    Ok(())
+}
+
+pub(super) fn check_depth(scene: &FlatScene) -> Result<(), GpuError> {
+    // One stack serves the top level and the bottom level in progress.
+    if scene.tlas_depth + scene.blas_depth > shader::STACK_SIZE {
+        return Err(GpuError::BvhTooDeep {
+            tlas_depth: scene.tlas_depth,
+            blas_depth: scene.blas_depth,
+            stack_size: shader::STACK_SIZE,
+        });
+    }
+    Ok(())
+}
+
+/// Whether `scene` fits a device with `limits`: every array's byte size
+/// against `max_storage_buffer_binding_size` and `max_buffer_size`, and the
+/// BVH depths (top plus bottom: the kernel shares one stack) against
+/// `STACK_SIZE`. Nothing is allocated.
+pub fn check_scene(limits: &wgpu::Limits, scene: &FlatScene) -> Result<(), GpuError> {
+    check_depth(scene)?;
+    for (name, bytes) in scene_arrays(scene) {
+        check_array(limits, name, bytes.len() as u64)?;
+    }
+    Ok(())
+}
+
+/// Whether a `width`×`height` output fits a device with `limits`.
+pub fn check_size(limits: &wgpu::Limits, width: u32, height: u32) -> Result<(), GpuError> {
+    let max = limits.max_texture_dimension_2d;
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(GpuError::BadImageSize { width, height, max });
+    }
+    Ok(())
+}
+
+/// The scene's arrays on the GPU.
+#[derive(Debug)]
+pub struct GpuScene {
+    pub(super) tlas_nodes: ArrayBuffer,
+    pub(super) blas_nodes: ArrayBuffer,
+    pub(super) triangles: ArrayBuffer,
+    pub(super) normals: ArrayBuffer,
+    pub(super) instances: ArrayBuffer,
+    pub(super) links: ArrayBuffer,
+    /// Features the current links need.
+    pub(super) needs: KernelOptions,
+}
+
+impl GpuScene {
+    /// Checks `scene` against the device limits, then uploads it.
+    pub fn upload(ctx: &GpuContext, scene: &FlatScene) -> Result<GpuScene, GpuError> {
+        check_scene(&ctx.device.limits(), scene)?;
+        let [tlas, blas, tris, normals, instances, links] =
+            scene_arrays(scene).map(|(name, bytes)| {
+                let buffer = ctx
+                    .device
+                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(name),
+                        contents: &bytes,
+                        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                    });
+                ArrayBuffer {
+                    name,
+                    buffer,
+                    capacity: bytes.len() as u64,
+                }
+            });
+        Ok(GpuScene {
+            tlas_nodes: tlas,
+            blas_nodes: blas,
+            triangles: tris,
+            normals,
+            instances,
+            links,
+            needs: KernelOptions::for_scene(scene, 0.0),
+        })
+    }
+
+    /// Total bytes of scene data on the GPU.
+    pub fn bytes(&self) -> u64 {
+        [
+            &self.tlas_nodes,
+            &self.blas_nodes,
+            &self.triangles,
+            &self.normals,
+            &self.instances,
+            &self.links,
+        ]
+        .iter()
+        .map(|a| a.capacity)
+        .sum()
+    }
+}
+
+/// Rewrites `array` with `bytes`, growing it (a new buffer) only when it
+/// does not fit. Returns whether the buffer was replaced.
+pub(super) fn rewrite(
+    ctx: &GpuContext,
+    array: &mut ArrayBuffer,
+    bytes: &[u8],
+) -> Result<bool, GpuError> {
+    let size = bytes.len() as u64;
+    let limits = ctx.device.limits();
+    check_array(&limits, array.name, size)?;
+    if size <= array.capacity {
+        ctx.queue.write_buffer(&array.buffer, 0, bytes);
+        return Ok(false);
+    }
+    // Room to grow by half again, within the limits; 4-byte multiple.
+    let cap = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+        & !3;
+    let capacity = (size + size / 2).min(cap).max(size).next_multiple_of(4);
+    let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(array.name),
+        size: capacity,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    ctx.queue.write_buffer(&buffer, 0, bytes);
+    *array = ArrayBuffer {
+        name: array.name,
+        buffer,
+        capacity,
+    };
+    Ok(true)
+}

@@ -1,0 +1,80 @@
+//! Which optional kernel features a pipeline carries.
+
+use accel::FlatScene;
+
+/// The kernel's pipeline-overridable feature switches. A scene that does
+/// not need a feature gets a pipeline without it (less code, fewer
+/// registers); the images are identical either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct KernelOptions {
+    /// `PORTALS`: any link exists.
+    pub portals: bool,
+    /// `FOG`: per-hop fog is non-zero.
+    pub fog: bool,
+    /// `TINT`: some link has a tint above zero.
+    pub tint: bool,
+    /// `SMOOTH_NORMALS`: some triangle's vertex normals differ from its
+    /// face normal (without it the kernel shades with the face normal and
+    /// never reads the normal array).
+    pub smooth_normals: bool,
+}
+
+impl KernelOptions {
+    /// Every feature on: right for any scene and frame.
+    pub const ALL: KernelOptions = KernelOptions {
+        portals: true,
+        fog: true,
+        tint: true,
+        smooth_normals: true,
+    };
+
+    /// What `scene` rendered with `fog_per_hop` needs.
+    pub fn for_scene(scene: &FlatScene, fog_per_hop: f32) -> KernelOptions {
+        KernelOptions {
+            portals: !scene.links.is_empty(),
+            fog: fog_per_hop != 0.0,
+            tint: scene.links.iter().any(|l| l.tint > 0.0),
+            smooth_normals: has_smooth_normals(scene),
+        }
+    }
+
+    /// Both sets' features.
+    pub fn union(self, other: KernelOptions) -> KernelOptions {
+        KernelOptions {
+            portals: self.portals || other.portals,
+            fog: self.fog || other.fog,
+            tint: self.tint || other.tint,
+            smooth_normals: self.smooth_normals || other.smooth_normals,
+        }
+    }
+
+    /// Whether a pipeline built with `self` renders everything `needed` uses.
+    pub fn covers(self, needed: KernelOptions) -> bool {
+        self.union(needed) == self
+    }
+
+    pub(super) fn constants(self) -> [(&'static str, f64); 4] {
+        let b = |v: bool| if v { 1.0 } else { 0.0 };
+        [
+            ("PORTALS", b(self.portals)),
+            ("FOG", b(self.fog)),
+            ("TINT", b(self.tint)),
+            ("SMOOTH_NORMALS", b(self.smooth_normals)),
+        ]
+    }
+}
+
+/// Whether any triangle's vertex normals differ from its face normal by
+/// more than rounding (flat-shaded meshes such as cubes and the seed's
+/// planes do not need interpolation).
+pub(super) fn has_smooth_normals(scene: &FlatScene) -> bool {
+    let v = |a: [f32; 4]| glam::Vec3::new(a[0], a[1], a[2]);
+    scene.triangles.iter().zip(&scene.normals).any(|(t, n)| {
+        let face = (v(t.v1) - v(t.v0))
+            .cross(v(t.v2) - v(t.v0))
+            .normalize_or_zero();
+        [n.n0, n.n1, n.n2]
+            .iter()
+            .any(|&c| v(c).normalize_or_zero().dot(face).abs() < 1.0 - 1e-6)
+    })
+}

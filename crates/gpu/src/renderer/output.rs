@@ -1,0 +1,52 @@
+//! The storage texture the kernel writes, and its readback buffer.
+
+use super::OUTPUT_FORMAT;
+
+/// The storage texture the kernel writes and what reads it back.
+#[derive(Debug)]
+pub(super) struct Output {
+    pub(super) texture: wgpu::Texture,
+    pub(super) view: wgpu::TextureView,
+    pub(super) width: u32,
+    pub(super) height: u32,
+    pub(super) padded_row: u32,
+    pub(super) readback: wgpu::Buffer,
+}
+
+impl Output {
+    pub(super) fn new(device: &wgpu::Device, width: u32, height: u32) -> Output {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("raygate output"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OUTPUT_FORMAT,
+            usage: wgpu::TextureUsages::STORAGE_BINDING
+                | wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let padded_row = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("raygate output readback"),
+            size: padded_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Output {
+            texture,
+            view,
+            width,
+            height,
+            padded_row,
+            readback,
+        }
+    }
+}
