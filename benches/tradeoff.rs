@@ -168,6 +168,16 @@ fn settings_list() -> Vec<Setting> {
     v
 }
 
+/// The `raygate render --quality` preset a row is (src/render.rs).
+fn preset_of(label: &str) -> &'static str {
+    match label {
+        "scale 0.5" => "fast",
+        "hops 16" => "balanced",
+        "hops 64 + spp 16 (= reference)" => "exact",
+        _ => "",
+    }
+}
+
 fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> f32 {
     let rgb = |img: &RgbaImage| {
         img.pixels()
@@ -237,8 +247,10 @@ fn main() {
         .0;
 
         println!("## {name} ({file})\n");
-        println!("| knob | setting | GPU ms | CPU ms | mean FLIP | pixels > 2/255 | Pareto |");
-        println!("|---|---|---|---|---|---|---|");
+        println!(
+            "| knob | setting | GPU ms | CPU ms | mean FLIP | pixels > 2/255 | Pareto | preset |"
+        );
+        println!("|---|---|---|---|---|---|---|---|");
         let mut points = Vec::new();
         let mut rows = Vec::new();
         let mut renderer: Option<(BuildQuality, ::gpu::Renderer)> = None;
@@ -278,12 +290,13 @@ fn main() {
         let front = pareto_front(&points);
         for (i, (st, gpu_ms, cpu_ms, flip, wrong)) in rows.iter().enumerate() {
             println!(
-                "| {} | {} | {} | {cpu_ms:.1} | {flip:.4} | {:.2}% | {} |",
+                "| {} | {} | {} | {cpu_ms:.1} | {flip:.4} | {:.2}% | {} | {} |",
                 st.knob,
                 st.label,
                 gpu_ms.map_or("—".into(), |m| format!("{m:.1}")),
                 wrong * 100.0,
-                if front.contains(&i) { "front" } else { "" }
+                if front.contains(&i) { "front" } else { "" },
+                preset_of(st.label)
             );
         }
         println!();

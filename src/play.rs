@@ -41,35 +41,8 @@ pub struct PlayOptions {
     pub max_hops: u32,
 }
 
-/// The blit: a fullscreen triangle whose fragments load the storage
-/// texture's texel under them. `SRGB_TARGET` decodes to linear first when
-/// the surface format re-encodes to sRGB on store.
-const BLIT_WGSL: &str = r#"
-override SRGB_TARGET: bool = false;
-
-@group(0) @binding(0) var src: texture_2d<f32>;
-
-@vertex
-fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
-    let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
-    return vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);
-}
-
-fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
-    let lo = c / 12.92;
-    let hi = pow((c + 0.055) / 1.055, vec3<f32>(2.4));
-    return select(hi, lo, c <= vec3<f32>(0.04045));
-}
-
-@fragment
-fn fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let c = textureLoad(src, vec2<i32>(pos.xy), 0).rgb;
-    if SRGB_TARGET {
-        return vec4<f32>(srgb_to_linear(c), 1.0);
-    }
-    return vec4<f32>(c, 1.0);
-}
-"#;
+/// The blit shader (`wgsl/blit.wgsl`).
+const BLIT_WGSL: &str = include_str!("../wgsl/blit.wgsl");
 
 /// Runs the window until Esc, close, or `--frames` frames.
 pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
@@ -731,5 +704,13 @@ impl ApplicationHandler for App {
             }
             gfx.window.request_redraw();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn blit_shader_validates() {
+        gpu::shader::validate_source(super::BLIT_WGSL).unwrap_or_else(|e| panic!("{e}"));
     }
 }

@@ -91,15 +91,19 @@ fn render_gpu(
         rays: out.rays,
         portal_pixels: out.portal_pixels,
         ms: out.gpu_ms.unwrap_or(out.wall_ms),
-        device: format!(
-            "GPU ({}, {})",
-            ctx.adapter_description(),
-            if out.gpu_ms.is_some() {
-                "GPU timestamps"
-            } else {
-                "wall time"
-            }
-        ),
+        // Both clocks: the dispatch alone (GPU timestamps, where the
+        // adapter has them) and the frame's wall time with readback.
+        device: match out.gpu_ms {
+            Some(gpu_ms) => format!(
+                "GPU ({}; dispatch {gpu_ms:.1} ms by GPU timestamps, {:.1} ms wall with readback)",
+                ctx.adapter_description(),
+                out.wall_ms
+            ),
+            None => format!(
+                "GPU ({}; wall time, no timestamp queries)",
+                ctx.adapter_description()
+            ),
+        },
     })
 }
 
