@@ -79,21 +79,22 @@ pub(super) fn check_array(
     array: &'static str,
     size: u64,
 ) -> Result<(), GpuError> {
-    if size > limits.max_storage_buffer_binding_size {
-        return Err(GpuError::SceneTooLarge {
-            array,
-            size,
-            limit: "max_storage_buffer_binding_size",
-            limit_value: limits.max_storage_buffer_binding_size,
-        });
-    }
-    if size > limits.max_buffer_size {
-        return Err(GpuError::SceneTooLarge {
-            array,
-            size,
-            limit: "max_buffer_size",
-            limit_value: limits.max_buffer_size,
-        });
+    let checks = [
+        (
+            "max_storage_buffer_binding_size",
+            limits.max_storage_buffer_binding_size,
+        ),
+        ("max_buffer_size", limits.max_buffer_size),
+    ];
+    for (limit, limit_value) in checks {
+        if size > limit_value {
+            return Err(GpuError::SceneTooLarge {
+                array,
+                size,
+                limit,
+                limit_value,
+            });
+        }
     }
     Ok(())
 }

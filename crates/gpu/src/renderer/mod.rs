@@ -192,7 +192,7 @@ impl Renderer {
         })
         .map_err(shader_error)?;
 
-        let (scene_gpu, rest) = scoped(ctx, "uploading the scene", || {
+        let mut renderer = scoped(ctx, "uploading the scene", || {
             let scene_gpu = GpuScene::upload(ctx, scene)?;
             let mut entries = vec![wgpu::BindGroupLayoutEntry {
                 binding: 0,
@@ -264,54 +264,31 @@ impl Renderer {
                 period_ns: ctx.queue.get_timestamp_period() as f64,
             });
             let output = Output::new(device, width, height);
-            Ok::<_, GpuError>((
-                scene_gpu,
-                (
-                    bind_layout,
-                    pipeline_layout,
-                    uniform,
-                    stats,
-                    stats_readback,
-                    async_buffer,
-                    timestamps,
-                    output,
-                ),
-            ))
+            let bind_group =
+                make_bind_group(device, &bind_layout, &scene_gpu, &uniform, &stats, &output);
+            Ok::<_, GpuError>(Renderer {
+                ctx: ctx.clone(),
+                scene: scene_gpu,
+                bind_layout,
+                pipeline_layout,
+                module,
+                pipelines: HashMap::new(),
+                options,
+                uniform,
+                stats,
+                stats_readback,
+                async_stats: AsyncStats {
+                    buffer: async_buffer,
+                    state: Arc::new(AtomicU8::new(IDLE)),
+                    latest: None,
+                },
+                timestamps,
+                output,
+                output_generation: 0,
+                bind_group,
+                poison: true,
+            })
         })??;
-        let (
-            bind_layout,
-            pipeline_layout,
-            uniform,
-            stats,
-            stats_readback,
-            async_buffer,
-            timestamps,
-            output,
-        ) = rest;
-        let bind_group =
-            make_bind_group(device, &bind_layout, &scene_gpu, &uniform, &stats, &output);
-        let mut renderer = Renderer {
-            ctx: ctx.clone(),
-            scene: scene_gpu,
-            bind_layout,
-            pipeline_layout,
-            module,
-            pipelines: HashMap::new(),
-            options,
-            uniform,
-            stats,
-            stats_readback,
-            async_stats: AsyncStats {
-                buffer: async_buffer,
-                state: Arc::new(AtomicU8::new(IDLE)),
-                latest: None,
-            },
-            timestamps,
-            output,
-            output_generation: 0,
-            bind_group,
-            poison: true,
-        };
         renderer.ensure_pipeline(options)?;
         Ok(renderer)
     }
