@@ -1,6 +1,6 @@
 //! Bottom level: one BVH per distinct mesh, in object space.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use glam::{Vec3, Vec3A};
 use obvhs::{BvhBuildParams, bvh2::builder::build_bvh2_from_tris, triangle::Triangle as ObvhsTri};
@@ -53,7 +53,6 @@ pub struct MeshBvh {
     pub bounds: Option<(Vec3, Vec3)>,
     /// Longest root-to-leaf path, counting both ends (obvhs `depth(0)`).
     pub depth: u32,
-    pub build_time: Duration,
 }
 
 impl MeshBvh {
@@ -61,7 +60,6 @@ impl MeshBvh {
         if mesh.triangles.is_empty() {
             return MeshBvh::default();
         }
-        let start = Instant::now();
         let tris: Vec<ObvhsTri> = mesh
             .triangles
             .iter()
@@ -72,7 +70,6 @@ impl MeshBvh {
             })
             .collect();
         let bvh = build_bvh2_from_tris(&tris, quality.params(), &mut Duration::default());
-        let build_time = start.elapsed();
 
         // Reorder triangles per primitive_indices so leaves index them
         // directly (spatial pre-splits may list a triangle more than once).
@@ -116,7 +113,6 @@ impl MeshBvh {
             nodes,
             triangles,
             normals,
-            build_time,
         }
     }
 }

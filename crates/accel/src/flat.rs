@@ -231,9 +231,4 @@ impl SceneAccel {
         self.flat.tlas_depth = depth;
         self.times.tlas = start.elapsed();
     }
-
-    /// Triangles of mesh `m` in the flat arrays, for tests and tools.
-    pub fn mesh_bvh(&self, m: usize) -> &MeshBvh {
-        &self.meshes[m]
-    }
 }
