@@ -38,6 +38,12 @@ fn main() {
         Err(_) => gpu::Renderer::new(&ctx, &accel.flat, options, w, h),
     }
     .unwrap_or_else(|e| panic!("{e}"));
+    // RAYGATE_WORKGROUP=XxY picks another workgroup shape.
+    if let Ok(shape) = std::env::var("RAYGATE_WORKGROUP") {
+        let (x, y) = shape.split_once('x').unwrap();
+        r.set_workgroup(x.parse().unwrap(), y.parse().unwrap())
+            .unwrap();
+    }
     let mut times: Vec<f64> = (0..n)
         .map(|_| {
             let o = r.render(&frame).unwrap();

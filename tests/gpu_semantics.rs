@@ -223,3 +223,30 @@ fn feature_switches_follow_what_each_scene_needs() {
         full.render(&frame).unwrap().image
     );
 }
+
+#[test]
+fn every_workgroup_shape_renders_the_same_image() {
+    let level = level("scene0-colour.txt");
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let cam = trace::Camera::from_spec(&level.start_camera());
+    // 150x90: not a multiple of any shape below, so edge groups are partial.
+    let frame = trace::frame(&level, &cam, &settings(150, 90), accel.origin());
+    let g = gpu();
+    let mut r = gpu::Renderer::new(&g.ctx, &accel.flat, gpu::KernelOptions::ALL, 150, 90).unwrap();
+    let reference = r.render(&frame).unwrap().image;
+    for (x, y) in [(16, 4), (8, 4), (32, 2), (16, 16)] {
+        r.set_workgroup(x, y).unwrap();
+        let out = r.render(&frame).unwrap();
+        assert!(
+            out.image
+                .pixels()
+                .all(|p| p.0 != gpu::renderer::POISON_RGBA),
+            "{x}x{y} left pixels unwritten"
+        );
+        assert_eq!(out.image, reference, "{x}x{y} changed the image");
+    }
+    assert!(
+        r.set_workgroup(4096, 4096).is_err(),
+        "an impossible shape is refused"
+    );
+}

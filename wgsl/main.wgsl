@@ -3,7 +3,12 @@
 var<workgroup> group_rays: atomic<u32>;
 var<workgroup> group_portal_pixels: atomic<u32>;
 
-@compute @workgroup_size(8, 8)
+// The workgroup shape is the host's to choose (8x8 unless set otherwise;
+// benches/workgroup.rs measures the alternatives).
+override WORKGROUP_X: u32 = 8u;
+override WORKGROUP_Y: u32 = 8u;
+
+@compute @workgroup_size(WORKGROUP_X, WORKGROUP_Y)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_index) lane: u32) {
     if lane == 0u {
         atomicStore(&group_rays, 0u);

@@ -122,18 +122,27 @@ mod tests {
             .find(|e| e.name == ENTRY_POINT)
             .expect("entry point `main`");
         assert_eq!(entry.stage, naga::ShaderStage::Compute);
-        assert_eq!(
-            entry.workgroup_size,
-            [WORKGROUP_SIZE.0, WORKGROUP_SIZE.1, 1]
-        );
-        for name in ["PORTALS", "FOG", "TINT"] {
+        // The workgroup shape is overridable; its defaults are WORKGROUP_SIZE.
+        assert!(entry.workgroup_size_overrides.is_some());
+        let default_of = |name: &str| {
+            let (_, o) = module
+                .overrides
+                .iter()
+                .find(|(_, o)| o.name.as_deref() == Some(name))
+                .unwrap_or_else(|| panic!("override {name} missing"));
+            o.init.map(|e| module.global_expressions[e].clone())
+        };
+        for (name, value) in [
+            ("WORKGROUP_X", WORKGROUP_SIZE.0),
+            ("WORKGROUP_Y", WORKGROUP_SIZE.1),
+        ] {
             assert!(
-                module
-                    .overrides
-                    .iter()
-                    .any(|(_, o)| o.name.as_deref() == Some(name)),
-                "override {name} missing"
+                matches!(default_of(name), Some(naga::Expression::Literal(naga::Literal::U32(v))) if v == value),
+                "{name} does not default to {value}"
             );
+        }
+        for name in ["PORTALS", "FOG", "TINT", "SMOOTH_NORMALS"] {
+            default_of(name);
         }
     }
 

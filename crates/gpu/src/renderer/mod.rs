@@ -127,6 +127,8 @@ pub struct Renderer {
     bind_group: wgpu::BindGroup,
     /// Clear the output to [`POISON`] before each dispatch.
     pub poison: bool,
+    /// Invocations per workgroup along x and y (`WORKGROUP_X`/`_Y`).
+    workgroup: (u32, u32),
 }
 
 impl std::fmt::Debug for Renderer {
@@ -287,10 +289,32 @@ impl Renderer {
                 output_generation: 0,
                 bind_group,
                 poison: true,
+                workgroup: shader::WORKGROUP_SIZE,
             })
         })??;
         renderer.ensure_pipeline(options)?;
         Ok(renderer)
+    }
+
+    /// Changes the workgroup shape (the default is
+    /// [`shader::WORKGROUP_SIZE`]); the pipelines are rebuilt for it.
+    pub fn set_workgroup(&mut self, x: u32, y: u32) -> Result<(), GpuError> {
+        let limits = self.ctx.device.limits();
+        let fits = x >= 1
+            && y >= 1
+            && x <= limits.max_compute_workgroup_size_x
+            && y <= limits.max_compute_workgroup_size_y
+            && x * y <= limits.max_compute_invocations_per_workgroup;
+        if !fits {
+            return Err(GpuError::Wgpu {
+                during: "choosing the workgroup shape",
+                message: format!("{x}x{y} exceeds the device's compute workgroup limits"),
+            });
+        }
+        self.workgroup = (x, y);
+        self.pipelines.clear();
+        let options = self.options;
+        self.ensure_pipeline(options)
     }
 
     /// The context this renderer runs on.
@@ -324,7 +348,9 @@ impl Renderer {
                     self.options
                 );
             }
-            let constants = options.constants();
+            let (wx, wy) = self.workgroup;
+            let mut constants = options.constants().to_vec();
+            constants.extend([("WORKGROUP_X", wx as f64), ("WORKGROUP_Y", wy as f64)]);
             let device = &self.ctx.device;
             let pipeline = scoped(&self.ctx, "building the compute pipeline", || {
                 device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
@@ -495,7 +521,7 @@ impl Renderer {
         });
         pass.set_pipeline(&self.pipelines[&self.options]);
         pass.set_bind_group(0, &self.bind_group, &[]);
-        let (wx, wy) = shader::WORKGROUP_SIZE;
+        let (wx, wy) = self.workgroup;
         pass.dispatch_workgroups(
             self.output.width.div_ceil(wx),
             self.output.height.div_ceil(wy),

@@ -1,0 +1,65 @@
+//! Workgroup shape against frame time on the GPU kernel. Interleaved
+//! rounds of the same frame per shape, medians. `cargo bench --bench workgroup`.
+
+mod support;
+
+use accel::{BuildQuality, SceneAccel};
+use support::gpu::GpuTimer;
+use support::*;
+use trace::{Camera, RenderSettings};
+
+// Widths below 8 are left out: on lavapipe (SIMD-8) a 4-wide group took
+// 11.8 s for a 150x90 frame against ~10 ms at 8x8 (measured with
+// `RAYGATE_WORKGROUP=4x16 cargo run --release --example gpu_frames`).
+const SHAPES: [(u32, u32); 7] = [(8, 8), (16, 4), (32, 2), (64, 1), (16, 8), (8, 4), (16, 16)];
+
+fn main() {
+    let runs = runs(9);
+    let Some(gpu) = GpuTimer::new() else { return };
+    println!("# Workgroup shape\n");
+    println!(
+        "Machine: {}. GPU adapter: {}. 640x360, median of {runs} interleaved rounds (GPU timestamps).\n",
+        machine(),
+        gpu.adapter()
+    );
+    print!("| scene |");
+    for (x, y) in SHAPES {
+        print!(" {x}×{y} |");
+    }
+    println!();
+    println!("|---|{}", "---|".repeat(SHAPES.len()));
+    let settings = RenderSettings {
+        width: 640,
+        height: 360,
+        ..RenderSettings::default()
+    };
+    for name in ["scene0-colour.txt", "bunny-closeup.txt", "bunny-portal.txt"] {
+        let level = level(name);
+        let mut accel = SceneAccel::build(&level, BuildQuality::default());
+        let cam = Camera::from_spec(&level.start_camera());
+        accel.set_origin(cam.eye);
+        let frame = trace::frame(&level, &cam, &settings, accel.origin());
+        let mut renderers: Vec<::gpu::Renderer> = SHAPES
+            .iter()
+            .map(|&(x, y)| {
+                let mut r = gpu.renderer(&accel.flat, &frame);
+                r.set_workgroup(x, y).unwrap();
+                r.render(&frame).unwrap();
+                r
+            })
+            .collect();
+        let mut times = vec![Vec::new(); SHAPES.len()];
+        for _ in 0..runs {
+            for (r, t) in renderers.iter_mut().zip(&mut times) {
+                let out = r.render(&frame).unwrap();
+                t.push(out.gpu_ms.unwrap_or(out.wall_ms));
+            }
+        }
+        print!("| {name} |");
+        for t in &mut times {
+            print!(" {:.1} ms |", median(t));
+        }
+        println!();
+    }
+    println!();
+}
