@@ -52,4 +52,15 @@ fn main() {
         .collect();
     times.sort_by(f64::total_cmp);
     println!("{} frames, median {:.2} ms", n, times[n / 2]);
+    // RAYGATE_PARITY=1 also lists the pixels where the CPU reference differs.
+    if std::env::var_os("RAYGATE_PARITY").is_some() {
+        let gpu_image = r.render(&frame).unwrap().image;
+        let cpu_image = trace::render(&accel.flat, &frame).0;
+        for (x, y, p) in gpu_image.enumerate_pixels() {
+            let q = cpu_image.get_pixel(x, y);
+            if (0..3).any(|c| p[c].abs_diff(q[c]) > 2) {
+                println!("({x}, {y}): GPU {:?} CPU {:?}", p.0, q.0);
+            }
+        }
+    }
 }

@@ -250,3 +250,32 @@ fn every_workgroup_shape_renders_the_same_image() {
         "an impossible shape is refused"
     );
 }
+
+#[test]
+fn gpu_start_views_leak_nothing() {
+    // Rays that graze a top-level leaf's box without entering its mesh must
+    // carry on in world space; a kernel that kept the mesh's object space
+    // let rays through scene0's wall/ceiling corners here (caught by this
+    // view at 320x180, not by the cube maps of the closed-room test).
+    let mut level = level("scene0-colour.txt");
+    level.fog.colour = SENTINEL;
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut g = gpu();
+    for cam in [
+        trace::Camera::from_spec(&level.start_camera()),
+        camera([-3.6, 0.9, 4.3], [-3.6, 0.0, 8.49], 70.0),
+    ] {
+        let img = render(
+            &mut |s, f| g.render(s, f),
+            &level,
+            &accel,
+            &cam,
+            &settings(320, 180),
+        );
+        assert_eq!(
+            count_colour(&img, rgba(SENTINEL)),
+            0,
+            "rays escaped the room from {cam:?}"
+        );
+    }
+}

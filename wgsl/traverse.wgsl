@@ -98,10 +98,15 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
             if entered != skip {
                 let m = instances[entered].object_from_world;
                 let root = instances[entered].blas_root;
-                origin = transform_point(m, ray.origin);
-                dir = transform_vector(m, ray.dir);
-                inv_dir = safe_inverse(dir);
-                if ray_box(node_from(blas_nodes[root]), origin, inv_dir, ray.t_min, best.t) >= 0.0 {
+                // Object space only once the ray enters: a miss must leave
+                // the walk in world space for the remaining top level.
+                let o = transform_point(m, ray.origin);
+                let d = transform_vector(m, ray.dir);
+                let inv = safe_inverse(d);
+                if ray_box(node_from(blas_nodes[root]), o, inv, ray.t_min, best.t) >= 0.0 {
+                    origin = o;
+                    dir = d;
+                    inv_dir = inv;
                     w.instance = entered;
                     w.blas_base = w.depth;
                     w.index = root;
