@@ -6,10 +6,8 @@
 
 mod support;
 
-use accel::{BuildQuality, SceneAccel};
-use support::gpu::GpuTimer;
+use support::gpu::{GpuTimer, interleaved_medians};
 use support::*;
-use trace::{Camera, RenderSettings};
 
 /// portal.wgsl without the hop loop: one closest hit, then shade.
 const NO_PORTAL_CODE: &str = "
@@ -34,17 +32,8 @@ fn main() {
     );
     println!("| scene | pipeline | GPU ms/frame | vs lean |");
     println!("|---|---|---|---|");
-    let settings = RenderSettings {
-        width: 640,
-        height: 360,
-        ..RenderSettings::default()
-    };
     for name in ["bunny-igea.txt", "scene0-colour.txt", "corridor.txt"] {
-        let level = level(name);
-        let mut accel = SceneAccel::build(&level, BuildQuality::default());
-        let cam = Camera::from_spec(&level.start_camera());
-        accel.set_origin(cam.eye);
-        let frame = trace::frame(&level, &cam, &settings, accel.origin());
+        let (_, accel, frame) = start_view(name, 640, 360);
         let lean = ::gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
         let mut variants: Vec<(String, ::gpu::KernelOptions, Option<String>)> = vec![
             (format!("lean {lean:?}"), lean, None),
@@ -98,19 +87,7 @@ fn main() {
                 None => ::gpu::Renderer::new(&gpu.ctx, &accel.flat, *options, 640, 360).unwrap(),
             })
             .collect();
-        // Interleaved rounds, so that drift in the machine's load hits every
-        // variant alike; the median of each.
-        let mut times = vec![Vec::new(); renderers.len()];
-        for r in renderers.iter_mut() {
-            r.render(&frame).unwrap();
-        }
-        for _ in 0..runs {
-            for (r, t) in renderers.iter_mut().zip(&mut times) {
-                let out = r.render(&frame).unwrap();
-                t.push(out.gpu_ms.unwrap_or(out.wall_ms));
-            }
-        }
-        let medians: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
+        let medians = interleaved_medians(&mut renderers, &frame, runs);
         let base = medians[0];
         let rows: Vec<(String, f64)> = variants.into_iter().map(|v| v.0).zip(medians).collect();
         for (what, ms) in rows {

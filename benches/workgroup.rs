@@ -3,10 +3,8 @@
 
 mod support;
 
-use accel::{BuildQuality, SceneAccel};
-use support::gpu::GpuTimer;
+use support::gpu::{GpuTimer, interleaved_medians};
 use support::*;
-use trace::{Camera, RenderSettings};
 
 // Widths below 8 are left out: on lavapipe (SIMD-8) a 4-wide group took
 // 11.8 s for a 150x90 frame against ~10 ms at 8x8 (measured with
@@ -28,36 +26,20 @@ fn main() {
     }
     println!();
     println!("|---|{}", "---|".repeat(SHAPES.len()));
-    let settings = RenderSettings {
-        width: 640,
-        height: 360,
-        ..RenderSettings::default()
-    };
     for name in ["scene0-colour.txt", "bunny-closeup.txt", "bunny-portal.txt"] {
-        let level = level(name);
-        let mut accel = SceneAccel::build(&level, BuildQuality::default());
-        let cam = Camera::from_spec(&level.start_camera());
-        accel.set_origin(cam.eye);
-        let frame = trace::frame(&level, &cam, &settings, accel.origin());
+        let (_, accel, frame) = start_view(name, 640, 360);
         let mut renderers: Vec<::gpu::Renderer> = SHAPES
             .iter()
             .map(|&(x, y)| {
                 let mut r = gpu.renderer(&accel.flat, &frame);
                 r.set_workgroup(x, y).unwrap();
-                r.render(&frame).unwrap();
                 r
             })
             .collect();
-        let mut times = vec![Vec::new(); SHAPES.len()];
-        for _ in 0..runs {
-            for (r, t) in renderers.iter_mut().zip(&mut times) {
-                let out = r.render(&frame).unwrap();
-                t.push(out.gpu_ms.unwrap_or(out.wall_ms));
-            }
-        }
+        let medians = interleaved_medians(&mut renderers, &frame, runs);
         print!("| {name} |");
-        for t in &mut times {
-            print!(" {:.1} ms |", median(t));
+        for ms in medians {
+            print!(" {ms:.1} ms |");
         }
         println!();
     }

@@ -56,3 +56,24 @@ impl GpuTimer {
         }
     }
 }
+
+/// Median frame time of each renderer over `runs` interleaved rounds of the
+/// same frame (after one warm-up frame each), so drift in the machine's
+/// load hits every variant alike. GPU timestamps where available.
+pub fn interleaved_medians(
+    renderers: &mut [gpu::Renderer],
+    frame: &Frame,
+    runs: usize,
+) -> Vec<f64> {
+    for r in renderers.iter_mut() {
+        r.render(frame).unwrap();
+    }
+    let mut times = vec![Vec::new(); renderers.len()];
+    for _ in 0..runs.max(1) {
+        for (r, t) in renderers.iter_mut().zip(&mut times) {
+            let out = r.render(frame).unwrap();
+            t.push(out.gpu_ms.unwrap_or(out.wall_ms));
+        }
+    }
+    times.iter_mut().map(|t| super::median(t)).collect()
+}

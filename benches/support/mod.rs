@@ -17,6 +17,26 @@ pub fn level(name: &str) -> Level {
     Level::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// A level's start view at `width`×`height`, camera-relative: the level,
+/// its acceleration data and the frame both tracers render.
+pub fn start_view(
+    name: &str,
+    width: u32,
+    height: u32,
+) -> (Level, accel::SceneAccel, accel::layout::Frame) {
+    let level = level(name);
+    let mut accel = accel::SceneAccel::build(&level, accel::BuildQuality::default());
+    let cam = trace::Camera::from_spec(&level.start_camera());
+    accel.set_origin(cam.eye);
+    let settings = trace::RenderSettings {
+        width,
+        height,
+        ..trace::RenderSettings::default()
+    };
+    let frame = trace::frame(&level, &cam, &settings, accel.origin());
+    (level, accel, frame)
+}
+
 /// Median wall time of `runs` calls of `f`, in milliseconds.
 pub fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
     let mut times: Vec<f64> = (0..runs.max(1))
