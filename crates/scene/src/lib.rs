@@ -6,6 +6,7 @@
 //! [`unity`] converts them on load by negating Z, so a level looks as it did
 //! in Unity, not mirrored.
 
+pub mod camera;
 pub mod level;
 pub mod mesh;
 pub mod unity;

@@ -414,23 +414,19 @@ impl<'a> Parser<'a> {
         let fov_deg = match values.get(6) {
             Some(t) => {
                 let fov = line.number(*t, "Camera fov_deg")?;
-                if fov <= 0.0 || fov >= 180.0 {
-                    return Err(line.expected(
-                        t.col,
-                        "Camera fov_deg strictly between 0 and 180",
-                        quote(t.text),
-                    ));
+                if !crate::camera::fov_ok(fov) {
+                    return Err(line.expected(t.col, crate::camera::FOV_RULE, quote(t.text)));
                 }
                 fov
             }
-            None => 60.0,
+            None => crate::camera::DEFAULT_FOV_DEG,
         };
         let eye = unity::point([v[0], v[1], v[2]]);
         let target = unity::point([v[3], v[4], v[5]]);
-        if eye == target {
+        if !crate::camera::look_ok(eye, target) {
             return Err(line.expected(
                 key_col,
-                "a Camera target different from its eye",
+                crate::camera::TARGET_RULE,
                 "the same point".into(),
             ));
         }
