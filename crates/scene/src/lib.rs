@@ -8,7 +8,9 @@
 
 pub mod camera;
 pub mod level;
+pub mod limits;
 pub mod mesh;
+mod text;
 pub mod unity;
 
 pub use level::{CameraSpec, Fog, Instance, Level, LevelError, PointLight, PortalLink};

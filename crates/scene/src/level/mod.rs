@@ -7,10 +7,12 @@ use crate::mesh::Mesh;
 
 mod defaults;
 mod error;
+mod models;
 mod parse;
 
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
+pub use models::{ModelDir, ModelError, ModelSource};
 pub use parse::MAX_LIGHTS;
 
 /// A loaded level, in engine coordinates (right-handed, Y up).
@@ -109,6 +111,17 @@ impl Level {
 
     /// Parses level text; models are looked up in `model_dir`.
     pub fn parse(text: &str, file: &str, model_dir: &std::path::Path) -> Result<Level, LevelError> {
-        parse::parse(text, file, model_dir)
+        parse::parse(text.as_bytes(), file, &mut ModelDir { dir: model_dir })
+    }
+
+    /// Parses a level file's bytes, asking `models` for each model it
+    /// names; `file` is what errors call the file. A pure function of its
+    /// inputs (no file system access unless `models` does it), for fuzzing.
+    pub fn parse_bytes(
+        bytes: &[u8],
+        file: &str,
+        models: &mut dyn ModelSource,
+    ) -> Result<Level, LevelError> {
+        parse::parse(bytes, file, models)
     }
 }

@@ -3,11 +3,12 @@
 //! end because they may name instances placed further down.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::{DMat3, Vec3};
 
 use super::error::{LevelError, LevelErrorKind as K};
+use super::models::{ModelDir, ModelError, ModelSource};
 use super::{CameraSpec, Fog, Instance, Level, PointLight, PortalLink};
 use crate::mesh::Mesh;
 use crate::unity;
@@ -42,26 +43,30 @@ pub fn load(path: &Path) -> Result<Level, LevelError> {
         file: file.clone(),
         message: e.to_string(),
     })?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
+    let model_dir = path.parent().unwrap_or(Path::new("")).join("models");
+    parse(&bytes, &file, &mut ModelDir { dir: &model_dir })
+}
+
+pub fn parse<'a>(
+    bytes: &'a [u8],
+    file: &'a str,
+    models: &'a mut dyn ModelSource,
+) -> Result<Level, LevelError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
         // The prefix up to the bad byte is valid UTF-8 by definition.
         let good = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
         let last = good.rsplit('\n').next().unwrap_or_default();
         LevelError::At {
-            file: file.clone(),
+            file: file.to_string(),
             line: good.matches('\n').count() + 1,
             column: last.chars().count() + 1,
             kind: K::NotUtf8,
         }
     })?;
-    let model_dir = path.parent().unwrap_or(Path::new("")).join("models");
-    parse(text, &file, &model_dir)
-}
-
-pub fn parse(text: &str, file: &str, model_dir: &Path) -> Result<Level, LevelError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut p = Parser {
         file,
-        model_dir,
+        models,
         name: None,
         meshes: Vec::new(),
         mesh_names: Vec::new(),
@@ -255,7 +260,7 @@ struct PendingLink<'a> {
 
 struct Parser<'a> {
     file: &'a str,
-    model_dir: &'a Path,
+    models: &'a mut dyn ModelSource,
     name: Option<String>,
     meshes: Vec<Mesh>,
     mesh_names: Vec<String>,
@@ -571,27 +576,13 @@ impl<'a> Parser<'a> {
         if let Some(&i) = self.mesh_of.get(model.text) {
             return Ok(i);
         }
-        let tried: Vec<PathBuf> = ["obj", "ply"]
-            .iter()
-            .map(|ext| self.model_dir.join(format!("{}.{ext}", model.text)))
-            .collect();
-        let Some(path) = tried.iter().find(|p| p.is_file()) else {
-            return Err(line.err(
-                model.col,
-                K::UnknownModel {
-                    model: model.text.to_string(),
-                    tried: tried.iter().map(|p| p.display().to_string()).collect(),
-                },
-            ));
-        };
-        let mesh = Mesh::load(path).map_err(|error| {
-            line.err(
-                model.col,
-                K::Mesh {
-                    model: model.text.to_string(),
-                    error,
-                },
-            )
+        let mesh = self.models.mesh(model.text).map_err(|e| {
+            let name = model.text.to_string();
+            let kind = match e {
+                ModelError::NotFound { tried } => K::UnknownModel { model: name, tried },
+                ModelError::Mesh(error) => K::Mesh { model: name, error },
+            };
+            line.err(model.col, kind)
         })?;
         self.meshes.push(mesh);
         self.mesh_names.push(model.text.to_string());

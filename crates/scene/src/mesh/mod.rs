@@ -7,6 +7,10 @@ use glam::Vec3;
 mod normals;
 mod obj;
 mod ply;
+mod ply_header;
+mod source;
+
+use source::Source;
 
 pub use normals::{drop_degenerate_triangles, smooth_vertex_normals};
 
@@ -57,48 +61,72 @@ impl Mesh {
 
     /// [`Mesh::load`], also reporting what was dropped.
     pub fn load_with_stats(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
+        let source = Source::File(path);
         match path
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase)
         {
-            Some(ext) if ext == "obj" => obj::load(path),
-            Some(ext) if ext == "ply" => ply::load(path),
+            Some(ext) if ext == "obj" => obj::read(&source),
+            Some(ext) if ext == "ply" => ply::read(&source),
             _ => Err(MeshError::UnsupportedFormat {
                 path: path.display().to_string(),
             }),
         }
     }
+
+    /// Reads an OBJ file's bytes; `name` is what errors call the file. No
+    /// file system access (a pure entry point, for fuzzing).
+    pub fn read_obj(bytes: &[u8], name: &str) -> Result<(Mesh, MeshStats), MeshError> {
+        obj::read(&Source::Bytes { name, bytes })
+    }
+
+    /// Reads a PLY file's bytes (ASCII or binary); `name` is what errors
+    /// call the file. No file system access (a pure entry point, for
+    /// fuzzing).
+    pub fn read_ply(bytes: &[u8], name: &str) -> Result<(Mesh, MeshStats), MeshError> {
+        ply::read(&Source::Bytes { name, bytes })
+    }
 }
 
-/// Coordinates beyond this are treated as corrupt: the tracer's `f32`
-/// arithmetic overflows on them long before.
-const MAX_COORD: f32 = 1e30;
-
-/// Whether a file coordinate is usable.
+/// Whether a file coordinate is usable (finite and within
+/// [`MAX_COORD`](crate::limits::MAX_COORD)).
 pub(crate) fn valid_position(p: Vec3) -> bool {
-    p.is_finite() && p.abs().max_element() <= MAX_COORD
+    p.is_finite() && f64::from(p.abs().max_element()) <= crate::limits::MAX_COORD
 }
 
-pub(crate) fn parse_error(path: &Path, line: usize, message: impl Into<String>) -> MeshError {
+pub(crate) fn parse_error(name: &str, line: usize, message: impl Into<String>) -> MeshError {
     MeshError::Parse {
-        path: path.display().to_string(),
+        path: name.to_string(),
         line,
         message: message.into(),
     }
 }
 
-pub(crate) fn io_error(path: &Path, err: &std::io::Error) -> MeshError {
+pub(crate) fn io_error(name: &str, err: &std::io::Error) -> MeshError {
     MeshError::Io {
-        path: path.display().to_string(),
+        path: name.to_string(),
         message: err.to_string(),
     }
+}
+
+/// Refuses a mesh of more than [`MAX_TRIANGLES`](crate::limits::MAX_TRIANGLES)
+/// triangles.
+pub(crate) fn check_triangles(name: &str, line: usize, count: usize) -> Result<(), MeshError> {
+    use crate::limits::MAX_TRIANGLES;
+    if count > MAX_TRIANGLES {
+        let msg = format!(
+            "more than {MAX_TRIANGLES} triangles: expected a mesh within raygate's triangle cap"
+        );
+        return Err(parse_error(name, line, msg));
+    }
+    Ok(())
 }
 
 /// Shared tail of the loaders: drops degenerate triangles (logging how many)
 /// and settles the normals. Positions and indices must already be valid.
 pub(crate) fn finish(
-    path: &Path,
+    name: &str,
     positions: Vec<Vec3>,
     mut triangles: Vec<[u32; 3]>,
     file_normals: Option<Vec<Vec3>>,
@@ -106,10 +134,7 @@ pub(crate) fn finish(
     let source_triangles = triangles.len();
     let dropped = drop_degenerate_triangles(&positions, &mut triangles);
     if dropped > 0 {
-        log::warn!(
-            "{}: dropped {dropped} degenerate triangle(s) of {source_triangles}",
-            path.display()
-        );
+        log::warn!("{name}: dropped {dropped} degenerate triangle(s) of {source_triangles}");
     }
     let normals = normals::resolve_normals(&positions, &triangles, file_normals);
     let mesh = Mesh {

@@ -1,27 +1,32 @@
 //! Wavefront OBJ through tobj: every object and group merged into one mesh.
 
 use std::collections::HashMap;
-use std::fs::File;
-use std::io::{self, BufRead, BufReader, Read};
-use std::path::Path;
+use std::io::{self, BufRead, Read};
 
 use glam::Vec3;
 use tobj::LoadError;
 
-use super::{Mesh, MeshError, MeshStats, finish, io_error, parse_error, valid_position};
+use super::source::Source;
+use super::{
+    Mesh, MeshError, MeshStats, check_triangles, finish, io_error, parse_error, valid_position,
+};
+use crate::limits::{MAX_TRIANGLES, MAX_VERTICES};
+use crate::text::LineReader;
 
-pub(super) fn load(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
-    let file = File::open(path).map_err(|e| io_error(path, &e))?;
-    let mut reader = LineCounter {
-        inner: BufReader::new(file),
-        lines: 0,
+pub(super) fn read(source: &Source) -> Result<(Mesh, MeshStats), MeshError> {
+    let name = source.name();
+    let (inner, _) = source.open().map_err(|e| io_error(&name, &e))?;
+    let mut reader = Counted {
+        lines: LineReader::new(inner),
+        vertices: 0,
+        triangles: 0,
     };
     // Triangulated, one index for position and normal, and no points or
     // lines (they would only be degenerate triangles).
     let options = tobj::GPU_LOAD_OPTIONS;
     // Materials do not matter for geometry, so no .mtl file is opened.
     let loaded = tobj::load_obj_buf(&mut reader, &options, |_| Err(LoadError::OpenFileFailed));
-    let (models, _) = loaded.map_err(|e| tobj_error(path, e, reader.lines))?;
+    let (models, _) = loaded.map_err(|e| tobj_error(source, e, &reader.lines))?;
 
     let mut positions = Vec::new();
     let mut normals = Vec::new();
@@ -32,7 +37,7 @@ pub(super) fn load(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
         let base = positions.len();
         let count = m.positions.len() / 3;
         if base + count > u32::MAX as usize {
-            return Err(parse_error(path, 0, "more than 2^32 vertices"));
+            return Err(parse_error(&name, 0, "more than 2^32 vertices"));
         }
         positions.extend(m.positions.chunks_exact(3).map(Vec3::from_slice));
         if m.normals.len() == m.positions.len() {
@@ -42,16 +47,17 @@ pub(super) fn load(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
         }
         for t in m.indices.chunks_exact(3) {
             if t.iter().any(|&i| i as usize >= count) {
-                return Err(parse_error(path, 0, "tobj produced an out-of-range index"));
+                return Err(parse_error(&name, 0, "tobj produced an out-of-range index"));
             }
             triangles.push([0, 1, 2].map(|k| t[k] + base as u32));
         }
     }
+    check_triangles(&name, 0, triangles.len())?;
 
     if !positions.iter().all(|&p| valid_position(p)) {
-        let line = find_line(path, bad_vertex_line);
+        let line = find_line(source, bad_vertex_line);
         return Err(parse_error(
-            path,
+            &name,
             line,
             "vertex coordinate is not finite or exceeds 1e30",
         ));
@@ -65,75 +71,98 @@ pub(super) fn load(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
         positions = weld(positions, &mut triangles);
         None
     };
-    Ok(finish(path, positions, triangles, file_normals))
+    Ok(finish(&name, positions, triangles, file_normals))
 }
 
-/// Counts the lines tobj reads, so its errors can name one.
-struct LineCounter<R> {
-    inner: R,
-    lines: usize,
+/// The lines tobj reads, bounded by [`LineReader`], with the vertices and
+/// triangles they declare counted so that a file past the caps is refused
+/// before tobj builds anything that large.
+struct Counted<R> {
+    lines: LineReader<R>,
+    vertices: usize,
+    triangles: usize,
 }
 
-impl<R: Read> Read for LineCounter<R> {
+impl<R: BufRead> Read for Counted<R> {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
-        self.inner.read(buf)
+        self.lines.read(buf)
     }
 }
 
-impl<R: BufRead> BufRead for LineCounter<R> {
+impl<R: BufRead> BufRead for Counted<R> {
     fn fill_buf(&mut self) -> io::Result<&[u8]> {
-        self.inner.fill_buf()
+        self.lines.fill_buf()
     }
 
     fn consume(&mut self, amt: usize) {
-        self.inner.consume(amt);
+        self.lines.consume(amt);
     }
 
     // tobj reads through `lines()`, which calls this once per line.
     fn read_line(&mut self, buf: &mut String) -> io::Result<usize> {
-        let n = self.inner.read_line(buf)?;
-        if n > 0 {
-            self.lines += 1;
+        let start = buf.len();
+        let n = self.lines.read_line(buf)?;
+        let mut words = buf[start..].split_whitespace();
+        match words.next() {
+            Some("v") => self.vertices += 1,
+            Some("f") => self.triangles += words.count().saturating_sub(2),
+            _ => {}
+        }
+        if self.vertices > MAX_VERTICES {
+            let msg = format!("more than {MAX_VERTICES} vertices: expected a smaller mesh");
+            return Err(self.lines.fail(msg));
+        }
+        if self.triangles > MAX_TRIANGLES {
+            let msg = format!("more than {MAX_TRIANGLES} triangles: expected a smaller mesh");
+            return Err(self.lines.fail(msg));
         }
         Ok(n)
     }
 }
 
-fn tobj_error(path: &Path, err: LoadError, lines_read: usize) -> MeshError {
+fn tobj_error<R: BufRead>(source: &Source, err: LoadError, lines: &LineReader<R>) -> MeshError {
+    let name = source.name();
+    if let (LoadError::ReadError, Some(failure)) = (&err, lines.failure()) {
+        return parse_error(&name, failure.line, failure.message.clone());
+    }
     let message = err.to_string();
     let line = match err {
         // Raised once a whole object is exported, not at the face's line.
-        LoadError::FaceVertexOutOfBounds => find_line(path, |t| bad_index_line(t, 0)),
-        LoadError::FaceTexCoordOutOfBounds => find_line(path, |t| bad_index_line(t, 1)),
-        LoadError::FaceNormalOutOfBounds => find_line(path, |t| bad_index_line(t, 2)),
+        LoadError::FaceVertexOutOfBounds => find_line(source, |l| bad_index_line(l, 0)),
+        LoadError::FaceTexCoordOutOfBounds => find_line(source, |l| bad_index_line(l, 1)),
+        LoadError::FaceNormalOutOfBounds => find_line(source, |l| bad_index_line(l, 2)),
         LoadError::FaceColorOutOfBounds => 0,
         // The failing line could not be read, so it is the next one.
-        LoadError::ReadError => lines_read + 1,
-        _ => lines_read,
+        LoadError::ReadError => lines.lines() + 1,
+        _ => lines.lines(),
     };
-    parse_error(path, line, message)
+    parse_error(&name, line, message)
 }
 
-/// Rereads the file (on the error path only) for `search`; 0 if unknown.
-fn find_line(path: &Path, search: fn(&str) -> Option<usize>) -> usize {
-    let Ok(bytes) = std::fs::read(path) else {
-        return 0;
-    };
-    search(&String::from_utf8_lossy(&bytes)).unwrap_or(0)
+/// Numbered lines of a fresh read of the file.
+type Lines<'a> = Box<dyn FnMut() -> Box<dyn Iterator<Item = (usize, String)> + 'a> + 'a>;
+
+/// Rereads the file (on the error path only, streaming) for `search`; 0 if
+/// unknown.
+fn find_line(source: &Source, search: fn(&mut Lines) -> Option<usize>) -> usize {
+    let mut lines: Lines = Box::new(|| match source.open() {
+        Ok((reader, _)) => Box::new(LineReader::new(reader).numbered()),
+        Err(_) => Box::new(std::iter::empty()),
+    });
+    search(&mut lines).unwrap_or(0)
 }
 
-/// Numbered lines with their first word split off.
-fn statements(text: &str) -> impl Iterator<Item = (usize, &str, std::str::SplitWhitespace<'_>)> {
-    text.lines().enumerate().filter_map(|(i, l)| {
-        let mut words = l.split_whitespace();
-        words.next().map(|w| (i + 1, w, words))
-    })
+/// A line with its first word split off.
+fn statement(line: &str) -> Option<(&str, std::str::SplitWhitespace<'_>)> {
+    let mut words = line.split_whitespace();
+    words.next().map(|w| (w, words))
 }
 
 /// The first `v` line whose coordinates (after tobj's `w` division) are
 /// unusable.
-fn bad_vertex_line(text: &str) -> Option<usize> {
-    statements(text).find_map(|(line, word, words)| {
+fn bad_vertex_line(lines: &mut Lines) -> Option<usize> {
+    lines().find_map(|(line, text)| {
+        let (word, words) = statement(&text)?;
         if word != "v" {
             return None;
         }
@@ -148,16 +177,19 @@ fn bad_vertex_line(text: &str) -> Option<usize> {
 
 /// The first face line with an out-of-range index in slot `slot` of
 /// `v/vt/vn`, resolving negative indices as tobj does.
-fn bad_index_line(text: &str, slot: usize) -> Option<usize> {
+fn bad_index_line(lines: &mut Lines, slot: usize) -> Option<usize> {
     const KINDS: [&str; 3] = ["v", "vt", "vn"];
     let mut totals = [0usize; 3];
-    for (_, word, _) in statements(text) {
-        if let Some(k) = KINDS.iter().position(|&k| k == word) {
+    for (_, text) in lines() {
+        if let Some(k) = statement(&text).and_then(|(w, _)| KINDS.iter().position(|&k| k == w)) {
             totals[k] += 1;
         }
     }
     let mut seen = [0usize; 3];
-    for (line, word, words) in statements(text) {
+    for (line, text) in lines() {
+        let Some((word, words)) = statement(&text) else {
+            continue;
+        };
         if let Some(k) = KINDS.iter().position(|&k| k == word) {
             seen[k] += 1;
             continue;
@@ -211,18 +243,35 @@ fn weld(positions: Vec<Vec3>, triangles: &mut [[u32; 3]]) -> Vec<Vec3> {
 mod tests {
     use super::*;
 
+    fn lines_of(text: &'static str) -> Lines<'static> {
+        Box::new(move || {
+            Box::new(
+                text.lines()
+                    .map(String::from)
+                    .enumerate()
+                    .map(|(i, l)| (i + 1, l)),
+            )
+        })
+    }
+
     #[test]
     fn bad_index_line_resolves_relative_and_zero() {
         let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf -1 -2 -3\nf -1 -2 -4\n";
-        assert_eq!(bad_index_line(text, 0), Some(6));
-        assert_eq!(bad_index_line("v 0 0 0\nf 0 1 1\n", 0), Some(2));
+        assert_eq!(bad_index_line(&mut lines_of(text), 0), Some(6));
+        assert_eq!(
+            bad_index_line(&mut lines_of("v 0 0 0\nf 0 1 1\n"), 0),
+            Some(2)
+        );
     }
 
     #[test]
     fn bad_vertex_line_applies_w() {
-        assert_eq!(bad_vertex_line("v 1 2 3\nv 1 2 3 1e-38\n"), Some(2));
-        assert_eq!(bad_vertex_line("v 1 2 nan\n"), Some(1));
-        assert_eq!(bad_vertex_line("v 1 2 3\n"), None);
+        assert_eq!(
+            bad_vertex_line(&mut lines_of("v 1 2 3\nv 1 2 3 1e-38\n")),
+            Some(2)
+        );
+        assert_eq!(bad_vertex_line(&mut lines_of("v 1 2 nan\n")), Some(1));
+        assert_eq!(bad_vertex_line(&mut lines_of("v 1 2 3\n")), None);
     }
 
     #[test]

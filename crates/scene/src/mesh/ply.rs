@@ -1,9 +1,8 @@
 //! PLY (ASCII, binary little and big endian) through ply-rs-bw, with the
-//! triangles in a `face` list or a `tristrips` element.
+//! triangles in a `face` list or a `tristrips` element. The header is
+//! checked (`ply_header`) before any payload is read.
 
-use std::fs::File;
-use std::io::BufReader;
-use std::path::Path;
+use std::io::BufRead;
 
 use glam::Vec3;
 use ply_rs_bw::parser::{ParseError, Parser, Reader};
@@ -11,37 +10,63 @@ use ply_rs_bw::ply::{
     ElementDef, Encoding, Property, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType,
 };
 
-use super::{Mesh, MeshError, MeshStats, finish, io_error, parse_error, valid_position};
+use super::ply_header as header;
+use super::source::Source;
+use super::{
+    Mesh, MeshError, MeshStats, check_triangles, finish, io_error, parse_error, valid_position,
+};
+use crate::limits::cut;
+use crate::text::LineReader;
 
-pub(super) fn load(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
-    let file = File::open(path).map_err(|e| io_error(path, &e))?;
-    let mut reader = Reader::new(BufReader::new(file));
-    let parser = Parser::<Row>::new();
-    let header = parser
+type PlyReader<'a> = Reader<LineReader<Box<dyn BufRead + 'a>>>;
+
+pub(super) fn read(source: &Source) -> Result<(Mesh, MeshStats), MeshError> {
+    let name = source.name();
+    let (inner, size) = source.open().map_err(|e| io_error(&name, &e))?;
+    let mut reader: PlyReader = Reader::new(LineReader::new(inner));
+    let header = Parser::<Ignored>::new()
         .read_header(&mut reader)
-        .map_err(|e| ply_error(path, &e, true))?;
+        .map_err(|e| ply_error(&name, &e, true, &reader))?;
+    let after_header = size.saturating_sub(reader.get_ref().offset());
+    header::check(&name, &header, after_header)?;
     let ascii = header.encoding == Encoding::Ascii;
 
     let mut vertices = Vertices::default();
     let mut lists = Vec::new();
-    // Elements must be read in header order; unknown ones are read and dropped.
-    for (name, def) in &header.elements {
+    // Elements must be read in header order; unknown ones are read and
+    // dropped without being kept.
+    for (element, def) in &header.elements {
         let first_line = if ascii { reader.line() } else { 0 };
-        let rows = parser
-            .read_payload_for_element(&mut reader, def, &header)
-            .map_err(|e| ply_error(path, &e, ascii))?;
-        let at = Rows { first_line, rows };
-        match name.as_str() {
-            "vertex" => vertices = Vertices::new(path, def, at)?,
-            "face" => lists.push((Topology::Faces, list_check(path, def, at)?)),
-            "tristrips" => lists.push((Topology::Strips, list_check(path, def, at)?)),
-            _ => {}
+        let fail = |e: ParseError, reader: &PlyReader| ply_error(&name, &e, ascii, reader);
+        match element.as_str() {
+            "vertex" => {
+                let rows = Parser::<Point>::new()
+                    .read_payload_for_element(&mut reader, def, &header)
+                    .map_err(|e| fail(e, &reader))?;
+                vertices = Vertices::new(&name, def, Rows { first_line, rows })?;
+            }
+            "face" | "tristrips" => {
+                let rows = Parser::<Corners>::new()
+                    .read_payload_for_element(&mut reader, def, &header)
+                    .map_err(|e| fail(e, &reader))?;
+                let topology = if element == "face" {
+                    Topology::Faces
+                } else {
+                    Topology::Strips
+                };
+                lists.push((topology, list_check(&name, def, Rows { first_line, rows })?));
+            }
+            _ => {
+                Parser::<Ignored>::new()
+                    .read_payload_for_element(&mut reader, def, &header)
+                    .map_err(|e| fail(e, &reader))?;
+            }
         }
     }
 
     let count = vertices.positions.len();
     if count > u32::MAX as usize {
-        return Err(parse_error(path, 0, "more than 2^32 vertices"));
+        return Err(parse_error(&name, 0, "more than 2^32 vertices"));
     }
     let mut triangles = Vec::new();
     for (topology, rows) in &lists {
@@ -53,34 +78,48 @@ pub(super) fn load(path: &Path) -> Result<(Mesh, MeshStats), MeshError> {
                     Ok(v as u32)
                 } else {
                     let msg = format!("{what} {i}: vertex index {v} out of range (0..{count})");
-                    Err(parse_error(path, line, msg))
+                    Err(parse_error(&name, line, msg))
                 }
             };
             match topology {
                 Topology::Faces => fan(&row.list, check, &mut triangles)?,
                 Topology::Strips => strips(&row.list, check, &mut triangles)?,
             }
+            check_triangles(&name, line, triangles.len())?;
         }
     }
     Ok(finish(
-        path,
+        &name,
         vertices.positions,
         triangles,
         vertices.normals,
     ))
 }
 
-/// The properties the loader reads from any element; the rest are ignored.
-#[derive(Default)]
-struct Row {
-    xyz: [f32; 3],
-    normal: [f32; 3],
-    list: Vec<i64>,
+/// A row of an element the loader does not use: nothing is kept, so a
+/// large count of them costs no memory.
+struct Ignored;
+
+impl PropertyAccess for Ignored {
+    fn new() -> Self {
+        Ignored
+    }
+
+    fn set_property(&mut self, _: &str, _: Property) -> PropertyAccessResult {
+        PropertyAccessResult::Ignored
+    }
 }
 
-impl PropertyAccess for Row {
+/// The vertex properties the loader reads; the rest are ignored.
+#[derive(Default)]
+struct Point {
+    xyz: [f32; 3],
+    normal: [f32; 3],
+}
+
+impl PropertyAccess for Point {
     fn new() -> Self {
-        Row::default()
+        Point::default()
     }
 
     fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
@@ -91,16 +130,32 @@ impl PropertyAccess for Row {
             "nx" => &mut self.normal[0],
             "ny" => &mut self.normal[1],
             "nz" => &mut self.normal[2],
-            "vertex_indices" | "vertex_index" => {
-                self.list = list_values(&property);
-                return PropertyAccessResult::Set;
-            }
             _ => return PropertyAccessResult::Ignored,
         };
         // Integer coordinates are legal PLY; doubles beyond f32 become
         // infinite and are rejected later.
         *slot = property.to_f32_lossy().unwrap_or(f32::NAN);
         PropertyAccessResult::Set
+    }
+}
+
+/// A face's or strip's index list; other properties are ignored.
+#[derive(Default)]
+struct Corners {
+    list: Vec<i64>,
+}
+
+impl PropertyAccess for Corners {
+    fn new() -> Self {
+        Corners::default()
+    }
+
+    fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
+        if matches!(name, "vertex_indices" | "vertex_index") {
+            self.list = list_values(&property);
+            return PropertyAccessResult::Set;
+        }
+        PropertyAccessResult::Ignored
     }
 }
 
@@ -121,12 +176,12 @@ fn list_values(property: &Property) -> Vec<i64> {
 }
 
 /// One element's rows and where they start in an ASCII file.
-struct Rows {
+struct Rows<R> {
     first_line: usize,
-    rows: Vec<Row>,
+    rows: Vec<R>,
 }
 
-impl Rows {
+impl<R> Rows<R> {
     /// The line of row `i`: one row per line in ASCII, 0 in binary.
     fn line(&self, i: usize) -> usize {
         if self.first_line == 0 {
@@ -144,17 +199,18 @@ struct Vertices {
 }
 
 impl Vertices {
-    fn new(path: &Path, def: &ElementDef, rows: Rows) -> Result<Vertices, MeshError> {
+    fn new(name: &str, def: &ElementDef, rows: Rows<Point>) -> Result<Vertices, MeshError> {
         let has = |names: [&str; 3]| names.iter().all(|n| def.properties.contains_key(*n));
         if !has(["x", "y", "z"]) {
-            return Err(parse_error(path, 0, "vertex element lacks x, y or z"));
+            return Err(parse_error(name, 0, "vertex element lacks x, y or z"));
         }
+        // The rows are already in memory, so their count is backed by data.
         let mut positions = Vec::with_capacity(rows.rows.len());
         for (i, row) in rows.rows.iter().enumerate() {
             let p = Vec3::from_array(row.xyz);
             if !valid_position(p) {
                 let msg = format!("vertex {i}: coordinate is not finite or exceeds 1e30");
-                return Err(parse_error(path, rows.line(i), msg));
+                return Err(parse_error(name, rows.line(i), msg));
             }
             positions.push(p);
         }
@@ -184,7 +240,11 @@ impl Topology {
 }
 
 /// Checks that an element carries its index list, and passes its rows on.
-fn list_check(path: &Path, def: &ElementDef, rows: Rows) -> Result<Rows, MeshError> {
+fn list_check(
+    name: &str,
+    def: &ElementDef,
+    rows: Rows<Corners>,
+) -> Result<Rows<Corners>, MeshError> {
     let is_list = |n: &str| {
         def.properties
             .get(n)
@@ -194,7 +254,7 @@ fn list_check(path: &Path, def: &ElementDef, rows: Rows) -> Result<Rows, MeshErr
         Ok(rows)
     } else {
         let msg = format!("{} element lacks an integer vertex_indices list", def.name);
-        Err(parse_error(path, 0, msg))
+        Err(parse_error(name, 0, msg))
     }
 }
 
@@ -245,8 +305,13 @@ fn strips(
     Ok(())
 }
 
-/// Header errors always have a line; payload ones only in ASCII.
-fn ply_error(path: &Path, err: &ParseError, lines: bool) -> MeshError {
+/// Header errors always have a line; payload ones only in ASCII. A refusal
+/// by the line reader (a line too long, a byte not UTF-8) is reported as
+/// itself rather than as ply-rs's I/O error.
+fn ply_error(name: &str, err: &ParseError, lines: bool, reader: &PlyReader) -> MeshError {
+    if let Some(failure) = reader.get_ref().failure() {
+        return parse_error(name, failure.line, failure.message.clone());
+    }
     let text = err.to_string();
     let line = err.line().filter(|_| lines);
     // ply-rs puts "Line N: " in front when it knows N; the error has a field.
@@ -254,11 +319,7 @@ fn ply_error(path: &Path, err: &ParseError, lines: bool) -> MeshError {
         .line()
         .and_then(|n| text.strip_prefix(&format!("Line {n}: ")))
         .unwrap_or(&text);
-    // Its messages quote the whole offending line, which may be huge.
-    let mut message = message.replace("\n'", "'").replace("\n\t", "; ");
-    if let Some((cut, _)) = message.char_indices().nth(300) {
-        message.truncate(cut);
-        message.push('…');
-    }
-    parse_error(path, line.unwrap_or(0), message)
+    // Its messages quote the whole offending line, which may be long.
+    let message = cut(&message.replace("\n'", "'").replace("\n\t", "; "));
+    parse_error(name, line.unwrap_or(0), message)
 }
