@@ -27,6 +27,12 @@ pub const MAX_LEVEL_BYTES: u64 = 64 << 20;
 /// overflows on larger values long before.
 pub const MAX_COORD: f64 = 1e30;
 
+/// Largest magnitude of any world-space point of a placed model (its box
+/// under the instance transform). A little more room than [`MAX_COORD`], so
+/// a model at the coordinate limit may still be rotated, and still far
+/// below `f32::MAX`.
+pub const MAX_WORLD: f64 = 1e32;
+
 /// Brightest light colour component. Any component of 1 or more already
 /// saturates a fully white surface, so this is only there to keep the
 /// shading sums finite in `f32`.

@@ -2,6 +2,7 @@
 //! (1-based; the column is that of the offending token) and says what was
 //! expected.
 
+use crate::limits::{cut, quote};
 use crate::mesh::MeshError;
 
 #[derive(Debug, thiserror::Error)]
@@ -49,15 +50,16 @@ pub enum LevelErrorKind {
     Expected { expected: String, found: String },
     #[error("expected UTF-8 text, found a byte that is not")]
     NotUtf8,
-    #[error("expected a finite number for {what}, found \"{found}\"")]
+    #[error("expected a finite number for {what}, found {}", quote(.found))]
     NotFinite { what: String, found: String },
-    #[error("unknown model \"{model}\": expected {}", tried.join(" or "))]
+    #[error("unknown model {}: expected {}", quote(.model), tried.join(" or "))]
     UnknownModel { model: String, tried: Vec<String> },
     // Shown inline rather than as `source()` so that it is printed once.
-    #[error("cannot load model \"{model}\": {error}")]
+    #[error("cannot load model {}: {error}", quote(.model))]
     Mesh { model: String, error: MeshError },
     #[error(
-        "unknown key \"{key}\": expected one of ModelCount, Link, Light, Ambient, Fog, Terminal, Camera"
+        "unknown key {}: expected one of ModelCount, Link, Light, Ambient, Fog, Terminal, Camera",
+        quote(.key)
     )]
     UnknownKey { key: String },
     #[error("duplicate key {key}: expected it once, first given on line {first_line}")]
@@ -68,12 +70,25 @@ pub enum LevelErrorKind {
     NumberCount { found: usize },
     #[error("zero scale {axis}: expected a non-zero scale")]
     ZeroScale { axis: char },
-    #[error("expected a finite, invertible transform, found one that over- or underflows")]
+    #[error(
+        "expected a finite, invertible transform (it and its inverse within ±1e30), found one that over- or underflows"
+    )]
     BadTransform,
-    #[error("bad attribute {attribute}: expected {expected}")]
+    #[error("placed model reaches beyond ±{max:e}: expected a smaller position or scale")]
+    BeyondWorld { max: f64 },
+    #[error(
+        "link between {a} and {b} over- or underflows: expected portals of less different scale"
+    )]
+    BadLink { a: String, b: String },
+    #[error("the level's models have more than {max} triangles together: expected fewer")]
+    TooManyTriangles { max: usize },
+    #[error("line is longer than {max} bytes: expected a level file (short text lines)")]
+    LineTooLong { max: usize },
+    #[error("bad attribute {}: expected {expected}", cut(.attribute))]
     BadAttribute { attribute: String, expected: String },
     #[error(
-        "duplicate instance name \"{name}\": expected a unique name, first used on line {first_line}"
+        "duplicate instance name {}: expected a unique name, first used on line {first_line}",
+        quote(.name)
     )]
     DuplicateName { name: String, first_line: usize },
     #[error("too many lights: expected at most {max} % Light: lines")]
@@ -83,7 +98,8 @@ pub enum LevelErrorKind {
     #[error("level has no instances: expected at least one model line")]
     Empty,
     #[error(
-        "unknown instance \"{reference}\": expected an instance name or a 0-based index below {count}"
+        "unknown instance {}: expected an instance name or a 0-based index below {count}",
+        quote(.reference)
     )]
     UnknownInstance { reference: String, count: usize },
     #[error(

@@ -7,13 +7,18 @@ use crate::mesh::Mesh;
 
 mod defaults;
 mod error;
+mod instance;
+mod keys;
+mod links;
+mod load;
 mod models;
 mod parse;
+mod tokens;
 
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
+pub use keys::MAX_LIGHTS;
 pub use models::{ModelDir, ModelError, ModelSource};
-pub use parse::MAX_LIGHTS;
 
 /// A loaded level, in engine coordinates (right-handed, Y up).
 #[derive(Clone, Debug)]
@@ -106,7 +111,7 @@ impl Level {
     /// Parses a level file and loads the models it names from the
     /// `models/` folder beside it.
     pub fn load(path: &std::path::Path) -> Result<Level, LevelError> {
-        parse::load(path)
+        load::load(path)
     }
 
     /// Parses level text; models are looked up in `model_dir`.

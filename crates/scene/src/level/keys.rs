@@ -1,0 +1,188 @@
+//! `% Key: value` lines: lights, ambient, fog, terminal colour, camera,
+//! links and the model count.
+
+use glam::DMat3;
+
+use super::error::{LevelError, LevelErrorKind as K};
+use super::links::PendingLink;
+use super::parse::Parser;
+use super::tokens::{Line, Tok, tokens};
+use super::{CameraSpec, Fog, PointLight, PortalLink};
+use crate::limits::{MAX_LIGHT_COLOUR, quote};
+use crate::unity;
+
+/// The tracer shades with at most this many point lights.
+pub const MAX_LIGHTS: usize = 4;
+
+const KEYS: [&str; 7] = [
+    "ModelCount",
+    "Link",
+    "Light",
+    "Ambient",
+    "Fog",
+    "Terminal",
+    "Camera",
+];
+
+impl<'a> Parser<'a> {
+    pub(super) fn key(&mut self, line: &Line, raw: &'a str) -> Result<(), LevelError> {
+        let col_of = |byte: usize| raw[..byte].chars().count() + 1;
+        let after = raw.len() - raw.trim_start().len() + 1; // just past '%'
+        let rest = &raw[after..];
+        let Some(colon) = rest.find(':') else {
+            let first = tokens(rest, col_of(after) - 1);
+            let found = first
+                .first()
+                .map_or("end of line".into(), |t| quote(t.text));
+            let col = first.first().map_or(line.end, |t| t.col);
+            return Err(line.expected(col, "\"% Key: value\"", found));
+        };
+        let key_text = rest[..colon].trim();
+        let key_col = col_of(after + (colon - rest[..colon].trim_start().len()));
+        let values = tokens(&rest[colon + 1..], col_of(after + colon + 1) - 1);
+        let Some(&key) = KEYS.iter().find(|k| k.eq_ignore_ascii_case(key_text)) else {
+            return Err(line.err(
+                key_col,
+                K::UnknownKey {
+                    key: key_text.to_string(),
+                },
+            ));
+        };
+        if !matches!(key, "Link" | "Light") {
+            if let Some(&first_line) = self.seen.get(key) {
+                return Err(line.err(
+                    key_col,
+                    K::DuplicateKey {
+                        key: key.to_string(),
+                        first_line,
+                    },
+                ));
+            }
+            self.seen.insert(key, line.number);
+        }
+        match key {
+            "ModelCount" => self.model_count(line, &values),
+            "Link" => self.link(line, &values),
+            "Light" => self.light(line, key_col, &values),
+            "Ambient" => {
+                line.numbers(key, &values, &["a"], 1)?;
+                self.ambient = line.ranged(values[0], "Ambient a", (0.0, 1.0))? as f32;
+                Ok(())
+            }
+            "Fog" => {
+                line.numbers(key, &values, &["r", "g", "b", "per_hop"], 3)?;
+                let colour = line.colour(key, &values, 1.0)?;
+                let per_hop = match values.get(3) {
+                    Some(t) => line.ranged(*t, "Fog per_hop", (0.0, 1.0))? as f32,
+                    None => 0.0,
+                };
+                self.fog = Fog { colour, per_hop };
+                Ok(())
+            }
+            "Terminal" => {
+                line.numbers(key, &values, &["r", "g", "b"], 3)?;
+                self.terminal = Some(line.colour(key, &values, 1.0)?);
+                Ok(())
+            }
+            _ => self.camera(line, key_col, &values),
+        }
+    }
+
+    fn model_count(&mut self, line: &Line, values: &[Tok]) -> Result<(), LevelError> {
+        let expected = "one whole number after ModelCount";
+        match values {
+            [t] => match t.text.parse::<usize>() {
+                Ok(n) => {
+                    self.model_count = Some((n, line.number, t.col));
+                    Ok(())
+                }
+                Err(_) => Err(line.expected(t.col, expected, quote(t.text))),
+            },
+            [] => Err(line.expected(line.end, expected, "end of line".into())),
+            [_, extra, ..] => Err(line.expected(extra.col, expected, quote(extra.text))),
+        }
+    }
+
+    fn link(&mut self, line: &Line, values: &[Tok<'a>]) -> Result<(), LevelError> {
+        let expected = "two portals and an optional doorway, window or rx,ry,rz after Link";
+        let (a, b, mapping) = match values {
+            [a, b] => (*a, *b, None),
+            [a, b, m] => (*a, *b, Some(*m)),
+            [_, _, _, extra, ..] => {
+                return Err(line.expected(extra.col, expected, quote(extra.text)));
+            }
+            _ => return Err(line.expected(line.end, expected, "end of line".into())),
+        };
+        let rotation = match mapping {
+            None => PortalLink::doorway_rotation(),
+            Some(m) if m.text == "doorway" => PortalLink::doorway_rotation(),
+            Some(m) if m.text == "window" => DMat3::IDENTITY,
+            Some(m) => unity::rotation(link_euler(line, m)?),
+        };
+        self.links.push(PendingLink {
+            line: line.number,
+            a,
+            b,
+            rotation,
+        });
+        Ok(())
+    }
+
+    fn light(&mut self, line: &Line, key_col: usize, values: &[Tok]) -> Result<(), LevelError> {
+        if self.lights.len() == MAX_LIGHTS {
+            return Err(line.err(key_col, K::TooManyLights { max: MAX_LIGHTS }));
+        }
+        let v = line.numbers("Light", values, &["x", "y", "z", "r", "g", "b"], 6)?;
+        self.lights.push(PointLight {
+            position: unity::point([v[0], v[1], v[2]]),
+            colour: line.colour("Light", &values[3..], MAX_LIGHT_COLOUR)?,
+        });
+        Ok(())
+    }
+
+    fn camera(&mut self, line: &Line, key_col: usize, values: &[Tok]) -> Result<(), LevelError> {
+        let names = ["ex", "ey", "ez", "tx", "ty", "tz", "fov_deg"];
+        let v = line.numbers("Camera", values, &names, 6)?;
+        let fov_deg = match values.get(6) {
+            Some(t) => {
+                let fov = line.number(*t, "Camera fov_deg")?;
+                if !crate::camera::fov_ok(fov) {
+                    return Err(line.expected(t.col, crate::camera::FOV_RULE, quote(t.text)));
+                }
+                fov
+            }
+            None => crate::camera::DEFAULT_FOV_DEG,
+        };
+        let eye = unity::point([v[0], v[1], v[2]]);
+        let target = unity::point([v[3], v[4], v[5]]);
+        if !crate::camera::look_ok(eye, target) {
+            return Err(line.expected(
+                key_col,
+                crate::camera::TARGET_RULE,
+                "the same point".into(),
+            ));
+        }
+        self.camera = Some(CameraSpec {
+            eye,
+            target,
+            fov_deg,
+        });
+        Ok(())
+    }
+}
+
+/// `rx,ry,rz` in degrees; each part is reported at its own column.
+fn link_euler(line: &Line, m: Tok) -> Result<[f64; 3], LevelError> {
+    let parts: Vec<&str> = m.text.split(',').collect();
+    if parts.len() != 3 {
+        let expected = "doorway, window or rx,ry,rz (degrees, Unity convention)";
+        return Err(line.expected(m.col, expected, quote(m.text)));
+    }
+    let mut deg = [0.0; 3];
+    let mut col = m.col;
+    for (i, (part, n)) in parts.iter().zip(["rx", "ry", "rz"]).enumerate() {
+        deg[i] = line.number(Tok { text: part, col }, &format!("Link rotation {n}"))?;
+        col += part.chars().count() + 1;
+    }
+    Ok(deg)
+}
