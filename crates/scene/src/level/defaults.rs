@@ -2,12 +2,15 @@
 //!
 //! Both are chosen from the level's world bounds so that moving a whole
 //! level moves them with it. Spots are tried in a fixed order and the first
-//! one clear of every triangle by [`CLEARANCE`] of the bounds diagonal wins
-//! (the bounds centre is not enough: in scene0 it lies on the divider's end
-//! cap). `levels/README.md` states the rule.
+//! one clear of every triangle by [`CLEARANCE`] of the bounds diagonal and
+//! enclosed by no mesh wins (the bounds centre is not enough: in scene0 it
+//! lies on the divider's end cap; in a level of one closed model every spot
+//! inside the bounds is inside the model, so spots outside the bounds come
+//! last). `levels/README.md` states the rule.
 
 use glam::{DVec3, Vec3};
 
+use super::geometry::{closest_on_triangle, encloses};
 use super::{CameraSpec, Level, PointLight};
 
 /// Horizontal spots, as fractions of the bounds along world X and Z.
@@ -26,6 +29,14 @@ const SPOTS: [(f64, f64); 9] = [
 pub const LIGHT_HEIGHT: f64 = 0.8;
 /// Fraction of the bounds height for the default camera.
 pub const CAMERA_HEIGHT: f64 = 0.5;
+/// Further heights tried, after the first one, at every spot.
+const OTHER_HEIGHTS: [f64; 3] = [0.5, 0.2, 0.8];
+/// Directions from the bounds centre, one bounds diagonal out, tried when
+/// no spot inside the bounds is free: the light looks down from above
+/// first; the camera first stands behind (engine +Z), so that it looks
+/// down engine -Z (Unity forward) at the centre.
+const LIGHT_OUTSIDE: [DVec3; 5] = [DVec3::Y, DVec3::Z, DVec3::X, DVec3::NEG_X, DVec3::NEG_Z];
+const CAMERA_OUTSIDE: [DVec3; 5] = [DVec3::Z, DVec3::X, DVec3::NEG_X, DVec3::NEG_Z, DVec3::Y];
 /// Required distance to geometry, as a fraction of the bounds diagonal.
 pub const CLEARANCE: f64 = 0.02;
 pub const DEFAULT_FOV_DEG: f64 = 60.0;
@@ -49,10 +60,10 @@ impl Level {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// White light at [`LIGHT_HEIGHT`] of the bounds, at the first clear spot.
+    /// White light at [`LIGHT_HEIGHT`] of the bounds, at the first free spot.
     pub fn default_light(&self) -> PointLight {
         PointLight {
-            position: self.open_spot(LIGHT_HEIGHT),
+            position: self.open_spot(LIGHT_HEIGHT, &LIGHT_OUTSIDE),
             colour: Vec3::ONE,
         }
     }
@@ -67,7 +78,7 @@ impl Level {
     /// down engine -Z (Unity forward).
     pub fn default_camera(&self) -> CameraSpec {
         let (lo, hi) = self.bounds();
-        let eye = self.open_spot(CAMERA_HEIGHT);
+        let eye = self.open_spot(CAMERA_HEIGHT, &CAMERA_OUTSIDE);
         let centre = DVec3::new((lo.x + hi.x) / 2.0, eye.y, (lo.z + hi.z) / 2.0);
         let toward = centre - eye;
         let target = if toward.length() > 1e-9 * (hi - lo).length().max(1.0) {
@@ -82,90 +93,45 @@ impl Level {
         }
     }
 
-    /// First spot at `height` clear by [`CLEARANCE`]; failing that, the
-    /// clearest one (the earliest on ties).
-    fn open_spot(&self, height: f64) -> DVec3 {
+    /// The first free spot: clear of every triangle by [`CLEARANCE`] of the
+    /// bounds diagonal and enclosed by no mesh. Tried in order: the
+    /// [`SPOTS`] at `height`, then at [`OTHER_HEIGHTS`], then one diagonal
+    /// out from the bounds centre along each of `outside` (always free,
+    /// being outside the bounds). A level without extent gets the first
+    /// spot.
+    fn open_spot(&self, height: f64, outside: &[DVec3]) -> DVec3 {
         let (lo, hi) = self.bounds();
         let size = hi - lo;
-        let need = CLEARANCE * size.length();
-        let mut best = (f64::NEG_INFINITY, lo + size * 0.5);
-        for (fx, fz) in SPOTS {
-            let p = lo + size * DVec3::new(fx, height, fz);
-            let clear = self.clearance(p);
-            if clear >= need {
-                return p;
-            }
-            if clear > best.0 {
-                best = (clear, p);
-            }
-        }
-        best.1
+        let diagonal = size.length();
+        let need = CLEARANCE * diagonal;
+        let first = lo + size * DVec3::new(SPOTS[0].0, height, SPOTS[0].1);
+        let heights =
+            std::iter::once(height).chain(OTHER_HEIGHTS.into_iter().filter(|&h| h != height));
+        let inside = heights.flat_map(|h| SPOTS.map(|(fx, fz)| lo + size * DVec3::new(fx, h, fz)));
+        let centre = lo + size * 0.5;
+        let beyond = outside.iter().map(|&d| centre + d * diagonal);
+        inside
+            .chain(beyond)
+            .find(|&p| self.clearance(p) >= need && !self.enclosed(p))
+            .unwrap_or(first)
+    }
+
+    /// Whether some instance's mesh encloses `p`.
+    fn enclosed(&self, p: DVec3) -> bool {
+        (0..self.instances.len()).any(|i| encloses(self.instance_triangles(i), p))
     }
 
     fn world_triangles(&self) -> impl Iterator<Item = [DVec3; 3]> + '_ {
-        self.instances.iter().flat_map(move |inst| {
-            let mesh = &self.meshes[inst.mesh];
-            let x = inst.world_from_object;
-            mesh.triangles
-                .iter()
-                .map(move |t| t.map(|i| x.transform_point3(mesh.positions[i as usize].as_dvec3())))
-        })
+        (0..self.instances.len()).flat_map(move |i| self.instance_triangles(i))
     }
-}
 
-/// Closest point to `p` on triangle `abc` (Ericson, Real-Time Collision
-/// Detection, 5.1.5).
-fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    }
-    let denom = 1.0 / (va + vb + vc);
-    a + ab * (vb * denom) + ac * (vc * denom)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn closest_point_regions() {
-        let (a, b, c) = (DVec3::ZERO, DVec3::X, DVec3::Y);
-        let cases = [
-            (DVec3::new(0.2, 0.2, 1.0), DVec3::new(0.2, 0.2, 0.0)),
-            (DVec3::new(-1.0, -1.0, 0.0), a),
-            (DVec3::new(2.0, -0.1, 0.0), b),
-            (DVec3::new(0.5, -1.0, 0.0), DVec3::new(0.5, 0.0, 0.0)),
-            (DVec3::new(1.0, 1.0, 0.0), DVec3::new(0.5, 0.5, 0.0)),
-        ];
-        for (p, want) in cases {
-            assert!(
-                (closest_on_triangle(p, a, b, c) - want).length() < 1e-12,
-                "{p}"
-            );
-        }
+    /// Instance `i`'s triangles in world space.
+    fn instance_triangles(&self, i: usize) -> impl Iterator<Item = [DVec3; 3]> + Clone + '_ {
+        let inst = &self.instances[i];
+        let mesh = &self.meshes[inst.mesh];
+        let x = inst.world_from_object;
+        mesh.triangles
+            .iter()
+            .map(move |t| t.map(|i| x.transform_point3(mesh.positions[i as usize].as_dvec3())))
     }
 }

@@ -52,7 +52,7 @@ pub enum LevelErrorKind {
     NotUtf8,
     #[error("expected a finite number for {what}, found {}", quote(.found))]
     NotFinite { what: String, found: String },
-    #[error("unknown model {}: expected {}", quote(.model), tried.join(" or "))]
+    #[error("unknown model {}: expected {}", quote(.model), alternatives(.tried))]
     UnknownModel { model: String, tried: Vec<String> },
     // Shown inline rather than as `source()` so that it is printed once.
     #[error("cannot load model {}: {error}", quote(.model))]
@@ -116,4 +116,10 @@ pub enum LevelErrorKind {
         "portal {portal} has no partner: expected an even number of portals not named by % Link:, found {unlinked}"
     )]
     UnpairedPortal { portal: String, unlinked: usize },
+}
+
+/// The places tried, each cut like any quoted text.
+fn alternatives(tried: &[String]) -> String {
+    let cut: Vec<String> = tried.iter().map(|t| cut(t)).collect();
+    cut.join(" or ")
 }

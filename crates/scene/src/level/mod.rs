@@ -7,6 +7,7 @@ use crate::mesh::Mesh;
 
 mod defaults;
 mod error;
+mod geometry;
 mod instance;
 mod keys;
 mod links;
