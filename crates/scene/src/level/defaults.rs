@@ -10,7 +10,7 @@
 
 use glam::{DVec3, Vec3};
 
-use super::geometry::{closest_on_triangle, encloses};
+use super::geometry::{closest_on_triangle, encloses, world_box};
 use super::{CameraSpec, Level, PointLight};
 
 /// Horizontal spots, as fractions of the bounds along world X and Z.
@@ -116,9 +116,14 @@ impl Level {
             .unwrap_or(first)
     }
 
-    /// Whether some instance's mesh encloses `p`.
+    /// Whether some instance's mesh encloses `p`. Only instances whose
+    /// world box holds `p` can, which spares the rays for most of them.
     fn enclosed(&self, p: DVec3) -> bool {
-        (0..self.instances.len()).any(|i| encloses(self.instance_triangles(i), p))
+        (0..self.instances.len()).any(|i| {
+            let inst = &self.instances[i];
+            let (lo, hi) = world_box(&self.meshes[inst.mesh], inst.world_from_object);
+            p.cmpge(lo).all() && p.cmple(hi).all() && encloses(self.instance_triangles(i), p)
+        })
     }
 
     fn world_triangles(&self) -> impl Iterator<Item = [DVec3; 3]> + '_ {

@@ -2,7 +2,9 @@
 //! light and camera: the distance to a triangle, and whether a point is
 //! enclosed by a mesh.
 
-use glam::DVec3;
+use glam::{DAffine3, DMat3, DVec3};
+
+use crate::mesh::Mesh;
 
 /// Ray directions for the enclosure test: three skewed, roughly orthogonal
 /// axes and their opposites. Skewed so that rays from points on a level's
@@ -52,6 +54,25 @@ fn crosses(origin: DVec3, dir: DVec3, [a, b, c]: &[DVec3; 3]) -> bool {
         return false;
     }
     e2.dot(q) * inv > 0.0
+}
+
+/// A box around `mesh` placed by `x` (its own box, transformed through
+/// the absolute values of the linear part); empty at the origin for a mesh
+/// without vertices.
+pub(super) fn world_box(mesh: &Mesh, x: DAffine3) -> (DVec3, DVec3) {
+    let Some(&first) = mesh.positions.first() else {
+        return (DVec3::ZERO, DVec3::ZERO);
+    };
+    let (lo, hi) = mesh
+        .positions
+        .iter()
+        .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+    let centre = x.transform_point3((lo + hi) / 2.0);
+    let m = x.matrix3;
+    let abs = DMat3::from_cols(m.x_axis.abs(), m.y_axis.abs(), m.z_axis.abs());
+    let half = abs * ((hi - lo) / 2.0);
+    (centre - half, centre + half)
 }
 
 /// Closest point to `p` on triangle `abc` (Ericson, Real-Time Collision

@@ -4,6 +4,7 @@ use glam::{DAffine3, Vec3};
 
 use super::Instance;
 use super::error::{LevelError, LevelErrorKind as K};
+use super::geometry::world_box;
 use super::links::f32_safe;
 use super::models::ModelError;
 use super::parse::Parser;
@@ -188,21 +189,9 @@ fn transform(line: &Line, nums: &[Tok]) -> Result<DAffine3, LevelError> {
     Ok(x)
 }
 
-/// Whether `mesh` placed by `x` stays within ±[`MAX_WORLD`]: its box's
-/// world extent, bounded through the absolute values of the linear part.
+/// Whether `mesh` placed by `x` stays within ±[`MAX_WORLD`].
 fn within_world(mesh: &Mesh, x: DAffine3) -> bool {
-    let Some(&first) = mesh.positions.first() else {
-        return true;
-    };
-    let (lo, hi) = mesh
-        .positions
-        .iter()
-        .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-    let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
-    let centre = x.transform_point3((lo + hi) / 2.0);
-    let m = x.matrix3;
-    let abs = glam::DMat3::from_cols(m.x_axis.abs(), m.y_axis.abs(), m.z_axis.abs());
-    let half = abs * ((hi - lo) / 2.0);
-    let reach = centre.abs() + half;
+    let (lo, hi) = world_box(mesh, x);
+    let reach = lo.abs().max(hi.abs());
     reach.is_finite() && reach.max_element() <= MAX_WORLD
 }
