@@ -39,7 +39,7 @@ const LIGHT_OUTSIDE: [DVec3; 5] = [DVec3::Y, DVec3::Z, DVec3::X, DVec3::NEG_X, D
 const CAMERA_OUTSIDE: [DVec3; 5] = [DVec3::Z, DVec3::X, DVec3::NEG_X, DVec3::NEG_Z, DVec3::Y];
 /// Required distance to geometry, as a fraction of the bounds diagonal.
 pub const CLEARANCE: f64 = 0.02;
-pub const DEFAULT_FOV_DEG: f64 = 60.0;
+pub use crate::camera::DEFAULT_FOV_DEG;
 
 impl Level {
     /// World AABB of every instance's transformed vertices; a zero box for a

@@ -72,16 +72,10 @@ impl Line<'_> {
         )
     }
 
-    /// A number within ±[`MAX_COORD`], so that it stays finite when the
-    /// tracer rounds it (or products of it) to `f32`.
-    pub fn number(&self, tok: Tok, what: &str) -> Result<f64, LevelError> {
+    /// A finite number.
+    fn finite(&self, tok: Tok, what: &str) -> Result<f64, LevelError> {
         match tok.text.parse::<f64>() {
-            Ok(v) if v.is_finite() && v.abs() <= MAX_COORD => Ok(v),
-            Ok(v) if v.is_finite() => Err(self.expected(
-                tok.col,
-                format!("{what} between -{MAX_COORD:e} and {MAX_COORD:e}"),
-                quote(tok.text),
-            )),
+            Ok(v) if v.is_finite() => Ok(v),
             Ok(_) => Err(self.err(
                 tok.col,
                 K::NotFinite {
@@ -93,9 +87,21 @@ impl Line<'_> {
         }
     }
 
-    /// A number in `range`, reported as `what`.
+    /// A number within ±[`MAX_COORD`], so that it stays finite when the
+    /// tracer rounds it (or products of it) to `f32`.
+    pub fn number(&self, tok: Tok, what: &str) -> Result<f64, LevelError> {
+        let v = self.finite(tok, what)?;
+        if v.abs() > MAX_COORD {
+            let expected = format!("{what} between -{MAX_COORD:e} and {MAX_COORD:e}");
+            return Err(self.expected(tok.col, expected, quote(tok.text)));
+        }
+        Ok(v)
+    }
+
+    /// A number in `range` (within ±[`MAX_COORD`]), reported as `what`.
     pub fn ranged(&self, tok: Tok, what: &str, range: (f64, f64)) -> Result<f64, LevelError> {
-        let v = self.number(tok, what)?;
+        debug_assert!(range.0 >= -MAX_COORD && range.1 <= MAX_COORD);
+        let v = self.finite(tok, what)?;
         if v < range.0 || v > range.1 {
             let expected = if range.1 <= 1.0 {
                 format!("{what} in {}..{}", range.0, range.1)
