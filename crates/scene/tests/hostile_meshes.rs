@@ -208,3 +208,12 @@ fn pure_entry_points_read_from_bytes() {
     let err = Mesh::read_obj(b"v 0 0 0\nf 1 2 3\n", "bad.obj").unwrap_err();
     assert!(err.to_string().starts_with("bad.obj:"), "{err}");
 }
+
+#[test]
+fn coordinates_at_the_limit_load() {
+    // 1e30 rounds to an f32 a little above the f64 1e30; it is still in.
+    let obj = b"v 1e30 0 0\nv -1e30 1 0\nv 0 0 1e30\nf 1 2 3\n";
+    assert!(Mesh::read_obj(obj, "limit.obj").is_ok());
+    let over = b"v 1.1e30 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n";
+    assert!(Mesh::read_obj(over, "over.obj").is_err());
+}

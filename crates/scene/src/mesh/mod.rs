@@ -90,9 +90,10 @@ impl Mesh {
 }
 
 /// Whether a file coordinate is usable (finite and within
-/// [`MAX_COORD`](crate::limits::MAX_COORD)).
+/// [`MAX_COORD`](crate::limits::MAX_COORD), compared in `f32` so that a
+/// file's `1e30` is within it).
 pub(crate) fn valid_position(p: Vec3) -> bool {
-    p.is_finite() && f64::from(p.abs().max_element()) <= crate::limits::MAX_COORD
+    p.is_finite() && p.abs().max_element() <= crate::limits::MAX_COORD as f32
 }
 
 pub(crate) fn parse_error(name: &str, line: usize, message: impl Into<String>) -> MeshError {
