@@ -1,7 +1,7 @@
 //! Reading a level file from disk: the only file system access of level
-//! loading besides the models (`ModelDir`). The read is bounded, so a huge
-//! file is refused after [`MAX_LEVEL_BYTES`] bytes instead of being read
-//! whole.
+//! loading besides the models (`ModelDir`). A file larger than
+//! [`MAX_LEVEL_BYTES`] is refused by its size, or, where it has none, after
+//! reading one byte more, never read whole.
 
 use std::io::Read;
 use std::path::Path;
@@ -17,7 +17,14 @@ pub(super) fn load(path: &Path) -> Result<Level, LevelError> {
         message,
     };
     let handle = std::fs::File::open(path).map_err(|e| read_error(e.to_string()))?;
-    // One byte past the cap is enough for the parser to refuse it.
+    if handle
+        .metadata()
+        .is_ok_and(|m| m.is_file() && m.len() > MAX_LEVEL_BYTES)
+    {
+        return Err(super::parse::too_large(&file));
+    }
+    // Not every file knows its size (pipes, devices); one byte past the cap
+    // is enough for the parser to refuse it.
     let mut bytes = Vec::new();
     handle
         .take(MAX_LEVEL_BYTES + 1)

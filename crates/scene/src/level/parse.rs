@@ -23,12 +23,7 @@ pub(super) fn parse<'a>(
     models: &'a mut dyn ModelSource,
 ) -> Result<Level, LevelError> {
     if bytes.len() as u64 > MAX_LEVEL_BYTES {
-        return Err(LevelError::Read {
-            file: file.to_string(),
-            message: format!(
-                "larger than {MAX_LEVEL_BYTES} bytes: expected a level file (short text)"
-            ),
-        });
+        return Err(too_large(file));
     }
     let text = utf8(bytes, file)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -57,6 +52,14 @@ pub(super) fn parse<'a>(
         }
     }
     p.finish()
+}
+
+/// A level file past [`MAX_LEVEL_BYTES`].
+pub(super) fn too_large(file: &str) -> LevelError {
+    LevelError::Read {
+        file: file.to_string(),
+        message: format!("larger than {MAX_LEVEL_BYTES} bytes: expected a level file (short text)"),
+    }
 }
 
 /// The text, or where its first byte that is not UTF-8 is.
