@@ -31,7 +31,8 @@ pub struct Mesh {
 pub enum MeshError {
     #[error("{path}: {message}")]
     Io { path: String, message: String },
-    /// `line` is 0 where the format has no lines (binary PLY).
+    /// `line` is 0 where no line applies (a binary PLY payload, a check on
+    /// the whole file).
     #[error("{path}:{line}: {message}")]
     Parse {
         path: String,

@@ -10,7 +10,7 @@ use super::source::Source;
 use super::{
     Mesh, MeshError, MeshStats, check_triangles, finish, io_error, parse_error, valid_position,
 };
-use crate::limits::{MAX_TRIANGLES, MAX_VERTICES};
+use crate::limits::{MAX_COORD, MAX_TRIANGLES, MAX_VERTICES};
 use crate::text::LineReader;
 
 pub(super) fn read(source: &Source) -> Result<(Mesh, MeshStats), MeshError> {
@@ -56,11 +56,8 @@ pub(super) fn read(source: &Source) -> Result<(Mesh, MeshStats), MeshError> {
 
     if !positions.iter().all(|&p| valid_position(p)) {
         let line = find_line(source, bad_vertex_line);
-        return Err(parse_error(
-            &name,
-            line,
-            "vertex coordinate is not finite or exceeds 1e30",
-        ));
+        let msg = format!("vertex coordinate is not finite or exceeds {MAX_COORD:e}");
+        return Err(parse_error(&name, line, msg));
     }
 
     let file_normals = if all_normals {

@@ -15,7 +15,7 @@ use super::source::Source;
 use super::{
     Mesh, MeshError, MeshStats, check_triangles, finish, io_error, parse_error, valid_position,
 };
-use crate::limits::cut;
+use crate::limits::{MAX_COORD, cut};
 use crate::text::LineReader;
 
 type PlyReader<'a> = Reader<LineReader<Box<dyn BufRead + 'a>>>;
@@ -209,7 +209,7 @@ impl Vertices {
         for (i, row) in rows.rows.iter().enumerate() {
             let p = Vec3::from_array(row.xyz);
             if !valid_position(p) {
-                let msg = format!("vertex {i}: coordinate is not finite or exceeds 1e30");
+                let msg = format!("vertex {i}: coordinate is not finite or exceeds {MAX_COORD:e}");
                 return Err(parse_error(name, rows.line(i), msg));
             }
             positions.push(p);
