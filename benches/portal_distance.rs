@@ -206,7 +206,7 @@ fn primary_throughput(gpu: Option<&GpuTimer>, runs: usize) {
         let primary: Vec<obvhs::ray::Ray> = (0..720)
             .flat_map(|y| (0..1280).map(move |x| (x, y)))
             .map(|(x, y)| {
-                let r = trace::primary_ray(&frame, x, y, 0, 0);
+                let r = trace::primary_ray(&frame, x, y, 0);
                 obvhs::ray::Ray::new_inf(r.origin.into(), r.dir.into())
             })
             .collect();

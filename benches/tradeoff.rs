@@ -68,12 +68,12 @@ fn settings_list() -> Vec<Setting> {
             1.0,
         ));
     }
-    for (label, n) in [("spp 4", 2), ("spp 16", 4)] {
+    for (label, n) in [("spp 4", 4), ("spp 16", 16)] {
         v.push(s(
             label,
             "samples/pixel",
             RenderSettings {
-                samples_per_axis: n,
+                samples_per_pixel: n,
                 ..b
             },
             1.0,
@@ -141,7 +141,7 @@ fn settings_list() -> Vec<Setting> {
         "combination",
         RenderSettings {
             max_hops: 8,
-            samples_per_axis: 2,
+            samples_per_pixel: 4,
             ..b
         },
         1.0,
@@ -150,7 +150,7 @@ fn settings_list() -> Vec<Setting> {
         "hops 16 + spp 4 + scale 0.75",
         "combination",
         RenderSettings {
-            samples_per_axis: 2,
+            samples_per_pixel: 4,
             ..b
         },
         0.75,
@@ -160,7 +160,7 @@ fn settings_list() -> Vec<Setting> {
         "combination",
         RenderSettings {
             max_hops: 64,
-            samples_per_axis: 4,
+            samples_per_pixel: 16,
             ..b
         },
         1.0,
@@ -236,7 +236,7 @@ fn main() {
         };
         let reference_settings = RenderSettings {
             max_hops: 64,
-            samples_per_axis: 4,
+            samples_per_pixel: 16,
             ..base()
         };
         let reference_accel = accel_for(BuildQuality::Medium);

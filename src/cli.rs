@@ -69,7 +69,7 @@ pub struct ViewArgs {
     /// Portals a ray may pass through before it gets the terminal colour.
     #[arg(long)]
     pub max_hops: Option<u32>,
-    /// Samples per pixel along each axis (n x n grid).
+    /// Samples per pixel (a stratified set).
     #[arg(long)]
     pub samples: Option<u32>,
     /// Trace at this fraction of the size, then upscale (bilinear).

@@ -35,7 +35,7 @@ pub fn preset(quality: Quality) -> Preset {
         Quality::Exact => Preset {
             settings: RenderSettings {
                 max_hops: 64,
-                samples_per_axis: 4,
+                samples_per_pixel: 16,
                 ..base
             },
             scale: 1.0,
@@ -61,7 +61,7 @@ pub fn resolve_view(
         width: view.width.max(1),
         height: view.height.max(1),
         max_hops: view.max_hops.unwrap_or(base.max_hops),
-        samples_per_axis: view.samples.unwrap_or(base.samples_per_axis).max(1),
+        samples_per_pixel: view.samples.unwrap_or(base.samples_per_pixel).max(1),
         ..base
     };
     (Camera::look_at(eye, target, fov), settings)

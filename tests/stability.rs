@@ -200,7 +200,7 @@ fn traced_colours(accel: &SceneAccel, frame: &Frame, what: &str) -> (Vec<Vec3>, 
     let mut entered = 0;
     for y in 0..frame.height {
         for x in 0..frame.width {
-            let (c, stats) = trace_path(&accel.flat, frame, primary_ray(frame, x, y, 0, 0), |_| {});
+            let (c, stats) = trace_path(&accel.flat, frame, primary_ray(frame, x, y, 0), |_| {});
             assert!(c.is_finite(), "{what}: pixel ({x}, {y}) has colour {c}");
             colours.push(c);
             entered += (stats.hops > 0) as usize;
@@ -795,10 +795,9 @@ fn view_through_a_scaled_rotated_link_equals_the_moved_camera_view() {
     for y in 0..s.height {
         for x in 0..s.width {
             let mut exit_hits = Vec::new();
-            let (_, stats) =
-                trace_path(&accel.flat, &frame, primary_ray(&frame, x, y, 0, 0), |r| {
-                    exit_hits.push(*r)
-                });
+            let (_, stats) = trace_path(&accel.flat, &frame, primary_ray(&frame, x, y, 0), |r| {
+                exit_hits.push(*r)
+            });
             second_hops += (stats.hops > 1) as usize;
             if stats.hops == 0 {
                 continue;

@@ -73,7 +73,7 @@ struct Frame {
     ambient: f32,
     t_min_relative: f32,
     t_min_absolute: f32,
-    samples_per_axis: u32,
+    samples_per_pixel: u32,
     edge_tolerance: f32,
     lights: array<Light, 4>,
 }
@@ -97,7 +97,8 @@ fn node_from(w: NodeWords) -> Node {
 @group(0) @binding(5) var<storage, read> instances: array<Instance>;
 @group(0) @binding(6) var<storage, read> links: array<Link>;
 @group(0) @binding(7) var output: texture_storage_2d<rgba8unorm, write>;
-// 0: rays traced, 1: pixels whose primary ray entered a portal.
+// 0, 2: rays traced (low, high word), 1: pixels whose first primary ray
+// entered a portal.
 @group(0) @binding(8) var<storage, read_write> stats: array<atomic<u32>, 4>;
 
 struct Ray {

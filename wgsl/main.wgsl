@@ -1,6 +1,28 @@
-// Entry point: one invocation per pixel, the mean over its sample grid.
+// Entry point: one invocation per pixel of the pass's rows, tracing the
+// pass's range of that pixel's samples.
+//
+// The host splits a frame into short passes (crates/gpu/src/renderer/
+// passes.rs): a band of rows and a range of sample indices each. A pixel's
+// running sum is kept in `accum` between its passes, so the samples are
+// summed in order k = 0, 1, ... exactly as the CPU tracer sums them; the
+// pass that takes its last sample divides and stores the colour.
 
-var<workgroup> group_rays: atomic<u32>;
+// What one dispatch covers: rows [row_begin, row_end), samples
+// [sample_begin, sample_end) of every pixel in them.
+struct PassRange {
+    row_begin: u32,
+    row_end: u32,
+    sample_begin: u32,
+    sample_end: u32,
+}
+
+@group(0) @binding(9) var<uniform> pass_range: PassRange;
+// A pixel's running sum while its samples span several passes (xyz; w unused).
+@group(0) @binding(10) var<storage, read_write> accum: array<vec4<f32>>;
+
+// 64-bit counts as (low, high) words: the ray count of a frame outgrows u32.
+var<workgroup> group_rays_low: atomic<u32>;
+var<workgroup> group_rays_high: atomic<u32>;
 var<workgroup> group_portal_pixels: atomic<u32>;
 
 // The workgroup shape is the host's to choose (8x8 unless set otherwise;
@@ -8,34 +30,61 @@ var<workgroup> group_portal_pixels: atomic<u32>;
 override WORKGROUP_X: u32 = 8u;
 override WORKGROUP_Y: u32 = 8u;
 
+// (low, high) + add, carrying out of the low word.
+fn add_wide(count: vec2<u32>, add: u32) -> vec2<u32> {
+    let low = count.x + add;
+    return vec2<u32>(low, count.y + select(0u, 1u, low < add));
+}
+
+// Adds `add` to the 64-bit counter (`low`, `high`) from many invocations:
+// atomicAdd returns the old low word, so each add knows whether it wrapped.
+fn atomic_add_wide_group(add: vec2<u32>) {
+    let old = atomicAdd(&group_rays_low, add.x);
+    atomicAdd(&group_rays_high, add.y + select(0u, 1u, old + add.x < old));
+}
+
+fn atomic_add_wide_stats(add: vec2<u32>) {
+    let old = atomicAdd(&stats[0], add.x);
+    atomicAdd(&stats[2], add.y + select(0u, 1u, old + add.x < old));
+}
+
 @compute @workgroup_size(WORKGROUP_X, WORKGROUP_Y)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_index) lane: u32) {
     if lane == 0u {
-        atomicStore(&group_rays, 0u);
+        atomicStore(&group_rays_low, 0u);
+        atomicStore(&group_rays_high, 0u);
         atomicStore(&group_portal_pixels, 0u);
     }
     workgroupBarrier();
-    if id.x < frame.width && id.y < frame.height {
-        let n = frame.samples_per_axis;
+    let x = id.x;
+    let y = pass_range.row_begin + id.y;
+    if x < frame.width && y < pass_range.row_end && y < frame.height {
+        let index = y * frame.width + x;
+        let n = frame.samples_per_pixel;
         var sum = vec3<f32>(0.0);
-        var rays = 0u;
-        var portal = false;
-        for (var j = 0u; j < n; j += 1u) {
-            for (var i = 0u; i < n; i += 1u) {
-                let path = trace_path(primary_ray(id.x, id.y, i, j));
-                sum += path.colour;
-                rays += path.rays;
-                portal = portal || (i == 0u && j == 0u && path.hops > 0u);
-            }
+        if pass_range.sample_begin > 0u {
+            sum = accum[index].xyz;
         }
-        let colour = clamp(sum / f32(n * n), vec3<f32>(0.0), vec3<f32>(1.0));
-        textureStore(output, vec2<i32>(id.xy), vec4<f32>(colour, 1.0));
-        atomicAdd(&group_rays, rays);
+        var rays = vec2<u32>(0u);
+        var portal = false;
+        for (var k = pass_range.sample_begin; k < pass_range.sample_end; k += 1u) {
+            let path = trace_path(primary_ray(x, y, k));
+            sum += path.colour;
+            rays = add_wide(rays, path.rays);
+            portal = portal || (k == 0u && path.hops > 0u);
+        }
+        if pass_range.sample_end < n {
+            accum[index] = vec4<f32>(sum, 0.0);
+        } else {
+            let colour = clamp(sum / f32(n), vec3<f32>(0.0), vec3<f32>(1.0));
+            textureStore(output, vec2<i32>(i32(x), i32(y)), vec4<f32>(colour, 1.0));
+        }
+        atomic_add_wide_group(rays);
         atomicAdd(&group_portal_pixels, select(0u, 1u, portal));
     }
     workgroupBarrier();
     if lane == 0u {
-        atomicAdd(&stats[0], atomicLoad(&group_rays));
+        atomic_add_wide_stats(vec2<u32>(atomicLoad(&group_rays_low), atomicLoad(&group_rays_high)));
         atomicAdd(&stats[1], atomicLoad(&group_portal_pixels));
     }
 }

@@ -252,7 +252,7 @@ planeforward 5 0 -2 0 20 0 1 1 1 portal=true name=b\n"
             let (_, stats) = trace::trace_path(
                 &accel.flat,
                 &frame,
-                trace::primary_ray(&frame, x, y, 0, 0),
+                trace::primary_ray(&frame, x, y, 0),
                 |_| {},
             );
             mask.push(stats.hops > 0);

@@ -10,6 +10,12 @@ pub const NO_LINK: u32 = u32::MAX;
 /// At most this many point lights (the uniform holds a fixed array).
 pub const MAX_LIGHTS: usize = 4;
 
+/// The most samples per pixel either tracer takes (`Frame::samples_per_pixel`).
+/// 2^16: sample indices and counts stay exact in f32 (below 2^24), the
+/// 24-bit radical inverse of the sample set never loses a bit, and it is the
+/// largest count the old per-axis setting could express (256 × 256).
+pub const MAX_SAMPLES_PER_PIXEL: u32 = 1 << 16;
+
 /// A BVH2 node. Inner nodes (`count == 0`) have children at `first` and
 /// `first + 1`; leaves cover `count` primitives from `first`. Indices are
 /// global: bottom-level nodes and triangles of all meshes share one array
@@ -104,11 +110,18 @@ pub struct Light {
 
 /// Per-frame parameters: the GPU's uniform and the CPU tracer's input.
 ///
-/// Primary ray for pixel (x, y), y = 0 at the top, sample (i, j) of an
-/// n×n grid (n = `samples_per_axis`):
-/// `u = 2 (x + (i + 0.5) / n) / width − 1`, `v = 1 − 2 (y + (j + 0.5) / n) / height`,
+/// Primary ray for pixel (x, y), y = 0 at the top, sample k of
+/// n = `samples_per_pixel`: the pixel offset `(sx, sy)` is a Hammersley
+/// set shifted by half a cell, `sx = (k + 0.5) / n`,
+/// `sy = radical_inverse_2(k) + 0.5 / n` wrapped into [0, 1), where
+/// `radical_inverse_2(k) = reverse_bits(k) >> 8` as f32 times 2^-24 (exact
+/// in f32 for k below 2^24). For a power-of-two n every one of n equal
+/// strips along x and along y holds exactly one sample; n = 1 is the pixel
+/// centre. Then `u = 2 (x + sx) / width − 1`, `v = 1 − 2 (y + sy) / height`,
 /// `dir = normalize(forward + u · right + v · up)` where `right` and `up` are
-/// pre-scaled by `tan(fov / 2)` (and the aspect ratio for `right`).
+/// pre-scaled by `tan(fov / 2)` (and the aspect ratio for `right`). A
+/// pixel's colour is the f32 sum of its samples in order k = 0, 1, …
+/// divided by n.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Frame {
@@ -129,7 +142,8 @@ pub struct Frame {
     /// max_abs_component(origin)`, so the offset scales with the coordinates.
     pub t_min_relative: f32,
     pub t_min_absolute: f32,
-    pub samples_per_axis: u32,
+    /// Samples per pixel, 1 to [`MAX_SAMPLES_PER_PIXEL`].
+    pub samples_per_pixel: u32,
     /// Möller–Trumbore accepts barycentrics down to `-edge_tolerance` (and
     /// `u + v` up to `1 + edge_tolerance`) so rays through shared edges of
     /// separately transformed meshes cannot slip between them. 0 is exact.

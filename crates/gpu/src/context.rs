@@ -13,8 +13,8 @@ use wgpu::{Adapter, Backends, DeviceType, Features, Limits};
 use crate::error::{GpuError, NO_ADAPTER_HELP};
 use crate::renderer::OUTPUT_FORMAT;
 
-/// Storage buffers the kernel binds in one stage (bindings 1–6 and 8).
-pub const KERNEL_STORAGE_BUFFERS: u32 = 7;
+/// Storage buffers the kernel binds in one stage (bindings 1–6, 8 and 10).
+pub const KERNEL_STORAGE_BUFFERS: u32 = 8;
 
 /// A device ready to run the kernel. Cloning shares the device.
 #[derive(Clone)]

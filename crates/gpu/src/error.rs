@@ -67,8 +67,47 @@ pub enum GpuError {
         message: String,
     },
 
-    #[error("the GPU device was lost: {0}")]
+    #[error("{samples} samples per pixel is not supported: take 1 to {max} samples per pixel")]
+    BadSampleCount { samples: u32, max: u32 },
+
+    /// More than one sample per pixel keeps a running sum per pixel on the
+    /// GPU; it must fit one storage buffer.
+    #[error(
+        "a {width}x{height} image at more than one sample per pixel needs a {bytes}-byte \
+         accumulation buffer but the device's max_storage_buffer_binding_size is {limit} bytes; \
+         render fewer pixels or one sample per pixel"
+    )]
+    AccumulatorTooLarge {
+        width: u32,
+        height: u32,
+        bytes: u64,
+        limit: u64,
+    },
+
+    #[error("the GPU device was lost: {0}; no image was produced")]
     DeviceLost(String),
+
+    /// A submission did not complete in time: the device hangs, or a
+    /// driver watchdog is resetting it.
+    #[error(
+        "the GPU did not finish {during} within {seconds} s (the device hangs or was reset); \
+         no image was produced"
+    )]
+    Timeout { during: &'static str, seconds: u64 },
+
+    /// The readback still holds the poison colour somewhere: the kernel
+    /// did not write every pixel.
+    #[error("the GPU left {unwritten} of {pixels} pixels unwritten; no image was produced")]
+    Incomplete { unwritten: u64, pixels: u64 },
+
+    /// The renderer refuses to render after a failure it cannot recover
+    /// from (a timed-out submission may still be running).
+    #[error("the GPU renderer is unusable after an earlier failure: {0}")]
+    Unusable(String),
+
+    /// `RAYGATE_FAULT` (a test hook) holds something it does not know.
+    #[error("{0}")]
+    BadFault(String),
 
     #[error("could not read back GPU results: {0}")]
     Map(String),

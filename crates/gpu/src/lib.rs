@@ -15,7 +15,9 @@ pub mod shader;
 
 pub use context::{GpuContext, describe_adapters, requested_backends};
 pub use error::{GpuError, NO_ADAPTER_HELP};
-pub use renderer::{KernelOptions, OUTPUT_FORMAT, RenderOutput, Renderer, StatsSnapshot};
+pub use renderer::{
+    KernelOptions, OUTPUT_FORMAT, PassRange, PassTiming, RenderOutput, Renderer, StatsSnapshot,
+};
 
 /// Re-exported so callers (the window) use the same wgpu as this crate.
 pub use wgpu;

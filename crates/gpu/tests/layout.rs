@@ -1,6 +1,7 @@
 //! Every struct the kernel shares with the host, reflected from the composed
 //! WGSL with naga, must have exactly the size, member names, member offsets
-//! and member sizes of its `#[repr(C)]` twin in `accel::layout`.
+//! and member sizes of its `#[repr(C)]` twin in `accel::layout` (or, for
+//! the pass uniform only the host writes, `gpu::PassRange`).
 
 use std::mem::{offset_of, size_of, size_of_val};
 
@@ -155,6 +156,18 @@ fn every_shared_struct_matches_its_rust_twin() {
     errors.extend(check(
         &module,
         &layouter,
+        "PassRange",
+        size_of::<gpu::PassRange>(),
+        fields!(gpu::PassRange {
+            row_begin,
+            row_end,
+            sample_begin,
+            sample_end
+        }),
+    ));
+    errors.extend(check(
+        &module,
+        &layouter,
         "Light",
         size_of::<Light>(),
         fields!(Light {
@@ -184,7 +197,7 @@ fn every_shared_struct_matches_its_rust_twin() {
             ambient,
             t_min_relative,
             t_min_absolute,
-            samples_per_axis,
+            samples_per_pixel,
             edge_tolerance,
             lights,
         }),

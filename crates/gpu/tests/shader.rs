@@ -57,6 +57,8 @@ fn kernel_bindings_are_the_documented_ones() {
             (6, "links"),
             (7, "output"),
             (8, "stats"),
+            (9, "pass_range"),
+            (10, "accum"),
         ]
     );
 }

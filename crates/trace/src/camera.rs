@@ -1,6 +1,6 @@
 //! Pinhole camera and the per-frame parameters (`accel::layout::Frame`).
 
-use accel::layout::{Frame, Light, MAX_LIGHTS};
+use accel::layout::{Frame, Light, MAX_LIGHTS, MAX_SAMPLES_PER_PIXEL};
 use glam::{DVec3, Vec3};
 use scene::{CameraSpec, Level};
 
@@ -66,8 +66,9 @@ pub struct RenderSettings {
     pub width: u32,
     pub height: u32,
     pub max_hops: u32,
-    /// Samples per pixel = this squared (a regular grid).
-    pub samples_per_axis: u32,
+    /// Samples per pixel (stratified, see [`sample_offset`]), 1 to
+    /// [`MAX_SAMPLES_PER_PIXEL`].
+    pub samples_per_pixel: u32,
     pub t_min_relative: f32,
     pub t_min_absolute: f32,
     pub edge_tolerance: f32,
@@ -79,7 +80,7 @@ impl Default for RenderSettings {
             width: 1280,
             height: 720,
             max_hops: 16,
-            samples_per_axis: 1,
+            samples_per_pixel: 1,
             // ~80 ulps of the exit point's largest coordinate.
             t_min_relative: 1e-5,
             t_min_absolute: 0.0,
@@ -90,6 +91,8 @@ impl Default for RenderSettings {
 
 /// The frame both tracers render. World coordinates are taken relative to
 /// `origin` (the flat scene's origin), in f64, before rounding to f32.
+/// The sample count is clamped into 1..=[`MAX_SAMPLES_PER_PIXEL`]; callers
+/// that take it from a user reject values outside that range first.
 pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: DVec3) -> Frame {
     let f32x3 = |v: DVec3| v.as_vec3().to_array();
     let (right, up) = camera.basis();
@@ -115,18 +118,33 @@ pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: 
         ambient: level.ambient,
         t_min_relative: settings.t_min_relative,
         t_min_absolute: settings.t_min_absolute,
-        samples_per_axis: settings.samples_per_axis.max(1),
+        samples_per_pixel: settings.samples_per_pixel.clamp(1, MAX_SAMPLES_PER_PIXEL),
         edge_tolerance: settings.edge_tolerance,
         lights,
     }
 }
 
-/// The primary ray through sample (i, j) of pixel (x, y); see
+/// Where sample `k` of `n` lies inside its pixel, each coordinate in
+/// [0, 1): the Hammersley set shifted by half a cell documented on
+/// [`accel::layout::Frame`] (`sample_offset` in wgsl/camera.wgsl is its
+/// twin, operation for operation). Both stay exact for `k < 2^24`.
+pub fn sample_offset(k: u32, n: u32) -> (f32, f32) {
+    let n = n as f32;
+    let sx = (k as f32 + 0.5) / n;
+    let radical_inverse = (k.reverse_bits() >> 8) as f32 * (1.0 / 16_777_216.0);
+    let mut sy = radical_inverse + 0.5 / n;
+    if sy >= 1.0 {
+        sy -= 1.0;
+    }
+    (sx, sy)
+}
+
+/// The primary ray through sample `k` of pixel (x, y); see
 /// [`accel::layout::Frame`] for the convention.
-pub fn primary_ray(frame: &Frame, x: u32, y: u32, i: u32, j: u32) -> crate::Ray {
-    let n = frame.samples_per_axis as f32;
-    let u = 2.0 * (x as f32 + (i as f32 + 0.5) / n) / frame.width as f32 - 1.0;
-    let v = 1.0 - 2.0 * (y as f32 + (j as f32 + 0.5) / n) / frame.height as f32;
+pub fn primary_ray(frame: &Frame, x: u32, y: u32, k: u32) -> crate::Ray {
+    let (sx, sy) = sample_offset(k, frame.samples_per_pixel);
+    let u = 2.0 * (x as f32 + sx) / frame.width as f32 - 1.0;
+    let v = 1.0 - 2.0 * (y as f32 + sy) / frame.height as f32;
     let dir = Vec3::from(frame.forward) + Vec3::from(frame.right) * u + Vec3::from(frame.up) * v;
     crate::Ray {
         origin: Vec3::from(frame.eye),

@@ -22,21 +22,21 @@ pub fn to_rgba8(c: Vec3) -> [u8; 4] {
     [q(c.x), q(c.y), q(c.z), 255]
 }
 
-/// The colour of pixel (x, y): the mean over its sample grid.
-pub fn pixel(scene: &FlatScene, frame: &Frame, x: u32, y: u32) -> (Vec3, u32, bool) {
-    let n = frame.samples_per_axis;
+/// The colour of pixel (x, y): its samples summed in order in f32 (as the
+/// kernel sums them across passes), divided by their count; the rays they
+/// traced; whether the first sample's primary ray entered a portal.
+pub fn pixel(scene: &FlatScene, frame: &Frame, x: u32, y: u32) -> (Vec3, u64, bool) {
+    let n = frame.samples_per_pixel.max(1);
     let mut sum = Vec3::ZERO;
-    let mut rays = 0;
+    let mut rays = 0u64;
     let mut portal = false;
-    for j in 0..n {
-        for i in 0..n {
-            let (c, stats) = trace_path(scene, frame, primary_ray(frame, x, y, i, j), |_| {});
-            sum += c;
-            rays += stats.rays;
-            portal |= i == 0 && j == 0 && stats.hops > 0;
-        }
+    for k in 0..n {
+        let (c, stats) = trace_path(scene, frame, primary_ray(frame, x, y, k), |_| {});
+        sum += c;
+        rays += u64::from(stats.rays);
+        portal |= k == 0 && stats.hops > 0;
     }
-    (sum / (n * n) as f32, rays, portal)
+    (sum / n as f32, rays, portal)
 }
 
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
@@ -49,7 +49,7 @@ pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
             for x in 0..w {
                 let (c, rays, portal) = pixel(scene, frame, x, y);
                 row.extend_from_slice(&to_rgba8(c));
-                stats.rays += rays as u64;
+                stats.rays += rays;
                 stats.portal_pixels += portal as u64;
             }
             (row, stats)

@@ -50,3 +50,52 @@ impl Output {
         }
     }
 }
+
+/// Bytes of one pixel's running sum (`vec4<f32>`).
+pub(super) const ACCUM_BYTES_PER_PIXEL: u64 = 16;
+
+/// The running per-pixel sums of a frame whose samples span several
+/// passes. One sample per pixel never reads or writes it, so it stays a
+/// placeholder until a frame needs more.
+#[derive(Debug)]
+pub(super) struct Accumulator {
+    pub(super) buffer: wgpu::Buffer,
+    /// Pixels it holds.
+    pub(super) pixels: u64,
+}
+
+impl Accumulator {
+    pub(super) fn new(device: &wgpu::Device, pixels: u64) -> Accumulator {
+        Accumulator {
+            buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("raygate sample accumulator"),
+                size: pixels.max(1) * ACCUM_BYTES_PER_PIXEL,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            }),
+            pixels,
+        }
+    }
+}
+
+/// Bytes of the accumulator a `width`×`height` frame needs, or why the
+/// device cannot hold it.
+pub(super) fn check_accumulator(
+    limits: &wgpu::Limits,
+    width: u32,
+    height: u32,
+) -> Result<u64, crate::GpuError> {
+    let bytes = u64::from(width) * u64::from(height) * ACCUM_BYTES_PER_PIXEL;
+    let limit = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    if bytes > limit {
+        return Err(crate::GpuError::AccumulatorTooLarge {
+            width,
+            height,
+            bytes,
+            limit,
+        });
+    }
+    Ok(bytes)
+}

@@ -1,0 +1,239 @@
+//! Offscreen frames: the passes [`PassPlanner`] hands out, each submitted
+//! and waited on (with a timeout) before the next, then one readback.
+//! Nothing is returned from a frame during which anything failed.
+
+use std::time::Instant;
+
+use accel::layout::Frame;
+use image::RgbaImage;
+
+use super::fault::Fault;
+use super::output::{Accumulator, check_accumulator};
+use super::plan::{PassPlanner, PassRange};
+use super::readback::{
+    STATS_BYTES, TIMESTAMP_OFFSET, check_written, map_read, scoped, snapshot, unpad, wait,
+};
+use super::{POISON, PassTiming, RenderOutput, Renderer};
+use crate::error::GpuError;
+
+impl Renderer {
+    /// Renders `frame` offscreen in passes short enough for any driver (see
+    /// [`super::plan`]) and reads the image and counters back. The output
+    /// is resized to the frame's size if needed. Any failure (device loss,
+    /// a timeout, a validation error, a failed map, a pixel left unwritten)
+    /// is an error, and no image comes back.
+    pub fn render(&mut self, frame: &Frame) -> Result<RenderOutput, GpuError> {
+        if let Some(reason) = &self.failed {
+            return Err(GpuError::Unusable(reason.clone()));
+        }
+        let result = self.render_passes(frame);
+        if let Err(e @ (GpuError::Timeout { .. } | GpuError::Incomplete { .. })) = &result {
+            // A timed-out pass may still be running and writing.
+            self.failed = Some(e.to_string());
+        }
+        result
+    }
+
+    fn render_passes(&mut self, frame: &Frame) -> Result<RenderOutput, GpuError> {
+        let start = Instant::now();
+        self.prepare(frame)?;
+        let samples = frame.samples_per_pixel;
+        if samples > 1 {
+            self.ensure_accumulator(frame.width, frame.height)?;
+        }
+        let mut planner = PassPlanner::new(
+            frame.width,
+            frame.height,
+            samples,
+            self.workgroup.1,
+            self.pass_rate,
+        );
+        let mut passes = Vec::new();
+        while let Some(range) = planner.next() {
+            let timing = self.run_pass(&range, passes.is_empty())?;
+            planner.record(&range, timing.gpu_ms.unwrap_or(timing.wall_ms));
+            passes.push(timing);
+            if self.fault == Fault::LoseDeviceAfterPass(passes.len() as u32) {
+                self.ctx.device.destroy();
+            }
+        }
+        self.pass_rate = planner.rate();
+
+        let submitted = scoped(&self.ctx, "reading the frame back", || {
+            let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+            encoder.copy_buffer_to_buffer(&self.stats, 0, &self.stats_readback, 0, STATS_BYTES);
+            self.encode_image_copy(&mut encoder);
+            self.ctx.queue.submit([encoder.finish()])
+        })?;
+        wait(&self.ctx, submitted, "reading the frame back")?;
+        let stats = map_read(&self.ctx, &self.stats_readback, |b| snapshot(b, None))?;
+        let image = map_read(&self.ctx, &self.output.readback, |b| unpad(&self.output, b))?;
+        if self.poison {
+            check_written(&image)?;
+        }
+        self.ctx.check_alive()?;
+        let gpu_ms = passes.iter().map(|p: &PassTiming| p.gpu_ms).sum();
+        Ok(RenderOutput {
+            image,
+            rays: stats.rays,
+            portal_pixels: stats.portal_pixels,
+            gpu_ms,
+            wall_ms: start.elapsed().as_secs_f64() * 1e3,
+            passes,
+        })
+    }
+
+    /// Makes the accumulator hold a `width`×`height` frame.
+    fn ensure_accumulator(&mut self, width: u32, height: u32) -> Result<(), GpuError> {
+        let pixels = u64::from(width) * u64::from(height);
+        if self.accumulator.pixels >= pixels {
+            return Ok(());
+        }
+        check_accumulator(&self.ctx.device.limits(), width, height)?;
+        let device = &self.ctx.device;
+        self.accumulator = scoped(&self.ctx, "allocating the sample accumulator", || {
+            Accumulator::new(device, pixels)
+        })?;
+        self.rebind();
+        Ok(())
+    }
+
+    /// Submits one pass and waits for it.
+    fn run_pass(&self, range: &PassRange, first: bool) -> Result<PassTiming, GpuError> {
+        let start = Instant::now();
+        self.write_pass(range);
+        let submitted = scoped(&self.ctx, "rendering", || {
+            let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+            self.encode_pass(&mut encoder, range, first);
+            if let Some(t) = &self.timestamps {
+                encoder.resolve_query_set(&t.set, 0..2, &t.resolve, 0);
+                encoder.copy_buffer_to_buffer(&t.resolve, 0, &t.readback, 0, 16);
+            }
+            self.ctx.queue.submit([encoder.finish()])
+        })?;
+        wait(&self.ctx, submitted, "a render pass")?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        let gpu_ms = match &self.timestamps {
+            Some(t) => map_read(&self.ctx, &t.readback, |b| t.ms(b))?,
+            None => None,
+        };
+        Ok(PassTiming {
+            range: *range,
+            gpu_ms,
+            wall_ms,
+        })
+    }
+
+    /// Writes the pass uniform; it lands before the next submission.
+    pub(super) fn write_pass(&self, range: &PassRange) {
+        self.ctx
+            .queue
+            .write_buffer(&self.pass_uniform, 0, bytemuck::bytes_of(range));
+    }
+
+    /// The dispatch of `range` (whose uniform is written), after the
+    /// poison and the counter reset when it is a frame's `first` pass.
+    pub(super) fn encode_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        range: &PassRange,
+        first: bool,
+    ) {
+        if first {
+            self.encode_frame_start(encoder);
+        }
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("raygate kernel"),
+            timestamp_writes: self
+                .timestamps
+                .as_ref()
+                .map(|t| wgpu::ComputePassTimestampWrites {
+                    query_set: &t.set,
+                    beginning_of_pass_write_index: Some(0),
+                    end_of_pass_write_index: Some(1),
+                }),
+        });
+        pass.set_pipeline(&self.pipelines[&self.options]);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        let (wx, wy) = self.workgroup;
+        pass.dispatch_workgroups(self.output.width.div_ceil(wx), range.rows().div_ceil(wy), 1);
+    }
+
+    /// The poison clear and the counters' reset.
+    fn encode_frame_start(&self, encoder: &mut wgpu::CommandEncoder) {
+        if self.poison {
+            let _ = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("poison output"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &self.output.view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(POISON),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+        }
+        match self.fault {
+            Fault::RayCounterStart(rays) => {
+                let words = [rays as u32, 0, (rays >> 32) as u32, 0];
+                self.ctx
+                    .queue
+                    .write_buffer(&self.stats, 0, bytemuck::cast_slice(&words));
+            }
+            _ => encoder.clear_buffer(&self.stats, 0, None),
+        }
+    }
+
+    /// Copies the stats (and resolved timestamps) into `dst`.
+    pub(super) fn encode_stats_copy(&self, encoder: &mut wgpu::CommandEncoder, dst: &wgpu::Buffer) {
+        encoder.copy_buffer_to_buffer(&self.stats, 0, dst, 0, STATS_BYTES);
+        if let Some(t) = &self.timestamps {
+            encoder.resolve_query_set(&t.set, 0..2, &t.resolve, 0);
+            encoder.copy_buffer_to_buffer(&t.resolve, 0, dst, TIMESTAMP_OFFSET, 16);
+        }
+    }
+
+    fn encode_image_copy(&self, encoder: &mut wgpu::CommandEncoder) {
+        let o = &self.output;
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &o.texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &o.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(o.padded_row),
+                    rows_per_image: Some(o.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: o.width,
+                height: o.height,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+
+    /// Reads back whatever the output texture holds now (the window's
+    /// screenshot of the frame it last blitted).
+    pub fn read_output(&self) -> Result<RgbaImage, GpuError> {
+        self.ctx.check_alive()?;
+        let submitted = scoped(&self.ctx, "reading the output", || {
+            let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+            self.encode_image_copy(&mut encoder);
+            self.ctx.queue.submit([encoder.finish()])
+        })?;
+        wait(&self.ctx, submitted, "reading the output")?;
+        map_read(&self.ctx, &self.output.readback, |b| unpad(&self.output, b))
+    }
+}

@@ -1,0 +1,191 @@
+//! Waiting on submissions and reading GPU results back, with every way
+//! that can fail turned into a [`GpuError`]: validation and out-of-memory
+//! errors (error scopes), device loss, timeouts and map failures.
+
+use std::time::Duration;
+
+use image::RgbaImage;
+
+use super::output::Output;
+use super::{POISON_RGBA, StatsSnapshot};
+use crate::context::GpuContext;
+use crate::error::GpuError;
+
+/// How long one submission may take before it counts as hung. Passes are
+/// sized to a small fraction of this, so only a device that stopped
+/// (or a driver that is resetting it) reaches it.
+pub const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// Bytes of the stats buffer: `array<atomic<u32>, 4>`.
+pub(super) const STATS_BYTES: u64 = 16;
+/// Stats readbacks hold the stats, then two resolved timestamps.
+pub(super) const READBACK_BYTES: u64 = 32;
+pub(super) const TIMESTAMP_OFFSET: u64 = 16;
+
+/// Timestamp queries around a dispatch.
+#[derive(Debug)]
+pub(super) struct Timestamps {
+    pub(super) set: wgpu::QuerySet,
+    pub(super) resolve: wgpu::Buffer,
+    /// Where each pass's resolved timestamps are read.
+    pub(super) readback: wgpu::Buffer,
+    pub(super) period_ns: f64,
+}
+
+impl Timestamps {
+    pub(super) fn new(ctx: &GpuContext) -> Option<Timestamps> {
+        let device = &ctx.device;
+        ctx.has_timestamps().then(|| Timestamps {
+            set: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("dispatch timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            }),
+            resolve: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("timestamp resolve"),
+                size: 16,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            readback: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("pass timestamps readback"),
+                size: 16,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            period_ns: ctx.queue.get_timestamp_period() as f64,
+        })
+    }
+
+    /// Milliseconds between the two timestamps in `bytes`, if ordered.
+    pub(super) fn ms(&self, bytes: &[u8]) -> Option<f64> {
+        let ts: &[u64] = bytemuck::cast_slice(&bytes[..16]);
+        (ts[1] > ts[0]).then(|| (ts[1] - ts[0]) as f64 * self.period_ns / 1e6)
+    }
+}
+
+/// The counters in a stats readback (`bytes`), with the dispatch time
+/// where `timestamps` exist.
+pub(super) fn snapshot(bytes: &[u8], timestamps: Option<&Timestamps>) -> StatsSnapshot {
+    let words: &[u32] = bytemuck::cast_slice(&bytes[..STATS_BYTES as usize]);
+    StatsSnapshot {
+        rays: u64::from(words[0]) | u64::from(words[2]) << 32,
+        portal_pixels: u64::from(words[1]),
+        gpu_ms: timestamps.and_then(|t| t.ms(&bytes[TIMESTAMP_OFFSET as usize..])),
+    }
+}
+
+/// Runs `f` inside validation and out-of-memory error scopes; a caught
+/// error becomes [`GpuError::Wgpu`] (or [`GpuError::DeviceLost`]) instead
+/// of a panic.
+pub(super) fn scoped<T>(
+    ctx: &GpuContext,
+    during: &'static str,
+    f: impl FnOnce() -> T,
+) -> Result<T, GpuError> {
+    let oom = ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let result = f();
+    let v = pollster::block_on(validation.pop());
+    let o = pollster::block_on(oom.pop());
+    match v.or(o) {
+        Some(e) => {
+            ctx.check_alive()?;
+            Err(GpuError::Wgpu {
+                during,
+                message: e.to_string(),
+            })
+        }
+        None => Ok(result),
+    }
+}
+
+/// Blocks until `submission` has finished, at most [`SUBMISSION_TIMEOUT`].
+pub(super) fn wait(
+    ctx: &GpuContext,
+    submission: wgpu::SubmissionIndex,
+    during: &'static str,
+) -> Result<(), GpuError> {
+    let polled = ctx.device.poll(wgpu::PollType::Wait {
+        submission_index: Some(submission),
+        timeout: Some(SUBMISSION_TIMEOUT),
+    });
+    // A lost device may also report a finished wait: loss wins.
+    ctx.check_alive()?;
+    match polled {
+        Ok(_) => Ok(()),
+        Err(wgpu::PollError::Timeout) => Err(GpuError::Timeout {
+            during,
+            seconds: SUBMISSION_TIMEOUT.as_secs(),
+        }),
+        Err(e) => Err(GpuError::Wgpu {
+            during,
+            message: e.to_string(),
+        }),
+    }
+}
+
+/// Maps `buffer` (whose copy is in a submitted command buffer), waits for
+/// the GPU, hands its bytes to `read`, unmaps.
+pub(super) fn map_read<T>(
+    ctx: &GpuContext,
+    buffer: &wgpu::Buffer,
+    read: impl FnOnce(&[u8]) -> T,
+) -> Result<T, GpuError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    let polled = ctx.device.poll(wgpu::PollType::Wait {
+        submission_index: None,
+        timeout: Some(SUBMISSION_TIMEOUT),
+    });
+    ctx.check_alive()?;
+    match polled {
+        Ok(_) => {}
+        Err(wgpu::PollError::Timeout) => {
+            return Err(GpuError::Timeout {
+                during: "reading results back",
+                seconds: SUBMISSION_TIMEOUT.as_secs(),
+            });
+        }
+        Err(e) => return Err(GpuError::Map(e.to_string())),
+    }
+    match rx.try_recv() {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => return Err(GpuError::Map(e.to_string())),
+        Err(_) => return Err(GpuError::Map("the map callback never ran".to_string())),
+    }
+    let out = {
+        let view = buffer
+            .get_mapped_range(..)
+            .map_err(|e| GpuError::Map(e.to_string()))?;
+        read(&view)
+    };
+    buffer.unmap();
+    Ok(out)
+}
+
+/// The image in `output`'s padded readback bytes.
+pub(super) fn unpad(output: &Output, bytes: &[u8]) -> RgbaImage {
+    let row = output.width as usize * 4;
+    let mut pixels = Vec::with_capacity(row * output.height as usize);
+    for y in 0..output.height as usize {
+        let start = y * output.padded_row as usize;
+        pixels.extend_from_slice(&bytes[start..start + row]);
+    }
+    RgbaImage::from_raw(output.width, output.height, pixels).expect("rows cover the image")
+}
+
+/// `Err(Incomplete)` when some pixel still holds the poison (the kernel
+/// always writes alpha 1, the poison has alpha 0).
+pub(super) fn check_written(image: &RgbaImage) -> Result<(), GpuError> {
+    let unwritten = image.pixels().filter(|p| p.0[3] == POISON_RGBA[3]).count() as u64;
+    if unwritten > 0 {
+        return Err(GpuError::Incomplete {
+            unwritten,
+            pixels: u64::from(image.width()) * u64::from(image.height()),
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,108 @@
+//! The window's path: a frame recorded into the window's own encoder as a
+//! single dispatch (one sample per pixel in play), and its counters read
+//! back without blocking.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+use super::plan::PassRange;
+use super::readback::{READBACK_BYTES, snapshot};
+use super::{Renderer, StatsSnapshot};
+use crate::error::GpuError;
+use accel::layout::Frame;
+
+const IDLE: u8 = 0;
+const ENCODED: u8 = 1;
+const MAPPING: u8 = 2;
+const MAPPED: u8 = 3;
+const FAILED: u8 = 4;
+
+/// Non-blocking stats readback for the window: a copy is recorded only
+/// while the buffer is idle, mapped after submit, read when ready.
+#[derive(Debug)]
+pub(super) struct AsyncStats {
+    buffer: wgpu::Buffer,
+    state: Arc<AtomicU8>,
+    latest: Option<StatsSnapshot>,
+}
+
+impl AsyncStats {
+    pub(super) fn new(device: &wgpu::Device) -> AsyncStats {
+        AsyncStats {
+            buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("stats readback (window)"),
+                size: READBACK_BYTES,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            state: Arc::new(AtomicU8::new(IDLE)),
+            latest: None,
+        }
+    }
+}
+
+impl Renderer {
+    /// Records `frame` into `encoder` as one dispatch over the whole image
+    /// and all its samples, writing the output texture (the uniforms are
+    /// written through the queue, so they land before the encoder's
+    /// submission). Counters are copied for [`Renderer::poll_stats`] when
+    /// the previous copy has been read. Call [`Renderer::after_submit`]
+    /// once the encoder is submitted.
+    pub fn encode_frame(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &Frame,
+    ) -> Result<(), GpuError> {
+        self.prepare(frame)?;
+        let whole = PassRange {
+            row_begin: 0,
+            row_end: frame.height,
+            sample_begin: 0,
+            sample_end: frame.samples_per_pixel,
+        };
+        self.write_pass(&whole);
+        self.encode_pass(encoder, &whole, true);
+        let state = &self.async_stats.state;
+        if state.load(Ordering::Acquire) == IDLE {
+            self.encode_stats_copy(encoder, &self.async_stats.buffer);
+            state.store(ENCODED, Ordering::Release);
+        }
+        Ok(())
+    }
+
+    /// Starts mapping the counters [`Renderer::encode_frame`] copied.
+    pub fn after_submit(&mut self) {
+        let state = self.async_stats.state.clone();
+        if state.load(Ordering::Acquire) != ENCODED {
+            return;
+        }
+        state.store(MAPPING, Ordering::Release);
+        self.async_stats
+            .buffer
+            .map_async(wgpu::MapMode::Read, .., move |r| {
+                state.store(if r.is_ok() { MAPPED } else { FAILED }, Ordering::Release);
+            });
+    }
+
+    /// The most recent counters that have arrived (never blocks).
+    pub fn poll_stats(&mut self) -> Option<StatsSnapshot> {
+        let _ = self.ctx.device.poll(wgpu::PollType::Poll);
+        let state = self.async_stats.state.load(Ordering::Acquire);
+        if state == MAPPED {
+            let snapshot = self
+                .async_stats
+                .buffer
+                .get_mapped_range(..)
+                .ok()
+                .map(|view| snapshot(&view, self.timestamps.as_ref()));
+            self.async_stats.buffer.unmap();
+            if snapshot.is_some() {
+                self.async_stats.latest = snapshot;
+            }
+            self.async_stats.state.store(IDLE, Ordering::Release);
+        } else if state == FAILED {
+            self.async_stats.state.store(IDLE, Ordering::Release);
+        }
+        self.async_stats.latest
+    }
+}
