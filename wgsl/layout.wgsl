@@ -98,7 +98,7 @@ fn node_from(w: NodeWords) -> Node {
 @group(0) @binding(6) var<storage, read> links: array<Link>;
 @group(0) @binding(7) var output: texture_storage_2d<rgba8unorm, write>;
 // 0, 2: rays traced (low, high word), 1: pixels whose first primary ray
-// entered a portal.
+// entered a portal, 3: samples traced by the current pass.
 @group(0) @binding(8) var<storage, read_write> stats: array<atomic<u32>, 4>;
 
 struct Ray {

@@ -5,7 +5,9 @@
 // passes.rs): a band of rows and a range of sample indices each. A pixel's
 // running sum is kept in `accum` between its passes, so the samples are
 // summed in order k = 0, 1, ... exactly as the CPU tracer sums them; the
-// pass that takes its last sample divides and stores the colour.
+// pass that takes its last sample divides and stores the colour. Each pass
+// also counts the samples it traced, so a driver that cuts the loops short
+// is caught by the host instead of leaving dark pixels.
 
 // What one dispatch covers: rows [row_begin, row_end), samples
 // [sample_begin, sample_end) of every pixel in them.
@@ -24,6 +26,7 @@ struct PassRange {
 var<workgroup> group_rays_low: atomic<u32>;
 var<workgroup> group_rays_high: atomic<u32>;
 var<workgroup> group_portal_pixels: atomic<u32>;
+var<workgroup> group_samples: atomic<u32>;
 
 // The workgroup shape is the host's to choose (8x8 unless set otherwise;
 // benches/workgroup.rs measures the alternatives).
@@ -54,6 +57,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_
         atomicStore(&group_rays_low, 0u);
         atomicStore(&group_rays_high, 0u);
         atomicStore(&group_portal_pixels, 0u);
+        atomicStore(&group_samples, 0u);
     }
     workgroupBarrier();
     let x = id.x;
@@ -67,11 +71,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_
         }
         var rays = vec2<u32>(0u);
         var portal = false;
+        var traced = 0u;
         for (var k = pass_range.sample_begin; k < pass_range.sample_end; k += 1u) {
             let path = trace_path(primary_ray(x, y, k));
             sum += path.colour;
             rays = add_wide(rays, path.rays);
             portal = portal || (k == 0u && path.hops > 0u);
+            traced += 1u;
         }
         if pass_range.sample_end < n {
             accum[index] = vec4<f32>(sum, 0.0);
@@ -81,10 +87,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_
         }
         atomic_add_wide_group(rays);
         atomicAdd(&group_portal_pixels, select(0u, 1u, portal));
+        atomicAdd(&group_samples, traced);
     }
     workgroupBarrier();
     if lane == 0u {
         atomic_add_wide_stats(vec2<u32>(atomicLoad(&group_rays_low), atomicLoad(&group_rays_high)));
         atomicAdd(&stats[1], atomicLoad(&group_portal_pixels));
+        atomicAdd(&stats[3], atomicLoad(&group_samples));
     }
 }

@@ -281,7 +281,11 @@ impl GpuContext {
         let lost_cb = lost.clone();
         device.set_device_lost_callback(move |reason, message| {
             if let Ok(mut l) = lost_cb.lock() {
-                *l = Some(format!("{reason:?}: {message}"));
+                *l = Some(if message.is_empty() {
+                    format!("{reason:?}")
+                } else {
+                    format!("{reason:?}: {message}")
+                });
             }
         });
         // Errors outside an error scope are recorded, not panicked on; the
@@ -329,8 +333,12 @@ impl GpuContext {
             .unwrap_or_default()
     }
 
-    /// `Err(DeviceLost)` once the device is gone.
+    /// `Err(DeviceLost)` once the device is gone. Polls first (without
+    /// blocking): wgpu reports a loss from its maintenance, not at once.
     pub fn check_alive(&self) -> Result<(), GpuError> {
+        if self.lost().is_none() {
+            let _ = self.device.poll(wgpu::PollType::Poll);
+        }
         match self.lost() {
             Some(reason) => Err(GpuError::DeviceLost(reason)),
             None => Ok(()),

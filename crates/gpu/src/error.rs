@@ -100,6 +100,14 @@ pub enum GpuError {
     #[error("the GPU left {unwritten} of {pixels} pixels unwritten; no image was produced")]
     Incomplete { unwritten: u64, pixels: u64 },
 
+    /// A pass traced fewer samples than it was given: the driver cut the
+    /// kernel's loops short (llvmpipe's loop limiter does, silently).
+    #[error(
+        "the GPU traced {traced} of the {expected} samples of a pass (the driver cut the \
+         kernel's loops short); no image was produced"
+    )]
+    SamplesDropped { traced: u64, expected: u64 },
+
     /// The renderer refuses to render after a failure it cannot recover
     /// from (a timed-out submission may still be running).
     #[error("the GPU renderer is unusable after an earlier failure: {0}")]

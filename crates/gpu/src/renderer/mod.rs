@@ -123,6 +123,8 @@ pub struct Renderer {
     pass_uniform: wgpu::Buffer,
     stats: wgpu::Buffer,
     stats_readback: wgpu::Buffer,
+    /// Each pass's sample count and timestamps.
+    pass_readback: wgpu::Buffer,
     async_stats: AsyncStats,
     timestamps: Option<Timestamps>,
     output: Output,
@@ -224,6 +226,7 @@ impl Renderer {
             let stats = buffer("stats", STATS_BYTES, U::STORAGE | U::COPY_DST | U::COPY_SRC);
             let stats_readback =
                 buffer("stats readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
+            let pass_readback = buffer("pass readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
             let output = Output::new(device, width, height);
             let accumulator = Accumulator::new(device, 0);
             let bind_group = make_bind_group(
@@ -250,6 +253,7 @@ impl Renderer {
                 pass_uniform,
                 stats,
                 stats_readback,
+                pass_readback,
                 async_stats: AsyncStats::new(device),
                 timestamps: Timestamps::new(ctx),
                 output,

@@ -11,7 +11,8 @@ use super::fault::Fault;
 use super::output::{Accumulator, check_accumulator};
 use super::plan::{PassPlanner, PassRange};
 use super::readback::{
-    STATS_BYTES, TIMESTAMP_OFFSET, check_written, map_read, scoped, snapshot, unpad, wait,
+    PASS_SAMPLES_OFFSET, STATS_BYTES, TIMESTAMP_OFFSET, check_written, map_read, scoped, snapshot,
+    unpad, wait,
 };
 use super::{POISON, PassTiming, RenderOutput, Renderer};
 use crate::error::GpuError;
@@ -98,25 +99,42 @@ impl Renderer {
         Ok(())
     }
 
-    /// Submits one pass and waits for it.
+    /// Submits one pass, waits for it, and checks that it traced every
+    /// sample it was given.
     fn run_pass(&self, range: &PassRange, first: bool) -> Result<PassTiming, GpuError> {
         let start = Instant::now();
         self.write_pass(range);
+        let readback = &self.pass_readback;
         let submitted = scoped(&self.ctx, "rendering", || {
             let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+            encoder.clear_buffer(&self.stats, PASS_SAMPLES_OFFSET, Some(4));
             self.encode_pass(&mut encoder, range, first);
+            encoder.copy_buffer_to_buffer(&self.stats, PASS_SAMPLES_OFFSET, readback, 0, 4);
             if let Some(t) = &self.timestamps {
                 encoder.resolve_query_set(&t.set, 0..2, &t.resolve, 0);
-                encoder.copy_buffer_to_buffer(&t.resolve, 0, &t.readback, 0, 16);
+                encoder.copy_buffer_to_buffer(&t.resolve, 0, readback, TIMESTAMP_OFFSET, 16);
             }
             self.ctx.queue.submit([encoder.finish()])
         })?;
         wait(&self.ctx, submitted, "a render pass")?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-        let gpu_ms = match &self.timestamps {
-            Some(t) => map_read(&self.ctx, &t.readback, |b| t.ms(b))?,
-            None => None,
-        };
+        let (traced, gpu_ms) = map_read(&self.ctx, readback, |b| {
+            let traced = u64::from(bytemuck::cast_slice::<u8, u32>(&b[..4])[0]);
+            let gpu_ms = self
+                .timestamps
+                .as_ref()
+                .and_then(|t| t.ms(&b[TIMESTAMP_OFFSET as usize..]));
+            (traced, gpu_ms)
+        })?;
+        let rows = range.row_end.min(self.output.height) - range.row_begin;
+        let expected = PassRange {
+            row_end: range.row_begin + rows,
+            ..*range
+        }
+        .work(self.output.width);
+        if traced != expected {
+            return Err(GpuError::SamplesDropped { traced, expected });
+        }
         Ok(PassTiming {
             range: *range,
             gpu_ms,

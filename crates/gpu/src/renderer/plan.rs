@@ -16,6 +16,14 @@
 //! pass so one noisy fast measurement cannot produce a giant pass. The
 //! renderer keeps the last rate for its next frame.
 //!
+//! Time is not the only limit. Mesa's llvmpipe (lavapipe, and its GL
+//! driver) stops all loops of an invocation once their iterations together
+//! pass a fixed count (its loop limiter), silently: an invocation that
+//! takes hundreds of samples ends its sample loop early and stores a dark
+//! pixel. So one pass takes at most [`MAX_SAMPLES_PER_INVOCATION`] samples
+//! of a pixel, and the kernel counts the samples each pass traced: the
+//! host turns a short count into an error (`GpuError::SamplesDropped`).
+//!
 //! [`Renderer::render`]: super::Renderer::render
 
 use bytemuck::{Pod, Zeroable};
@@ -28,6 +36,11 @@ pub const TARGET_PASS_MS: f64 = 50.0;
 pub const FIRST_PASS_WORK: u64 = 256 * 256;
 /// The most the work of one pass may grow over the previous pass.
 pub const MAX_GROWTH: u64 = 4;
+/// Samples of one pixel in one pass: few enough that even deep portal
+/// paths keep an invocation's loop iterations far below llvmpipe's limit.
+pub const MAX_SAMPLES_PER_INVOCATION: u32 = 4;
+/// Pixel-samples of one pass: the kernel counts a pass's samples in 32 bits.
+pub const MAX_PASS_WORK: u64 = u32::MAX as u64;
 
 /// The pass uniform (`PassRange` in wgsl/main.wgsl; the layout test checks
 /// the twin): rows `row_begin..row_end`, samples
@@ -74,6 +87,7 @@ impl PassPlanner {
     /// measurement (pixel-samples per ms), if any.
     pub fn new(width: u32, height: u32, samples: u32, band: u32, rate: Option<f64>) -> Self {
         let work = rate.map_or(FIRST_PASS_WORK, |r| (r * TARGET_PASS_MS) as u64);
+        let work = work.min(MAX_PASS_WORK);
         PassPlanner {
             width: width.max(1),
             height: height.max(1),
@@ -97,7 +111,9 @@ impl PassPlanner {
         let rate = done as f64 / ms.max(1e-3);
         self.rate = Some(rate);
         let wanted = (rate * TARGET_PASS_MS) as u64;
-        self.work = wanted.clamp(1, done.saturating_mul(MAX_GROWTH));
+        self.work = wanted
+            .clamp(1, done.saturating_mul(MAX_GROWTH))
+            .min(MAX_PASS_WORK);
     }
 }
 
@@ -111,7 +127,9 @@ impl Iterator for PassPlanner {
         let frame = u64::from(self.width) * u64::from(self.height);
         let sample_begin = self.next_sample;
         if self.next_row == 0 && self.work >= frame {
-            let runs = (self.work / frame).min(u64::from(self.samples - sample_begin)) as u32;
+            let runs = (self.work / frame)
+                .min(u64::from(self.samples - sample_begin))
+                .min(u64::from(MAX_SAMPLES_PER_INVOCATION)) as u32;
             self.next_sample += runs;
             return Some(PassRange {
                 row_begin: 0,
@@ -201,6 +219,16 @@ mod tests {
         times.sort_by(f64::total_cmp);
         let median = times[times.len() / 2];
         assert!(median >= TARGET_PASS_MS - band_ms, "{times:?}");
+    }
+
+    #[test]
+    fn a_pass_takes_few_samples_of_a_pixel() {
+        let mut planner = PassPlanner::new(1, 1, 1 << 16, 8, Some(1e12));
+        while let Some(p) = planner.next() {
+            assert!(p.sample_end - p.sample_begin <= MAX_SAMPLES_PER_INVOCATION);
+            assert!(p.work(1) <= MAX_PASS_WORK);
+            planner.record(&p, 1e-6);
+        }
     }
 
     #[test]

@@ -21,14 +21,14 @@ pub(super) const STATS_BYTES: u64 = 16;
 /// Stats readbacks hold the stats, then two resolved timestamps.
 pub(super) const READBACK_BYTES: u64 = 32;
 pub(super) const TIMESTAMP_OFFSET: u64 = 16;
+/// The stats word counting the samples the current pass traced.
+pub(super) const PASS_SAMPLES_OFFSET: u64 = 12;
 
 /// Timestamp queries around a dispatch.
 #[derive(Debug)]
 pub(super) struct Timestamps {
     pub(super) set: wgpu::QuerySet,
     pub(super) resolve: wgpu::Buffer,
-    /// Where each pass's resolved timestamps are read.
-    pub(super) readback: wgpu::Buffer,
     pub(super) period_ns: f64,
 }
 
@@ -45,12 +45,6 @@ impl Timestamps {
                 label: Some("timestamp resolve"),
                 size: 16,
                 usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            }),
-            readback: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("pass timestamps readback"),
-                size: 16,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
             period_ns: ctx.queue.get_timestamp_period() as f64,
@@ -110,7 +104,14 @@ pub(super) fn wait(
         submission_index: Some(submission),
         timeout: Some(SUBMISSION_TIMEOUT),
     });
-    // A lost device may also report a finished wait: loss wins.
+    // A lost device may also report a finished wait, or a submission it
+    // dropped (a wrong submission index): loss wins.
+    if polled.is_err() {
+        let _ = ctx.device.poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: Some(SUBMISSION_TIMEOUT),
+        });
+    }
     ctx.check_alive()?;
     match polled {
         Ok(_) => Ok(()),
