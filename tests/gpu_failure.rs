@@ -92,3 +92,25 @@ fn the_binary_exits_non_zero_and_writes_nothing_when_the_device_is_lost() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A submission that does not finish in time is an error, and the renderer
+/// refuses further frames (the timed-out work may still be running). A
+/// zero timeout times out the first pass on any adapter.
+#[test]
+fn a_pass_that_times_out_is_an_error_not_an_image() {
+    let (accel, frame) = start_view(160, 90, 16);
+    let mut r = renderer(&accel, &frame);
+    r.set_submission_timeout(std::time::Duration::ZERO);
+    match r.render(&frame) {
+        Err(e @ gpu::GpuError::Timeout { .. }) => {
+            let msg = e.to_string();
+            assert!(msg.contains("no image was produced"), "{msg}");
+        }
+        other => panic!("expected a timeout, got {other:?}"),
+    }
+    r.set_submission_timeout(gpu::renderer::SUBMISSION_TIMEOUT);
+    match r.render(&frame) {
+        Err(gpu::GpuError::Unusable(reason)) => assert!(reason.contains("did not finish")),
+        other => panic!("expected the renderer to refuse, got {other:?}"),
+    }
+}

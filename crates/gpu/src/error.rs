@@ -93,7 +93,7 @@ pub enum GpuError {
         "the GPU did not finish {during} within {seconds} s (the device hangs or was reset); \
          no image was produced"
     )]
-    Timeout { during: &'static str, seconds: u64 },
+    Timeout { during: &'static str, seconds: f64 },
 
     /// The readback still holds the poison colour somewhere: the kernel
     /// did not write every pixel.

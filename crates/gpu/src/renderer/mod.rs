@@ -142,6 +142,8 @@ pub struct Renderer {
     pass_rate: Option<f64>,
     /// Set by a failure after which no frame can be trusted.
     failed: Option<String>,
+    /// How long one submission may take before the frame fails.
+    submission_timeout: std::time::Duration,
     fault: Fault,
 }
 
@@ -264,6 +266,7 @@ impl Renderer {
                 workgroup: shader::WORKGROUP_SIZE,
                 pass_rate: None,
                 failed: None,
+                submission_timeout: SUBMISSION_TIMEOUT,
                 fault,
             })
         })??;
@@ -400,6 +403,13 @@ impl Renderer {
             .queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(frame));
         Ok(())
+    }
+
+    /// How long one pass (or readback) may take before the frame fails
+    /// with [`GpuError::Timeout`] (default [`SUBMISSION_TIMEOUT`]). A
+    /// renderer whose submission timed out refuses further frames.
+    pub fn set_submission_timeout(&mut self, timeout: std::time::Duration) {
+        self.submission_timeout = timeout;
     }
 
     /// Injects a test fault (see [`FAULT_ENV`]); replaces the one the

@@ -66,9 +66,24 @@ impl Renderer {
             self.encode_image_copy(&mut encoder);
             self.ctx.queue.submit([encoder.finish()])
         })?;
-        wait(&self.ctx, submitted, "reading the frame back")?;
-        let stats = map_read(&self.ctx, &self.stats_readback, |b| snapshot(b, None))?;
-        let image = map_read(&self.ctx, &self.output.readback, |b| unpad(&self.output, b))?;
+        wait(
+            &self.ctx,
+            submitted,
+            self.submission_timeout,
+            "reading the frame back",
+        )?;
+        let stats = map_read(
+            &self.ctx,
+            &self.stats_readback,
+            self.submission_timeout,
+            |b| snapshot(b, None),
+        )?;
+        let image = map_read(
+            &self.ctx,
+            &self.output.readback,
+            self.submission_timeout,
+            |b| unpad(&self.output, b),
+        )?;
         if self.poison {
             check_written(&image)?;
         }
@@ -116,9 +131,14 @@ impl Renderer {
             }
             self.ctx.queue.submit([encoder.finish()])
         })?;
-        wait(&self.ctx, submitted, "a render pass")?;
+        wait(
+            &self.ctx,
+            submitted,
+            self.submission_timeout,
+            "a render pass",
+        )?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-        let (traced, gpu_ms) = map_read(&self.ctx, readback, |b| {
+        let (traced, gpu_ms) = map_read(&self.ctx, readback, self.submission_timeout, |b| {
             let traced = u64::from(bytemuck::cast_slice::<u8, u32>(&b[..4])[0]);
             let gpu_ms = self
                 .timestamps
@@ -251,7 +271,17 @@ impl Renderer {
             self.encode_image_copy(&mut encoder);
             self.ctx.queue.submit([encoder.finish()])
         })?;
-        wait(&self.ctx, submitted, "reading the output")?;
-        map_read(&self.ctx, &self.output.readback, |b| unpad(&self.output, b))
+        wait(
+            &self.ctx,
+            submitted,
+            self.submission_timeout,
+            "reading the output",
+        )?;
+        map_read(
+            &self.ctx,
+            &self.output.readback,
+            self.submission_timeout,
+            |b| unpad(&self.output, b),
+        )
     }
 }

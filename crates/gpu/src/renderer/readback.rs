@@ -11,9 +11,10 @@ use super::{POISON_RGBA, StatsSnapshot};
 use crate::context::GpuContext;
 use crate::error::GpuError;
 
-/// How long one submission may take before it counts as hung. Passes are
-/// sized to a small fraction of this, so only a device that stopped
-/// (or a driver that is resetting it) reaches it.
+/// How long one submission may take, by default, before it counts as hung
+/// (`Renderer::set_submission_timeout` changes it). Passes are sized to a
+/// small fraction of this, so only a device that stopped (or a driver that
+/// is resetting it) reaches it.
 pub const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(10);
 
 /// Bytes of the stats buffer: `array<atomic<u32>, 4>`.
@@ -94,19 +95,20 @@ pub(super) fn scoped<T>(
     }
 }
 
-/// Blocks until `submission` has finished, at most [`SUBMISSION_TIMEOUT`].
+/// Blocks until `submission` has finished, at most `timeout`.
 pub(super) fn wait(
     ctx: &GpuContext,
     submission: wgpu::SubmissionIndex,
+    timeout: Duration,
     during: &'static str,
 ) -> Result<(), GpuError> {
     let polled = ctx.device.poll(wgpu::PollType::Wait {
         submission_index: Some(submission),
-        timeout: Some(SUBMISSION_TIMEOUT),
+        timeout: Some(timeout),
     });
     // A lost device may also report a finished wait, or a submission it
     // dropped (a wrong submission index): loss wins.
-    if polled.is_err() {
+    if matches!(polled, Err(wgpu::PollError::WrongSubmissionIndex(..))) {
         let _ = ctx.device.poll(wgpu::PollType::Wait {
             submission_index: None,
             timeout: Some(SUBMISSION_TIMEOUT),
@@ -117,7 +119,7 @@ pub(super) fn wait(
         Ok(_) => Ok(()),
         Err(wgpu::PollError::Timeout) => Err(GpuError::Timeout {
             during,
-            seconds: SUBMISSION_TIMEOUT.as_secs(),
+            seconds: timeout.as_secs_f64(),
         }),
         Err(e) => Err(GpuError::Wgpu {
             during,
@@ -131,6 +133,7 @@ pub(super) fn wait(
 pub(super) fn map_read<T>(
     ctx: &GpuContext,
     buffer: &wgpu::Buffer,
+    timeout: Duration,
     read: impl FnOnce(&[u8]) -> T,
 ) -> Result<T, GpuError> {
     let (tx, rx) = std::sync::mpsc::channel();
@@ -139,7 +142,7 @@ pub(super) fn map_read<T>(
     });
     let polled = ctx.device.poll(wgpu::PollType::Wait {
         submission_index: None,
-        timeout: Some(SUBMISSION_TIMEOUT),
+        timeout: Some(timeout),
     });
     ctx.check_alive()?;
     match polled {
@@ -147,7 +150,7 @@ pub(super) fn map_read<T>(
         Err(wgpu::PollError::Timeout) => {
             return Err(GpuError::Timeout {
                 during: "reading results back",
-                seconds: SUBMISSION_TIMEOUT.as_secs(),
+                seconds: timeout.as_secs_f64(),
             });
         }
         Err(e) => return Err(GpuError::Map(e.to_string())),
