@@ -129,3 +129,25 @@ fn sample_counts_outside_the_bound_are_errors() {
     frame.samples_per_pixel = 2;
     r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// A sample the driver cut short (the kernel's `loops_cut`, set where a
+/// loop that only ends by returning ended anyway) fails the frame instead
+/// of darkening a pixel. Simulated by a kernel whose flag starts set.
+#[test]
+fn samples_cut_short_by_the_driver_fail_the_frame() {
+    let (accel, frame) = start_view(32, 18, 2);
+    let declaration = "var<private> loops_cut: bool = false;";
+    let source = gpu::shader::kernel_source();
+    assert!(source.contains(declaration));
+    let cut = source.replace(declaration, "var<private> loops_cut: bool = true;");
+    let ctx = context();
+    let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
+    let mut r = gpu::Renderer::with_kernel(&ctx, &accel.flat, options, 32, 18, &cut)
+        .unwrap_or_else(|e| panic!("{e}"));
+    match r.render(&frame) {
+        Err(e @ gpu::GpuError::SamplesDropped { .. }) => {
+            assert!(e.to_string().contains("no image was produced"), "{e}");
+        }
+        other => panic!("expected SamplesDropped, got {other:?}"),
+    }
+}

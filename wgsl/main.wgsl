@@ -22,6 +22,11 @@ struct PassRange {
 // A pixel's running sum while its samples span several passes (xyz; w unused).
 @group(0) @binding(10) var<storage, read_write> accum: array<vec4<f32>>;
 
+// Set where a loop that only ends by returning ended anyway: the driver
+// broke it (llvmpipe stops the loops of an invocation past a fixed count
+// of iterations), so this invocation's samples are not to be trusted.
+var<private> loops_cut: bool = false;
+
 // 64-bit counts as (low, high) words: the ray count of a frame outgrows u32.
 var<workgroup> group_rays_low: atomic<u32>;
 var<workgroup> group_rays_high: atomic<u32>;
@@ -77,7 +82,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_
             sum += path.colour;
             rays = add_wide(rays, path.rays);
             portal = portal || (k == 0u && path.hops > 0u);
-            traced += 1u;
+            // A sample whose loops the driver cut short is not counted.
+            traced += select(1u, 0u, loops_cut);
         }
         if pass_range.sample_end < n {
             accum[index] = vec4<f32>(sum, 0.0);

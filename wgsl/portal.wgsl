@@ -49,5 +49,7 @@ fn trace_path(primary: Ray) -> Path {
         skip = link.exit_instance;
         hops += 1u;
     }
+    // Unreachable unless the driver broke the loop (llvmpipe's loop limiter).
+    loops_cut = true;
     return Path(vec3<f32>(0.0), rays, hops);
 }

@@ -146,5 +146,7 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
             return best;
         }
     }
+    // Unreachable unless the driver broke the loop (llvmpipe's loop limiter).
+    loops_cut = true;
     return best;
 }
