@@ -4,20 +4,22 @@
 //! in a storage texture for the window to present.
 //!
 //! - [`shader`]: the composed kernel source and its naga validation.
-//! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`), device
-//!   creation, and `raygate info`'s adapter report.
+//! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`) and device
+//!   creation; `report`: `raygate info`'s adapter report.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
 pub mod context;
 mod error;
 pub mod renderer;
+mod report;
 pub mod shader;
 
-pub use context::{GpuContext, describe_adapters, requested_backends};
+pub use context::{GpuContext, requested_backends};
 pub use error::{GpuError, NO_ADAPTER_HELP};
 pub use renderer::{
     KernelOptions, OUTPUT_FORMAT, PassRange, PassTiming, RenderOutput, Renderer, StatsSnapshot,
 };
+pub use report::describe_adapters;
 
 /// Re-exported so callers (the window) use the same wgpu as this crate.
 pub use wgpu;
