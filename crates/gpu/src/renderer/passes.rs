@@ -88,6 +88,14 @@ impl Renderer {
             check_written(&image)?;
         }
         self.ctx.check_alive()?;
+        // Errors outside any scope (the queue's uniform writes) count too.
+        let uncaptured = self.ctx.take_uncaptured_errors();
+        if !uncaptured.is_empty() {
+            return Err(GpuError::Wgpu {
+                during: "rendering",
+                message: uncaptured.join("; "),
+            });
+        }
         let gpu_ms = passes.iter().map(|p: &PassTiming| p.gpu_ms).sum();
         Ok(RenderOutput {
             image,
