@@ -1,14 +1,18 @@
 //! Bottom level: one BVH per distinct mesh, in object space.
 
-use std::time::Duration;
-
 use glam::{Vec3, Vec3A};
-use obvhs::{BvhBuildParams, bvh2::builder::build_bvh2_from_tris, triangle::Triangle as ObvhsTri};
 use scene::Mesh;
 
-use crate::layout::{Node, Triangle, TriangleNormals};
+use crate::bounds::Bounds;
+use crate::build::{self, BuildParams};
+use crate::layout::{Node, STACK_SIZE, Triangle, TriangleNormals};
 
-/// obvhs build presets, fastest to slowest (issue: "BVH build quality").
+/// Deepest a mesh's tree may be: the other half of the traversal stack is
+/// the top level's.
+pub const MAX_MESH_DEPTH: u32 = STACK_SIZE / 2;
+
+/// Build presets, fastest to build to fastest to trace (issue: "BVH build
+/// quality"): more SAH bins place the splits more finely.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum BuildQuality {
     Fastest,
@@ -30,15 +34,17 @@ impl BuildQuality {
         BuildQuality::VerySlow,
     ];
 
-    pub fn params(self) -> BvhBuildParams {
-        match self {
-            BuildQuality::Fastest => BvhBuildParams::fastest_build(),
-            BuildQuality::VeryFast => BvhBuildParams::very_fast_build(),
-            BuildQuality::Fast => BvhBuildParams::fast_build(),
-            BuildQuality::Medium => BvhBuildParams::medium_build(),
-            BuildQuality::Slow => BvhBuildParams::slow_build(),
-            BuildQuality::VerySlow => BvhBuildParams::very_slow_build(),
-        }
+    pub fn params(self) -> BuildParams {
+        let bins = match self {
+            // Median splits only.
+            BuildQuality::Fastest => 0,
+            BuildQuality::VeryFast => 4,
+            BuildQuality::Fast => 8,
+            BuildQuality::Medium => 16,
+            BuildQuality::Slow => 32,
+            BuildQuality::VerySlow => 64,
+        };
+        BuildParams { bins, max_leaf: 8 }
     }
 }
 
@@ -51,7 +57,8 @@ pub struct MeshBvh {
     pub normals: Vec<TriangleNormals>,
     /// Object-space bounds; `None` for a mesh without triangles.
     pub bounds: Option<(Vec3, Vec3)>,
-    /// Longest root-to-leaf path, counting both ends (obvhs `depth(0)`).
+    /// Longest root-to-leaf path, counting both ends; at most
+    /// [`MAX_MESH_DEPTH`].
     pub depth: u32,
 }
 
@@ -60,22 +67,21 @@ impl MeshBvh {
         if mesh.triangles.is_empty() {
             return MeshBvh::default();
         }
-        let tris: Vec<ObvhsTri> = mesh
+        let boxes: Vec<Bounds> = mesh
             .triangles
             .iter()
-            .map(|t| ObvhsTri {
-                v0: Vec3A::from(mesh.positions[t[0] as usize]),
-                v1: Vec3A::from(mesh.positions[t[1] as usize]),
-                v2: Vec3A::from(mesh.positions[t[2] as usize]),
+            .map(|t| {
+                let [a, b, c] = t.map(|i| Vec3A::from(mesh.positions[i as usize]));
+                Bounds::new(a.min(b).min(c), a.max(b).max(c))
             })
             .collect();
-        let bvh = build_bvh2_from_tris(&tris, quality.params(), &mut Duration::default());
+        let tree = build::build(&boxes, quality.params(), MAX_MESH_DEPTH);
 
-        // Reorder triangles per primitive_indices so leaves index them
-        // directly (spatial pre-splits may list a triangle more than once).
+        // Reorder triangles as the leaves list them so that leaves index
+        // them directly.
         let w0 = |v: Vec3| [v.x, v.y, v.z, 0.0];
-        let (triangles, normals) = bvh
-            .primitive_indices
+        let (triangles, normals) = tree
+            .order
             .iter()
             .map(|&p| {
                 let [a, b, c] = mesh.triangles[p as usize].map(|i| i as usize);
@@ -94,22 +100,15 @@ impl MeshBvh {
                 )
             })
             .unzip();
-        let nodes: Vec<Node> = bvh
+        let nodes: Vec<Node> = tree
             .nodes
             .iter()
-            .map(|n| {
-                Node::padded(
-                    n.aabb.min.into(),
-                    n.aabb.max.into(),
-                    n.first_index,
-                    n.prim_count,
-                )
-            })
+            .map(|n| Node::padded(n.bounds.min.into(), n.bounds.max.into(), n.first, n.count))
             .collect();
         let root = nodes[0];
         MeshBvh {
             bounds: Some((root.min.into(), root.max.into())),
-            depth: bvh.depth(0) as u32,
+            depth: tree.depth,
             nodes,
             triangles,
             normals,

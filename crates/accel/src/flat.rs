@@ -1,12 +1,13 @@
 //! The whole scene flattened: what the GPU uploads and the CPU tracer reads.
 
+use std::collections::HashSet;
 use std::time::{Duration, Instant};
 
-use glam::{DAffine3, DMat3, DVec3};
+use glam::{DAffine3, DMat3, DVec3, Vec3A};
 use scene::Level;
 
 use crate::blas::{BuildQuality, MeshBvh};
-use crate::layout::{Instance, Link, NO_LINK, Node, Triangle, TriangleNormals};
+use crate::layout::{Instance, Link, NO_LINK, Node, STACK_SIZE, Triangle, TriangleNormals};
 use crate::tlas;
 use crate::transform::affine_to_rows;
 
@@ -29,12 +30,14 @@ impl FlatScene {
     /// Checks that traversal stacks of `stack_size` entries can walk every
     /// tree, one stack per level (the CPU tracer's fixed-size stacks; the
     /// kernel shares one stack between the levels and checks the sum).
+    /// [`SceneAccel::build`] keeps the depths within [`STACK_SIZE`], so
+    /// this is a guard that only a builder bug can trip.
     pub fn check_depth(&self, stack_size: u32) -> Result<(), String> {
         let deepest = self.tlas_depth.max(self.blas_depth);
         if deepest > stack_size {
             return Err(format!(
                 "a BVH is {deepest} levels deep (top level {}, deepest mesh {}) but the traversal stack holds {stack_size}; \
-                 use a faster-to-trace build quality or split the mesh",
+                 the BVH builder should have kept it within the stack: please report this with the level file",
                 self.tlas_depth, self.blas_depth
             ));
         }
@@ -49,7 +52,8 @@ pub struct BuildTimes {
 }
 
 /// A level's acceleration data plus what it takes to update it: moving an
-/// instance rebuilds only the top level, relinking touches only links.
+/// instance rebuilds only the top level, a new origin only refits its boxes,
+/// relinking touches only links.
 #[derive(Clone, Debug)]
 pub struct SceneAccel {
     meshes: Vec<MeshBvh>,
@@ -139,14 +143,21 @@ impl SceneAccel {
     }
 
     /// Re-expresses every world coordinate relative to `origin` (f64 in,
-    /// f32 out), rebuilding the instances, links and top level.
+    /// f32 out): the instances, the links and the top level's boxes. The
+    /// top level keeps its tree (a translation changes no SAH cost), so this
+    /// is linear in the instance count.
     pub fn set_origin(&mut self, origin: DVec3) {
         self.origin = origin;
         for i in 0..self.world_from_object.len() {
             self.write_transforms(i);
         }
         self.update_links();
-        self.rebuild_tlas();
+        let mut nodes = std::mem::take(&mut self.flat.tlas_nodes);
+        tlas::refit(&mut nodes, |i| {
+            self.instance_world_bounds(i as usize)
+                .expect("a top-level leaf's instance has a mesh with triangles")
+        });
+        self.flat.tlas_nodes = nodes;
     }
 
     pub fn world_from_object(&self, instance: usize) -> DAffine3 {
@@ -216,17 +227,45 @@ impl SceneAccel {
         self.flat.links = links;
     }
 
+    /// What makes two instances the same surface: the mesh and the exact
+    /// transform.
+    fn placement(&self, instance: usize) -> (usize, [u64; 12]) {
+        let m = self.world_from_object[instance];
+        let cols = [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis, m.translation];
+        let mut bits = [0; 12];
+        for (k, c) in cols.iter().enumerate() {
+            bits[3 * k..3 * k + 3].copy_from_slice(&c.to_array().map(f64::to_bits));
+        }
+        (self.instance_mesh[instance], bits)
+    }
+
+    /// World bounds relative to the origin; `None` for an empty mesh.
+    fn instance_world_bounds(&self, instance: usize) -> Option<(Vec3A, Vec3A)> {
+        let (min, max) = self.meshes[self.instance_mesh[instance]].bounds?;
+        Some(tlas::world_bounds(
+            &self.relative(instance),
+            min.as_dvec3(),
+            max.as_dvec3(),
+        ))
+    }
+
+    /// Rebuilds the top level over every instance with triangles except
+    /// exact copies (same mesh, same transform) of an earlier one: their
+    /// surfaces coincide, so rays hit the earlier one anyway, and a ray
+    /// would otherwise test every copy behind the first hit.
     fn rebuild_tlas(&mut self) {
         let start = Instant::now();
+        let mut placements = HashSet::with_capacity(self.world_from_object.len());
         let bounds: Vec<_> = (0..self.world_from_object.len())
+            .filter(|&i| placements.insert(self.placement(i)))
             .filter_map(|i| {
-                let (min, max) = self.meshes[self.instance_mesh[i]].bounds?;
-                let (lo, hi) =
-                    tlas::world_bounds(&self.relative(i), min.as_dvec3(), max.as_dvec3());
+                let (lo, hi) = self.instance_world_bounds(i)?;
                 Some((i as u32, lo, hi))
             })
             .collect();
-        let (nodes, depth) = tlas::build(&bounds);
+        // The kernel's one stack holds the top level and a bottom level.
+        let budget = STACK_SIZE.saturating_sub(self.flat.blas_depth);
+        let (nodes, depth) = tlas::build(&bounds, budget);
         self.flat.tlas_nodes = nodes;
         self.flat.tlas_depth = depth;
         self.times.tlas = start.elapsed();

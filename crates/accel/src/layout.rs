@@ -5,6 +5,13 @@
 
 use bytemuck::{Pod, Zeroable};
 
+/// Entries of a traversal stack. The CPU tracer walks each level with its
+/// own stack of this size; the kernel (`const STACK_SIZE` in
+/// `wgsl/traverse.wgsl`, which gpu's twin test checks) shares one between
+/// the top level and the bottom level in progress, so the builders keep
+/// top depth + bottom depth within it.
+pub const STACK_SIZE: u32 = 64;
+
 /// `Instance::link` of an instance that is not a portal.
 pub const NO_LINK: u32 = u32::MAX;
 /// At most this many point lights (the uniform holds a fixed array).

@@ -1,13 +1,15 @@
 //! Acceleration data: a bottom-level BVH per distinct mesh and a top-level
-//! BVH over the instances (the seed's DXR BLAS/TLAS split), built with obvhs
-//! and flattened into the [`layout`] arrays that both tracers read.
+//! BVH over the instances (the seed's DXR BLAS/TLAS split), built top-down
+//! with a binned SAH whose depth is bounded (`build`), and flattened into the [`layout`] arrays that both tracers read.
 
 mod blas;
+mod bounds;
+mod build;
 mod flat;
 pub mod layout;
 mod tlas;
 mod transform;
 
-pub use blas::{BuildQuality, MeshBvh};
+pub use blas::{BuildQuality, MAX_MESH_DEPTH, MeshBvh};
 pub use flat::{BuildTimes, FlatScene, SceneAccel};
 pub use transform::{affine_to_rows, rows_to_affine};

@@ -1,22 +1,18 @@
 //! Top level: a BVH over the instances' world-space bounds. One instance per
 //! leaf, so a leaf's `first` is the instance index itself.
 
-use std::time::Duration;
-
 use glam::{DAffine3, DVec3, Vec3A};
-use obvhs::{Boundable, BvhBuildParams, aabb::Aabb, bvh2::builder::build_bvh2};
 
+use crate::bounds::Bounds;
+use crate::build::{self, BuildParams};
 use crate::layout::Node;
 
-struct InstanceBounds {
-    aabb: Aabb,
-}
-
-impl Boundable for InstanceBounds {
-    fn aabb(&self) -> Aabb {
-        self.aabb
-    }
-}
+/// One instance per leaf: the kernel enters a top-level leaf's single
+/// instance.
+const PARAMS: BuildParams = BuildParams {
+    bins: 16,
+    max_leaf: 1,
+};
 
 /// A node no ray enters: the root of a level with nothing to hit. A point
 /// box at the largest float (an inverted box would not do: the slab test
@@ -60,35 +56,51 @@ fn next_up(f: f32, exact: f64) -> f32 {
     if (f as f64) < exact { f.next_up() } else { f }
 }
 
-/// Builds the top level over `(instance index, world bounds)` pairs and
-/// returns its nodes and depth.
-pub fn build(bounds: &[(u32, Vec3A, Vec3A)]) -> (Vec<Node>, u32) {
+/// Builds the top level over `(instance index, world bounds)` pairs, at
+/// most `max_depth` deep, and returns its nodes and depth.
+pub fn build(bounds: &[(u32, Vec3A, Vec3A)], max_depth: u32) -> (Vec<Node>, u32) {
     if bounds.is_empty() {
         return (vec![EMPTY_ROOT], 1);
     }
-    let prims: Vec<InstanceBounds> = bounds
+    let boxes: Vec<Bounds> = bounds
         .iter()
-        .map(|&(_, min, max)| InstanceBounds {
-            aabb: Aabb::new(min, max),
-        })
+        .map(|&(_, min, max)| Bounds::new(min, max))
         .collect();
-    let params = BvhBuildParams {
-        max_prims_per_leaf: 1,
-        ..BvhBuildParams::medium_build()
-    };
-    let bvh = build_bvh2(&prims, params, &mut Duration::default());
-    let nodes = bvh
+    let tree = build::build(&boxes, PARAMS, max_depth);
+    let nodes = tree
         .nodes
         .iter()
         .map(|n| {
-            let first = if n.prim_count == 0 {
-                n.first_index
+            let first = if n.count == 0 {
+                n.first
             } else {
-                assert_eq!(n.prim_count, 1, "top-level leaves hold one instance");
-                bounds[bvh.primitive_indices[n.first_index as usize] as usize].0
+                bounds[tree.order[n.first as usize] as usize].0
             };
-            Node::padded(n.aabb.min.into(), n.aabb.max.into(), first, n.prim_count)
+            let b = n.bounds;
+            Node::padded(b.min.into(), b.max.into(), first, n.count)
         })
         .collect();
-    (nodes, bvh.depth(0) as u32)
+    (nodes, tree.depth)
+}
+
+/// Recomputes every box of a top level from its instances' world bounds
+/// (`bounds_of(instance)`), keeping the tree: what a change of origin
+/// needs, since translating every box changes no SAH cost.
+pub fn refit(nodes: &mut [Node], bounds_of: impl Fn(u32) -> (Vec3A, Vec3A)) {
+    if nodes == [EMPTY_ROOT] {
+        return;
+    }
+    // Children come after their parents: a reverse sweep sees them first.
+    let mut exact = vec![Bounds::EMPTY; nodes.len()];
+    for i in (0..nodes.len()).rev() {
+        let n = nodes[i];
+        exact[i] = if n.count == 0 {
+            exact[n.first as usize].union(exact[n.first as usize + 1])
+        } else {
+            let (min, max) = bounds_of(n.first);
+            Bounds::new(min, max)
+        };
+        let b = exact[i];
+        nodes[i] = Node::padded(b.min.into(), b.max.into(), n.first, n.count);
+    }
 }

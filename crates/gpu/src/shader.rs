@@ -24,7 +24,7 @@ pub const WORKGROUP_SIZE: (u32, u32) = (8, 8);
 /// Entries of the kernel's traversal stack, shared by the top level and
 /// the bottom level in progress (`const STACK_SIZE` in traverse.wgsl; a
 /// unit test checks the two agree).
-pub const STACK_SIZE: u32 = 64;
+pub const STACK_SIZE: u32 = accel::layout::STACK_SIZE;
 
 /// The whole kernel. Each file is preceded by a comment naming it so naga's
 /// error locations can be traced back.

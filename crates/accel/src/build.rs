@@ -1,0 +1,301 @@
+//! A top-down binned-SAH BVH2 builder whose depth is bounded for any input.
+//!
+//! Why not obvhs' PLOC builder: each PLOC pass merges only neighbours that
+//! pick each other, and where the merge costs tie (coincident boxes, evenly
+//! spaced rows) or the boxes overlap heavily (a fan of long thin triangles
+//! sharing a vertex) a pass merges only a few pairs. The passes then number
+//! O(n): the build is O(n²) and the tree O(n) deep.
+//!
+//! Here every node must fit in the levels its depth leaves: a SAH split is
+//! taken only if both children, finished by median splits, still fit;
+//! otherwise the node is split at its median by count, which halves it.
+//! Primitives whose centres coincide can only be told apart by index, so
+//! they get median splits too. The depth therefore never exceeds the budget
+//! (or the median depth of the whole input, if that is larger), and each
+//! level costs O(n), so a build is O(n · depth).
+
+use glam::Vec3A;
+
+use crate::bounds::Bounds;
+
+/// How a tree is built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BuildParams {
+    /// SAH bins per axis; 0 splits every node at its median.
+    pub bins: usize,
+    /// Most primitives one leaf may hold.
+    pub max_leaf: u32,
+}
+
+/// SAH cost of visiting an inner node, relative to testing one primitive.
+const TRAVERSAL_COST: f32 = 1.0;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TreeNode {
+    pub bounds: Bounds,
+    /// An inner node (`count == 0`): its first child; the second follows.
+    /// A leaf: its first slot in [`Tree::order`].
+    pub first: u32,
+    pub count: u32,
+}
+
+/// A BVH2 whose root is node 0 and whose children always come after their
+/// parent (so a reverse sweep refits it bottom-up).
+#[derive(Clone, Debug)]
+pub struct Tree {
+    pub nodes: Vec<TreeNode>,
+    /// Primitive index of each leaf slot.
+    pub order: Vec<u32>,
+    /// Longest root-to-leaf path, counting both ends.
+    pub depth: u32,
+}
+
+/// Depth of a tree over `n` primitives split at the median every time.
+pub fn median_depth(n: usize, max_leaf: u32) -> u32 {
+    let leaf = max_leaf.max(1) as usize;
+    let (mut n, mut depth) = (n, 1);
+    while n > leaf {
+        n = n.div_ceil(2);
+        depth += 1;
+    }
+    depth
+}
+
+/// Builds a tree over `boxes` at most `max_depth` deep (or the median depth
+/// of all of them, if that is deeper). `boxes` must not be empty.
+pub fn build(boxes: &[Bounds], params: BuildParams, max_depth: u32) -> Tree {
+    assert!(!boxes.is_empty(), "a tree needs at least one primitive");
+    let count = u32::try_from(boxes.len()).expect("primitive indices fit in u32");
+    let max_depth = max_depth.max(median_depth(boxes.len(), params.max_leaf));
+    let mut builder = Builder {
+        boxes,
+        centres: boxes.iter().map(Bounds::centre).collect(),
+        params,
+        order: (0..count).collect(),
+        nodes: vec![PLACEHOLDER],
+        depth: 0,
+        bin_bounds: vec![Bounds::EMPTY; params.bins],
+        bin_counts: vec![0; params.bins],
+        right_areas: vec![0.0; params.bins],
+    };
+    let mut tasks = vec![Task {
+        node: 0,
+        start: 0,
+        end: boxes.len(),
+        level: 1,
+    }];
+    while let Some(task) = tasks.pop() {
+        builder.node(task, max_depth, &mut tasks);
+    }
+    Tree {
+        nodes: builder.nodes,
+        order: builder.order,
+        depth: builder.depth,
+    }
+}
+
+const PLACEHOLDER: TreeNode = TreeNode {
+    bounds: Bounds::EMPTY,
+    first: 0,
+    count: 0,
+};
+
+/// A node still to build: `order[start..end]` are its primitives and
+/// `level` counts the nodes from the root down to it.
+struct Task {
+    node: usize,
+    start: usize,
+    end: usize,
+    level: u32,
+}
+
+/// The best SAH split found: primitives whose bin on `axis` is at most
+/// `bin` go left.
+struct Split {
+    axis: usize,
+    bin: usize,
+    cost: f32,
+    left: usize,
+}
+
+struct Builder<'a> {
+    boxes: &'a [Bounds],
+    centres: Vec<Vec3A>,
+    params: BuildParams,
+    order: Vec<u32>,
+    nodes: Vec<TreeNode>,
+    depth: u32,
+    bin_bounds: Vec<Bounds>,
+    bin_counts: Vec<usize>,
+    right_areas: Vec<f32>,
+}
+
+impl Builder<'_> {
+    fn node(&mut self, task: Task, max_depth: u32, tasks: &mut Vec<Task>) {
+        let (start, end) = (task.start, task.end);
+        let n = end - start;
+        let (bounds, centres) = self.range_bounds(start, end);
+        // Levels left below this node for its children's subtrees.
+        let room = max_depth - task.level;
+        let fits_leaf = n <= self.params.max_leaf as usize;
+        let sah = if n > 1 && room > 0 {
+            self.sah_split(start, end, bounds, centres)
+        } else {
+            None
+        };
+        let leaf = n == 1
+            || room == 0
+            || (fits_leaf && sah.as_ref().is_none_or(|s| n as f32 <= s.cost));
+        if leaf {
+            self.nodes[task.node] = TreeNode {
+                bounds,
+                first: start as u32,
+                count: n as u32,
+            };
+            self.depth = self.depth.max(task.level);
+            return;
+        }
+        let mid = match sah {
+            Some(s) if median_depth(s.left.max(n - s.left), self.params.max_leaf) <= room => {
+                self.partition(start, end, &s, centres)
+            }
+            _ => self.median_split(start, end, centres),
+        };
+        let first = self.nodes.len();
+        self.nodes.extend([PLACEHOLDER; 2]);
+        self.nodes[task.node] = TreeNode {
+            bounds,
+            first: first as u32,
+            count: 0,
+        };
+        let level = task.level + 1;
+        // Left last, so it is built first and its subtree stays contiguous.
+        for (node, start, end) in [(first + 1, mid, end), (first, start, mid)] {
+            tasks.push(Task {
+                node,
+                start,
+                end,
+                level,
+            });
+        }
+    }
+
+    /// The primitives' bounds and the bounds of their centres.
+    fn range_bounds(&self, start: usize, end: usize) -> (Bounds, Bounds) {
+        self.order[start..end]
+            .iter()
+            .fold((Bounds::EMPTY, Bounds::EMPTY), |(b, c), &p| {
+                let p = p as usize;
+                (b.union(self.boxes[p]), c.grow(self.centres[p]))
+            })
+    }
+
+    /// The cheapest binned SAH split over the three axes, if the centres
+    /// are apart on any of them.
+    fn sah_split(&mut self, start: usize, end: usize, bounds: Bounds, centres: Bounds) -> Option<Split> {
+        let bins = self.params.bins;
+        if bins < 2 {
+            return None;
+        }
+        let n = end - start;
+        let parent_area = bounds.half_area();
+        let mut best: Option<Split> = None;
+        for axis in 0..3 {
+            let Some(scale) = bin_scale(centres, axis, bins) else {
+                continue;
+            };
+            self.bin_bounds.fill(Bounds::EMPTY);
+            self.bin_counts.fill(0);
+            for &p in &self.order[start..end] {
+                let p = p as usize;
+                let b = bin_of(self.centres[p][axis], centres.min[axis], scale, bins);
+                self.bin_bounds[b] = self.bin_bounds[b].union(self.boxes[p]);
+                self.bin_counts[b] += 1;
+            }
+            let mut right = Bounds::EMPTY;
+            for b in (1..bins).rev() {
+                right = right.union(self.bin_bounds[b]);
+                self.right_areas[b] = right.half_area();
+            }
+            let (mut left, mut left_count) = (Bounds::EMPTY, 0);
+            for b in 0..bins - 1 {
+                left = left.union(self.bin_bounds[b]);
+                left_count += self.bin_counts[b];
+                let right_count = n - left_count;
+                if left_count == 0 || right_count == 0 {
+                    continue;
+                }
+                let weighted =
+                    left.half_area() * left_count as f32 + self.right_areas[b + 1] * right_count as f32;
+                // Degenerate (zero-area) nodes: every split costs the same.
+                let ratio = if parent_area > 0.0 {
+                    weighted / parent_area
+                } else {
+                    n as f32
+                };
+                let cost = TRAVERSAL_COST + ratio;
+                let imbalance = |l: usize| l.abs_diff(n - l);
+                if best
+                    .as_ref()
+                    .is_none_or(|s| cost < s.cost || (cost == s.cost && imbalance(left_count) < imbalance(s.left)))
+                {
+                    best = Some(Split {
+                        axis,
+                        bin: b,
+                        cost,
+                        left: left_count,
+                    });
+                }
+            }
+        }
+        best
+    }
+
+    /// Moves the primitives of `split`'s left side to the front; returns
+    /// where the right side starts.
+    fn partition(&mut self, start: usize, end: usize, split: &Split, centres: Bounds) -> usize {
+        let bins = self.params.bins;
+        let scale = bin_scale(centres, split.axis, bins).expect("the split axis has bins");
+        let goes_left = |p: u32| {
+            bin_of(self.centres[p as usize][split.axis], centres.min[split.axis], scale, bins) <= split.bin
+        };
+        let (mut i, mut j) = (start, end);
+        while i < j {
+            if goes_left(self.order[i]) {
+                i += 1;
+            } else {
+                j -= 1;
+                self.order.swap(i, j);
+            }
+        }
+        debug_assert_eq!(i - start, split.left);
+        i
+    }
+
+    /// Splits at the median centre along the widest centre axis; by index
+    /// where the centres coincide.
+    fn median_split(&mut self, start: usize, end: usize, centres: Bounds) -> usize {
+        let extent = centres.extent();
+        let axis = (0..3)
+            .max_by(|&a, &b| extent[a].total_cmp(&extent[b]))
+            .unwrap_or(0);
+        let mid = (end - start) / 2;
+        let keys = &self.centres;
+        self.order[start..end]
+            .select_nth_unstable_by(mid, |&a, &b| keys[a as usize][axis].total_cmp(&keys[b as usize][axis]));
+        start + mid
+    }
+}
+
+/// Bins per unit length along `axis`, or `None` where the centres do not
+/// spread along it (or spread too far for f32).
+fn bin_scale(centres: Bounds, axis: usize, bins: usize) -> Option<f32> {
+    let extent = centres.extent()[axis];
+    let scale = bins as f32 / extent;
+    (extent > 0.0 && scale.is_finite() && scale > 0.0).then_some(scale)
+}
+
+fn bin_of(c: f32, min: f32, scale: f32, bins: usize) -> usize {
+    // `as usize` saturates: below the minimum (never) and NaN give bin 0.
+    (((c - min) * scale) as usize).min(bins - 1)
+}
