@@ -1,29 +1,128 @@
 //! BVH build quality against build time, traversal time and the frame-time
-//! break-even point (CPU reference tracer). `cargo bench --bench bvh_build`.
+//! break-even point (CPU reference tracer), and build times of the inputs
+//! that used to degenerate. `cargo bench --bench bvh_build [-- SECTION...]`
+//! with sections `per-mesh`, `quality`, `extremes` (default: all).
 
 mod support;
 
-use accel::{BuildQuality, SceneAccel};
+use std::path::PathBuf;
+
+use accel::{BuildQuality, MeshBvh, SceneAccel};
+use glam::Vec3;
+use scene::{Level, Mesh};
 use support::*;
 use trace::{Camera, RenderSettings};
 
-/// Bottom-level build time of each distinct mesh, Medium quality.
+/// Unit cubes at `positions` (level coordinates).
+fn cubes(positions: impl Iterator<Item = [f64; 3]>) -> Level {
+    let mut text = String::new();
+    for [x, y, z] in positions {
+        text.push_str(&format!("cube {x} {y} {z} 0 0 0 1 1 1\n"));
+    }
+    let models = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels/models");
+    Level::parse(&text, "cubes", &models).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A convex polygon of `corners` fanned from one corner: long thin
+/// triangles sharing a vertex.
+fn fan(corners: usize) -> Mesh {
+    let positions: Vec<Vec3> = (0..corners)
+        .map(|k| {
+            let a = std::f32::consts::TAU * k as f32 / corners as f32;
+            Vec3::new(a.cos(), a.sin(), 0.0)
+        })
+        .collect();
+    Mesh {
+        normals: vec![Vec3::Z; corners],
+        triangles: (1..corners as u32 - 1).map(|k| [0, k, k + 1]).collect(),
+        positions,
+    }
+}
+
+/// Top-level builds of many instances (`SceneAccel::build`'s top-level
+/// time) and the bottom level of the polygon fan, Medium quality.
+fn extremes(runs: usize) {
+    println!("## Inputs that used to degenerate (Medium, median of {runs})\n");
+    println!("| input | primitives | build ms | depth |");
+    println!("|---|---|---|---|");
+    let grid = |i: usize| [3.0 * (i % 317) as f64, 0.0, 3.0 * (i / 317) as f64];
+    let levels: [(&str, Level); 6] = [
+        ("instances in a row", cubes((0..10_000).map(|i| [3.0 * i as f64, 0.0, 0.0]))),
+        ("instances in a row", cubes((0..30_000).map(|i| [3.0 * i as f64, 0.0, 0.0]))),
+        ("instances in a row", cubes((0..100_000).map(|i| [3.0 * i as f64, 0.0, 0.0]))),
+        ("instances on a grid", cubes((0..100_000).map(grid))),
+        ("coincident instances", cubes(std::iter::repeat_n([0.0; 3], 100_000))),
+        (
+            "nearly coincident instances",
+            cubes((0..100_000).map(|i| [i as f64 * 1e-9, 0.0, 0.0])),
+        ),
+    ];
+    for (what, level) in &levels {
+        let mut times = Vec::new();
+        let mut depth = 0;
+        for _ in 0..runs {
+            let accel = SceneAccel::build(level, BuildQuality::Medium);
+            times.push(accel.times.tlas.as_secs_f64() * 1e3);
+            depth = accel.flat.tlas_depth;
+        }
+        let n = level.instances.len();
+        println!("| {what} (top level) | {n} | {:.2} | {depth} |", median(&mut times));
+    }
+    let mesh = fan(50_000);
+    let mut depth = 0;
+    let ms = median_ms(runs, || depth = MeshBvh::build(&mesh, BuildQuality::Medium).depth);
+    println!(
+        "| 50,000-corner polygon fan (mesh) | {} | {ms:.2} | {depth} |",
+        mesh.triangles.len()
+    );
+    println!();
+}
+
+/// Bottom-level build time of each distinct mesh, Medium quality, against
+/// obvhs' Medium build (what accel used before) of the same triangles, the
+/// two interleaved so both see the same machine load.
 fn per_mesh(runs: usize) {
     println!("## Bottom-level build per mesh (Medium, median of {runs})\n");
-    println!("| level | mesh | triangles | build ms |");
-    println!("|---|---|---|---|");
+    println!("| level | mesh | triangles | build ms | obvhs Medium ms | depth | obvhs depth |");
+    println!("|---|---|---|---|---|---|---|");
     for name in ["scene0.txt", "bunny-igea.txt"] {
         let level = level(name);
-        let mut total = 0.0;
+        let (mut total, mut total_obvhs) = (0.0, 0.0);
         for (mesh, model) in level.meshes.iter().zip(&level.mesh_names) {
-            let ms = median_ms(runs, || {
-                accel::MeshBvh::build(mesh, BuildQuality::Medium);
-            });
+            let tris: Vec<obvhs::triangle::Triangle> = mesh
+                .triangles
+                .iter()
+                .map(|t| {
+                    let [v0, v1, v2] = t.map(|i| mesh.positions[i as usize].into());
+                    obvhs::triangle::Triangle { v0, v1, v2 }
+                })
+                .collect();
+            let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+            let (mut depth, mut obvhs_depth) = (0, 0);
+            for _ in 0..runs {
+                ours.push(median_ms(1, || {
+                    depth = accel::MeshBvh::build(mesh, BuildQuality::Medium).depth;
+                }));
+                theirs.push(median_ms(1, || {
+                    let params = obvhs::BvhBuildParams::medium_build();
+                    let bvh = obvhs::bvh2::builder::build_bvh2_from_tris(
+                        &tris,
+                        params,
+                        &mut Default::default(),
+                    );
+                    obvhs_depth = bvh.depth(0);
+                }));
+            }
+            let (ms, obvhs_ms) = (median(&mut ours), median(&mut theirs));
             total += ms;
-            println!("| {name} | {model} | {} | {ms:.2} |", mesh.triangles.len());
+            total_obvhs += obvhs_ms;
+            println!(
+                "| {name} | {model} | {} | {ms:.2} | {obvhs_ms:.2} | {depth} | {obvhs_depth} |",
+                mesh.triangles.len()
+            );
         }
         println!(
-            "| {name} | all {} meshes | | {total:.2} |",
+            "| {name} | all {} meshes | | {total:.2} | {total_obvhs:.2} | | |",
             level.meshes.len()
         );
     }
@@ -32,7 +131,24 @@ fn per_mesh(runs: usize) {
 
 fn main() {
     let runs = runs(5);
-    per_mesh(runs);
+    let sections: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let wanted = |s: &str| sections.is_empty() || sections.iter().any(|a| a == s);
+    if wanted("per-mesh") {
+        per_mesh(runs);
+    }
+    if wanted("extremes") {
+        extremes(runs);
+    }
+    if wanted("quality") {
+        quality(runs);
+    }
+}
+
+/// Each quality's build time against its frame time on three levels.
+fn quality(runs: usize) {
     println!(
         "# BVH build quality (CPU reference tracer, {}; median of {runs})\n",
         machine()

@@ -14,7 +14,7 @@
 //! (or the median depth of the whole input, if that is larger), and each
 //! level costs O(n), so a build is O(n · depth).
 
-use glam::Vec3A;
+use glam::{Vec3, Vec3A};
 
 use crate::bounds::Bounds;
 
@@ -65,17 +65,25 @@ pub fn median_depth(n: usize, max_leaf: u32) -> u32 {
 /// of all of them, if that is deeper). `boxes` must not be empty.
 pub fn build(boxes: &[Bounds], params: BuildParams, max_depth: u32) -> Tree {
     assert!(!boxes.is_empty(), "a tree needs at least one primitive");
-    let count = u32::try_from(boxes.len()).expect("primitive indices fit in u32");
+    u32::try_from(boxes.len()).expect("primitive indices fit in u32");
     let max_depth = max_depth.max(median_depth(boxes.len(), params.max_leaf));
+    let prims: Vec<Prim> = boxes
+        .iter()
+        .enumerate()
+        .map(|(i, b)| Prim {
+            min: b.min.into(),
+            index: i as u32,
+            max: b.max.into(),
+            _pad: 0,
+        })
+        .collect();
+    let (bounds, centres) = range_bounds(&prims);
     let mut builder = Builder {
-        boxes,
-        centres: boxes.iter().map(Bounds::centre).collect(),
         params,
-        order: (0..count).collect(),
+        prims,
         nodes: vec![PLACEHOLDER],
         depth: 0,
-        bin_bounds: vec![Bounds::EMPTY; params.bins],
-        bin_counts: vec![0; params.bins],
+        bins: vec![Bin::EMPTY; 3 * params.bins],
         right_areas: vec![0.0; params.bins],
     };
     let mut tasks = vec![Task {
@@ -83,13 +91,15 @@ pub fn build(boxes: &[Bounds], params: BuildParams, max_depth: u32) -> Tree {
         start: 0,
         end: boxes.len(),
         level: 1,
+        bounds,
+        centres,
     }];
     while let Some(task) = tasks.pop() {
         builder.node(task, max_depth, &mut tasks);
     }
     Tree {
         nodes: builder.nodes,
-        order: builder.order,
+        order: builder.prims.iter().map(|p| p.index).collect(),
         depth: builder.depth,
     }
 }
@@ -100,13 +110,55 @@ const PLACEHOLDER: TreeNode = TreeNode {
     count: 0,
 };
 
-/// A node still to build: `order[start..end]` are its primitives and
-/// `level` counts the nodes from the root down to it.
+/// A primitive's box and index, moved as one record so that the passes
+/// over a node read memory in order.
+#[derive(Clone, Copy)]
+struct Prim {
+    min: Vec3,
+    index: u32,
+    max: Vec3,
+    _pad: u32,
+}
+
+impl Prim {
+    fn bounds(&self) -> Bounds {
+        Bounds::new(self.min.into(), self.max.into())
+    }
+
+    fn centre(&self) -> Vec3A {
+        self.bounds().centre()
+    }
+}
+
+/// The primitives' bounds and the bounds of their centres.
+fn range_bounds(prims: &[Prim]) -> (Bounds, Bounds) {
+    prims.iter().fold((Bounds::EMPTY, Bounds::EMPTY), |(b, c), p| {
+        (b.union(p.bounds()), c.grow(p.centre()))
+    })
+}
+
+/// A node still to build: `prims[start..end]` are its primitives, `level`
+/// counts the nodes from the root down to it.
 struct Task {
     node: usize,
     start: usize,
     end: usize,
     level: u32,
+    bounds: Bounds,
+    centres: Bounds,
+}
+
+#[derive(Clone, Copy)]
+struct Bin {
+    bounds: Bounds,
+    count: usize,
+}
+
+impl Bin {
+    const EMPTY: Bin = Bin {
+        bounds: Bounds::EMPTY,
+        count: 0,
+    };
 }
 
 /// The best SAH split found: primitives whose bin on `axis` is at most
@@ -118,23 +170,20 @@ struct Split {
     left: usize,
 }
 
-struct Builder<'a> {
-    boxes: &'a [Bounds],
-    centres: Vec<Vec3A>,
+struct Builder {
     params: BuildParams,
-    order: Vec<u32>,
+    prims: Vec<Prim>,
     nodes: Vec<TreeNode>,
     depth: u32,
-    bin_bounds: Vec<Bounds>,
-    bin_counts: Vec<usize>,
+    /// `bins` per axis, axis-major.
+    bins: Vec<Bin>,
     right_areas: Vec<f32>,
 }
 
-impl Builder<'_> {
+impl Builder {
     fn node(&mut self, task: Task, max_depth: u32, tasks: &mut Vec<Task>) {
-        let (start, end) = (task.start, task.end);
+        let (start, end, bounds, centres) = (task.start, task.end, task.bounds, task.centres);
         let n = end - start;
-        let (bounds, centres) = self.range_bounds(start, end);
         // Levels left below this node for its children's subtrees.
         let room = max_depth - task.level;
         let fits_leaf = n <= self.params.max_leaf as usize;
@@ -155,10 +204,11 @@ impl Builder<'_> {
             self.depth = self.depth.max(task.level);
             return;
         }
-        let mid = match sah {
-            Some(s) if median_depth(s.left.max(n - s.left), self.params.max_leaf) <= room => {
-                self.partition(start, end, &s, centres)
-            }
+        let sah = sah.filter(|s| median_depth(s.left.max(n - s.left), self.params.max_leaf) <= room);
+        let (mid, left, right) = match sah.map(|s| self.partition(start, end, &s, centres)) {
+            // A side left empty would become a leaf of no primitives, which
+            // reads as an inner node; the binning pass rules that out.
+            Some(split) if split.0 > start && split.0 < end => split,
             _ => self.median_split(start, end, centres),
         };
         let first = self.nodes.len();
@@ -170,57 +220,56 @@ impl Builder<'_> {
         };
         let level = task.level + 1;
         // Left last, so it is built first and its subtree stays contiguous.
-        for (node, start, end) in [(first + 1, mid, end), (first, start, mid)] {
+        for (node, start, end, (bounds, centres)) in
+            [(first + 1, mid, end, right), (first, start, mid, left)]
+        {
             tasks.push(Task {
                 node,
                 start,
                 end,
                 level,
+                bounds,
+                centres,
             });
         }
     }
 
-    /// The primitives' bounds and the bounds of their centres.
-    fn range_bounds(&self, start: usize, end: usize) -> (Bounds, Bounds) {
-        self.order[start..end]
-            .iter()
-            .fold((Bounds::EMPTY, Bounds::EMPTY), |(b, c), &p| {
-                let p = p as usize;
-                (b.union(self.boxes[p]), c.grow(self.centres[p]))
-            })
-    }
-
-    /// The cheapest binned SAH split over the three axes, if the centres
-    /// are apart on any of them.
+    /// The cheapest binned SAH split over the three axes (binned in one
+    /// pass), if the centres are apart on any of them.
     fn sah_split(&mut self, start: usize, end: usize, bounds: Bounds, centres: Bounds) -> Option<Split> {
         let bins = self.params.bins;
         if bins < 2 {
             return None;
         }
+        let scales: [Option<f32>; 3] = std::array::from_fn(|axis| bin_scale(centres, axis, bins));
+        if scales.iter().all(Option::is_none) {
+            return None;
+        }
+        let scale = Vec3A::from_array(scales.map(|s| s.unwrap_or(0.0)));
+        self.bins.fill(Bin::EMPTY);
+        for p in &self.prims[start..end] {
+            let b = p.bounds();
+            let at = ((b.centre() - centres.min) * scale).to_array();
+            for (axis, &x) in at.iter().enumerate() {
+                let bin = &mut self.bins[axis * bins + (x as usize).min(bins - 1)];
+                bin.bounds = bin.bounds.union(b);
+                bin.count += 1;
+            }
+        }
         let n = end - start;
         let parent_area = bounds.half_area();
         let mut best: Option<Split> = None;
-        for axis in 0..3 {
-            let Some(scale) = bin_scale(centres, axis, bins) else {
-                continue;
-            };
-            self.bin_bounds.fill(Bounds::EMPTY);
-            self.bin_counts.fill(0);
-            for &p in &self.order[start..end] {
-                let p = p as usize;
-                let b = bin_of(self.centres[p][axis], centres.min[axis], scale, bins);
-                self.bin_bounds[b] = self.bin_bounds[b].union(self.boxes[p]);
-                self.bin_counts[b] += 1;
-            }
+        for axis in (0..3).filter(|&a| scales[a].is_some()) {
+            let axis_bins = &self.bins[axis * bins..(axis + 1) * bins];
             let mut right = Bounds::EMPTY;
             for b in (1..bins).rev() {
-                right = right.union(self.bin_bounds[b]);
+                right = right.union(axis_bins[b].bounds);
                 self.right_areas[b] = right.half_area();
             }
             let (mut left, mut left_count) = (Bounds::EMPTY, 0);
             for b in 0..bins - 1 {
-                left = left.union(self.bin_bounds[b]);
-                left_count += self.bin_counts[b];
+                left = left.union(axis_bins[b].bounds);
+                left_count += axis_bins[b].count;
                 let right_count = n - left_count;
                 if left_count == 0 || right_count == 0 {
                     continue;
@@ -252,38 +301,45 @@ impl Builder<'_> {
     }
 
     /// Moves the primitives of `split`'s left side to the front; returns
-    /// where the right side starts.
-    fn partition(&mut self, start: usize, end: usize, split: &Split, centres: Bounds) -> usize {
+    /// where the right side starts and both sides' bounds.
+    fn partition(&mut self, start: usize, end: usize, split: &Split, centres: Bounds) -> (usize, (Bounds, Bounds), (Bounds, Bounds)) {
         let bins = self.params.bins;
-        let scale = bin_scale(centres, split.axis, bins).expect("the split axis has bins");
-        let goes_left = |p: u32| {
-            bin_of(self.centres[p as usize][split.axis], centres.min[split.axis], scale, bins) <= split.bin
-        };
+        let axis = split.axis;
+        let scale = bin_scale(centres, axis, bins).expect("the split axis has bins");
+        let (mut left, mut right) = ((Bounds::EMPTY, Bounds::EMPTY), (Bounds::EMPTY, Bounds::EMPTY));
         let (mut i, mut j) = (start, end);
         while i < j {
-            if goes_left(self.order[i]) {
+            let p = self.prims[i];
+            let c = p.centre();
+            let side = if bin_of(c[axis], centres.min[axis], scale, bins) <= split.bin {
                 i += 1;
+                &mut left
             } else {
                 j -= 1;
-                self.order.swap(i, j);
-            }
+                self.prims.swap(i, j);
+                &mut right
+            };
+            *side = (side.0.union(p.bounds()), side.1.grow(c));
         }
         debug_assert_eq!(i - start, split.left);
-        i
+        (i, left, right)
     }
 
     /// Splits at the median centre along the widest centre axis; by index
     /// where the centres coincide.
-    fn median_split(&mut self, start: usize, end: usize, centres: Bounds) -> usize {
+    fn median_split(&mut self, start: usize, end: usize, centres: Bounds) -> (usize, (Bounds, Bounds), (Bounds, Bounds)) {
         let extent = centres.extent();
         let axis = (0..3)
             .max_by(|&a, &b| extent[a].total_cmp(&extent[b]))
             .unwrap_or(0);
-        let mid = (end - start) / 2;
-        let keys = &self.centres;
-        self.order[start..end]
-            .select_nth_unstable_by(mid, |&a, &b| keys[a as usize][axis].total_cmp(&keys[b as usize][axis]));
-        start + mid
+        let mid = start + (end - start) / 2;
+        self.prims[start..end]
+            .select_nth_unstable_by(mid - start, |a, b| a.centre()[axis].total_cmp(&b.centre()[axis]));
+        (
+            mid,
+            range_bounds(&self.prims[start..mid]),
+            range_bounds(&self.prims[mid..end]),
+        )
     }
 }
 
