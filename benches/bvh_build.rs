@@ -47,11 +47,23 @@ fn extremes(runs: usize) {
     println!("|---|---|---|---|");
     let grid = |i: usize| [3.0 * (i % 317) as f64, 0.0, 3.0 * (i / 317) as f64];
     let levels: [(&str, Level); 6] = [
-        ("instances in a row", cubes((0..10_000).map(|i| [3.0 * i as f64, 0.0, 0.0]))),
-        ("instances in a row", cubes((0..30_000).map(|i| [3.0 * i as f64, 0.0, 0.0]))),
-        ("instances in a row", cubes((0..100_000).map(|i| [3.0 * i as f64, 0.0, 0.0]))),
+        (
+            "instances in a row",
+            cubes((0..10_000).map(|i| [3.0 * i as f64, 0.0, 0.0])),
+        ),
+        (
+            "instances in a row",
+            cubes((0..30_000).map(|i| [3.0 * i as f64, 0.0, 0.0])),
+        ),
+        (
+            "instances in a row",
+            cubes((0..100_000).map(|i| [3.0 * i as f64, 0.0, 0.0])),
+        ),
         ("instances on a grid", cubes((0..100_000).map(grid))),
-        ("coincident instances", cubes(std::iter::repeat_n([0.0; 3], 100_000))),
+        (
+            "coincident instances",
+            cubes(std::iter::repeat_n([0.0; 3], 100_000)),
+        ),
         (
             "nearly coincident instances",
             cubes((0..100_000).map(|i| [i as f64 * 1e-9, 0.0, 0.0])),
@@ -66,11 +78,16 @@ fn extremes(runs: usize) {
             depth = accel.flat.tlas_depth;
         }
         let n = level.instances.len();
-        println!("| {what} (top level) | {n} | {:.2} | {depth} |", median(&mut times));
+        println!(
+            "| {what} (top level) | {n} | {:.2} | {depth} |",
+            median(&mut times)
+        );
     }
     let mesh = fan(50_000);
     let mut depth = 0;
-    let ms = median_ms(runs, || depth = MeshBvh::build(&mesh, BuildQuality::Medium).depth);
+    let ms = median_ms(runs, || {
+        depth = MeshBvh::build(&mesh, BuildQuality::Medium).depth
+    });
     println!(
         "| 50,000-corner polygon fan (mesh) | {} | {ms:.2} | {depth} |",
         mesh.triangles.len()

@@ -45,7 +45,10 @@ fn covered(img: &RgbaImage) -> usize {
 fn assert_same_view(all: &Level, visible: &Level, cam: &trace::Camera) {
     let got = render_level(&mut cpu, all, cam);
     let expected = render_level(&mut cpu, visible, cam);
-    assert!(covered(&expected) > (SIZE * SIZE / 10) as usize, "the camera sees too little");
+    assert!(
+        covered(&expected) > (SIZE * SIZE / 10) as usize,
+        "the camera sees too little"
+    );
     let d = trace::diff::diff(&got, &expected, trace::diff::PARITY_THRESHOLD);
     assert!(d.within(0.01), "{d:?}");
 }

@@ -27,6 +27,9 @@ pub struct BuildParams {
     pub max_leaf: u32,
 }
 
+/// Nodes of more primitives than this bin their widest axis only.
+const WIDEST_AXIS_ONLY_ABOVE: usize = 1024;
+
 /// SAH cost of visiting an inner node, relative to testing one primitive.
 const TRAVERSAL_COST: f32 = 1.0;
 
@@ -132,9 +135,11 @@ impl Prim {
 
 /// The primitives' bounds and the bounds of their centres.
 fn range_bounds(prims: &[Prim]) -> (Bounds, Bounds) {
-    prims.iter().fold((Bounds::EMPTY, Bounds::EMPTY), |(b, c), p| {
-        (b.union(p.bounds()), c.grow(p.centre()))
-    })
+    prims
+        .iter()
+        .fold((Bounds::EMPTY, Bounds::EMPTY), |(b, c), p| {
+            (b.union(p.bounds()), c.grow(p.centre()))
+        })
 }
 
 /// A node still to build: `prims[start..end]` are its primitives, `level`
@@ -192,9 +197,8 @@ impl Builder {
         } else {
             None
         };
-        let leaf = n == 1
-            || room == 0
-            || (fits_leaf && sah.as_ref().is_none_or(|s| n as f32 <= s.cost));
+        let leaf =
+            n == 1 || room == 0 || (fits_leaf && sah.as_ref().is_none_or(|s| n as f32 <= s.cost));
         if leaf {
             self.nodes[task.node] = TreeNode {
                 bounds,
@@ -204,7 +208,8 @@ impl Builder {
             self.depth = self.depth.max(task.level);
             return;
         }
-        let sah = sah.filter(|s| median_depth(s.left.max(n - s.left), self.params.max_leaf) <= room);
+        let sah =
+            sah.filter(|s| median_depth(s.left.max(n - s.left), self.params.max_leaf) <= room);
         let (mid, left, right) = match sah.map(|s| self.partition(start, end, &s, centres)) {
             // A side left empty would become a leaf of no primitives, which
             // reads as an inner node; the binning pass rules that out.
@@ -234,79 +239,111 @@ impl Builder {
         }
     }
 
-    /// The cheapest binned SAH split over the three axes (binned in one
-    /// pass), if the centres are apart on any of them.
-    fn sah_split(&mut self, start: usize, end: usize, bounds: Bounds, centres: Bounds) -> Option<Split> {
+    /// The cheapest binned SAH split, if the centres are apart on any
+    /// axis.
+    fn sah_split(
+        &mut self,
+        start: usize,
+        end: usize,
+        bounds: Bounds,
+        centres: Bounds,
+    ) -> Option<Split> {
         let bins = self.params.bins;
         if bins < 2 {
             return None;
         }
-        let scales: [Option<f32>; 3] = std::array::from_fn(|axis| bin_scale(centres, axis, bins));
-        if scales.iter().all(Option::is_none) {
-            return None;
-        }
-        let scale = Vec3A::from_array(scales.map(|s| s.unwrap_or(0.0)));
-        self.bins.fill(Bin::EMPTY);
-        for p in &self.prims[start..end] {
-            let b = p.bounds();
-            let at = ((b.centre() - centres.min) * scale).to_array();
-            for (axis, &x) in at.iter().enumerate() {
-                let bin = &mut self.bins[axis * bins + (x as usize).min(bins - 1)];
-                bin.bounds = bin.bounds.union(b);
-                bin.count += 1;
-            }
-        }
         let n = end - start;
-        let parent_area = bounds.half_area();
+        let mut scales: [Option<f32>; 3] =
+            std::array::from_fn(|axis| bin_scale(centres, axis, bins));
+        // Large nodes: the widest axis only (the others rarely win there,
+        // and binning them is most of the build time).
+        if n > WIDEST_AXIS_ONLY_ABOVE {
+            let widest = widest_axis(centres);
+            for (axis, scale) in scales.iter_mut().enumerate() {
+                *scale = scale.filter(|_| axis == widest);
+            }
+        }
+        self.bins.fill(Bin::EMPTY);
         let mut best: Option<Split> = None;
-        for axis in (0..3).filter(|&a| scales[a].is_some()) {
-            let axis_bins = &self.bins[axis * bins..(axis + 1) * bins];
-            let mut right = Bounds::EMPTY;
-            for b in (1..bins).rev() {
-                right = right.union(axis_bins[b].bounds);
-                self.right_areas[b] = right.half_area();
-            }
-            let (mut left, mut left_count) = (Bounds::EMPTY, 0);
-            for b in 0..bins - 1 {
-                left = left.union(axis_bins[b].bounds);
-                left_count += axis_bins[b].count;
-                let right_count = n - left_count;
-                if left_count == 0 || right_count == 0 {
-                    continue;
-                }
-                let weighted =
-                    left.half_area() * left_count as f32 + self.right_areas[b + 1] * right_count as f32;
-                // Degenerate (zero-area) nodes: every split costs the same.
-                let ratio = if parent_area > 0.0 {
-                    weighted / parent_area
-                } else {
-                    n as f32
-                };
-                let cost = TRAVERSAL_COST + ratio;
-                let imbalance = |l: usize| l.abs_diff(n - l);
-                if best
-                    .as_ref()
-                    .is_none_or(|s| cost < s.cost || (cost == s.cost && imbalance(left_count) < imbalance(s.left)))
-                {
-                    best = Some(Split {
-                        axis,
-                        bin: b,
-                        cost,
-                        left: left_count,
-                    });
-                }
-            }
+        for (axis, scale) in scales.into_iter().enumerate() {
+            let Some(scale) = scale else {
+                continue;
+            };
+            self.bin_axis(start, end, axis, scale, centres.min[axis]);
+            self.best_plane(axis, n, bounds.half_area(), &mut best);
         }
         best
     }
 
+    /// Sorts the primitives' boxes into `axis`'s bins by their centres.
+    fn bin_axis(&mut self, start: usize, end: usize, axis: usize, scale: f32, min: f32) {
+        let bins = self.params.bins;
+        let axis_bins = &mut self.bins[axis * bins..(axis + 1) * bins];
+        for p in &self.prims[start..end] {
+            let b = p.bounds();
+            let bin = &mut axis_bins[bin_of(b.centre()[axis], min, scale, bins)];
+            bin.bounds = bin.bounds.union(b);
+            bin.count += 1;
+        }
+    }
+
+    /// Replaces `best` with the cheapest plane between `axis`'s bins if
+    /// it is cheaper (or as cheap and more even).
+    fn best_plane(&mut self, axis: usize, n: usize, parent_area: f32, best: &mut Option<Split>) {
+        let bins = self.params.bins;
+        let axis_bins = &self.bins[axis * bins..(axis + 1) * bins];
+        let mut right = Bounds::EMPTY;
+        for (bin, area) in axis_bins.iter().zip(&mut self.right_areas).skip(1).rev() {
+            right = right.union(bin.bounds);
+            *area = right.half_area();
+        }
+        let (mut left, mut left_count) = (Bounds::EMPTY, 0);
+        for (b, bin) in axis_bins[..bins - 1].iter().enumerate() {
+            left = left.union(bin.bounds);
+            left_count += bin.count;
+            let right_count = n - left_count;
+            if left_count == 0 || right_count == 0 {
+                continue;
+            }
+            let weighted =
+                left.half_area() * left_count as f32 + self.right_areas[b + 1] * right_count as f32;
+            // Degenerate (zero-area) nodes: every split costs the same.
+            let ratio = if parent_area > 0.0 {
+                weighted / parent_area
+            } else {
+                n as f32
+            };
+            let cost = TRAVERSAL_COST + ratio;
+            let imbalance = |l: usize| l.abs_diff(n - l);
+            if best.as_ref().is_none_or(|s| {
+                cost < s.cost || (cost == s.cost && imbalance(left_count) < imbalance(s.left))
+            }) {
+                *best = Some(Split {
+                    axis,
+                    bin: b,
+                    cost,
+                    left: left_count,
+                });
+            }
+        }
+    }
+
     /// Moves the primitives of `split`'s left side to the front; returns
     /// where the right side starts and both sides' bounds.
-    fn partition(&mut self, start: usize, end: usize, split: &Split, centres: Bounds) -> (usize, (Bounds, Bounds), (Bounds, Bounds)) {
+    fn partition(
+        &mut self,
+        start: usize,
+        end: usize,
+        split: &Split,
+        centres: Bounds,
+    ) -> (usize, (Bounds, Bounds), (Bounds, Bounds)) {
         let bins = self.params.bins;
         let axis = split.axis;
         let scale = bin_scale(centres, axis, bins).expect("the split axis has bins");
-        let (mut left, mut right) = ((Bounds::EMPTY, Bounds::EMPTY), (Bounds::EMPTY, Bounds::EMPTY));
+        let (mut left, mut right) = (
+            (Bounds::EMPTY, Bounds::EMPTY),
+            (Bounds::EMPTY, Bounds::EMPTY),
+        );
         let (mut i, mut j) = (start, end);
         while i < j {
             let p = self.prims[i];
@@ -327,20 +364,30 @@ impl Builder {
 
     /// Splits at the median centre along the widest centre axis; by index
     /// where the centres coincide.
-    fn median_split(&mut self, start: usize, end: usize, centres: Bounds) -> (usize, (Bounds, Bounds), (Bounds, Bounds)) {
-        let extent = centres.extent();
-        let axis = (0..3)
-            .max_by(|&a, &b| extent[a].total_cmp(&extent[b]))
-            .unwrap_or(0);
+    fn median_split(
+        &mut self,
+        start: usize,
+        end: usize,
+        centres: Bounds,
+    ) -> (usize, (Bounds, Bounds), (Bounds, Bounds)) {
+        let axis = widest_axis(centres);
         let mid = start + (end - start) / 2;
-        self.prims[start..end]
-            .select_nth_unstable_by(mid - start, |a, b| a.centre()[axis].total_cmp(&b.centre()[axis]));
+        self.prims[start..end].select_nth_unstable_by(mid - start, |a, b| {
+            a.centre()[axis].total_cmp(&b.centre()[axis])
+        });
         (
             mid,
             range_bounds(&self.prims[start..mid]),
             range_bounds(&self.prims[mid..end]),
         )
     }
+}
+
+fn widest_axis(centres: Bounds) -> usize {
+    let extent = centres.extent();
+    (0..3)
+        .max_by(|&a, &b| extent[a].total_cmp(&extent[b]))
+        .unwrap_or(0)
 }
 
 /// Bins per unit length along `axis`, or `None` where the centres do not

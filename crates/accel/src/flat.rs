@@ -231,7 +231,12 @@ impl SceneAccel {
     /// transform.
     fn placement(&self, instance: usize) -> (usize, [u64; 12]) {
         let m = self.world_from_object[instance];
-        let cols = [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis, m.translation];
+        let cols = [
+            m.matrix3.x_axis,
+            m.matrix3.y_axis,
+            m.matrix3.z_axis,
+            m.translation,
+        ];
         let mut bits = [0; 12];
         for (k, c) in cols.iter().enumerate() {
             bits[3 * k..3 * k + 3].copy_from_slice(&c.to_array().map(f64::to_bits));

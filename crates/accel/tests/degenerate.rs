@@ -105,7 +105,13 @@ fn nearly_coincident_instances_split_evenly() {
 
 #[test]
 fn set_origin_refits_the_top_level_without_rebuilding_it() {
-    let level = cubes((0..1000).map(|i| [(i % 10) as f64 * 2.5, (i / 100) as f64, (i / 10 % 10) as f64]));
+    let level = cubes((0..1000).map(|i| {
+        [
+            (i % 10) as f64 * 2.5,
+            (i / 100) as f64,
+            (i / 10 % 10) as f64,
+        ]
+    }));
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
     let shape = |nodes: &[Node]| nodes.iter().map(|n| (n.first, n.count)).collect::<Vec<_>>();
     let before = shape(&accel.flat.tlas_nodes);
@@ -116,7 +122,10 @@ fn set_origin_refits_the_top_level_without_rebuilding_it() {
     for n in accel.flat.tlas_nodes.iter().filter(|n| n.count == 1) {
         let centre = accel.world_from_object(n.first as usize).translation - offset;
         for axis in 0..3 {
-            assert!(n.min[axis] as f64 <= centre[axis] - 1.0 && centre[axis] + 1.0 <= n.max[axis] as f64);
+            assert!(
+                n.min[axis] as f64 <= centre[axis] - 1.0
+                    && centre[axis] + 1.0 <= n.max[axis] as f64
+            );
         }
     }
 }
@@ -141,7 +150,11 @@ fn check_mesh(mesh: &Mesh, quality: BuildQuality) {
     let bvh = MeshBvh::build(mesh, quality);
     let (mesh_leaves, depth) = leaves(&bvh.nodes, 0);
     assert_eq!(depth, bvh.depth);
-    assert!(bvh.depth <= MAX_MESH_DEPTH, "{quality:?}: depth {}", bvh.depth);
+    assert!(
+        bvh.depth <= MAX_MESH_DEPTH,
+        "{quality:?}: depth {}",
+        bvh.depth
+    );
     let mut slots: Vec<u32> = mesh_leaves.iter().flat_map(|&(f, c)| f..f + c).collect();
     slots.sort_unstable();
     assert_eq!(slots, (0..mesh.triangles.len() as u32).collect::<Vec<_>>());
