@@ -43,7 +43,8 @@ pub enum GpuError {
     #[error(
         "BVH too deep for the kernel's traversal stack: top-level depth {tlas_depth} plus \
          bottom-level depth {blas_depth} exceeds STACK_SIZE {stack_size} (one stack serves \
-         both levels); use a faster-to-trace build quality or split the mesh"
+         both levels); accel's builder keeps the two within it, so this is a builder bug: \
+         please report it with the level file"
     )]
     BvhTooDeep {
         tlas_depth: u32,
