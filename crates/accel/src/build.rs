@@ -17,6 +17,7 @@
 use glam::{Vec3, Vec3A};
 
 use crate::bounds::Bounds;
+use crate::sah::{self, Bin, Split, bin_of, bin_scale};
 
 /// How a tree is built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -29,9 +30,6 @@ pub struct BuildParams {
 
 /// Nodes of more primitives than this bin their widest axis only.
 const WIDEST_AXIS_ONLY_ABOVE: usize = 1024;
-
-/// SAH cost of visiting an inner node, relative to testing one primitive.
-const TRAVERSAL_COST: f32 = 1.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TreeNode {
@@ -153,28 +151,6 @@ struct Task {
     centres: Bounds,
 }
 
-#[derive(Clone, Copy)]
-struct Bin {
-    bounds: Bounds,
-    count: usize,
-}
-
-impl Bin {
-    const EMPTY: Bin = Bin {
-        bounds: Bounds::EMPTY,
-        count: 0,
-    };
-}
-
-/// The best SAH split found: primitives whose bin on `axis` is at most
-/// `bin` go left.
-struct Split {
-    axis: usize,
-    bin: usize,
-    cost: f32,
-    left: usize,
-}
-
 struct Builder {
     params: BuildParams,
     prims: Vec<Prim>,
@@ -270,7 +246,11 @@ impl Builder {
                 continue;
             };
             self.bin_axis(start, end, axis, scale, centres.min[axis]);
-            self.best_plane(axis, n, bounds.half_area(), &mut best);
+            let axis_bins = &self.bins[axis * bins..(axis + 1) * bins];
+            let plane = sah::best_plane(axis_bins, &mut self.right_areas, n, bounds.half_area());
+            if let Some(plane) = plane.filter(|p| p.beats(best.as_ref(), n)) {
+                best = Some(Split { axis, ..plane });
+            }
         }
         best
     }
@@ -284,47 +264,6 @@ impl Builder {
             let bin = &mut axis_bins[bin_of(b.centre()[axis], min, scale, bins)];
             bin.bounds = bin.bounds.union(b);
             bin.count += 1;
-        }
-    }
-
-    /// Replaces `best` with the cheapest plane between `axis`'s bins if
-    /// it is cheaper (or as cheap and more even).
-    fn best_plane(&mut self, axis: usize, n: usize, parent_area: f32, best: &mut Option<Split>) {
-        let bins = self.params.bins;
-        let axis_bins = &self.bins[axis * bins..(axis + 1) * bins];
-        let mut right = Bounds::EMPTY;
-        for (bin, area) in axis_bins.iter().zip(&mut self.right_areas).skip(1).rev() {
-            right = right.union(bin.bounds);
-            *area = right.half_area();
-        }
-        let (mut left, mut left_count) = (Bounds::EMPTY, 0);
-        for (b, bin) in axis_bins[..bins - 1].iter().enumerate() {
-            left = left.union(bin.bounds);
-            left_count += bin.count;
-            let right_count = n - left_count;
-            if left_count == 0 || right_count == 0 {
-                continue;
-            }
-            let weighted =
-                left.half_area() * left_count as f32 + self.right_areas[b + 1] * right_count as f32;
-            // Degenerate (zero-area) nodes: every split costs the same.
-            let ratio = if parent_area > 0.0 {
-                weighted / parent_area
-            } else {
-                n as f32
-            };
-            let cost = TRAVERSAL_COST + ratio;
-            let imbalance = |l: usize| l.abs_diff(n - l);
-            if best.as_ref().is_none_or(|s| {
-                cost < s.cost || (cost == s.cost && imbalance(left_count) < imbalance(s.left))
-            }) {
-                *best = Some(Split {
-                    axis,
-                    bin: b,
-                    cost,
-                    left: left_count,
-                });
-            }
         }
     }
 
@@ -388,17 +327,4 @@ fn widest_axis(centres: Bounds) -> usize {
     (0..3)
         .max_by(|&a, &b| extent[a].total_cmp(&extent[b]))
         .unwrap_or(0)
-}
-
-/// Bins per unit length along `axis`, or `None` where the centres do not
-/// spread along it (or spread too far for f32).
-fn bin_scale(centres: Bounds, axis: usize, bins: usize) -> Option<f32> {
-    let extent = centres.extent()[axis];
-    let scale = bins as f32 / extent;
-    (extent > 0.0 && scale.is_finite() && scale > 0.0).then_some(scale)
-}
-
-fn bin_of(c: f32, min: f32, scale: f32, bins: usize) -> usize {
-    // `as usize` saturates: below the minimum (never) and NaN give bin 0.
-    (((c - min) * scale) as usize).min(bins - 1)
 }

@@ -1,12 +1,14 @@
 //! Acceleration data: a bottom-level BVH per distinct mesh and a top-level
 //! BVH over the instances (the seed's DXR BLAS/TLAS split), built top-down
-//! with a binned SAH whose depth is bounded (`build`), and flattened into the [`layout`] arrays that both tracers read.
+//! with a binned SAH whose depth is bounded (`build`), and flattened into
+//! the [`layout`] arrays that both tracers read.
 
 mod blas;
 mod bounds;
 mod build;
 mod flat;
 pub mod layout;
+mod sah;
 mod tlas;
 mod transform;
 
