@@ -117,7 +117,7 @@ fn set_origin_refits_the_top_level_without_rebuilding_it() {
     let before = shape(&accel.flat.tlas_nodes);
     let offset = DVec3::new(1000.25, -3.0, 7.5);
     accel.set_origin(offset);
-    assert_eq!(shape(&accel.flat.tlas_nodes), before, "the tree changed");
+    assert!(shape(&accel.flat.tlas_nodes) == before, "the tree changed");
     // Each leaf box holds its instance's cube, relative to the new origin.
     for n in accel.flat.tlas_nodes.iter().filter(|n| n.count == 1) {
         let centre = accel.world_from_object(n.first as usize).translation - offset;
