@@ -28,9 +28,6 @@ pub struct BuildParams {
     pub max_leaf: u32,
 }
 
-/// Nodes of more primitives than this bin their widest axis only.
-const WIDEST_AXIS_ONLY_ABOVE: usize = 1024;
-
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TreeNode {
     pub bounds: Bounds,
@@ -84,7 +81,7 @@ pub fn build(boxes: &[Bounds], params: BuildParams, max_depth: u32) -> Tree {
         prims,
         nodes: vec![PLACEHOLDER],
         depth: 0,
-        bins: vec![Bin::EMPTY; 3 * params.bins],
+        bins: vec![Bin::EMPTY; params.bins],
         right_areas: vec![0.0; params.bins],
     };
     let mut tasks = vec![Task {
@@ -156,7 +153,6 @@ struct Builder {
     prims: Vec<Prim>,
     nodes: Vec<TreeNode>,
     depth: u32,
-    /// `bins` per axis, axis-major.
     bins: Vec<Bin>,
     right_areas: Vec<f32>,
 }
@@ -215,8 +211,9 @@ impl Builder {
         }
     }
 
-    /// The cheapest binned SAH split, if the centres are apart on any
-    /// axis.
+    /// The cheapest binned SAH split along the axis where the centres
+    /// spread widest (the other axes rarely win, and binning them would
+    /// triple the build), if they spread at all.
     fn sah_split(
         &mut self,
         start: usize,
@@ -228,43 +225,19 @@ impl Builder {
         if bins < 2 {
             return None;
         }
-        let n = end - start;
-        let mut scales: [Option<f32>; 3] =
-            std::array::from_fn(|axis| bin_scale(centres, axis, bins));
-        // Large nodes: the widest axis only (the others rarely win there,
-        // and binning them is most of the build time).
-        if n > WIDEST_AXIS_ONLY_ABOVE {
-            let widest = widest_axis(centres);
-            for (axis, scale) in scales.iter_mut().enumerate() {
-                *scale = scale.filter(|_| axis == widest);
-            }
-        }
+        let axis = widest_axis(centres);
+        let scale = bin_scale(centres, axis, bins)?;
         self.bins.fill(Bin::EMPTY);
-        let mut best: Option<Split> = None;
-        for (axis, scale) in scales.into_iter().enumerate() {
-            let Some(scale) = scale else {
-                continue;
-            };
-            self.bin_axis(start, end, axis, scale, centres.min[axis]);
-            let axis_bins = &self.bins[axis * bins..(axis + 1) * bins];
-            let plane = sah::best_plane(axis_bins, &mut self.right_areas, n, bounds.half_area());
-            if let Some(plane) = plane.filter(|p| p.beats(best.as_ref(), n)) {
-                best = Some(Split { axis, ..plane });
-            }
-        }
-        best
-    }
-
-    /// Sorts the primitives' boxes into `axis`'s bins by their centres.
-    fn bin_axis(&mut self, start: usize, end: usize, axis: usize, scale: f32, min: f32) {
-        let bins = self.params.bins;
-        let axis_bins = &mut self.bins[axis * bins..(axis + 1) * bins];
+        let min = centres.min[axis];
         for p in &self.prims[start..end] {
             let b = p.bounds();
-            let bin = &mut axis_bins[bin_of(b.centre()[axis], min, scale, bins)];
+            let bin = &mut self.bins[bin_of(b.centre()[axis], min, scale, bins)];
             bin.bounds = bin.bounds.union(b);
             bin.count += 1;
         }
+        let n = end - start;
+        let plane = sah::best_plane(&self.bins, &mut self.right_areas, n, bounds.half_area());
+        plane.map(|p| Split { axis, ..p })
     }
 
     /// Moves the primitives of `split`'s left side to the front; returns

@@ -33,7 +33,7 @@ pub struct Split {
 
 impl Split {
     /// Cheaper than `other`, or as cheap and more even.
-    pub fn beats(&self, other: Option<&Split>, n: usize) -> bool {
+    fn beats(&self, other: Option<&Split>, n: usize) -> bool {
         let imbalance = |left: usize| left.abs_diff(n - left);
         other.is_none_or(|o| {
             self.cost < o.cost || (self.cost == o.cost && imbalance(self.left) < imbalance(o.left))
