@@ -78,7 +78,11 @@ struct Frame {
     lights: array<Light, 4>,
 }
 
-@group(0) @binding(0) var<uniform> frame: Frame;
+// The frame (and main.wgsl's pass range) are read-only storage, not
+// uniforms: Mesa's CPU drivers inline small uniform buffers into the shader
+// and build a new variant for every new value, so a uniform that changes
+// per pass recompiles the kernel each dispatch and keeps every variant.
+@group(0) @binding(0) var<storage, read> frame: Frame;
 // Node arrays are bound as pairs of vec4: CPU adapters (lavapipe) load a
 // storage buffer lane by lane once per load instruction, so two vec4 loads
 // beat one load per member. `node_at` rebuilds the Node.

@@ -18,7 +18,7 @@ struct PassRange {
     sample_end: u32,
 }
 
-@group(0) @binding(9) var<uniform> pass_range: PassRange;
+@group(0) @binding(9) var<storage, read> pass_range: PassRange;
 // A pixel's running sum while its samples span several passes (xyz; w unused).
 @group(0) @binding(10) var<storage, read_write> accum: array<vec4<f32>>;
 

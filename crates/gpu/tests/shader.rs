@@ -69,3 +69,19 @@ fn a_broken_kernel_is_reported_with_its_file() {
     let err = gpu::shader::validate_source(&src).unwrap_err();
     assert!(err.contains("wgsl/camera.wgsl:"), "{err}");
 }
+
+/// Mesa's CPU drivers inline the values of small uniform buffers into the
+/// shader and compile (and keep) a variant per new value: a per-pass or
+/// per-frame uniform recompiles the kernel every dispatch and grows memory
+/// without bound. The kernel therefore binds no uniform buffers.
+#[test]
+fn kernel_binds_no_uniform_buffers() {
+    let module = gpu::shader::validate().expect("validates");
+    let uniforms: Vec<String> = module
+        .global_variables
+        .iter()
+        .filter(|(_, g)| g.space == naga::AddressSpace::Uniform)
+        .map(|(_, g)| g.name.clone().unwrap_or_default())
+        .collect();
+    assert!(uniforms.is_empty(), "uniform bindings: {uniforms:?}");
+}

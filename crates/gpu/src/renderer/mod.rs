@@ -2,7 +2,7 @@
 //!
 //! [`Renderer::new`] checks the scene against the device's limits, uploads
 //! its arrays once and builds the compute pipeline with the override
-//! constants the scene needs. Each frame then writes only the uniforms
+//! constants the scene needs. Each frame then writes only the frame and pass buffers
 //! ([`accel::layout::Frame`] and the pass range); moving or relinking
 //! instances rewrites only the buffers that changed.
 //!
@@ -72,7 +72,7 @@ pub struct RenderOutput {
     /// Dispatch time of all passes from GPU timestamps, where the device
     /// has them.
     pub gpu_ms: Option<f64>,
-    /// Wall-clock time of the whole frame: uniform uploads, passes and
+    /// Wall-clock time of the whole frame: frame uploads, passes and
     /// readback.
     pub wall_ms: f64,
     /// Each dispatch of the frame, in order.
@@ -119,8 +119,8 @@ pub struct Renderer {
     /// current one. Switching back needs no recompilation.
     pipelines: HashMap<KernelOptions, wgpu::ComputePipeline>,
     options: KernelOptions,
-    uniform: wgpu::Buffer,
-    pass_uniform: wgpu::Buffer,
+    frame_buffer: wgpu::Buffer,
+    pass_buffer: wgpu::Buffer,
     stats: wgpu::Buffer,
     stats_readback: wgpu::Buffer,
     /// Each pass's sample count and timestamps.
@@ -215,15 +215,15 @@ impl Renderer {
                 })
             };
             use wgpu::BufferUsages as U;
-            let uniform = buffer(
+            let frame_buffer = buffer(
                 "frame",
                 std::mem::size_of::<Frame>() as u64,
-                U::UNIFORM | U::COPY_DST,
+                U::STORAGE | U::COPY_DST,
             );
-            let pass_uniform = buffer(
+            let pass_buffer = buffer(
                 "pass range",
                 std::mem::size_of::<PassRange>() as u64,
-                U::UNIFORM | U::COPY_DST,
+                U::STORAGE | U::COPY_DST,
             );
             let stats = buffer("stats", STATS_BYTES, U::STORAGE | U::COPY_DST | U::COPY_SRC);
             let stats_readback =
@@ -236,10 +236,10 @@ impl Renderer {
                 &bind_layout,
                 &Bindings {
                     scene: &scene_gpu,
-                    frame: &uniform,
+                    frame: &frame_buffer,
                     stats: &stats,
                     output: &output,
-                    pass: &pass_uniform,
+                    pass: &pass_buffer,
                     accumulator: &accumulator,
                 },
             );
@@ -251,8 +251,8 @@ impl Renderer {
                 module,
                 pipelines: HashMap::new(),
                 options,
-                uniform,
-                pass_uniform,
+                frame_buffer,
+                pass_buffer,
                 stats,
                 stats_readback,
                 pass_readback,
@@ -381,7 +381,7 @@ impl Renderer {
     }
 
     /// Prepares `frame`: checks its sample count, resizes the output to its size, makes the pipeline
-    /// cover what it needs, writes the uniform.
+    /// cover what it needs, writes the frame buffer.
     pub(super) fn prepare(&mut self, frame: &Frame) -> Result<(), GpuError> {
         self.ctx.check_alive()?;
         let samples = frame.samples_per_pixel;
@@ -401,7 +401,7 @@ impl Renderer {
         self.ensure_pipeline(needed)?;
         self.ctx
             .queue
-            .write_buffer(&self.uniform, 0, bytemuck::bytes_of(frame));
+            .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(frame));
         Ok(())
     }
 

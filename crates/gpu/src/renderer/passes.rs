@@ -88,7 +88,7 @@ impl Renderer {
             check_written(&image)?;
         }
         self.ctx.check_alive()?;
-        // Errors outside any scope (the queue's uniform writes) count too.
+        // Errors outside any scope (the queue's buffer writes) count too.
         let uncaptured = self.ctx.take_uncaptured_errors();
         if !uncaptured.is_empty() {
             return Err(GpuError::Wgpu {
@@ -170,14 +170,14 @@ impl Renderer {
         })
     }
 
-    /// Writes the pass uniform; it lands before the next submission.
+    /// Writes the pass range; it lands before the next submission.
     pub(super) fn write_pass(&self, range: &PassRange) {
         self.ctx
             .queue
-            .write_buffer(&self.pass_uniform, 0, bytemuck::bytes_of(range));
+            .write_buffer(&self.pass_buffer, 0, bytemuck::bytes_of(range));
     }
 
-    /// The dispatch of `range` (whose uniform is written), after the
+    /// The dispatch of `range` (whose range is written), after the
     /// poison and the counter reset when it is a frame's `first` pass.
     pub(super) fn encode_pass(
         &self,

@@ -1,10 +1,7 @@
 //! The kernel's bindings and its compute pipelines, one per feature set
 //! and workgroup shape.
 
-use accel::layout::Frame;
-
 use super::output::{Accumulator, Output};
-use super::plan::PassRange;
 use super::readback::scoped;
 use super::{GpuScene, KernelOptions, OUTPUT_FORMAT, Renderer};
 use crate::error::GpuError;
@@ -23,23 +20,10 @@ fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-fn uniform_entry(binding: u32, size: usize) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: wgpu::BufferSize::new(size as u64),
-        },
-        count: None,
-    }
-}
-
 /// The kernel's bind group layout (the bindings of wgsl/layout.wgsl and
 /// wgsl/main.wgsl).
 pub(super) fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let mut entries = vec![uniform_entry(0, std::mem::size_of::<Frame>())];
+    let mut entries = vec![storage_entry(0, true)];
     entries.extend((1..=6).map(|b| storage_entry(b, true)));
     entries.push(wgpu::BindGroupLayoutEntry {
         binding: 7,
@@ -52,7 +36,7 @@ pub(super) fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
         count: None,
     });
     entries.push(storage_entry(8, false));
-    entries.push(uniform_entry(9, std::mem::size_of::<PassRange>()));
+    entries.push(storage_entry(9, true));
     entries.push(storage_entry(10, false));
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("raygate kernel bindings"),
@@ -189,10 +173,10 @@ impl Renderer {
             &self.bind_layout,
             &Bindings {
                 scene: &self.scene,
-                frame: &self.uniform,
+                frame: &self.frame_buffer,
                 stats: &self.stats,
                 output: &self.output,
-                pass: &self.pass_uniform,
+                pass: &self.pass_buffer,
                 accumulator: &self.accumulator,
             },
         );

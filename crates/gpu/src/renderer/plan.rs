@@ -42,7 +42,7 @@ pub const MAX_SAMPLES_PER_INVOCATION: u32 = 4;
 /// Pixel-samples of one pass: the kernel counts a pass's samples in 32 bits.
 pub const MAX_PASS_WORK: u64 = u32::MAX as u64;
 
-/// The pass uniform (`PassRange` in wgsl/main.wgsl; the layout test checks
+/// The pass range (`PassRange` in wgsl/main.wgsl; the layout test checks
 /// the twin): rows `row_begin..row_end`, samples
 /// `sample_begin..sample_end` of each pixel in them.
 #[repr(C)]

@@ -43,7 +43,7 @@ impl AsyncStats {
 
 impl Renderer {
     /// Records `frame` into `encoder` as one dispatch over the whole image
-    /// and all its samples, writing the output texture (the uniforms are
+    /// and all its samples, writing the output texture (the frame and pass buffers are
     /// written through the queue, so they land before the encoder's
     /// submission). Counters are copied for [`Renderer::poll_stats`] when
     /// the previous copy has been read. Call [`Renderer::after_submit`]
