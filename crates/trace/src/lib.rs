@@ -6,6 +6,7 @@
 pub mod camera;
 pub mod diff;
 pub mod intersect;
+pub mod limits;
 pub mod portal;
 pub mod render;
 pub mod shade;

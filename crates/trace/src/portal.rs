@@ -32,8 +32,10 @@ pub fn continue_through(m: &accel::layout::Rows3x4, frame: &Frame, point: Vec3, 
     }
 }
 
-/// Traces one camera ray through up to `frame.max_hops` portals and returns
-/// its colour. `on_segment` sees every ray traced (for hop-drift checks).
+/// Traces one camera ray through up to `frame.max_hops` portals (at most
+/// [`crate::limits::MAX_HOPS`], so a ray between facing portals cannot loop
+/// without end, whatever the frame says) and returns its colour.
+/// `on_segment` sees every ray traced (for hop-drift checks).
 pub fn trace_path(
     scene: &FlatScene,
     frame: &Frame,
@@ -45,6 +47,7 @@ pub fn trace_path(
     let mut added = Vec3::ZERO;
     let mut skip = NO_INSTANCE;
     let mut stats = PathStats::default();
+    let max_hops = crate::limits::bounded_hops(frame.max_hops);
     loop {
         on_segment(&ray);
         stats.rays += 1;
@@ -58,7 +61,7 @@ pub fn trace_path(
                 stats,
             );
         }
-        if stats.hops == frame.max_hops {
+        if stats.hops == max_hops {
             return (added + weight * Vec3::from(frame.terminal_colour), stats);
         }
         let link = &scene.links[inst.link as usize];
