@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use glam::DVec3;
 
+use crate::validate;
+
 #[derive(Parser, Debug)]
 #[command(name = "raygate", version, about = "Real-time ray-traced portals")]
 pub struct Cli {
@@ -50,12 +52,15 @@ impl std::str::FromStr for Vector {
     }
 }
 
-/// Camera and quality flags shared by `render` and `play`.
+/// Camera and quality flags shared by `render` and `play`. Every value is
+/// checked as it is parsed (`crate::validate`), as a level's are.
 #[derive(Args, Debug, Clone)]
 pub struct ViewArgs {
-    #[arg(long, default_value_t = 1280)]
+    /// Image width, pixels.
+    #[arg(long, default_value_t = 1280, value_parser = validate::side, allow_negative_numbers = true)]
     pub width: u32,
-    #[arg(long, default_value_t = 720)]
+    /// Image height, pixels.
+    #[arg(long, default_value_t = 720, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
     /// Camera position in the level's own coordinates, e.g. `--eye=-3.5,0,2`.
     #[arg(long, allow_hyphen_values = true)]
@@ -63,17 +68,17 @@ pub struct ViewArgs {
     /// Point to look at, level coordinates, e.g. `--target=-3.5,-1,8`.
     #[arg(long, allow_hyphen_values = true)]
     pub target: Option<Vector>,
-    /// Vertical field of view in degrees.
-    #[arg(long)]
+    /// Vertical field of view in degrees, strictly between 0 and 180.
+    #[arg(long, value_parser = validate::fov, allow_hyphen_values = true)]
     pub fov: Option<f64>,
     /// Portals a ray may pass through before it gets the terminal colour.
-    #[arg(long)]
+    #[arg(long, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: Option<u32>,
     /// Samples per pixel along each axis (n x n grid).
-    #[arg(long)]
+    #[arg(long, value_parser = validate::samples, allow_negative_numbers = true)]
     pub samples: Option<u32>,
     /// Trace at this fraction of the size, then upscale (bilinear).
-    #[arg(long)]
+    #[arg(long, value_parser = validate::scale, allow_negative_numbers = true)]
     pub scale: Option<f32>,
 }
 
@@ -81,7 +86,7 @@ pub struct ViewArgs {
 pub struct RenderArgs {
     /// Level file (e.g. levels/scene0.txt).
     pub level: PathBuf,
-    /// Output PNG.
+    /// Output image; PNG, the only format written.
     #[arg(short, long, default_value = "out.png")]
     pub output: PathBuf,
     #[command(flatten)]
@@ -111,9 +116,11 @@ pub enum Quality {
 #[derive(Args, Debug)]
 pub struct PlayArgs {
     pub level: PathBuf,
-    #[arg(long, default_value_t = 1280)]
+    /// Window width, pixels.
+    #[arg(long, default_value_t = 1280, value_parser = validate::side, allow_negative_numbers = true)]
     pub width: u32,
-    #[arg(long, default_value_t = 720)]
+    /// Window height, pixels.
+    #[arg(long, default_value_t = 720, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
     /// Render this many frames, then exit.
     #[arg(long)]
@@ -123,6 +130,7 @@ pub struct PlayArgs {
     pub screenshot: Option<PathBuf>,
     #[arg(long)]
     pub backend: Option<String>,
-    #[arg(long, default_value_t = 16)]
+    /// Portals a ray may pass through before it gets the terminal colour.
+    #[arg(long, default_value_t = 16, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: u32,
 }

@@ -2,31 +2,50 @@
 
 mod cli;
 mod info;
+mod output;
 mod play;
 mod render;
+mod validate;
 
+use anyhow::Context;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
-    let cli = cli::Cli::parse();
-    let result = match &cli.command {
-        cli::Command::Render(args) => render::run(args),
-        cli::Command::Info { backend } => info::run(backend.clone()),
-        cli::Command::Play(a) => play::run(play::PlayOptions {
-            level: a.level.clone(),
-            width: a.width,
-            height: a.height,
-            frames: a.frames,
-            screenshot: a.screenshot.clone(),
-            backend: a.backend.clone(),
-            max_hops: a.max_hops,
-        }),
-    };
-    match result {
+    match run(&cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
             std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: &cli::Cli) -> anyhow::Result<()> {
+    match &cli.command {
+        cli::Command::Render(args) => render::run(args),
+        cli::Command::Info { backend } => info::run(backend.clone()),
+        cli::Command::Play(a) => {
+            // Before the window opens, not after the frames.
+            if let Some(path) = &a.screenshot {
+                output::check_target(path, "--screenshot")?;
+            }
+            let settings = trace::RenderSettings {
+                width: a.width,
+                height: a.height,
+                max_hops: a.max_hops,
+                ..Default::default()
+            };
+            trace::limits::check(&settings, (a.width, a.height))
+                .with_context(|| format!("--width {} --height {}", a.width, a.height))?;
+            play::run(play::PlayOptions {
+                level: a.level.clone(),
+                width: a.width,
+                height: a.height,
+                frames: a.frames,
+                screenshot: a.screenshot.clone(),
+                backend: a.backend.clone(),
+                max_hops: a.max_hops,
+            })
         }
     }
 }

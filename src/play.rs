@@ -536,9 +536,7 @@ impl App {
         event_loop.exit();
         if let (Some(path), Some(gfx)) = (&self.opts.screenshot, &self.gfx) {
             let image = gfx.renderer.read_output()?;
-            image
-                .save(path)
-                .with_context(|| format!("cannot write {}", path.display()))?;
+            crate::output::save_png(&image, path)?;
             eprintln!(
                 "raygate play: {} frames, screenshot {}x{} -> {}",
                 self.presented,

@@ -1,6 +1,7 @@
 //! `raygate render`: a level to a PNG, on the GPU kernel or the CPU
 //! reference tracer.
 
+use std::path::Path;
 use std::time::Instant;
 
 use accel::{BuildQuality, SceneAccel};
@@ -10,6 +11,8 @@ use scene::Level;
 use trace::{Camera, RenderSettings};
 
 use crate::cli::{Quality, RenderArgs, ViewArgs};
+use crate::output;
+use crate::validate::{self, Source};
 
 /// A preset: tracer settings and the render scale.
 pub struct Preset {
@@ -43,28 +46,56 @@ pub fn preset(quality: Quality) -> Preset {
     }
 }
 
-/// The camera and settings a view's flags ask for, in engine coordinates.
-pub fn resolve_view(
-    level: &Level,
+/// The tracer settings and the output size the view's flags ask for,
+/// every bound checked (`trace::limits`): nothing sized by them has been
+/// allocated yet.
+pub fn resolve_settings(
     view: &ViewArgs,
-    base: RenderSettings,
-) -> (Camera, RenderSettings) {
-    let start = level.start_camera();
-    let eye = view
-        .eye
-        .map_or(start.eye, |v| scene::unity::point(v.0.to_array()));
-    let target = view
-        .target
-        .map_or(start.target, |v| scene::unity::point(v.0.to_array()));
-    let fov = view.fov.unwrap_or(start.fov_deg);
+    preset: &Preset,
+) -> anyhow::Result<(RenderSettings, (u32, u32))> {
+    let output = (view.width, view.height);
+    let scale = view.scale.unwrap_or(preset.scale);
+    let (width, height) = validate::traced_size(output, scale);
+    let base = preset.settings;
     let settings = RenderSettings {
-        width: view.width.max(1),
-        height: view.height.max(1),
+        width,
+        height,
         max_hops: view.max_hops.unwrap_or(base.max_hops),
-        samples_per_axis: view.samples.unwrap_or(base.samples_per_axis).max(1),
+        samples_per_axis: view.samples.unwrap_or(base.samples_per_axis),
         ..base
     };
-    (Camera::look_at(eye, target, fov), settings)
+    trace::limits::check(&settings, output)
+        .with_context(|| format!("--width {} --height {} --scale {scale}", output.0, output.1))?;
+    Ok((settings, output))
+}
+
+/// Refuses `--eye` equal to `--target` before the level is read.
+pub fn check_view_flags(view: &ViewArgs) -> anyhow::Result<()> {
+    if let (Some(eye), Some(target)) = (view.eye, view.target) {
+        validate::look(
+            &Source::Flag("--eye", eye),
+            &Source::Flag("--target", target),
+        )?;
+    }
+    Ok(())
+}
+
+/// The camera the view's flags ask for, in engine coordinates; what a flag
+/// leaves out comes from the level's camera, and the pair must still give
+/// a view direction.
+pub fn resolve_camera(level: &Level, file: &Path, view: &ViewArgs) -> anyhow::Result<Camera> {
+    let start = level.start_camera();
+    let eye = view.eye.map_or(Source::Level("eye", start.eye, file), |v| {
+        Source::Flag("--eye", v)
+    });
+    let target = view
+        .target
+        .map_or(Source::Level("target", start.target, file), |v| {
+            Source::Flag("--target", v)
+        });
+    validate::look(&eye, &target)?;
+    let fov = view.fov.unwrap_or(start.fov_deg);
+    Ok(Camera::look_at(eye.point(), target.point(), fov))
 }
 
 struct Rendered {
@@ -120,32 +151,15 @@ fn render_cpu(accel: &SceneAccel, frame: &accel::layout::Frame) -> Rendered {
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    // Fail before the work, not after it.
-    if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        anyhow::ensure!(
-            dir.is_dir(),
-            "cannot write {}: {} is not a folder",
-            args.output.display(),
-            dir.display()
-        );
-    }
+    // What the flags alone decide fails before the level is read.
+    output::check_target(&args.output, "-o")?;
+    let (settings, (width, height)) = resolve_settings(&args.view, &preset(args.quality))?;
+    check_view_flags(&args.view)?;
     let t0 = Instant::now();
     let level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
+    let camera = resolve_camera(&level, &args.level, &args.view)?;
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    let preset = preset(args.quality);
-    let scale = args.view.scale.unwrap_or(preset.scale);
-    anyhow::ensure!(
-        scale > 0.0 && scale <= 1.0,
-        "--scale must be in (0, 1], found {scale}"
-    );
-    let (camera, settings) = resolve_view(&level, &args.view, preset.settings);
-    let (width, height) = (settings.width, settings.height);
-    let settings = RenderSettings {
-        width: ((width as f32 * scale).round() as u32).max(1),
-        height: ((height as f32 * scale).round() as u32).max(1),
-        ..settings
-    };
     // Camera-relative coordinates keep f32 precision far from the origin.
     accel.set_origin(camera.eye);
     let frame = trace::frame(&level, &camera, &settings, accel.origin());
@@ -181,9 +195,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             image::imageops::FilterType::Triangle,
         )
     };
-    image
-        .save(&args.output)
-        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    output::save_png(&image, &args.output)?;
     eprintln!(
         "{}: {}x{} traced at {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
         args.level.display(),

@@ -105,16 +105,25 @@ impl std::fmt::Display for LimitError {
                 side_rule()
             ),
             LimitError::Memory {
-                output: (ow, oh),
-                traced: (tw, th),
+                output,
+                traced,
                 bytes,
-            } => write!(
-                f,
-                "a {ow}x{oh} image traced at {tw}x{th} needs {} MiB of image buffers: expected at \
-                 most {} MiB; ask for fewer pixels",
-                bytes.div_ceil(MIB),
-                MAX_IMAGE_BYTES / MIB
-            ),
+            } => {
+                let size = |(w, h): (u32, u32)| format!("{w}x{h}");
+                let traced = if traced == output {
+                    String::new()
+                } else {
+                    format!(" traced at {}", size(*traced))
+                };
+                write!(
+                    f,
+                    "a {} image{traced} needs {} MiB of image buffers: expected at most {} MiB; \
+                     ask for fewer pixels",
+                    size(*output),
+                    bytes.div_ceil(MIB),
+                    MAX_IMAGE_BYTES / MIB
+                )
+            }
             LimitError::Hops(n) => write!(f, "max hops {n}: expected {}", hops_rule()),
             LimitError::Samples(n) => write!(f, "samples {n}: expected {}", samples_rule()),
         }

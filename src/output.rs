@@ -1,0 +1,244 @@
+//! Images on disk: a target checked before any work, and a write that
+//! either completes or leaves nothing behind. The PNG goes to a temporary
+//! file beside the target; every write, the flush and the `sync_all` are
+//! checked, and only then is it renamed over the target, so a full disk or
+//! any other failure reports an error, removes the temporary file and
+//! leaves an existing target as it was.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use image::{ImageEncoder, RgbaImage};
+
+/// The formats raygate writes, for messages.
+pub const FORMATS: &str = "PNG (a file name ending in .png)";
+
+/// Refuses a target raygate cannot write, before any rendering: an
+/// unsupported extension, a missing parent folder, a folder or device in
+/// the way. `flag` names where the path came from (`-o`, `--screenshot`).
+pub fn check_target(path: &Path, flag: &str) -> anyhow::Result<()> {
+    let shown = path.display();
+    let png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    anyhow::ensure!(png, "{flag} {shown}: expected {FORMATS}");
+    let dir = parent(path);
+    anyhow::ensure!(
+        dir.is_dir(),
+        "{flag} {shown}: expected an existing folder, found no folder {}",
+        dir.display()
+    );
+    if let Ok(meta) = fs::metadata(path) {
+        anyhow::ensure!(
+            meta.is_file(),
+            "{flag} {shown}: expected a new or a regular file, found a folder or a device"
+        );
+    }
+    Ok(())
+}
+
+/// Writes `image` to `path` as a PNG, atomically (see the module docs).
+pub fn save_png(image: &RgbaImage, path: &Path) -> anyhow::Result<()> {
+    save_with(path, |file| encode_png(image, file))
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Encodes `image` as a PNG into `sink`, buffered, and returns the sink
+/// once every byte has been accepted: the final flush's error is returned,
+/// not lost when the buffer is dropped.
+pub fn encode_png<W: Write>(image: &RgbaImage, sink: W) -> io::Result<W> {
+    let mut out = BufWriter::new(sink);
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(
+            image.as_raw(),
+            image.width(),
+            image.height(),
+            image::ExtendedColorType::Rgba8,
+        )
+        .map_err(|e| match e {
+            image::ImageError::IoError(e) => e,
+            other => io::Error::other(other),
+        })?;
+    out.into_inner().map_err(io::IntoInnerError::into_error)
+}
+
+/// The folder a target lives in ("." for a bare file name).
+fn parent(path: &Path) -> &Path {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    }
+}
+
+/// Runs `write` on a new temporary file beside `path`, syncs it and renames
+/// it over `path`; on any failure removes it.
+fn save_with(path: &Path, write: impl FnOnce(File) -> io::Result<File>) -> io::Result<()> {
+    // Through a symlink the file it names is replaced, not the link.
+    let target = match fs::symlink_metadata(path) {
+        Ok(meta) if meta.file_type().is_symlink() => fs::canonicalize(path)?,
+        _ => path.to_path_buf(),
+    };
+    let (temp, file) = create_temp(&target)?;
+    let result = (|| {
+        if let Ok(old) = fs::metadata(&target) {
+            file.set_permissions(old.permissions())?;
+        }
+        write(file)?.sync_all()?;
+        fs::rename(&temp, &target)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&temp);
+    }
+    result
+}
+
+/// A new file `.NAME.tmp-PID-N` in the target's folder (the same file
+/// system, so the rename is atomic), never an existing one.
+fn create_temp(target: &Path) -> io::Result<(PathBuf, File)> {
+    let name = target
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "expected a file name"))?;
+    let dir = parent(target);
+    let mut n = 0u32;
+    loop {
+        let mut temp_name = std::ffi::OsString::from(".");
+        temp_name.push(name);
+        temp_name.push(format!(".tmp-{}-{n}", std::process::id()));
+        let temp = dir.join(temp_name);
+        match OpenOptions::new().write(true).create_new(true).open(&temp) {
+            Ok(file) => return Ok((temp, file)),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && n < 100 => n += 1,
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Accepts `room` bytes, then fails every write as a full disk does.
+    #[derive(Debug)]
+    struct FullAfter {
+        room: usize,
+    }
+
+    impl Write for FullAfter {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            if self.room == 0 {
+                return Err(io::Error::from(io::ErrorKind::StorageFull));
+            }
+            let n = buf.len().min(self.room);
+            self.room -= n;
+            Ok(n)
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn small_image() -> RgbaImage {
+        RgbaImage::from_fn(4, 4, |x, y| {
+            image::Rgba([x as u8 * 60, y as u8 * 60, 0, 255])
+        })
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("raygate-output-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// The reported bug: a PNG smaller than the write buffer reaches the
+    /// disk only when the buffer is flushed, and `image::save` drops that
+    /// error. `encode_png` returns it.
+    #[test]
+    fn a_full_disk_is_reported_even_when_the_png_fits_the_buffer() {
+        let image = small_image();
+        let mut encoded = Vec::new();
+        encode_png(&image, &mut encoded).unwrap();
+        assert!(
+            encoded.len() < 8 * 1024,
+            "the case needs a PNG below the buffer size"
+        );
+        for room in [0, 1, encoded.len() / 2, encoded.len() - 1] {
+            let err = encode_png(&image, FullAfter { room }).unwrap_err();
+            assert_eq!(err.kind(), io::ErrorKind::StorageFull, "room {room}");
+        }
+        assert!(
+            encode_png(
+                &image,
+                FullAfter {
+                    room: encoded.len()
+                }
+            )
+            .is_ok()
+        );
+    }
+
+    #[test]
+    fn a_failed_write_leaves_nothing_and_keeps_the_old_target() {
+        let dir = scratch("failed");
+        let target = dir.join("out.png");
+        fs::write(&target, b"old").unwrap();
+        let err = save_with(&target, |_| {
+            Err(io::Error::from(io::ErrorKind::StorageFull))
+        });
+        assert_eq!(err.unwrap_err().kind(), io::ErrorKind::StorageFull);
+        assert_eq!(fs::read(&target).unwrap(), b"old");
+        assert_eq!(entries(&dir), ["out.png"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_failed_rename_leaves_nothing_and_keeps_what_was_there() {
+        // A non-empty folder cannot be renamed over, even by root.
+        let dir = scratch("rename");
+        let target = dir.join("out.png");
+        fs::create_dir(&target).unwrap();
+        fs::write(target.join("keep"), b"kept").unwrap();
+        assert!(save_png(&small_image(), &target).is_err());
+        assert_eq!(entries(&dir), ["out.png"]);
+        assert_eq!(fs::read(target.join("keep")).unwrap(), b"kept");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_successful_write_replaces_the_target_and_leaves_no_temporary() {
+        let dir = scratch("ok");
+        let target = dir.join("out.png");
+        fs::write(&target, b"old").unwrap();
+        save_png(&small_image(), &target).unwrap();
+        assert_eq!(image::open(&target).unwrap().to_rgba8(), small_image());
+        assert_eq!(entries(&dir), ["out.png"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn only_png_targets_in_existing_folders_are_accepted() {
+        let dir = scratch("check");
+        assert!(check_target(&dir.join("a.png"), "-o").is_ok());
+        assert!(check_target(&dir.join("a.PNG"), "-o").is_ok());
+        for bad in ["a.jpg", "a.exr", "a", "missing/a.png"] {
+            let err = check_target(&dir.join(bad), "-o").unwrap_err().to_string();
+            assert!(err.starts_with("-o ") && err.contains("expected"), "{err}");
+        }
+        fs::create_dir(dir.join("d.png")).unwrap();
+        assert!(check_target(&dir.join("d.png"), "-o").is_err());
+        assert!(entries(&dir) == ["d.png"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,137 @@
+//! Command-line values held to the rules the level file's values obey:
+//! the camera rules of `scene::camera` and the bounds of `trace::limits`,
+//! with messages that say what was expected and what was found. The
+//! per-flag parsers run inside clap, so a bad value is refused, naming its
+//! flag, before anything is read or allocated.
+
+use glam::DVec3;
+use scene::camera::{FOV_RULE, TARGET_RULE, fov_ok, look_ok};
+use trace::limits;
+
+use crate::cli::Vector;
+
+fn whole(s: &str, ok: fn(u32) -> bool, rule: String) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if ok(n) => Ok(n),
+        _ => Err(format!("expected {rule}, found {s:?}")),
+    }
+}
+
+/// `--width`, `--height`.
+pub fn side(s: &str) -> Result<u32, String> {
+    whole(s, limits::side_ok, limits::side_rule())
+}
+
+/// `--samples`.
+pub fn samples(s: &str) -> Result<u32, String> {
+    whole(s, limits::samples_ok, limits::samples_rule())
+}
+
+/// `--max-hops`.
+pub fn max_hops(s: &str) -> Result<u32, String> {
+    whole(s, limits::hops_ok, limits::hops_rule())
+}
+
+/// `--fov`: the rule a level's `% Camera:` field of view obeys.
+pub fn fov(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if fov_ok(v) => Ok(v),
+        _ => Err(format!("expected {FOV_RULE}, found {s:?}")),
+    }
+}
+
+/// What a render scale must be, as an error message's "expected ...".
+pub const SCALE_RULE: &str = "a fraction of the image size greater than 0 and at most 1";
+
+/// `--scale`. Whether the traced size it gives is at least a pixel is
+/// checked with the size ([`traced_size`], `trace::limits::check`).
+pub fn scale(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(v) if v > 0.0 && v <= 1.0 => Ok(v),
+        _ => Err(format!("expected {SCALE_RULE}, found {s:?}")),
+    }
+}
+
+/// The size traced for an `output` image at `scale`; a side may round to
+/// 0, which `trace::limits::check` refuses.
+pub fn traced_size(output: (u32, u32), scale: f32) -> (u32, u32) {
+    let side = |n: u32| (n as f64 * scale as f64).round() as u32;
+    (side(output.0), side(output.1))
+}
+
+/// Where a camera point came from, for messages.
+pub enum Source<'a> {
+    Flag(&'static str, Vector),
+    /// The level's `% Camera:` (or default) camera, engine coordinates.
+    Level(&'static str, DVec3, &'a std::path::Path),
+}
+
+impl Source<'_> {
+    /// The point in engine coordinates.
+    pub fn point(&self) -> DVec3 {
+        match self {
+            Source::Flag(_, v) => scene::unity::point(v.0.to_array()),
+            Source::Level(_, p, _) => *p,
+        }
+    }
+}
+
+impl std::fmt::Display for Source<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let xyz = |v: DVec3| format!("{},{},{}", v.x, v.y, v.z);
+        match self {
+            Source::Flag(flag, v) => write!(f, "{flag} {}", xyz(v.0)),
+            // Shown in level coordinates (the flip is its own inverse).
+            Source::Level(what, p, file) => write!(
+                f,
+                "the camera {what} {} of {}",
+                xyz(scene::unity::point(p.to_array())),
+                file.display()
+            ),
+        }
+    }
+}
+
+/// Refuses an eye and a target that give no view direction, with the words
+/// of the level parser's `% Camera:` check.
+pub fn look(eye: &Source, target: &Source) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        look_ok(eye.point(), target.point()),
+        "{eye} and {target}: expected {TARGET_RULE}"
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fov_refuses_what_the_level_parser_refuses() {
+        for bad in ["nan", "inf", "-inf", "0", "-5", "180", "200", "x"] {
+            let err = fov(bad).unwrap_err();
+            assert!(err.contains(FOV_RULE) && err.contains(bad), "{err}");
+        }
+        assert_eq!(fov("45"), Ok(45.0));
+    }
+
+    #[test]
+    fn whole_numbers_outside_their_bounds_are_refused() {
+        for bad in ["0", "-1", "16385", "4294967295", "4294967296", "1.5", ""] {
+            assert!(side(bad).is_err(), "{bad}");
+        }
+        assert_eq!(side("16384"), Ok(16384));
+        assert!(samples("0").is_err());
+        assert!(max_hops("1025").is_err());
+        assert_eq!(max_hops("0"), Ok(0));
+    }
+
+    #[test]
+    fn scale_must_be_in_zero_to_one() {
+        for bad in ["0", "-0.5", "1.01", "nan", "inf"] {
+            assert!(scale(bad).is_err(), "{bad}");
+        }
+        assert_eq!(scale("0.5"), Ok(0.5));
+        assert_eq!(traced_size((1280, 720), 0.00001), (0, 0));
+    }
+}
