@@ -52,8 +52,9 @@ impl std::str::FromStr for Vector {
     }
 }
 
-/// Camera and quality flags shared by `render` and `play`. Every value is
-/// checked as it is parsed (`crate::validate`), as a level's are.
+/// Camera and quality flags of `render` (`play` takes its size and hop
+/// limit through the same parsers). Every value is checked as it is parsed
+/// (`crate::validate`), as a level's are.
 #[derive(Args, Debug, Clone)]
 pub struct ViewArgs {
     /// Image width, pixels.
