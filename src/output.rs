@@ -35,6 +35,11 @@ pub fn check_target(path: &Path, flag: &str) -> anyhow::Result<()> {
             meta.is_file(),
             "{flag} {shown}: expected a new or a regular file, found a folder or a device"
         );
+        // The rename would replace a read-only file that a write could not.
+        anyhow::ensure!(
+            !meta.permissions().readonly(),
+            "{flag} {shown}: expected a writable file, found a read-only one"
+        );
     }
     Ok(())
 }
@@ -238,7 +243,13 @@ mod tests {
         }
         fs::create_dir(dir.join("d.png")).unwrap();
         assert!(check_target(&dir.join("d.png"), "-o").is_err());
-        assert!(entries(&dir) == ["d.png"]);
+        let locked = dir.join("locked.png");
+        fs::write(&locked, b"old").unwrap();
+        let mut read_only = fs::metadata(&locked).unwrap().permissions();
+        read_only.set_readonly(true);
+        fs::set_permissions(&locked, read_only).unwrap();
+        assert!(check_target(&locked, "-o").is_err());
+        assert_eq!(entries(&dir), ["d.png", "locked.png"]);
         fs::remove_dir_all(&dir).unwrap();
     }
 }
