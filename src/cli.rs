@@ -75,7 +75,7 @@ pub struct ViewArgs {
     /// Portals a ray may pass through before it gets the terminal colour.
     #[arg(long, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: Option<u32>,
-    /// Samples per pixel along each axis (n x n grid).
+    /// Samples per pixel (a stratified set).
     #[arg(long, value_parser = validate::samples, allow_negative_numbers = true)]
     pub samples: Option<u32>,
     /// Trace at this fraction of the size, then upscale (bilinear).

@@ -38,7 +38,7 @@ pub fn preset(quality: Quality) -> Preset {
         Quality::Exact => Preset {
             settings: RenderSettings {
                 max_hops: 64,
-                samples_per_axis: 4,
+                samples_per_pixel: 16,
                 ..base
             },
             scale: 1.0,
@@ -61,7 +61,7 @@ pub fn resolve_settings(
         width,
         height,
         max_hops: view.max_hops.unwrap_or(base.max_hops),
-        samples_per_axis: view.samples.unwrap_or(base.samples_per_axis),
+        samples_per_pixel: view.samples.unwrap_or(base.samples_per_pixel),
         ..base
     };
     trace::limits::check(&settings, output)

@@ -122,6 +122,8 @@ mod tests {
         }
         assert_eq!(side("16384"), Ok(16384));
         assert!(samples("0").is_err());
+        assert!(samples("65537").is_err());
+        assert_eq!(samples("65536"), Ok(65536));
         assert!(max_hops("1025").is_err());
         assert_eq!(max_hops("0"), Ok(0));
     }

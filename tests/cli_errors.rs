@@ -9,6 +9,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use accel::layout::MAX_SAMPLES_PER_PIXEL;
 use scene::camera::{FOV_RULE, TARGET_RULE};
 use trace::limits::{MAX_HOPS, MAX_IMAGE_BYTES, MAX_SIDE};
 
@@ -88,6 +89,16 @@ fn zero_sizes_and_sample_counts_are_refused_not_clamped() {
     }
     let run = raygate(&["play", MISSING, "--width", "0"]);
     refused(&run, &["--width", "from 1 to"]);
+}
+
+#[test]
+fn sample_counts_above_the_bound_are_refused() {
+    let over = (MAX_SAMPLES_PER_PIXEL + 1).to_string();
+    let run = raygate(&["render", MISSING, "--samples", &over]);
+    refused(
+        &run,
+        &["--samples", &format!("from 1 to {MAX_SAMPLES_PER_PIXEL}")],
+    );
 }
 
 #[test]

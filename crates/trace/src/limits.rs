@@ -1,7 +1,11 @@
 //! The largest work one frame may ask for, checked before anything is
-//! allocated. One home for the image-size, memory and hop bounds that
-//! every tracer and every front end (the CLI, the window) respects; the GPU
-//! path additionally checks its device's own limits (`gpu::GpuError`).
+//! allocated. One home for the image-size, host-memory and hop bounds that
+//! every tracer and every front end (the CLI, the window) respects, beside
+//! the sample bound of `accel::layout`. The GPU path additionally checks
+//! its device's own limits, its accumulation buffer included
+//! (`gpu::GpuError`).
+
+use accel::layout::MAX_SAMPLES_PER_PIXEL;
 
 use crate::camera::RenderSettings;
 
@@ -10,8 +14,8 @@ use crate::camera::RenderSettings;
 /// accepts too.
 pub const MAX_SIDE: u32 = 16384;
 
-/// The bytes all of a frame's image buffers may take together (see
-/// [`image_bytes`]).
+/// The bytes of host memory all of a frame's image buffers may take
+/// together (see [`image_bytes`]).
 pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
 
 /// The most portal hops a ray may make. A ray between two facing portals
@@ -19,15 +23,12 @@ pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
 /// to it whatever the frame says, and the front ends refuse more.
 pub const MAX_HOPS: u32 = 1024;
 
-/// The most samples per pixel along each axis (an n x n grid).
-pub const MAX_SAMPLES_PER_AXIS: u32 = 16;
-
 /// One RGBA8 pixel.
 const RGBA8_BYTES: u64 = 4;
 
-/// Copies of the traced image alive at once: the CPU tracer holds its rows
-/// and the assembled image, the GPU its storage texture and the readback
-/// buffer.
+/// Host copies of the traced image alive at once: the CPU tracer holds its
+/// rows and the assembled image, the GPU path the mapped readback buffer
+/// and the image copied out of it.
 const TRACED_COPIES: u64 = 2;
 
 /// What an image side must be, as an error message's "expected ...".
@@ -42,7 +43,7 @@ pub fn hops_rule() -> String {
 
 /// What a sample count must be, as an error message's "expected ...".
 pub fn samples_rule() -> String {
-    format!("a whole number of samples per axis from 1 to {MAX_SAMPLES_PER_AXIS}")
+    format!("a whole number of samples per pixel from 1 to {MAX_SAMPLES_PER_PIXEL}")
 }
 
 pub fn side_ok(n: u32) -> bool {
@@ -54,7 +55,7 @@ pub fn hops_ok(n: u32) -> bool {
 }
 
 pub fn samples_ok(n: u32) -> bool {
-    (1..=MAX_SAMPLES_PER_AXIS).contains(&n)
+    (1..=MAX_SAMPLES_PER_PIXEL).contains(&n)
 }
 
 /// The hop limit a tracer actually applies: the frame's, at most
@@ -63,8 +64,8 @@ pub fn bounded_hops(max_hops: u32) -> u32 {
     max_hops.min(MAX_HOPS)
 }
 
-/// The bytes of image memory a frame traced at `traced` and delivered at
-/// `output` needs: the tracer's copies of the traced image, plus the
+/// The bytes of host image memory a frame traced at `traced` and delivered
+/// at `output` needs: the tracer's copies of the traced image, plus the
 /// resized output when the two differ.
 pub fn image_bytes(output: (u32, u32), traced: (u32, u32)) -> u64 {
     let pixels = |(w, h): (u32, u32)| w as u64 * h as u64;
@@ -156,8 +157,8 @@ pub fn check(settings: &RenderSettings, output: (u32, u32)) -> Result<(), LimitE
     if !hops_ok(settings.max_hops) {
         return Err(LimitError::Hops(settings.max_hops));
     }
-    if !samples_ok(settings.samples_per_axis) {
-        return Err(LimitError::Samples(settings.samples_per_axis));
+    if !samples_ok(settings.samples_per_pixel) {
+        return Err(LimitError::Samples(settings.samples_per_pixel));
     }
     Ok(())
 }
@@ -215,7 +216,7 @@ mod tests {
         };
         assert_eq!(check(&s, (8, 8)), Err(LimitError::Hops(MAX_HOPS + 1)));
         let s = RenderSettings {
-            samples_per_axis: 0,
+            samples_per_pixel: 0,
             ..settings(8, 8)
         };
         assert_eq!(check(&s, (8, 8)), Err(LimitError::Samples(0)));

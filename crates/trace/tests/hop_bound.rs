@@ -24,7 +24,7 @@ fn corridor_axis_hops(max_hops: u32) -> u32 {
         ..RenderSettings::default()
     };
     let frame = trace::frame(&level, &camera, &settings, accel.origin());
-    let ray = trace::primary_ray(&frame, 0, 0, 0, 0);
+    let ray = trace::primary_ray(&frame, 0, 0, 0);
     let (_, stats) = trace::trace_path(&accel.flat, &frame, ray, |_| {});
     stats.hops
 }
