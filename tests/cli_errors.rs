@@ -104,19 +104,22 @@ fn sample_counts_above_the_bound_are_refused() {
 #[test]
 fn images_too_large_are_refused_before_anything_is_allocated() {
     let side = MAX_SIDE.to_string();
-    for args in [
-        ["--width", "100000", "--height", "100000"],
-        ["--width", "4294967295", "--height", "1"],
-    ] {
-        let run = raygate(&[&["render", MISSING, "--cpu"][..], &args].concat());
-        refused(&run, &[args[0], &side]);
-    }
-    // Each side allowed, the memory they need together not.
-    let run = raygate(&[
-        "render", MISSING, "--cpu", "--width", &side, "--height", &side,
-    ]);
     let budget = format!("at most {} MiB", MAX_IMAGE_BYTES >> 20);
-    refused(&run, &["--width", "MiB of image buffers", &budget]);
+    // The same checks on both tracers' paths.
+    for tracer in ["--cpu", "--gpu"] {
+        for args in [
+            ["--width", "100000", "--height", "100000"],
+            ["--width", "4294967295", "--height", "1"],
+        ] {
+            let run = raygate(&[&["render", MISSING, tracer][..], &args].concat());
+            refused(&run, &[args[0], &side]);
+        }
+        // Each side allowed, the memory they need together not.
+        let run = raygate(&[
+            "render", MISSING, tracer, "--width", &side, "--height", &side,
+        ]);
+        refused(&run, &["--width", "MiB of image buffers", &budget]);
+    }
     // The same on the window's path.
     let run = raygate(&["play", MISSING, "--width", &side, "--height", &side]);
     refused(&run, &[&budget]);
