@@ -7,11 +7,19 @@ use crate::mesh::Mesh;
 
 mod defaults;
 mod error;
+mod geometry;
+mod instance;
+mod keys;
+mod links;
+mod load;
+mod models;
 mod parse;
+mod tokens;
 
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
-pub use parse::MAX_LIGHTS;
+pub use keys::MAX_LIGHTS;
+pub use models::{ModelDir, ModelError, ModelSource};
 
 /// A loaded level, in engine coordinates (right-handed, Y up).
 #[derive(Clone, Debug)]
@@ -104,11 +112,22 @@ impl Level {
     /// Parses a level file and loads the models it names from the
     /// `models/` folder beside it.
     pub fn load(path: &std::path::Path) -> Result<Level, LevelError> {
-        parse::load(path)
+        load::load(path)
     }
 
     /// Parses level text; models are looked up in `model_dir`.
     pub fn parse(text: &str, file: &str, model_dir: &std::path::Path) -> Result<Level, LevelError> {
-        parse::parse(text, file, model_dir)
+        parse::parse(text.as_bytes(), file, &mut ModelDir { dir: model_dir })
+    }
+
+    /// Parses a level file's bytes, asking `models` for each model it
+    /// names; `file` is what errors call the file. A pure function of its
+    /// inputs (no file system access unless `models` does it), for fuzzing.
+    pub fn parse_bytes(
+        bytes: &[u8],
+        file: &str,
+        models: &mut dyn ModelSource,
+    ) -> Result<Level, LevelError> {
+        parse::parse(bytes, file, models)
     }
 }

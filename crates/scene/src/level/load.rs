@@ -1,0 +1,35 @@
+//! Reading a level file from disk: the only file system access of level
+//! loading besides the models (`ModelDir`). A file larger than
+//! [`MAX_LEVEL_BYTES`] is refused by its size, or, where it has none, after
+//! reading one byte more, never read whole.
+
+use std::io::Read;
+use std::path::Path;
+
+use super::models::ModelDir;
+use super::{Level, LevelError};
+use crate::limits::MAX_LEVEL_BYTES;
+
+pub(super) fn load(path: &Path) -> Result<Level, LevelError> {
+    let file = path.display().to_string();
+    let read_error = |message: String| LevelError::Read {
+        file: file.clone(),
+        message,
+    };
+    let handle = std::fs::File::open(path).map_err(|e| read_error(e.to_string()))?;
+    if handle
+        .metadata()
+        .is_ok_and(|m| m.is_file() && m.len() > MAX_LEVEL_BYTES)
+    {
+        return Err(super::parse::too_large(&file));
+    }
+    // Not every file knows its size (pipes, devices); one byte past the cap
+    // is enough for the parser to refuse it.
+    let mut bytes = Vec::new();
+    handle
+        .take(MAX_LEVEL_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| read_error(e.to_string()))?;
+    let model_dir = path.parent().unwrap_or(Path::new("")).join("models");
+    super::parse::parse(&bytes, &file, &mut ModelDir { dir: &model_dir })
+}
