@@ -94,12 +94,20 @@ pub enum GpuError {
         "the GPU did not finish {during} within {seconds} s (the device hangs or was reset); \
          no image was produced"
     )]
-    Timeout { during: &'static str, seconds: u64 },
+    Timeout { during: &'static str, seconds: f64 },
 
     /// The readback still holds the poison colour somewhere: the kernel
     /// did not write every pixel.
     #[error("the GPU left {unwritten} of {pixels} pixels unwritten; no image was produced")]
     Incomplete { unwritten: u64, pixels: u64 },
+
+    /// A pass traced fewer samples than it was given: the driver cut the
+    /// kernel's loops short (llvmpipe's loop limiter does, silently).
+    #[error(
+        "the GPU traced {traced} of the {expected} samples of a pass (the driver cut the \
+         kernel's loops short); no image was produced"
+    )]
+    SamplesDropped { traced: u64, expected: u64 },
 
     /// The renderer refuses to render after a failure it cannot recover
     /// from (a timed-out submission may still be running).

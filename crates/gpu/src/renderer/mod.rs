@@ -123,6 +123,8 @@ pub struct Renderer {
     pass_uniform: wgpu::Buffer,
     stats: wgpu::Buffer,
     stats_readback: wgpu::Buffer,
+    /// Each pass's sample count and timestamps.
+    pass_readback: wgpu::Buffer,
     async_stats: AsyncStats,
     timestamps: Option<Timestamps>,
     output: Output,
@@ -140,6 +142,8 @@ pub struct Renderer {
     pass_rate: Option<f64>,
     /// Set by a failure after which no frame can be trusted.
     failed: Option<String>,
+    /// How long one submission may take before the frame fails.
+    submission_timeout: std::time::Duration,
     fault: Fault,
 }
 
@@ -224,6 +228,7 @@ impl Renderer {
             let stats = buffer("stats", STATS_BYTES, U::STORAGE | U::COPY_DST | U::COPY_SRC);
             let stats_readback =
                 buffer("stats readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
+            let pass_readback = buffer("pass readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
             let output = Output::new(device, width, height);
             let accumulator = Accumulator::new(device, 0);
             let bind_group = make_bind_group(
@@ -250,6 +255,7 @@ impl Renderer {
                 pass_uniform,
                 stats,
                 stats_readback,
+                pass_readback,
                 async_stats: AsyncStats::new(device),
                 timestamps: Timestamps::new(ctx),
                 output,
@@ -260,6 +266,7 @@ impl Renderer {
                 workgroup: shader::WORKGROUP_SIZE,
                 pass_rate: None,
                 failed: None,
+                submission_timeout: SUBMISSION_TIMEOUT,
                 fault,
             })
         })??;
@@ -396,6 +403,13 @@ impl Renderer {
             .queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(frame));
         Ok(())
+    }
+
+    /// How long one pass (or readback) may take before the frame fails
+    /// with [`GpuError::Timeout`] (default [`SUBMISSION_TIMEOUT`]). A
+    /// renderer whose submission timed out refuses further frames.
+    pub fn set_submission_timeout(&mut self, timeout: std::time::Duration) {
+        self.submission_timeout = timeout;
     }
 
     /// Injects a test fault (see [`FAULT_ENV`]); replaces the one the
