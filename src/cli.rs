@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 use glam::DVec3;
+use scene::limits::MAX_COORD;
 
 use crate::validate;
 
@@ -42,10 +43,13 @@ impl std::str::FromStr for Vector {
                 "expected x,y,z (three comma-separated numbers), found {s:?}"
             ));
         };
+        // The bound a level's camera points obey.
         let num = |p: &str| -> Result<f64, String> {
             match p.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(format!("expected a finite number in {s:?}, found {p:?}")),
+                Ok(v) if v.is_finite() && v.abs() <= MAX_COORD => Ok(v),
+                _ => Err(format!(
+                    "expected a number between -{MAX_COORD:e} and {MAX_COORD:e} in {s:?}, found {p:?}"
+                )),
             }
         };
         Ok(Vector(DVec3::new(num(x)?, num(y)?, num(z)?)))

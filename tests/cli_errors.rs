@@ -161,6 +161,18 @@ fn hop_limits_above_the_bound_are_refused() {
 }
 
 #[test]
+fn camera_points_a_level_could_not_hold_are_refused() {
+    // The level's coordinate bound (scene::limits::MAX_COORD), NaN, and
+    // anything but three numbers.
+    for flag in ["--eye", "--target"] {
+        for bad in ["1e31,0,0", "nan,0,0", "1,2"] {
+            let run = raygate(&["render", MISSING, flag, bad]);
+            refused(&run, &[flag, "expected", bad]);
+        }
+    }
+}
+
+#[test]
 fn an_eye_on_its_target_is_refused_wherever_each_comes_from() {
     // Both from flags: refused before the level is read.
     let run = raygate(&["render", MISSING, "--eye", "1,2,3", "--target", "1,2,3"]);
