@@ -114,9 +114,11 @@ fn render_gpu(
     let ctx = gpu::GpuContext::new(backend)?;
     let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
     let mut renderer = gpu::Renderer::new(&ctx, &accel.flat, options, frame.width, frame.height)?;
-    // The first frame pays for pipeline compilation; time the second.
-    renderer.render(frame)?;
+    // One frame: the image is the job. Its time includes whatever pipeline
+    // compilation the driver defers to the first dispatch (the benches
+    // time warm frames).
     let out = renderer.render(frame)?;
+    let longest_ms = out.longest_pass_ms();
     Ok(Rendered {
         image: out.image,
         rays: out.rays,
@@ -126,13 +128,17 @@ fn render_gpu(
         // adapter has them) and the frame's wall time with readback.
         device: match out.gpu_ms {
             Some(gpu_ms) => format!(
-                "GPU ({}; dispatch {gpu_ms:.1} ms by GPU timestamps, {:.1} ms wall with readback)",
+                "GPU ({}; {} passes, {gpu_ms:.1} ms by GPU timestamps, longest {:.1} ms; {:.1} ms wall with readback)",
                 ctx.adapter_description(),
+                out.passes.len(),
+                longest_ms,
                 out.wall_ms
             ),
             None => format!(
-                "GPU ({}; wall time, no timestamp queries)",
-                ctx.adapter_description()
+                "GPU ({}; {} passes, longest {:.1} ms; wall time, no timestamp queries)",
+                ctx.adapter_description(),
+                out.passes.len(),
+                longest_ms
             ),
         },
     })
