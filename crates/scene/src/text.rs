@@ -64,10 +64,17 @@ impl<R: BufRead> LineReader<R> {
     /// the error to hand the parser; callers wrapping this reader use it for
     /// their own checks.
     pub fn fail(&mut self, message: String) -> io::Error {
-        let failure = LineFailure {
-            line: self.lines + 1,
-            message,
-        };
+        self.fail_at(self.lines + 1, message)
+    }
+
+    /// Records `message` as the failure of the line last returned (a
+    /// wrapper's check of a line it has read).
+    pub fn fail_last(&mut self, message: String) -> io::Error {
+        self.fail_at(self.lines, message)
+    }
+
+    fn fail_at(&mut self, line: usize, message: String) -> io::Error {
+        let failure = LineFailure { line, message };
         let err = io::Error::new(io::ErrorKind::InvalidData, failure.message.clone());
         self.failure = Some(failure);
         err

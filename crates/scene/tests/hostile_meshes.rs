@@ -217,3 +217,42 @@ fn coordinates_at_the_limit_load() {
     let over = b"v 1.1e30 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n";
     assert!(Mesh::read_obj(over, "over.obj").is_err());
 }
+
+/// tobj turns a relative index before the first element into a wrapped
+/// `usize` and scales it unchecked (an overflow panic wherever overflow
+/// checks are on; found by `scripts/fuzz obj`, reproducer in
+/// fuzz/regressions/obj/). The reader refuses such faces at their line.
+#[test]
+fn obj_indices_that_would_wrap_are_refused_at_their_line() {
+    let cases: [(&[u8], &str); 3] = [
+        (
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//-9\n",
+            "relative vn index -9",
+        ),
+        (
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2/-2 3\n",
+            "relative vt index -2",
+        ),
+        (
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 6148914691236517206\n",
+            "v index 6148914691236517206",
+        ),
+    ];
+    for (text, says) in cases {
+        let message = refused(Mesh::read_obj(text, "wrap.obj").map(|(m, _)| m));
+        assert!(
+            message.contains("wrap.obj:") && message.contains(says),
+            "{message}"
+        );
+        let err = Mesh::read_obj(text, "wrap.obj").unwrap_err();
+        let line = text
+            .split(|&b| b == b'\n')
+            .position(|l| l.starts_with(b"f "))
+            .unwrap()
+            + 1;
+        assert!(
+            matches!(err, MeshError::Parse { line: l, .. } if l == line),
+            "{err:?}"
+        );
+    }
+}

@@ -19,6 +19,8 @@ pub(super) fn read(source: &Source) -> Result<(Mesh, MeshStats), MeshError> {
     let mut reader = Counted {
         lines: LineReader::new(inner),
         vertices: 0,
+        texcoords: 0,
+        normals: 0,
         triangles: 0,
     };
     // Triangulated, one index for position and normal, and no points or
@@ -73,11 +75,50 @@ pub(super) fn read(source: &Source) -> Result<(Mesh, MeshStats), MeshError> {
 
 /// The lines tobj reads, bounded by [`LineReader`], with the vertices and
 /// triangles they declare counted so that a file past the caps is refused
-/// before tobj builds anything that large.
+/// before tobj builds anything that large, and face indices checked before
+/// tobj does arithmetic on them.
 struct Counted<R> {
     lines: LineReader<R>,
     vertices: usize,
+    texcoords: usize,
+    normals: usize,
     triangles: usize,
+}
+
+impl<R: BufRead> Counted<R> {
+    /// tobj resolves a relative index `-k` to `count - k` in `usize`, and
+    /// scales every index by 2 or 3 unchecked: a relative index before the
+    /// first element, or an index past any mesh this reader accepts, would
+    /// wrap. Such a face is refused here, at its line.
+    fn check_face(&mut self, words: std::str::SplitWhitespace<'_>) -> io::Result<()> {
+        let kinds = [
+            ("v", self.vertices),
+            ("vt", self.texcoords),
+            ("vn", self.normals),
+        ];
+        for word in words {
+            for (slot, part) in word.split('/').enumerate().take(3) {
+                let Ok(index) = part.parse::<i64>() else {
+                    continue; // empty or not a number: tobj reports it
+                };
+                let (kind, so_far) = kinds[slot];
+                let msg = if index.unsigned_abs() > MAX_VERTICES as u64 {
+                    format!(
+                        "{kind} index {index} is beyond any mesh of at most {MAX_VERTICES} vertices"
+                    )
+                } else if index < 0 && index.unsigned_abs() > so_far as u64 {
+                    format!(
+                        "relative {kind} index {index} points before the first {kind} \
+                         ({so_far} declared so far)"
+                    )
+                } else {
+                    continue;
+                };
+                return Err(self.lines.fail_last(msg));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl<R: BufRead> Read for Counted<R> {
@@ -99,19 +140,25 @@ impl<R: BufRead> BufRead for Counted<R> {
     fn read_line(&mut self, buf: &mut String) -> io::Result<usize> {
         let start = buf.len();
         let n = self.lines.read_line(buf)?;
-        let mut words = buf[start..].split_whitespace();
+        let line = buf[start..].to_owned();
+        let mut words = line.split_whitespace();
         match words.next() {
             Some("v") => self.vertices += 1,
-            Some("f") => self.triangles += words.count().saturating_sub(2),
+            Some("vt") => self.texcoords += 1,
+            Some("vn") => self.normals += 1,
+            Some("f" | "l") => {
+                self.triangles += words.clone().count().saturating_sub(2);
+                self.check_face(words)?;
+            }
             _ => {}
         }
         if self.vertices > MAX_VERTICES {
             let msg = format!("more than {MAX_VERTICES} vertices: expected a smaller mesh");
-            return Err(self.lines.fail(msg));
+            return Err(self.lines.fail_last(msg));
         }
         if self.triangles > MAX_TRIANGLES {
             let msg = format!("more than {MAX_TRIANGLES} triangles: expected a smaller mesh");
-            return Err(self.lines.fail(msg));
+            return Err(self.lines.fail_last(msg));
         }
         Ok(n)
     }
