@@ -14,8 +14,10 @@ use crate::error::GpuError;
 /// How long one submission may take, by default, before it counts as hung
 /// (`Renderer::set_submission_timeout` changes it). Passes are sized to a
 /// small fraction of this, so only a device that stopped (or a driver that
-/// is resetting it) reaches it.
-pub const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(10);
+/// is resetting it) reaches it. It is generous because the first dispatch
+/// of a pipeline also pays for what drivers compile lazily: CPU drivers
+/// compile the kernel there, which on a loaded machine takes seconds.
+pub const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(60);
 
 /// Bytes of the stats buffer: `array<atomic<u32>, 4>`.
 pub(super) const STATS_BYTES: u64 = 16;
