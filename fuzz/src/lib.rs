@@ -1,0 +1,163 @@
+//! Shared pieces of raygate's fuzz targets: the tiny model set levels may
+//! name, scratch files for the loaders that read paths, and the invariants
+//! every successful load and flatten must uphold (a violated one panics,
+//! which libFuzzer reports as a crash).
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use accel::SceneAccel;
+use accel::layout::{NO_LINK, Node};
+use scene::Mesh;
+
+/// Models a fuzzed level may name: small, so a level that places many of
+/// them stays cheap, and one PLY so both readers are reached.
+const MODELS: [(&str, &str); 5] = [
+    ("cube.obj", include_str!("../../levels/models/cube.obj")),
+    (
+        "pyramid5faces.obj",
+        include_str!("../../levels/models/pyramid5faces.obj"),
+    ),
+    (
+        "planeforward.obj",
+        include_str!("../../levels/models/planeforward.obj"),
+    ),
+    // Named `portal…`, so instances of it are portals by default.
+    (
+        "portalquad.obj",
+        include_str!("../../levels/models/planeforward.obj"),
+    ),
+    ("tri.ply", TRI_PLY),
+];
+
+const TRI_PLY: &str = "ply
+format ascii 1.0
+element vertex 3
+property float x
+property float y
+property float z
+element face 1
+property list uchar int vertex_indices
+end_header
+0 0 0
+1 0 0
+0 1 0
+3 0 1 2
+";
+
+/// This process's scratch folder (under `TMPDIR`; `scripts/fuzz` points
+/// that at a folder it removes afterwards).
+pub fn scratch_dir() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("raygate-fuzz-{}", std::process::id()));
+        let models = dir.join("models");
+        std::fs::create_dir_all(&models).expect("create the fuzz scratch folder");
+        for (name, text) in MODELS {
+            std::fs::write(models.join(name), text).expect("write a fuzz model");
+        }
+        dir
+    })
+}
+
+/// Where levels find their models.
+pub fn model_dir() -> PathBuf {
+    scratch_dir().join("models")
+}
+
+/// Writes `bytes` to `name` in the scratch folder and returns its path.
+pub fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
+    let path = scratch_dir().join(name);
+    std::fs::write(&path, bytes).expect("write a fuzz input");
+    path
+}
+
+/// The invariants `Mesh` documents for every loader's output.
+pub fn check_mesh(mesh: &Mesh) {
+    assert_eq!(mesh.normals.len(), mesh.positions.len(), "one normal per vertex");
+    let n = mesh.positions.len();
+    for t in &mesh.triangles {
+        assert!(t.iter().all(|&i| (i as usize) < n), "index out of range: {t:?} of {n}");
+    }
+    assert!(
+        mesh.positions.iter().all(|p| p.is_finite()),
+        "a position is not finite"
+    );
+    assert!(
+        mesh.normals.iter().all(|v| v.is_finite()),
+        "a normal is not finite"
+    );
+}
+
+/// The invariants both tracers rely on when they walk the flat arrays:
+/// every index a node, instance or link holds lands inside its array.
+pub fn check_flat(accel: &SceneAccel) {
+    let flat = &accel.flat;
+    assert_eq!(flat.triangles.len(), flat.normals.len(), "one normals record per triangle");
+    for n in &flat.blas_nodes {
+        check_node(n, flat.blas_nodes.len(), flat.triangles.len(), "bottom");
+    }
+    let empty = flat.tlas_nodes.len() == 1 && flat.tlas_nodes[0].min == [f32::MAX; 3];
+    if !empty {
+        for n in &flat.tlas_nodes {
+            check_node(n, flat.tlas_nodes.len(), flat.instances.len(), "top");
+            assert!(n.count <= 1, "a top-level leaf holds one instance");
+        }
+    }
+    for (i, inst) in flat.instances.iter().enumerate() {
+        if inst.link != NO_LINK {
+            let link = flat
+                .links
+                .get(inst.link as usize)
+                .unwrap_or_else(|| panic!("instance {i}: link {} out of range", inst.link));
+            assert!(
+                (link.exit_instance as usize) < flat.instances.len(),
+                "link of instance {i}: exit instance out of range"
+            );
+        }
+    }
+    // Leaves of the top level name instances whose mesh has nodes.
+    for n in flat.tlas_nodes.iter().filter(|n| n.count > 0 && !empty) {
+        let inst = &flat.instances[n.first as usize];
+        assert!(
+            (inst.blas_root as usize) < flat.blas_nodes.len(),
+            "instance {}: bottom-level root out of range",
+            n.first
+        );
+    }
+    let finite = |v: &[f32; 4]| v.iter().all(|c| c.is_finite());
+    assert!(
+        flat.triangles.iter().all(|t| finite(&t.v0) && finite(&t.v1) && finite(&t.v2)),
+        "a flattened triangle is not finite"
+    );
+}
+
+fn check_node(n: &Node, nodes: usize, prims: usize, level: &str) {
+    assert!(
+        !n.min.iter().chain(&n.max).any(|v| v.is_nan()),
+        "{level}-level node box is NaN: {n:?}"
+    );
+    if n.count == 0 {
+        assert!((n.first as usize) + 1 < nodes, "{level}-level child out of range: {n:?}");
+    } else {
+        assert!(
+            (n.first as usize) + (n.count as usize) <= prims,
+            "{level}-level leaf out of range: {n:?} of {prims}"
+        );
+    }
+}
+
+/// A loaded level's cross references resolve and its meshes are valid.
+pub fn check_level(level: &scene::Level) {
+    assert_eq!(level.meshes.len(), level.mesh_names.len(), "one name per mesh");
+    for (i, inst) in level.instances.iter().enumerate() {
+        assert!(inst.mesh < level.meshes.len(), "instance {i}: mesh out of range");
+    }
+    for link in &level.links {
+        let n = level.instances.len();
+        assert!(link.a < n && link.b < n, "link out of range: {link:?} of {n}");
+    }
+    assert!(!level.lights.is_empty(), "a loaded level has a light");
+    assert!(level.lights.len() <= scene::level::MAX_LIGHTS, "too many lights");
+    level.meshes.iter().for_each(check_mesh);
+}
