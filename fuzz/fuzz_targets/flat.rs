@@ -21,7 +21,11 @@ fuzz_target!(|data: &[u8]| {
         let _ = std::fs::remove_file(dir.join(format!("fuzzmodel.{ext}")));
     }
     if let Some(model) = model {
-        let ext = if model.starts_with(b"ply") { "ply" } else { "obj" };
+        let ext = if model.starts_with(b"ply") {
+            "ply"
+        } else {
+            "obj"
+        };
         std::fs::write(dir.join(format!("fuzzmodel.{ext}")), model).expect("write the model");
     }
     let path = scratch_file("level.txt", level_bytes);

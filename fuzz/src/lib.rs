@@ -74,10 +74,17 @@ pub fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
 
 /// The invariants `Mesh` documents for every loader's output.
 pub fn check_mesh(mesh: &Mesh) {
-    assert_eq!(mesh.normals.len(), mesh.positions.len(), "one normal per vertex");
+    assert_eq!(
+        mesh.normals.len(),
+        mesh.positions.len(),
+        "one normal per vertex"
+    );
     let n = mesh.positions.len();
     for t in &mesh.triangles {
-        assert!(t.iter().all(|&i| (i as usize) < n), "index out of range: {t:?} of {n}");
+        assert!(
+            t.iter().all(|&i| (i as usize) < n),
+            "index out of range: {t:?} of {n}"
+        );
     }
     assert!(
         mesh.positions.iter().all(|p| p.is_finite()),
@@ -93,7 +100,11 @@ pub fn check_mesh(mesh: &Mesh) {
 /// every index a node, instance or link holds lands inside its array.
 pub fn check_flat(accel: &SceneAccel) {
     let flat = &accel.flat;
-    assert_eq!(flat.triangles.len(), flat.normals.len(), "one normals record per triangle");
+    assert_eq!(
+        flat.triangles.len(),
+        flat.normals.len(),
+        "one normals record per triangle"
+    );
     for n in &flat.blas_nodes {
         check_node(n, flat.blas_nodes.len(), flat.triangles.len(), "bottom");
     }
@@ -127,7 +138,9 @@ pub fn check_flat(accel: &SceneAccel) {
     }
     let finite = |v: &[f32; 4]| v.iter().all(|c| c.is_finite());
     assert!(
-        flat.triangles.iter().all(|t| finite(&t.v0) && finite(&t.v1) && finite(&t.v2)),
+        flat.triangles
+            .iter()
+            .all(|t| finite(&t.v0) && finite(&t.v1) && finite(&t.v2)),
         "a flattened triangle is not finite"
     );
 }
@@ -138,7 +151,10 @@ fn check_node(n: &Node, nodes: usize, prims: usize, level: &str) {
         "{level}-level node box is NaN: {n:?}"
     );
     if n.count == 0 {
-        assert!((n.first as usize) + 1 < nodes, "{level}-level child out of range: {n:?}");
+        assert!(
+            (n.first as usize) + 1 < nodes,
+            "{level}-level child out of range: {n:?}"
+        );
     } else {
         assert!(
             (n.first as usize) + (n.count as usize) <= prims,
@@ -149,15 +165,28 @@ fn check_node(n: &Node, nodes: usize, prims: usize, level: &str) {
 
 /// A loaded level's cross references resolve and its meshes are valid.
 pub fn check_level(level: &scene::Level) {
-    assert_eq!(level.meshes.len(), level.mesh_names.len(), "one name per mesh");
+    assert_eq!(
+        level.meshes.len(),
+        level.mesh_names.len(),
+        "one name per mesh"
+    );
     for (i, inst) in level.instances.iter().enumerate() {
-        assert!(inst.mesh < level.meshes.len(), "instance {i}: mesh out of range");
+        assert!(
+            inst.mesh < level.meshes.len(),
+            "instance {i}: mesh out of range"
+        );
     }
     for link in &level.links {
         let n = level.instances.len();
-        assert!(link.a < n && link.b < n, "link out of range: {link:?} of {n}");
+        assert!(
+            link.a < n && link.b < n,
+            "link out of range: {link:?} of {n}"
+        );
     }
     assert!(!level.lights.is_empty(), "a loaded level has a light");
-    assert!(level.lights.len() <= scene::level::MAX_LIGHTS, "too many lights");
+    assert!(
+        level.lights.len() <= scene::level::MAX_LIGHTS,
+        "too many lights"
+    );
     level.meshes.iter().for_each(check_mesh);
 }
