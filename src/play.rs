@@ -26,6 +26,8 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{CursorGrabMode, Window, WindowId};
 
+mod hooks;
+
 /// What `raygate play` was asked to do.
 #[derive(Clone, Debug)]
 pub struct PlayOptions {
@@ -79,7 +81,8 @@ pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
         last_frame: None,
         title: TitleStats::default(),
         finished: false,
-        resize_script: resize_script()?,
+        resize_script: hooks::resize_script()?,
+        memory: hooks::MemoryReport::from_env()?,
         script_minimised: false,
     };
     event_loop
@@ -154,29 +157,11 @@ struct App {
     /// Test hook (`RAYGATE_PLAY_SIZES`): sizes to resize to, one per
     /// presented frame.
     resize_script: std::collections::VecDeque<(u32, u32)>,
+    /// Test hook (`RAYGATE_PLAY_MEMORY_EVERY`).
+    memory: hooks::MemoryReport,
     /// The script made the window "minimised" (zero size); the next tick
     /// restores it.
     script_minimised: bool,
-}
-
-/// `RAYGATE_PLAY_SIZES=WxH,WxH,...`: a test hook that resizes the window
-/// after each presented frame. `0x0` delivers the zero-size resize a
-/// minimised window reports (X11 cannot make one), restored on the next
-/// tick; other sizes are real window resizes.
-fn resize_script() -> anyhow::Result<std::collections::VecDeque<(u32, u32)>> {
-    let Ok(spec) = std::env::var("RAYGATE_PLAY_SIZES") else {
-        return Ok(Default::default());
-    };
-    spec.split(',')
-        .filter(|s| !s.trim().is_empty())
-        .map(|s| {
-            let (w, h) = s
-                .trim()
-                .split_once('x')
-                .context("RAYGATE_PLAY_SIZES: expected WxH")?;
-            Ok((w.parse()?, h.parse()?))
-        })
-        .collect()
 }
 
 /// A surface format whose stored bytes are the shader's output: non-sRGB
@@ -491,6 +476,7 @@ impl App {
             anyhow::bail!("GPU error: {}", errors.join("; "));
         }
         self.presented += 1;
+        self.memory.presented(self.presented);
         let now_presented = Instant::now();
         let first = self.presents.map_or(now_presented, |(first, _)| first);
         self.presents = Some((first, now_presented));
