@@ -8,184 +8,18 @@
 
 #![cfg(target_os = "linux")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+#[path = "common/window.rs"]
+mod window;
 
-const BIN: &str = env!("CARGO_BIN_EXE_raygate");
+use std::path::Path;
+use std::time::Duration;
+
+use window::{Session, describe, played, run_with_limit};
 const LEVEL: &str = "levels/scene0-colour.txt";
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
 
-/// An Xvfb server a test started; stopped (by its own pid) on drop.
-struct Xvfb {
-    child: Child,
-    number: u32,
-    display: String,
-    /// It came up, so the display's lock file and socket are its own.
-    up: bool,
-}
-
-impl Drop for Xvfb {
-    fn drop(&mut self) {
-        // SIGTERM lets Xvfb remove its lock file and socket; SIGKILL only
-        // if it does not go.
-        let _ = Command::new("kill")
-            .arg(self.child.id().to_string())
-            .status();
-        let deadline = Instant::now() + Duration::from_secs(5);
-        while matches!(self.child.try_wait(), Ok(None)) && Instant::now() < deadline {
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        if matches!(self.child.try_wait(), Ok(None)) {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-        }
-        let n = self.number;
-        if !self.up {
-            return;
-        }
-        let _ = std::fs::remove_file(format!("/tmp/.X{n}-lock"));
-        let _ = std::fs::remove_file(format!("/tmp/.X11-unix/X{n}"));
-    }
-}
-
-/// Starts Xvfb on the first display number from `first` it can hold; a
-/// number taken meanwhile (another test or process) just moves it on.
-fn start_xvfb(first: u32) -> Xvfb {
-    for n in first..first + 100 {
-        if Path::new(&format!("/tmp/.X{n}-lock")).exists()
-            || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
-        {
-            continue;
-        }
-        if let Some(x) = try_xvfb(n) {
-            return x;
-        }
-    }
-    panic!("could not start Xvfb on any display from :{first}");
-}
-
-fn try_xvfb(n: u32) -> Option<Xvfb> {
-    let display = format!(":{n}");
-    let child = Command::new("Xvfb")
-        .args([
-            display.as_str(),
-            "-screen",
-            "0",
-            "1024x768x24",
-            "-nolisten",
-            "tcp",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("Xvfb must be installed for the window tests (apt-get install xvfb)");
-    let mut xvfb = Xvfb {
-        child,
-        number: n,
-        display,
-        up: false,
-    };
-    let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
-    let deadline = Instant::now() + Duration::from_secs(20);
-    while !socket.exists() {
-        if let Ok(Some(_)) = xvfb.child.try_wait() {
-            return None;
-        }
-        assert!(
-            Instant::now() < deadline,
-            "Xvfb {} did not come up",
-            xvfb.display
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    // The socket appears slightly before the server accepts.
-    std::thread::sleep(Duration::from_millis(200));
-    match xvfb.child.try_wait() {
-        Ok(None) => {
-            xvfb.up = true;
-            Some(xvfb)
-        }
-        _ => None,
-    }
-}
-
-/// Runs `cmd` to completion, killing it after `limit`.
-fn run_with_limit(mut cmd: Command, limit: Duration, what: &str) -> Output {
-    let mut child = cmd
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap_or_else(|e| panic!("cannot start {what}: {e}"));
-    let deadline = Instant::now() + limit;
-    loop {
-        if child.try_wait().expect("wait").is_some() {
-            return child.wait_with_output().expect("output");
-        }
-        if Instant::now() > deadline {
-            let _ = child.kill();
-            let out = child.wait_with_output().expect("output");
-            panic!("{what} ran longer than {limit:?}\n{}", describe(&out));
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-}
-
-fn describe(out: &Output) -> String {
-    format!(
-        "status {}\nstdout:\n{}\nstderr:\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
-
-/// A scratch folder, an X display and the environment for `raygate`.
-struct Session {
-    dir: PathBuf,
-    runtime: PathBuf,
-    display: String,
-    _xvfb: Option<Xvfb>,
-}
-
 impl Session {
-    fn new(name: &str, first_display: u32) -> Session {
-        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-            .join(format!("window-{name}-{}", std::process::id()));
-        let runtime = dir.join("xdg-runtime");
-        std::fs::create_dir_all(&runtime).expect("temp dir");
-        {
-            use std::os::unix::fs::PermissionsExt;
-            let _ = std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700));
-        }
-        let xvfb = match std::env::var("DISPLAY") {
-            Ok(d) if !d.is_empty() => None,
-            _ => Some(start_xvfb(first_display)),
-        };
-        let display = match &xvfb {
-            Some(x) => x.display.clone(),
-            None => std::env::var("DISPLAY").unwrap(),
-        };
-        Session {
-            dir,
-            runtime,
-            display,
-            _xvfb: xvfb,
-        }
-    }
-
-    fn command(&self, args: &[&str]) -> Command {
-        let mut cmd = Command::new(BIN);
-        cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args(args)
-            .env("DISPLAY", &self.display)
-            .env_remove("WAYLAND_DISPLAY")
-            .env_remove("RAYGATE_PLAY_SIZES")
-            .env("XDG_RUNTIME_DIR", &self.runtime);
-        cmd
-    }
-
     /// `raygate play` to a screenshot; returns the log.
     fn play(&self, shot: &Path, args: &[&str], env: &[(&str, &str)]) -> String {
         let _ = std::fs::remove_file(shot);
@@ -194,14 +28,7 @@ impl Session {
         for (k, v) in env {
             cmd.env(k, v);
         }
-        let out = run_with_limit(cmd, Duration::from_secs(300), "raygate play");
-        let log = describe(&out);
-        assert!(
-            !log.contains("no GPU adapter found") && !log.contains("no usable GPU adapter"),
-            "no GPU adapter: the window tests need one (install mesa-vulkan-drivers):\n{log}"
-        );
-        assert!(out.status.success(), "raygate play failed:\n{log}");
-        assert!(!log.contains("panicked"), "raygate play panicked:\n{log}");
+        let log = played(run_with_limit(cmd, Duration::from_secs(300), "raygate play"));
         assert!(shot.exists(), "raygate play wrote no screenshot:\n{log}");
         log
     }
@@ -226,14 +53,6 @@ impl Session {
             "raygate render failed:\n{}",
             describe(&out)
         );
-    }
-}
-
-impl Drop for Session {
-    fn drop(&mut self) {
-        if !std::thread::panicking() {
-            let _ = std::fs::remove_dir_all(&self.dir);
-        }
     }
 }
 
