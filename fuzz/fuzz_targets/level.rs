@@ -1,15 +1,14 @@
-//! Level files: any bytes through `Level::load` (UTF-8 check, parser,
-//! model loading from a tiny fixed set) either give a clear error or a
-//! level whose references all resolve.
+//! Level files: any bytes through `Level::parse_bytes` (UTF-8 check,
+//! parser, caps, models resolved from a tiny in-memory set) either give a
+//! clear error or a level whose references all resolve.
 
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use raygate_fuzz::{check_level, scratch_file};
+use raygate_fuzz::{check_level, model_source};
 
 fuzz_target!(|data: &[u8]| {
-    let path = scratch_file("level.txt", data);
-    match scene::Level::load(&path) {
+    match scene::Level::parse_bytes(data, "fuzz.txt", &mut model_source(None)) {
         Ok(level) => {
             check_level(&level);
             // What `render` and `play` ask of every level they load.

@@ -1,15 +1,14 @@
-//! Wavefront OBJ: any bytes through `Mesh::load` either give a clear error
-//! or a mesh that upholds the `Mesh` invariants.
+//! Wavefront OBJ: any bytes through `Mesh::read_obj` either give a clear
+//! error or a mesh that upholds the `Mesh` invariants.
 
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use raygate_fuzz::{check_mesh, scratch_file};
+use raygate_fuzz::check_mesh;
 
 fuzz_target!(|data: &[u8]| {
-    let path = scratch_file("input.obj", data);
-    match scene::Mesh::load(&path) {
-        Ok(mesh) => check_mesh(&mesh),
+    match scene::Mesh::read_obj(data, "fuzz.obj") {
+        Ok((mesh, _)) => check_mesh(&mesh),
         Err(e) => drop(e.to_string()),
     }
 });

@@ -1,14 +1,14 @@
 //! Shared pieces of raygate's fuzz targets: the tiny model set levels may
-//! name, scratch files for the loaders that read paths, and the invariants
+//! name, resolved from memory, and the invariants
 //! every successful load and flatten must uphold (a violated one panics,
 //! which libFuzzer reports as a crash).
 
-use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use accel::SceneAccel;
-use accel::layout::{NO_LINK, Node};
+use accel::layout::{NO_LINK, Node, STACK_SIZE, Triangle};
 use scene::Mesh;
+use scene::level::ModelError;
 
 /// Models a fuzzed level may name: small, so a level that places many of
 /// them stays cheap, and one PLY so both readers are reached.
@@ -45,31 +45,52 @@ end_header
 3 0 1 2
 ";
 
-/// This process's scratch folder (under `TMPDIR`; `scripts/fuzz` points
-/// that at a folder it removes afterwards).
-pub fn scratch_dir() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("raygate-fuzz-{}", std::process::id()));
-        let models = dir.join("models");
-        std::fs::create_dir_all(&models).expect("create the fuzz scratch folder");
-        for (name, text) in MODELS {
-            std::fs::write(models.join(name), text).expect("write a fuzz model");
-        }
-        dir
+/// The model set, loaded once from the texts above through the same
+/// readers the fuzzed models go through.
+fn models() -> &'static [(&'static str, Mesh)] {
+    static MODELS_LOADED: OnceLock<Vec<(&'static str, Mesh)>> = OnceLock::new();
+    MODELS_LOADED.get_or_init(|| {
+        MODELS
+            .iter()
+            .map(|(file, text)| {
+                let (name, ext) = file
+                    .rsplit_once('.')
+                    .expect("model file names have extensions");
+                let read = if ext == "ply" {
+                    Mesh::read_ply
+                } else {
+                    Mesh::read_obj
+                };
+                let (mesh, _) = read(text.as_bytes(), file).expect("the fuzz models load");
+                (name, mesh)
+            })
+            .collect()
     })
 }
 
-/// Where levels find their models.
-pub fn model_dir() -> PathBuf {
-    scratch_dir().join("models")
-}
-
-/// Writes `bytes` to `name` in the scratch folder and returns its path.
-pub fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
-    let path = scratch_dir().join(name);
-    std::fs::write(&path, bytes).expect("write a fuzz input");
-    path
+/// Resolves a fuzzed level's model names from the fixed set, plus
+/// `fuzzmodel` from `extra` (OBJ, or PLY when it starts with `ply`) when
+/// given: no file system access, so every input costs the same.
+pub fn model_source(extra: Option<&[u8]>) -> impl FnMut(&str) -> Result<Mesh, ModelError> + '_ {
+    move |name: &str| {
+        if let (Some(bytes), "fuzzmodel") = (extra, name) {
+            let read = if bytes.starts_with(b"ply") {
+                Mesh::read_ply
+            } else {
+                Mesh::read_obj
+            };
+            return read(bytes, "fuzzmodel")
+                .map(|(mesh, _)| mesh)
+                .map_err(ModelError::Mesh);
+        }
+        models()
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, mesh)| mesh.clone())
+            .ok_or_else(|| ModelError::NotFound {
+                tried: vec![format!("{name} (fuzz model set)")],
+            })
+    }
 }
 
 /// The invariants `Mesh` documents for every loader's output.
@@ -136,6 +157,21 @@ pub fn check_flat(accel: &SceneAccel) {
             n.first
         );
     }
+    assert!(
+        flat.tlas_depth + flat.blas_depth <= STACK_SIZE,
+        "top level {} + bottom level {} deeper than the kernel's stack of {STACK_SIZE}",
+        flat.tlas_depth,
+        flat.blas_depth
+    );
+    for n in flat.blas_nodes.iter().filter(|n| n.count > 0) {
+        let range = n.first as usize..(n.first + n.count) as usize;
+        for t in &flat.triangles[range] {
+            assert!(
+                contains(n, t),
+                "a bottom-level leaf box misses its triangle: {n:?} {t:?}"
+            );
+        }
+    }
     let finite = |v: &[f32; 4]| v.iter().all(|c| c.is_finite());
     assert!(
         flat.triangles
@@ -189,4 +225,10 @@ pub fn check_level(level: &scene::Level) {
         "too many lights"
     );
     level.meshes.iter().for_each(check_mesh);
+}
+
+fn contains(n: &Node, t: &Triangle) -> bool {
+    [t.v0, t.v1, t.v2]
+        .iter()
+        .all(|v| (0..3).all(|i| n.min[i] <= v[i] && v[i] <= n.max[i]))
 }
