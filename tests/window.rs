@@ -28,7 +28,8 @@ impl Session {
         for (k, v) in env {
             cmd.env(k, v);
         }
-        let log = played(run_with_limit(cmd, Duration::from_secs(300), "raygate play"));
+        let out = run_with_limit(cmd, Duration::from_secs(300), "raygate play");
+        let log = played(out);
         assert!(shot.exists(), "raygate play wrote no screenshot:\n{log}");
         log
     }

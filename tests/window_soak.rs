@@ -24,11 +24,8 @@ fn play(s: &Session, frames: u32, env: &[(&str, &str)]) -> String {
     for (k, v) in env {
         cmd.env(k, v);
     }
-    played(run_with_limit(
-        cmd,
-        Duration::from_secs(600),
-        "raygate play",
-    ))
+    let out = run_with_limit(cmd, Duration::from_secs(600), "raygate play");
+    played(out)
 }
 
 /// `(frame, resident kB)` from the `RAYGATE_PLAY_MEMORY_EVERY` reports.

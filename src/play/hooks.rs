@@ -92,15 +92,15 @@ pub struct MemoryReport {
 
 impl MemoryReport {
     pub fn from_env() -> anyhow::Result<MemoryReport> {
-        let every = match std::env::var("RAYGATE_PLAY_MEMORY_EVERY") {
-            Ok(v) => v
-                .trim()
-                .parse::<u32>()
-                .ok()
-                .filter(|&n| n > 0)
-                .context("RAYGATE_PLAY_MEMORY_EVERY: expected a whole number of frames above 0")?,
-            Err(_) => 0,
+        let Ok(spec) = std::env::var("RAYGATE_PLAY_MEMORY_EVERY") else {
+            return Ok(MemoryReport {
+                every: 0,
+                since: None,
+            });
         };
+        let every = spec.trim().parse::<u32>().ok().filter(|&n| n > 0);
+        let every =
+            every.context("RAYGATE_PLAY_MEMORY_EVERY: expected a number of frames above 0")?;
         Ok(MemoryReport { every, since: None })
     }
 
@@ -117,7 +117,10 @@ impl MemoryReport {
         let resident = resident_kib().map_or("unknown".into(), |k| format!("{k} kB"));
         let ms = match frames - first {
             0 => String::new(),
-            n => format!(", {:.2} ms/frame", (now - start).as_secs_f64() * 1e3 / n as f64),
+            n => format!(
+                ", {:.2} ms/frame",
+                (now - start).as_secs_f64() * 1e3 / n as f64
+            ),
         };
         eprintln!("raygate play: frame {frames}, resident {resident}{ms}");
         self.since = Some((frames, now));
