@@ -111,7 +111,7 @@ impl MemoryReport {
         }
         let now = Instant::now();
         let (first, start) = *self.since.get_or_insert((frames, now));
-        if frames % self.every != 0 {
+        if !frames.is_multiple_of(self.every) {
             return;
         }
         let resident = resident_kib().map_or("unknown".into(), |k| format!("{k} kB"));
@@ -146,7 +146,7 @@ mod tests {
         assert_eq!(a[0], (0, 0));
         assert!(a.iter().filter(|&&s| s == (0, 0)).count() > 1, "{a:?}");
         assert!(a.iter().any(|&(w, h)| (w == 0) != (h == 0)), "{a:?}");
-        assert!(a.iter().any(|&s| s == (1, 1)), "{a:?}");
+        assert!(a.contains(&(1, 1)), "{a:?}");
         assert!(
             a.iter()
                 .all(|&(w, h)| w <= STORM_MAX_WIDTH && h <= STORM_MAX_HEIGHT)
