@@ -78,15 +78,7 @@ struct Frame {
     lights: array<Light, 4>,
 }
 
-@group(0) @binding(0) var<uniform> frame_uniform: Frame;
-// The kernel reads the frame from this workgroup copy (lane 0 fills it in
-// `main`). Mesa's lavapipe (22.x) "inlines" uniform values that steer loops
-// and branches: it builds a new shader variant on every dispatch and keeps
-// each one until the pipeline is destroyed, so a long `raygate play` grew
-// without end (scripts/soak, tests/window_soak.rs). Values loaded from
-// workgroup memory are opaque to that pass; elsewhere the copy is one
-// shared-memory load per use.
-var<workgroup> frame: Frame;
+@group(0) @binding(0) var<uniform> frame: Frame;
 // Node arrays are bound as pairs of vec4: CPU adapters (lavapipe) load a
 // storage buffer lane by lane once per load instruction, so two vec4 loads
 // beat one load per member. `node_at` rebuilds the Node.

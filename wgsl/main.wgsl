@@ -11,7 +11,6 @@ override WORKGROUP_Y: u32 = 8u;
 @compute @workgroup_size(WORKGROUP_X, WORKGROUP_Y)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_index) lane: u32) {
     if lane == 0u {
-        frame = frame_uniform;
         atomicStore(&group_rays, 0u);
         atomicStore(&group_portal_pixels, 0u);
     }

@@ -48,7 +48,7 @@ fn kernel_bindings_are_the_documented_ones() {
     assert_eq!(
         names,
         [
-            (0, "frame_uniform"),
+            (0, "frame"),
             (1, "tlas_nodes"),
             (2, "blas_nodes"),
             (3, "triangles"),
