@@ -14,6 +14,17 @@ pub fn point(p: [f64; 3]) -> DVec3 {
     DVec3::from_array(p) * FLIP
 }
 
+/// A direction in level (Unity) coordinates, in engine coordinates.
+pub fn direction(d: [f64; 3]) -> DVec3 {
+    DVec3::from_array(d) * FLIP
+}
+
+/// An engine point or direction back in level (Unity) coordinates: `F` is
+/// its own inverse.
+pub fn to_level(v: DVec3) -> DVec3 {
+    v * FLIP
+}
+
 /// Unity's rotation for Euler angles in degrees: Z first, then X, then Y,
 /// i.e. `Ry·Rx·Rz` with the standard matrices, in Unity's own frame.
 pub fn unity_rotation(rotation_deg: [f64; 3]) -> DMat3 {

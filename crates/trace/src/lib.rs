@@ -7,8 +7,10 @@ pub mod camera;
 pub mod diff;
 pub mod intersect;
 pub mod portal;
+pub mod query;
 pub mod render;
 pub mod shade;
+pub mod travel;
 pub mod traverse;
 mod vec;
 

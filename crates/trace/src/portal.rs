@@ -1,11 +1,14 @@
-//! The bounded portal-hop loop (`wgsl/portal.wgsl`).
+//! The bounded portal-hop loop (`wgsl/portal.wgsl`), shared by the tracer's
+//! shading ([`trace_path`]), the ray query (`query`) and travel (`travel`):
+//! one home for the hop rules, each caller deciding only what to do at a
+//! segment's end.
 
 use accel::FlatScene;
-use accel::layout::{Frame, NO_LINK};
+use accel::layout::{Frame, Link, NO_LINK};
 use glam::Vec3;
 
 use crate::shade::{irradiance, shading_normal, surface_colour};
-use crate::traverse::{NO_INSTANCE, Ray, closest_hit};
+use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 use crate::vec::{max_abs_component, transform_point, transform_vector};
 
 /// What one path cost.
@@ -32,50 +35,132 @@ pub fn continue_through(m: &accel::layout::Rows3x4, frame: &Frame, point: Vec3, 
     }
 }
 
-/// Traces one camera ray through up to `frame.max_hops` portals and returns
-/// its colour. `on_segment` sees every ray traced (for hop-drift checks).
-pub fn trace_path(
+/// What a caller of [`follow`] does where a segment ends. The loop owns the
+/// rules (which instance is skipped, when the hop limit applies, where a ray
+/// continues); the visitor only reacts.
+pub trait PathVisitor {
+    /// What the path returns.
+    type Out;
+    /// A segment is about to be traced; `skip` is the instance it ignores.
+    fn segment(&mut self, _ray: &Ray, _skip: u32) {}
+    /// The hit the loop acts on; the default keeps the closest hit.
+    /// Travel uses it to let a portal carve the wall it sits on.
+    #[inline(always)]
+    fn choose(&mut self, _scene: &FlatScene, _ray: &Ray, _skip: u32, hit: Hit) -> Hit {
+        hit
+    }
+    /// The segment left the scene (or reached its `t_max`).
+    fn miss(&mut self, ray: &Ray) -> Self::Out;
+    /// The segment ended on a surface that is not a portal.
+    fn surface(&mut self, ray: &Ray, hit: &Hit) -> Self::Out;
+    /// The segment entered a portal after `max_hops` crossings.
+    fn hop_limit(&mut self, ray: &Ray, hit: &Hit) -> Self::Out;
+    /// The segment entered a portal; `next` is the continued ray, which the
+    /// visitor may shorten (its `t_max`) before it is traced.
+    fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray;
+}
+
+/// Follows `ray` through up to `max_hops` portals. `skip` is the instance the
+/// first segment ignores (`NO_INSTANCE` for a fresh ray).
+pub fn follow<V: PathVisitor>(
     scene: &FlatScene,
     frame: &Frame,
     mut ray: Ray,
-    mut on_segment: impl FnMut(&Ray),
-) -> (Vec3, PathStats) {
-    let fog = Vec3::from(frame.fog_colour);
-    let mut weight = Vec3::ONE;
-    let mut added = Vec3::ZERO;
-    let mut skip = NO_INSTANCE;
+    mut skip: u32,
+    max_hops: u32,
+    visitor: &mut V,
+) -> (V::Out, PathStats) {
     let mut stats = PathStats::default();
     loop {
-        on_segment(&ray);
+        visitor.segment(&ray, skip);
         stats.rays += 1;
         let Some(hit) = closest_hit(scene, &ray, skip, frame.edge_tolerance) else {
-            return (added + weight * fog, stats);
+            return (visitor.miss(&ray), stats);
         };
+        let hit = visitor.choose(scene, &ray, skip, hit);
         let inst = &scene.instances[hit.instance as usize];
         if inst.link == NO_LINK {
-            return (
-                added + weight * surface_colour(scene, frame, &hit, ray.origin, ray.dir),
-                stats,
-            );
+            return (visitor.surface(&ray, &hit), stats);
         }
-        if stats.hops == frame.max_hops {
-            return (added + weight * Vec3::from(frame.terminal_colour), stats);
+        if stats.hops == max_hops {
+            return (visitor.hop_limit(&ray, &hit), stats);
         }
         let link = &scene.links[inst.link as usize];
         let point = ray.origin + ray.dir * hit.t;
-        if link.tint > 0.0 {
-            let lit = irradiance(frame, point, shading_normal(scene, &hit, ray.dir));
-            // mix(1, lit, tint), written as WGSL's mix computes it.
-            weight *= Vec3::ONE * (1.0 - link.tint) + lit * link.tint;
-        }
-        if frame.fog_per_hop > 0.0 {
-            added += weight * fog * frame.fog_per_hop;
-            weight *= 1.0 - frame.fog_per_hop;
-        }
-        ray = continue_through(&link.exit_from_entry, frame, point, ray.dir);
+        let next = continue_through(&link.exit_from_entry, frame, point, ray.dir);
+        ray = visitor.portal(&ray, &hit, link, next);
         // The exit portal is skipped for the whole first segment: the ray
         // emerges from its surface and may cross its inside (sphere portals).
         skip = link.exit_instance;
         stats.hops += 1;
     }
+}
+
+/// The tracer's shading along a path: fog, tints, terminal colour.
+struct Shader<'a, F> {
+    scene: &'a FlatScene,
+    frame: &'a Frame,
+    fog: Vec3,
+    weight: Vec3,
+    added: Vec3,
+    on_segment: F,
+}
+
+impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
+    type Out = Vec3;
+
+    #[inline(always)]
+    fn segment(&mut self, ray: &Ray, _skip: u32) {
+        (self.on_segment)(ray);
+    }
+
+    #[inline(always)]
+    fn miss(&mut self, _ray: &Ray) -> Vec3 {
+        self.added + self.weight * self.fog
+    }
+
+    #[inline(always)]
+    fn surface(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
+        self.added + self.weight * surface_colour(self.scene, self.frame, hit, ray.origin, ray.dir)
+    }
+
+    #[inline(always)]
+    fn hop_limit(&mut self, _ray: &Ray, _hit: &Hit) -> Vec3 {
+        self.added + self.weight * Vec3::from(self.frame.terminal_colour)
+    }
+
+    #[inline(always)]
+    fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray {
+        if link.tint > 0.0 {
+            let point = ray.origin + ray.dir * hit.t;
+            let lit = irradiance(self.frame, point, shading_normal(self.scene, hit, ray.dir));
+            // mix(1, lit, tint), written as WGSL's mix computes it.
+            self.weight *= Vec3::ONE * (1.0 - link.tint) + lit * link.tint;
+        }
+        let per_hop = self.frame.fog_per_hop;
+        if per_hop > 0.0 {
+            self.added += self.weight * self.fog * per_hop;
+            self.weight *= 1.0 - per_hop;
+        }
+        next
+    }
+}
+
+/// Traces one camera ray through up to `frame.max_hops` portals and returns
+/// its colour. `on_segment` sees every ray traced (for hop-drift checks).
+pub fn trace_path(
+    scene: &FlatScene,
+    frame: &Frame,
+    ray: Ray,
+    on_segment: impl FnMut(&Ray),
+) -> (Vec3, PathStats) {
+    let mut shader = Shader {
+        scene,
+        frame,
+        fog: Vec3::from(frame.fog_colour),
+        weight: Vec3::ONE,
+        added: Vec3::ZERO,
+        on_segment,
+    };
+    follow(scene, frame, ray, NO_INSTANCE, frame.max_hops, &mut shader)
 }

@@ -105,40 +105,67 @@ pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32)
         &mut t_max,
         |leaf, t_max| {
             let instance = leaf.first;
-            if instance == skip {
-                return;
+            if instance != skip {
+                hit_instance(scene, ray, instance, edge_tolerance, t_max, &mut best);
             }
-            let inst = &scene.instances[instance as usize];
-            // Object space keeps t: the direction is transformed, not normalised.
-            let origin = transform_point(&inst.object_from_world, ray.origin);
-            let dir = transform_vector(&inst.object_from_world, ray.dir);
-            let inv = safe_inverse(dir);
-            walk(
-                &scene.blas_nodes,
-                inst.blas_root,
-                origin,
-                inv,
-                ray.t_min,
-                t_max,
-                |leaf, t_max| {
-                    for triangle in leaf.first..leaf.first + leaf.count {
-                        let tri = &scene.triangles[triangle as usize];
-                        if let Some(h) =
-                            moller_trumbore(tri, origin, dir, ray.t_min, *t_max, edge_tolerance)
-                        {
-                            *t_max = h.t;
-                            best = Some(Hit {
-                                t: h.t,
-                                u: h.u,
-                                v: h.v,
-                                instance,
-                                triangle,
-                            });
-                        }
-                    }
-                },
-            );
         },
     );
     best
+}
+
+/// The closest hit along `ray` on one instance only (travel asks whether it
+/// is still inside the portal it came out of).
+pub fn instance_hit(
+    scene: &FlatScene,
+    ray: &Ray,
+    instance: u32,
+    edge_tolerance: f32,
+) -> Option<Hit> {
+    let mut best = None;
+    let mut t_max = ray.t_max;
+    hit_instance(scene, ray, instance, edge_tolerance, &mut t_max, &mut best);
+    best
+}
+
+/// Tests one instance's bottom level, lowering `*t_max` and replacing
+/// `*best` with every closer hit.
+#[inline(always)]
+fn hit_instance(
+    scene: &FlatScene,
+    ray: &Ray,
+    instance: u32,
+    edge_tolerance: f32,
+    t_max: &mut f32,
+    best: &mut Option<Hit>,
+) {
+    let inst = &scene.instances[instance as usize];
+    // Object space keeps t: the direction is transformed, not normalised.
+    let origin = transform_point(&inst.object_from_world, ray.origin);
+    let dir = transform_vector(&inst.object_from_world, ray.dir);
+    let inv = safe_inverse(dir);
+    walk(
+        &scene.blas_nodes,
+        inst.blas_root,
+        origin,
+        inv,
+        ray.t_min,
+        t_max,
+        |leaf, t_max| {
+            for triangle in leaf.first..leaf.first + leaf.count {
+                let tri = &scene.triangles[triangle as usize];
+                if let Some(h) =
+                    moller_trumbore(tri, origin, dir, ray.t_min, *t_max, edge_tolerance)
+                {
+                    *t_max = h.t;
+                    *best = Some(Hit {
+                        t: h.t,
+                        u: h.u,
+                        v: h.v,
+                        instance,
+                        triangle,
+                    });
+                }
+            }
+        },
+    );
 }
