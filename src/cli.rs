@@ -18,6 +18,10 @@ pub enum Command {
     Render(RenderArgs),
     /// Open a window on a level: WASD + mouse to move, Esc to quit.
     Play(PlayArgs),
+    /// Print the path of one ray through portals as JSON (level coordinates).
+    Ray(RayArgs),
+    /// Move a body by one step through portals and print its pose as JSON.
+    Walk(WalkArgs),
     /// List GPU adapters, the one raygate picks, its limits and features.
     Info {
         /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else all).
@@ -125,4 +129,40 @@ pub struct PlayArgs {
     pub backend: Option<String>,
     #[arg(long, default_value_t = 16)]
     pub max_hops: u32,
+}
+
+#[derive(Args, Debug)]
+pub struct RayArgs {
+    /// Level file (e.g. levels/scene0.txt).
+    pub level: PathBuf,
+    /// Ray origin, level coordinates, e.g. `--eye=-3.5,0,2`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub eye: Vector,
+    /// Ray direction, level coordinates, finite and non-zero, e.g. `--dir=0,0,-1`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub dir: Vector,
+    /// Portals the ray may pass through.
+    #[arg(long)]
+    pub max_hops: Option<u32>,
+}
+
+#[derive(Args, Debug)]
+pub struct WalkArgs {
+    /// Level file (e.g. levels/scene0.txt).
+    pub level: PathBuf,
+    /// Start position, level coordinates, e.g. `--eye=0,0,6`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub eye: Vector,
+    /// Point the body looks at, level coordinates, e.g. `--target=-3.5,-1,8`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub target: Vector,
+    /// Displacement of this one step, level coordinates, e.g. `--move=0,0,4`.
+    #[arg(long = "move", allow_hyphen_values = true)]
+    pub displacement: Vector,
+    /// Portals the step may pass through.
+    #[arg(long)]
+    pub max_hops: Option<u32>,
+    /// The body's radius in level units: walls stop its centre this far away.
+    #[arg(long)]
+    pub radius: Option<f64>,
 }

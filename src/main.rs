@@ -3,6 +3,7 @@
 mod cli;
 mod info;
 mod play;
+mod query;
 mod render;
 
 use clap::Parser;
@@ -11,6 +12,8 @@ fn main() -> std::process::ExitCode {
     let cli = cli::Cli::parse();
     let result = match &cli.command {
         cli::Command::Render(args) => render::run(args),
+        cli::Command::Ray(args) => query::run_ray(args),
+        cli::Command::Walk(args) => query::run_walk(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => play::run(play::PlayOptions {
             level: a.level.clone(),

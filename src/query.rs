@@ -1,0 +1,135 @@
+//! `raygate ray` and `raygate walk`: the ray query and one travel step, as
+//! JSON on stdout, in level coordinates.
+
+use accel::{BuildQuality, SceneAccel};
+use glam::DVec3;
+use scene::Level;
+use serde_json::{Value, json};
+use trace::RenderSettings;
+use trace::query::{InstanceNames, LevelCoords, RayPath, query};
+use trace::travel::{Pose, TravelRules, travel};
+
+use crate::cli::{RayArgs, WalkArgs};
+
+/// The level, flattened with its origin at `eye` (engine coordinates), so
+/// that f32 coordinates are smallest where the query starts.
+fn load(level: &std::path::Path, eye: DVec3) -> anyhow::Result<(Level, SceneAccel)> {
+    let level = Level::load(level)?;
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    accel.set_origin(scene::unity::point(eye.to_array()));
+    accel
+        .flat
+        .check_depth(trace::traverse::STACK_SIZE as u32)
+        .map_err(anyhow::Error::msg)?;
+    Ok((level, accel))
+}
+
+/// The tracer's tolerances (the render defaults); the camera fields stay unused.
+fn rules_frame(level: &Level, max_hops: u32) -> accel::layout::Frame {
+    let settings = RenderSettings {
+        max_hops,
+        ..RenderSettings::default()
+    };
+    let camera = trace::Camera::look_at(DVec3::ZERO, DVec3::NEG_Z, scene::camera::DEFAULT_FOV_DEG);
+    trace::frame(level, &camera, &settings, DVec3::ZERO)
+}
+
+fn finite(v: DVec3, flag: &str) -> anyhow::Result<DVec3> {
+    anyhow::ensure!(
+        v.is_finite(),
+        "{flag} must be three finite numbers, found {v}"
+    );
+    Ok(v)
+}
+
+pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {
+    let eye = finite(args.eye.0, "--eye")?;
+    let dir = finite(args.dir.0, "--dir")?;
+    anyhow::ensure!(
+        dir.try_normalize().is_some(),
+        "--dir must be a non-zero direction, e.g. --dir=0,0,1; found {dir}"
+    );
+    let max_hops = args.max_hops.unwrap_or(RenderSettings::default().max_hops);
+    let (level, accel) = load(&args.level, eye)?;
+    let frame = rules_frame(&level, max_hops);
+    let coords = LevelCoords {
+        origin: accel.origin(),
+    };
+    let path = query(&accel.flat, &frame, coords, eye, dir, max_hops);
+    println!("{}", path_json(&path, &InstanceNames::from_level(&level)));
+    Ok(())
+}
+
+fn vector(v: DVec3) -> Value {
+    json!([v.x, v.y, v.z])
+}
+
+/// The `ray` command's JSON for a path.
+pub fn path_json(path: &RayPath, names: &InstanceNames) -> Value {
+    let segments: Vec<Value> = path
+        .segments
+        .iter()
+        .map(|s| {
+            let hit = s.hit.as_ref();
+            let index = hit.map(|h| h.instance as usize);
+            json!({
+                "origin": vector(s.origin),
+                "direction": vector(s.direction),
+                "t": s.t,
+                "instance": index,
+                "name": index.and_then(|i| names.names[i].clone()),
+                "model": index.map(|i| names.models[i].clone()),
+                "point": hit.map(|h| vector(h.point)),
+                "normal": hit.map(|h| vector(h.normal)),
+                "portal": hit.is_some_and(|h| h.portal),
+            })
+        })
+        .collect();
+    json!({ "segments": segments, "end": path.end.as_str() })
+}
+
+pub fn run_walk(args: &WalkArgs) -> anyhow::Result<()> {
+    let eye = finite(args.eye.0, "--eye")?;
+    let target = finite(args.target.0, "--target")?;
+    let displacement = finite(args.displacement.0, "--move")?;
+    anyhow::ensure!(
+        scene::camera::look_ok(eye, target),
+        "--eye and --target: expected {}, found eye {eye} and target {target}",
+        scene::camera::TARGET_RULE
+    );
+    let radius = args
+        .radius
+        .unwrap_or(f64::from(trace::travel::DEFAULT_RADIUS));
+    anyhow::ensure!(
+        radius.is_finite() && radius >= 0.0,
+        "--radius must be a finite number of level units, 0 or more; found {radius}"
+    );
+    let rules = TravelRules {
+        radius: radius as f32,
+        max_hops: args.max_hops.unwrap_or(RenderSettings::default().max_hops),
+    };
+    let (level, accel) = load(&args.level, eye)?;
+    let frame = rules_frame(&level, rules.max_hops);
+    let coords = LevelCoords {
+        origin: accel.origin(),
+    };
+    let forward = coords.direction_to_flat(target - eye);
+    let start = Pose::new(coords.point_to_flat(eye), forward, glam::Vec3::Y);
+    let moved = travel(
+        &accel.flat,
+        &frame,
+        start,
+        coords.direction_to_flat(displacement),
+        &rules,
+    );
+    let pose = moved.pose;
+    let out = json!({
+        "eye": vector(coords.point_to_level(pose.position)),
+        "forward": vector(coords.direction_to_level(pose.forward)),
+        "up": vector(coords.direction_to_level(pose.up)),
+        "scale": pose.scale,
+        "crossed": moved.crossed,
+    });
+    println!("{out}");
+    Ok(())
+}
