@@ -111,15 +111,17 @@ impl PathVisitor for Leg<'_> {
         self.last_skip = skip;
     }
 
-    /// A portal on a wall carves it: a portal just behind the wall the
-    /// centre hits (within the radius) is entered instead.
+    /// A portal on a wall carves it: a portal within the body's radius of
+    /// the wall the centre hits (coplanar or just behind it) is entered
+    /// instead.
     fn choose(&mut self, scene: &FlatScene, ray: &Ray, skip: u32, hit: Hit) -> Hit {
         if scene.instances[hit.instance as usize].link != NO_LINK {
             return hit;
         }
+        let reach = self.radius * self.pose.scale;
         let behind = Ray {
-            t_min: hit.t,
-            t_max: hit.t + self.radius * self.pose.scale,
+            t_min: (hit.t - reach).max(ray.t_min),
+            t_max: hit.t + reach,
             ..*ray
         };
         match closest_hit(scene, &behind, hit.instance, 0.0) {

@@ -1,0 +1,97 @@
+//! The ray query follows the tracer's own path: for every pixel of a view
+//! through both portals of scene0-colour, the query of that pixel's primary
+//! ray ends where the tracer's pixel does.
+//!
+//! "Agrees" means, per pixel (one sample): the query has as many segments as
+//! the tracer traced rays; a path ending in a miss has the fog colour, one at
+//! the hop limit the terminal colour, both exactly; a path ending on a surface
+//! has the colour the tracer's shading gives the query's last hit (its
+//! instance's albedo times the light at its point and normal), within one
+//! 8-bit step per channel (the point and normal pass through f64 level
+//! coordinates and back, which can move the last bit).
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use accel::{BuildQuality, SceneAccel};
+use glam::Vec3;
+use scene::Level;
+use trace::query::{LevelCoords, PathEnd, query_flat};
+use trace::render::{pixel, to_rgba8};
+use trace::shade::irradiance;
+use trace::{Camera, RenderSettings, primary_ray};
+
+fn level(name: &str) -> Level {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../levels")
+        .join(name);
+    Level::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn query_ends_where_the_traced_pixel_ends_through_both_portals() {
+    let level = level("scene0-colour.txt");
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let eye = scene::unity::point([-3.5, 1.2, 4.5]);
+    let camera = Camera::look_at(eye, scene::unity::point([-3.5, 0.0, 9.0]), 90.0);
+    accel.set_origin(eye);
+    let coords = LevelCoords {
+        origin: accel.origin(),
+    };
+    let portals: HashSet<u32> = (0..level.instances.len() as u32)
+        .filter(|&i| level.instances[i as usize].is_portal)
+        .collect();
+    let mut ends = HashSet::new();
+    let mut entered = HashSet::new();
+    for max_hops in [0, 1, 16] {
+        let settings = RenderSettings {
+            width: 48,
+            height: 32,
+            max_hops,
+            ..RenderSettings::default()
+        };
+        let frame = trace::frame(&level, &camera, &settings, accel.origin());
+        for y in 0..frame.height {
+            for x in 0..frame.width {
+                let (colour, rays, _) = pixel(&accel.flat, &frame, x, y);
+                let ray = primary_ray(&frame, x, y, 0);
+                let path = query_flat(&accel.flat, &frame, coords, ray, max_hops);
+                let at = format!("pixel ({x}, {y}), max_hops {max_hops}");
+                assert_eq!(path.segments.len() as u64, rays, "{at}: segment count");
+                let last = path.segments.last().expect("a path has a segment");
+                let expected = match path.end {
+                    PathEnd::Miss => Vec3::from(frame.fog_colour),
+                    PathEnd::HopLimit => Vec3::from(frame.terminal_colour),
+                    PathEnd::Surface => {
+                        let hit = last.hit.expect("a surface end has a hit");
+                        assert!(!hit.portal, "{at}: ends on a portal");
+                        let albedo = Vec3::from(accel.flat.instances[hit.instance as usize].albedo);
+                        let point = coords.point_to_flat(hit.point);
+                        let normal = coords.direction_to_flat(hit.normal);
+                        albedo * irradiance(&frame, point, normal)
+                    }
+                };
+                let (got, want) = (to_rgba8(colour), to_rgba8(expected));
+                for c in 0..3 {
+                    assert!(
+                        got[c].abs_diff(want[c]) <= 1,
+                        "{at}: tracer {got:?}, query's end {want:?} ({:?})",
+                        path.end
+                    );
+                }
+                ends.insert(path.end.as_str());
+                for s in &path.segments {
+                    if let Some(h) = s.hit.filter(|h| h.portal) {
+                        assert!(portals.contains(&h.instance), "{at}");
+                        entered.insert(h.instance);
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        ends.contains("surface") && ends.contains("hop-limit"),
+        "{ends:?}"
+    );
+    assert_eq!(entered, portals, "the view enters both portals");
+}
