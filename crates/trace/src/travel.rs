@@ -192,7 +192,11 @@ pub fn travel(
             origin: pose.position,
             dir: rest / length,
             t_min: 0.0,
-            t_max: length,
+            // A step that ends exactly on a portal has crossed it (hits are
+            // taken strictly before t_max): the body is never left standing
+            // on a surface that a ray from it would miss. (The next float
+            // up; `length` is positive and finite.)
+            t_max: f32::from_bits(length.to_bits() + 1),
         };
         let mut leg = Leg {
             scene,
