@@ -38,7 +38,7 @@ pub struct Pose {
 
 impl Pose {
     /// A pose at `position` looking along `forward` with up near `up`
-    /// (made orthogonal; callers check the two are not parallel).
+    /// (made orthogonal to `forward`).
     pub fn new(position: Vec3, forward: Vec3, up: Vec3) -> Pose {
         let forward = forward.normalize();
         Pose {
@@ -51,8 +51,10 @@ impl Pose {
     }
 }
 
+/// `up` made orthogonal to `forward`; any perpendicular when they are
+/// parallel, so the pose always has a basis.
 fn orthogonal_up(forward: Vec3, up: Vec3) -> Vec3 {
-    (up - forward * forward.dot(up)).normalize_or(up)
+    (up - forward * forward.dot(up)).normalize_or(forward.any_orthonormal_vector())
 }
 
 /// How a body travels.

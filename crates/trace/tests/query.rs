@@ -95,3 +95,44 @@ fn query_ends_where_the_traced_pixel_ends_through_both_portals() {
     );
     assert_eq!(entered, portals, "the view enters both portals");
 }
+
+/// The render origin is only a change of coordinates: the same ray queried
+/// from a flat scene centred at the eye and from one centred far away gives
+/// the same path in level coordinates (within f32 rounding at that distance).
+#[test]
+fn the_render_origin_does_not_change_the_path() {
+    let level = level("scene0-colour.txt");
+    let eye = glam::DVec3::new(0.0, 0.3, 2.5);
+    let dir = glam::DVec3::new(0.05, -0.02, 1.0);
+    let paths: Vec<_> = [
+        scene::unity::point(eye.to_array()),
+        glam::DVec3::new(40.0, -3.0, 25.0),
+    ]
+    .into_iter()
+    .map(|origin| {
+        let mut accel = SceneAccel::build(&level, BuildQuality::default());
+        accel.set_origin(origin);
+        let camera = Camera::look_at(origin, origin + glam::DVec3::NEG_Z, 60.0);
+        let frame = trace::frame(&level, &camera, &RenderSettings::default(), origin);
+        let coords = LevelCoords { origin };
+        trace::query::query(&accel.flat, &frame, coords, eye, dir, 16)
+    })
+    .collect();
+    let (a, b) = (&paths[0], &paths[1]);
+    assert_eq!(a.end, b.end);
+    assert_eq!(a.segments.len(), 2, "{a:?}");
+    assert_eq!(a.segments.len(), b.segments.len());
+    for (s, t) in a.segments.iter().zip(&b.segments) {
+        let (hs, ht) = (s.hit.unwrap(), t.hit.unwrap());
+        assert_eq!(hs.instance, ht.instance);
+        assert!(
+            (s.origin - t.origin).abs().max_element() < 1e-4,
+            "{s:?} {t:?}"
+        );
+        assert!(
+            (hs.point - ht.point).abs().max_element() < 1e-4,
+            "{s:?} {t:?}"
+        );
+    }
+    assert!((a.segments[0].origin - eye).length() < 1e-6);
+}
