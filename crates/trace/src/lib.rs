@@ -1,7 +1,9 @@
 //! The CPU reference tracer. It reads exactly the [`accel::FlatScene`] arrays
 //! the GPU uploads and implements the WGSL kernel's semantics formula for
 //! formula (`wgsl/` mirrors these modules one to one), so it is the oracle
-//! the GPU is tested against and the engine's ray-query API.
+//! the GPU is tested against and the engine's ray-query API: [`query`] (where
+//! a ray goes) and [`travel`] (where a body moved by one step ends up) follow
+//! the tracer's own hop loop, [`portal::follow`].
 
 pub mod camera;
 pub mod diff;
