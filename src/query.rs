@@ -9,7 +9,7 @@ use trace::RenderSettings;
 use trace::query::{InstanceNames, LevelCoords, RayPath, query};
 use trace::travel::{Pose, TravelRules, travel};
 
-use crate::cli::{RayArgs, WalkArgs};
+use crate::cli::{RayArgs, Vector, WalkArgs};
 
 /// The level, flattened with its origin at `eye` (engine coordinates), so
 /// that f32 coordinates are smallest where the query starts.
@@ -34,21 +34,30 @@ fn rules_frame(level: &Level, max_hops: u32) -> accel::layout::Frame {
     trace::frame(level, &camera, &settings, DVec3::ZERO)
 }
 
-fn finite(v: DVec3, flag: &str) -> anyhow::Result<DVec3> {
-    anyhow::ensure!(
-        v.is_finite(),
-        "{flag} must be three finite numbers, found {v}"
-    );
+/// `--dir`: a direction must have one.
+pub fn direction(s: &str) -> Result<Vector, String> {
+    let v: Vector = s.parse()?;
+    if v.0.try_normalize().is_none() {
+        return Err(format!(
+            "expected a non-zero direction such as 0,0,1, found {s:?}"
+        ));
+    }
     Ok(v)
 }
 
+/// What a traveller's radius must be, as an error message's "expected ...".
+pub const RADIUS_RULE: &str = "a radius in level units, 0 or more, below 1e6";
+
+/// `--radius`.
+pub fn radius(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(r) if (0.0..1e6).contains(&r) => Ok(r),
+        _ => Err(format!("expected {RADIUS_RULE}, found {s:?}")),
+    }
+}
+
 pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {
-    let eye = finite(args.eye.0, "--eye")?;
-    let dir = finite(args.dir.0, "--dir")?;
-    anyhow::ensure!(
-        dir.try_normalize().is_some(),
-        "--dir must be a non-zero direction, e.g. --dir=0,0,1; found {dir}"
-    );
+    let (eye, dir) = (args.eye.0, args.dir.0);
     let max_hops = args.max_hops.unwrap_or(RenderSettings::default().max_hops);
     let (level, accel) = load(&args.level, eye)?;
     let frame = rules_frame(&level, max_hops);
@@ -89,23 +98,14 @@ pub fn path_json(path: &RayPath, names: &InstanceNames) -> Value {
 }
 
 pub fn run_walk(args: &WalkArgs) -> anyhow::Result<()> {
-    let eye = finite(args.eye.0, "--eye")?;
-    let target = finite(args.target.0, "--target")?;
-    let displacement = finite(args.displacement.0, "--move")?;
+    let (eye, target, displacement) = (args.eye.0, args.target.0, args.displacement.0);
     anyhow::ensure!(
         scene::camera::look_ok(eye, target),
         "--eye and --target: expected {}, found eye {eye} and target {target}",
         scene::camera::TARGET_RULE
     );
-    let radius = args
-        .radius
-        .unwrap_or(f64::from(trace::travel::DEFAULT_RADIUS));
-    anyhow::ensure!(
-        radius.is_finite() && radius >= 0.0,
-        "--radius must be a finite number of level units, 0 or more; found {radius}"
-    );
     let rules = TravelRules {
-        radius: radius as f32,
+        radius: args.radius.unwrap_or(trace::travel::DEFAULT_RADIUS),
         max_hops: args.max_hops.unwrap_or(RenderSettings::default().max_hops),
     };
     let (level, accel) = load(&args.level, eye)?;

@@ -151,11 +151,15 @@ fn bad_flags_are_refused_with_what_to_do() {
     let scene0 = "levels/scene0.txt";
     refused(
         &["ray", scene0, "--eye=0,0,6", "--dir=0,0,0"],
-        "--dir must be a non-zero",
+        "--dir <DIR>': expected a non-zero direction",
     );
     refused(
         &["ray", scene0, "--eye=0,0,6", "--dir=0,nan,1"],
-        "finite number",
+        "--dir <DIR>",
+    );
+    refused(
+        &["ray", scene0, "--eye=0,0,6", "--dir=0,0,1", "--max-hops=-1"],
+        "--max-hops",
     );
     refused(&["ray", scene0, "--eye=0,0,6"], "--dir");
     refused(
@@ -177,7 +181,7 @@ fn bad_flags_are_refused_with_what_to_do() {
             "--move=0,0,1",
             "--radius=-1",
         ],
-        "--radius",
+        "--radius <RADIUS>': expected a radius in level units",
     );
     refused(
         &["ray", "levels/none.txt", "--eye=0,0,6", "--dir=0,0,1"],

@@ -8,6 +8,7 @@
 pub mod camera;
 pub mod diff;
 pub mod intersect;
+pub mod limits;
 pub mod portal;
 pub mod query;
 pub mod render;

@@ -60,8 +60,10 @@ pub trait PathVisitor {
     fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray;
 }
 
-/// Follows `ray` through up to `max_hops` portals. `skip` is the instance the
-/// first segment ignores (`NO_INSTANCE` for a fresh ray).
+/// Follows `ray` through up to `max_hops` portals (at most
+/// [`crate::limits::MAX_HOPS`], so a ray between facing portals cannot loop
+/// without end, whatever the caller asks). `skip` is the instance the first
+/// segment ignores (`NO_INSTANCE` for a fresh ray).
 pub fn follow<V: PathVisitor>(
     scene: &FlatScene,
     frame: &Frame,
@@ -71,6 +73,7 @@ pub fn follow<V: PathVisitor>(
     visitor: &mut V,
 ) -> (V::Out, PathStats) {
     let mut stats = PathStats::default();
+    let max_hops = crate::limits::bounded_hops(max_hops);
     loop {
         visitor.segment(&ray, skip);
         stats.rays += 1;
