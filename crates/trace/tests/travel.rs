@@ -351,3 +351,53 @@ fn walking_the_corridor_length_returns_to_the_start() {
     let end = w.coords.point_to_level(pose.position);
     assert!(close(end, DVec3::new(0.0, 0.0, 1.5), 1e-4), "{end}");
 }
+
+/// A link that rolls (a quarter turn about the portal's normal) turns the
+/// body's up with it: forward and up are both `M`'s linear part applied.
+#[test]
+fn a_rolling_link_turns_the_body_up() {
+    let w = world(parse(
+        "
+% Link: a b 0,180,90
+planeforward 0 0 5 0 0 0 1 1 1 portal=true name=a
+planeforward 20 0 5 0 0 0 1 1 1 portal=true name=b
+planeup 0 -50 0 0 0 0 100 1 100
+",
+    ));
+    let moved = w.step(
+        w.pose([0.0, 0.0, 4.0], [0.0, 0.0, 1.0]),
+        [0.0, 0.0, 3.0],
+        0.2,
+    );
+    assert_eq!(moved.crossed, 1);
+    let m = w.link_map("a");
+    assert!(
+        close(w.eye(&moved), mapped(&m, [0.0, 0.0, 7.0]), 1e-4),
+        "{}",
+        w.eye(&moved)
+    );
+    let up = w.coords.direction_to_level(moved.pose.up);
+    let expected_up = mapped_dir(&m, [0.0, 1.0, 0.0]);
+    assert!(expected_up.y.abs() < 1e-9, "the link rolls: {expected_up}");
+    assert!(close(up, expected_up, 1e-6), "{up} against {expected_up}");
+}
+
+/// Past the hop limit a portal stops the body as a wall does.
+#[test]
+fn the_hop_limit_stops_the_body_at_the_next_portal() {
+    let w = world(load("corridor.txt"));
+    let start = w.pose([0.0, 0.0, 1.5], [0.0, 0.0, 1.0]);
+    let rules = TravelRules {
+        radius: 0.2,
+        max_hops: 1,
+    };
+    let d = w.coords.direction_to_flat(DVec3::new(0.0, 0.0, 25.0));
+    let moved = travel(&w.accel.flat, &w.frame, start, d, &rules);
+    assert_eq!((moved.crossed, moved.contacts), (1, 1));
+    // Through the north end once, then stopped 0.2 short of it again.
+    assert!(
+        close(w.eye(&moved), DVec3::new(0.0, 0.0, 9.8), 1e-4),
+        "{}",
+        w.eye(&moved)
+    );
+}
