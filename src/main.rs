@@ -4,6 +4,7 @@ mod cli;
 mod info;
 mod output;
 mod play;
+mod query;
 mod render;
 mod validate;
 
@@ -23,6 +24,8 @@ fn main() -> std::process::ExitCode {
 fn run(cli: &cli::Cli) -> anyhow::Result<()> {
     match &cli.command {
         cli::Command::Render(args) => render::run(args),
+        cli::Command::Ray(args) => query::run_ray(args),
+        cli::Command::Walk(args) => query::run_walk(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.

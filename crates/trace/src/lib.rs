@@ -1,15 +1,19 @@
 //! The CPU reference tracer. It reads exactly the [`accel::FlatScene`] arrays
 //! the GPU uploads and implements the WGSL kernel's semantics formula for
 //! formula (`wgsl/` mirrors these modules one to one), so it is the oracle
-//! the GPU is tested against and the engine's ray-query API.
+//! the GPU is tested against and the engine's ray-query API: [`query`] (where
+//! a ray goes) and [`travel`] (where a body moved by one step ends up) follow
+//! the tracer's own hop loop, [`portal::follow`].
 
 pub mod camera;
 pub mod diff;
 pub mod intersect;
 pub mod limits;
 pub mod portal;
+pub mod query;
 pub mod render;
 pub mod shade;
+pub mod travel;
 pub mod traverse;
 mod vec;
 
