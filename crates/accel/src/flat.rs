@@ -173,6 +173,58 @@ impl SceneAccel {
         self.rebuild_tlas();
     }
 
+    /// Places a new instance of mesh `mesh` (already built) last: its
+    /// record and the top level change; bottom levels stay. Returns its
+    /// index.
+    pub fn add_instance(
+        &mut self,
+        mesh: usize,
+        world_from_object: DAffine3,
+        albedo: glam::Vec3,
+        tint: f32,
+    ) -> usize {
+        assert!(mesh < self.meshes.len(), "mesh {mesh} is not built");
+        let instance = self.world_from_object.len();
+        self.world_from_object.push(world_from_object);
+        self.instance_mesh.push(mesh);
+        self.tints.push(tint);
+        self.flat.instances.push(Instance {
+            albedo: albedo.into(),
+            blas_root: self.mesh_node_offset[mesh],
+            link: NO_LINK,
+            ..self.instance_record(instance)
+        });
+        self.rebuild_tlas();
+        instance
+    }
+
+    /// Removes an instance that no pair names; later instances move down
+    /// by one, in the pairs too. The records, links and top level change.
+    pub fn remove_instance(&mut self, instance: usize) {
+        assert!(
+            self.pairs
+                .iter()
+                .all(|&(a, b, _)| a != instance && b != instance),
+            "instance {instance} is still linked"
+        );
+        self.world_from_object.remove(instance);
+        self.instance_mesh.remove(instance);
+        self.tints.remove(instance);
+        self.flat.instances.remove(instance);
+        let shift = |i: usize| if i > instance { i - 1 } else { i };
+        for pair in &mut self.pairs {
+            *pair = (shift(pair.0), shift(pair.1), pair.2);
+        }
+        self.update_links();
+        self.rebuild_tlas();
+    }
+
+    /// Sets an instance's portal tint (what its links carry).
+    pub fn set_tint(&mut self, instance: usize, tint: f32) {
+        self.tints[instance] = tint;
+        self.update_links();
+    }
+
     /// Replaces the portal pairs; only the link array and instances' link
     /// indices change.
     pub fn relink(&mut self, pairs: Vec<(usize, usize, DMat3)>) {

@@ -6,6 +6,7 @@
 mod blas;
 mod bounds;
 mod build;
+mod dirty;
 mod flat;
 pub mod layout;
 mod sah;
@@ -13,5 +14,6 @@ mod tlas;
 mod transform;
 
 pub use blas::{BuildQuality, MAX_MESH_DEPTH, MeshBvh};
+pub use dirty::Dirty;
 pub use flat::{BuildTimes, FlatScene, SceneAccel};
 pub use transform::{affine_to_rows, rows_to_affine};

@@ -81,6 +81,11 @@ fn place(mesh: usize, at: DVec3, yaw_deg: f64, scale: DVec3, albedo: Vec3) -> In
             glam::DQuat::from_rotation_y(yaw_deg.to_radians()),
             at,
         ),
+        placement: scene::Placement {
+            position: [at.x, at.y, -at.z],
+            rotation_deg: [0.0, -yaw_deg, 0.0],
+            scale: scale.to_array(),
+        },
         albedo,
         is_portal: false,
         tint: 0.0,
@@ -146,6 +151,7 @@ fn tiny_level(with_portals: bool) -> Level {
         links.push(PortalLink {
             a: 4,
             b: 5,
+            mapping: scene::LinkMapping::Doorway,
             rotation: PortalLink::doorway_rotation(),
         });
     }

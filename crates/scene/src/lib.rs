@@ -13,5 +13,7 @@ pub mod mesh;
 mod text;
 pub mod unity;
 
-pub use level::{CameraSpec, Fog, Instance, Level, LevelError, PointLight, PortalLink};
+pub use level::{
+    CameraSpec, Fog, Instance, Level, LevelError, LinkMapping, Placement, PointLight, PortalLink,
+};
 pub use mesh::{Mesh, MeshError};

@@ -346,6 +346,22 @@ impl Renderer {
         self.update_tlas(scene)
     }
 
+    /// Rewrites only the arrays `dirty` names (what a `world::World` edit
+    /// or change of origin reports). Bottom levels and the pipeline stay,
+    /// unless new links need a feature it was built without.
+    pub fn update(&mut self, scene: &FlatScene, dirty: accel::Dirty) -> Result<(), GpuError> {
+        if dirty.links {
+            // Rewrites the instances too: their link indices live there.
+            self.update_links(scene)?;
+        } else if dirty.instances {
+            self.update_instances(scene)?;
+        }
+        if dirty.tlas {
+            self.update_tlas(scene)?;
+        }
+        Ok(())
+    }
+
     /// Output size in pixels.
     pub fn size(&self) -> (u32, u32) {
         (self.output.width, self.output.height)

@@ -2,16 +2,15 @@
 
 use glam::{DAffine3, Vec3};
 
-use super::Instance;
 use super::error::{LevelError, LevelErrorKind as K};
 use super::geometry::world_box;
 use super::links::f32_safe;
 use super::models::ModelError;
 use super::parse::Parser;
 use super::tokens::{Line, Tok, tokens};
+use super::{Instance, Placement};
 use crate::limits::{MAX_TRIANGLES, MAX_WORLD, quote};
 use crate::mesh::Mesh;
-use crate::unity;
 
 const TRANSFORM: [&str; 9] = [
     "position x",
@@ -50,11 +49,12 @@ impl Parser<'_> {
                 .map_or(line.end, |t| t.col);
             return Err(line.err(col, K::NumberCount { found: nums.len() }));
         }
-        let world_from_object = transform(line, nums)?;
+        let (placement, world_from_object) = transform(line, nums)?;
 
         let mut instance = Instance {
             mesh: 0,
             world_from_object,
+            placement,
             albedo: Vec3::splat(0.8),
             is_portal: model.text.to_ascii_lowercase().starts_with("portal"),
             tint: 0.0,
@@ -172,7 +172,7 @@ impl Parser<'_> {
 
 /// The nine numbers as an object-to-world transform that, like its
 /// inverse, stays finite in `f32`.
-fn transform(line: &Line, nums: &[Tok]) -> Result<DAffine3, LevelError> {
+fn transform(line: &Line, nums: &[Tok]) -> Result<(Placement, DAffine3), LevelError> {
     let mut v = [0.0; 9];
     for (i, (t, what)) in nums.iter().zip(TRANSFORM).enumerate() {
         v[i] = line.number(*t, what)?;
@@ -182,11 +182,16 @@ fn transform(line: &Line, nums: &[Tok]) -> Result<DAffine3, LevelError> {
             return Err(line.err(nums[6 + i].col, K::ZeroScale { axis }));
         }
     }
-    let x = unity::world_from_object([v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]);
+    let placement = Placement {
+        position: [v[0], v[1], v[2]],
+        rotation_deg: [v[3], v[4], v[5]],
+        scale: [v[6], v[7], v[8]],
+    };
+    let x = placement.world_from_object();
     if !f32_safe(x) || !f32_safe(x.inverse()) {
         return Err(line.err(nums[6].col, K::BadTransform));
     }
-    Ok(x)
+    Ok((placement, x))
 }
 
 /// Whether `mesh` placed by `x` stays within ±[`MAX_WORLD`].

@@ -1,13 +1,11 @@
 //! `% Key: value` lines: lights, ambient, fog, terminal colour, camera,
 //! links and the model count.
 
-use glam::DMat3;
-
 use super::error::{LevelError, LevelErrorKind as K};
 use super::links::PendingLink;
 use super::parse::Parser;
 use super::tokens::{Line, Tok, tokens};
-use super::{CameraSpec, Fog, PointLight, PortalLink};
+use super::{CameraSpec, Fog, LinkMapping, PointLight};
 use crate::limits::{MAX_LIGHT_COLOUR, quote};
 use crate::unity;
 
@@ -113,17 +111,17 @@ impl<'a> Parser<'a> {
             }
             _ => return Err(line.expected(line.end, expected, "end of line".into())),
         };
-        let rotation = match mapping {
-            None => PortalLink::doorway_rotation(),
-            Some(m) if m.text == "doorway" => PortalLink::doorway_rotation(),
-            Some(m) if m.text == "window" => DMat3::IDENTITY,
-            Some(m) => unity::rotation(link_euler(line, m)?),
+        let mapping = match mapping {
+            None => LinkMapping::Doorway,
+            Some(m) if m.text == "doorway" => LinkMapping::Doorway,
+            Some(m) if m.text == "window" => LinkMapping::Window,
+            Some(m) => LinkMapping::Euler(link_euler(line, m)?),
         };
         self.links.push(PendingLink {
             line: line.number,
             a,
             b,
-            rotation,
+            mapping,
         });
         Ok(())
     }

@@ -3,10 +3,10 @@
 
 use glam::{DAffine3, DMat3};
 
-use super::PortalLink;
 use super::error::{LevelError, LevelErrorKind as K};
 use super::parse::Parser;
 use super::tokens::Tok;
+use super::{LinkMapping, PortalLink};
 use crate::limits::{MAX_COORD, cut, quote};
 
 /// A `% Link:` line, resolved once every instance is known.
@@ -14,7 +14,7 @@ pub(super) struct PendingLink<'a> {
     pub line: usize,
     pub a: Tok<'a>,
     pub b: Tok<'a>,
-    pub rotation: DMat3,
+    pub mapping: LinkMapping,
 }
 
 impl Parser<'_> {
@@ -81,11 +81,13 @@ impl Parser<'_> {
                 }
                 linked_on[i] = Some(l.line);
             }
-            self.check_link(a, b, l.rotation, l.line, l.a.col)?;
+            let rotation = l.mapping.rotation();
+            self.check_link(a, b, rotation, l.line, l.a.col)?;
             links.push(PortalLink {
                 a,
                 b,
-                rotation: l.rotation,
+                mapping: l.mapping,
+                rotation,
             });
         }
         let unlinked: Vec<usize> = (0..self.instances.len())
@@ -105,6 +107,7 @@ impl Parser<'_> {
             links.push(PortalLink {
                 a: pair[0],
                 b: pair[1],
+                mapping: LinkMapping::Doorway,
                 rotation,
             });
         }
@@ -137,7 +140,7 @@ impl Parser<'_> {
 }
 
 /// Whether every entry of `x` is finite and within ±[`MAX_COORD`].
-pub(super) fn f32_safe(x: DAffine3) -> bool {
+pub fn f32_safe(x: DAffine3) -> bool {
     x.to_cols_array()
         .iter()
         .all(|v| v.is_finite() && v.abs() <= MAX_COORD)

@@ -19,6 +19,7 @@ mod tokens;
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
 pub use keys::MAX_LIGHTS;
+pub use links::f32_safe;
 pub use models::{ModelDir, ModelError, ModelSource};
 
 /// A loaded level, in engine coordinates (right-handed, Y up).
@@ -50,7 +51,12 @@ pub struct Instance {
     pub mesh: usize,
     /// Object to world, engine coordinates, kept in f64 so that link
     /// transforms and far-from-origin placement lose nothing before upload.
+    /// A loaded level's is `placement.world_from_object()`.
     pub world_from_object: DAffine3,
+    /// The nine numbers of the instance line, as written: what a saved
+    /// level writes back, so a round trip loses no bit. Tracing reads
+    /// only `world_from_object`.
+    pub placement: Placement,
     pub albedo: Vec3,
     /// True when the model name starts with `portal` (any case) or the line sets
     /// `portal=true`.
@@ -64,6 +70,44 @@ pub struct Instance {
     pub line: usize,
 }
 
+/// An instance line's position, Euler rotation (degrees) and scale, in
+/// level (Unity) coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    pub position: [f64; 3],
+    pub rotation_deg: [f64; 3],
+    pub scale: [f64; 3],
+}
+
+impl Placement {
+    /// The engine's object-to-world transform (`unity::world_from_object`).
+    pub fn world_from_object(&self) -> DAffine3 {
+        crate::unity::world_from_object(self.position, self.rotation_deg, self.scale)
+    }
+}
+
+/// How a `% Link:` line maps one portal's object frame onto the other's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinkMapping {
+    /// A half turn about the object Y axis (the default).
+    Doorway,
+    /// The identity (seed Figure 10).
+    Window,
+    /// Euler degrees in the Unity convention.
+    Euler([f64; 3]),
+}
+
+impl LinkMapping {
+    /// The rotation `R_link` between the portals' object frames.
+    pub fn rotation(&self) -> DMat3 {
+        match self {
+            LinkMapping::Doorway => PortalLink::doorway_rotation(),
+            LinkMapping::Window => DMat3::IDENTITY,
+            LinkMapping::Euler(deg) => crate::unity::rotation(*deg),
+        }
+    }
+}
+
 /// A linked portal pair. A ray entering `a` continues from `b` via
 /// `M = X_b · rotation · X_a⁻¹`; entering `b` continues from `a` via the
 /// inverse.
@@ -71,6 +115,8 @@ pub struct Instance {
 pub struct PortalLink {
     pub a: usize,
     pub b: usize,
+    /// What the link line said; `rotation` is `mapping.rotation()`.
+    pub mapping: LinkMapping,
     /// Rotation between the portals' object frames. The doorway mapping
     /// (default) is a half turn about the object Y axis: what enters `a`'s
     /// front leaves `b`'s front. The window mapping (seed Figure 10) is the

@@ -1,0 +1,247 @@
+//! Edits: each checks its input first (a refused edit changes nothing),
+//! then updates the level and the acceleration data together and records
+//! the flat arrays it changed. A moved or added instance keeps its mesh's
+//! bottom level; the top level is rebuilt.
+
+use accel::Dirty;
+use glam::{DAffine3, DMat3};
+use scene::level::f32_safe;
+use scene::{Instance, LinkMapping, Placement, PortalLink};
+
+use crate::{World, WorldError};
+
+impl World {
+    /// Places `instance` last and returns its index. Its `world_from_object`
+    /// is made from its `placement`; its mesh must be one the level has
+    /// loaded. A portal stays unlinked until [`World::link`].
+    pub fn add_instance(&mut self, mut instance: Instance) -> Result<usize, WorldError> {
+        let count = self.level.meshes.len();
+        if instance.mesh >= count {
+            return Err(WorldError::NoMesh {
+                mesh: instance.mesh,
+                count,
+            });
+        }
+        if let Some(name) = &instance.name {
+            self.check_name(name)?;
+        }
+        instance.world_from_object = checked(&instance.placement)?;
+        instance.line = 0;
+        let index = self.accel.add_instance(
+            instance.mesh,
+            instance.world_from_object,
+            instance.albedo,
+            instance.tint,
+        );
+        self.level.instances.push(instance);
+        self.mark(Dirty {
+            instances: true,
+            links: false,
+            tlas: true,
+        });
+        Ok(index)
+    }
+
+    /// Moves, turns or scales instance `index`.
+    pub fn move_instance(&mut self, index: usize, placement: Placement) -> Result<(), WorldError> {
+        self.check_index(index)?;
+        let x = checked(&placement)?;
+        let links = self.links_of(index);
+        for &l in &links {
+            let link = &self.level.links[l];
+            let at = |i: usize| {
+                if i == index {
+                    x
+                } else {
+                    self.level.instances[i].world_from_object
+                }
+            };
+            check_mapping(link.a, link.b, at(link.a), at(link.b), link.rotation)?;
+        }
+        let instance = &mut self.level.instances[index];
+        instance.placement = placement;
+        instance.world_from_object = x;
+        self.accel.move_instance(index, x);
+        self.mark(Dirty {
+            instances: true,
+            links: !links.is_empty(),
+            tlas: true,
+        });
+        Ok(())
+    }
+
+    /// Removes instance `index` and the link it is in; later instances
+    /// move down by one.
+    pub fn remove_instance(&mut self, index: usize) -> Result<(), WorldError> {
+        self.check_index(index)?;
+        self.level.links.retain(|l| l.a != index && l.b != index);
+        let shift = |i: usize| if i > index { i - 1 } else { i };
+        for link in &mut self.level.links {
+            link.a = shift(link.a);
+            link.b = shift(link.b);
+        }
+        self.level.instances.remove(index);
+        self.accel.relink(self.unshifted_pairs(index));
+        self.accel.remove_instance(index);
+        self.mark(Dirty::ALL);
+        Ok(())
+    }
+
+    /// Links portals `a` and `b` with `mapping`; a link either was in
+    /// before is dropped.
+    pub fn link(&mut self, a: usize, b: usize, mapping: LinkMapping) -> Result<(), WorldError> {
+        for i in [a, b] {
+            self.check_index(i)?;
+            if !self.level.instances[i].is_portal {
+                return Err(WorldError::NotAPortal(i));
+            }
+        }
+        if a == b {
+            return Err(WorldError::SelfLink(a));
+        }
+        let rotation = mapping.rotation();
+        let x = |i: usize| self.level.instances[i].world_from_object;
+        check_mapping(a, b, x(a), x(b), rotation)?;
+        self.level
+            .links
+            .retain(|l| ![a, b].contains(&l.a) && ![a, b].contains(&l.b));
+        self.level.links.push(PortalLink {
+            a,
+            b,
+            mapping,
+            rotation,
+        });
+        self.relink();
+        Ok(())
+    }
+
+    /// Drops the link portal `index` is in; returns whether there was one.
+    pub fn unlink(&mut self, index: usize) -> Result<bool, WorldError> {
+        self.check_index(index)?;
+        let before = self.level.links.len();
+        self.level.links.retain(|l| l.a != index && l.b != index);
+        let unlinked = self.level.links.len() != before;
+        if unlinked {
+            self.relink();
+        }
+        Ok(unlinked)
+    }
+
+    /// Places a portal (`instance` with `is_portal` set) and links it to
+    /// `other` with `mapping`; returns its index. Nothing changes if the
+    /// link is refused.
+    pub fn place_portal(
+        &mut self,
+        mut instance: Instance,
+        other: usize,
+        mapping: LinkMapping,
+    ) -> Result<usize, WorldError> {
+        self.check_index(other)?;
+        instance.is_portal = true;
+        let before = (self.level.clone(), self.accel.clone(), self.dirty);
+        let index = self.add_instance(instance)?;
+        if let Err(e) = self.link(index, other, mapping) {
+            (self.level, self.accel, self.dirty) = before;
+            return Err(e);
+        }
+        Ok(index)
+    }
+
+    fn relink(&mut self) {
+        let pairs = self
+            .level
+            .links
+            .iter()
+            .map(|l| (l.a, l.b, l.rotation))
+            .collect();
+        self.accel.relink(pairs);
+        self.mark(Dirty {
+            instances: true,
+            links: true,
+            tlas: false,
+        });
+    }
+
+    /// The level's pairs in the numbering from before instance `removed`
+    /// was taken out (what the acceleration data still uses).
+    fn unshifted_pairs(&self, removed: usize) -> Vec<(usize, usize, DMat3)> {
+        let unshift = |i: usize| if i >= removed { i + 1 } else { i };
+        self.level
+            .links
+            .iter()
+            .map(|l| (unshift(l.a), unshift(l.b), l.rotation))
+            .collect()
+    }
+
+    fn links_of(&self, index: usize) -> Vec<usize> {
+        (0..self.level.links.len())
+            .filter(|&l| self.level.links[l].a == index || self.level.links[l].b == index)
+            .collect()
+    }
+
+    fn mark(&mut self, dirty: Dirty) {
+        self.dirty = self.dirty.union(dirty);
+    }
+
+    fn check_index(&self, index: usize) -> Result<(), WorldError> {
+        let count = self.level.instances.len();
+        if index >= count {
+            return Err(WorldError::NoInstance { index, count });
+        }
+        Ok(())
+    }
+
+    /// The loader's name rules, plus what a saved line could not hold.
+    fn check_name(&self, name: &str) -> Result<(), WorldError> {
+        let ok = !name.is_empty()
+            && !name.bytes().all(|b| b.is_ascii_digit())
+            && !name.contains([',', '='])
+            && !name.chars().any(char::is_whitespace)
+            && self
+                .level
+                .instances
+                .iter()
+                .all(|i| i.name.as_deref() != Some(name));
+        if ok {
+            Ok(())
+        } else {
+            Err(WorldError::BadName(name.to_string()))
+        }
+    }
+}
+
+/// The placement's transform, if the loader would accept it: finite,
+/// no zero scale, and (with its inverse) within f32's safe range.
+fn checked(p: &Placement) -> Result<DAffine3, WorldError> {
+    let finite = [p.position, p.rotation_deg, p.scale]
+        .iter()
+        .flatten()
+        .all(|v| v.is_finite());
+    let x = p.world_from_object();
+    if finite && !p.scale.contains(&0.0) && f32_safe(x) && f32_safe(x.inverse()) {
+        Ok(x)
+    } else {
+        Err(WorldError::BadPlacement {
+            position: p.position,
+            rotation_deg: p.rotation_deg,
+            scale: p.scale,
+        })
+    }
+}
+
+/// The loader's link check: `M = X_b · R · X_a⁻¹` and its inverse survive
+/// rounding to f32.
+fn check_mapping(
+    a: usize,
+    b: usize,
+    xa: DAffine3,
+    xb: DAffine3,
+    rotation: DMat3,
+) -> Result<(), WorldError> {
+    let m = xb * DAffine3::from_mat3(rotation) * xa.inverse();
+    if f32_safe(m) && f32_safe(m.inverse()) {
+        Ok(())
+    } else {
+        Err(WorldError::BadLink { a, b })
+    }
+}

@@ -1,0 +1,21 @@
+//! The live world: the level as it is now (instances, portals, links,
+//! lights, camera) and its acceleration data, kept in step with edits so
+//! that only what changed is rebuilt and rewritten ([`accel::Dirty`]), the
+//! camera pose and the per-frame parameters both tracers read, and saving
+//! the world back as a level file.
+//!
+//! Layering: `scene` ← `accel` ← `trace` ← `world` ← the binary; `gpu`
+//! reads only `accel`'s layout and takes the dirty set from here.
+
+mod camera;
+mod edit;
+mod error;
+mod frame;
+mod save;
+mod world;
+
+pub use camera::Camera;
+pub use error::WorldError;
+pub use frame::frame;
+pub use save::level_text;
+pub use world::World;

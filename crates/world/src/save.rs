@@ -1,0 +1,138 @@
+//! Writing a world back as a level file (`levels/README.md`) that loads to
+//! the same world: every number is written so that it parses back to the
+//! same bits, and everything a default would fill in is written out.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use scene::{Level, LinkMapping, unity};
+
+use crate::{World, WorldError};
+
+impl World {
+    /// The level as it is now, with its camera, as level file text.
+    pub fn to_level_text(&self) -> String {
+        level_text(&self.level)
+    }
+
+    /// Writes [`World::to_level_text`] to `path`. Models are found beside
+    /// a level file, so save it where the level's `models/` folder is.
+    pub fn save(&self, path: &Path) -> Result<(), WorldError> {
+        std::fs::write(path, self.to_level_text()).map_err(|e| WorldError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    }
+}
+
+/// `level` as level file text. Links name instances by index. A portal in
+/// no link is written as `portal=false`: the loader would pair it with
+/// the next unlinked one, and unlinked it traces as a plain surface anyway.
+pub fn level_text(level: &Level) -> String {
+    let mut out = String::new();
+    // `write!` to a String cannot fail.
+    let mut line = |text: String| {
+        out.push_str(&text);
+        out.push('\n');
+    };
+    line("# Scene file written by raygate".into());
+    line(format!("# Scene Name: {}", level.name));
+    line(format!("% ModelCount: {}", level.instances.len()));
+    line(format!("% Ambient: {}", f32_text(level.ambient)));
+    let fog = level.fog.colour.to_array().map(f32_text).join(" ");
+    line(format!("% Fog: {fog} {}", f32_text(level.fog.per_hop)));
+    let terminal = level.terminal.to_array().map(f32_text).join(" ");
+    line(format!("% Terminal: {terminal}"));
+    for light in &level.lights {
+        let colour = light.colour.to_array().map(f32_text).join(" ");
+        line(format!("% Light: {} {colour}", point_text(light.position)));
+    }
+    if let Some(camera) = &level.camera {
+        line(format!(
+            "% Camera: {} {} {}",
+            point_text(camera.eye),
+            point_text(camera.target),
+            camera.fov_deg
+        ));
+    }
+    for link in &level.links {
+        line(format!(
+            "% Link: {} {} {}",
+            link.a,
+            link.b,
+            mapping_text(&link.mapping)
+        ));
+    }
+    let linked = |i: usize| level.links.iter().any(|l| l.a == i || l.b == i);
+    for (i, instance) in level.instances.iter().enumerate() {
+        let p = &instance.placement;
+        let numbers = [p.position, p.rotation_deg, p.scale]
+            .iter()
+            .flatten()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let mut text = format!("{} {numbers}", level.mesh_names[instance.mesh]);
+        let albedo = instance.albedo.to_array().map(f32_text).join(",");
+        let _ = write!(
+            text,
+            " albedo={albedo} portal={} tint={}",
+            instance.is_portal && linked(i),
+            f32_text(instance.tint)
+        );
+        if let Some(name) = &instance.name {
+            let _ = write!(text, " name={name}");
+        }
+        line(text);
+    }
+    out
+}
+
+/// An engine point in level coordinates.
+fn point_text(p: glam::DVec3) -> String {
+    unity::point(p.to_array())
+        .to_array()
+        .map(|v| v.to_string())
+        .join(" ")
+}
+
+fn mapping_text(mapping: &LinkMapping) -> String {
+    match mapping {
+        LinkMapping::Doorway => "doorway".into(),
+        LinkMapping::Window => "window".into(),
+        LinkMapping::Euler(deg) => deg.map(|v| v.to_string()).join(","),
+    }
+}
+
+/// The shortest text of `v` that reads back to `v` both as an f32 and as
+/// an f64 rounded to f32 (the loader reads some values each way), else
+/// the exact f64 value.
+fn f32_text(v: f32) -> String {
+    let short = v.to_string();
+    match short.parse::<f64>() {
+        Ok(d) if d as f32 == v => short,
+        _ => f64::from(v).to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::f32_text;
+
+    #[test]
+    fn f32_text_reads_back_both_ways() {
+        for v in [
+            0.8f32,
+            0.1,
+            1.0 / 3.0,
+            0.0,
+            1.0,
+            f32::MIN_POSITIVE,
+            0.123_456_79,
+        ] {
+            let t = f32_text(v);
+            assert_eq!(t.parse::<f32>().unwrap(), v, "{t}");
+            assert_eq!(t.parse::<f64>().unwrap() as f32, v, "{t}");
+        }
+    }
+}

@@ -1,0 +1,118 @@
+//! The world: a level and its acceleration data, and the frame call that
+//! replaces the build → re-origin → frame → depth check sequence.
+
+use std::path::Path;
+
+use accel::layout::{Frame, STACK_SIZE};
+use accel::{BuildQuality, Dirty, FlatScene, SceneAccel};
+use glam::DVec3;
+use scene::{CameraSpec, Level, LevelError};
+use trace::RenderSettings;
+
+use crate::{Camera, WorldError};
+
+/// A level as it is now plus its acceleration data, always in step: every
+/// edit updates both and records which flat arrays it changed.
+#[derive(Clone, Debug)]
+pub struct World {
+    pub(crate) level: Level,
+    pub(crate) accel: SceneAccel,
+    /// How far the eye may move from the flat arrays' origin before a
+    /// frame re-origins at it; 0 re-origins at every new eye.
+    reorigin_distance: f64,
+    pub(crate) dirty: Dirty,
+}
+
+impl World {
+    /// Builds every mesh's bottom level once and the top level.
+    pub fn new(level: Level) -> World {
+        World::with_quality(level, BuildQuality::default())
+    }
+
+    pub fn with_quality(level: Level, quality: BuildQuality) -> World {
+        let accel = SceneAccel::build(&level, quality);
+        World {
+            level,
+            accel,
+            reorigin_distance: 0.0,
+            dirty: Dirty::NONE,
+        }
+    }
+
+    pub fn load(path: &Path) -> Result<World, LevelError> {
+        Ok(World::new(Level::load(path)?))
+    }
+
+    /// The level as it is now.
+    pub fn level(&self) -> &Level {
+        &self.level
+    }
+
+    pub fn accel(&self) -> &SceneAccel {
+        &self.accel
+    }
+
+    /// The arrays both tracers read.
+    pub fn flat(&self) -> &FlatScene {
+        &self.accel.flat
+    }
+
+    /// The level's start camera (`% Camera:` or the default).
+    pub fn camera(&self) -> Camera {
+        Camera::from_spec(&self.level.start_camera())
+    }
+
+    /// Sets the camera a saved level starts at.
+    pub fn set_camera(&mut self, spec: CameraSpec) {
+        self.level.camera = Some(spec);
+    }
+
+    /// The world point stored as (0, 0, 0) in the flat arrays.
+    pub fn origin(&self) -> DVec3 {
+        self.accel.origin()
+    }
+
+    /// Re-expresses the flat arrays relative to `origin`.
+    pub fn set_origin(&mut self, origin: DVec3) {
+        if origin != self.accel.origin() {
+            self.accel.set_origin(origin);
+            self.dirty = Dirty::ALL;
+        }
+    }
+
+    /// A frame re-origins only when the eye is further than `distance`
+    /// from the origin (a window moving every frame); the default, 0,
+    /// re-origins at every new eye (a still render's best precision).
+    pub fn set_reorigin_distance(&mut self, distance: f64) {
+        self.reorigin_distance = distance.max(0.0);
+    }
+
+    /// The frame for `camera`, re-origining at its eye first when it has
+    /// moved far enough (camera-relative coordinates keep f32 precision
+    /// far from the level origin). Fails only on a BVH deeper than the
+    /// traversal stack, which the builder rules out.
+    pub fn frame(
+        &mut self,
+        camera: &Camera,
+        settings: &RenderSettings,
+    ) -> Result<Frame, WorldError> {
+        if (camera.eye - self.origin()).length() > self.reorigin_distance {
+            self.set_origin(camera.eye);
+        }
+        self.flat()
+            .check_depth(STACK_SIZE)
+            .map_err(WorldError::TooDeep)?;
+        Ok(crate::frame(
+            &self.level,
+            camera,
+            settings,
+            self.accel.origin(),
+        ))
+    }
+
+    /// The flat arrays changed since the last call (edits and changes of
+    /// origin): what a GPU copy must rewrite (`gpu::Renderer::update`).
+    pub fn take_dirty(&mut self) -> Dirty {
+        std::mem::take(&mut self.dirty)
+    }
+}
