@@ -11,7 +11,8 @@ use accel::{BuildQuality, MeshBvh, SceneAccel};
 use glam::Vec3;
 use scene::{Level, Mesh};
 use support::*;
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
+use world::Camera;
 
 /// Unit cubes at `positions` (level coordinates).
 fn cubes(positions: impl Iterator<Item = [f64; 3]>) -> Level {
@@ -207,7 +208,7 @@ fn quality(runs: usize) {
                 accel = Some(a);
             }
             let accel = accel.unwrap();
-            let frame = trace::frame(&level, &camera, &settings, accel.origin());
+            let frame = world::frame(&level, &camera, &settings, accel.origin());
             let frame_ms = median_ms(runs, || {
                 trace::render(&accel.flat, &frame);
             });

@@ -14,7 +14,8 @@ use glam::{DVec3, Vec3A};
 use support::gpu::GpuTimer;
 use support::plot::{Series, lines};
 use support::*;
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
+use world::Camera;
 
 const WIDTH: u32 = 640;
 const HEIGHT: u32 = 360;
@@ -73,7 +74,7 @@ fn main() {
         for &d in sweep.distances {
             let cam = Camera::look_at(centre + away * d, centre, 60.0);
             accel.set_origin(cam.eye);
-            let frame = trace::frame(&level, &cam, &settings, accel.origin());
+            let frame = world::frame(&level, &cam, &settings, accel.origin());
             let cpu_ms = median_ms(runs, || {
                 trace::render(&accel.flat, &frame);
             });
@@ -158,7 +159,7 @@ fn primary_throughput(gpu: Option<&GpuTimer>, runs: usize) {
             max_hops: 0,
             ..RenderSettings::default()
         };
-        let frame = trace::frame(&level, &cam, &settings, accel.origin());
+        let frame = world::frame(&level, &cam, &settings, accel.origin());
         let rays = (1280 * 720) as f64;
         let gpu_mrays = gpu.map(|g| {
             let mut r = g.renderer(&accel.flat, &frame);

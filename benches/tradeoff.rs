@@ -16,7 +16,8 @@ use image::imageops::FilterType;
 use support::gpu::GpuTimer;
 use support::plot::{pareto, pareto_front};
 use support::*;
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
+use world::Camera;
 
 const WIDTH: u32 = 480;
 const HEIGHT: u32 = 270;
@@ -242,7 +243,7 @@ fn main() {
         let reference_accel = accel_for(BuildQuality::Medium);
         let reference = trace::render(
             &reference_accel.flat,
-            &trace::frame(&level, &camera, &reference_settings, camera.eye),
+            &world::frame(&level, &camera, &reference_settings, camera.eye),
         )
         .0;
 
@@ -261,7 +262,7 @@ fn main() {
                 height: ((HEIGHT as f32 * st.scale).round() as u32).max(1),
                 ..st.settings
             };
-            let frame = trace::frame(&level, &camera, &sized, camera.eye);
+            let frame = world::frame(&level, &camera, &sized, camera.eye);
             let cpu_ms = median_ms(runs, || {
                 trace::render(&accel.flat, &frame);
             });

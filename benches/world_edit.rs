@@ -32,6 +32,9 @@ fn thousand() -> Level {
     Level::parse(&text, "thousand", &models).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// What an edit is called and the instance it moves.
+type Edit = (&'static str, usize);
+
 /// Alternates instance `index` between two placements, so every edit
 /// changes something.
 fn mover(world: &World, index: usize) -> impl FnMut(&mut World) + use<> {
@@ -59,7 +62,7 @@ fn main() {
     println!();
     println!("| level | instances | edit | CPU ms | CPU + upload ms |");
     println!("|---|---|---|---|---|");
-    let cases: [(&str, Level, [(&str, usize); 2]); 2] = [
+    let cases: [(&str, Level, [Edit; 2]); 2] = [
         (
             "scene0",
             level("scene0.txt"),

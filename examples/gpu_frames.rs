@@ -6,8 +6,6 @@
 
 use std::path::PathBuf;
 
-use accel::{BuildQuality, SceneAccel};
-
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let level = scene::Level::load(&PathBuf::from(&args[1])).unwrap_or_else(|e| panic!("{e}"));
@@ -16,15 +14,16 @@ fn main() {
         args[3].parse().unwrap(),
         args[4].parse().unwrap(),
     );
-    let cam = trace::Camera::from_spec(&level.start_camera());
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    accel.set_origin(cam.eye);
+    let mut world = world::World::new(level);
     let settings = trace::RenderSettings {
         width: w,
         height: h,
         ..Default::default()
     };
-    let frame = trace::frame(&level, &cam, &settings, accel.origin());
+    let frame = world
+        .frame(&world.camera(), &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let accel = world.accel();
     let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
     let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
     // RAYGATE_TRAVERSE=file.wgsl swaps in another traversal for experiments.

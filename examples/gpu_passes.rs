@@ -5,8 +5,6 @@
 //! the longest and median pass, the GPU time of all passes and the wall
 //! time of the frame.
 
-use accel::{BuildQuality, SceneAccel};
-
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.len() < 4 {
@@ -22,17 +20,17 @@ fn main() {
     let frames = args.get(4).map_or(3, |_| number(4));
     let level =
         scene::Level::load(std::path::Path::new(&args[0])).unwrap_or_else(|e| panic!("{e}"));
-    let start = level.start_camera();
-    let camera = trace::Camera::look_at(start.eye, start.target, start.fov_deg);
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    accel.set_origin(camera.eye);
+    let mut world = world::World::new(level);
     let settings = trace::RenderSettings {
         width,
         height,
         samples_per_pixel: samples,
         ..Default::default()
     };
-    let frame = trace::frame(&level, &camera, &settings, accel.origin());
+    let frame = world
+        .frame(&world.camera(), &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let accel = world.accel();
     let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
     println!("adapter: {}", ctx.adapter_description());
     let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);

@@ -4,7 +4,6 @@
 
 mod common;
 
-use accel::{BuildQuality, SceneAccel};
 use common::*;
 use image::RgbaImage;
 use scene::Level;
@@ -23,14 +22,12 @@ fn cubes(positions: impl Iterator<Item = [f64; 3]>) -> Level {
 }
 
 /// Renders as `raygate render` does: camera-relative, after the depth check.
-fn render_level(backend: Backend, level: &Level, cam: &trace::Camera) -> RgbaImage {
-    let mut accel = SceneAccel::build(level, BuildQuality::default());
-    accel.set_origin(cam.eye);
-    accel
-        .flat
-        .check_depth(trace::traverse::STACK_SIZE as u32)
+fn render_level(backend: Backend, level: &Level, cam: &world::Camera) -> RgbaImage {
+    let mut world = world::World::new(level.clone());
+    let frame = world
+        .frame(cam, &settings(SIZE, SIZE))
         .unwrap_or_else(|e| panic!("{e}"));
-    render(backend, level, &accel, cam, &settings(SIZE, SIZE))
+    backend(world.flat(), &frame)
 }
 
 /// Pixels that show a cube rather than the (black) background.
@@ -42,7 +39,7 @@ fn covered(img: &RgbaImage) -> usize {
 /// 1% of the pixels, for rays through a cube edge where two faces tie in t
 /// and the tree decides which is found first; a missing or misplaced cube
 /// costs far more.
-fn assert_same_view(all: &Level, visible: &Level, cam: &trace::Camera) {
+fn assert_same_view(all: &Level, visible: &Level, cam: &world::Camera) {
     let got = render_level(&mut cpu, all, cam);
     let expected = render_level(&mut cpu, visible, cam);
     assert!(

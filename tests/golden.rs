@@ -43,7 +43,7 @@ fn render_view(v: &View) -> RgbaImage {
     let accel = SceneAccel::build(&level, BuildQuality::default());
     let cam = match v.camera {
         Some((eye, target, fov)) => camera(eye, target, fov),
-        None => trace::Camera::from_spec(&level.start_camera()),
+        None => world::Camera::from_spec(&level.start_camera()),
     };
     render(&mut cpu, &level, &accel, &cam, &settings(320, 180))
 }
@@ -85,7 +85,7 @@ fn comparator_rejects_a_wrong_image() {
             .map(|l| (l.a, l.b, glam::DMat3::IDENTITY))
             .collect(),
     );
-    let cam = trace::Camera::from_spec(&level.start_camera());
+    let cam = world::Camera::from_spec(&level.start_camera());
     let wrong = render(&mut cpu, &level, &accel, &cam, &settings(320, 180));
     assert!(!trace::diff::matches(&wrong, &golden));
     // A one-pixel shift and a slight brightening are rejected too.

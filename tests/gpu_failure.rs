@@ -9,23 +9,22 @@ mod common;
 
 use std::process::Command;
 
-use accel::{BuildQuality, SceneAccel};
+use accel::SceneAccel;
 use common::*;
 use gpu::renderer::Fault;
 
 /// scene0-colour's start view at `width`×`height`, `samples` per pixel.
 fn start_view(width: u32, height: u32, samples: u32) -> (SceneAccel, accel::layout::Frame) {
     let level = level("scene0-colour.txt");
-    let start = level.start_camera();
-    let cam = trace::Camera::look_at(start.eye, start.target, start.fov_deg);
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    accel.set_origin(cam.eye);
+    let mut world = world::World::new(level);
     let s = trace::RenderSettings {
         samples_per_pixel: samples,
         ..settings(width, height)
     };
-    let frame = trace::frame(&level, &cam, &s, accel.origin());
-    (accel, frame)
+    let frame = world
+        .frame(&world.camera(), &s)
+        .unwrap_or_else(|e| panic!("{e}"));
+    (world.accel().clone(), frame)
 }
 
 fn renderer(accel: &SceneAccel, frame: &accel::layout::Frame) -> gpu::Renderer {

@@ -9,8 +9,8 @@ mod common;
 
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
+use accel::SceneAccel;
 use accel::layout::{Frame, MAX_SAMPLES_PER_PIXEL};
-use accel::{BuildQuality, SceneAccel};
 use common::*;
 use gpu::renderer::Fault;
 use trace::diff::{PARITY_FRACTION, PARITY_THRESHOLD, diff};
@@ -29,16 +29,15 @@ fn context() -> MutexGuard<'static, gpu::GpuContext> {
 /// scene0-colour's start view (what `raygate render` shows by default).
 fn start_view(width: u32, height: u32, samples: u32) -> (SceneAccel, Frame) {
     let level = level("scene0-colour.txt");
-    let start = level.start_camera();
-    let cam = trace::Camera::look_at(start.eye, start.target, start.fov_deg);
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    accel.set_origin(cam.eye);
+    let mut world = world::World::new(level);
     let s = trace::RenderSettings {
         samples_per_pixel: samples,
         ..settings(width, height)
     };
-    let frame = trace::frame(&level, &cam, &s, accel.origin());
-    (accel, frame)
+    let frame = world
+        .frame(&world.camera(), &s)
+        .unwrap_or_else(|e| panic!("{e}"));
+    (world.accel().clone(), frame)
 }
 
 fn renderer(ctx: &gpu::GpuContext, accel: &SceneAccel, frame: &Frame) -> gpu::Renderer {

@@ -19,7 +19,7 @@ fn gpu() -> MutexGuard<'static, GpuBackend> {
         .unwrap_or_else(|p| p.into_inner())
 }
 
-fn assert_parity(level_name: &str, cam: trace::Camera, width: u32, height: u32) {
+fn assert_parity(level_name: &str, cam: world::Camera, width: u32, height: u32) {
     let level = level(level_name);
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
     accel.set_origin(cam.eye);
@@ -45,7 +45,7 @@ fn parity_scene0_start_camera() {
     let level = level("scene0-colour.txt");
     assert_parity(
         "scene0-colour.txt",
-        trace::Camera::from_spec(&level.start_camera()),
+        world::Camera::from_spec(&level.start_camera()),
         320,
         180,
     );
@@ -56,7 +56,7 @@ fn parity_scene0_default_camera() {
     let level = level("scene0.txt");
     assert_parity(
         "scene0.txt",
-        trace::Camera::from_spec(&level.start_camera()),
+        world::Camera::from_spec(&level.start_camera()),
         320,
         180,
     );
@@ -110,13 +110,13 @@ fn parity_bunny_and_igea() {
     let level = level("bunny-igea.txt");
     assert_parity(
         "bunny-igea.txt",
-        trace::Camera::from_spec(&level.start_camera()),
+        world::Camera::from_spec(&level.start_camera()),
         320,
         180,
     );
     assert_parity(
         "bunny-portal.txt",
-        trace::Camera::from_spec(&self::level("bunny-portal.txt").start_camera()),
+        world::Camera::from_spec(&self::level("bunny-portal.txt").start_camera()),
         320,
         180,
     );
@@ -213,8 +213,8 @@ fn feature_switches_follow_what_each_scene_needs() {
     );
     // The lean pipeline renders exactly what the full one does.
     let g = gpu();
-    let cam = trace::Camera::from_spec(&level.start_camera());
-    let frame = trace::frame(&level, &cam, &settings(160, 90), accel.origin());
+    let cam = world::Camera::from_spec(&level.start_camera());
+    let frame = world::frame(&level, &cam, &settings(160, 90), accel.origin());
     let mut lean = gpu::Renderer::new(&g.ctx, &accel.flat, bunny, 160, 90).unwrap();
     let mut full =
         gpu::Renderer::new(&g.ctx, &accel.flat, gpu::KernelOptions::ALL, 160, 90).unwrap();
@@ -228,9 +228,9 @@ fn feature_switches_follow_what_each_scene_needs() {
 fn every_workgroup_shape_renders_the_same_image() {
     let level = level("scene0-colour.txt");
     let accel = SceneAccel::build(&level, BuildQuality::default());
-    let cam = trace::Camera::from_spec(&level.start_camera());
+    let cam = world::Camera::from_spec(&level.start_camera());
     // 150x90: not a multiple of any shape below, so edge groups are partial.
-    let frame = trace::frame(&level, &cam, &settings(150, 90), accel.origin());
+    let frame = world::frame(&level, &cam, &settings(150, 90), accel.origin());
     let g = gpu();
     let mut r = gpu::Renderer::new(&g.ctx, &accel.flat, gpu::KernelOptions::ALL, 150, 90).unwrap();
     let reference = r.render(&frame).unwrap().image;
@@ -262,7 +262,7 @@ fn gpu_start_views_leak_nothing() {
     let accel = SceneAccel::build(&level, BuildQuality::default());
     let mut g = gpu();
     for cam in [
-        trace::Camera::from_spec(&level.start_camera()),
+        world::Camera::from_spec(&level.start_camera()),
         camera([-3.6, 0.9, 4.3], [-3.6, 0.0, 8.49], 70.0),
     ] {
         let img = render(

@@ -17,7 +17,8 @@ use image::RgbaImage;
 use scene::Level;
 use trace::diff::{PARITY_FRACTION, PARITY_THRESHOLD, diff};
 use trace::intersect::watertight;
-use trace::{Camera, Ray, RenderSettings, closest_hit, primary_ray, trace_path};
+use trace::{Ray, RenderSettings, closest_hit, primary_ray, trace_path};
+use world::Camera;
 
 // ---------------------------------------------------------------------------
 // Shared helpers
@@ -520,7 +521,7 @@ fn grazing_rays_hit_where_the_plane_is_and_miss_cleanly_beyond() {
         let level = grazing_level(portal);
         let accel = build(&level);
         let s = settings(1, 1);
-        let frame = trace::frame(
+        let frame = world::frame(
             &level,
             &Camera::look_at(eye, eye + across, 60.0),
             &s,
@@ -640,7 +641,7 @@ fn portal_hops_drift_boundedly() {
         ..settings(1, 1)
     };
     let cam = Camera::from_spec(&level.start_camera());
-    let frame = trace::frame(&level, &cam, &s, DVec3::ZERO);
+    let frame = world::frame(&level, &cam, &s, DVec3::ZERO);
     // Nearly straight down the corridor: after 128 × 10 units the ray is
     // 0.38 right and 0.13 up, clear of the walls (±1) and the box (y < -0.5).
     let dir = scene::unity::point([3e-4, 1e-4, 1.0]).normalize();
@@ -790,7 +791,7 @@ fn view_through_a_scaled_rotated_link_equals_the_moved_camera_view() {
     let moved = cam.transformed(&m);
     let direct = render(&mut cpu, &direct_level, &build(&direct_level), &moved, &s);
 
-    let frame = trace::frame(&portal_level, &cam, &s, DVec3::ZERO);
+    let frame = world::frame(&portal_level, &cam, &s, DVec3::ZERO);
     let (mut portal_pixels, mut bad, mut second_hops, mut background) = (0, 0, 0, 0);
     for y in 0..s.height {
         for x in 0..s.width {
@@ -870,7 +871,7 @@ fn finite_render(level: &Level, what: &str) -> usize {
         Camera::from_spec(&level.start_camera()),
         Camera::look_at(DVec3::new(0.2, 0.3, 3.0), DVec3::ZERO, 60.0),
     ] {
-        let frame = trace::frame(level, &cam, &s, accel.origin());
+        let frame = world::frame(level, &cam, &s, accel.origin());
         let (colours, _) = traced_colours(&accel, &frame, what);
         hits += colours.iter().filter(|&&c| c != level.fog.colour).count();
     }
@@ -1028,7 +1029,7 @@ fn surface_case(level: &Level, eye: DVec3, look: DVec3, what: &str) -> f64 {
     let cam = Camera::look_at(eye, eye + forward, 90.0);
     let accel = build(level);
     let s = settings(64, 64);
-    let frame = trace::frame(level, &cam, &s, accel.origin());
+    let frame = world::frame(level, &cam, &s, accel.origin());
     let (first, stats) = trace::render(&accel.flat, &frame);
     let (second, _) = trace::render(&accel.flat, &frame);
     assert_eq!(

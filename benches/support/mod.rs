@@ -24,17 +24,16 @@ pub fn start_view(
     width: u32,
     height: u32,
 ) -> (Level, accel::SceneAccel, accel::layout::Frame) {
-    let level = level(name);
-    let mut accel = accel::SceneAccel::build(&level, accel::BuildQuality::default());
-    let cam = trace::Camera::from_spec(&level.start_camera());
-    accel.set_origin(cam.eye);
+    let mut world = world::World::new(level(name));
     let settings = trace::RenderSettings {
         width,
         height,
         ..trace::RenderSettings::default()
     };
-    let frame = trace::frame(&level, &cam, &settings, accel.origin());
-    (level, accel, frame)
+    let frame = world
+        .frame(&world.camera(), &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
+    (world.level().clone(), world.accel().clone(), frame)
 }
 
 /// Median wall time of `runs` calls of `f`, in milliseconds.

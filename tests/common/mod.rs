@@ -10,7 +10,8 @@ use accel::{BuildQuality, FlatScene, SceneAccel};
 use glam::{DVec3, Vec3};
 use image::RgbaImage;
 use scene::Level;
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
+use world::Camera;
 
 /// Renders a frame of a flattened scene: the CPU reference or the GPU.
 pub type Backend<'a> = &'a mut dyn FnMut(&FlatScene, &Frame) -> RgbaImage;
@@ -54,7 +55,7 @@ pub fn render(
     cam: &Camera,
     s: &RenderSettings,
 ) -> RgbaImage {
-    backend(&accel.flat, &trace::frame(level, cam, s, accel.origin()))
+    backend(&accel.flat, &world::frame(level, cam, s, accel.origin()))
 }
 
 pub fn rgba(c: Vec3) -> [u8; 4] {
@@ -245,7 +246,7 @@ planeforward 5 0 -2 0 20 0 1 1 1 portal=true name=b\n"
     let direct = render(backend, &direct_level, &direct_accel, &moved, &s);
 
     // Which pixels entered the portal, from the CPU ray-query API.
-    let frame = trace::frame(&portal_level, &cam, &s, DVec3::ZERO);
+    let frame = world::frame(&portal_level, &cam, &s, DVec3::ZERO);
     let mut mask = Vec::new();
     for y in 0..s.height {
         for x in 0..s.width {

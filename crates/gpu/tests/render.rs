@@ -12,7 +12,8 @@ use gpu::renderer::{POISON_RGBA, check_scene};
 use gpu::{GpuContext, GpuError, KernelOptions, Renderer};
 use image::RgbaImage;
 use scene::{Fog, Instance, Level, Mesh, PointLight, PortalLink};
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
+use world::Camera;
 
 /// One device for the whole test binary; tests take turns on it (the CPU
 /// adapter has few cores and the parity checks time both tracers).
@@ -189,7 +190,7 @@ fn frame_for(level: &Level, accel: &SceneAccel, width: u32, height: u32) -> Fram
         max_hops: 4,
         ..RenderSettings::default()
     };
-    trace::frame(level, &camera, &settings, accel.origin())
+    world::frame(level, &camera, &settings, accel.origin())
 }
 
 /// Pixels with a channel more than 2/255 apart.

@@ -64,7 +64,7 @@ fn the_largest_sample_count_is_an_ordinary_mean() {
     let levels = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels");
     let level = scene::Level::load(&levels.join("scene0-colour.txt")).unwrap();
     let start = level.start_camera();
-    let camera = trace::Camera::look_at(start.eye, start.target, start.fov_deg);
+    let camera = world::Camera::look_at(start.eye, start.target, start.fov_deg);
     let mut accel = SceneAccel::build(&level, BuildQuality::default());
     accel.set_origin(camera.eye);
     let settings = |samples_per_pixel| trace::RenderSettings {
@@ -73,7 +73,7 @@ fn the_largest_sample_count_is_an_ordinary_mean() {
         samples_per_pixel,
         ..Default::default()
     };
-    let frame = |s| trace::frame(&level, &camera, &settings(s), accel.origin());
+    let frame = |s| world::frame(&level, &camera, &settings(s), accel.origin());
     assert_eq!(frame(0).samples_per_pixel, 1);
     assert_eq!(frame(u32::MAX).samples_per_pixel, MAX_SAMPLES_PER_PIXEL);
 
