@@ -1,6 +1,7 @@
 //! What one edit of a live world costs: moving one instance (its record
-//! and the top level rebuilt, bottom levels kept) and then writing only
-//! the GPU buffers the edit dirtied, on scene0 and on a generated level
+//! changed, the top level refit along its leaf, bottom levels kept), and
+//! adding and removing one (the top level rebuilt twice), then writing
+//! only the GPU buffers the edit dirtied, on scene0 and on a generated level
 //! of 1,000 instances. `cargo bench --bench world_edit`; medians of
 //! `RAYGATE_BENCH_RUNS` edits (default 200).
 
@@ -32,23 +33,46 @@ fn thousand() -> Level {
     Level::parse(&text, "thousand", &models).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// What an edit is called and the instance it moves.
-type Edit = (&'static str, usize);
+/// One edit, repeated: each call changes the world.
+type Step = Box<dyn FnMut(&mut World)>;
 
-/// Alternates instance `index` between two placements, so every edit
-/// changes something.
-fn mover(world: &World, index: usize) -> impl FnMut(&mut World) + use<> {
+/// Alternates instance `index` between its placement and one nudged by
+/// half a unit, so every call moves it (and the top level is refit).
+fn mover(world: &World, index: usize) -> Step {
     let home = world.level().instances[index].placement;
     let away = Placement {
-        position: [home.position[0] + 0.5, home.position[1], home.position[2]],
+        position: home.position.map(|v| v + 0.5),
         ..home
     };
     let mut flip = false;
-    move |w: &mut World| {
+    Box::new(move |w: &mut World| {
         flip = !flip;
         w.move_instance(index, if flip { away } else { home })
             .unwrap_or_else(|e| panic!("{e}"));
-    }
+    })
+}
+
+/// Adds a copy of instance `index` and removes it again: two top-level
+/// rebuilds, the cost a move pays when a refit would spoil the tree.
+fn add_remove(world: &World, index: usize) -> Step {
+    let mut copy = world.level().instances[index].clone();
+    copy.name = None;
+    copy.placement.position = copy.placement.position.map(|v| v + 0.5);
+    Box::new(move |w: &mut World| {
+        let i = w
+            .add_instance(copy.clone())
+            .unwrap_or_else(|e| panic!("{e}"));
+        w.remove_instance(i).unwrap_or_else(|e| panic!("{e}"));
+    })
+}
+
+/// The edits timed on `world`: what each is called and the step.
+fn edits(world: &World, cube: usize, portal: usize) -> Vec<(&'static str, Step)> {
+    vec![
+        ("move a cube", mover(world, cube)),
+        ("move a portal", mover(world, portal)),
+        ("add + remove a cube", add_remove(world, cube)),
+    ]
 }
 
 fn main() {
@@ -60,21 +84,16 @@ fn main() {
         println!("GPU: {}", t.adapter());
     }
     println!();
-    println!("| level | instances | edit | CPU ms | CPU + upload ms |");
-    println!("|---|---|---|---|---|");
-    let cases: [(&str, Level, [Edit; 2]); 2] = [
-        (
-            "scene0",
-            level("scene0.txt"),
-            [("move the cube", 1), ("move a portal", 15)],
-        ),
-        (
-            "generated",
-            thousand(),
-            [("move a cube", 500), ("move a portal", 1)],
-        ),
+    println!(
+        "| level | instances | edit | CPU ms | of which last top level ms | CPU + upload ms |"
+    );
+    println!("|---|---|---|---|---|---|");
+    // (name, level, a cube's index, a portal's index)
+    let cases = [
+        ("scene0", level("scene0.txt"), 1, 15),
+        ("generated", thousand(), 500, 1),
     ];
-    for (name, level, edits) in cases {
+    for (name, level, cube, portal) in cases {
         let count = level.instances.len();
         let mut world = World::new(level);
         let camera = world.camera();
@@ -86,9 +105,13 @@ fn main() {
         let frame = world.frame(&camera, &settings).unwrap();
         world.take_dirty();
         let mut renderer = timer.as_ref().map(|t| t.renderer(world.flat(), &frame));
-        for (what, index) in edits {
-            let mut step = mover(&world, index);
-            let cpu = median_ms(runs, || step(&mut world));
+        for (what, mut step) in edits(&world, cube, portal) {
+            let mut tlas = Vec::new();
+            let cpu = median_ms(runs, || {
+                step(&mut world);
+                tlas.push(world.accel().times.tlas.as_secs_f64() * 1e3);
+            });
+            let tlas = median(&mut tlas);
             world.take_dirty();
             let upload = renderer.as_mut().map(|r| {
                 median_ms(runs, || {
@@ -106,7 +129,7 @@ fn main() {
                 })
             });
             let upload = upload.map_or("no GPU".into(), |ms| format!("{ms:.3}"));
-            println!("| {name} | {count} | {what} | {cpu:.3} | {upload} |");
+            println!("| {name} | {count} | {what} | {cpu:.3} | {tlas:.3} | {upload} |");
         }
     }
 }

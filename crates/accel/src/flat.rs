@@ -69,6 +69,7 @@ pub struct SceneAccel {
     /// World point that maps to the flat arrays' origin (camera-relative
     /// rendering keeps f32 coordinates small far from the level origin).
     origin: DVec3,
+    tlas_index: tlas::RefitIndex,
     pub flat: FlatScene,
     pub times: BuildTimes,
 }
@@ -115,6 +116,7 @@ impl SceneAccel {
             pairs: level.links.iter().map(|l| (l.a, l.b, l.rotation)).collect(),
             tints: level.instances.iter().map(|i| i.tint).collect(),
             origin: DVec3::ZERO,
+            tlas_index: tlas::RefitIndex::default(),
             flat,
             times: BuildTimes {
                 blas: blas_time,
@@ -153,10 +155,12 @@ impl SceneAccel {
         }
         self.update_links();
         let mut nodes = std::mem::take(&mut self.flat.tlas_nodes);
-        tlas::refit(&mut nodes, |i| {
+        let exact = tlas::refit(&mut nodes, |i| {
             self.instance_world_bounds(i as usize)
                 .expect("a top-level leaf's instance has a mesh with triangles")
         });
+        let cost = Some(self.tlas_index.built_cost());
+        self.tlas_index = tlas::RefitIndex::new(&nodes, exact, self.world_from_object.len(), cost);
         self.flat.tlas_nodes = nodes;
     }
 
@@ -165,12 +169,39 @@ impl SceneAccel {
     }
 
     /// Moves one instance: its record, the links that touch it and the top
-    /// level change; bottom levels stay.
+    /// level change; bottom levels stay. The top level is refit along the
+    /// instance's leaf where that keeps it good enough, else rebuilt.
     pub fn move_instance(&mut self, instance: usize, world_from_object: DAffine3) {
+        let old = self.placement(instance);
         self.world_from_object[instance] = world_from_object;
         self.write_transforms(instance);
         self.update_links();
-        self.rebuild_tlas();
+        if !self.refit_moved(instance, old) {
+            self.rebuild_tlas();
+        }
+    }
+
+    /// Refits the top level after `instance` moved from placement `old`;
+    /// false where it must be rebuilt instead: another instance shares the
+    /// old or the new placement (which exact copies the top level skips
+    /// changes), or the refit tree costs too much.
+    fn refit_moved(&mut self, instance: usize, old: (usize, [u64; 12])) -> bool {
+        let start = Instant::now();
+        let new = self.placement(instance);
+        let shared = (0..self.world_from_object.len())
+            .filter(|&j| j != instance)
+            .any(|j| {
+                let p = self.placement(j);
+                p == old || p == new
+            });
+        let Some((lo, hi)) = self.instance_world_bounds(instance).filter(|_| !shared) else {
+            return false;
+        };
+        let refit = self
+            .tlas_index
+            .refit_one(&mut self.flat.tlas_nodes, instance, lo, hi);
+        self.times.tlas = start.elapsed();
+        refit
     }
 
     /// Places a new instance of mesh `mesh` (already built) last: its
@@ -322,7 +353,8 @@ impl SceneAccel {
             .collect();
         // The kernel's one stack holds the top level and a bottom level.
         let budget = STACK_SIZE.saturating_sub(self.flat.blas_depth);
-        let (nodes, depth) = tlas::build(&bounds, budget);
+        let (nodes, depth, exact) = tlas::build(&bounds, budget);
+        self.tlas_index = tlas::RefitIndex::new(&nodes, exact, self.world_from_object.len(), None);
         self.flat.tlas_nodes = nodes;
         self.flat.tlas_depth = depth;
         self.times.tlas = start.elapsed();

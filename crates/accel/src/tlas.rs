@@ -58,9 +58,9 @@ fn next_up(f: f32, exact: f64) -> f32 {
 
 /// Builds the top level over `(instance index, world bounds)` pairs, at
 /// most `max_depth` deep, and returns its nodes and depth.
-pub fn build(bounds: &[(u32, Vec3A, Vec3A)], max_depth: u32) -> (Vec<Node>, u32) {
+pub fn build(bounds: &[(u32, Vec3A, Vec3A)], max_depth: u32) -> (Vec<Node>, u32, Vec<Bounds>) {
     if bounds.is_empty() {
-        return (vec![EMPTY_ROOT], 1);
+        return (vec![EMPTY_ROOT], 1, Vec::new());
     }
     let boxes: Vec<Bounds> = bounds
         .iter()
@@ -80,15 +80,17 @@ pub fn build(bounds: &[(u32, Vec3A, Vec3A)], max_depth: u32) -> (Vec<Node>, u32)
             Node::padded(b.min.into(), b.max.into(), first, n.count)
         })
         .collect();
-    (nodes, tree.depth)
+    let exact = tree.nodes.iter().map(|n| n.bounds).collect();
+    (nodes, tree.depth, exact)
 }
 
 /// Recomputes every box of a top level from its instances' world bounds
 /// (`bounds_of(instance)`), keeping the tree: what a change of origin
-/// needs, since translating every box changes no SAH cost.
-pub fn refit(nodes: &mut [Node], bounds_of: impl Fn(u32) -> (Vec3A, Vec3A)) {
+/// needs, since translating every box changes no SAH cost. Returns the
+/// exact (unpadded) boxes.
+pub fn refit(nodes: &mut [Node], bounds_of: impl Fn(u32) -> (Vec3A, Vec3A)) -> Vec<Bounds> {
     if nodes == [EMPTY_ROOT] {
-        return;
+        return Vec::new();
     }
     // Children come after their parents: a reverse sweep sees them first.
     let mut exact = vec![Bounds::EMPTY; nodes.len()];
@@ -102,5 +104,98 @@ pub fn refit(nodes: &mut [Node], bounds_of: impl Fn(u32) -> (Vec3A, Vec3A)) {
         };
         let b = exact[i];
         nodes[i] = Node::padded(b.min.into(), b.max.into(), n.first, n.count);
+    }
+    exact
+}
+
+/// A refit may make the tree's SAH cost at most this much worse than at its
+/// last build before the tree is rebuilt: a moved instance keeps its leaf,
+/// so many moves can leave boxes that overlap far more than a new tree's.
+const REFIT_COST_LIMIT: f32 = 1.25;
+
+/// What refitting one instance's leaf needs: each node's exact box and
+/// parent, each instance's leaf, and the tree's cost when it was built.
+#[derive(Clone, Debug, Default)]
+pub struct RefitIndex {
+    exact: Vec<Bounds>,
+    parent: Vec<u32>,
+    leaf_of: Vec<u32>,
+    built_cost: f32,
+}
+
+const NO_LEAF: u32 = u32::MAX;
+
+impl RefitIndex {
+    /// The index of a tree just built (or refit as a whole) whose exact
+    /// boxes are `exact`; `keep_cost` keeps the cost of the last build as
+    /// the reference (a change of origin changes no cost).
+    pub fn new(
+        nodes: &[Node],
+        exact: Vec<Bounds>,
+        instances: usize,
+        keep_cost: Option<f32>,
+    ) -> Self {
+        let mut parent = vec![NO_LEAF; nodes.len()];
+        let mut leaf_of = vec![NO_LEAF; instances];
+        if !exact.is_empty() {
+            for (i, n) in nodes.iter().enumerate() {
+                if n.count == 0 {
+                    parent[n.first as usize] = i as u32;
+                    parent[n.first as usize + 1] = i as u32;
+                } else {
+                    leaf_of[n.first as usize] = i as u32;
+                }
+            }
+        }
+        let mut index = RefitIndex {
+            exact,
+            parent,
+            leaf_of,
+            built_cost: 0.0,
+        };
+        index.built_cost = keep_cost.unwrap_or_else(|| index.cost());
+        index
+    }
+
+    pub fn built_cost(&self) -> f32 {
+        self.built_cost
+    }
+
+    /// The tree's SAH cost up to a constant: the sum of its boxes' areas
+    /// (a random ray enters a box in proportion to its area). Not divided
+    /// by the root's area, so a move that grows the root counts too.
+    fn cost(&self) -> f32 {
+        self.exact.iter().map(|b| b.half_area()).sum()
+    }
+
+    /// Gives `instance`'s leaf the box `[min, max]` and refits the boxes
+    /// above it. False when the instance has no leaf or the refit tree
+    /// costs too much more than a new one: the caller must then rebuild.
+    pub fn refit_one(
+        &mut self,
+        nodes: &mut [Node],
+        instance: usize,
+        min: Vec3A,
+        max: Vec3A,
+    ) -> bool {
+        let Some(&leaf) = self.leaf_of.get(instance).filter(|&&l| l != NO_LEAF) else {
+            return false;
+        };
+        let mut i = leaf as usize;
+        self.exact[i] = Bounds::new(min, max);
+        loop {
+            let n = nodes[i];
+            if n.count == 0 {
+                let first = n.first as usize;
+                self.exact[i] = self.exact[first].union(self.exact[first + 1]);
+            }
+            let b = self.exact[i];
+            nodes[i] = Node::padded(b.min.into(), b.max.into(), n.first, n.count);
+            if i == 0 {
+                break;
+            }
+            i = self.parent[i] as usize;
+        }
+        self.cost() <= REFIT_COST_LIMIT * self.built_cost
     }
 }

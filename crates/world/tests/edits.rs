@@ -1,11 +1,12 @@
 //! After every kind of edit the world's flat scene equals a fresh build of
-//! the edited level, array for array, and the dirty set names exactly the
+//! the edited level, array for array (a move may refit the top level
+//! instead: then it must trace the same image), and the dirty set names exactly the
 //! arrays the edit changed.
 
 mod common;
 
 use accel::Dirty;
-use common::{assert_fresh, image, image_of, level};
+use common::{assert_fresh, assert_fresh_but_refit, image, level};
 use scene::{Instance, LinkMapping, Placement};
 use world::{World, WorldError};
 
@@ -42,20 +43,15 @@ fn moved(p: Placement) -> Placement {
 }
 
 #[test]
-fn moving_an_instance_equals_a_fresh_build_and_dirties_instances_and_the_top_level() {
+fn moving_an_instance_matches_a_fresh_build_and_dirties_instances_and_the_top_level() {
     let mut world = scene0();
     let before = image(&mut world.clone(), &world.camera());
     let p = world.level().instances[SPHERE].placement;
     world.move_instance(SPHERE, moved(p)).unwrap();
     assert_eq!(world.take_dirty(), INSTANCES_TLAS);
-    assert_fresh(&world);
+    assert_fresh_but_refit(&world);
     let after = image(&mut world.clone(), &world.camera());
     assert_ne!(before, after, "the sphere is in view: moving it must show");
-    assert_eq!(
-        after,
-        image_of(world.level()),
-        "same image as a fresh world"
-    );
 }
 
 #[test]
@@ -64,7 +60,7 @@ fn moving_a_portal_rewrites_its_links_too() {
     let p = world.level().instances[RIGHT_PORTAL].placement;
     world.move_instance(RIGHT_PORTAL, moved(p)).unwrap();
     assert_eq!(world.take_dirty(), Dirty::ALL);
-    assert_fresh(&world);
+    assert_fresh_but_refit(&world);
 }
 
 #[test]

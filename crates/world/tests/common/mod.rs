@@ -50,6 +50,22 @@ pub fn assert_fresh(world: &World) {
     assert_same_flat(world.flat(), &fresh.flat);
 }
 
+/// What a moved instance leaves: the flat arrays of a fresh build but
+/// for the top level, which may have been refit along the moved leaf
+/// instead of rebuilt; it must trace to the same image.
+pub fn assert_fresh_but_refit(world: &World) {
+    let fresh = SceneAccel::build(world.level(), BuildQuality::default());
+    assert_eq!(world.origin(), fresh.origin(), "compare at the same origin");
+    let mut refit = world.flat().clone();
+    refit.tlas_nodes = fresh.flat.tlas_nodes.clone();
+    refit.tlas_depth = fresh.flat.tlas_depth;
+    assert_same_flat(&refit, &fresh.flat);
+    assert_eq!(
+        image(&mut world.clone(), &world.camera()),
+        image_of(world.level())
+    );
+}
+
 pub fn assert_same_flat(a: &FlatScene, b: &FlatScene) {
     assert_eq!(a.instances, b.instances, "instances");
     assert_eq!(a.links, b.links, "links");
