@@ -39,8 +39,12 @@ impl Camera {
         }
     }
 
+    /// A level's camera, its up reference included.
     pub fn from_spec(spec: &CameraSpec) -> Camera {
-        Camera::look_at(spec.eye, spec.target, spec.fov_deg)
+        Camera {
+            up: spec.up,
+            ..Camera::look_at(spec.eye, spec.target, spec.fov_deg)
+        }
     }
 
     /// Right and up unit vectors; a camera looking along its up reference

@@ -48,8 +48,13 @@ pub fn level_text(level: &Level) -> String {
         line(format!("% Light: {} {colour}", point_text(light.position)));
     }
     if let Some(camera) = &level.camera {
+        let up = if camera.up == glam::DVec3::Y {
+            String::new()
+        } else {
+            format!(" {}", point_text(camera.up))
+        };
         line(format!(
-            "% Camera: {} {} {}",
+            "% Camera: {} {} {}{up}",
             point_text(camera.eye),
             point_text(camera.target),
             camera.fov_deg

@@ -85,6 +85,7 @@ fn an_edited_world_saved_loads_to_the_edited_world() {
     world.remove_instance(0).unwrap();
     let mut spec = world.level().start_camera();
     spec.eye.x += 0.25;
+    spec.up = glam::DVec3::new(0.3, 1.0, -0.2);
     world.set_camera(spec);
     let again = parse(&world.to_level_text());
     assert_same_level(world.level(), &again);

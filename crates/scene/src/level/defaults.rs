@@ -90,6 +90,7 @@ impl Level {
             eye,
             target,
             fov_deg: DEFAULT_FOV_DEG,
+            up: DVec3::Y,
         }
     }
 

@@ -139,15 +139,21 @@ impl<'a> Parser<'a> {
     }
 
     fn camera(&mut self, line: &Line, key_col: usize, values: &[Tok]) -> Result<(), LevelError> {
-        let names = ["ex", "ey", "ez", "tx", "ty", "tz", "fov_deg"];
+        let names = [
+            "ex", "ey", "ez", "tx", "ty", "tz", "fov_deg", "ux", "uy", "uz",
+        ];
         let v = line.numbers("Camera", values, &names, 6)?;
+        if matches!(values.len(), 8 | 9) {
+            let expected =
+                "6, 7 or 10 numbers after Camera: ex ey ez tx ty tz [fov_deg [ux uy uz]]";
+            return Err(line.expected(line.end, expected, values.len().to_string()));
+        }
         let fov_deg = match values.get(6) {
             Some(t) => {
-                let fov = line.number(*t, "Camera fov_deg")?;
-                if !crate::camera::fov_ok(fov) {
+                if !crate::camera::fov_ok(v[6]) {
                     return Err(line.expected(t.col, crate::camera::FOV_RULE, quote(t.text)));
                 }
-                fov
+                v[6]
             }
             None => crate::camera::DEFAULT_FOV_DEG,
         };
@@ -160,10 +166,23 @@ impl<'a> Parser<'a> {
                 "the same point".into(),
             ));
         }
+        let up = match v.get(7..10) {
+            Some(u) => unity::point([u[0], u[1], u[2]]),
+            None => glam::DVec3::Y,
+        };
+        if !crate::camera::up_ok(eye, target, up) {
+            let found = values[7..10]
+                .iter()
+                .map(|t| t.text)
+                .collect::<Vec<_>>()
+                .join(" ");
+            return Err(line.expected(values[7].col, crate::camera::UP_RULE, quote(&found)));
+        }
         self.camera = Some(CameraSpec {
             eye,
             target,
             fov_deg,
+            up,
         });
         Ok(())
     }

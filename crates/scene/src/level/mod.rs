@@ -152,6 +152,9 @@ pub struct CameraSpec {
     pub target: DVec3,
     /// Vertical field of view, degrees.
     pub fov_deg: f64,
+    /// The image's up reference (made orthogonal to the view): +Y unless
+    /// `% Camera:` gives one, e.g. for a pose rolled by a portal.
+    pub up: DVec3,
 }
 
 impl Level {
