@@ -12,19 +12,19 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use accel::{BuildQuality, SceneAccel};
 use anyhow::Context as _;
 use glam::DVec3;
 use gpu::wgpu;
 use gpu::{GpuContext, GpuError, KernelOptions, Renderer};
 use scene::Level;
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::{DeviceEvent, DeviceId, ElementState, KeyEvent, MouseButton, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{CursorGrabMode, Window, WindowId};
+use world::{Camera, World};
 
 /// What `raygate play` was asked to do.
 #[derive(Clone, Debug)]
@@ -48,13 +48,17 @@ const BLIT_WGSL: &str = include_str!("../wgsl/blit.wgsl");
 pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
     let level = Level::load(&opts.level)
         .with_context(|| format!("cannot load {}", opts.level.display()))?;
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    let camera = Camera::from_spec(&level.start_camera());
-    // Camera-relative coordinates, as `raygate render` uses: f32 keeps its
-    // precision near the eye wherever the level sits.
-    accel.set_origin(camera.eye);
     let (lo, hi) = level.bounds();
     let size = (hi - lo).length();
+    let mut world = World::new(level);
+    let camera = world.camera();
+    // Camera-relative coordinates, as `raygate render` uses: f32 keeps its
+    // precision near the eye wherever the level sits; re-expressed around
+    // the eye once it has moved a twentieth of the level.
+    world.set_origin(camera.eye);
+    world.set_reorigin_distance((size * 0.05).max(1.0));
+    // The renderer uploads everything at its start.
+    world.take_dirty();
     let speed = (size * 0.15).max(0.5);
 
     let event_loop = EventLoop::new().map_err(|e| {
@@ -66,11 +70,9 @@ pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
     event_loop.set_control_flow(ControlFlow::Poll);
     let mut app = App {
         opts,
-        level,
-        accel,
+        world,
         camera,
         speed,
-        reorigin_distance: (size * 0.05).max(1.0),
         gfx: None,
         error: None,
         input: Input::default(),
@@ -135,13 +137,10 @@ struct Gfx {
 
 struct App {
     opts: PlayOptions,
-    level: Level,
-    accel: SceneAccel,
+    world: World,
     camera: Camera,
     /// World units per second.
     speed: f64,
-    /// Re-express the scene around the eye once it has moved this far.
-    reorigin_distance: f64,
     gfx: Option<Gfx>,
     error: Option<anyhow::Error>,
     input: Input,
@@ -208,7 +207,7 @@ impl App {
     fn init(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<Option<Gfx>> {
         let (w, h) = (self.opts.width.max(1), self.opts.height.max(1));
         let attrs = Window::default_attributes()
-            .with_title(format!("raygate - {}", self.level.name))
+            .with_title(format!("raygate - {}", self.world.level().name))
             .with_inner_size(PhysicalSize::new(w, h));
         let window = Arc::new(
             event_loop
@@ -249,7 +248,7 @@ impl App {
         }
         let renderer = Renderer::new(
             &ctx,
-            &self.accel.flat,
+            self.world.flat(),
             KernelOptions::ALL,
             config.width,
             config.height,
@@ -311,7 +310,7 @@ impl App {
         let blit_generation = renderer.output_generation();
         eprintln!(
             "raygate play: {} on {} ({:?} surface{}){}",
-            self.level.name,
+            self.world.level().name,
             ctx.adapter_description(),
             format,
             if srgb_target {
@@ -432,10 +431,6 @@ impl App {
                 anyhow::bail!("the window surface reported a validation error");
             }
         };
-        if (self.camera.eye - self.accel.origin()).length() > self.reorigin_distance {
-            self.accel.set_origin(self.camera.eye);
-            gfx.renderer.update_dynamic(&self.accel.flat)?;
-        }
         let (w, h) = (gfx.config.width, gfx.config.height);
         let settings = RenderSettings {
             width: w,
@@ -443,7 +438,9 @@ impl App {
             max_hops: self.opts.max_hops,
             ..RenderSettings::default()
         };
-        let frame = trace::frame(&self.level, &self.camera, &settings, self.accel.origin());
+        let frame = self.world.frame(&self.camera, &settings)?;
+        let dirty = self.world.take_dirty();
+        gfx.renderer.update(self.world.flat(), dirty)?;
         let mut encoder = gfx
             .ctx
             .device
@@ -509,7 +506,7 @@ impl App {
                 .map_or(String::new(), |g| format!(", kernel {g:.1} ms"));
             gfx.window.set_title(&format!(
                 "raygate - {} - {ms:.1} ms/frame, {:.2} Mrays/s{gpu} ({w}x{h})",
-                self.level.name,
+                self.world.level().name,
                 rays_per_frame / (ms / 1e3) / 1e6,
             ));
             *t = TitleStats::default();
