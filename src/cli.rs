@@ -73,6 +73,11 @@ pub struct ViewArgs {
     /// Point to look at, level coordinates, e.g. `--target=-3.5,-1,8`.
     #[arg(long, allow_hyphen_values = true)]
     pub target: Option<Vector>,
+    /// The image's up reference, level coordinates, e.g. `--up=0,1,0`
+    /// (default: the level camera's, +Y unless `% Camera:` gives one);
+    /// refused when parallel to the view.
+    #[arg(long, allow_hyphen_values = true)]
+    pub up: Option<Vector>,
     /// Vertical field of view in degrees, strictly between 0 and 180.
     #[arg(long, value_parser = validate::fov, allow_hyphen_values = true)]
     pub fov: Option<f64>,

@@ -4,11 +4,12 @@
 use std::path::Path;
 use std::time::Instant;
 
-use accel::{BuildQuality, SceneAccel};
+use accel::FlatScene;
 use anyhow::Context;
 use image::RgbaImage;
 use scene::Level;
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
+use world::{Camera, World};
 
 use crate::cli::{Quality, RenderArgs, ViewArgs};
 use crate::output;
@@ -69,13 +70,15 @@ pub fn resolve_settings(
     Ok((settings, output))
 }
 
-/// Refuses `--eye` equal to `--target` before the level is read.
+/// Refuses `--eye` equal to `--target`, and an `--up` along their view,
+/// before the level is read.
 pub fn check_view_flags(view: &ViewArgs) -> anyhow::Result<()> {
     if let (Some(eye), Some(target)) = (view.eye, view.target) {
-        validate::look(
-            &Source::Flag("--eye", eye),
-            &Source::Flag("--target", target),
-        )?;
+        let (eye, target) = (Source::Flag("--eye", eye), Source::Flag("--target", target));
+        validate::look(&eye, &target)?;
+        if let Some(up) = view.up {
+            validate::up(&eye, &target, &Source::Flag("--up", up))?;
+        }
     }
     Ok(())
 }
@@ -94,8 +97,15 @@ pub fn resolve_camera(level: &Level, file: &Path, view: &ViewArgs) -> anyhow::Re
             Source::Flag("--target", v)
         });
     validate::look(&eye, &target)?;
+    let up = view.up.map_or(Source::Level("up", start.up, file), |v| {
+        Source::Flag("--up", v)
+    });
+    validate::up(&eye, &target, &up)?;
     let fov = view.fov.unwrap_or(start.fov_deg);
-    Ok(Camera::look_at(eye.point(), target.point(), fov))
+    Ok(Camera {
+        up: up.point(),
+        ..Camera::look_at(eye.point(), target.point(), fov)
+    })
 }
 
 struct Rendered {
@@ -107,13 +117,13 @@ struct Rendered {
 }
 
 fn render_gpu(
-    accel: &SceneAccel,
+    scene: &FlatScene,
     frame: &accel::layout::Frame,
     backend: Option<&str>,
 ) -> Result<Rendered, gpu::GpuError> {
     let ctx = gpu::GpuContext::new(backend)?;
-    let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
-    let mut renderer = gpu::Renderer::new(&ctx, &accel.flat, options, frame.width, frame.height)?;
+    let options = gpu::KernelOptions::for_scene(scene, frame.fog_per_hop);
+    let mut renderer = gpu::Renderer::new(&ctx, scene, options, frame.width, frame.height)?;
     // The first frame pays for pipeline compilation; time the second.
     renderer.render(frame)?;
     let out = renderer.render(frame)?;
@@ -138,9 +148,9 @@ fn render_gpu(
     })
 }
 
-fn render_cpu(accel: &SceneAccel, frame: &accel::layout::Frame) -> Rendered {
+fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
     let t = Instant::now();
-    let (image, stats) = trace::render(&accel.flat, frame);
+    let (image, stats) = trace::render(scene, frame);
     Rendered {
         image,
         rays: stats.rays,
@@ -159,20 +169,16 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
     let camera = resolve_camera(&level, &args.level, &args.view)?;
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    // Camera-relative coordinates keep f32 precision far from the origin.
-    accel.set_origin(camera.eye);
-    let frame = trace::frame(&level, &camera, &settings, accel.origin());
-    // Both tracers walk the trees with fixed-size stacks.
-    accel
-        .flat
-        .check_depth(trace::traverse::STACK_SIZE as u32)
-        .map_err(anyhow::Error::msg)?;
+    // Re-origined at the eye (f32 keeps its precision far from the level
+    // origin), the BVH depth checked against the traversal stacks.
+    let mut world = World::new(level);
+    let frame = world.frame(&camera, &settings)?;
+    let (scene, times) = (world.flat(), world.accel().times);
 
     let rendered = if args.cpu {
-        render_cpu(&accel, &frame)
+        render_cpu(scene, &frame)
     } else {
-        match render_gpu(&accel, &frame, args.backend.as_deref()) {
+        match render_gpu(scene, &frame, args.backend.as_deref()) {
             Ok(r) => r,
             Err(
                 e @ (gpu::GpuError::NoAdapter { .. } | gpu::GpuError::NoSuitableAdapter { .. }),
@@ -180,7 +186,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
                 eprintln!(
                     "note: {e}; rendering on the CPU reference instead (--gpu makes this an error)"
                 );
-                render_cpu(&accel, &frame)
+                render_cpu(scene, &frame)
             }
             Err(e) => return Err(e.into()),
         }
@@ -208,8 +214,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         rendered.rays as f64 / rendered.ms / 1e3,
         rendered.portal_pixels,
         loaded.as_secs_f64() * 1e3,
-        accel.times.blas.as_secs_f64() * 1e3,
-        accel.times.tlas.as_secs_f64() * 1e3,
+        times.blas.as_secs_f64() * 1e3,
+        times.tlas.as_secs_f64() * 1e3,
         args.output.display()
     );
     Ok(())

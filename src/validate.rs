@@ -5,7 +5,7 @@
 //! flag, before anything is read or allocated.
 
 use glam::DVec3;
-use scene::camera::{FOV_RULE, TARGET_RULE, fov_ok, look_ok};
+use scene::camera::{FOV_RULE, TARGET_RULE, UP_RULE, fov_ok, look_ok, up_ok};
 use trace::limits;
 
 use crate::cli::Vector;
@@ -98,6 +98,16 @@ pub fn look(eye: &Source, target: &Source) -> anyhow::Result<()> {
     anyhow::ensure!(
         look_ok(eye.point(), target.point()),
         "{eye} and {target}: expected {TARGET_RULE}"
+    );
+    Ok(())
+}
+
+/// Refuses an up reference along the view from `eye` to `target` (or
+/// zero), with the words of the level parser's `% Camera:` check.
+pub fn up(eye: &Source, target: &Source, up: &Source) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        up_ok(eye.point(), target.point(), up.point()),
+        "{up} for the view from {eye} to {target}: expected {UP_RULE}"
     );
     Ok(())
 }

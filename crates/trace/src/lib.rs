@@ -13,7 +13,7 @@ pub mod shade;
 pub mod traverse;
 mod vec;
 
-pub use camera::{Camera, RenderSettings, frame, primary_ray};
+pub use camera::{RenderSettings, primary_ray};
 pub use portal::{PathStats, trace_path};
 pub use render::{RenderStats, render};
 pub use traverse::{Hit, NO_INSTANCE, Ray, closest_hit};

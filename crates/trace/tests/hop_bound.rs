@@ -1,5 +1,5 @@
 //! The CPU tracer's hop loop is bounded by `trace::limits::MAX_HOPS`
-//! whatever hop limit a hand-built frame asks for, and `trace::frame` hands
+//! whatever hop limit a hand-built frame asks for, and `world::frame` hands
 //! both tracers a bounded limit: a ray down the axis of a corridor between
 //! two facing portals never leaves, so without the bound
 //! `max_hops = u32::MAX` would trace for hours.
@@ -8,8 +8,9 @@ use std::path::PathBuf;
 
 use accel::{BuildQuality, SceneAccel};
 use scene::Level;
+use trace::RenderSettings;
 use trace::limits::MAX_HOPS;
-use trace::{Camera, RenderSettings};
+use world::Camera;
 
 fn corridor() -> (Level, SceneAccel) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../levels/corridor.txt");
@@ -28,11 +29,11 @@ fn axis_frame(level: &Level, accel: &SceneAccel, max_hops: u32) -> accel::layout
         max_hops,
         ..RenderSettings::default()
     };
-    trace::frame(level, &camera, &settings, accel.origin())
+    world::frame(level, &camera, &settings, accel.origin())
 }
 
 /// Hops taken by the corridor's on-axis ray in a hand-built frame whose hop
-/// limit is `max_hops` (set after `trace::frame`, which bounds it too).
+/// limit is `max_hops` (set after `world::frame`, which bounds it too).
 fn corridor_axis_hops(max_hops: u32) -> u32 {
     let (level, accel) = corridor();
     let mut frame = axis_frame(&level, &accel, 0);

@@ -9,8 +9,10 @@ use crate::Camera;
 
 /// The frame both tracers render. World coordinates are taken relative to
 /// `origin` (the flat scene's origin), in f64, before rounding to f32.
-/// The sample count is clamped into 1..=[`MAX_SAMPLES_PER_PIXEL`]; callers
-/// that take it from a user reject values outside that range first.
+/// The sample count is clamped into 1..=[`MAX_SAMPLES_PER_PIXEL`] and the
+/// hop limit to [`trace::limits::MAX_HOPS`], so both tracers get the same
+/// bounded frame; callers that take them from a user reject values outside
+/// those ranges first.
 pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: DVec3) -> Frame {
     let f32x3 = |v: DVec3| v.as_vec3().to_array();
     let (right, up) = camera.basis();
@@ -23,7 +25,7 @@ pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: 
     }
     Frame {
         eye: f32x3(camera.eye - origin),
-        max_hops: settings.max_hops,
+        max_hops: trace::limits::bounded_hops(settings.max_hops),
         forward: f32x3(camera.forward),
         width: settings.width,
         right: f32x3(right * half_height * aspect),
