@@ -128,8 +128,8 @@ impl World {
     }
 
     /// Places a portal (`instance` with `is_portal` set) and links it to
-    /// `other` with `mapping`; returns its index. Nothing changes if the
-    /// link is refused.
+    /// `other` with `mapping`; returns its index. Everything is checked
+    /// before anything changes.
     pub fn place_portal(
         &mut self,
         mut instance: Instance,
@@ -137,13 +137,16 @@ impl World {
         mapping: LinkMapping,
     ) -> Result<usize, WorldError> {
         self.check_index(other)?;
-        instance.is_portal = true;
-        let before = (self.level.clone(), self.accel.clone(), self.dirty);
-        let index = self.add_instance(instance)?;
-        if let Err(e) = self.link(index, other, mapping) {
-            (self.level, self.accel, self.dirty) = before;
-            return Err(e);
+        if !self.level.instances[other].is_portal {
+            return Err(WorldError::NotAPortal(other));
         }
+        let index = self.level.instances.len();
+        let x = checked(&instance.placement)?;
+        let x_other = self.level.instances[other].world_from_object;
+        check_mapping(index, other, x, x_other, mapping.rotation())?;
+        instance.is_portal = true;
+        let index = self.add_instance(instance)?;
+        self.link(index, other, mapping)?;
         Ok(index)
     }
 
