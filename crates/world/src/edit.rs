@@ -5,7 +5,7 @@
 
 use accel::Dirty;
 use glam::{DAffine3, DMat3};
-use scene::level::f32_safe;
+use scene::level::{f32_safe, within_world};
 use scene::{Instance, LinkMapping, Placement, PortalLink};
 
 use crate::{World, WorldError};
@@ -25,7 +25,7 @@ impl World {
         if let Some(name) = &instance.name {
             self.check_name(name)?;
         }
-        instance.world_from_object = checked(&instance.placement)?;
+        instance.world_from_object = self.checked(instance.mesh, &instance.placement)?;
         instance.line = 0;
         let index = self.accel.add_instance(
             instance.mesh,
@@ -45,7 +45,7 @@ impl World {
     /// Moves, turns or scales instance `index`.
     pub fn move_instance(&mut self, index: usize, placement: Placement) -> Result<(), WorldError> {
         self.check_index(index)?;
-        let x = checked(&placement)?;
+        let x = self.checked(self.level.instances[index].mesh, &placement)?;
         let links = self.links_of(index);
         for &l in &links {
             let link = &self.level.links[l];
@@ -140,8 +140,14 @@ impl World {
         if !self.level.instances[other].is_portal {
             return Err(WorldError::NotAPortal(other));
         }
+        if instance.mesh >= self.level.meshes.len() {
+            return Err(WorldError::NoMesh {
+                mesh: instance.mesh,
+                count: self.level.meshes.len(),
+            });
+        }
         let index = self.level.instances.len();
-        let x = checked(&instance.placement)?;
+        let x = self.checked(instance.mesh, &instance.placement)?;
         let x_other = self.level.instances[other].world_from_object;
         check_mapping(index, other, x, x_other, mapping.rotation())?;
         instance.is_portal = true;
@@ -213,22 +219,30 @@ impl World {
     }
 }
 
-/// The placement's transform, if the loader would accept it: finite,
-/// no zero scale, and (with its inverse) within f32's safe range.
-fn checked(p: &Placement) -> Result<DAffine3, WorldError> {
-    let finite = [p.position, p.rotation_deg, p.scale]
-        .iter()
-        .flatten()
-        .all(|v| v.is_finite());
-    let x = p.world_from_object();
-    if finite && !p.scale.contains(&0.0) && f32_safe(x) && f32_safe(x.inverse()) {
-        Ok(x)
-    } else {
-        Err(WorldError::BadPlacement {
-            position: p.position,
-            rotation_deg: p.rotation_deg,
-            scale: p.scale,
-        })
+impl World {
+    /// The transform placing `mesh` at `p`, if the loader would accept
+    /// it: finite, no zero scale, (with its inverse) within f32's safe
+    /// range, and the placed mesh within the level's world bound.
+    fn checked(&self, mesh: usize, p: &Placement) -> Result<DAffine3, WorldError> {
+        let finite = [p.position, p.rotation_deg, p.scale]
+            .iter()
+            .flatten()
+            .all(|v| v.is_finite());
+        let x = p.world_from_object();
+        let ok = finite
+            && !p.scale.contains(&0.0)
+            && f32_safe(x)
+            && f32_safe(x.inverse())
+            && within_world(&self.level.meshes[mesh], x);
+        if ok {
+            Ok(x)
+        } else {
+            Err(WorldError::BadPlacement {
+                position: p.position,
+                rotation_deg: p.rotation_deg,
+                scale: p.scale,
+            })
+        }
     }
 }
 

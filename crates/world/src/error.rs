@@ -14,7 +14,7 @@ pub enum WorldError {
     SelfLink(usize),
     #[error(
         "placement {position:?} {rotation_deg:?} {scale:?}: expected finite numbers, \
-         non-zero scales and a transform that stays within the level's coordinate bound"
+         non-zero scales, and a placed mesh within the level's coordinate bounds"
     )]
     BadPlacement {
         position: [f64; 3],

@@ -157,6 +157,17 @@ fn refused_edits_change_nothing() {
         world.move_instance(SPHERE, zero),
         Err(WorldError::BadPlacement { .. })
     ));
+    let far = Placement {
+        position: [1e31, 0.0, 0.0],
+        ..world.level().instances[SPHERE].placement
+    };
+    assert!(
+        matches!(
+            world.move_instance(SPHERE, far),
+            Err(WorldError::BadPlacement { .. })
+        ),
+        "a position beyond the coordinate bound"
+    );
     assert_eq!(
         world.link(SPHERE, LEFT_PORTAL, LinkMapping::Doorway),
         Err(WorldError::NotAPortal(SPHERE))

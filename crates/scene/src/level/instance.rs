@@ -195,7 +195,7 @@ fn transform(line: &Line, nums: &[Tok]) -> Result<(Placement, DAffine3), LevelEr
 }
 
 /// Whether `mesh` placed by `x` stays within ±[`MAX_WORLD`].
-fn within_world(mesh: &Mesh, x: DAffine3) -> bool {
+pub fn within_world(mesh: &Mesh, x: DAffine3) -> bool {
     let (lo, hi) = world_box(mesh, x);
     let reach = lo.abs().max(hi.abs());
     reach.is_finite() && reach.max_element() <= MAX_WORLD
