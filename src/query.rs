@@ -30,8 +30,8 @@ fn rules_frame(level: &Level, max_hops: u32) -> accel::layout::Frame {
         max_hops,
         ..RenderSettings::default()
     };
-    let camera = trace::Camera::look_at(DVec3::ZERO, DVec3::NEG_Z, scene::camera::DEFAULT_FOV_DEG);
-    trace::frame(level, &camera, &settings, DVec3::ZERO)
+    let camera = world::Camera::look_at(DVec3::ZERO, DVec3::NEG_Z, scene::camera::DEFAULT_FOV_DEG);
+    world::frame(level, &camera, &settings, DVec3::ZERO)
 }
 
 /// `--dir`: a direction must have one.

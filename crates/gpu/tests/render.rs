@@ -12,7 +12,8 @@ use gpu::renderer::{POISON_RGBA, check_scene};
 use gpu::{GpuContext, GpuError, KernelOptions, Renderer};
 use image::RgbaImage;
 use scene::{Fog, Instance, Level, Mesh, PointLight, PortalLink};
-use trace::{Camera, RenderSettings};
+use trace::RenderSettings;
+use world::Camera;
 
 /// One device for the whole test binary; tests take turns on it (the CPU
 /// adapter has few cores and the parity checks time both tracers).
@@ -81,6 +82,11 @@ fn place(mesh: usize, at: DVec3, yaw_deg: f64, scale: DVec3, albedo: Vec3) -> In
             glam::DQuat::from_rotation_y(yaw_deg.to_radians()),
             at,
         ),
+        placement: scene::Placement {
+            position: [at.x, at.y, -at.z],
+            rotation_deg: [0.0, -yaw_deg, 0.0],
+            scale: scale.to_array(),
+        },
         albedo,
         is_portal: false,
         tint: 0.0,
@@ -146,6 +152,7 @@ fn tiny_level(with_portals: bool) -> Level {
         links.push(PortalLink {
             a: 4,
             b: 5,
+            mapping: scene::LinkMapping::Doorway,
             rotation: PortalLink::doorway_rotation(),
         });
     }
@@ -183,7 +190,7 @@ fn frame_for(level: &Level, accel: &SceneAccel, width: u32, height: u32) -> Fram
         max_hops: 4,
         ..RenderSettings::default()
     };
-    trace::frame(level, &camera, &settings, accel.origin())
+    world::frame(level, &camera, &settings, accel.origin())
 }
 
 /// Pixels with a channel more than 2/255 apart.

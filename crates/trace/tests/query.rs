@@ -19,7 +19,8 @@ use scene::Level;
 use trace::query::{LevelCoords, PathEnd, query_flat};
 use trace::render::{pixel, to_rgba8};
 use trace::shade::irradiance;
-use trace::{Camera, RenderSettings, primary_ray};
+use trace::{RenderSettings, primary_ray};
+use world::Camera;
 
 fn level(name: &str) -> Level {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -50,7 +51,7 @@ fn query_ends_where_the_traced_pixel_ends_through_both_portals() {
             max_hops,
             ..RenderSettings::default()
         };
-        let frame = trace::frame(&level, &camera, &settings, accel.origin());
+        let frame = world::frame(&level, &camera, &settings, accel.origin());
         for y in 0..frame.height {
             for x in 0..frame.width {
                 let (colour, rays, _) = pixel(&accel.flat, &frame, x, y);
@@ -113,7 +114,7 @@ fn the_render_origin_does_not_change_the_path() {
         let mut accel = SceneAccel::build(&level, BuildQuality::default());
         accel.set_origin(origin);
         let camera = Camera::look_at(origin, origin + glam::DVec3::NEG_Z, 60.0);
-        let frame = trace::frame(&level, &camera, &RenderSettings::default(), origin);
+        let frame = world::frame(&level, &camera, &RenderSettings::default(), origin);
         let coords = LevelCoords { origin };
         trace::query::query(&accel.flat, &frame, coords, eye, dir, 16)
     })

@@ -8,9 +8,10 @@ use std::path::Path;
 use accel::{BuildQuality, SceneAccel};
 use glam::{DAffine3, DVec3, Vec3};
 use scene::{Level, unity};
+use trace::RenderSettings;
 use trace::query::{LevelCoords, query};
 use trace::travel::{Moved, Pose, TravelRules, travel};
-use trace::{Camera, RenderSettings};
+use world::Camera;
 
 fn models() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels/models")
@@ -38,7 +39,7 @@ struct World {
 fn world(level: Level) -> World {
     let accel = SceneAccel::build(&level, BuildQuality::default());
     let camera = Camera::look_at(DVec3::ZERO, DVec3::NEG_Z, 60.0);
-    let frame = trace::frame(&level, &camera, &RenderSettings::default(), accel.origin());
+    let frame = world::frame(&level, &camera, &RenderSettings::default(), accel.origin());
     let coords = LevelCoords {
         origin: accel.origin(),
     };
