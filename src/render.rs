@@ -97,10 +97,15 @@ pub fn resolve_camera(level: &Level, file: &Path, view: &ViewArgs) -> anyhow::Re
             Source::Flag("--target", v)
         });
     validate::look(&eye, &target)?;
+    // An up given by the flag or the level must suit the view. The default
+    // +Y is only a reference: for a vertical view the camera's basis
+    // borrows an axis.
     let up = view.up.map_or(Source::Level("up", start.up, file), |v| {
         Source::Flag("--up", v)
     });
-    validate::up(&eye, &target, &up)?;
+    if view.up.is_some() || start.up != glam::DVec3::Y {
+        validate::up(&eye, &target, &up)?;
+    }
     let fov = view.fov.unwrap_or(start.fov_deg);
     Ok(Camera {
         up: up.point(),

@@ -109,3 +109,18 @@ fn up_along_the_right_renders_the_image_a_quarter_turned() {
     assert!(differ * 50 <= 40 * 40, "{differ} pixels differ");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Without `--up` the default +Y is only a reference: a view straight down
+/// renders (the camera's basis borrows an axis), as it did before `--up`.
+#[test]
+fn a_vertical_view_without_up_renders() {
+    let dir = scratch("vertical");
+    let out = dir.join("down.png");
+    let image = render(
+        &out,
+        "levels/scene0.txt",
+        &["--eye=-3.5,1.5,7", "--target=-3.5,-1,7"],
+    );
+    assert_eq!(image.dimensions(), (40, 40));
+    let _ = std::fs::remove_dir_all(&dir);
+}

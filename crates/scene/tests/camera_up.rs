@@ -41,3 +41,12 @@ fn a_partial_up_is_refused() {
         assert!(err.contains("6, 7 or 10 numbers"), "{partial}: {err}");
     }
 }
+
+/// Found by `scripts/fuzz flat`: a camera looking straight down with the
+/// default up indexed an up the line did not have. The default up suits
+/// every view (the camera's basis borrows an axis for vertical ones).
+#[test]
+fn a_vertical_view_without_an_up_loads() {
+    let level = parse("% Camera: 0 4 0 0 0 0 90").expect("a vertical view loads");
+    assert_eq!(level.start_camera().up, glam::DVec3::Y);
+}

@@ -166,18 +166,20 @@ impl<'a> Parser<'a> {
                 "the same point".into(),
             ));
         }
-        let up = match v.get(7..10) {
-            Some(u) => unity::point([u[0], u[1], u[2]]),
-            None => glam::DVec3::Y,
+        // Only an up the line gives must suit the view: with the default +Y
+        // a camera may look straight up or down (its basis then borrows an
+        // axis; see world::Camera::basis).
+        let up = match (v.get(7..10), values.get(7..10)) {
+            (Some(u), Some(toks)) => {
+                let up = unity::point([u[0], u[1], u[2]]);
+                if !crate::camera::up_ok(eye, target, up) {
+                    let found = toks.iter().map(|t| t.text).collect::<Vec<_>>().join(" ");
+                    return Err(line.expected(toks[0].col, crate::camera::UP_RULE, quote(&found)));
+                }
+                up
+            }
+            _ => glam::DVec3::Y,
         };
-        if !crate::camera::up_ok(eye, target, up) {
-            let found = values[7..10]
-                .iter()
-                .map(|t| t.text)
-                .collect::<Vec<_>>()
-                .join(" ");
-            return Err(line.expected(values[7].col, crate::camera::UP_RULE, quote(&found)));
-        }
         self.camera = Some(CameraSpec {
             eye,
             target,
