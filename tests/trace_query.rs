@@ -24,7 +24,7 @@ use world::Camera;
 
 fn level(name: &str) -> Level {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../levels")
+        .join("levels")
         .join(name);
     Level::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -13,7 +13,7 @@ use trace::limits::MAX_HOPS;
 use world::Camera;
 
 fn corridor() -> (Level, SceneAccel) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../levels/corridor.txt");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels/corridor.txt");
     let level = Level::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let accel = SceneAccel::build(&level, BuildQuality::default());
     (level, accel)

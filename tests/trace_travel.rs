@@ -14,12 +14,12 @@ use trace::travel::{Moved, Pose, TravelRules, travel};
 use world::Camera;
 
 fn models() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels/models")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models")
 }
 
 fn load(name: &str) -> Level {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../levels")
+        .join("levels")
         .join(name);
     Level::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -61,7 +61,7 @@ fn one_sample_is_the_pixel_centre() {
 /// frame clamps counts into the bound.
 #[test]
 fn the_largest_sample_count_is_an_ordinary_mean() {
-    let levels = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels");
+    let levels = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels");
     let level = scene::Level::load(&levels.join("scene0-colour.txt")).unwrap();
     let start = level.start_camera();
     let camera = world::Camera::look_at(start.eye, start.target, start.fov_deg);
