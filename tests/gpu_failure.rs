@@ -13,20 +13,6 @@ use accel::SceneAccel;
 use common::*;
 use gpu::renderer::Fault;
 
-/// scene0-colour's start view at `width`×`height`, `samples` per pixel.
-fn start_view(width: u32, height: u32, samples: u32) -> (SceneAccel, accel::layout::Frame) {
-    let level = level("scene0-colour.txt");
-    let mut world = world::World::new(level);
-    let s = trace::RenderSettings {
-        samples_per_pixel: samples,
-        ..settings(width, height)
-    };
-    let frame = world
-        .frame(&world.camera(), &s)
-        .unwrap_or_else(|e| panic!("{e}"));
-    (world.accel().clone(), frame)
-}
-
 fn renderer(accel: &SceneAccel, frame: &accel::layout::Frame) -> gpu::Renderer {
     let ctx = gpu::GpuContext::new(None)
         .unwrap_or_else(|e| panic!("GPU tests need an adapter (they fail rather than skip): {e}"));

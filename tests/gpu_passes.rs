@@ -26,20 +26,6 @@ fn context() -> MutexGuard<'static, gpu::GpuContext> {
     .unwrap_or_else(|p| p.into_inner())
 }
 
-/// scene0-colour's start view (what `raygate render` shows by default).
-fn start_view(width: u32, height: u32, samples: u32) -> (SceneAccel, Frame) {
-    let level = level("scene0-colour.txt");
-    let mut world = world::World::new(level);
-    let s = trace::RenderSettings {
-        samples_per_pixel: samples,
-        ..settings(width, height)
-    };
-    let frame = world
-        .frame(&world.camera(), &s)
-        .unwrap_or_else(|e| panic!("{e}"));
-    (world.accel().clone(), frame)
-}
-
 fn renderer(ctx: &gpu::GpuContext, accel: &SceneAccel, frame: &Frame) -> gpu::Renderer {
     let options = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
     gpu::Renderer::new(ctx, &accel.flat, options, frame.width, frame.height)

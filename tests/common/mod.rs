@@ -13,6 +13,20 @@ use scene::Level;
 use trace::RenderSettings;
 use world::Camera;
 
+/// scene0-colour's start view (what `raygate render` shows by default) at
+/// `width`×`height` with `samples` per pixel, and the scene it frames.
+pub fn start_view(width: u32, height: u32, samples: u32) -> (SceneAccel, Frame) {
+    let mut world = world::World::new(level("scene0-colour.txt"));
+    let s = RenderSettings {
+        samples_per_pixel: samples,
+        ..settings(width, height)
+    };
+    let frame = world
+        .frame(&world.camera(), &s)
+        .unwrap_or_else(|e| panic!("{e}"));
+    (world.accel().clone(), frame)
+}
+
 /// Renders a frame of a flattened scene: the CPU reference or the GPU.
 pub type Backend<'a> = &'a mut dyn FnMut(&FlatScene, &Frame) -> RgbaImage;
 
