@@ -1,4 +1,4 @@
-// The window's blit (src/play.rs): a fullscreen triangle whose fragments
+// The window's blit (src/play/blit.rs): a fullscreen triangle whose fragments
 // load the kernel's storage-texture texel under them. SRGB_TARGET decodes
 // to linear first when the surface format re-encodes to sRGB on store, so
 // the displayed bytes equal the PNG's.

@@ -1,0 +1,168 @@
+//! The present pass: a fullscreen triangle copies the kernel's storage
+//! texture texel for texel onto the surface (a non-sRGB surface where there
+//! is one, else the shader decodes so the displayed bytes still equal the
+//! PNG's).
+
+use gpu::Renderer;
+use gpu::wgpu;
+
+/// The blit shader (`wgsl/blit.wgsl`).
+const BLIT_WGSL: &str = include_str!("../../wgsl/blit.wgsl");
+
+/// A surface format whose stored bytes are the shader's output: non-sRGB
+/// where offered (second value false), else an sRGB one the blit decodes
+/// for (true).
+pub fn pick_format(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureFormat, bool)> {
+    let preferred = [
+        wgpu::TextureFormat::Bgra8Unorm,
+        wgpu::TextureFormat::Rgba8Unorm,
+    ];
+    if let Some(f) = preferred.iter().find(|f| formats.contains(f)) {
+        return Some((*f, false));
+    }
+    if let Some(f) = formats.iter().find(|f| !f.is_srgb()) {
+        return Some((*f, false));
+    }
+    formats.first().map(|f| (*f, true))
+}
+
+/// The blit pipeline and its binding of the renderer's output texture.
+pub struct Blit {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    group: wgpu::BindGroup,
+    /// The renderer output generation `group` binds.
+    generation: u64,
+}
+
+impl Blit {
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        srgb_target: bool,
+        renderer: &Renderer,
+    ) -> Blit {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("blit"),
+            source: wgpu::ShaderSource::Wgsl(BLIT_WGSL.into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("blit"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
+        let pipeline = pipeline(device, &module, &layout, format, srgb_target);
+        let group = bind_group(device, &layout, renderer);
+        Blit {
+            pipeline,
+            layout,
+            group,
+            generation: renderer.output_generation(),
+        }
+    }
+
+    /// Rebinds the output texture when the renderer has replaced it (a resize).
+    pub fn refresh(&mut self, device: &wgpu::Device, renderer: &Renderer) {
+        if renderer.output_generation() != self.generation {
+            self.group = bind_group(device, &self.layout, renderer);
+            self.generation = renderer.output_generation();
+        }
+    }
+
+    /// Records the copy of the output texture onto `target`.
+    pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, target: &wgpu::TextureView) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("blit"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+fn pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::BindGroupLayout,
+    format: wgpu::TextureFormat,
+    srgb_target: bool,
+) -> wgpu::RenderPipeline {
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("blit"),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    });
+    let constants = [("SRGB_TARGET", if srgb_target { 1.0 } else { 0.0 })];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("blit"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs"),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            },
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+fn bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    renderer: &Renderer,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("blit"),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::TextureView(renderer.output_view()),
+        }],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn blit_shader_validates() {
+        gpu::shader::validate_source(super::BLIT_WGSL).unwrap_or_else(|e| panic!("{e}"));
+    }
+}

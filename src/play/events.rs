@@ -1,0 +1,136 @@
+//! The window's event handling: resume opens the GPU side, window and
+//! device events feed the controller's input, each redraw renders a frame.
+
+use std::time::Duration;
+
+use winit::application::ApplicationHandler;
+use winit::event::{DeviceEvent, DeviceId, ElementState, KeyEvent, MouseButton, WindowEvent};
+use winit::event_loop::ActiveEventLoop;
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::WindowId;
+
+use super::{App, gfx};
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gfx.is_some() || self.finished {
+            return;
+        }
+        let size = (self.opts.width, self.opts.height);
+        match gfx::init(event_loop, &self.world, size, self.opts.backend.as_deref()) {
+            Ok(Some(gfx)) => {
+                gfx.window.request_redraw();
+                self.gfx = Some(gfx);
+            }
+            // No adapter: the message is printed; a clean exit.
+            Ok(None) => {
+                self.finished = true;
+                event_loop.exit();
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if self.finished {
+            return;
+        }
+        match event {
+            WindowEvent::CloseRequested => {
+                self.finished = true;
+                event_loop.exit();
+            }
+            WindowEvent::Resized(size) => {
+                if let Err(e) = self.resize(size) {
+                    self.fail(event_loop, e);
+                }
+            }
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.redraw(event_loop) {
+                    self.fail(event_loop, e);
+                }
+            }
+            WindowEvent::KeyboardInput {
+                event:
+                    KeyEvent {
+                        physical_key: PhysicalKey::Code(code),
+                        state,
+                        repeat,
+                        ..
+                    },
+                ..
+            } => match (code, state) {
+                (KeyCode::Escape, ElementState::Pressed) => {
+                    self.finished = true;
+                    event_loop.exit();
+                }
+                (KeyCode::Tab, ElementState::Pressed) if !repeat => {
+                    let on = !self.input.captured;
+                    self.set_capture(on);
+                }
+                (code, ElementState::Pressed) => {
+                    self.input.held.insert(code);
+                }
+                (code, ElementState::Released) => {
+                    self.input.held.remove(&code);
+                }
+            },
+            WindowEvent::Focused(false) => {
+                self.input.held.clear();
+                self.input.looking = false;
+                if self.input.captured {
+                    self.set_capture(false);
+                }
+            }
+            WindowEvent::MouseInput {
+                button: MouseButton::Left,
+                state,
+                ..
+            } => {
+                self.input.looking = state == ElementState::Pressed;
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let p = (position.x, position.y);
+                if let Some(prev) = self.input.cursor
+                    && self.input.looking
+                    && !self.input.captured
+                {
+                    self.input.look.0 += p.0 - prev.0;
+                    self.input.look.1 += p.1 - prev.1;
+                }
+                self.input.cursor = Some(p);
+            }
+            _ => {}
+        }
+    }
+
+    fn device_event(&mut self, _event_loop: &ActiveEventLoop, _id: DeviceId, event: DeviceEvent) {
+        if let DeviceEvent::MouseMotion { delta } = event
+            && self.input.captured
+        {
+            self.input.look.0 += delta.0;
+            self.input.look.1 += delta.1;
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.script_minimised {
+            self.script_minimised = false;
+            std::thread::sleep(Duration::from_millis(16));
+            if let Some(size) = self.gfx.as_ref().map(|g| g.window.inner_size())
+                && let Err(e) = self.resize(size)
+            {
+                self.fail(event_loop, e);
+            }
+        }
+        if let Some(gfx) = &self.gfx
+            && !self.finished
+        {
+            if gfx.minimised {
+                // Nothing to draw; don't spin.
+                std::thread::sleep(Duration::from_millis(16));
+            }
+            gfx.window.request_redraw();
+        }
+    }
+}

@@ -1,0 +1,128 @@
+//! The window's GPU side: surface, device, renderer and blit, created once
+//! the event loop resumes and reconfigured on resize.
+
+use std::sync::Arc;
+
+use anyhow::Context as _;
+use gpu::wgpu;
+use gpu::{GpuContext, GpuError, KernelOptions, Renderer};
+use winit::dpi::PhysicalSize;
+use winit::event_loop::ActiveEventLoop;
+use winit::window::Window;
+use world::World;
+
+use super::blit::{Blit, pick_format};
+
+/// Fields drop in declaration order: GPU objects, then the surface, then
+/// the device, the window last (drivers crash tearing down a swapchain
+/// after its device or window).
+pub struct Gfx {
+    pub renderer: Renderer,
+    pub blit: Blit,
+    pub surface: wgpu::Surface<'static>,
+    pub config: wgpu::SurfaceConfiguration,
+    pub ctx: GpuContext,
+    pub window: Arc<Window>,
+    /// A zero-sized window: nothing is rendered until it comes back.
+    pub minimised: bool,
+}
+
+/// Opens the window and its GPU objects; `None` (with a message printed)
+/// when there is no adapter.
+pub fn init(
+    event_loop: &ActiveEventLoop,
+    world: &World,
+    (w, h): (u32, u32),
+    backend: Option<&str>,
+) -> anyhow::Result<Option<Gfx>> {
+    let attrs = Window::default_attributes()
+        .with_title(format!("raygate - {}", world.level().name))
+        .with_inner_size(PhysicalSize::new(w.max(1), h.max(1)));
+    let window = Arc::new(
+        event_loop
+            .create_window(attrs)
+            .context("cannot create the window")?,
+    );
+    let (ctx, surface) = match GpuContext::with_window(backend, window.clone()) {
+        Ok(pair) => pair,
+        Err(e @ (GpuError::NoAdapter { .. } | GpuError::NoSuitableAdapter { .. })) => {
+            eprintln!("raygate play: {e}");
+            return Ok(None);
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let caps = surface.get_capabilities(&ctx.adapter);
+    let (format, srgb_target) =
+        pick_format(&caps.formats).context("the surface offers no formats for this adapter")?;
+    let size = window.inner_size();
+    let config = wgpu::SurfaceConfiguration {
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        format,
+        color_space: wgpu::SurfaceColorSpace::Auto,
+        width: size.width.max(1),
+        height: size.height.max(1),
+        present_mode: wgpu::PresentMode::AutoVsync,
+        desired_maximum_frame_latency: 2,
+        alpha_mode: caps
+            .alpha_modes
+            .first()
+            .copied()
+            .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+        view_formats: vec![],
+    };
+    let minimised = size.width == 0 || size.height == 0;
+    if !minimised {
+        surface.configure(&ctx.device, &config);
+    }
+    let renderer = Renderer::new(
+        &ctx,
+        world.flat(),
+        KernelOptions::ALL,
+        config.width,
+        config.height,
+    )?;
+    let blit = Blit::new(&ctx.device, format, srgb_target, &renderer);
+    eprintln!(
+        "raygate play: {} on {} ({:?} surface{}){}",
+        world.level().name,
+        ctx.adapter_description(),
+        format,
+        if srgb_target {
+            ", decoded in the blit"
+        } else {
+            ""
+        },
+        if ctx.has_timestamps() {
+            ", GPU timestamps"
+        } else {
+            ""
+        }
+    );
+    Ok(Some(Gfx {
+        renderer,
+        blit,
+        surface,
+        config,
+        ctx,
+        window,
+        minimised,
+    }))
+}
+
+impl Gfx {
+    pub fn resize(&mut self, size: PhysicalSize<u32>) -> anyhow::Result<()> {
+        if size.width == 0 || size.height == 0 {
+            self.minimised = true;
+            return Ok(());
+        }
+        // The storage texture first: it checks the size against the
+        // device limits, so an impossible size is an error, not a
+        // misconfigured surface.
+        self.renderer.resize(size.width, size.height)?;
+        self.minimised = false;
+        self.config.width = size.width;
+        self.config.height = size.height;
+        self.surface.configure(&self.ctx.device, &self.config);
+        Ok(())
+    }
+}

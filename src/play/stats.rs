@@ -1,0 +1,70 @@
+//! Frame statistics: the window title (frame time, Mrays/s, kernel time,
+//! twice a second) and the mean frame time printed at exit.
+
+use std::time::{Duration, Instant};
+
+use gpu::Renderer;
+use winit::window::Window;
+
+/// How often the title is rewritten.
+const TITLE_PERIOD: Duration = Duration::from_millis(500);
+
+#[derive(Default)]
+pub struct FrameStats {
+    /// Frames presented in all.
+    pub presented: u32,
+    /// When the first and the latest frame were presented.
+    presents: Option<(Instant, Instant)>,
+    title_since: Option<Instant>,
+    title_frames: u32,
+}
+
+impl FrameStats {
+    /// Records one presented frame (begun at `now`) and refreshes the title
+    /// when its period has passed.
+    pub fn presented(
+        &mut self,
+        now: Instant,
+        renderer: &mut Renderer,
+        window: &Window,
+        name: &str,
+    ) {
+        self.presented += 1;
+        let presented_at = Instant::now();
+        let first = self.presents.map_or(presented_at, |(first, _)| first);
+        self.presents = Some((first, presented_at));
+
+        let stats = renderer.poll_stats();
+        let since = *self.title_since.get_or_insert(now);
+        self.title_frames += 1;
+        let elapsed = now.duration_since(since);
+        if elapsed < TITLE_PERIOD {
+            return;
+        }
+        let ms = elapsed.as_secs_f64() * 1e3 / self.title_frames as f64;
+        let rays_per_frame = stats.map_or(0, |s| s.rays) as f64;
+        let gpu = stats
+            .and_then(|s| s.gpu_ms)
+            .map_or(String::new(), |g| format!(", kernel {g:.1} ms"));
+        let (w, h) = renderer.size();
+        window.set_title(&format!(
+            "raygate - {name} - {ms:.1} ms/frame, {:.2} Mrays/s{gpu} ({w}x{h})",
+            rays_per_frame / (ms / 1e3) / 1e6,
+        ));
+        self.title_since = Some(now);
+        self.title_frames = 0;
+    }
+
+    /// The exit line: frames presented and their mean period.
+    pub fn summary(&self) -> Option<String> {
+        let (first, last) = self.presents?;
+        if self.presented < 2 {
+            return None;
+        }
+        let ms = (last - first).as_secs_f64() * 1e3 / (self.presented - 1) as f64;
+        Some(format!(
+            "raygate play: {} frames presented, {ms:.1} ms/frame",
+            self.presented
+        ))
+    }
+}
