@@ -147,6 +147,11 @@ pub struct PlayArgs {
     /// Portals a ray may pass through before it gets the terminal colour.
     #[arg(long, default_value_t = 16, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: u32,
+    /// Replay commands from FILE, one per frame (turn YAW PITCH, move F R U,
+    /// wait N, pose, screenshot PATH, save PATH, quit), instead of the
+    /// keyboard and mouse; exits at its end.
+    #[arg(long)]
+    pub script: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

@@ -32,6 +32,13 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
             if let Some(path) = &a.screenshot {
                 output::check_target(path, "--screenshot")?;
             }
+            let script = match &a.script {
+                Some(path) => Some(play::script::load(path)?),
+                None => None,
+            };
+            for shot in play::script::screenshots(script.iter().flatten()) {
+                output::check_target(shot, "--script screenshot")?;
+            }
             let settings = trace::RenderSettings {
                 width: a.width,
                 height: a.height,
@@ -48,6 +55,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                 screenshot: a.screenshot.clone(),
                 backend: a.backend.clone(),
                 max_hops: a.max_hops,
+                script,
             })
         }
     }

@@ -123,13 +123,34 @@ pub fn run_walk(args: &WalkArgs) -> anyhow::Result<()> {
         &rules,
     );
     let pose = moved.pose;
-    let out = json!({
-        "eye": vector(coords.point_to_level(pose.position)),
-        "forward": vector(coords.direction_to_level(pose.forward)),
-        "up": vector(coords.direction_to_level(pose.up)),
-        "scale": pose.scale,
-        "crossed": moved.crossed,
+    let out = pose_json(&LevelPose {
+        eye: coords.point_to_level(pose.position),
+        forward: coords.direction_to_level(pose.forward),
+        up: coords.direction_to_level(pose.up),
+        scale: pose.scale as f64,
+        crossed: moved.crossed,
     });
     println!("{out}");
     Ok(())
+}
+
+/// A traveller's pose in level coordinates, as `walk` and `play`'s `pose` print it.
+pub struct LevelPose {
+    pub eye: DVec3,
+    pub forward: DVec3,
+    pub up: DVec3,
+    pub scale: f64,
+    /// Portals crossed by the last step.
+    pub crossed: u32,
+}
+
+/// The `walk` JSON: `{"eye","forward","up","scale","crossed"}`.
+pub fn pose_json(pose: &LevelPose) -> Value {
+    json!({
+        "eye": vector(pose.eye),
+        "forward": vector(pose.forward),
+        "up": vector(pose.up),
+        "scale": pose.scale,
+        "crossed": pose.crossed,
+    })
 }

@@ -29,12 +29,15 @@ mod events;
 mod gfx;
 mod hooks;
 mod motion;
+mod runner;
 mod screenshot;
+pub mod script;
 mod stats;
 
 use controller::{Controller, Fly, Input};
 use gfx::Gfx;
 use motion::Carried;
+use runner::{After, Runner};
 use stats::FrameStats;
 
 /// What `raygate play` was asked to do.
@@ -50,10 +53,12 @@ pub struct PlayOptions {
     /// `vulkan`, `gl`, `metal` or `dx12`; else `WGPU_BACKEND`, else any.
     pub backend: Option<String>,
     pub max_hops: u32,
+    /// Commands replayed one per frame instead of keyboard and mouse.
+    pub script: Option<Vec<script::Command>>,
 }
 
 /// Runs the window until Esc, close, or `--frames` frames.
-pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
+pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let level = Level::load(&opts.level)
         .with_context(|| format!("cannot load {}", opts.level.display()))?;
     let (lo, hi) = level.bounds();
@@ -76,8 +81,11 @@ pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
         )
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
+    let runner = opts.script.take().map(Runner::new);
     let mut app = App {
         opts,
+        runner,
+        pending_shot: None,
         world,
         camera,
         carried: Carried::default(),
@@ -106,6 +114,10 @@ pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
 
 struct App {
     opts: PlayOptions,
+    /// `--script`: drives the camera instead of the input.
+    runner: Option<Runner>,
+    /// A scripted screenshot waiting for a presented frame.
+    pending_shot: Option<PathBuf>,
     world: World,
     camera: Camera,
     /// Scale and exit portal carried between travel steps.
@@ -169,9 +181,22 @@ impl App {
             .last_frame
             .map_or(0.0, |t| (now - t).as_secs_f64().min(0.25));
         self.last_frame = Some(now);
-        self.update_camera(dt);
+        if let Some(runner) = self.runner.as_mut() {
+            let max_hops = self.opts.max_hops;
+            let world = &mut self.world;
+            match runner.step(world, &mut self.camera, &mut self.carried, max_hops)? {
+                After::Render => {}
+                After::Screenshot(path) => self.pending_shot = Some(path),
+                After::Quit => return self.finish(event_loop),
+            }
+        } else {
+            self.update_camera(dt);
+        }
         if !self.render_and_present()? {
             return Ok(());
+        }
+        if let (Some(path), Some(gfx)) = (self.pending_shot.take(), &self.gfx) {
+            screenshot::save(&gfx.renderer, &path)?;
         }
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(());

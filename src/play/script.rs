@@ -1,0 +1,216 @@
+//! `raygate play --script FILE`: commands replayed one per frame. The
+//! whole file is parsed before the window opens, so a typo fails at once
+//! with `file:line:column`, as the level parser reports.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// One scripted command.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Degrees; positive yaw turns right (level +Z becomes +X), positive
+    /// pitch looks up.
+    Turn {
+        yaw: f64,
+        pitch: f64,
+    },
+    /// Level units along the camera's forward, right and up: one travel step.
+    Move {
+        forward: f64,
+        right: f64,
+        up: f64,
+    },
+    /// Frames to render unchanged.
+    Wait(u32),
+    /// Prints the pose as `raygate walk`'s JSON, one line on stdout.
+    Pose,
+    /// Saves the frame rendered with the current pose (no overlay).
+    Screenshot(PathBuf),
+    /// Saves the world as a level file starting at the current camera.
+    Save(PathBuf),
+    Quit,
+}
+
+/// A script that does not parse: where and why.
+#[derive(Debug)]
+pub struct ScriptError {
+    pub file: PathBuf,
+    pub line: usize,
+    /// 1-based column of the offending token.
+    pub column: usize,
+    pub message: String,
+}
+
+impl fmt::Display for ScriptError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (file, line, column) = (self.file.display(), self.line, self.column);
+        write!(f, "{file}:{line}:{column}: {}", self.message)
+    }
+}
+
+impl std::error::Error for ScriptError {}
+
+/// The commands a script may use, for error messages.
+const COMMANDS: &str =
+    "turn YAW PITCH, move F R U, wait N, pose, screenshot PATH, save PATH or quit";
+/// The most frames one `wait` may ask for.
+const MAX_WAIT: u32 = 1_000_000;
+
+/// Reads and parses a script file.
+pub fn load(path: &Path) -> anyhow::Result<Vec<Command>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("cannot read the script {}: {e}", path.display()))?;
+    Ok(parse(&text, path)?)
+}
+
+/// The screenshot paths a script writes (checked before the window opens).
+pub fn screenshots<'a>(
+    commands: impl Iterator<Item = &'a Command>,
+) -> impl Iterator<Item = &'a Path> {
+    commands.filter_map(|c| match c {
+        Command::Screenshot(path) => Some(path.as_path()),
+        _ => None,
+    })
+}
+
+/// Parses a script: one command a line; blank lines and `#` comments are skipped.
+pub fn parse(text: &str, file: &Path) -> Result<Vec<Command>, ScriptError> {
+    let mut commands = Vec::new();
+    for (index, raw) in text.lines().enumerate() {
+        let content = raw.split('#').next().unwrap_or("");
+        let tokens = tokens(content);
+        let Some(&(name_column, name)) = tokens.first() else {
+            continue;
+        };
+        let error = |column: usize, message: String| ScriptError {
+            file: file.to_path_buf(),
+            line: index + 1,
+            column,
+            message,
+        };
+        let args = &tokens[1..];
+        let want = match name {
+            "turn" => 2,
+            "move" => 3,
+            "wait" | "screenshot" | "save" => 1,
+            "pose" | "quit" => 0,
+            _ => {
+                let message = format!("unknown command {name:?}; expected {COMMANDS}");
+                return Err(error(name_column, message));
+            }
+        };
+        if args.len() != want {
+            let column = args.get(want).map_or(name_column, |a| a.0);
+            let message = format!("{name} takes {want} argument(s), found {}", args.len());
+            return Err(error(column, message));
+        }
+        commands.push(command(name, args).map_err(|(c, m)| error(c, m))?);
+    }
+    Ok(commands)
+}
+
+/// Whitespace-separated tokens with their 1-based columns.
+fn tokens(line: &str) -> Vec<(usize, &str)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (i, c) in line.char_indices().chain([(line.len(), ' ')]) {
+        match (c.is_whitespace(), start) {
+            (false, None) => start = Some(i),
+            (true, Some(s)) => {
+                out.push((line[..s].chars().count() + 1, &line[s..i]));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// One command from its checked-count arguments; errors carry a column.
+fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String)> {
+    let number = |i: usize, what: &str| -> Result<f64, (usize, String)> {
+        let (column, token) = args[i];
+        match token.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err((
+                column,
+                format!("expected a finite number for {what}, found {token:?}"),
+            )),
+        }
+    };
+    Ok(match name {
+        "turn" => Command::Turn {
+            yaw: number(0, "yaw (degrees)")?,
+            pitch: number(1, "pitch (degrees)")?,
+        },
+        "move" => Command::Move {
+            forward: number(0, "forward")?,
+            right: number(1, "right")?,
+            up: number(2, "up")?,
+        },
+        "wait" => {
+            let (column, token) = args[0];
+            match token.parse::<u32>() {
+                Ok(n) if n <= MAX_WAIT => Command::Wait(n),
+                _ => {
+                    let message = format!("expected frames from 0 to {MAX_WAIT}, found {token:?}");
+                    return Err((column, message));
+                }
+            }
+        }
+        "screenshot" => Command::Screenshot(PathBuf::from(args[0].1)),
+        "save" => Command::Save(PathBuf::from(args[0].1)),
+        "pose" => Command::Pose,
+        _ => Command::Quit,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(text: &str) -> Result<Vec<Command>, ScriptError> {
+        parse(text, Path::new("s.txt"))
+    }
+
+    #[test]
+    fn parses_every_command_and_skips_comments() {
+        let text = "# a script\nturn 90 -5\n\n  move 4 0 0.5 # forward\nwait 3\npose\n\
+                    screenshot a.png\nsave b.txt\nquit\n";
+        let commands = parse_str(text).unwrap();
+        assert_eq!(
+            commands,
+            vec![
+                Command::Turn {
+                    yaw: 90.0,
+                    pitch: -5.0
+                },
+                Command::Move {
+                    forward: 4.0,
+                    right: 0.0,
+                    up: 0.5
+                },
+                Command::Wait(3),
+                Command::Pose,
+                Command::Screenshot("a.png".into()),
+                Command::Save("b.txt".into()),
+                Command::Quit,
+            ]
+        );
+    }
+
+    fn error(text: &str) -> String {
+        parse_str(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn errors_name_line_column_and_what_was_expected() {
+        assert!(error("pose\n  jump 1\n").starts_with("s.txt:2:3: unknown command \"jump\""));
+        assert!(error("turn 1\n").starts_with("s.txt:1:1: turn takes 2 argument(s), found 1"));
+        assert!(error("move 1 2 3 4\n").starts_with("s.txt:1:12: move takes 3"));
+        assert!(error("turn 1 NaN\n").starts_with("s.txt:1:8: expected a finite number"));
+        assert!(error("move inf 0 0\n").starts_with("s.txt:1:6: expected a finite number"));
+        assert!(error("wait -1\n").starts_with("s.txt:1:6: expected frames"));
+        assert!(error("wait 99999999\n").starts_with("s.txt:1:6: expected frames"));
+    }
+}
