@@ -170,3 +170,42 @@ fn a_script_that_does_not_parse_fails_before_the_window() {
         "a window opened:\n{log}"
     );
 }
+
+/// A step that ends inside the left sphere (the exit) and the next step out
+/// of it: the exit stays ignored across frames, so the two steps end where
+/// one `walk` of their sum does, instead of falling back through the sphere.
+#[test]
+fn a_camera_left_inside_the_exit_sphere_walks_out_of_it_next_frame() {
+    let s = Session::new("script-inside", 290);
+    let level = level_at_walk_start(&s);
+    let script_path = s.dir.join("inside.script");
+    std::fs::write(&script_path, "move 1.5 0 0\nmove 3 0 0\npose\n").unwrap();
+    let args = [
+        "play",
+        level.to_str().unwrap(),
+        "--script",
+        script_path.to_str().unwrap(),
+        "--width",
+        "64",
+        "--height",
+        "36",
+    ];
+    let out = run_with_limit(s.command(&args), Duration::from_secs(300), "raygate play");
+    let play_pose = stdout_json(&out);
+    played(out);
+    let walk_args = [
+        "walk",
+        level.to_str().unwrap(),
+        "--eye=0,0,6",
+        "--target=0,0,8.49",
+        "--move=0,0,4.5",
+    ];
+    let walk = run_with_limit(s.command(&walk_args), Duration::from_secs(120), "walk");
+    assert!(walk.status.success(), "{}", describe(&walk));
+    let walk_pose = stdout_json(&walk);
+    let (a, b) = (vec3(&play_pose["eye"]), vec3(&walk_pose["eye"]));
+    assert!(
+        (0..3).all(|i| (a[i] - b[i]).abs() <= 1e-4),
+        "two steps end at {a:?}, one walk at {b:?}"
+    );
+}
