@@ -209,3 +209,71 @@ fn a_camera_left_inside_the_exit_sphere_walks_out_of_it_next_frame() {
         "two steps end at {a:?}, one walk at {b:?}"
     );
 }
+
+/// `set` and `link` edit the live world: the frame after them shows the
+/// edit (it no longer matches the unedited level) and matches the CPU
+/// render of the level the script saved, within the parity tolerance.
+#[test]
+fn scripted_edits_show_in_the_next_frame_and_in_the_saved_level() {
+    let s = Session::new("script-edit", 320);
+    let level = level_at_walk_start(&s);
+    let (shot, saved) = (s.dir.join("edited.png"), s.dir.join("edited.txt"));
+    let (edited_ref, unedited_ref) = (s.dir.join("edited-ref.png"), s.dir.join("unedited.png"));
+    // The right sphere portal moves left and shrinks; the pair becomes a window.
+    let script = format!(
+        "set 15 -0.8 0.2 8.49 0 0 0 0.7 0.7 0.7\nlink 14 15 window\nscreenshot {}\nsave {}\n",
+        shot.display(),
+        saved.display()
+    );
+    let script_path = s.dir.join("edit.script");
+    std::fs::write(&script_path, script).unwrap();
+    let size = [WIDTH.to_string(), HEIGHT.to_string()];
+    let level_arg = level.to_str().unwrap();
+    let args = [
+        "play",
+        level_arg,
+        "--script",
+        script_path.to_str().unwrap(),
+        "--width",
+        &size[0],
+        "--height",
+        &size[1],
+    ];
+    let out = run_with_limit(s.command(&args), Duration::from_secs(300), "raygate play");
+    let log = played(out);
+    let render = |level: &Path, output: &Path| {
+        let args = [
+            "render",
+            level.to_str().unwrap(),
+            "--cpu",
+            "--output",
+            output.to_str().unwrap(),
+            "--width",
+            &size[0],
+            "--height",
+            &size[1],
+        ];
+        let out = run_with_limit(s.command(&args), Duration::from_secs(300), "render");
+        assert!(out.status.success(), "{}", describe(&out));
+        image::open(output).expect("PNG").to_rgba8()
+    };
+    let played_image = image::open(&shot).expect("screenshot PNG").to_rgba8();
+    let edited = trace::diff::diff(
+        &played_image,
+        &render(&saved, &edited_ref),
+        trace::diff::PARITY_THRESHOLD,
+    );
+    assert!(
+        edited.within(trace::diff::PARITY_FRACTION),
+        "{edited:?}\n{log}"
+    );
+    let unedited = trace::diff::diff(
+        &played_image,
+        &render(&level, &unedited_ref),
+        trace::diff::PARITY_THRESHOLD,
+    );
+    assert!(
+        !unedited.within(trace::diff::PARITY_FRACTION),
+        "the edit does not show: {unedited:?}"
+    );
+}

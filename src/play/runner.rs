@@ -67,9 +67,40 @@ impl Runner {
                 world.set_camera(camera_spec(camera));
                 world.save(&path)?;
             }
+            Command::Set { name, placement } => {
+                let index = instance(world, &name)?;
+                world
+                    .move_instance(index, placement)
+                    .map_err(|e| anyhow::anyhow!("set {name}: {e}"))?;
+            }
+            Command::Link { a, b, mapping } => {
+                let (ia, ib) = (instance(world, &a)?, instance(world, &b)?);
+                world
+                    .link(ia, ib, mapping)
+                    .map_err(|e| anyhow::anyhow!("link {a} {b}: {e}"))?;
+            }
             Command::Quit => return Ok(After::Quit),
         }
         Ok(After::Render)
+    }
+}
+
+/// The instance a script names: by its `name=`, else by its index (names
+/// are never all digits).
+fn instance(world: &World, name: &str) -> anyhow::Result<usize> {
+    let instances = &world.level().instances;
+    if let Some(i) = instances
+        .iter()
+        .position(|x| x.name.as_deref() == Some(name))
+    {
+        return Ok(i);
+    }
+    match name.parse::<usize>() {
+        Ok(i) if i < instances.len() => Ok(i),
+        _ => anyhow::bail!(
+            "script: no instance {name:?}: expected an instance's name= or an index below {}",
+            instances.len()
+        ),
     }
 }
 

@@ -5,6 +5,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use scene::{LinkMapping, Placement};
+
 /// One scripted command.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -28,6 +30,17 @@ pub enum Command {
     Screenshot(PathBuf),
     /// Saves the world as a level file starting at the current camera.
     Save(PathBuf),
+    /// Moves, turns or scales the instance called (or numbered) `name`.
+    Set {
+        name: String,
+        placement: Placement,
+    },
+    /// Links two portals (names or indices).
+    Link {
+        a: String,
+        b: String,
+        mapping: LinkMapping,
+    },
     Quit,
 }
 
@@ -51,8 +64,8 @@ impl fmt::Display for ScriptError {
 impl std::error::Error for ScriptError {}
 
 /// The commands a script may use, for error messages.
-const COMMANDS: &str =
-    "turn YAW PITCH, move F R U, wait N, pose, screenshot PATH, save PATH or quit";
+const COMMANDS: &str = "turn YAW PITCH, move F R U, wait N, pose, screenshot PATH, save PATH, \
+     set NAME px py pz rx ry rz sx sy sz, link A B [doorway|window|rx,ry,rz] or quit";
 /// The most frames one `wait` may ask for.
 const MAX_WAIT: u32 = 1_000_000;
 
@@ -89,18 +102,24 @@ pub fn parse(text: &str, file: &Path) -> Result<Vec<Command>, ScriptError> {
             message,
         };
         let args = &tokens[1..];
-        let want = match name {
-            "turn" => 2,
-            "move" => 3,
-            "wait" | "screenshot" | "save" => 1,
-            "pose" | "quit" => 0,
+        let (least, most) = match name {
+            "turn" => (2, 2),
+            "move" => (3, 3),
+            "wait" | "screenshot" | "save" => (1, 1),
+            "pose" | "quit" => (0, 0),
+            "set" => (10, 10),
+            "link" => (2, 3),
             _ => {
                 let message = format!("unknown command {name:?}; expected {COMMANDS}");
                 return Err(error(name_column, message));
             }
         };
-        if args.len() != want {
-            let column = args.get(want).map_or(name_column, |a| a.0);
+        if !(least..=most).contains(&args.len()) {
+            let column = args.get(most).map_or(name_column, |a| a.0);
+            let want = match least == most {
+                true => least.to_string(),
+                false => format!("{least} to {most}"),
+            };
             let message = format!("{name} takes {want} argument(s), found {}", args.len());
             return Err(error(column, message));
         }
@@ -158,11 +177,64 @@ fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String
                 }
             }
         }
+        "set" => {
+            let numbers: Vec<f64> = (1..10)
+                .map(|i| number(i, SET_FIELDS[i - 1]))
+                .collect::<Result<_, _>>()?;
+            let triple = |k: usize| [numbers[k], numbers[k + 1], numbers[k + 2]];
+            Command::Set {
+                name: args[0].1.to_string(),
+                placement: Placement {
+                    position: triple(0),
+                    rotation_deg: triple(3),
+                    scale: triple(6),
+                },
+            }
+        }
+        "link" => Command::Link {
+            a: args[0].1.to_string(),
+            b: args[1].1.to_string(),
+            mapping: match args.get(2) {
+                Some(&(column, token)) => mapping(token).ok_or_else(|| {
+                    let expected = "doorway, window or rx,ry,rz (finite degrees)";
+                    (column, format!("expected {expected}, found {token:?}"))
+                })?,
+                None => LinkMapping::Doorway,
+            },
+        },
         "screenshot" => Command::Screenshot(PathBuf::from(args[0].1)),
         "save" => Command::Save(PathBuf::from(args[0].1)),
         "pose" => Command::Pose,
         _ => Command::Quit,
     })
+}
+
+/// What `set`'s nine numbers are, for error messages.
+const SET_FIELDS: [&str; 9] = [
+    "position x",
+    "position y",
+    "position z",
+    "rotation x",
+    "rotation y",
+    "rotation z",
+    "scale x",
+    "scale y",
+    "scale z",
+];
+
+/// `doorway`, `window` or `rx,ry,rz` (Unity Euler degrees).
+fn mapping(token: &str) -> Option<LinkMapping> {
+    match token {
+        "doorway" => return Some(LinkMapping::Doorway),
+        "window" => return Some(LinkMapping::Window),
+        _ => {}
+    }
+    let parts: Vec<f64> = token
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<_>>()?;
+    let [x, y, z] = parts[..] else { return None };
+    Some(LinkMapping::Euler([x, y, z]))
 }
 
 #[cfg(test)]
@@ -212,5 +284,36 @@ mod tests {
         assert!(error("move inf 0 0\n").starts_with("s.txt:1:6: expected a finite number"));
         assert!(error("wait -1\n").starts_with("s.txt:1:6: expected frames"));
         assert!(error("wait 99999999\n").starts_with("s.txt:1:6: expected frames"));
+        assert!(error("set a 1 2 3 0 0 0 1 1\n").starts_with("s.txt:1:1: set takes 10"));
+        assert!(error("set a 1 2 3 0 x 0 1 1 1\n").contains("for rotation y"));
+        assert!(error("link a b c d\n").starts_with("s.txt:1:12: link takes 2 to 3"));
+        assert!(error("link a b 1,2\n").starts_with("s.txt:1:10: expected doorway"));
+    }
+
+    #[test]
+    fn set_and_link_parse_placements_and_mappings() {
+        let commands = parse_str("set door 1 2 3 0 90 0 1 2 1\nlink 14 15\nlink a b 0,90,0\n");
+        let commands = commands.unwrap();
+        assert_eq!(
+            commands[0],
+            Command::Set {
+                name: "door".into(),
+                placement: Placement {
+                    position: [1.0, 2.0, 3.0],
+                    rotation_deg: [0.0, 90.0, 0.0],
+                    scale: [1.0, 2.0, 1.0],
+                },
+            }
+        );
+        let link = |a: &str, b: &str, mapping| Command::Link {
+            a: a.into(),
+            b: b.into(),
+            mapping,
+        };
+        assert_eq!(commands[1], link("14", "15", LinkMapping::Doorway));
+        assert_eq!(
+            commands[2],
+            link("a", "b", LinkMapping::Euler([0.0, 90.0, 0.0]))
+        );
     }
 }
