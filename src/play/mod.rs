@@ -82,6 +82,9 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let runner = opts.script.take().map(Runner::new);
+    if let Some(runner) = &runner {
+        runner.check(&world)?;
+    }
     let mut app = App {
         opts,
         runner,
