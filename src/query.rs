@@ -1,37 +1,40 @@
 //! `raygate ray` and `raygate walk`: the ray query and one travel step, as
 //! JSON on stdout, in level coordinates.
 
-use accel::{BuildQuality, SceneAccel};
+use accel::layout::Frame;
 use glam::DVec3;
-use scene::Level;
+use scene::unity;
 use serde_json::{Value, json};
 use trace::RenderSettings;
 use trace::query::{InstanceNames, LevelCoords, RayPath, query};
 use trace::travel::{Pose, TravelRules, travel};
 
+use world::World;
+
 use crate::cli::{RayArgs, Vector, WalkArgs};
 
-/// The level, flattened with its origin at `eye` (engine coordinates), so
-/// that f32 coordinates are smallest where the query starts.
-fn load(level: &std::path::Path, eye: DVec3) -> anyhow::Result<(Level, SceneAccel)> {
-    let level = Level::load(level)?;
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
-    accel.set_origin(scene::unity::point(eye.to_array()));
-    accel
-        .flat
-        .check_depth(trace::traverse::STACK_SIZE as u32)
-        .map_err(anyhow::Error::msg)?;
-    Ok((level, accel))
-}
-
-/// The tracer's tolerances (the render defaults); the camera fields stay unused.
-fn rules_frame(level: &Level, max_hops: u32) -> accel::layout::Frame {
+/// The level as a world framed from `eye` along `dir` (level coordinates):
+/// the frame carries the tracer's tolerances and `max_hops`, and the flat
+/// arrays are re-origined at the eye so that f32 coordinates are smallest
+/// where the query starts.
+fn framed(
+    path: &std::path::Path,
+    eye: DVec3,
+    dir: DVec3,
+    max_hops: u32,
+) -> anyhow::Result<(World, Frame)> {
+    let mut world = World::load(path)?;
     let settings = RenderSettings {
         max_hops,
         ..RenderSettings::default()
     };
-    let camera = world::Camera::look_at(DVec3::ZERO, DVec3::NEG_Z, scene::camera::DEFAULT_FOV_DEG);
-    world::frame(level, &camera, &settings, DVec3::ZERO)
+    let (eye, target) = (
+        unity::point(eye.to_array()),
+        unity::point((eye + dir).to_array()),
+    );
+    let camera = world::Camera::look_at(eye, target, scene::camera::DEFAULT_FOV_DEG);
+    let frame = world.frame(&camera, &settings)?;
+    Ok((world, frame))
 }
 
 /// `--dir`: a direction must have one.
@@ -59,13 +62,15 @@ pub fn radius(s: &str) -> Result<f32, String> {
 pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {
     let (eye, dir) = (args.eye.0, args.dir.0);
     let max_hops = args.max_hops.unwrap_or(RenderSettings::default().max_hops);
-    let (level, accel) = load(&args.level, eye)?;
-    let frame = rules_frame(&level, max_hops);
+    let (world, frame) = framed(&args.level, eye, dir, max_hops)?;
     let coords = LevelCoords {
-        origin: accel.origin(),
+        origin: world.origin(),
     };
-    let path = query(&accel.flat, &frame, coords, eye, dir, max_hops);
-    println!("{}", path_json(&path, &InstanceNames::from_level(&level)));
+    let path = query(world.flat(), &frame, coords, eye, dir, max_hops);
+    println!(
+        "{}",
+        path_json(&path, &InstanceNames::from_level(world.level()))
+    );
     Ok(())
 }
 
@@ -108,15 +113,14 @@ pub fn run_walk(args: &WalkArgs) -> anyhow::Result<()> {
         radius: args.radius.unwrap_or(trace::travel::DEFAULT_RADIUS),
         max_hops: args.max_hops.unwrap_or(RenderSettings::default().max_hops),
     };
-    let (level, accel) = load(&args.level, eye)?;
-    let frame = rules_frame(&level, rules.max_hops);
+    let (world, frame) = framed(&args.level, eye, target - eye, rules.max_hops)?;
     let coords = LevelCoords {
-        origin: accel.origin(),
+        origin: world.origin(),
     };
     let forward = coords.direction_to_flat(target - eye);
     let start = Pose::new(coords.point_to_flat(eye), forward, glam::Vec3::Y);
     let moved = travel(
-        &accel.flat,
+        world.flat(),
         &frame,
         start,
         coords.direction_to_flat(displacement),

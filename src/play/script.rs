@@ -179,7 +179,7 @@ fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String
         }
         "set" => {
             let numbers: Vec<f64> = (1..10)
-                .map(|i| number(i, SET_FIELDS[i - 1]))
+                .map(|i| number(i, scene::level::TRANSFORM_FIELDS[i - 1]))
                 .collect::<Result<_, _>>()?;
             let triple = |k: usize| [numbers[k], numbers[k + 1], numbers[k + 2]];
             Command::Set {
@@ -208,19 +208,6 @@ fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String
         _ => Command::Quit,
     })
 }
-
-/// What `set`'s nine numbers are, for error messages.
-const SET_FIELDS: [&str; 9] = [
-    "position x",
-    "position y",
-    "position z",
-    "rotation x",
-    "rotation y",
-    "rotation z",
-    "scale x",
-    "scale y",
-    "scale z",
-];
 
 /// `doorway`, `window` or `rx,ry,rz` (Unity Euler degrees).
 fn mapping(token: &str) -> Option<LinkMapping> {

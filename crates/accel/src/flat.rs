@@ -27,18 +27,25 @@ pub struct FlatScene {
 }
 
 impl FlatScene {
-    /// Checks that traversal stacks of `stack_size` entries can walk every
-    /// tree, one stack per level (the CPU tracer's fixed-size stacks; the
-    /// kernel shares one stack between the levels and checks the sum).
-    /// [`SceneAccel::build`] keeps the depths within [`STACK_SIZE`], so
-    /// this is a guard that only a builder bug can trip.
+    /// Whether both tracers can walk every tree with traversal stacks of
+    /// `stack_size` entries. The kernel shares one stack between the top
+    /// level and the bottom level in progress, so the depths add (the CPU
+    /// tracer, with a stack per level, needs less); this is the rule
+    /// [`SceneAccel::build`] keeps with [`STACK_SIZE`].
+    pub fn fits_stack(&self, stack_size: u32) -> bool {
+        self.tlas_depth + self.blas_depth <= stack_size
+    }
+
+    /// [`FlatScene::fits_stack`] as an error message: a guard that only a
+    /// builder bug can trip.
     pub fn check_depth(&self, stack_size: u32) -> Result<(), String> {
-        let deepest = self.tlas_depth.max(self.blas_depth);
-        if deepest > stack_size {
+        if !self.fits_stack(stack_size) {
             return Err(format!(
-                "a BVH is {deepest} levels deep (top level {}, deepest mesh {}) but the traversal stack holds {stack_size}; \
+                "the BVH is {} levels deep (top level {} plus deepest mesh {}) but the traversal stack holds {stack_size}; \
                  the BVH builder should have kept it within the stack: please report this with the level file",
-                self.tlas_depth, self.blas_depth
+                self.tlas_depth + self.blas_depth,
+                self.tlas_depth,
+                self.blas_depth
             ));
         }
         Ok(())

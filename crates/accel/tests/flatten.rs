@@ -96,6 +96,12 @@ fn scene0_flattens_consistently() {
     }
     assert!(flat.check_depth(64).is_ok());
     assert!(flat.check_depth(1).unwrap_err().contains("levels deep"));
+    // The kernel's one stack holds both levels: a stack as deep as the
+    // deeper tree alone is not enough.
+    let deeper = flat.tlas_depth.max(flat.blas_depth);
+    assert!(flat.tlas_depth > 0 && flat.blas_depth > 0);
+    assert!(flat.check_depth(deeper).is_err());
+    assert!(flat.check_depth(flat.tlas_depth + flat.blas_depth).is_ok());
 }
 
 #[test]

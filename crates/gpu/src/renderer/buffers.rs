@@ -100,8 +100,7 @@ pub(super) fn check_array(
 }
 
 pub(super) fn check_depth(scene: &FlatScene) -> Result<(), GpuError> {
-    // One stack serves the top level and the bottom level in progress.
-    if scene.tlas_depth + scene.blas_depth > shader::STACK_SIZE {
+    if !scene.fits_stack(shader::STACK_SIZE) {
         return Err(GpuError::BvhTooDeep {
             tlas_depth: scene.tlas_depth,
             blas_depth: scene.blas_depth,

@@ -60,18 +60,10 @@ impl Renderer {
         }
         self.pass_rate = planner.rate();
 
-        let submitted = scoped(&self.ctx, "reading the frame back", || {
-            let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        self.submit_and_wait("reading the frame back", |encoder| {
             encoder.copy_buffer_to_buffer(&self.stats, 0, &self.stats_readback, 0, STATS_BYTES);
-            self.encode_image_copy(&mut encoder);
-            self.ctx.queue.submit([encoder.finish()])
+            self.encode_image_copy(encoder);
         })?;
-        wait(
-            &self.ctx,
-            submitted,
-            self.submission_timeout,
-            "reading the frame back",
-        )?;
         let stats = map_read(
             &self.ctx,
             &self.stats_readback,
@@ -122,29 +114,37 @@ impl Renderer {
         Ok(())
     }
 
+    /// Records `encode` into a new encoder inside the error scopes, submits
+    /// it and waits for it (at most the submission timeout): every
+    /// submission of an offscreen frame goes through here.
+    fn submit_and_wait(
+        &self,
+        during: &'static str,
+        encode: impl FnOnce(&mut wgpu::CommandEncoder),
+    ) -> Result<(), GpuError> {
+        let submitted = scoped(&self.ctx, during, || {
+            let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+            encode(&mut encoder);
+            self.ctx.queue.submit([encoder.finish()])
+        })?;
+        wait(&self.ctx, submitted, self.submission_timeout, during)
+    }
+
     /// Submits one pass, waits for it, and checks that it traced every
     /// sample it was given.
     fn run_pass(&self, range: &PassRange, first: bool) -> Result<PassTiming, GpuError> {
         let start = Instant::now();
         self.write_pass(range);
         let readback = &self.pass_readback;
-        let submitted = scoped(&self.ctx, "rendering", || {
-            let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        self.submit_and_wait("rendering", |encoder| {
             encoder.clear_buffer(&self.stats, PASS_SAMPLES_OFFSET, Some(4));
-            self.encode_pass(&mut encoder, range, first);
+            self.encode_pass(encoder, range, first);
             encoder.copy_buffer_to_buffer(&self.stats, PASS_SAMPLES_OFFSET, readback, 0, 4);
             if let Some(t) = &self.timestamps {
                 encoder.resolve_query_set(&t.set, 0..2, &t.resolve, 0);
                 encoder.copy_buffer_to_buffer(&t.resolve, 0, readback, TIMESTAMP_OFFSET, 16);
             }
-            self.ctx.queue.submit([encoder.finish()])
         })?;
-        wait(
-            &self.ctx,
-            submitted,
-            self.submission_timeout,
-            "a render pass",
-        )?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
         let (traced, gpu_ms) = map_read(&self.ctx, readback, self.submission_timeout, |b| {
             let traced = u64::from(bytemuck::cast_slice::<u8, u32>(&b[..4])[0]);
@@ -274,17 +274,9 @@ impl Renderer {
     /// screenshot of the frame it last blitted).
     pub fn read_output(&self) -> Result<RgbaImage, GpuError> {
         self.ctx.check_alive()?;
-        let submitted = scoped(&self.ctx, "reading the output", || {
-            let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
-            self.encode_image_copy(&mut encoder);
-            self.ctx.queue.submit([encoder.finish()])
+        self.submit_and_wait("reading the output", |encoder| {
+            self.encode_image_copy(encoder)
         })?;
-        wait(
-            &self.ctx,
-            submitted,
-            self.submission_timeout,
-            "reading the output",
-        )?;
         map_read(
             &self.ctx,
             &self.output.readback,

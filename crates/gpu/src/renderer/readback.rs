@@ -113,7 +113,7 @@ pub(super) fn wait(
     if matches!(polled, Err(wgpu::PollError::WrongSubmissionIndex(..))) {
         let _ = ctx.device.poll(wgpu::PollType::Wait {
             submission_index: None,
-            timeout: Some(SUBMISSION_TIMEOUT),
+            timeout: Some(timeout),
         });
     }
     ctx.check_alive()?;

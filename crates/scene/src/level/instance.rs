@@ -12,7 +12,9 @@ use super::{Instance, Placement};
 use crate::limits::{MAX_TRIANGLES, MAX_WORLD, quote};
 use crate::mesh::Mesh;
 
-const TRANSFORM: [&str; 9] = [
+/// The nine numbers of an instance's placement, as messages name them
+/// (also `play --script`'s `set`).
+pub const TRANSFORM_FIELDS: [&str; 9] = [
     "position x",
     "position y",
     "position z",
@@ -174,7 +176,7 @@ impl Parser<'_> {
 /// inverse, stays finite in `f32`.
 fn transform(line: &Line, nums: &[Tok]) -> Result<(Placement, DAffine3), LevelError> {
     let mut v = [0.0; 9];
-    for (i, (t, what)) in nums.iter().zip(TRANSFORM).enumerate() {
+    for (i, (t, what)) in nums.iter().zip(TRANSFORM_FIELDS).enumerate() {
         v[i] = line.number(*t, what)?;
     }
     for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {

@@ -18,7 +18,7 @@ mod tokens;
 
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
-pub use instance::within_world;
+pub use instance::{TRANSFORM_FIELDS, within_world};
 pub use keys::MAX_LIGHTS;
 pub use links::f32_safe;
 pub use models::{ModelDir, ModelError, ModelSource};
