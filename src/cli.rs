@@ -17,7 +17,8 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Render a level to a PNG (GPU by default, `--cpu` for the reference).
+    /// Render a level to a PNG (the GPU kernel on a GPU, the CPU tracer on a
+    /// CPU adapter or none; `--cpu`/`--gpu` choose).
     Render(RenderArgs),
     /// Open a window on a level: WASD + mouse to move, Esc to quit.
     Play(PlayArgs),
@@ -105,10 +106,12 @@ pub struct RenderArgs {
     pub output: PathBuf,
     #[command(flatten)]
     pub view: ViewArgs,
-    /// Use the CPU reference tracer.
+    /// Use the CPU reference tracer (the default on a CPU adapter such as
+    /// lavapipe, or with no adapter).
     #[arg(long, conflicts_with = "gpu")]
     pub cpu: bool,
-    /// Require the GPU: fail instead of falling back to the CPU.
+    /// Use the GPU kernel, even on a CPU adapter (the default on a GPU);
+    /// no adapter is an error, not a fallback.
     #[arg(long)]
     pub gpu: bool,
     /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else the best).

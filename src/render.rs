@@ -1,11 +1,13 @@
 //! `raygate render`: a level to a PNG, on the GPU kernel or the CPU
-//! reference tracer.
+//! reference tracer (by default the one the adapter calls for:
+//! `gpu::adapter`).
 
 use std::path::Path;
 use std::time::Instant;
 
 use accel::FlatScene;
 use anyhow::Context;
+use gpu::adapter::{Tracer, TracerChoice};
 use image::RgbaImage;
 use scene::Level;
 use trace::RenderSettings;
@@ -171,11 +173,27 @@ fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
     }
 }
 
+/// `--cpu` or `--gpu` if given (clap refuses both), else the tracer the
+/// best adapter calls for (`gpu::adapter`): found by enumerating adapters,
+/// no device is opened for the choice.
+fn choose_tracer(args: &RenderArgs) -> anyhow::Result<TracerChoice> {
+    let forced = |tracer, flag: &str| TracerChoice {
+        tracer,
+        why: flag.to_string(),
+    };
+    Ok(match (args.cpu, args.gpu) {
+        (true, _) => forced(Tracer::Cpu, "--cpu"),
+        (_, true) => forced(Tracer::Kernel, "--gpu"),
+        _ => gpu::adapter::default_tracer(gpu::adapter::best_adapter(args.backend.as_deref()))?,
+    })
+}
+
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // What the flags alone decide fails before the level is read.
     output::check_target(&args.output, "-o")?;
     let (settings, (width, height)) = resolve_settings(&args.view, &preset(args.quality))?;
     check_view_flags(&args.view)?;
+    let choice = choose_tracer(args)?;
     let t0 = Instant::now();
     let level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
@@ -186,21 +204,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let frame = world.frame(&camera, &settings)?;
     let (scene, times) = (world.flat(), world.accel().times);
 
-    let rendered = if args.cpu {
-        render_cpu(scene, &frame)
-    } else {
-        match render_gpu(scene, &frame, args.backend.as_deref()) {
-            Ok(r) => r,
-            Err(
-                e @ (gpu::GpuError::NoAdapter { .. } | gpu::GpuError::NoSuitableAdapter { .. }),
-            ) if !args.gpu => {
-                eprintln!(
-                    "note: {e}; rendering on the CPU reference instead (--gpu makes this an error)"
-                );
-                render_cpu(scene, &frame)
-            }
-            Err(e) => return Err(e.into()),
-        }
+    let rendered = match choice.tracer {
+        Tracer::Cpu => render_cpu(scene, &frame),
+        Tracer::Kernel => render_gpu(scene, &frame, args.backend.as_deref())?,
     };
     let image = if (settings.width, settings.height) == (width, height) {
         rendered.image
@@ -214,8 +220,13 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     };
     output::save_png(&image, &args.output)?;
     eprintln!(
-        "{}: {}x{} traced at {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
+        "{}: {} ({}): {}x{} traced at {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
         args.level.display(),
+        match choice.tracer {
+            Tracer::Cpu => "cpu tracer",
+            Tracer::Kernel => "gpu kernel",
+        },
+        choice.why,
         width,
         height,
         settings.width,

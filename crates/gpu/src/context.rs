@@ -173,7 +173,7 @@ pub(crate) fn rank(adapters: &mut [Adapter]) {
 }
 
 /// The best suitable adapter, or why there is none.
-fn choose(adapters: Vec<Adapter>, backends: Backends) -> Result<Adapter, GpuError> {
+pub(crate) fn choose(adapters: Vec<Adapter>, backends: Backends) -> Result<Adapter, GpuError> {
     if adapters.is_empty() {
         return Err(GpuError::NoAdapter {
             backends: backend_names(backends),

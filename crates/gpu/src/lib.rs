@@ -4,10 +4,12 @@
 //! in a storage texture for the window to present.
 //!
 //! - [`shader`]: the composed kernel source and its naga validation.
+//! - [`adapter`]: which tracer an adapter calls for, by enumeration only.
 //! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`) and device
 //!   creation; `report`: `raygate info`'s adapter report.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
+pub mod adapter;
 pub mod context;
 mod error;
 pub mod renderer;
