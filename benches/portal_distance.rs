@@ -1,8 +1,10 @@
 //! Frame time against distance to a portal (the seed's Figure 18), on the
 //! GPU kernel and the CPU reference in one run, plus the primary-ray
 //! throughput of the kernel against obvhs' own single-threaded CPU
-//! traversal of the same rays. `cargo bench --bench portal_distance`;
-//! writes benches/portal_distance.png.
+//! traversal of the same rays. Sweeps scene0's sphere, the bunny portal
+//! and a door of the large level (`levels/large.txt`).
+//! `cargo bench --bench portal_distance` (fewer frames per point with
+//! `RAYGATE_BENCH_RUNS`); writes benches/portal_distance.png.
 
 mod support;
 
@@ -29,7 +31,7 @@ struct Sweep {
     distances: &'static [f64],
 }
 
-const SWEEPS: [Sweep; 2] = [
+const SWEEPS: [Sweep; 3] = [
     Sweep {
         level: "scene0-colour.txt",
         centre: [0.0, 0.0, 8.49],
@@ -41,6 +43,14 @@ const SWEEPS: [Sweep; 2] = [
         centre: [0.0, 0.8, 0.0],
         away: [0.0, 0.1, -1.0],
         distances: &[12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0, 0.7],
+    },
+    // Room (0, 0)'s east door, walked up to from the west wall: the
+    // doorways along the row line up, so the door shows the rooms beyond.
+    Sweep {
+        level: "large.txt",
+        centre: [11.98, 1.5, 6.0],
+        away: [-1.0, 0.02, 0.0],
+        distances: &[10.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0, 0.6],
     },
 ];
 
@@ -55,6 +65,7 @@ fn main() {
     );
     let mut series = Vec::new();
     for sweep in &SWEEPS {
+        let started = Instant::now();
         let level = level(sweep.level);
         let mut accel = SceneAccel::build(&level, BuildQuality::default());
         println!("## {}\n", sweep.level);
@@ -107,7 +118,10 @@ fn main() {
                 stats.rays as f64 / cpu_ms / 1e3
             );
         }
-        println!();
+        println!(
+            "\nSweep time (load, build, every frame): {:.0} s\n",
+            started.elapsed().as_secs_f64()
+        );
         if !gpu_pts.is_empty() {
             series.push(Series {
                 name: format!("{} GPU", sweep.level),
