@@ -52,6 +52,28 @@ impl FlatScene {
     }
 }
 
+impl FlatScene {
+    /// Appends a mesh's bottom level, its indices offset to the flat
+    /// arrays' ends; returns where its nodes start (its root).
+    fn append_mesh(&mut self, mesh: &MeshBvh) -> u32 {
+        let node_offset = self.blas_nodes.len() as u32;
+        let tri_offset = self.triangles.len() as u32;
+        self.blas_nodes.extend(mesh.nodes.iter().map(|n| Node {
+            first: n.first
+                + if n.count == 0 {
+                    node_offset
+                } else {
+                    tri_offset
+                },
+            ..*n
+        }));
+        self.triangles.extend_from_slice(&mesh.triangles);
+        self.normals.extend_from_slice(&mesh.normals);
+        self.blas_depth = self.blas_depth.max(mesh.depth);
+        node_offset
+    }
+}
+
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BuildTimes {
     pub blas: Duration,
@@ -92,24 +114,7 @@ impl SceneAccel {
         let blas_time = start.elapsed();
 
         let mut flat = FlatScene::default();
-        let mut mesh_node_offset = Vec::with_capacity(meshes.len());
-        for mesh in &meshes {
-            let node_offset = flat.blas_nodes.len() as u32;
-            let tri_offset = flat.triangles.len() as u32;
-            mesh_node_offset.push(node_offset);
-            flat.blas_nodes.extend(mesh.nodes.iter().map(|n| Node {
-                first: n.first
-                    + if n.count == 0 {
-                        node_offset
-                    } else {
-                        tri_offset
-                    },
-                ..*n
-            }));
-            flat.triangles.extend_from_slice(&mesh.triangles);
-            flat.normals.extend_from_slice(&mesh.normals);
-            flat.blas_depth = flat.blas_depth.max(mesh.depth);
-        }
+        let mesh_node_offset = meshes.iter().map(|m| flat.append_mesh(m)).collect();
 
         let mut accel = SceneAccel {
             meshes,
@@ -209,6 +214,23 @@ impl SceneAccel {
             .refit_one(&mut self.flat.tlas_nodes, instance, lo, hi);
         self.times.tlas = start.elapsed();
         refit
+    }
+
+    /// Builds `mesh`'s bottom level and appends it to the flat arrays;
+    /// returns its mesh index. The top level is rebuilt only if the deeper
+    /// bottom level leaves it less of the stack. Bottom-level arrays grow,
+    /// so a GPU copy made before must be made anew ([`crate::Dirty`] has no
+    /// flag for them: they change only here).
+    pub fn add_mesh(&mut self, mesh: &scene::Mesh, quality: BuildQuality) -> usize {
+        let bvh = MeshBvh::build(mesh, quality);
+        let deeper = bvh.depth > self.flat.blas_depth;
+        let offset = self.flat.append_mesh(&bvh);
+        self.mesh_node_offset.push(offset);
+        self.meshes.push(bvh);
+        if deeper && !self.flat.fits_stack(STACK_SIZE) {
+            self.rebuild_tlas();
+        }
+        self.meshes.len() - 1
     }
 
     /// Places a new instance of mesh `mesh` (already built) last: its

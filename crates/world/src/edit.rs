@@ -42,6 +42,36 @@ impl World {
         Ok(index)
     }
 
+    /// The mesh loaded for model `name`, loading it from `dir` (as the
+    /// level loader does: `NAME.obj`, else `NAME.ply`) if the level has
+    /// none yet. Loading one grows the bottom-level arrays, which no dirty
+    /// flag covers: do it before any GPU copy of the world is made.
+    pub fn model(&mut self, name: &str, dir: &std::path::Path) -> Result<usize, WorldError> {
+        if let Some(i) = self.level.mesh_names.iter().position(|n| n == name) {
+            return Ok(i);
+        }
+        use scene::level::{ModelDir, ModelError, ModelSource};
+        let mesh = ModelDir { dir }.mesh(name).map_err(|e| WorldError::Model {
+            name: name.to_string(),
+            message: match e {
+                ModelError::NotFound { tried } => format!("not found (tried {})", tried.join(", ")),
+                ModelError::Mesh(e) => e.to_string(),
+            },
+        })?;
+        let total: usize = self.level.meshes.iter().map(|m| m.triangles.len()).sum();
+        if total + mesh.triangles.len() > scene::limits::MAX_TRIANGLES {
+            return Err(WorldError::Model {
+                name: name.to_string(),
+                message: "the level's models would pass the triangle limit".into(),
+            });
+        }
+        self.accel.add_mesh(&mesh, accel::BuildQuality::default());
+        self.level.meshes.push(mesh);
+        self.level.mesh_names.push(name.to_string());
+        self.mark(Dirty::ALL);
+        Ok(self.level.meshes.len() - 1)
+    }
+
     /// Moves, turns or scales instance `index`.
     pub fn move_instance(&mut self, index: usize, placement: Placement) -> Result<(), WorldError> {
         self.check_index(index)?;
@@ -81,6 +111,15 @@ impl World {
             link.b = shift(link.b);
         }
         self.level.instances.remove(index);
+        self.balls.retain(|b| b.instance != index);
+        for ball in &mut self.balls {
+            ball.instance = shift(ball.instance);
+            ball.ignoring = match ball.ignoring {
+                i if i == index as u32 => trace::NO_INSTANCE,
+                i if i != trace::NO_INSTANCE && i > index as u32 => i - 1,
+                i => i,
+            };
+        }
         self.accel.relink(self.unshifted_pairs(index));
         self.accel.remove_instance(index);
         self.mark(Dirty::ALL);

@@ -30,6 +30,8 @@ pub enum WorldError {
     BadName(String),
     #[error("{0}")]
     TooDeep(String),
+    #[error("model {name:?}: {message}; expected it in the level's models/ folder")]
+    Model { name: String, message: String },
     #[error("cannot write {path}: {message}")]
     Write { path: String, message: String },
 }

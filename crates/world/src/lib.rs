@@ -7,15 +7,24 @@
 //! Layering: `scene` ← `accel` ← `trace` ← `world` ← the binary; `gpu`
 //! reads only `accel`'s layout and takes the dirty set from here.
 
+mod ball;
 mod camera;
 mod edit;
 mod error;
 mod frame;
+mod gun;
 mod save;
 mod world;
 
+pub use ball::{
+    BALL_MODEL, BALL_RADIUS, Ball, GRAVITY, LAUNCH_DISTANCE, STEP_SECONDS, THROW_SPEED,
+};
 pub use camera::Camera;
 pub use error::WorldError;
 pub use frame::frame;
+pub use gun::{
+    DEFAULT_PORTAL_SIZE, PORTAL_MODEL, Placed, PortalColour, Refusal, SURFACE_OFFSET,
+    unity_euler_deg,
+};
 pub use save::level_text;
 pub use world::World;

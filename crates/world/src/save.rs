@@ -60,6 +60,9 @@ pub fn level_text(level: &Level) -> String {
             camera.fov_deg
         ));
     }
+    if let Some([w, h]) = level.portal_size {
+        line(format!("% PortalSize: {w} {h}"));
+    }
     for link in &level.links {
         line(format!(
             "% Link: {} {} {}",

@@ -21,6 +21,8 @@ pub struct World {
     /// frame re-origins at it; 0 re-origins at every new eye.
     reorigin_distance: f64,
     pub(crate) dirty: Dirty,
+    /// Thrown balls (`ball`), each an instance of the level.
+    pub(crate) balls: Vec<crate::ball::Ball>,
 }
 
 impl World {
@@ -36,6 +38,7 @@ impl World {
             accel,
             reorigin_distance: 0.0,
             dirty: Dirty::NONE,
+            balls: Vec::new(),
         }
     }
 
@@ -108,6 +111,23 @@ impl World {
             settings,
             self.accel.origin(),
         ))
+    }
+
+    /// A frame whose only use is the tracer's tolerances (`t_min_*`,
+    /// `edge_tolerance`) and `max_hops`, for queries and travel: its
+    /// camera sits at the origin.
+    pub(crate) fn tolerance_frame(&self, max_hops: u32) -> Frame {
+        let camera = Camera {
+            eye: self.origin(),
+            forward: DVec3::NEG_Z,
+            up: DVec3::Y,
+            fov_deg: scene::level::DEFAULT_FOV_DEG,
+        };
+        let settings = RenderSettings {
+            max_hops,
+            ..RenderSettings::default()
+        };
+        crate::frame(&self.level, &camera, &settings, self.origin())
     }
 
     /// The flat arrays changed since the last call (edits and changes of

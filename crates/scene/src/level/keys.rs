@@ -12,8 +12,14 @@ use crate::unity;
 /// The tracer shades with at most this many point lights.
 pub const MAX_LIGHTS: usize = 4;
 
-const KEYS: [&str; 7] = [
+/// The range of each side of `% PortalSize: w h`, level units: small
+/// enough to stay far within f32's range once placed, large enough to be
+/// more than rounding.
+pub const PORTAL_SIZE_RANGE: (f64, f64) = (1e-3, 1e6);
+
+const KEYS: [&str; 8] = [
     "ModelCount",
+    "PortalSize",
     "Link",
     "Light",
     "Ambient",
@@ -75,6 +81,13 @@ impl<'a> Parser<'a> {
                     None => 0.0,
                 };
                 self.fog = Fog { colour, per_hop };
+                Ok(())
+            }
+            "PortalSize" => {
+                line.numbers(key, &values, &["w", "h"], 2)?;
+                let w = line.ranged(values[0], "PortalSize w", PORTAL_SIZE_RANGE)?;
+                let h = line.ranged(values[1], "PortalSize h", PORTAL_SIZE_RANGE)?;
+                self.portal_size = Some([w, h]);
                 Ok(())
             }
             "Terminal" => {

@@ -19,7 +19,7 @@ mod tokens;
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
 pub use instance::{TRANSFORM_FIELDS, within_world};
-pub use keys::MAX_LIGHTS;
+pub use keys::{MAX_LIGHTS, PORTAL_SIZE_RANGE};
 pub use links::f32_safe;
 pub use models::{ModelDir, ModelError, ModelSource};
 
@@ -44,6 +44,9 @@ pub struct Level {
     /// portals. Defaults to the fog colour.
     pub terminal: Vec3,
     pub camera: Option<CameraSpec>,
+    /// `% PortalSize: w h`: the portal gun's quad, level units; `None`
+    /// for the gun's default.
+    pub portal_size: Option<[f64; 2]>,
 }
 
 /// One placed model.

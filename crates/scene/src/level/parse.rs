@@ -96,6 +96,7 @@ pub(super) struct Parser<'a> {
     pub fog: Fog,
     pub terminal: Option<Vec3>,
     pub camera: Option<CameraSpec>,
+    pub portal_size: Option<[f64; 2]>,
     /// Declared count, with the line and column of its value.
     pub model_count: Option<(usize, usize, usize)>,
     /// Line each single-use key was first given on.
@@ -123,6 +124,7 @@ impl<'a> Parser<'a> {
             },
             terminal: None,
             camera: None,
+            portal_size: None,
             model_count: None,
             seen: HashMap::new(),
         }
@@ -175,6 +177,7 @@ impl<'a> Parser<'a> {
             fog: self.fog,
             terminal: self.terminal.unwrap_or(self.fog.colour),
             camera: self.camera,
+            portal_size: self.portal_size,
         };
         if level.lights.is_empty() {
             level.lights.push(level.default_light());
