@@ -64,6 +64,7 @@ impl ApplicationHandler for App {
                     self.finished = true;
                     event_loop.exit();
                 }
+                (super::gun::THROW_KEY, ElementState::Pressed) if !repeat => self.on_throw(),
                 (KeyCode::Tab, ElementState::Pressed) if !repeat => {
                     let on = !self.input.captured;
                     self.set_capture(on);
@@ -82,6 +83,11 @@ impl ApplicationHandler for App {
                     self.set_capture(false);
                 }
             }
+            WindowEvent::MouseInput {
+                button,
+                state: ElementState::Pressed,
+                ..
+            } if button != MouseButton::Left || self.input.captured => self.on_click(button),
             WindowEvent::MouseInput {
                 button: MouseButton::Left,
                 state,

@@ -27,6 +27,7 @@ mod blit;
 mod controller;
 mod events;
 mod gfx;
+mod gun;
 mod hooks;
 mod motion;
 mod runner;
@@ -64,6 +65,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let (lo, hi) = level.bounds();
     let size = (hi - lo).length();
     let mut world = World::new(level);
+    gun::arm(&mut world, &opts.level);
     let camera = world.camera();
     // Camera-relative coordinates, as `raygate render` uses: f32 keeps its
     // precision near the eye wherever the level sits; re-expressed around
@@ -102,6 +104,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         resize_script: hooks::resize_script()?,
         memory: hooks::MemoryReport::from_env()?,
         script_minimised: false,
+        gun: gun::Gun::default(),
     };
     event_loop
         .run_app(&mut app)
@@ -140,6 +143,8 @@ struct App {
     /// The script made the window "minimised" (zero size); the next tick
     /// restores it.
     script_minimised: bool,
+    /// The portal gun's last message (the HUD's slot).
+    gun: gun::Gun,
 }
 
 impl App {
@@ -187,7 +192,8 @@ impl App {
         if let Some(runner) = self.runner.as_mut() {
             let max_hops = self.opts.max_hops;
             let world = &mut self.world;
-            match runner.step(world, &mut self.camera, &mut self.carried, max_hops)? {
+            let gun = &mut self.gun;
+            match runner.step(world, &mut self.camera, &mut self.carried, gun, max_hops)? {
                 After::Render => {}
                 After::Screenshot(path) => self.pending_shot = Some(path),
                 After::Quit => return self.finish(event_loop),
@@ -195,6 +201,7 @@ impl App {
         } else {
             self.update_camera(dt);
         }
+        self.world.step_balls(self.opts.max_hops);
         if !self.render_and_present()? {
             return Ok(());
         }

@@ -63,6 +63,7 @@ impl Runner {
         world: &mut World,
         camera: &mut Camera,
         carried: &mut Carried,
+        gun: &mut super::gun::Gun,
         max_hops: u32,
     ) -> anyhow::Result<After> {
         if self.waiting > 0 {
@@ -98,6 +99,8 @@ impl Runner {
                     .link(ia, ib, mapping)
                     .map_err(|e| anyhow::anyhow!("link {a} {b}: {e}"))?;
             }
+            Command::Place(colour) => gun.place(world, camera, colour, max_hops),
+            Command::Throw => gun.throw(world, camera, max_hops),
             Command::Quit => return Ok(After::Quit),
         }
         Ok(After::Render)

@@ -41,6 +41,10 @@ pub enum Command {
         b: String,
         mapping: LinkMapping,
     },
+    /// Shoots portal 1 or 2 from the camera centre.
+    Place(world::PortalColour),
+    /// Throws a ball along the view.
+    Throw,
     Quit,
 }
 
@@ -65,7 +69,7 @@ impl std::error::Error for ScriptError {}
 
 /// The commands a script may use, for error messages.
 const COMMANDS: &str = "turn YAW PITCH, move F R U, wait N, pose, screenshot PATH, save PATH, \
-     set NAME px py pz rx ry rz sx sy sz, link A B [doorway|window|rx,ry,rz] or quit";
+     set NAME px py pz rx ry rz sx sy sz, link A B [doorway|window|rx,ry,rz], place 1|2, throw or quit";
 /// The most frames one `wait` may ask for.
 const MAX_WAIT: u32 = 1_000_000;
 
@@ -105,8 +109,8 @@ pub fn parse(text: &str, file: &Path) -> Result<Vec<Command>, ScriptError> {
         let (least, most) = match name {
             "turn" => (2, 2),
             "move" => (3, 3),
-            "wait" | "screenshot" | "save" => (1, 1),
-            "pose" | "quit" => (0, 0),
+            "wait" | "screenshot" | "save" | "place" => (1, 1),
+            "pose" | "quit" | "throw" => (0, 0),
             "set" => (10, 10),
             "link" => (2, 3),
             _ => {
@@ -202,6 +206,17 @@ fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String
                 None => LinkMapping::Doorway,
             },
         },
+        "place" => {
+            let (column, token) = args[0];
+            let colour = token
+                .parse()
+                .ok()
+                .and_then(world::PortalColour::from_number);
+            Command::Place(
+                colour.ok_or_else(|| (column, format!("expected 1 or 2, found {token:?}")))?,
+            )
+        }
+        "throw" => Command::Throw,
         "screenshot" => Command::Screenshot(PathBuf::from(args[0].1)),
         "save" => Command::Save(PathBuf::from(args[0].1)),
         "pose" => Command::Pose,
@@ -275,6 +290,22 @@ mod tests {
         assert!(error("set a 1 2 3 0 x 0 1 1 1\n").contains("for rotation y"));
         assert!(error("link a b c d\n").starts_with("s.txt:1:12: link takes 2 to 3"));
         assert!(error("link a b 1,2\n").starts_with("s.txt:1:10: expected doorway"));
+    }
+
+    #[test]
+    fn place_and_throw_parse_and_check_the_colour() {
+        let commands = parse_str("place 1\nplace 2\nthrow\n").unwrap();
+        assert_eq!(
+            commands,
+            vec![
+                Command::Place(world::PortalColour::One),
+                Command::Place(world::PortalColour::Two),
+                Command::Throw,
+            ]
+        );
+        assert!(error("place 3\n").starts_with("s.txt:1:7: expected 1 or 2, found \"3\""));
+        assert!(error("place\n").starts_with("s.txt:1:1: place takes 1"));
+        assert!(error("throw 1\n").starts_with("s.txt:1:7: throw takes 0"));
     }
 
     #[test]

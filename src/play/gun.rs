@@ -1,0 +1,83 @@
+//! The portal gun and thrown balls in the window: a left click (with the
+//! cursor captured; without, the left button looks around) places portal
+//! 1, a right click portal 2, at the crosshair (the view's centre, seen
+//! through portals as rays see it); T throws a ball. A refused shot prints
+//! one line on stderr and leaves its message in [`Gun::message`] for the
+//! HUD. Balls advance one fixed world step a frame, so scripts stay
+//! deterministic.
+
+use std::path::Path;
+
+use scene::unity;
+use winit::event::MouseButton;
+use world::{Camera, PortalColour, World};
+
+/// What the gun last said, for the HUD's message slot.
+#[derive(Clone, Debug, Default)]
+pub struct Gun {
+    pub message: Option<String>,
+}
+
+/// The key that throws a ball.
+pub const THROW_KEY: winit::keyboard::KeyCode = winit::keyboard::KeyCode::KeyT;
+
+impl Gun {
+    /// Shoots portal `colour` from the camera's centre.
+    pub fn place(&mut self, world: &mut World, camera: &Camera, colour: PortalColour, hops: u32) {
+        let (eye, dir) = level_ray(camera);
+        let number = if colour == PortalColour::One { 1 } else { 2 };
+        self.message = Some(match world.shoot_portal(colour, eye, dir, hops) {
+            Ok(placed) if placed.linked => format!("portal {number} placed; the pair is linked"),
+            Ok(_) => format!("portal {number} placed"),
+            Err(refusal) => {
+                let line = format!("portal {number} refused: {refusal}");
+                eprintln!("raygate play: {line}");
+                line
+            }
+        });
+    }
+
+    /// Throws a ball along the view.
+    pub fn throw(&mut self, world: &mut World, camera: &Camera, hops: u32) {
+        let (eye, dir) = level_ray(camera);
+        if let Err(e) = world.throw_ball(eye, dir, hops) {
+            let line = format!("cannot throw: {e}");
+            eprintln!("raygate play: {line}");
+            self.message = Some(line);
+        }
+    }
+}
+
+/// Loads the gun's models from the level's `models/` folder, before any
+/// GPU copy of the world exists. Without them the gun refuses every shot
+/// with a message, and play goes on.
+pub fn arm(world: &mut World, level: &Path) {
+    let models = level.parent().unwrap_or(Path::new("")).join("models");
+    if let Err(e) = world.arm_gun(&models) {
+        eprintln!("raygate play: the portal gun is off: {e}");
+    }
+}
+
+/// The camera centre's ray in level coordinates.
+fn level_ray(camera: &Camera) -> (glam::DVec3, glam::DVec3) {
+    (unity::to_level(camera.eye), unity::to_level(camera.forward))
+}
+
+impl super::App {
+    /// A mouse button pressed: left places portal 1, right portal 2.
+    pub(super) fn on_click(&mut self, button: MouseButton) {
+        let colour = match button {
+            MouseButton::Left => PortalColour::One,
+            MouseButton::Right => PortalColour::Two,
+            _ => return,
+        };
+        let hops = self.opts.max_hops;
+        self.gun.place(&mut self.world, &self.camera, colour, hops);
+    }
+
+    /// [`THROW_KEY`] pressed.
+    pub(super) fn on_throw(&mut self) {
+        let hops = self.opts.max_hops;
+        self.gun.throw(&mut self.world, &self.camera, hops);
+    }
+}
