@@ -1,6 +1,8 @@
 //! What one edit of a live world costs: moving one instance (its record
 //! changed, the top level refit along its leaf, bottom levels kept), and
-//! adding and removing one (the top level rebuilt twice), then writing
+//! adding and removing one (a leaf inserted into and taken out of the top
+//! level, the boxes above refit; rebuilt only when that would spoil the
+//! tree), then writing
 //! only the GPU buffers the edit dirtied, on scene0 and on a generated level
 //! of 1,000 instances. `cargo bench --bench world_edit`; medians of
 //! `RAYGATE_BENCH_RUNS` edits (default 200).
@@ -53,7 +55,7 @@ fn mover(world: &World, index: usize) -> Step {
 }
 
 /// Adds a copy of instance `index` and removes it again: two top-level
-/// rebuilds, the cost a move pays when a refit would spoil the tree.
+/// edits in place, and every array they dirty uploaded.
 fn add_remove(world: &World, index: usize) -> Step {
     let mut copy = world.level().instances[index].clone();
     copy.name = None;

@@ -78,6 +78,9 @@ impl FlatScene {
 pub struct BuildTimes {
     pub blas: Duration,
     pub tlas: Duration,
+    /// Top-level rebuilds since the first build (edits that could not
+    /// refit, insert or remove a leaf in place).
+    pub tlas_rebuilds: u32,
 }
 
 /// A level's acceleration data plus what it takes to update it: moving an
@@ -133,6 +136,7 @@ impl SceneAccel {
             times: BuildTimes {
                 blas: blas_time,
                 tlas: Duration::ZERO,
+                tlas_rebuilds: 0,
             },
         };
         accel.flat.instances = level
@@ -254,8 +258,45 @@ impl SceneAccel {
             link: NO_LINK,
             ..self.instance_record(instance)
         });
-        self.rebuild_tlas();
+        if !self.insert_leaf(instance) {
+            self.rebuild_tlas();
+        }
         instance
+    }
+
+    /// Gives a just-added instance its top-level leaf without a rebuild;
+    /// false where the tree must be rebuilt instead.
+    fn insert_leaf(&mut self, instance: usize) -> bool {
+        let start = Instant::now();
+        let bounds = self.instance_world_bounds(instance);
+        let inserted = match bounds {
+            // An exact copy of an earlier instance, or a mesh without
+            // triangles: no leaf, as a rebuild would give it.
+            _ if self.shares_placement(instance) => Some(self.flat.tlas_depth),
+            None => Some(self.flat.tlas_depth),
+            Some(b) => {
+                let budget = STACK_SIZE.saturating_sub(self.flat.blas_depth);
+                self.tlas_index
+                    .insert(&mut self.flat.tlas_nodes, instance, b, budget)
+            }
+        };
+        if bounds.is_none() || self.shares_placement(instance) {
+            self.tlas_index.push_no_leaf();
+        }
+        self.times.tlas = start.elapsed();
+        match inserted {
+            Some(depth) => {
+                self.flat.tlas_depth = depth;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether another instance has `instance`'s mesh and transform.
+    fn shares_placement(&self, instance: usize) -> bool {
+        let p = self.placement(instance);
+        (0..self.world_from_object.len()).any(|j| j != instance && self.placement(j) == p)
     }
 
     /// Removes an instance that no pair names; later instances move down
@@ -267,6 +308,9 @@ impl SceneAccel {
                 .all(|&(a, b, _)| a != instance && b != instance),
             "instance {instance} is still linked"
         );
+        // A copy that the top level skipped needs a leaf once its original
+        // is gone: only a rebuild gives it one.
+        let copied = self.shares_placement(instance);
         self.world_from_object.remove(instance);
         self.instance_mesh.remove(instance);
         self.tints.remove(instance);
@@ -276,7 +320,16 @@ impl SceneAccel {
             *pair = (shift(pair.0), shift(pair.1), pair.2);
         }
         self.update_links();
-        self.rebuild_tlas();
+        let start = Instant::now();
+        let removed = match copied {
+            true => None,
+            false => self.tlas_index.remove(&mut self.flat.tlas_nodes, instance),
+        };
+        self.times.tlas = start.elapsed();
+        match removed {
+            Some(depth) => self.flat.tlas_depth = depth,
+            None => self.rebuild_tlas(),
+        }
     }
 
     /// Sets an instance's portal tint (what its links carry).
@@ -387,5 +440,6 @@ impl SceneAccel {
         self.flat.tlas_nodes = nodes;
         self.flat.tlas_depth = depth;
         self.times.tlas = start.elapsed();
+        self.times.tlas_rebuilds += 1;
     }
 }

@@ -11,6 +11,7 @@ mod flat;
 pub mod layout;
 mod sah;
 mod tlas;
+mod tlas_edit;
 mod transform;
 
 pub use blas::{BuildQuality, MAX_MESH_DEPTH, MeshBvh};

@@ -17,7 +17,7 @@ const PARAMS: BuildParams = BuildParams {
 /// A node no ray enters: the root of a level with nothing to hit. A point
 /// box at the largest float (an inverted box would not do: the slab test
 /// swaps the planes and every ray would enter it).
-const EMPTY_ROOT: Node = Node {
+pub(crate) const EMPTY_ROOT: Node = Node {
     min: [f32::MAX; 3],
     first: 0,
     max: [f32::MAX; 3],
@@ -92,9 +92,19 @@ pub fn refit(nodes: &mut [Node], bounds_of: impl Fn(u32) -> (Vec3A, Vec3A)) -> V
     if nodes == [EMPTY_ROOT] {
         return Vec::new();
     }
-    // Children come after their parents: a reverse sweep sees them first.
+    // Children come after their parents in a preorder (a built tree's
+    // array order too, but not an edited one's): its reverse sees them first.
+    let mut preorder = Vec::with_capacity(nodes.len());
+    let mut stack = vec![0usize];
+    while let Some(i) = stack.pop() {
+        preorder.push(i);
+        if nodes[i].count == 0 {
+            stack.push(nodes[i].first as usize);
+            stack.push(nodes[i].first as usize + 1);
+        }
+    }
     let mut exact = vec![Bounds::EMPTY; nodes.len()];
-    for i in (0..nodes.len()).rev() {
+    for &i in preorder.iter().rev() {
         let n = nodes[i];
         exact[i] = if n.count == 0 {
             exact[n.first as usize].union(exact[n.first as usize + 1])
@@ -117,13 +127,13 @@ const REFIT_COST_LIMIT: f32 = 1.25;
 /// parent, each instance's leaf, and the tree's cost when it was built.
 #[derive(Clone, Debug, Default)]
 pub struct RefitIndex {
-    exact: Vec<Bounds>,
-    parent: Vec<u32>,
-    leaf_of: Vec<u32>,
+    pub(crate) exact: Vec<Bounds>,
+    pub(crate) parent: Vec<u32>,
+    pub(crate) leaf_of: Vec<u32>,
     built_cost: f32,
 }
 
-const NO_LEAF: u32 = u32::MAX;
+pub(crate) const NO_LEAF: u32 = u32::MAX;
 
 impl RefitIndex {
     /// The index of a tree just built (or refit as a whole) whose exact
@@ -196,6 +206,12 @@ impl RefitIndex {
             }
             i = self.parent[i] as usize;
         }
+        self.cheap_enough()
+    }
+
+    /// Whether the tree, as edited, may stay: its cost is within
+    /// [`REFIT_COST_LIMIT`] of its last build's.
+    pub(crate) fn cheap_enough(&self) -> bool {
         self.cost() <= REFIT_COST_LIMIT * self.built_cost
     }
 }

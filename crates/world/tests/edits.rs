@@ -74,7 +74,8 @@ fn adding_an_instance_keeps_the_bottom_levels() {
     assert_eq!(index, 16);
     assert_eq!(world.take_dirty(), INSTANCES_TLAS);
     assert_eq!(world.flat().blas_nodes, blas);
-    assert_fresh(&world);
+    // The new leaf is inserted into the top level rather than rebuilt.
+    assert_fresh_but_refit(&world);
 }
 
 #[test]
@@ -87,7 +88,7 @@ fn removing_an_instance_renumbers_the_links() {
         (links[0].a, links[0].b),
         (LEFT_PORTAL - 1, RIGHT_PORTAL - 1)
     );
-    assert_fresh(&world);
+    assert_fresh_but_refit(&world);
 }
 
 #[test]
@@ -97,7 +98,7 @@ fn removing_a_portal_drops_its_link() {
     world.take_dirty();
     assert!(world.level().links.is_empty());
     assert!(world.flat().links.is_empty());
-    assert_fresh(&world);
+    assert_fresh_but_refit(&world);
 }
 
 #[test]
@@ -142,7 +143,7 @@ fn placing_and_unlinking_portals() {
     assert_eq!(world.take_dirty(), Dirty::ALL);
     let link = &world.level().links[0];
     assert_eq!((link.a, link.b), (index, RIGHT_PORTAL));
-    assert_fresh(&world);
+    assert_fresh_but_refit(&world);
 }
 
 #[test]
