@@ -179,6 +179,7 @@ fn tiny_level(with_portals: bool) -> Level {
         },
         terminal: Vec3::new(1.0, 1.0, 0.0),
         camera: None,
+        portal_size: None,
     }
 }
 

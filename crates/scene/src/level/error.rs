@@ -58,7 +58,7 @@ pub enum LevelErrorKind {
     #[error("cannot load model {}: {error}", quote(.model))]
     Mesh { model: String, error: MeshError },
     #[error(
-        "unknown key {}: expected one of ModelCount, Link, Light, Ambient, Fog, Terminal, Camera",
+        "unknown key {}: expected one of ModelCount, PortalSize, Link, Light, Ambient, Fog, Terminal, Camera",
         quote(.key)
     )]
     UnknownKey { key: String },
