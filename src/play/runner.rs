@@ -39,8 +39,8 @@ impl Runner {
     }
 
     /// Fails on a `set` or `link` naming no instance, before any window
-    /// opens (scripts cannot add or remove instances, so names resolve now
-    /// as they will then).
+    /// opens (`place` and `throw` only append instances, so the level's
+    /// names and indices resolve now as they will then).
     pub fn check(&self, world: &World) -> anyhow::Result<()> {
         for command in &self.commands {
             match command {

@@ -329,3 +329,30 @@ fn a_scaled_link_scales_the_ball_and_its_speed() {
     let radius = world.level().instances[ball.instance].placement.scale[0];
     assert!((radius - 1.5 * BALL_RADIUS).abs() < 1e-5);
 }
+
+#[test]
+fn a_saved_gun_level_loads_to_the_same_world() {
+    let mut world = room();
+    let eye = DVec3::new(0.0, 1.5, 0.0);
+    shoot(&mut world, ONE, eye, DVec3::new(-6.0, 2.0, 0.0));
+    shoot(&mut world, TWO, eye, DVec3::new(6.0, 2.0, 1.0));
+    world.throw_ball(eye, DVec3::new(0.2, -0.5, 1.0), HOPS).unwrap();
+    for _ in 0..5 {
+        world.step_balls(HOPS);
+    }
+    let text = world.to_level_text();
+    let mut loaded = World::new(common::parse(&text));
+    // The gun finds its portals again by name and goes on with them.
+    assert_eq!(loaded.gun_portal(ONE), world.gun_portal(ONE));
+    assert_eq!(loaded.gun_portal(TWO), world.gun_portal(TWO));
+    assert_eq!(loaded.level().links.len(), 1);
+    let camera = world::Camera::look_at(
+        scene::unity::point([0.0, 1.5, -3.5]),
+        scene::unity::point([3.0, 1.5, 0.0]),
+        70.0,
+    );
+    assert_eq!(
+        common::image(&mut world, &camera),
+        common::image(&mut loaded, &camera)
+    );
+}
