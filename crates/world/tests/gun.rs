@@ -336,7 +336,9 @@ fn a_saved_gun_level_loads_to_the_same_world() {
     let eye = DVec3::new(0.0, 1.5, 0.0);
     shoot(&mut world, ONE, eye, DVec3::new(-6.0, 2.0, 0.0));
     shoot(&mut world, TWO, eye, DVec3::new(6.0, 2.0, 1.0));
-    world.throw_ball(eye, DVec3::new(0.2, -0.5, 1.0), HOPS).unwrap();
+    world
+        .throw_ball(eye, DVec3::new(0.2, -0.5, 1.0), HOPS)
+        .unwrap();
     for _ in 0..5 {
         world.step_balls(HOPS);
     }
@@ -355,4 +357,40 @@ fn a_saved_gun_level_loads_to_the_same_world() {
         common::image(&mut world, &camera),
         common::image(&mut loaded, &camera)
     );
+}
+
+/// The quad sits `SURFACE_OFFSET` in front of its wall: rays into its
+/// inside hit it, not the wall, even at grazing angles (no z-fighting).
+#[test]
+fn rays_into_the_portal_hit_it_before_the_wall_even_grazing() {
+    let mut world = room();
+    let eye = DVec3::new(0.0, 2.0, 0.0);
+    let placed = shoot(&mut world, ONE, eye, DVec3::new(-6.0, 2.0, 0.0));
+    let frame = world.frame(&world.camera(), &common::settings()).unwrap();
+    let coords = trace::query::LevelCoords {
+        origin: world.origin(),
+    };
+    let mut rays = 0;
+    // Eyes along the room, from the far wall to 0.05 off the left wall
+    // (about 1° from grazing), aimed at points inside the portal.
+    for eye in [
+        DVec3::new(5.5, 1.0, 0.0),
+        DVec3::new(0.0, 3.5, 3.5),
+        DVec3::new(-5.5, 2.0, 3.9),
+        DVec3::new(-5.95, 2.5, -3.9),
+    ] {
+        for (u, v) in [(0.0, 0.0), (0.4, 0.9), (-0.4, -0.9), (0.3, -0.5)] {
+            // On the quad itself, in front of the wall.
+            let on_quad = placed.centre + placed.normal * SURFACE_OFFSET;
+            let target = on_quad + placed.right * u + placed.up * v;
+            let path = trace::query::query(world.flat(), &frame, coords, eye, target - eye, 0);
+            let hit = path.segments[0].hit.expect("a hit");
+            assert_eq!(
+                hit.instance as usize, placed.instance,
+                "from {eye} at {target}"
+            );
+            rays += 1;
+        }
+    }
+    assert_eq!(rays, 16);
 }
