@@ -68,12 +68,40 @@ fn add_remove(world: &World, index: usize) -> Step {
     })
 }
 
-/// The edits timed on `world`: what each is called and the step.
+/// Adds a new copy of instance `index` each call, each at its own place
+/// (an exact copy would get no leaf and cost less): one edit a call.
+fn adder(world: &World, index: usize) -> Step {
+    let mut copy = world.level().instances[index].clone();
+    copy.name = None;
+    let mut count = 0;
+    Box::new(move |w: &mut World| {
+        count += 1;
+        let mut c = copy.clone();
+        c.placement.position = c.placement.position.map(|v| v + 0.5 + count as f64 * 1e-3);
+        w.add_instance(c).unwrap_or_else(|e| panic!("{e}"));
+    })
+}
+
+/// Removes the last instance each call (what [`adder`] added): one edit
+/// a call.
+fn remover() -> Step {
+    Box::new(|w: &mut World| {
+        let last = w.level().instances.len() - 1;
+        w.remove_instance(last).unwrap_or_else(|e| panic!("{e}"));
+    })
+}
+
+/// The edits timed on `world`: what each is called and the step. The
+/// adds run first and the removes take the same number away again, so
+/// the level grows by at most twice the run count in between.
+
 fn edits(world: &World, cube: usize, portal: usize) -> Vec<(&'static str, Step)> {
     vec![
         ("move a cube", mover(world, cube)),
         ("move a portal", mover(world, portal)),
         ("add + remove a cube", add_remove(world, cube)),
+        ("add a cube", adder(world, cube)),
+        ("remove the last instance", remover()),
     ]
 }
 

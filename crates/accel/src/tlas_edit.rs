@@ -75,7 +75,7 @@ impl RefitIndex {
     /// Takes leaf `leaf` out: its sibling replaces their parent, the last
     /// pair fills the freed one, and the boxes above are refit.
     fn unlink_leaf(&mut self, nodes: &mut Vec<Node>, leaf: usize) {
-        let parent = self.parent[leaf] as usize;
+        let mut parent = self.parent[leaf] as usize;
         let freed = nodes[parent].first as usize;
         let sibling = if freed == leaf { leaf + 1 } else { leaf - 1 };
         nodes[parent] = nodes[sibling];
@@ -91,6 +91,10 @@ impl RefitIndex {
             }
             let above = self.parent[freed] as usize;
             nodes[above].first = freed as u32;
+            // The parent itself may have been in the pair that moved.
+            if parent >= last {
+                parent = freed + (parent - last);
+            }
         }
         nodes.truncate(last);
         self.exact.truncate(last);

@@ -123,3 +123,33 @@ fn adding_then_removing_an_instance_restores_the_tree() {
     assert_eq!(accel.flat.tlas_nodes, before);
     assert_eq!(accel.times.tlas_rebuilds, 1, "no rebuild");
 }
+
+/// Many adds of nearly the same plane (each new leaf pairs with the last
+/// one, so a removed leaf's parent sits in the pair that fills the freed
+/// slots), then removing the last instance until the level is back.
+#[test]
+fn adding_many_then_removing_the_last_each_time_keeps_a_valid_tree() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../levels/scene0.txt");
+    let level = Level::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut meshes: Vec<usize> = level.instances.iter().map(|i| i.mesh).collect();
+    let mut x: Vec<DAffine3> = level
+        .instances
+        .iter()
+        .map(|i| i.world_from_object)
+        .collect();
+    for k in 0..400 {
+        let at = DVec3::splat(0.5 + k as f64 * 1e-3);
+        let xf = DAffine3::from_translation(at) * x[1];
+        accel.add_instance(meshes[1], xf, glam::Vec3::ONE, 0.0);
+        meshes.push(meshes[1]);
+        x.push(xf);
+        assert_valid(&accel, &level, &meshes, &x);
+    }
+    for _ in 0..400 {
+        accel.remove_instance(x.len() - 1);
+        meshes.pop();
+        x.pop();
+        assert_valid(&accel, &level, &meshes, &x);
+    }
+}
