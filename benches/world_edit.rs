@@ -94,7 +94,6 @@ fn remover() -> Step {
 /// The edits timed on `world`: what each is called and the step. The
 /// adds run first and the removes take the same number away again, so
 /// the level grows by at most twice the run count in between.
-
 fn edits(world: &World, cube: usize, portal: usize) -> Vec<(&'static str, Step)> {
     vec![
         ("move a cube", mover(world, cube)),
