@@ -1,6 +1,8 @@
 //! What one edit of a live world costs: moving one instance (its record
 //! changed, the top level refit along its leaf, bottom levels kept), and
-//! adding and removing one (the top level rebuilt twice), then writing
+//! adding and removing one (a leaf inserted into and taken out of the top
+//! level, the boxes above refit; rebuilt only when that would spoil the
+//! tree), then writing
 //! only the GPU buffers the edit dirtied, on scene0 and on a generated level
 //! of 1,000 instances. `cargo bench --bench world_edit`; medians of
 //! `RAYGATE_BENCH_RUNS` edits (default 200).
@@ -53,7 +55,7 @@ fn mover(world: &World, index: usize) -> Step {
 }
 
 /// Adds a copy of instance `index` and removes it again: two top-level
-/// rebuilds, the cost a move pays when a refit would spoil the tree.
+/// edits in place, and every array they dirty uploaded.
 fn add_remove(world: &World, index: usize) -> Step {
     let mut copy = world.level().instances[index].clone();
     copy.name = None;
@@ -66,12 +68,39 @@ fn add_remove(world: &World, index: usize) -> Step {
     })
 }
 
-/// The edits timed on `world`: what each is called and the step.
+/// Adds a new copy of instance `index` each call, each at its own place
+/// (an exact copy would get no leaf and cost less): one edit a call.
+fn adder(world: &World, index: usize) -> Step {
+    let mut copy = world.level().instances[index].clone();
+    copy.name = None;
+    let mut count = 0;
+    Box::new(move |w: &mut World| {
+        count += 1;
+        let mut c = copy.clone();
+        c.placement.position = c.placement.position.map(|v| v + 0.5 + count as f64 * 1e-3);
+        w.add_instance(c).unwrap_or_else(|e| panic!("{e}"));
+    })
+}
+
+/// Removes the last instance each call (what [`adder`] added): one edit
+/// a call.
+fn remover() -> Step {
+    Box::new(|w: &mut World| {
+        let last = w.level().instances.len() - 1;
+        w.remove_instance(last).unwrap_or_else(|e| panic!("{e}"));
+    })
+}
+
+/// The edits timed on `world`: what each is called and the step. The
+/// adds run first and the removes take the same number away again, so
+/// the level grows by at most twice the run count in between.
 fn edits(world: &World, cube: usize, portal: usize) -> Vec<(&'static str, Step)> {
     vec![
         ("move a cube", mover(world, cube)),
         ("move a portal", mover(world, portal)),
         ("add + remove a cube", add_remove(world, cube)),
+        ("add a cube", adder(world, cube)),
+        ("remove the last instance", remover()),
     ]
 }
 

@@ -39,8 +39,8 @@ impl Runner {
     }
 
     /// Fails on a `set` or `link` naming no instance, before any window
-    /// opens (scripts cannot add or remove instances, so names resolve now
-    /// as they will then).
+    /// opens (`place` and `throw` only append instances, so the level's
+    /// names and indices resolve now as they will then).
     pub fn check(&self, world: &World) -> anyhow::Result<()> {
         for command in &self.commands {
             match command {
@@ -63,6 +63,7 @@ impl Runner {
         world: &mut World,
         camera: &mut Camera,
         carried: &mut Carried,
+        gun: &mut super::gun::Gun,
         max_hops: u32,
     ) -> anyhow::Result<After> {
         if self.waiting > 0 {
@@ -98,6 +99,8 @@ impl Runner {
                     .link(ia, ib, mapping)
                     .map_err(|e| anyhow::anyhow!("link {a} {b}: {e}"))?;
             }
+            Command::Place(colour) => gun.place(world, camera, colour, max_hops),
+            Command::Throw => gun.throw(world, camera, max_hops),
             Command::Quit => return Ok(After::Quit),
         }
         Ok(After::Render)

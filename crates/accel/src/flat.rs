@@ -52,10 +52,35 @@ impl FlatScene {
     }
 }
 
+impl FlatScene {
+    /// Appends a mesh's bottom level, its indices offset to the flat
+    /// arrays' ends; returns where its nodes start (its root).
+    fn append_mesh(&mut self, mesh: &MeshBvh) -> u32 {
+        let node_offset = self.blas_nodes.len() as u32;
+        let tri_offset = self.triangles.len() as u32;
+        self.blas_nodes.extend(mesh.nodes.iter().map(|n| Node {
+            first: n.first
+                + if n.count == 0 {
+                    node_offset
+                } else {
+                    tri_offset
+                },
+            ..*n
+        }));
+        self.triangles.extend_from_slice(&mesh.triangles);
+        self.normals.extend_from_slice(&mesh.normals);
+        self.blas_depth = self.blas_depth.max(mesh.depth);
+        node_offset
+    }
+}
+
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BuildTimes {
     pub blas: Duration,
     pub tlas: Duration,
+    /// Top-level rebuilds since the first build (edits that could not
+    /// refit, insert or remove a leaf in place).
+    pub tlas_rebuilds: u32,
 }
 
 /// A level's acceleration data plus what it takes to update it: moving an
@@ -92,24 +117,7 @@ impl SceneAccel {
         let blas_time = start.elapsed();
 
         let mut flat = FlatScene::default();
-        let mut mesh_node_offset = Vec::with_capacity(meshes.len());
-        for mesh in &meshes {
-            let node_offset = flat.blas_nodes.len() as u32;
-            let tri_offset = flat.triangles.len() as u32;
-            mesh_node_offset.push(node_offset);
-            flat.blas_nodes.extend(mesh.nodes.iter().map(|n| Node {
-                first: n.first
-                    + if n.count == 0 {
-                        node_offset
-                    } else {
-                        tri_offset
-                    },
-                ..*n
-            }));
-            flat.triangles.extend_from_slice(&mesh.triangles);
-            flat.normals.extend_from_slice(&mesh.normals);
-            flat.blas_depth = flat.blas_depth.max(mesh.depth);
-        }
+        let mesh_node_offset = meshes.iter().map(|m| flat.append_mesh(m)).collect();
 
         let mut accel = SceneAccel {
             meshes,
@@ -128,6 +136,7 @@ impl SceneAccel {
             times: BuildTimes {
                 blas: blas_time,
                 tlas: Duration::ZERO,
+                tlas_rebuilds: 0,
             },
         };
         accel.flat.instances = level
@@ -211,6 +220,23 @@ impl SceneAccel {
         refit
     }
 
+    /// Builds `mesh`'s bottom level and appends it to the flat arrays;
+    /// returns its mesh index. The top level is rebuilt only if the deeper
+    /// bottom level leaves it less of the stack. Bottom-level arrays grow,
+    /// so a GPU copy made before must be made anew ([`crate::Dirty`] has no
+    /// flag for them: they change only here).
+    pub fn add_mesh(&mut self, mesh: &scene::Mesh, quality: BuildQuality) -> usize {
+        let bvh = MeshBvh::build(mesh, quality);
+        let deeper = bvh.depth > self.flat.blas_depth;
+        let offset = self.flat.append_mesh(&bvh);
+        self.mesh_node_offset.push(offset);
+        self.meshes.push(bvh);
+        if deeper && !self.flat.fits_stack(STACK_SIZE) {
+            self.rebuild_tlas();
+        }
+        self.meshes.len() - 1
+    }
+
     /// Places a new instance of mesh `mesh` (already built) last: its
     /// record and the top level change; bottom levels stay. Returns its
     /// index.
@@ -232,8 +258,45 @@ impl SceneAccel {
             link: NO_LINK,
             ..self.instance_record(instance)
         });
-        self.rebuild_tlas();
+        if !self.insert_leaf(instance) {
+            self.rebuild_tlas();
+        }
         instance
+    }
+
+    /// Gives a just-added instance its top-level leaf without a rebuild;
+    /// false where the tree must be rebuilt instead.
+    fn insert_leaf(&mut self, instance: usize) -> bool {
+        let start = Instant::now();
+        let bounds = self.instance_world_bounds(instance);
+        let inserted = match bounds {
+            // An exact copy of an earlier instance, or a mesh without
+            // triangles: no leaf, as a rebuild would give it.
+            _ if self.shares_placement(instance) => Some(self.flat.tlas_depth),
+            None => Some(self.flat.tlas_depth),
+            Some(b) => {
+                let budget = STACK_SIZE.saturating_sub(self.flat.blas_depth);
+                self.tlas_index
+                    .insert(&mut self.flat.tlas_nodes, instance, b, budget)
+            }
+        };
+        if bounds.is_none() || self.shares_placement(instance) {
+            self.tlas_index.push_no_leaf();
+        }
+        self.times.tlas = start.elapsed();
+        match inserted {
+            Some(depth) => {
+                self.flat.tlas_depth = depth;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether another instance has `instance`'s mesh and transform.
+    fn shares_placement(&self, instance: usize) -> bool {
+        let p = self.placement(instance);
+        (0..self.world_from_object.len()).any(|j| j != instance && self.placement(j) == p)
     }
 
     /// Removes an instance that no pair names; later instances move down
@@ -245,6 +308,9 @@ impl SceneAccel {
                 .all(|&(a, b, _)| a != instance && b != instance),
             "instance {instance} is still linked"
         );
+        // A copy that the top level skipped needs a leaf once its original
+        // is gone: only a rebuild gives it one.
+        let copied = self.shares_placement(instance);
         self.world_from_object.remove(instance);
         self.instance_mesh.remove(instance);
         self.tints.remove(instance);
@@ -254,7 +320,16 @@ impl SceneAccel {
             *pair = (shift(pair.0), shift(pair.1), pair.2);
         }
         self.update_links();
-        self.rebuild_tlas();
+        let start = Instant::now();
+        let removed = match copied {
+            true => None,
+            false => self.tlas_index.remove(&mut self.flat.tlas_nodes, instance),
+        };
+        self.times.tlas = start.elapsed();
+        match removed {
+            Some(depth) => self.flat.tlas_depth = depth,
+            None => self.rebuild_tlas(),
+        }
     }
 
     /// Sets an instance's portal tint (what its links carry).
@@ -365,5 +440,6 @@ impl SceneAccel {
         self.flat.tlas_nodes = nodes;
         self.flat.tlas_depth = depth;
         self.times.tlas = start.elapsed();
+        self.times.tlas_rebuilds += 1;
     }
 }
