@@ -1,0 +1,121 @@
+//! raygate's raster renderers: the level the tracers trace, drawn with wgpu
+//! render pipelines from the same flattened arrays ([`accel::FlatScene`])
+//! and shaded by the kernel's own WGSL shading functions, with portals drawn
+//! the two ways games draw them:
+//!
+//! - [`Method::Texture`]: the seed's Unity method (and Narbacular Drop's):
+//!   every visible portal's view through its link is rendered first into an
+//!   offscreen texture, deepest first, and the portal samples it in screen
+//!   space.
+//! - [`Method::Stencil`]: Valve's Portal: a portal marks its pixels in the
+//!   stencil, its view is drawn where the stencil matches (depth cleared
+//!   there first), recursion by incrementing the stencil.
+//!
+//! Both go `max_hops` portals deep and show the terminal colour past that;
+//! an oblique near plane at the exit portal's plane (Lengyel) keeps what
+//! stands behind a flat exit portal out of its view, and
+//! [`RasterOptions::oblique`] turns it off (the seed's "banana juice").
+//!
+//! - [`meshes`]: what is drawn, read off the flat arrays.
+//! - [`view`]: the tracer's camera as a projection; virtual cameras.
+//! - [`plan`]: the tree of views a frame draws.
+//! - [`shader`], `pipelines`, `renderer`, `texture`, `stencil`: the GPU side.
+
+pub mod meshes;
+mod pipelines;
+pub mod plan;
+mod renderer;
+pub mod shader;
+mod stencil;
+mod texture;
+pub mod view;
+
+pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
+pub use renderer::{RasterOutput, RasterRenderer, open_device};
+
+/// How portals are drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Texture,
+    Stencil,
+}
+
+/// Which renderer draws a frame: the ray tracer or a raster method. The
+/// binary's `--renderer` flag and the window's switch name these.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RendererKind {
+    #[default]
+    RayTraced,
+    Raster(Method),
+}
+
+impl RendererKind {
+    pub const ALL: [RendererKind; 3] = [
+        RendererKind::RayTraced,
+        RendererKind::Raster(Method::Texture),
+        RendererKind::Raster(Method::Stencil),
+    ];
+
+    /// The name `--renderer` takes and the HUD shows.
+    pub fn name(self) -> &'static str {
+        match self {
+            RendererKind::RayTraced => "rt",
+            RendererKind::Raster(Method::Texture) => "raster-texture",
+            RendererKind::Raster(Method::Stencil) => "raster-stencil",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<RendererKind> {
+        RendererKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The next renderer in [`RendererKind::ALL`] (a window's switch key).
+    pub fn next(self) -> RendererKind {
+        let i = RendererKind::ALL.iter().position(|k| *k == self).unwrap_or(0);
+        RendererKind::ALL[(i + 1) % RendererKind::ALL.len()]
+    }
+}
+
+/// What a raster frame does besides the frame's own settings (`max_hops`,
+/// fog, terminal colour come from the [`accel::layout::Frame`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RasterOptions {
+    pub method: Method,
+    /// The oblique near plane at flat exit portals; off shows what stands
+    /// behind the exit portal (the seed's "banana juice").
+    pub oblique: bool,
+}
+
+impl RasterOptions {
+    pub fn new(method: Method) -> RasterOptions {
+        RasterOptions {
+            method,
+            oblique: true,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RasterError {
+    #[error(
+        "the raster portal views of this frame number more than {max} at --max-hops {max_hops}; \
+         each costs a pass of the scene: lower --max-hops or use --renderer rt"
+    )]
+    TooManyViews { max: usize, max_hops: u32 },
+    #[error(
+        "--renderer raster-stencil counts portal levels in an 8-bit stencil, so it goes at most {max} portals deep \
+         (--max-hops {asked}): lower --max-hops or use --renderer raster-texture"
+    )]
+    TooDeep { asked: u32, max: u32 },
+    #[error(
+        "--renderer raster-stencil needs a float depth-stencil buffer (the adapter feature DEPTH32FLOAT_STENCIL8), \
+         which {adapter} lacks: use --renderer raster-texture or rt"
+    )]
+    NoFloatStencil { adapter: String },
+    #[error("the raster renderer's GPU work failed while {during}: {message}")]
+    Wgpu { during: &'static str, message: String },
+    #[error("the GPU did not finish the raster frame within {seconds} s")]
+    Timeout { seconds: f64 },
+    #[error(transparent)]
+    Gpu(#[from] gpu::GpuError),
+}

@@ -1,0 +1,293 @@
+//! The render pipelines of both raster methods, from one shader module.
+
+use wgpu::{CompareFunction as Cmp, StencilOperation as Op};
+
+/// The high-range colour of every view (the tracer keeps f32 until the
+/// final clamp; half floats keep the 8-bit result exact).
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// What `render` returns, as the kernel's output.
+pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Reversed float depth for the render-texture method.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The stencil method's depth-stencil: float depth needs this format's
+/// optional feature (24-bit fixed depth loses reversed depth's precision).
+pub const DEPTH_STENCIL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32FloatStencil8;
+
+pub struct Layouts {
+    pub scene: wgpu::BindGroupLayout,
+    pub view: wgpu::BindGroupLayout,
+    pub texture: wgpu::BindGroupLayout,
+    pub pipeline: wgpu::PipelineLayout,
+}
+
+fn storage(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: dynamic,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+impl Layouts {
+    pub fn new(device: &wgpu::Device) -> Layouts {
+        // layout.wgsl's bindings: frame, triangles, normals, instances, links.
+        let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("raster scene"),
+            entries: &[0, 3, 4, 5, 6].map(|b| storage(b, false)),
+        });
+        let view = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("raster view"),
+            entries: &[storage(0, true)],
+        });
+        let texture = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("raster texture"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
+        let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("raster"),
+            bind_group_layouts: &[Some(&scene), Some(&view), Some(&texture)],
+            immediate_size: 0,
+        });
+        Layouts {
+            scene,
+            view,
+            texture,
+            pipeline,
+        }
+    }
+}
+
+/// How one pipeline tests and writes depth and stencil.
+#[derive(Clone, Copy)]
+struct Depth {
+    format: wgpu::TextureFormat,
+    compare: Cmp,
+    write: bool,
+    /// Stencil test `Equal` against the reference, and what a pass does.
+    stencil: Option<Op>,
+}
+
+#[derive(Clone, Copy)]
+enum Blend {
+    Replace,
+    Multiply,
+    Add,
+    NoColour,
+}
+
+struct Spec {
+    label: &'static str,
+    vertex: &'static str,
+    fragment: &'static str,
+    depth: Option<Depth>,
+    blend: Blend,
+    format: wgpu::TextureFormat,
+}
+
+fn build(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout, s: Spec) -> wgpu::RenderPipeline {
+    let stencil = match s.depth.and_then(|d| d.stencil) {
+        Some(pass_op) => {
+            let face = wgpu::StencilFaceState {
+                compare: Cmp::Equal,
+                fail_op: Op::Keep,
+                depth_fail_op: Op::Keep,
+                pass_op,
+            };
+            wgpu::StencilState {
+                front: face,
+                back: face,
+                read_mask: 0xff,
+                write_mask: 0xff,
+            }
+        }
+        None => wgpu::StencilState::default(),
+    };
+    let depth_stencil = s.depth.map(|d| wgpu::DepthStencilState {
+        format: d.format,
+        depth_write_enabled: Some(d.write),
+        depth_compare: Some(d.compare),
+        stencil: stencil.clone(),
+        bias: wgpu::DepthBiasState::default(),
+    });
+    let (blend, write_mask) = match s.blend {
+        Blend::Replace => (None, wgpu::ColorWrites::ALL),
+        Blend::Multiply => (
+            Some(wgpu::BlendState {
+                color: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::Zero,
+                    dst_factor: wgpu::BlendFactor::Src,
+                    operation: wgpu::BlendOperation::Add,
+                },
+                alpha: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::Zero,
+                    dst_factor: wgpu::BlendFactor::One,
+                    operation: wgpu::BlendOperation::Add,
+                },
+            }),
+            wgpu::ColorWrites::COLOR,
+        ),
+        Blend::Add => (
+            Some(wgpu::BlendState {
+                color: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::One,
+                    dst_factor: wgpu::BlendFactor::One,
+                    operation: wgpu::BlendOperation::Add,
+                },
+                alpha: wgpu::BlendComponent::REPLACE,
+            }),
+            wgpu::ColorWrites::COLOR,
+        ),
+        Blend::NoColour => (None, wgpu::ColorWrites::empty()),
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(s.label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(s.vertex),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(s.fragment),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: s.format,
+                blend,
+                write_mask,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// The render-texture method's pipelines.
+pub struct TexturePipelines {
+    pub surface: wgpu::RenderPipeline,
+    pub terminal: wgpu::RenderPipeline,
+    pub portal: wgpu::RenderPipeline,
+}
+
+/// The stencil method's pipelines (see `stencil.rs` for their order).
+pub struct StencilPipelines {
+    pub surface: wgpu::RenderPipeline,
+    pub terminal: wgpu::RenderPipeline,
+    pub mark: wgpu::RenderPipeline,
+    pub fog: wgpu::RenderPipeline,
+    pub scale_keep: wgpu::RenderPipeline,
+    pub scale_close: wgpu::RenderPipeline,
+    pub add_close: wgpu::RenderPipeline,
+}
+
+fn mesh(label: &'static str, fragment: &'static str, depth: Depth, blend: Blend) -> Spec {
+    Spec {
+        label,
+        vertex: "vs_mesh",
+        fragment,
+        depth: Some(depth),
+        blend,
+        format: COLOUR_FORMAT,
+    }
+}
+
+impl TexturePipelines {
+    pub fn new(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout) -> Self {
+        let depth = Depth {
+            format: DEPTH_FORMAT,
+            compare: Cmp::Greater,
+            write: true,
+            stencil: None,
+        };
+        let b = |s| build(device, module, layout, s);
+        TexturePipelines {
+            surface: b(mesh("texture surface", "fs_surface", depth, Blend::Replace)),
+            terminal: b(mesh("texture terminal", "fs_terminal", depth, Blend::Replace)),
+            portal: b(mesh("texture portal", "fs_portal_texture", depth, Blend::Replace)),
+        }
+    }
+}
+
+impl StencilPipelines {
+    pub fn new(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout) -> Self {
+        let d = |compare, write, op| Depth {
+            format: DEPTH_STENCIL_FORMAT,
+            compare,
+            write,
+            stencil: Some(op),
+        };
+        let drawn = d(Cmp::Greater, true, Op::Keep);
+        let b = |s| build(device, module, layout, s);
+        StencilPipelines {
+            surface: b(mesh("stencil surface", "fs_surface", drawn, Blend::Replace)),
+            terminal: b(mesh("stencil terminal", "fs_terminal", drawn, Blend::Replace)),
+            mark: b(mesh(
+                "stencil mark",
+                "fs_mark",
+                d(Cmp::Greater, false, Op::IncrementClamp),
+                Blend::NoColour,
+            )),
+            fog: b(Spec {
+                label: "stencil fog",
+                vertex: "vs_screen",
+                fragment: "fs_fog",
+                depth: Some(d(Cmp::Always, true, Op::Keep)),
+                blend: Blend::Replace,
+                format: COLOUR_FORMAT,
+            }),
+            scale_keep: b(mesh(
+                "stencil scale",
+                "fs_portal_scale",
+                d(Cmp::Always, true, Op::Keep),
+                Blend::Multiply,
+            )),
+            scale_close: b(mesh(
+                "stencil scale and close",
+                "fs_portal_scale",
+                d(Cmp::Always, true, Op::DecrementClamp),
+                Blend::Multiply,
+            )),
+            add_close: b(mesh(
+                "stencil fog and close",
+                "fs_portal_add",
+                d(Cmp::Always, true, Op::DecrementClamp),
+                Blend::Add,
+            )),
+        }
+    }
+}
+
+/// The 8-bit resolve of the high-range image.
+pub fn resolve(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout) -> wgpu::RenderPipeline {
+    build(
+        device,
+        module,
+        layout,
+        Spec {
+            label: "raster resolve",
+            vertex: "vs_screen",
+            fragment: "fs_resolve",
+            depth: None,
+            blend: Blend::Replace,
+            format: OUTPUT_FORMAT,
+        },
+    )
+}

@@ -1,0 +1,120 @@
+//! The stencil method (Valve's Portal): one pass. A view at level L draws
+//! where the stencil holds L; a portal it can see increments its pixels to
+//! L + 1 (depth tested, no colour), the fog colour and the far depth are
+//! written there, the portal's view is drawn at L + 1, and the portal is
+//! drawn again over it: the hop's tint and fog multiply and add onto what
+//! its view drew, its depth replaces the view's and the stencil goes back
+//! to L.
+
+use accel::layout::Frame;
+
+use crate::plan::View;
+use crate::renderer::{RasterRenderer, Targets};
+
+pub(crate) fn encode(
+    r: &RasterRenderer,
+    t: &Targets,
+    encoder: &mut wgpu::CommandEncoder,
+    views: &[View],
+    frame: &Frame,
+) {
+    let fog = frame.fog_colour.map(f64::from);
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("raster-stencil frame"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: &t.colour.view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: fog[0],
+                    g: fog[1],
+                    b: fog[2],
+                    a: 1.0,
+                }),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: t.depth_stencil.as_ref().expect("made for the stencil method"),
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(0.0),
+                store: wgpu::StoreOp::Discard,
+            }),
+            stencil_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(0),
+                store: wgpu::StoreOp::Discard,
+            }),
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    r.bind_common(&mut pass);
+    draw_view(r, t, &mut pass, views, frame, 0);
+}
+
+/// Sets the scissor and view of view `id`; false when it covers no pixel.
+fn enter(r: &RasterRenderer, t: &Targets, pass: &mut wgpu::RenderPass<'_>, views: &[View], id: usize) -> bool {
+    let (x, y, w, h) = views[id].rect.scissor(t.width, t.height);
+    if w == 0 || h == 0 {
+        return false;
+    }
+    pass.set_scissor_rect(x, y, w, h);
+    pass.set_bind_group(1, &r.view_group, &[r.view_offset(id)]);
+    true
+}
+
+fn draw_view(
+    r: &RasterRenderer,
+    t: &Targets,
+    pass: &mut wgpu::RenderPass<'_>,
+    views: &[View],
+    frame: &Frame,
+    id: usize,
+) {
+    let p = r.stencil.as_ref().expect("checked before encoding");
+    let view = &views[id];
+    let level = view.level;
+    if !enter(r, t, pass, views, id) {
+        return;
+    }
+    pass.set_stencil_reference(level);
+    pass.set_pipeline(&p.surface);
+    for d in r.draws.iter().filter(|d| !d.portal && d.instance != view.skip) {
+        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+    }
+    for (index, d) in r.draws.iter().enumerate() {
+        if !d.portal || d.instance == view.skip {
+            continue;
+        }
+        let triangles = 3 * d.first..3 * d.end;
+        let instance = d.instance..d.instance + 1;
+        if level >= frame.max_hops {
+            pass.set_stencil_reference(level);
+            pass.set_pipeline(&p.terminal);
+            pass.draw(triangles, instance);
+            continue;
+        }
+        let Some(&(_, child)) = view.children.iter().find(|(i, _)| *i == index) else {
+            continue;
+        };
+        pass.set_stencil_reference(level);
+        pass.set_pipeline(&p.mark);
+        pass.draw(triangles.clone(), instance.clone());
+        pass.set_stencil_reference(level + 1);
+        pass.set_pipeline(&p.fog);
+        pass.draw(0..3, 0..1);
+        draw_view(r, t, pass, views, frame, child);
+        enter(r, t, pass, views, id);
+        pass.set_stencil_reference(level + 1);
+        if frame.fog_per_hop > 0.0 {
+            pass.set_pipeline(&p.scale_keep);
+            pass.draw(triangles.clone(), instance.clone());
+            pass.set_pipeline(&p.add_close);
+        } else {
+            pass.set_pipeline(&p.scale_close);
+        }
+        pass.draw(triangles, instance);
+    }
+}

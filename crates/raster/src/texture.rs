@@ -1,0 +1,92 @@
+//! The render-texture method: every view is its own pass into its own
+//! texture, children first (deepest level first), so a portal samples a
+//! finished view of what lies beyond it at its own pixel.
+
+use accel::layout::Frame;
+
+use crate::plan::View;
+use crate::renderer::{RasterRenderer, Targets};
+
+pub(crate) fn encode(
+    r: &RasterRenderer,
+    t: &Targets,
+    encoder: &mut wgpu::CommandEncoder,
+    views: &[View],
+    frame: &Frame,
+) {
+    encode_view(r, t, encoder, views, frame, 0);
+}
+
+fn encode_view(
+    r: &RasterRenderer,
+    t: &Targets,
+    encoder: &mut wgpu::CommandEncoder,
+    views: &[View],
+    frame: &Frame,
+    id: usize,
+) {
+    let view = &views[id];
+    for &(_, child) in &view.children {
+        encode_view(r, t, encoder, views, frame, child);
+    }
+    let target = match view.level {
+        0 => &t.colour.view,
+        level => &t.pool[level as usize - 1][view.slot].view,
+    };
+    let fog = frame.fog_colour.map(f64::from);
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("raster-texture view"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: fog[0],
+                    g: fog[1],
+                    b: fog[2],
+                    a: 1.0,
+                }),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: &t.depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(0.0),
+                store: wgpu::StoreOp::Discard,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    let (x, y, w, h) = view.rect.scissor(t.width, t.height);
+    if w == 0 || h == 0 {
+        return;
+    }
+    pass.set_scissor_rect(x, y, w, h);
+    r.bind_common(&mut pass);
+    pass.set_bind_group(1, &r.view_group, &[r.view_offset(id)]);
+    pass.set_pipeline(&r.texture.surface);
+    for d in r.draws.iter().filter(|d| !d.portal && d.instance != view.skip) {
+        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+    }
+    for (index, d) in r.draws.iter().enumerate() {
+        if !d.portal || d.instance == view.skip {
+            continue;
+        }
+        if view.level >= frame.max_hops {
+            pass.set_pipeline(&r.texture.terminal);
+        } else if let Some(&(_, child)) = view.children.iter().find(|(i, _)| *i == index) {
+            pass.set_pipeline(&r.texture.portal);
+            let slot = &t.pool[view.level as usize][views[child].slot];
+            pass.set_bind_group(2, &slot.group, &[]);
+        } else {
+            // Out of this view: nothing of it can show.
+            continue;
+        }
+        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+    }
+}
