@@ -66,18 +66,142 @@ fn report(name: &str, a: &RgbaImage, b: &RgbaImage) -> f64 {
     d.differing_fraction()
 }
 
+/// An open scene with a flat portal pair (b rotated and moved, objects in
+/// front of b only), fog per hop and a tinted portal: tests/common's
+/// through-portal scene with the hop's shading switched on.
+const OBJECTS: &str = "\
+cube 6 0 -4 0 30 0 0.5 0.5 0.5 albedo=0.9,0.3,0.1
+sphere 4 0.5 -5 0 0 0 0.7 0.7 0.7 albedo=0.1,0.6,0.9
+pyramid5faces 7 -0.5 -6 0 0 0 0.6 0.6 0.6 albedo=0.3,0.9,0.3
+planeup 5 -1.5 -5 0 0 0 4 1 4 albedo=0.7,0.7,0.7
+planeup 0 -1.5 3 0 0 0 3 1 3 albedo=0.5,0.5,0.4
+";
+const LIGHTS: &str = "% Light: 3 3 -2 1 1 1\n% Light: 0 2 1 0.4 0.3 0.3\n% Ambient: 0.15\n% Fog: 0.2 0.25 0.4 0.1\n";
+const PORTALS: &str = "% Link: a b doorway\n";
+const PORTAL_QUADS: &str = "\
+planeforward 0 0 3 0 0 0 1 1 1 portal=true name=a tint=0.3
+planeforward 5 0 -2 0 20 0 1 1 1 portal=true name=b
+";
+/// A magenta box between b and the camera that looks out of b (placed by
+/// mapping a point between the camera and a through the link): what a
+/// render-texture portal's camera sees unless its near plane is b's plane.
+fn behind_exit() -> String {
+    let lvl = quad_level("");
+    let link = &lvl.links[0];
+    let m = lvl.instances[link.b].world_from_object
+        * glam::DAffine3::from_mat3(link.rotation)
+        * lvl.instances[link.a].world_from_object.inverse();
+    let p = scene::unity::to_level(m.transform_point3(scene::unity::point([0.2, 0.1, 1.6])));
+    format!("cube {} {} {} 0 20 0 0.15 0.15 0.15 albedo=1,0,1\n", p.x, p.y, p.z)
+}
+
+fn quad_level(extra: &str) -> scene::Level {
+    level_from_text(&format!("{LIGHTS}{PORTALS}{OBJECTS}{PORTAL_QUADS}{extra}"))
+}
+
+fn quad_camera() -> world::Camera {
+    camera([0.3, 0.2, 0.0], [0.0, 0.0, 3.0], 50.0)
+}
+
+/// Pixels of the magenta box (no other surface has red and blue both well
+/// above green).
+fn magenta(img: &RgbaImage) -> usize {
+    img.pixels()
+        .filter(|p| p[0] as i32 > p[1] as i32 + 25 && p[2] as i32 > p[1] as i32 + 25)
+        .count()
+}
+
 #[test]
-fn corridor_matches_the_tracer() {
+fn portal_free_scene_matches_the_tracer_and_a_moved_light_does_not() {
     let r = Raster::new();
-    let lvl = level("corridor.txt");
-    let cam = camera([0.0, 0.0, 1.5], [0.0, 0.0, 10.0], 60.0);
+    let text = format!("{LIGHTS}{OBJECTS}");
+    let lvl = level_from_text(&text);
+    let cam = camera([2.0, 1.0, 2.0], [5.0, -0.5, -5.0], 60.0);
     let (accel, frame) = frame_of(&lvl, &cam, 160, 120, 4);
     let cpu = trace::render(&accel.flat, &frame).0;
     for method in [Method::Texture, Method::Stencil] {
         let img = r.render(&accel.flat, &frame, RasterOptions::new(method));
-        img.save(format!("/tmp/raster-corridor-{method:?}.png")).ok();
-        let f = report(&format!("corridor {method:?}"), &img, &cpu);
+        let f = report(&format!("portal-free {method:?}"), &img, &cpu);
         assert!(f <= RASTER_FRACTION, "{method:?}: {f}");
     }
-    cpu.save("/tmp/raster-corridor-cpu.png").ok();
+    // The comparator sees a wrong image: the first light moved by 1.5.
+    let moved = level_from_text(&text.replace("% Light: 3 3 -2", "% Light: 3 3 -0.5"));
+    let (moved_accel, moved_frame) = frame_of(&moved, &cam, 160, 120, 4);
+    let wrong = r.render(&moved_accel.flat, &moved_frame, RasterOptions::new(Method::Texture));
+    let f = report("portal-free, light moved", &wrong, &cpu);
+    assert!(f > 10.0 * RASTER_FRACTION, "a moved light went unnoticed: {f}");
+}
+
+#[test]
+fn flat_portals_with_fog_and_tint_match_the_tracer_and_each_other() {
+    let r = Raster::new();
+    let lvl = quad_level("");
+    let (accel, frame) = frame_of(&lvl, &quad_camera(), 160, 120, 4);
+    let cpu = trace::render(&accel.flat, &frame).0;
+    let texture = r.render(&accel.flat, &frame, RasterOptions::new(Method::Texture));
+    let stencil = r.render(&accel.flat, &frame, RasterOptions::new(Method::Stencil));
+    let portal_pixels = cpu
+        .pixels()
+        .zip(r.render(&quad_scene_without_portal_hits().0.flat, &frame, RasterOptions::new(Method::Texture)).pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(portal_pixels > 1000, "the portal must fill part of the view: {portal_pixels}");
+    for (name, img) in [("texture", &texture), ("stencil", &stencil)] {
+        let f = report(&format!("flat portals {name}"), img, &cpu);
+        assert!(f <= RASTER_FRACTION, "{name}: {f}");
+    }
+    let f = report("flat portals texture vs stencil", &texture, &stencil);
+    assert!(f <= RASTER_FRACTION, "texture vs stencil: {f}");
+}
+
+/// The quad level with the portals turned into plain surfaces.
+fn quad_scene_without_portal_hits() -> (SceneAccel, scene::Level) {
+    let text = format!("{LIGHTS}{OBJECTS}{}", PORTAL_QUADS.replace("portal=true", "portal=false").replace(" tint=0.3", ""));
+    let lvl = level_from_text(&text);
+    (SceneAccel::build(&lvl, BuildQuality::default()), lvl)
+}
+
+#[test]
+fn oblique_near_plane_hides_what_stands_behind_the_exit_portal() {
+    let r = Raster::new();
+    let lvl = quad_level(&behind_exit());
+    let (accel, frame) = frame_of(&lvl, &quad_camera(), 160, 120, 4);
+    let cpu = trace::render(&accel.flat, &frame).0;
+    assert_eq!(magenta(&cpu), 0, "the tracer never sees behind the exit portal");
+    for method in [Method::Texture, Method::Stencil] {
+        let clipped = r.render(&accel.flat, &frame, RasterOptions::new(method));
+        assert_eq!(magenta(&clipped), 0, "{method:?}: the oblique plane let the box through");
+        let f = report(&format!("box behind exit, clipped, {method:?}"), &clipped, &cpu);
+        assert!(f <= RASTER_FRACTION, "{method:?}: {f}");
+        let unclipped = r.render(
+            &accel.flat,
+            &frame,
+            RasterOptions {
+                method,
+                oblique: false,
+            },
+        );
+        let juice = magenta(&unclipped);
+        eprintln!("{method:?} without the oblique plane: {juice} magenta pixels");
+        assert!(juice > 100, "{method:?}: without the oblique plane the box shows: {juice}");
+    }
+}
+
+#[test]
+fn corridor_recursion_matches_the_tracer_at_each_depth() {
+    let r = Raster::new();
+    let mut lvl = level("corridor.txt");
+    lvl.terminal = common::SENTINEL;
+    let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
+    for hops in [0, 1, 3, 6] {
+        let (accel, frame) = frame_of(&lvl, &cam, 121, 81, hops);
+        let cpu = trace::render(&accel.flat, &frame).0;
+        let terminal = common::count_colour(&cpu, common::rgba(common::SENTINEL));
+        assert!(terminal > 0, "the hop limit shows at {hops} hops");
+        for method in [Method::Texture, Method::Stencil] {
+            let img = r.render(&accel.flat, &frame, RasterOptions::new(method));
+            let f = report(&format!("corridor {hops} hops {method:?}"), &img, &cpu);
+            assert!(f <= RASTER_FRACTION, "{method:?} at {hops} hops: {f}");
+        }
+    }
 }
