@@ -117,6 +117,14 @@ pub struct RenderArgs {
     /// Speed/accuracy preset; explicit flags override it.
     #[arg(long, value_enum, default_value_t = Quality::Balanced)]
     pub quality: Quality,
+    /// rt (ray traced), raster-texture (render-texture portals) or
+    /// raster-stencil (stencil portals); `--max-hops` is the depth of all.
+    #[arg(long, value_parser = validate::renderer, default_value = "rt")]
+    pub renderer: raster::RendererKind,
+    /// Raster renderers: no oblique near plane at exit portals, so what
+    /// stands behind an exit portal shows through it.
+    #[arg(long)]
+    pub no_oblique: bool,
 }
 
 /// Presets picked from the measured Pareto front (BENCHMARKS.md).

@@ -159,6 +159,33 @@ fn render_gpu(
     })
 }
 
+/// `--renderer raster-texture|raster-stencil`: the same frame drawn with
+/// render pipelines (crates/raster) on the adapter the kernel would use.
+fn render_raster(
+    scene: &FlatScene,
+    frame: &accel::layout::Frame,
+    backend: Option<&str>,
+    options: raster::RasterOptions,
+) -> anyhow::Result<Rendered> {
+    let ctx = gpu::GpuContext::new(backend)?;
+    let (device, queue) = raster::open_device(&ctx)?;
+    let mut renderer =
+        raster::RasterRenderer::new(device, queue, ctx.adapter_description(), scene)?;
+    let out = renderer.render(scene, frame, options)?;
+    Ok(Rendered {
+        image: out.image,
+        rays: 0,
+        portal_pixels: 0,
+        ms: out.wall_ms,
+        device: format!(
+            "GPU raster ({}; {} views, {:.1} MiB of render targets; wall time with readback)",
+            ctx.adapter_description(),
+            out.views,
+            out.target_bytes as f64 / (1 << 20) as f64
+        ),
+    })
+}
+
 fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
     let t = Instant::now();
     let (image, stats) = trace::render(scene, frame);
@@ -176,6 +203,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     output::check_target(&args.output, "-o")?;
     let (settings, (width, height)) = resolve_settings(&args.view, &preset(args.quality))?;
     check_view_flags(&args.view)?;
+    validate::renderer_flags(
+        args.renderer,
+        args.cpu,
+        settings.samples_per_pixel,
+        args.no_oblique,
+    )?;
     let t0 = Instant::now();
     let level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
@@ -186,7 +219,13 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let frame = world.frame(&camera, &settings)?;
     let (scene, times) = (world.flat(), world.accel().times);
 
-    let rendered = if args.cpu {
+    let rendered = if let raster::RendererKind::Raster(method) = args.renderer {
+        let options = raster::RasterOptions {
+            method,
+            oblique: !args.no_oblique,
+        };
+        render_raster(scene, &frame, args.backend.as_deref(), options)?
+    } else if args.cpu {
         render_cpu(scene, &frame)
     } else {
         match render_gpu(scene, &frame, args.backend.as_deref()) {

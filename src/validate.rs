@@ -32,6 +32,46 @@ pub fn max_hops(s: &str) -> Result<u32, String> {
     whole(s, limits::hops_ok, limits::hops_rule())
 }
 
+/// `--renderer`: one of [`raster::RendererKind::ALL`] by name.
+pub fn renderer(s: &str) -> Result<raster::RendererKind, String> {
+    raster::RendererKind::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = raster::RendererKind::ALL.iter().map(|k| k.name()).collect();
+        format!("expected one of {}, found {s:?}", names.join(", "))
+    })
+}
+
+/// What `render` refuses to combine with a raster renderer: the CPU
+/// reference (the raster renderers need a GPU), more than one sample per
+/// pixel (they draw one), and `--no-oblique` without one.
+pub fn renderer_flags(
+    renderer: raster::RendererKind,
+    cpu: bool,
+    samples: u32,
+    no_oblique: bool,
+) -> anyhow::Result<()> {
+    let raster = renderer != raster::RendererKind::RayTraced;
+    if raster && cpu {
+        anyhow::bail!(
+            "--cpu is the ray-traced reference; --renderer {} draws on the GPU: drop one of them",
+            renderer.name()
+        );
+    }
+    if raster && samples > 1 {
+        anyhow::bail!(
+            "--renderer {} draws one sample per pixel, but {samples} were asked for (--samples or --quality exact): \
+             use --samples 1 or --renderer rt",
+            renderer.name()
+        );
+    }
+    if !raster && no_oblique {
+        anyhow::bail!(
+            "--no-oblique turns off the raster renderers' oblique near plane; the ray tracer has none: \
+             add --renderer raster-texture or raster-stencil, or drop --no-oblique"
+        );
+    }
+    Ok(())
+}
+
 /// `--fov`: the rule a level's `% Camera:` field of view obeys.
 pub fn fov(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {

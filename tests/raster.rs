@@ -11,11 +11,8 @@ use image::RgbaImage;
 use raster::{Method, RasterOptions, RasterRenderer};
 use trace::diff::{PARITY_THRESHOLD, diff};
 
-/// Share of pixels that may differ by more than 2/255 between a raster
-/// image and the traced one: silhouette pixels, where rasterisation's
-/// coverage rule and the tracer's edge-tolerant hit test can pick
-/// different triangles at a shared edge or a silhouette.
-const RASTER_FRACTION: f64 = 0.01;
+/// The raster renderers' stated tolerance against the tracer.
+const RASTER_FRACTION: f64 = raster::PARITY_FRACTION;
 
 struct Raster {
     ctx: gpu::GpuContext,
@@ -46,7 +43,13 @@ impl Raster {
     }
 }
 
-fn frame_of(level: &scene::Level, cam: &world::Camera, w: u32, h: u32, hops: u32) -> (SceneAccel, Frame) {
+fn frame_of(
+    level: &scene::Level,
+    cam: &world::Camera,
+    w: u32,
+    h: u32,
+    hops: u32,
+) -> (SceneAccel, Frame) {
     let accel = SceneAccel::build(level, BuildQuality::default());
     let s = trace::RenderSettings {
         max_hops: hops,
@@ -76,7 +79,8 @@ pyramid5faces 7 -0.5 -6 0 0 0 0.6 0.6 0.6 albedo=0.3,0.9,0.3
 planeup 5 -1.5 -5 0 0 0 4 1 4 albedo=0.7,0.7,0.7
 planeup 0 -1.5 3 0 0 0 3 1 3 albedo=0.5,0.5,0.4
 ";
-const LIGHTS: &str = "% Light: 3 3 -2 1 1 1\n% Light: 0 2 1 0.4 0.3 0.3\n% Ambient: 0.15\n% Fog: 0.2 0.25 0.4 0.1\n";
+const LIGHTS: &str =
+    "% Light: 3 3 -2 1 1 1\n% Light: 0 2 1 0.4 0.3 0.3\n% Ambient: 0.15\n% Fog: 0.2 0.25 0.4 0.1\n";
 const PORTALS: &str = "% Link: a b doorway\n";
 const PORTAL_QUADS: &str = "\
 planeforward 0 0 3 0 0 0 1 1 1 portal=true name=a tint=0.3
@@ -92,7 +96,10 @@ fn behind_exit() -> String {
         * glam::DAffine3::from_mat3(link.rotation)
         * lvl.instances[link.a].world_from_object.inverse();
     let p = scene::unity::to_level(m.transform_point3(scene::unity::point([0.2, 0.1, 1.6])));
-    format!("cube {} {} {} 0 20 0 0.15 0.15 0.15 albedo=1,0,1\n", p.x, p.y, p.z)
+    format!(
+        "cube {} {} {} 0 20 0 0.15 0.15 0.15 albedo=1,0,1\n",
+        p.x, p.y, p.z
+    )
 }
 
 fn quad_level(extra: &str) -> scene::Level {
@@ -127,9 +134,16 @@ fn portal_free_scene_matches_the_tracer_and_a_moved_light_does_not() {
     // The comparator sees a wrong image: the first light moved by 1.5.
     let moved = level_from_text(&text.replace("% Light: 3 3 -2", "% Light: 3 3 -0.5"));
     let (moved_accel, moved_frame) = frame_of(&moved, &cam, 160, 120, 4);
-    let wrong = r.render(&moved_accel.flat, &moved_frame, RasterOptions::new(Method::Texture));
+    let wrong = r.render(
+        &moved_accel.flat,
+        &moved_frame,
+        RasterOptions::new(Method::Texture),
+    );
     let f = report("portal-free, light moved", &wrong, &cpu);
-    assert!(f > 10.0 * RASTER_FRACTION, "a moved light went unnoticed: {f}");
+    assert!(
+        f > 10.0 * RASTER_FRACTION,
+        "a moved light went unnoticed: {f}"
+    );
 }
 
 #[test]
@@ -142,10 +156,20 @@ fn flat_portals_with_fog_and_tint_match_the_tracer_and_each_other() {
     let stencil = r.render(&accel.flat, &frame, RasterOptions::new(Method::Stencil));
     let portal_pixels = cpu
         .pixels()
-        .zip(r.render(&quad_scene_without_portal_hits().0.flat, &frame, RasterOptions::new(Method::Texture)).pixels())
+        .zip(
+            r.render(
+                &quad_scene_without_portal_hits().0.flat,
+                &frame,
+                RasterOptions::new(Method::Texture),
+            )
+            .pixels(),
+        )
         .filter(|(a, b)| a != b)
         .count();
-    assert!(portal_pixels > 1000, "the portal must fill part of the view: {portal_pixels}");
+    assert!(
+        portal_pixels > 1000,
+        "the portal must fill part of the view: {portal_pixels}"
+    );
     for (name, img) in [("texture", &texture), ("stencil", &stencil)] {
         let f = report(&format!("flat portals {name}"), img, &cpu);
         assert!(f <= RASTER_FRACTION, "{name}: {f}");
@@ -156,7 +180,12 @@ fn flat_portals_with_fog_and_tint_match_the_tracer_and_each_other() {
 
 /// The quad level with the portals turned into plain surfaces.
 fn quad_scene_without_portal_hits() -> (SceneAccel, scene::Level) {
-    let text = format!("{LIGHTS}{OBJECTS}{}", PORTAL_QUADS.replace("portal=true", "portal=false").replace(" tint=0.3", ""));
+    let text = format!(
+        "{LIGHTS}{OBJECTS}{}",
+        PORTAL_QUADS
+            .replace("portal=true", "portal=false")
+            .replace(" tint=0.3", "")
+    );
     let lvl = level_from_text(&text);
     (SceneAccel::build(&lvl, BuildQuality::default()), lvl)
 }
@@ -167,11 +196,23 @@ fn oblique_near_plane_hides_what_stands_behind_the_exit_portal() {
     let lvl = quad_level(&behind_exit());
     let (accel, frame) = frame_of(&lvl, &quad_camera(), 160, 120, 4);
     let cpu = trace::render(&accel.flat, &frame).0;
-    assert_eq!(magenta(&cpu), 0, "the tracer never sees behind the exit portal");
+    assert_eq!(
+        magenta(&cpu),
+        0,
+        "the tracer never sees behind the exit portal"
+    );
     for method in [Method::Texture, Method::Stencil] {
         let clipped = r.render(&accel.flat, &frame, RasterOptions::new(method));
-        assert_eq!(magenta(&clipped), 0, "{method:?}: the oblique plane let the box through");
-        let f = report(&format!("box behind exit, clipped, {method:?}"), &clipped, &cpu);
+        assert_eq!(
+            magenta(&clipped),
+            0,
+            "{method:?}: the oblique plane let the box through"
+        );
+        let f = report(
+            &format!("box behind exit, clipped, {method:?}"),
+            &clipped,
+            &cpu,
+        );
         assert!(f <= RASTER_FRACTION, "{method:?}: {f}");
         let unclipped = r.render(
             &accel.flat,
@@ -183,7 +224,10 @@ fn oblique_near_plane_hides_what_stands_behind_the_exit_portal() {
         );
         let juice = magenta(&unclipped);
         eprintln!("{method:?} without the oblique plane: {juice} magenta pixels");
-        assert!(juice > 100, "{method:?}: without the oblique plane the box shows: {juice}");
+        assert!(
+            juice > 100,
+            "{method:?}: without the oblique plane the box shows: {juice}"
+        );
     }
 }
 

@@ -33,6 +33,13 @@ pub mod view;
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
 pub use renderer::{RasterOutput, RasterRenderer, open_device};
 
+/// The share of pixels a raster image may have more than
+/// `trace::diff::PARITY_THRESHOLD` off the traced image of the same frame
+/// (flat portals, one sample per pixel): silhouette and shared-edge pixels,
+/// where rasterisation's coverage rule and the tracer's edge-tolerant hit
+/// test pick different triangles.
+pub const PARITY_FRACTION: f64 = 0.01;
+
 /// How portals are drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
@@ -71,7 +78,10 @@ impl RendererKind {
 
     /// The next renderer in [`RendererKind::ALL`] (a window's switch key).
     pub fn next(self) -> RendererKind {
-        let i = RendererKind::ALL.iter().position(|k| *k == self).unwrap_or(0);
+        let i = RendererKind::ALL
+            .iter()
+            .position(|k| *k == self)
+            .unwrap_or(0);
         RendererKind::ALL[(i + 1) % RendererKind::ALL.len()]
     }
 }
@@ -113,7 +123,10 @@ pub enum RasterError {
     )]
     NoFloatStencil { adapter: String },
     #[error("the raster renderer's GPU work failed while {during}: {message}")]
-    Wgpu { during: &'static str, message: String },
+    Wgpu {
+        during: &'static str,
+        message: String,
+    },
     #[error("the GPU did not finish the raster frame within {seconds} s")]
     Timeout { seconds: f64 },
     #[error(transparent)]

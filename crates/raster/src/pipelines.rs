@@ -98,7 +98,12 @@ struct Spec {
     format: wgpu::TextureFormat,
 }
 
-fn build(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout, s: Spec) -> wgpu::RenderPipeline {
+fn build(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    s: Spec,
+) -> wgpu::RenderPipeline {
     let stencil = match s.depth.and_then(|d| d.stencil) {
         Some(pass_op) => {
             let face = wgpu::StencilFaceState {
@@ -210,7 +215,11 @@ fn mesh(label: &'static str, fragment: &'static str, depth: Depth, blend: Blend)
 }
 
 impl TexturePipelines {
-    pub fn new(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        module: &wgpu::ShaderModule,
+        layout: &wgpu::PipelineLayout,
+    ) -> Self {
         let depth = Depth {
             format: DEPTH_FORMAT,
             compare: Cmp::Greater,
@@ -220,14 +229,28 @@ impl TexturePipelines {
         let b = |s| build(device, module, layout, s);
         TexturePipelines {
             surface: b(mesh("texture surface", "fs_surface", depth, Blend::Replace)),
-            terminal: b(mesh("texture terminal", "fs_terminal", depth, Blend::Replace)),
-            portal: b(mesh("texture portal", "fs_portal_texture", depth, Blend::Replace)),
+            terminal: b(mesh(
+                "texture terminal",
+                "fs_terminal",
+                depth,
+                Blend::Replace,
+            )),
+            portal: b(mesh(
+                "texture portal",
+                "fs_portal_texture",
+                depth,
+                Blend::Replace,
+            )),
         }
     }
 }
 
 impl StencilPipelines {
-    pub fn new(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        module: &wgpu::ShaderModule,
+        layout: &wgpu::PipelineLayout,
+    ) -> Self {
         let d = |compare, write, op| Depth {
             format: DEPTH_STENCIL_FORMAT,
             compare,
@@ -238,7 +261,12 @@ impl StencilPipelines {
         let b = |s| build(device, module, layout, s);
         StencilPipelines {
             surface: b(mesh("stencil surface", "fs_surface", drawn, Blend::Replace)),
-            terminal: b(mesh("stencil terminal", "fs_terminal", drawn, Blend::Replace)),
+            terminal: b(mesh(
+                "stencil terminal",
+                "fs_terminal",
+                drawn,
+                Blend::Replace,
+            )),
             mark: b(mesh(
                 "stencil mark",
                 "fs_mark",
@@ -276,7 +304,11 @@ impl StencilPipelines {
 }
 
 /// The 8-bit resolve of the high-range image.
-pub fn resolve(device: &wgpu::Device, module: &wgpu::ShaderModule, layout: &wgpu::PipelineLayout) -> wgpu::RenderPipeline {
+pub fn resolve(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+) -> wgpu::RenderPipeline {
     build(
         device,
         module,

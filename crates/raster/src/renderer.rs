@@ -148,7 +148,12 @@ fn colour_target(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, w: u32, 
     }
 }
 
-fn depth_view(device: &wgpu::Device, format: wgpu::TextureFormat, w: u32, h: u32) -> wgpu::TextureView {
+fn depth_view(
+    device: &wgpu::Device,
+    format: wgpu::TextureFormat,
+    w: u32,
+    h: u32,
+) -> wgpu::TextureView {
     device
         .create_texture(&wgpu::TextureDescriptor {
             label: Some("raster depth"),
@@ -190,18 +195,48 @@ impl RasterRenderer {
         }
     }
 
-    fn build(device: wgpu::Device, queue: wgpu::Queue, adapter: String, scene: &FlatScene) -> RasterRenderer {
+    fn build(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter: String,
+        scene: &FlatScene,
+    ) -> RasterRenderer {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("raster"),
             source: wgpu::ShaderSource::Wgsl(crate::shader::source().into()),
         });
         let layouts = Layouts::new(&device);
-        let frame_buffer = storage(&device, "raster frame", bytemuck::bytes_of(&Frame::default()), 0);
+        let frame_buffer = storage(
+            &device,
+            "raster frame",
+            bytemuck::bytes_of(&Frame::default()),
+            0,
+        );
         let buffers = [
-            storage(&device, "raster triangles", bytemuck::cast_slice(&scene.triangles), 256),
-            storage(&device, "raster normals", bytemuck::cast_slice(&scene.normals), 256),
-            storage(&device, "raster instances", bytemuck::cast_slice(&scene.instances), 256),
-            storage(&device, "raster links", bytemuck::cast_slice(&scene.links), 256),
+            storage(
+                &device,
+                "raster triangles",
+                bytemuck::cast_slice(&scene.triangles),
+                256,
+            ),
+            storage(
+                &device,
+                "raster normals",
+                bytemuck::cast_slice(&scene.normals),
+                256,
+            ),
+            storage(
+                &device,
+                "raster instances",
+                bytemuck::cast_slice(&scene.instances),
+                256,
+            ),
+            storage(
+                &device,
+                "raster links",
+                bytemuck::cast_slice(&scene.links),
+                256,
+            ),
         ];
         let scene_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("raster scene"),
@@ -298,7 +333,11 @@ impl RasterRenderer {
     }
 
     fn targets(&mut self, width: u32, height: u32, method: Method) -> &mut Targets {
-        if self.targets.as_ref().is_none_or(|t| (t.width, t.height) != (width, height)) {
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| (t.width, t.height) != (width, height))
+        {
             let output = self.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some("raster output"),
                 size: wgpu::Extent3d {
@@ -520,7 +559,10 @@ impl RasterRenderer {
         let row = t.width as usize * 4;
         let mut pixels = Vec::with_capacity(row * t.height as usize);
         {
-            let bytes = t.readback.get_mapped_range(..).map_err(|e| failed(e.to_string()))?;
+            let bytes = t
+                .readback
+                .get_mapped_range(..)
+                .map_err(|e| failed(e.to_string()))?;
             for y in 0..t.height as usize {
                 let at = y * t.padded_row as usize;
                 pixels.extend_from_slice(&bytes[at..at + row]);

@@ -36,7 +36,10 @@ pub(crate) fn encode(
             },
         })],
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view: t.depth_stencil.as_ref().expect("made for the stencil method"),
+            view: t
+                .depth_stencil
+                .as_ref()
+                .expect("made for the stencil method"),
             depth_ops: Some(wgpu::Operations {
                 load: wgpu::LoadOp::Clear(0.0),
                 store: wgpu::StoreOp::Discard,
@@ -55,7 +58,13 @@ pub(crate) fn encode(
 }
 
 /// Sets the scissor and view of view `id`; false when it covers no pixel.
-fn enter(r: &RasterRenderer, t: &Targets, pass: &mut wgpu::RenderPass<'_>, views: &[View], id: usize) -> bool {
+fn enter(
+    r: &RasterRenderer,
+    t: &Targets,
+    pass: &mut wgpu::RenderPass<'_>,
+    views: &[View],
+    id: usize,
+) -> bool {
     let (x, y, w, h) = views[id].rect.scissor(t.width, t.height);
     if w == 0 || h == 0 {
         return false;
@@ -81,7 +90,11 @@ fn draw_view(
     }
     pass.set_stencil_reference(level);
     pass.set_pipeline(&p.surface);
-    for d in r.draws.iter().filter(|d| !d.portal && d.instance != view.skip) {
+    for d in r
+        .draws
+        .iter()
+        .filter(|d| !d.portal && d.instance != view.skip)
+    {
         pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
     }
     for (index, d) in r.draws.iter().enumerate() {

@@ -70,7 +70,11 @@ fn encode_view(
     r.bind_common(&mut pass);
     pass.set_bind_group(1, &r.view_group, &[r.view_offset(id)]);
     pass.set_pipeline(&r.texture.surface);
-    for d in r.draws.iter().filter(|d| !d.portal && d.instance != view.skip) {
+    for d in r
+        .draws
+        .iter()
+        .filter(|d| !d.portal && d.instance != view.skip)
+    {
         pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
     }
     for (index, d) in r.draws.iter().enumerate() {

@@ -159,12 +159,17 @@ pub fn screen_rect(
         return Some(*within);
     }
     let ndc: Vec<[f64; 2]> = clipped.iter().map(|c| [c.x / c.w, c.y / c.w]).collect();
-    let fold = |f: fn(f64, f64) -> f64, k: usize, start: f64| {
-        ndc.iter().map(|p| p[k]).fold(start, f)
-    };
+    let fold =
+        |f: fn(f64, f64) -> f64, k: usize, start: f64| ndc.iter().map(|p| p[k]).fold(start, f);
     let rect = Rect {
-        min: [fold(f64::min, 0, f64::INFINITY), fold(f64::min, 1, f64::INFINITY)],
-        max: [fold(f64::max, 0, f64::NEG_INFINITY), fold(f64::max, 1, f64::NEG_INFINITY)],
+        min: [
+            fold(f64::min, 0, f64::INFINITY),
+            fold(f64::min, 1, f64::INFINITY),
+        ],
+        max: [
+            fold(f64::max, 0, f64::NEG_INFINITY),
+            fold(f64::max, 1, f64::NEG_INFINITY),
+        ],
     };
     rect.intersect(within)
 }
