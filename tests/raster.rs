@@ -71,13 +71,16 @@ fn report(name: &str, a: &RgbaImage, b: &RgbaImage) -> f64 {
 
 /// An open scene with a flat portal pair (b rotated and moved, objects in
 /// front of b only), fog per hop and a tinted portal: tests/common's
-/// through-portal scene with the hop's shading switched on.
+/// through-portal scene with the hop's shading switched on, and a wall
+/// behind a (which a stencil portal must clear before drawing its view,
+/// where the view through b sees only fog).
 const OBJECTS: &str = "\
 cube 6 0 -4 0 30 0 0.5 0.5 0.5 albedo=0.9,0.3,0.1
 sphere 4 0.5 -5 0 0 0 0.7 0.7 0.7 albedo=0.1,0.6,0.9
 pyramid5faces 7 -0.5 -6 0 0 0 0.6 0.6 0.6 albedo=0.3,0.9,0.3
 planeup 5 -1.5 -5 0 0 0 4 1 4 albedo=0.7,0.7,0.7
 planeup 0 -1.5 3 0 0 0 3 1 3 albedo=0.5,0.5,0.4
+planeforward 0 0 7 0 0 0 4 4 1 albedo=0.6,0.5,0.3
 ";
 const LIGHTS: &str =
     "% Light: 3 3 -2 1 1 1\n% Light: 0 2 1 0.4 0.3 0.3\n% Ambient: 0.15\n% Fog: 0.2 0.25 0.4 0.1\n";
