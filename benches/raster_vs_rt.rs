@@ -1,0 +1,250 @@
+//! The ray-traced portals against the two raster methods in one engine, on
+//! one adapter: frame time against recursion depth (the facing-portal
+//! corridor), against the number of portal pairs in view and against the
+//! distance to a portal; each raster image's error against the CPU
+//! reference (share of pixels more than 2/255 off, mean FLIP); the render
+//! targets each raster method needs. `cargo bench --bench raster_vs_rt`.
+//!
+//! Times are wall clock per frame including the readback for all three
+//! renderers (the raster renderers take no timestamps), median of
+//! `RAYGATE_BENCH_RUNS` (default 5) frames after a warm-up frame.
+
+mod support;
+
+use accel::layout::Frame;
+use accel::{BuildQuality, FlatScene, SceneAccel};
+use image::RgbaImage;
+use raster::{Method, RasterOptions, RasterRenderer};
+use support::*;
+use trace::diff::{PARITY_THRESHOLD, diff};
+
+const WIDTH: u32 = 320;
+const HEIGHT: u32 = 180;
+
+struct Bench {
+    ctx: ::gpu::GpuContext,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    runs: usize,
+}
+
+/// One renderer's result on one frame.
+struct Row {
+    ms: f64,
+    off: f64,
+    flip: f32,
+    mib: f64,
+    views: usize,
+}
+
+fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> f32 {
+    let rgb = |img: &RgbaImage| {
+        img.pixels()
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect::<Vec<u8>>()
+    };
+    let (r, t) = (rgb(reference), rgb(test));
+    let a = nv_flip::FlipImageRgb8::with_data(reference.width(), reference.height(), &r);
+    let b = nv_flip::FlipImageRgb8::with_data(test.width(), test.height(), &t);
+    let err = nv_flip::flip(a, b, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&err).mean()
+}
+
+impl Bench {
+    fn rt(&self, scene: &FlatScene, frame: &Frame, reference: &RgbaImage) -> Row {
+        let options = ::gpu::KernelOptions::for_scene(scene, frame.fog_per_hop);
+        let mut r =
+            ::gpu::Renderer::new(&self.ctx, scene, options, frame.width, frame.height).unwrap();
+        let mut image = r.render(frame).unwrap().image;
+        let ms = median_ms(self.runs, || image = r.render(frame).unwrap().image);
+        Row {
+            ms,
+            off: diff(&image, reference, PARITY_THRESHOLD).differing_fraction(),
+            flip: flip_mean(reference, &image),
+            mib: 0.0,
+            views: 1,
+        }
+    }
+
+    fn raster(
+        &self,
+        scene: &FlatScene,
+        frame: &Frame,
+        method: Method,
+        oblique: bool,
+        reference: &RgbaImage,
+    ) -> Row {
+        let mut r = RasterRenderer::new(
+            self.device.clone(),
+            self.queue.clone(),
+            self.ctx.adapter_description(),
+            scene,
+        )
+        .unwrap();
+        let options = RasterOptions { method, oblique };
+        let mut out = r.render(scene, frame, options).unwrap();
+        let ms = median_ms(self.runs, || out = r.render(scene, frame, options).unwrap());
+        Row {
+            ms,
+            off: diff(&out.image, reference, PARITY_THRESHOLD).differing_fraction(),
+            flip: flip_mean(reference, &out.image),
+            mib: out.target_bytes as f64 / (1u64 << 20) as f64,
+            views: out.views,
+        }
+    }
+
+    /// One table row: the three renderers on one frame.
+    fn row(&self, label: &str, accel: &SceneAccel, frame: &Frame) {
+        let reference = trace::render(&accel.flat, frame).0;
+        let rt = self.rt(&accel.flat, frame, &reference);
+        let tex = self.raster(&accel.flat, frame, Method::Texture, true, &reference);
+        let st = self.raster(&accel.flat, frame, Method::Stencil, true, &reference);
+        println!(
+            "| {label} | {:.1} | {:.1} | {:.1} | {} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.1} | {:.1} |",
+            rt.ms,
+            tex.ms,
+            st.ms,
+            tex.views,
+            100.0 * rt.off,
+            rt.flip,
+            100.0 * tex.off,
+            tex.flip,
+            100.0 * st.off,
+            st.flip,
+            tex.mib,
+            st.mib
+        );
+    }
+}
+
+fn header(first: &str) {
+    println!(
+        "| {first} | rt ms | texture ms | stencil ms | views | rt off / FLIP | texture off / FLIP | stencil off / FLIP | texture MiB | stencil MiB |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+}
+
+fn frame_for(level: &scene::Level, accel: &SceneAccel, cam: &world::Camera, hops: u32) -> Frame {
+    let s = trace::RenderSettings {
+        width: WIDTH,
+        height: HEIGHT,
+        max_hops: hops,
+        ..Default::default()
+    };
+    world::frame(level, cam, &s, accel.origin())
+}
+
+fn camera(eye: [f64; 3], target: [f64; 3], fov: f64) -> world::Camera {
+    world::Camera::look_at(scene::unity::point(eye), scene::unity::point(target), fov)
+}
+
+/// `n` flat portal pairs side by side in front of the camera; each exit
+/// looks out over its own coloured cube on a floor.
+fn pairs_level(n: usize, extra: &str) -> scene::Level {
+    let mut text = String::from("% Light: 0 4 0 1 1 1\n% Ambient: 0.15\n");
+    for i in 0..n {
+        text += &format!("% Link: a{i} b{i} doorway\n");
+    }
+    text += "planeup 0 -1.5 0 0 0 0 40 1 40 albedo=0.6,0.6,0.6\n";
+    let columns = (n as f64).sqrt().ceil() as usize;
+    for i in 0..n {
+        let (col, row) = ((i % columns) as f64, (i / columns) as f64);
+        let x = (col - (columns as f64 - 1.0) / 2.0) * 2.5;
+        let y = row * 2.2 - 0.5;
+        text += &format!("planeforward {x} {y} 6 0 0 0 1 1 1 portal=true name=a{i}\n");
+        let bx = 30.0 + 12.0 * i as f64;
+        text += &format!("planeforward {bx} 0 -20 0 0 0 1 1 1 portal=true name=b{i}\n");
+        let c = (i as f64 * 0.37) % 1.0;
+        text += &format!(
+            "cube {bx} -1 -24 0 30 0 0.5 0.5 0.5 albedo={c},0.5,{}\n",
+            1.0 - c
+        );
+    }
+    text += extra;
+    let models = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels/models");
+    scene::Level::parse(&text, "pairs", &models).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn main() {
+    let runs = runs(5);
+    let ctx =
+        ::gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("raster_vs_rt needs a GPU: {e}"));
+    let (device, queue) = raster::open_device(&ctx).unwrap();
+    let bench = Bench {
+        ctx,
+        device,
+        queue,
+        runs,
+    };
+    println!("# Ray-traced against raster portals\n");
+    println!(
+        "Machine: {}. GPU adapter: {}. {WIDTH}x{HEIGHT}, median of {runs} frames (wall clock with readback). \
+         Error: share of pixels more than 2/255 off the CPU reference, and mean FLIP. MiB: render targets.\n",
+        machine(),
+        bench.ctx.adapter_description()
+    );
+
+    println!("## Recursion depth (levels/corridor.txt, facing portals)\n");
+    header("max_hops");
+    let corridor = level("corridor.txt");
+    let accel = SceneAccel::build(&corridor, BuildQuality::default());
+    let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
+    for hops in 1..=8 {
+        bench.row(
+            &hops.to_string(),
+            &accel,
+            &frame_for(&corridor, &accel, &cam, hops),
+        );
+    }
+
+    println!("\n## Portal pairs in view (max_hops 2)\n");
+    header("pairs");
+    for n in [1, 2, 4, 8, 16] {
+        let lvl = pairs_level(n, "");
+        let accel = SceneAccel::build(&lvl, BuildQuality::default());
+        let cam = camera([0.0, 0.5, -4.0], [0.0, 0.5, 6.0], 60.0);
+        bench.row(&n.to_string(), &accel, &frame_for(&lvl, &accel, &cam, 2));
+    }
+
+    println!("\n## Distance to a portal (max_hops 16)\n");
+    header("level, distance");
+    let flat = pairs_level(1, "");
+    let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
+    for d in [8.0, 4.0, 2.0, 1.0, 0.5] {
+        let cam = camera([0.0, 0.0, 6.0 - d], [0.0, 0.0, 6.0], 60.0);
+        bench.row(
+            &format!("flat pair, {d}"),
+            &flat_accel,
+            &frame_for(&flat, &flat_accel, &cam, 16),
+        );
+    }
+    let sphere = level("scene0-colour.txt");
+    let sphere_accel = SceneAccel::build(&sphere, BuildQuality::default());
+    for d in [6.0, 3.0, 2.0, 1.5] {
+        let cam = camera([0.0, 0.02 * d, 8.49 - d], [0.0, 0.0, 8.49], 60.0);
+        bench.row(
+            &format!("scene0 sphere, {d}"),
+            &sphere_accel,
+            &frame_for(&sphere, &sphere_accel, &cam, 16),
+        );
+    }
+
+    println!("\n## What stands behind a flat exit portal, oblique near plane off (max_hops 16)\n");
+    // A box between the exit portal and the camera that looks out of it.
+    let flat = pairs_level(1, "cube 30 0 -17.5 0 30 0 0.3 0.3 0.3 albedo=1,0,1\n");
+    let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
+    let cam = camera([0.0, 0.0, 2.0], [0.0, 0.0, 6.0], 60.0);
+    let frame = frame_for(&flat, &flat_accel, &cam, 16);
+    let reference = trace::render(&flat_accel.flat, &frame).0;
+    println!("| method | oblique | off / FLIP |\n| --- | --- | --- |");
+    for method in [Method::Texture, Method::Stencil] {
+        for oblique in [true, false] {
+            let r = bench.raster(&flat_accel.flat, &frame, method, oblique, &reference);
+            println!(
+                "| {method:?} | {oblique} | {:.2}% / {:.4} |",
+                100.0 * r.off,
+                r.flip
+            );
+        }
+    }
+}
