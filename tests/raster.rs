@@ -129,10 +129,16 @@ fn portal_free_scene_matches_the_tracer_and_a_moved_light_does_not() {
     let cam = camera([2.0, 1.0, 2.0], [5.0, -0.5, -5.0], 60.0);
     let (accel, frame) = frame_of(&lvl, &cam, 160, 120, 4);
     let cpu = trace::render(&accel.flat, &frame).0;
+    // The same in all three renderers: the kernel is held to the project's
+    // parity rule, the raster methods to theirs.
+    let kernel = common::GpuBackend::new().render(&accel.flat, &frame);
+    assert!(trace::diff::matches(&kernel, &cpu), "the kernel must match the CPU");
     for method in [Method::Texture, Method::Stencil] {
         let img = r.render(&accel.flat, &frame, RasterOptions::new(method));
         let f = report(&format!("portal-free {method:?}"), &img, &cpu);
         assert!(f <= RASTER_FRACTION, "{method:?}: {f}");
+        let f = report(&format!("portal-free {method:?} vs kernel"), &img, &kernel);
+        assert!(f <= RASTER_FRACTION, "{method:?} vs kernel: {f}");
     }
     // The comparator sees a wrong image: the first light moved by 1.5.
     let moved = level_from_text(&text.replace("% Light: 3 3 -2", "% Light: 3 3 -0.5"));
@@ -251,4 +257,37 @@ fn corridor_recursion_matches_the_tracer_at_each_depth() {
             assert!(f <= RASTER_FRACTION, "{method:?} at {hops} hops: {f}");
         }
     }
+}
+
+/// The window's hook: `draw` without a readback, then `update` after an
+/// edit. An instance moved in the scene shows only once the renderer has
+/// taken the update, and then matches the tracer's image of the edited
+/// scene.
+#[test]
+fn update_takes_a_moved_instance() {
+    let r = Raster::new();
+    let lvl = quad_level("");
+    let (mut accel, frame) = frame_of(&lvl, &quad_camera(), 120, 90, 4);
+    let mut renderer = RasterRenderer::new(
+        r.device.clone(),
+        r.queue.clone(),
+        r.ctx.adapter_description(),
+        &accel.flat,
+    )
+    .unwrap();
+    let options = RasterOptions::new(Method::Stencil);
+    let stats = renderer.draw(&accel.flat, &frame, options).unwrap();
+    assert_eq!(stats.views, 2, "the camera and the view through a");
+    assert!(renderer.output_view().is_some());
+    let before = renderer.render(&accel.flat, &frame, options).unwrap().image;
+    // The orange cube (instance 0, seen through the portal) moves aside.
+    let moved = glam::DAffine3::from_translation(glam::DVec3::new(0.0, 0.0, 1.5))
+        * accel.world_from_object(0);
+    accel.move_instance(0, moved);
+    let cpu = trace::render(&accel.flat, &frame).0;
+    assert!(report("stale", &before, &cpu) > RASTER_FRACTION, "the move shows in the traced view");
+    renderer.update(&accel.flat);
+    let after = renderer.render(&accel.flat, &frame, options).unwrap().image;
+    let f = report("updated", &after, &cpu);
+    assert!(f <= RASTER_FRACTION, "after update: {f}");
 }

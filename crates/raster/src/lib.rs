@@ -24,14 +24,16 @@
 pub mod meshes;
 mod pipelines;
 pub mod plan;
+mod readback;
 mod renderer;
 pub mod shader;
 mod stencil;
+mod targets;
 mod texture;
 pub mod view;
 
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
-pub use renderer::{RasterOutput, RasterRenderer, open_device};
+pub use renderer::{MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, open_device};
 
 /// The share of pixels a raster image may have more than
 /// `trace::diff::PARITY_THRESHOLD` off the traced image of the same frame

@@ -12,11 +12,9 @@ use image::RgbaImage;
 use wgpu::util::DeviceExt;
 
 use crate::meshes::{DrawInstance, draw_list};
-use crate::pipelines::{
-    COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, Layouts, OUTPUT_FORMAT, StencilPipelines,
-    TexturePipelines,
-};
+use crate::pipelines::{Layouts, StencilPipelines, TexturePipelines};
 use crate::plan::{PlanOptions, View, plan};
+use crate::targets::{Target, Targets, colour_target};
 use crate::{Method, RasterError, RasterOptions};
 
 /// How long a frame may take before it counts as hung.
@@ -34,14 +32,21 @@ struct ViewRecord {
     _pad: f32,
 }
 
-/// One frame's image and what it cost.
-#[derive(Debug)]
-pub struct RasterOutput {
-    pub image: RgbaImage,
+/// What a frame cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RasterStats {
     /// Views drawn (1 + portal views).
     pub views: usize,
     /// Bytes of the render targets this frame needed: the colour, depth and
     /// output targets, plus one texture per render-texture slot.
+    pub target_bytes: u64,
+}
+
+/// One frame's image and what it cost.
+#[derive(Debug)]
+pub struct RasterOutput {
+    pub image: RgbaImage,
+    pub views: usize,
     pub target_bytes: u64,
     pub wall_ms: f64,
 }
@@ -62,28 +67,6 @@ pub fn open_device(ctx: &gpu::GpuContext) -> Result<(wgpu::Device, wgpu::Queue),
         during: "opening the device",
         message: e.to_string(),
     })
-}
-
-/// A colour target with its view and the bind group that samples it.
-pub(crate) struct Target {
-    _texture: wgpu::Texture,
-    pub view: wgpu::TextureView,
-    pub group: wgpu::BindGroup,
-}
-
-/// What depends on the image size.
-pub(crate) struct Targets {
-    pub width: u32,
-    pub height: u32,
-    pub colour: Target,
-    pub depth: wgpu::TextureView,
-    pub depth_stencil: Option<wgpu::TextureView>,
-    output: wgpu::Texture,
-    output_view: wgpu::TextureView,
-    readback: wgpu::Buffer,
-    padded_row: u32,
-    /// Render-texture slots: `pool[level - 1][slot]`.
-    pub pool: Vec<Vec<Target>>,
 }
 
 pub struct RasterRenderer {
@@ -117,59 +100,55 @@ fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], min: usize) -> wgpu
     })
 }
 
-fn colour_target(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, w: u32, h: u32) -> Target {
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("raster colour"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: COLOUR_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
-    let view = texture.create_view(&Default::default());
-    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("raster colour"),
-        layout,
-        entries: &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: wgpu::BindingResource::TextureView(&view),
-        }],
-    });
-    Target {
-        _texture: texture,
-        view,
-        group,
-    }
-}
-
-fn depth_view(
+/// The scene's arrays as layout.wgsl binds them: frame, triangles,
+/// normals, instances, links.
+fn scene_bind_group(
     device: &wgpu::Device,
-    format: wgpu::TextureFormat,
-    w: u32,
-    h: u32,
-) -> wgpu::TextureView {
-    device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: Some("raster depth"),
-            size: wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        })
-        .create_view(&Default::default())
+    layouts: &Layouts,
+    frame: &wgpu::Buffer,
+    scene: &FlatScene,
+) -> wgpu::BindGroup {
+    let buffers = [
+        storage(
+            device,
+            "raster triangles",
+            bytemuck::cast_slice(&scene.triangles),
+            256,
+        ),
+        storage(
+            device,
+            "raster normals",
+            bytemuck::cast_slice(&scene.normals),
+            256,
+        ),
+        storage(
+            device,
+            "raster instances",
+            bytemuck::cast_slice(&scene.instances),
+            256,
+        ),
+        storage(
+            device,
+            "raster links",
+            bytemuck::cast_slice(&scene.links),
+            256,
+        ),
+    ];
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("raster scene"),
+        layout: &layouts.scene,
+        entries: &[
+            (0, frame),
+            (3, &buffers[0]),
+            (4, &buffers[1]),
+            (5, &buffers[2]),
+            (6, &buffers[3]),
+        ]
+        .map(|(binding, b)| wgpu::BindGroupEntry {
+            binding,
+            resource: b.as_entire_binding(),
+        }),
+    })
 }
 
 impl RasterRenderer {
@@ -212,47 +191,7 @@ impl RasterRenderer {
             bytemuck::bytes_of(&Frame::default()),
             0,
         );
-        let buffers = [
-            storage(
-                &device,
-                "raster triangles",
-                bytemuck::cast_slice(&scene.triangles),
-                256,
-            ),
-            storage(
-                &device,
-                "raster normals",
-                bytemuck::cast_slice(&scene.normals),
-                256,
-            ),
-            storage(
-                &device,
-                "raster instances",
-                bytemuck::cast_slice(&scene.instances),
-                256,
-            ),
-            storage(
-                &device,
-                "raster links",
-                bytemuck::cast_slice(&scene.links),
-                256,
-            ),
-        ];
-        let scene_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("raster scene"),
-            layout: &layouts.scene,
-            entries: &[
-                (0, &frame_buffer),
-                (3, &buffers[0]),
-                (4, &buffers[1]),
-                (5, &buffers[2]),
-                (6, &buffers[3]),
-            ]
-            .map(|(binding, b)| wgpu::BindGroupEntry {
-                binding,
-                resource: b.as_entire_binding(),
-            }),
-        });
+        let scene_group = scene_bind_group(&device, &layouts, &frame_buffer, scene);
         let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
         let view_stride = (size_of::<ViewRecord>() as u64).div_ceil(align) * align;
         let (view_buffer, view_group) = Self::view_buffer(&device, &layouts, view_stride, 1);
@@ -332,90 +271,8 @@ impl RasterRenderer {
         self.queue.write_buffer(&self.view_buffer, 0, &bytes);
     }
 
-    fn targets(&mut self, width: u32, height: u32, method: Method) -> &mut Targets {
-        if self
-            .targets
-            .as_ref()
-            .is_none_or(|t| (t.width, t.height) != (width, height))
-        {
-            let output = self.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("raster output"),
-                size: wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: OUTPUT_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            });
-            let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-                * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-            self.targets = Some(Targets {
-                width,
-                height,
-                colour: colour_target(&self.device, &self.layouts.texture, width, height),
-                depth: depth_view(&self.device, DEPTH_FORMAT, width, height),
-                depth_stencil: None,
-                output_view: output.create_view(&Default::default()),
-                output,
-                readback: self.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("raster readback"),
-                    size: u64::from(padded_row) * u64::from(height),
-                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                }),
-                padded_row,
-                pool: Vec::new(),
-            });
-        }
-        let device = self.device.clone();
-        let t = self.targets.as_mut().expect("just made");
-        if method == Method::Stencil && t.depth_stencil.is_none() {
-            t.depth_stencil = Some(depth_view(&device, DEPTH_STENCIL_FORMAT, width, height));
-        }
-        t
-    }
-
-    /// Makes the render-texture slots `views` use.
-    fn fill_pool(&mut self, views: &[View]) {
-        let layout = self.layouts.texture.clone();
-        let device = self.device.clone();
-        let t = self.targets.as_mut().expect("targets exist");
-        for v in views.iter().skip(1) {
-            let level = v.level as usize - 1;
-            if t.pool.len() <= level {
-                t.pool.resize_with(level + 1, Vec::new);
-            }
-            while t.pool[level].len() <= v.slot {
-                t.pool[level].push(colour_target(&device, &layout, t.width, t.height));
-            }
-        }
-    }
-
-    /// The bytes of the render targets a frame with `views` uses.
-    fn target_bytes(&self, views: &[View], method: Method) -> u64 {
-        let Some(t) = &self.targets else { return 0 };
-        let pixels = u64::from(t.width) * u64::from(t.height);
-        let slots = match method {
-            Method::Texture => {
-                let mut slots = std::collections::HashSet::new();
-                for v in views.iter().skip(1) {
-                    slots.insert((v.level, v.slot));
-                }
-                slots.len() as u64
-            }
-            Method::Stencil => 0,
-        };
-        // Colour (half floats) + depth (4, or 4 + 1 stencil) + output (4).
-        let depth = if method == Method::Stencil { 5 } else { 4 };
-        pixels * (8 + depth + 4 + slots * 8)
-    }
-
-    /// Renders `frame` of `scene` (the scene this renderer was made with).
+    /// Renders `frame` of `scene` (the scene this renderer was made with,
+    /// or last given to [`RasterRenderer::update`]) and reads it back.
     pub fn render(
         &mut self,
         scene: &FlatScene,
@@ -423,6 +280,45 @@ impl RasterRenderer {
         options: RasterOptions,
     ) -> Result<RasterOutput, RasterError> {
         let start = Instant::now();
+        let (submission, stats) = self.submit(scene, frame, options, true)?;
+        let t = self.targets.as_ref().expect("targets exist");
+        let image = crate::readback::read(&self.device, t, submission, TIMEOUT)?;
+        Ok(RasterOutput {
+            image,
+            views: stats.views,
+            target_bytes: stats.target_bytes,
+            wall_ms: start.elapsed().as_secs_f64() * 1e3,
+        })
+    }
+
+    /// Draws `frame` into [`RasterRenderer::output_view`] without reading
+    /// it back: what a window presents (its blit, submitted after this on
+    /// the same queue, sees the finished image).
+    pub fn draw(
+        &mut self,
+        scene: &FlatScene,
+        frame: &Frame,
+        options: RasterOptions,
+    ) -> Result<RasterStats, RasterError> {
+        self.submit(scene, frame, options, false)
+            .map(|(_, stats)| stats)
+    }
+
+    /// The last frame's 8-bit image (`rgba8unorm`, sampleable), once a frame
+    /// has been drawn.
+    pub fn output_view(&self) -> Option<&wgpu::TextureView> {
+        self.targets.as_ref().map(|t| &t.output_view)
+    }
+
+    /// Takes the scene's new instances and links (a moved instance, a
+    /// relink): the scene buffers are uploaded again and the draw list
+    /// rebuilt.
+    pub fn update(&mut self, scene: &FlatScene) {
+        self.scene_group = scene_bind_group(&self.device, &self.layouts, &self.frame_buffer, scene);
+        self.draws = draw_list(scene);
+    }
+
+    fn check(&self, frame: &Frame, options: RasterOptions) -> Result<(), RasterError> {
         if options.method == Method::Stencil {
             if self.stencil.is_none() {
                 return Err(RasterError::NoFloatStencil {
@@ -436,6 +332,17 @@ impl RasterRenderer {
                 });
             }
         }
+        Ok(())
+    }
+
+    fn submit(
+        &mut self,
+        scene: &FlatScene,
+        frame: &Frame,
+        options: RasterOptions,
+        copy: bool,
+    ) -> Result<(wgpu::SubmissionIndex, RasterStats), RasterError> {
+        self.check(frame, options)?;
         let plan_options = PlanOptions {
             max_hops: frame.max_hops,
             oblique: options.oblique,
@@ -446,17 +353,26 @@ impl RasterRenderer {
         self.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(frame));
         self.write_views(&views);
-        self.targets(frame.width, frame.height, options.method);
-        if options.method == Method::Texture {
-            self.fill_pool(&views);
+        let (w, h) = (frame.width, frame.height);
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| (t.width, t.height) != (w, h))
+        {
+            self.targets = Some(Targets::new(&self.device, &self.layouts.texture, w, h));
         }
+        let targets = self.targets.as_mut().expect("just made");
+        targets.prepare(&self.device, &self.layouts.texture, options.method, &views);
+        let targets = self.targets.as_ref().expect("just made");
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        let targets = self.targets.as_ref().expect("targets exist");
         match options.method {
             Method::Texture => crate::texture::encode(self, targets, &mut encoder, &views, frame),
             Method::Stencil => crate::stencil::encode(self, targets, &mut encoder, &views, frame),
         }
         self.encode_resolve(targets, &mut encoder);
+        if copy {
+            crate::readback::encode_copy(targets, &mut encoder);
+        }
         let submission = self.queue.submit([encoder.finish()]);
         let v = pollster::block_on(validation.pop());
         let o = pollster::block_on(oom.pop());
@@ -466,13 +382,11 @@ impl RasterRenderer {
                 message: e.to_string(),
             });
         }
-        let image = self.read(submission)?;
-        Ok(RasterOutput {
-            image,
+        let stats = RasterStats {
             views: views.len(),
-            target_bytes: self.target_bytes(&views, options.method),
-            wall_ms: start.elapsed().as_secs_f64() * 1e3,
-        })
+            target_bytes: targets.bytes(&views, options.method),
+        };
+        Ok((submission, stats))
     }
 
     /// Group 0 (the scene) and group 2 (a placeholder texture) for a pass.
@@ -505,70 +419,5 @@ impl RasterRenderer {
             pass.set_bind_group(2, &t.colour.group, &[]);
             pass.draw(0..3, 0..1);
         }
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &t.output,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &t.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(t.padded_row),
-                    rows_per_image: Some(t.height),
-                },
-            },
-            wgpu::Extent3d {
-                width: t.width,
-                height: t.height,
-                depth_or_array_layers: 1,
-            },
-        );
-    }
-
-    fn read(&self, submission: wgpu::SubmissionIndex) -> Result<RgbaImage, RasterError> {
-        let t = self.targets.as_ref().expect("targets exist");
-        let (tx, rx) = std::sync::mpsc::channel();
-        t.readback.map_async(wgpu::MapMode::Read, .., move |r| {
-            let _ = tx.send(r);
-        });
-        let polled = self.device.poll(wgpu::PollType::Wait {
-            submission_index: Some(submission),
-            timeout: Some(TIMEOUT),
-        });
-        let failed = |message: String| RasterError::Wgpu {
-            during: "reading the image back",
-            message,
-        };
-        match polled {
-            Ok(_) => {}
-            Err(wgpu::PollError::Timeout) => {
-                return Err(RasterError::Timeout {
-                    seconds: TIMEOUT.as_secs_f64(),
-                });
-            }
-            Err(e) => return Err(failed(e.to_string())),
-        }
-        match rx.try_recv() {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(failed(e.to_string())),
-            Err(_) => return Err(failed("the map callback never ran".into())),
-        }
-        let row = t.width as usize * 4;
-        let mut pixels = Vec::with_capacity(row * t.height as usize);
-        {
-            let bytes = t
-                .readback
-                .get_mapped_range(..)
-                .map_err(|e| failed(e.to_string()))?;
-            for y in 0..t.height as usize {
-                let at = y * t.padded_row as usize;
-                pixels.extend_from_slice(&bytes[at..at + row]);
-            }
-        }
-        t.readback.unmap();
-        Ok(RgbaImage::from_raw(t.width, t.height, pixels).expect("rows cover the image"))
     }
 }

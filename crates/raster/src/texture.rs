@@ -5,7 +5,8 @@
 use accel::layout::Frame;
 
 use crate::plan::View;
-use crate::renderer::{RasterRenderer, Targets};
+use crate::renderer::RasterRenderer;
+use crate::targets::Targets;
 
 pub(crate) fn encode(
     r: &RasterRenderer,
