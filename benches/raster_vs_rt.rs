@@ -81,7 +81,10 @@ impl Bench {
             scene,
         )
         .unwrap();
-        let options = RasterOptions { method, oblique };
+        let options = RasterOptions {
+            oblique,
+            ..RasterOptions::new(method)
+        };
         let mut out = r.render(scene, frame, options).unwrap();
         let ms = median_ms(self.runs, || out = r.render(scene, frame, options).unwrap());
         Row {

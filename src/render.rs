@@ -223,6 +223,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         let options = raster::RasterOptions {
             method,
             oblique: !args.no_oblique,
+            samples: settings.samples_per_pixel,
         };
         render_raster(scene, &frame, args.backend.as_deref(), options)?
     } else if args.cpu {

@@ -41,8 +41,8 @@ pub fn renderer(s: &str) -> Result<raster::RendererKind, String> {
 }
 
 /// What `render` refuses to combine with a raster renderer: the CPU
-/// reference (the raster renderers need a GPU), more than one sample per
-/// pixel (they draw one), and `--no-oblique` without one.
+/// reference (the raster renderers need a GPU), a sample count MSAA does
+/// not offer (`raster::SAMPLE_COUNTS`), and `--no-oblique` without one.
 pub fn renderer_flags(
     renderer: raster::RendererKind,
     cpu: bool,
@@ -56,10 +56,10 @@ pub fn renderer_flags(
             renderer.name()
         );
     }
-    if raster && samples > 1 {
+    if raster && !raster::SAMPLE_COUNTS.contains(&samples) {
         anyhow::bail!(
-            "--renderer {} draws one sample per pixel, but {samples} were asked for (--samples or --quality exact): \
-             use --samples 1 or --renderer rt",
+            "--renderer {} draws 1 or 4 samples per pixel (MSAA), but {samples} were asked for (--samples or --quality exact): \
+             use --samples 1 or 4, or --renderer rt",
             renderer.name()
         );
     }

@@ -132,7 +132,10 @@ fn portal_free_scene_matches_the_tracer_and_a_moved_light_does_not() {
     // The same in all three renderers: the kernel is held to the project's
     // parity rule, the raster methods to theirs.
     let kernel = common::GpuBackend::new().render(&accel.flat, &frame);
-    assert!(trace::diff::matches(&kernel, &cpu), "the kernel must match the CPU");
+    assert!(
+        trace::diff::matches(&kernel, &cpu),
+        "the kernel must match the CPU"
+    );
     for method in [Method::Texture, Method::Stencil] {
         let img = r.render(&accel.flat, &frame, RasterOptions::new(method));
         let f = report(&format!("portal-free {method:?}"), &img, &cpu);
@@ -227,8 +230,8 @@ fn oblique_near_plane_hides_what_stands_behind_the_exit_portal() {
             &accel.flat,
             &frame,
             RasterOptions {
-                method,
                 oblique: false,
+                ..RasterOptions::new(method)
             },
         );
         let juice = magenta(&unclipped);
@@ -285,9 +288,58 @@ fn update_takes_a_moved_instance() {
         * accel.world_from_object(0);
     accel.move_instance(0, moved);
     let cpu = trace::render(&accel.flat, &frame).0;
-    assert!(report("stale", &before, &cpu) > RASTER_FRACTION, "the move shows in the traced view");
+    assert!(
+        report("stale", &before, &cpu) > RASTER_FRACTION,
+        "the move shows in the traced view"
+    );
     renderer.update(&accel.flat);
     let after = renderer.render(&accel.flat, &frame, options).unwrap().image;
     let f = report("updated", &after, &cpu);
     assert!(f <= RASTER_FRACTION, "after update: {f}");
+}
+
+/// MSAA: four samples per pixel bring the raster image closer to the
+/// tracer's four-sample image than one sample does (the sample positions
+/// differ, so it is not equal: the hardware's pattern against the tracer's
+/// Hammersley set, yet within the raster tolerance). Closeness is the share
+/// of pixels more than 16/255 off, by the parity comparator: silhouette
+/// pixels are what samples change.
+#[test]
+fn four_samples_per_pixel_approach_the_tracers_four() {
+    let r = Raster::new();
+    let lvl = quad_level("");
+    let cam = quad_camera();
+    let accel = SceneAccel::build(&lvl, BuildQuality::default());
+    let s = trace::RenderSettings {
+        samples_per_pixel: 4,
+        ..settings(160, 120)
+    };
+    let frame = world::frame(&lvl, &cam, &s, accel.origin());
+    let cpu4 = trace::render(&accel.flat, &frame).0;
+    for method in [Method::Texture, Method::Stencil] {
+        let one = r.render(&accel.flat, &frame, RasterOptions::new(method));
+        let four = r.render(
+            &accel.flat,
+            &frame,
+            RasterOptions {
+                samples: 4,
+                ..RasterOptions::new(method)
+            },
+        );
+        for threshold in [2, 16, 48] {
+            let d1 = diff(&one, &cpu4, threshold).differing_fraction();
+            let d4 = diff(&four, &cpu4, threshold).differing_fraction();
+            eprintln!(
+                "{method:?} > {threshold}/255 off: 1 sample {:.3}%, 4 samples {:.3}%",
+                100.0 * d1,
+                100.0 * d4
+            );
+        }
+        let d1 = diff(&one, &cpu4, 16).differing_fraction();
+        let d4 = diff(&four, &cpu4, 16).differing_fraction();
+        assert!(
+            d4 < 0.5 * d1,
+            "{method:?}: MSAA {d4} against one sample {d1}"
+        );
+    }
 }

@@ -58,9 +58,9 @@ fn bad_renderer_values_and_combinations_are_refused_before_the_level_is_read() {
             "--renderer",
             "raster-stencil",
             "--samples",
-            "4",
+            "2",
         ],
-        &["one sample per pixel", "4"],
+        &["1 or 4 samples per pixel", "2 were asked"],
     );
     refused(
         &[
@@ -71,7 +71,7 @@ fn bad_renderer_values_and_combinations_are_refused_before_the_level_is_read() {
             "--quality",
             "exact",
         ],
-        &["one sample per pixel", "16"],
+        &["1 or 4 samples per pixel", "16 were asked"],
     );
     refused(
         &["render", MISSING, "--no-oblique"],

@@ -33,7 +33,9 @@ mod texture;
 pub mod view;
 
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
-pub use renderer::{MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, open_device};
+pub use renderer::{
+    MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS, open_device,
+};
 
 /// The share of pixels a raster image may have more than
 /// `trace::diff::PARITY_THRESHOLD` off the traced image of the same frame
@@ -96,6 +98,9 @@ pub struct RasterOptions {
     /// The oblique near plane at flat exit portals; off shows what stands
     /// behind the exit portal (the seed's "banana juice").
     pub oblique: bool,
+    /// Samples per pixel: 1, or 4 for MSAA (the tracer's `--samples 4`
+    /// takes four too, at its own sample positions).
+    pub samples: u32,
 }
 
 impl RasterOptions {
@@ -103,6 +108,7 @@ impl RasterOptions {
         RasterOptions {
             method,
             oblique: true,
+            samples: 1,
         }
     }
 }
@@ -124,6 +130,10 @@ pub enum RasterError {
          which {adapter} lacks: use --renderer raster-texture or rt"
     )]
     NoFloatStencil { adapter: String },
+    #[error(
+        "the raster renderers draw 1 or 4 samples per pixel (MSAA), not {asked}: use --samples 1 or 4, or --renderer rt"
+    )]
+    Samples { asked: u32 },
     #[error("the raster renderer's GPU work failed while {during}: {message}")]
     Wgpu {
         during: &'static str,

@@ -90,6 +90,7 @@ enum Blend {
 }
 
 struct Spec {
+    samples: u32,
     label: &'static str,
     vertex: &'static str,
     fragment: &'static str,
@@ -169,7 +170,10 @@ fn build(
         },
         primitive: wgpu::PrimitiveState::default(),
         depth_stencil,
-        multisample: wgpu::MultisampleState::default(),
+        multisample: wgpu::MultisampleState {
+            count: s.samples,
+            ..Default::default()
+        },
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some(s.fragment),
@@ -183,6 +187,32 @@ fn build(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// Both methods' pipelines at one sample count (the stencil method's only
+/// where the device has its depth-stencil format).
+pub struct Pipelines {
+    pub samples: u32,
+    pub texture: TexturePipelines,
+    pub stencil: Option<StencilPipelines>,
+}
+
+impl Pipelines {
+    pub fn new(
+        device: &wgpu::Device,
+        module: &wgpu::ShaderModule,
+        layout: &wgpu::PipelineLayout,
+        samples: u32,
+    ) -> Pipelines {
+        let stencil = device
+            .features()
+            .contains(wgpu::Features::DEPTH32FLOAT_STENCIL8);
+        Pipelines {
+            samples,
+            texture: TexturePipelines::new(device, module, layout, samples),
+            stencil: stencil.then(|| StencilPipelines::new(device, module, layout, samples)),
+        }
+    }
 }
 
 /// The render-texture method's pipelines.
@@ -203,8 +233,15 @@ pub struct StencilPipelines {
     pub add_close: wgpu::RenderPipeline,
 }
 
-fn mesh(label: &'static str, fragment: &'static str, depth: Depth, blend: Blend) -> Spec {
+fn mesh(
+    samples: u32,
+    label: &'static str,
+    fragment: &'static str,
+    depth: Depth,
+    blend: Blend,
+) -> Spec {
     Spec {
+        samples,
         label,
         vertex: "vs_mesh",
         fragment,
@@ -219,6 +256,7 @@ impl TexturePipelines {
         device: &wgpu::Device,
         module: &wgpu::ShaderModule,
         layout: &wgpu::PipelineLayout,
+        samples: u32,
     ) -> Self {
         let depth = Depth {
             format: DEPTH_FORMAT,
@@ -228,14 +266,22 @@ impl TexturePipelines {
         };
         let b = |s| build(device, module, layout, s);
         TexturePipelines {
-            surface: b(mesh("texture surface", "fs_surface", depth, Blend::Replace)),
+            surface: b(mesh(
+                samples,
+                "texture surface",
+                "fs_surface",
+                depth,
+                Blend::Replace,
+            )),
             terminal: b(mesh(
+                samples,
                 "texture terminal",
                 "fs_terminal",
                 depth,
                 Blend::Replace,
             )),
             portal: b(mesh(
+                samples,
                 "texture portal",
                 "fs_portal_texture",
                 depth,
@@ -250,6 +296,7 @@ impl StencilPipelines {
         device: &wgpu::Device,
         module: &wgpu::ShaderModule,
         layout: &wgpu::PipelineLayout,
+        samples: u32,
     ) -> Self {
         let d = |compare, write, op| Depth {
             format: DEPTH_STENCIL_FORMAT,
@@ -260,20 +307,29 @@ impl StencilPipelines {
         let drawn = d(Cmp::Greater, true, Op::Keep);
         let b = |s| build(device, module, layout, s);
         StencilPipelines {
-            surface: b(mesh("stencil surface", "fs_surface", drawn, Blend::Replace)),
+            surface: b(mesh(
+                samples,
+                "stencil surface",
+                "fs_surface",
+                drawn,
+                Blend::Replace,
+            )),
             terminal: b(mesh(
+                samples,
                 "stencil terminal",
                 "fs_terminal",
                 drawn,
                 Blend::Replace,
             )),
             mark: b(mesh(
+                samples,
                 "stencil mark",
                 "fs_mark",
                 d(Cmp::Greater, false, Op::IncrementClamp),
                 Blend::NoColour,
             )),
             fog: b(Spec {
+                samples,
                 label: "stencil fog",
                 vertex: "vs_screen",
                 fragment: "fs_fog",
@@ -282,18 +338,21 @@ impl StencilPipelines {
                 format: COLOUR_FORMAT,
             }),
             scale_keep: b(mesh(
+                samples,
                 "stencil scale",
                 "fs_portal_scale",
                 d(Cmp::Always, true, Op::Keep),
                 Blend::Multiply,
             )),
             scale_close: b(mesh(
+                samples,
                 "stencil scale and close",
                 "fs_portal_scale",
                 d(Cmp::Always, true, Op::DecrementClamp),
                 Blend::Multiply,
             )),
             add_close: b(mesh(
+                samples,
                 "stencil fog and close",
                 "fs_portal_add",
                 d(Cmp::Always, true, Op::DecrementClamp),
@@ -314,6 +373,7 @@ pub fn resolve(
         module,
         layout,
         Spec {
+            samples: 1,
             label: "raster resolve",
             vertex: "vs_screen",
             fragment: "fs_resolve",

@@ -12,13 +12,17 @@ use image::RgbaImage;
 use wgpu::util::DeviceExt;
 
 use crate::meshes::{DrawInstance, draw_list};
-use crate::pipelines::{Layouts, StencilPipelines, TexturePipelines};
+use crate::pipelines::{Layouts, Pipelines};
 use crate::plan::{PlanOptions, View, plan};
 use crate::targets::{Target, Targets, colour_target};
 use crate::{Method, RasterError, RasterOptions};
 
 /// How long a frame may take before it counts as hung.
 const TIMEOUT: Duration = Duration::from_secs(60);
+
+/// The sample counts the raster renderers draw with (MSAA); every WebGPU
+/// device has these.
+pub const SAMPLE_COUNTS: [u32; 2] = [1, 4];
 
 /// The deepest the stencil method goes: its 8-bit stencil holds the level.
 pub const MAX_STENCIL_HOPS: u32 = 254;
@@ -81,8 +85,9 @@ pub struct RasterRenderer {
     view_stride: u64,
     pub(crate) view_group: wgpu::BindGroup,
     pub(crate) dummy: Target,
-    pub(crate) texture: TexturePipelines,
-    pub(crate) stencil: Option<StencilPipelines>,
+    module: wgpu::ShaderModule,
+    /// Pipelines per sample count, built on first use.
+    pipelines: Vec<Pipelines>,
     resolve: wgpu::RenderPipeline,
     pub(crate) draws: Vec<DrawInstance>,
     targets: Option<Targets>,
@@ -195,14 +200,10 @@ impl RasterRenderer {
         let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
         let view_stride = (size_of::<ViewRecord>() as u64).div_ceil(align) * align;
         let (view_buffer, view_group) = Self::view_buffer(&device, &layouts, view_stride, 1);
-        let stencil = device
-            .features()
-            .contains(wgpu::Features::DEPTH32FLOAT_STENCIL8)
-            .then(|| StencilPipelines::new(&device, &module, &layouts.pipeline));
         RasterRenderer {
-            texture: TexturePipelines::new(&device, &module, &layouts.pipeline),
-            stencil,
+            pipelines: vec![Pipelines::new(&device, &module, &layouts.pipeline, 1)],
             resolve: crate::pipelines::resolve(&device, &module, &layouts.pipeline),
+            module,
             dummy: colour_target(&device, &layouts.texture, 1, 1),
             draws: draw_list(scene),
             scene_group,
@@ -319,8 +320,17 @@ impl RasterRenderer {
     }
 
     fn check(&self, frame: &Frame, options: RasterOptions) -> Result<(), RasterError> {
+        if !SAMPLE_COUNTS.contains(&options.samples) {
+            return Err(RasterError::Samples {
+                asked: options.samples,
+            });
+        }
         if options.method == Method::Stencil {
-            if self.stencil.is_none() {
+            if !self
+                .device
+                .features()
+                .contains(wgpu::Features::DEPTH32FLOAT_STENCIL8)
+            {
                 return Err(RasterError::NoFloatStencil {
                     adapter: self.adapter.clone(),
                 });
@@ -362,12 +372,36 @@ impl RasterRenderer {
             self.targets = Some(Targets::new(&self.device, &self.layouts.texture, w, h));
         }
         let targets = self.targets.as_mut().expect("just made");
-        targets.prepare(&self.device, &self.layouts.texture, options.method, &views);
+        targets.prepare(&self.device, &self.layouts.texture, options, &views);
+        if !self.pipelines.iter().any(|p| p.samples == options.samples) {
+            let p = Pipelines::new(
+                &self.device,
+                &self.module,
+                &self.layouts.pipeline,
+                options.samples,
+            );
+            self.pipelines.push(p);
+        }
         let targets = self.targets.as_ref().expect("just made");
+        let pipelines = self
+            .pipelines
+            .iter()
+            .find(|p| p.samples == options.samples)
+            .expect("just made");
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        match options.method {
-            Method::Texture => crate::texture::encode(self, targets, &mut encoder, &views, frame),
-            Method::Stencil => crate::stencil::encode(self, targets, &mut encoder, &views, frame),
+        match (options.method, &pipelines.stencil) {
+            (Method::Texture, _) => crate::texture::encode(
+                self,
+                &pipelines.texture,
+                targets,
+                &mut encoder,
+                &views,
+                frame,
+            ),
+            (Method::Stencil, Some(p)) => {
+                crate::stencil::encode(self, p, targets, &mut encoder, &views, frame)
+            }
+            (Method::Stencil, None) => unreachable!("checked: the device has the stencil format"),
         }
         self.encode_resolve(targets, &mut encoder);
         if copy {
@@ -384,7 +418,7 @@ impl RasterRenderer {
         }
         let stats = RasterStats {
             views: views.len(),
-            target_bytes: targets.bytes(&views, options.method),
+            target_bytes: targets.bytes(&views, options),
         };
         Ok((submission, stats))
     }

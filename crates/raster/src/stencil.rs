@@ -8,12 +8,14 @@
 
 use accel::layout::Frame;
 
+use crate::pipelines::StencilPipelines;
 use crate::plan::View;
 use crate::renderer::RasterRenderer;
 use crate::targets::Targets;
 
 pub(crate) fn encode(
     r: &RasterRenderer,
+    p: &StencilPipelines,
     t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
     views: &[View],
@@ -23,9 +25,9 @@ pub(crate) fn encode(
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("raster-stencil frame"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: &t.colour.view,
+            view: t.msaa.as_ref().map_or(&t.colour.view, |m| &m.colour),
             depth_slice: None,
-            resolve_target: None,
+            resolve_target: t.msaa.as_ref().map(|_| &t.colour.view),
             ops: wgpu::Operations {
                 load: wgpu::LoadOp::Clear(wgpu::Color {
                     r: fog[0],
@@ -37,10 +39,11 @@ pub(crate) fn encode(
             },
         })],
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view: t
-                .depth_stencil
-                .as_ref()
-                .expect("made for the stencil method"),
+            view: match &t.msaa {
+                Some(m) => m.depth_stencil.as_ref(),
+                None => t.depth_stencil.as_ref(),
+            }
+            .expect("made for the stencil method"),
             depth_ops: Some(wgpu::Operations {
                 load: wgpu::LoadOp::Clear(0.0),
                 store: wgpu::StoreOp::Discard,
@@ -55,7 +58,7 @@ pub(crate) fn encode(
         multiview_mask: None,
     });
     r.bind_common(&mut pass);
-    draw_view(r, t, &mut pass, views, frame, 0);
+    draw_view(r, p, t, &mut pass, views, frame, 0);
 }
 
 /// Sets the scissor and view of view `id`; false when it covers no pixel.
@@ -77,13 +80,13 @@ fn enter(
 
 fn draw_view(
     r: &RasterRenderer,
+    p: &StencilPipelines,
     t: &Targets,
     pass: &mut wgpu::RenderPass<'_>,
     views: &[View],
     frame: &Frame,
     id: usize,
 ) {
-    let p = r.stencil.as_ref().expect("checked before encoding");
     let view = &views[id];
     let level = view.level;
     if !enter(r, t, pass, views, id) {
@@ -119,7 +122,7 @@ fn draw_view(
         pass.set_stencil_reference(level + 1);
         pass.set_pipeline(&p.fog);
         pass.draw(0..3, 0..1);
-        draw_view(r, t, pass, views, frame, child);
+        draw_view(r, p, t, pass, views, frame, child);
         enter(r, t, pass, views, id);
         pass.set_stencil_reference(level + 1);
         if frame.fog_per_hop > 0.0 {

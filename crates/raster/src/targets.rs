@@ -1,9 +1,9 @@
 //! What depends on the image size: the high-range colour target, depth,
 //! the 8-bit output and its readback buffer, and the render-texture slots.
 
-use crate::Method;
 use crate::pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
 use crate::plan::View;
+use crate::{Method, RasterOptions};
 
 /// A colour target with its view and the bind group that samples it.
 pub(crate) struct Target {
@@ -23,6 +23,8 @@ pub(crate) struct Targets {
     pub output_view: wgpu::TextureView,
     pub readback: wgpu::Buffer,
     pub padded_row: u32,
+    /// The multisampled attachments (resolved into `colour` and the slots).
+    pub msaa: Option<Msaa>,
     /// Render-texture slots: `pool[level - 1][slot]`.
     pub pool: Vec<Vec<Target>>,
 }
@@ -57,7 +59,7 @@ impl Targets {
             width,
             height,
             colour: colour_target(device, texture_layout, width, height),
-            depth: depth_view(device, DEPTH_FORMAT, width, height),
+            depth: attachment(device, DEPTH_FORMAT, width, height, 1),
             depth_stencil: None,
             output_view: output.create_view(&Default::default()),
             output,
@@ -68,28 +70,40 @@ impl Targets {
                 mapped_at_creation: false,
             }),
             padded_row,
+            msaa: None,
             pool: Vec::new(),
         }
     }
 
-    /// Makes what `method` draws into on top of the shared targets: the
-    /// stencil method's depth-stencil, the render-texture slots `views` use.
+    /// Makes what a frame with `options` draws into on top of the shared
+    /// targets: the multisampled attachments, the stencil method's
+    /// depth-stencil, the render-texture slots `views` use.
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
         texture_layout: &wgpu::BindGroupLayout,
-        method: Method,
+        options: RasterOptions,
         views: &[View],
     ) {
-        match method {
+        let (w, h, samples) = (self.width, self.height, options.samples);
+        if samples == 1 {
+            self.msaa = None;
+        } else if self.msaa.as_ref().is_none_or(|m| m.samples != samples) {
+            self.msaa = Some(Msaa {
+                samples,
+                colour: attachment(device, COLOUR_FORMAT, w, h, samples),
+                depth: attachment(device, DEPTH_FORMAT, w, h, samples),
+                depth_stencil: None,
+            });
+        }
+        match options.method {
             Method::Stencil => {
-                if self.depth_stencil.is_none() {
-                    self.depth_stencil = Some(depth_view(
-                        device,
-                        DEPTH_STENCIL_FORMAT,
-                        self.width,
-                        self.height,
-                    ));
+                let slot = match &mut self.msaa {
+                    Some(m) => &mut m.depth_stencil,
+                    None => &mut self.depth_stencil,
+                };
+                if slot.is_none() {
+                    *slot = Some(attachment(device, DEPTH_STENCIL_FORMAT, w, h, samples));
                 }
             }
             Method::Texture => {
@@ -99,12 +113,7 @@ impl Targets {
                         self.pool.resize_with(level + 1, Vec::new);
                     }
                     while self.pool[level].len() <= v.slot {
-                        self.pool[level].push(colour_target(
-                            device,
-                            texture_layout,
-                            self.width,
-                            self.height,
-                        ));
+                        self.pool[level].push(colour_target(device, texture_layout, w, h));
                     }
                 }
             }
@@ -114,9 +123,9 @@ impl Targets {
     /// The bytes of the render targets a frame with `views` uses: colour
     /// (half floats), depth (with stencil for that method), the output, and
     /// one colour texture per render-texture slot.
-    pub fn bytes(&self, views: &[View], method: Method) -> u64 {
+    pub fn bytes(&self, views: &[View], options: RasterOptions) -> u64 {
         let pixels = u64::from(self.width) * u64::from(self.height);
-        let (depth, slots) = match method {
+        let (depth, slots) = match options.method {
             Method::Texture => {
                 let slots: std::collections::HashSet<_> =
                     views.iter().skip(1).map(|v| (v.level, v.slot)).collect();
@@ -124,7 +133,13 @@ impl Targets {
             }
             Method::Stencil => (5, 0),
         };
-        pixels * (8 + depth + 4 + slots * 8)
+        // Multisampled colour and depth come on top of the resolved ones.
+        let msaa = if options.samples > 1 {
+            u64::from(options.samples) * (8 + depth)
+        } else {
+            0
+        };
+        pixels * (8 + depth + 4 + slots * 8 + msaa)
     }
 }
 
@@ -164,22 +179,32 @@ pub(crate) fn colour_target(
     }
 }
 
-fn depth_view(
+/// The multisampled attachments of a frame drawn with MSAA.
+pub(crate) struct Msaa {
+    pub samples: u32,
+    pub colour: wgpu::TextureView,
+    pub depth: wgpu::TextureView,
+    pub depth_stencil: Option<wgpu::TextureView>,
+}
+
+/// A render attachment that is never sampled.
+fn attachment(
     device: &wgpu::Device,
     format: wgpu::TextureFormat,
     w: u32,
     h: u32,
+    samples: u32,
 ) -> wgpu::TextureView {
     device
         .create_texture(&wgpu::TextureDescriptor {
-            label: Some("raster depth"),
+            label: Some("raster attachment"),
             size: wgpu::Extent3d {
                 width: w,
                 height: h,
                 depth_or_array_layers: 1,
             },
             mip_level_count: 1,
-            sample_count: 1,
+            sample_count: samples,
             dimension: wgpu::TextureDimension::D2,
             format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,

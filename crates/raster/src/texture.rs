@@ -4,22 +4,25 @@
 
 use accel::layout::Frame;
 
+use crate::pipelines::TexturePipelines;
 use crate::plan::View;
 use crate::renderer::RasterRenderer;
 use crate::targets::Targets;
 
 pub(crate) fn encode(
     r: &RasterRenderer,
+    p: &TexturePipelines,
     t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
     views: &[View],
     frame: &Frame,
 ) {
-    encode_view(r, t, encoder, views, frame, 0);
+    encode_view(r, p, t, encoder, views, frame, 0);
 }
 
 fn encode_view(
     r: &RasterRenderer,
+    p: &TexturePipelines,
     t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
     views: &[View],
@@ -28,7 +31,7 @@ fn encode_view(
 ) {
     let view = &views[id];
     for &(_, child) in &view.children {
-        encode_view(r, t, encoder, views, frame, child);
+        encode_view(r, p, t, encoder, views, frame, child);
     }
     let target = match view.level {
         0 => &t.colour.view,
@@ -37,10 +40,12 @@ fn encode_view(
     let fog = frame.fog_colour.map(f64::from);
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("raster-texture view"),
+        // With MSAA the view is drawn multisampled and resolved into its
+        // texture.
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: target,
+            view: t.msaa.as_ref().map_or(target, |m| &m.colour),
             depth_slice: None,
-            resolve_target: None,
+            resolve_target: t.msaa.as_ref().map(|_| target),
             ops: wgpu::Operations {
                 load: wgpu::LoadOp::Clear(wgpu::Color {
                     r: fog[0],
@@ -52,7 +57,7 @@ fn encode_view(
             },
         })],
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view: &t.depth,
+            view: t.msaa.as_ref().map_or(&t.depth, |m| &m.depth),
             depth_ops: Some(wgpu::Operations {
                 load: wgpu::LoadOp::Clear(0.0),
                 store: wgpu::StoreOp::Discard,
@@ -70,7 +75,7 @@ fn encode_view(
     pass.set_scissor_rect(x, y, w, h);
     r.bind_common(&mut pass);
     pass.set_bind_group(1, &r.view_group, &[r.view_offset(id)]);
-    pass.set_pipeline(&r.texture.surface);
+    pass.set_pipeline(&p.surface);
     for d in r
         .draws
         .iter()
@@ -83,9 +88,9 @@ fn encode_view(
             continue;
         }
         if view.level >= frame.max_hops {
-            pass.set_pipeline(&r.texture.terminal);
+            pass.set_pipeline(&p.terminal);
         } else if let Some(&(_, child)) = view.children.iter().find(|(i, _)| *i == index) {
-            pass.set_pipeline(&r.texture.portal);
+            pass.set_pipeline(&p.portal);
             let slot = &t.pool[view.level as usize][views[child].slot];
             pass.set_bind_group(2, &slot.group, &[]);
         } else {

@@ -30,7 +30,10 @@ fn frame(width: u32, height: u32) -> Frame {
 /// Pixel coordinates (y down) of a clip-space point.
 fn pixel(clip: DVec4, width: u32, height: u32) -> (f64, f64) {
     let (x, y) = (clip.x / clip.w, clip.y / clip.w);
-    ((x + 1.0) * 0.5 * width as f64, (1.0 - y) * 0.5 * height as f64)
+    (
+        (x + 1.0) * 0.5 * width as f64,
+        (1.0 - y) * 0.5 * height as f64,
+    )
 }
 
 /// The tracer's ray direction through pixel (x, y)'s centre.
@@ -54,7 +57,10 @@ fn points_on_a_pixels_ray_project_onto_its_centre() {
             assert!((px - (x as f64 + 0.5)).abs() < 1e-4, "x {x} t {t}: {px}");
             assert!((py - (y as f64 + 0.5)).abs() < 1e-4, "y {y} t {t}: {py}");
             let depth = c.z / c.w;
-            assert!(depth > 0.0 && depth < 1.0, "reversed depth in (0, 1): {depth}");
+            assert!(
+                depth > 0.0 && depth < 1.0,
+                "reversed depth in (0, 1): {depth}"
+            );
         }
     }
 }
@@ -74,7 +80,10 @@ fn a_virtual_camera_sees_the_continued_ray_at_the_same_pixel() {
     let point = cam.eye + ray(&f, x, y) * 2.0;
     let beyond = m.transform_point3(point) + m.transform_vector3(ray(&f, x, y)) * 5.0;
     let (px, py) = pixel(clip * beyond.extend(1.0), f.width, f.height);
-    assert!((px - 40.5).abs() < 1e-4 && (py - 11.5).abs() < 1e-4, "({px}, {py})");
+    assert!(
+        (px - 40.5).abs() < 1e-4 && (py - 11.5).abs() < 1e-4,
+        "({px}, {py})"
+    );
 }
 
 #[test]
@@ -86,15 +95,28 @@ fn the_oblique_near_plane_clips_at_the_plane_and_keeps_depth_ordered() {
     let normal = (dir + DVec3::new(0.3, 0.1, 0.0)).normalize();
     let on_plane = cam.eye + dir * 4.0;
     let plane = facing_away(normal.extend(-normal.dot(on_plane)), cam.eye, 1.0).unwrap();
-    assert!(plane.truncate().dot(cam.eye) + plane.w < 0.0, "the eye is on the clipped side");
+    assert!(
+        plane.truncate().dot(cam.eye) + plane.w < 0.0,
+        "the eye is on the clipped side"
+    );
     let clip = clip_from_world(&cam, 1e-4, Some(plane));
     let depth = |t: f64| {
         let c = clip * (cam.eye + dir * t).extend(1.0);
         c.z / c.w
     };
     let t_plane = 4.0;
-    assert!((depth(t_plane) - 1.0).abs() < 1e-9, "the plane is the near plane: {}", depth(t_plane));
-    assert!(depth(t_plane * 0.9) > 1.0, "in front of the plane is clipped");
+    assert!(
+        (depth(t_plane) - 1.0).abs() < 1e-9,
+        "the plane is the near plane: {}",
+        depth(t_plane)
+    );
+    assert!(
+        depth(t_plane * 0.9) > 1.0,
+        "in front of the plane is clipped"
+    );
     let (a, b, c) = (depth(4.5), depth(8.0), depth(1e6));
-    assert!(1.0 > a && a > b && b > c && c >= 0.0, "depth decreases along the ray: {a} {b} {c}");
+    assert!(
+        1.0 > a && a > b && b > c && c >= 0.0,
+        "depth decreases along the ray: {a} {b} {c}"
+    );
 }
