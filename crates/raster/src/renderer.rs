@@ -46,6 +46,9 @@ pub struct RasterStats {
     pub target_bytes: u64,
 }
 
+/// Bytes of raster.wgsl's `View` (tests/shader.rs checks the twin).
+pub const VIEW_BYTES: usize = size_of::<ViewRecord>();
+
 /// One frame's image and what it cost.
 #[derive(Debug)]
 pub struct RasterOutput {
