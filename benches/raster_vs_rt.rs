@@ -3,7 +3,9 @@
 //! corridor), against the number of portal pairs in view and against the
 //! distance to a portal; each raster image's error against the CPU
 //! reference (share of pixels more than 2/255 off, mean FLIP); the render
-//! targets each raster method needs. `cargo bench --bench raster_vs_rt`.
+//! targets each raster method needs; writes benches/raster_vs_rt.png, a
+//! side-by-side figure (ray traced, render texture, stencil) of a flat and a
+//! sphere portal. `cargo bench --bench raster_vs_rt`.
 //!
 //! Times are wall clock per frame including the readback for all three
 //! renderers (the raster renderers take no timestamps), median of
@@ -232,6 +234,8 @@ fn main() {
         );
     }
 
+    figure(&bench, &flat, &flat_accel, &sphere, &sphere_accel);
+
     println!("\n## What stands behind a flat exit portal, oblique near plane off (max_hops 16)\n");
     // A box between the exit portal and the camera that looks out of it.
     let flat = pairs_level(1, "cube 30 0 -17.5 0 30 0 0.3 0.3 0.3 albedo=1,0,1\n");
@@ -250,4 +254,63 @@ fn main() {
             );
         }
     }
+}
+
+/// Rows: a flat portal pair and scene0's sphere portal; columns: the
+/// kernel, render texture, stencil.
+fn figure(
+    bench: &Bench,
+    flat: &scene::Level,
+    flat_accel: &SceneAccel,
+    sphere: &scene::Level,
+    sphere_accel: &SceneAccel,
+) {
+    let views = [
+        (
+            flat,
+            flat_accel,
+            camera([0.0, 0.3, 3.0], [0.0, 0.0, 6.0], 60.0),
+        ),
+        (
+            sphere,
+            sphere_accel,
+            camera([0.0, 0.06, 5.49], [0.0, 0.0, 8.49], 60.0),
+        ),
+    ];
+    let mut out = RgbaImage::new(3 * WIDTH, 2 * HEIGHT);
+    for (row, (lvl, accel, cam)) in views.iter().enumerate() {
+        let frame = frame_for(lvl, accel, cam, 16);
+        let options = ::gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
+        let mut rt = ::gpu::Renderer::new(&bench.ctx, &accel.flat, options, WIDTH, HEIGHT).unwrap();
+        let mut images = vec![rt.render(&frame).unwrap().image];
+        for method in [Method::Texture, Method::Stencil] {
+            let mut r = RasterRenderer::new(
+                bench.device.clone(),
+                bench.queue.clone(),
+                bench.ctx.adapter_description(),
+                &accel.flat,
+            )
+            .unwrap();
+            images.push(
+                r.render(&accel.flat, &frame, RasterOptions::new(method))
+                    .unwrap()
+                    .image,
+            );
+        }
+        for (col, img) in images.iter().enumerate() {
+            image::imageops::replace(
+                &mut out,
+                img,
+                (col as u32 * WIDTH).into(),
+                (row as u32 * HEIGHT).into(),
+            );
+        }
+    }
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/raster_vs_rt.png");
+    out.save(&path).unwrap();
+    println!(
+        "\nFigure: {} (columns: ray traced, render texture, stencil; rows: flat pair, scene0 sphere).",
+        path.display()
+    );
 }
