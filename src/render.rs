@@ -121,6 +121,20 @@ struct Rendered {
     device: String,
 }
 
+impl Rendered {
+    /// The tracers' ray throughput; the raster renderers trace none.
+    fn work(&self) -> String {
+        if self.rays == 0 {
+            return "rasterised, no rays traced".into();
+        }
+        format!(
+            "{:.2} Mrays/s, {} portal pixels",
+            self.rays as f64 / self.ms / 1e3,
+            self.portal_pixels
+        )
+    }
+}
+
 fn render_gpu(
     scene: &FlatScene,
     frame: &accel::layout::Frame,
@@ -242,6 +256,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             Err(e) => return Err(e.into()),
         }
     };
+    let work = rendered.work();
     let image = if (settings.width, settings.height) == (width, height) {
         rendered.image
     } else {
@@ -254,7 +269,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     };
     output::save_png(&image, &args.output)?;
     eprintln!(
-        "{}: {}x{} traced at {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
+        "{}: {}x{} traced at {}x{} on the {} in {:.1} ms ({}); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
         args.level.display(),
         width,
         height,
@@ -262,8 +277,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         settings.height,
         rendered.device,
         rendered.ms,
-        rendered.rays as f64 / rendered.ms / 1e3,
-        rendered.portal_pixels,
+        work,
         loaded.as_secs_f64() * 1e3,
         times.blas.as_secs_f64() * 1e3,
         times.tlas.as_secs_f64() * 1e3,
