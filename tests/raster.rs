@@ -343,3 +343,40 @@ fn four_samples_per_pixel_approach_the_tracers_four() {
         );
     }
 }
+
+/// What the raster renderers cannot draw is an error that says so, never a
+/// wrong image: a stencil deeper than 8 bits count, a sample count MSAA
+/// does not offer.
+#[test]
+fn limits_are_errors() {
+    let r = Raster::new();
+    let lvl = level("corridor.txt");
+    let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
+    let (accel, frame) = frame_of(&lvl, &cam, 32, 24, raster::MAX_STENCIL_HOPS + 1);
+    let mut renderer = RasterRenderer::new(
+        r.device.clone(),
+        r.queue.clone(),
+        r.ctx.adapter_description(),
+        &accel.flat,
+    )
+    .unwrap();
+    let err = renderer
+        .render(&accel.flat, &frame, RasterOptions::new(Method::Stencil))
+        .unwrap_err();
+    assert!(matches!(err, raster::RasterError::TooDeep { .. }), "{err}");
+    assert!(err.to_string().contains("--max-hops 255"), "{err}");
+    let three = RasterOptions {
+        samples: 3,
+        ..RasterOptions::new(Method::Texture)
+    };
+    let err = renderer.render(&accel.flat, &frame, three).unwrap_err();
+    assert!(
+        matches!(err, raster::RasterError::Samples { asked: 3 }),
+        "{err}"
+    );
+    // The render-texture method has no stencil to overflow.
+    let ok = renderer
+        .render(&accel.flat, &frame, RasterOptions::new(Method::Texture))
+        .unwrap();
+    assert_eq!(ok.views, raster::MAX_STENCIL_HOPS as usize + 2);
+}
