@@ -123,6 +123,20 @@ struct Rendered {
     device: String,
 }
 
+impl Rendered {
+    /// The tracers' ray throughput; the raster renderers trace none.
+    fn work(&self) -> String {
+        if self.rays == 0 {
+            return "rasterised, no rays traced".into();
+        }
+        format!(
+            "{:.2} Mrays/s, {} portal pixels",
+            self.rays as f64 / self.ms / 1e3,
+            self.portal_pixels
+        )
+    }
+}
+
 fn render_gpu(
     scene: &FlatScene,
     frame: &accel::layout::Frame,
@@ -161,6 +175,33 @@ fn render_gpu(
     })
 }
 
+/// `--renderer raster-texture|raster-stencil`: the same frame drawn with
+/// render pipelines (crates/raster) on the adapter the kernel would use.
+fn render_raster(
+    scene: &FlatScene,
+    frame: &accel::layout::Frame,
+    backend: Option<&str>,
+    options: raster::RasterOptions,
+) -> anyhow::Result<Rendered> {
+    let ctx = gpu::GpuContext::new(backend)?;
+    let (device, queue) = raster::open_device(&ctx)?;
+    let mut renderer =
+        raster::RasterRenderer::new(device, queue, ctx.adapter_description(), scene)?;
+    let out = renderer.render(scene, frame, options)?;
+    Ok(Rendered {
+        image: out.image,
+        rays: 0,
+        portal_pixels: 0,
+        ms: out.wall_ms,
+        device: format!(
+            "GPU raster ({}; {} views, {:.1} MiB of render targets; wall time with readback)",
+            ctx.adapter_description(),
+            out.views,
+            out.target_bytes as f64 / (1 << 20) as f64
+        ),
+    })
+}
+
 fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
     let t = Instant::now();
     let (image, stats) = trace::render(scene, frame);
@@ -193,7 +234,17 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     output::check_target(&args.output, "-o")?;
     let (settings, (width, height)) = resolve_settings(&args.view, &preset(args.quality))?;
     check_view_flags(&args.view)?;
-    let choice = choose_tracer(args)?;
+    validate::renderer_flags(
+        args.renderer,
+        args.cpu,
+        settings.samples_per_pixel,
+        args.no_oblique,
+    )?;
+    // A raster renderer needs no tracer; the rest pick one before the level is read.
+    let choice = match args.renderer {
+        raster::RendererKind::Raster(_) => None,
+        _ => Some(choose_tracer(args)?),
+    };
     let t0 = Instant::now();
     let level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
@@ -204,10 +255,19 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let frame = world.frame(&camera, &settings)?;
     let (scene, times) = (world.flat(), world.accel().times);
 
-    let rendered = match choice.tracer {
-        Tracer::Cpu => render_cpu(scene, &frame),
-        Tracer::Kernel => render_gpu(scene, &frame, args.backend.as_deref())?,
+    let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
+        (_, raster::RendererKind::Raster(method)) => {
+            let options = raster::RasterOptions {
+                method,
+                oblique: !args.no_oblique,
+                samples: settings.samples_per_pixel,
+            };
+            render_raster(scene, &frame, args.backend.as_deref(), options)?
+        }
+        (Some(Tracer::Cpu), _) => render_cpu(scene, &frame),
+        _ => render_gpu(scene, &frame, args.backend.as_deref())?,
     };
+    let work = rendered.work();
     let image = if (settings.width, settings.height) == (width, height) {
         rendered.image
     } else {
@@ -220,21 +280,21 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     };
     output::save_png(&image, &args.output)?;
     eprintln!(
-        "{}: {} ({}): {}x{} traced at {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
+        "{}: {} ({}): {}x{} traced at {}x{} on the {} in {:.1} ms ({}); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
         args.level.display(),
-        match choice.tracer {
-            Tracer::Cpu => "cpu tracer",
-            Tracer::Kernel => "gpu kernel",
+        match choice.as_ref().map(|c| c.tracer) {
+            Some(Tracer::Cpu) => "cpu tracer",
+            Some(Tracer::Kernel) => "gpu kernel",
+            None => args.renderer.name(),
         },
-        choice.why,
+        choice.as_ref().map_or("--renderer", |c| c.why.as_str()),
         width,
         height,
         settings.width,
         settings.height,
         rendered.device,
         rendered.ms,
-        rendered.rays as f64 / rendered.ms / 1e3,
-        rendered.portal_pixels,
+        work,
         loaded.as_secs_f64() * 1e3,
         times.blas.as_secs_f64() * 1e3,
         times.tlas.as_secs_f64() * 1e3,

@@ -1,0 +1,460 @@
+//! The raster renderer's GPU resources and one frame's submission: the
+//! scene's buffers (the kernel's own arrays, bound as layout.wgsl binds
+//! them), the views' buffer, the render targets, the resolve to 8 bits and
+//! the readback.
+
+use std::time::{Duration, Instant};
+
+use accel::FlatScene;
+use accel::layout::Frame;
+use bytemuck::{Pod, Zeroable};
+use image::RgbaImage;
+use wgpu::util::DeviceExt;
+
+use crate::meshes::{DrawInstance, draw_list};
+use crate::pipelines::{Layouts, Pipelines};
+use crate::plan::{PlanOptions, View, plan};
+use crate::targets::{Target, Targets, colour_target};
+use crate::{Method, RasterError, RasterOptions};
+
+/// How long a frame may take before it counts as hung.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+/// The sample counts the raster renderers draw with (MSAA); every WebGPU
+/// device has these.
+pub const SAMPLE_COUNTS: [u32; 2] = [1, 4];
+
+/// The deepest the stencil method goes: its 8-bit stencil holds the level.
+pub const MAX_STENCIL_HOPS: u32 = 254;
+
+/// A view as the shader reads it (raster.wgsl's `View`).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct ViewRecord {
+    clip_from_world: [f32; 16],
+    eye: [f32; 3],
+    _pad: f32,
+}
+
+/// What a frame cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RasterStats {
+    /// Views drawn (1 + portal views).
+    pub views: usize,
+    /// Bytes of the render targets this frame needed: the colour, depth and
+    /// output targets, plus one texture per render-texture slot.
+    pub target_bytes: u64,
+}
+
+/// Bytes of raster.wgsl's `View` (tests/shader.rs checks the twin).
+pub const VIEW_BYTES: usize = size_of::<ViewRecord>();
+
+/// One frame's image and what it cost.
+#[derive(Debug)]
+pub struct RasterOutput {
+    pub image: RgbaImage,
+    pub views: usize,
+    pub target_bytes: u64,
+    pub wall_ms: f64,
+}
+
+/// A device that can run both raster methods on `ctx`'s adapter: the float
+/// depth-stencil feature where the adapter has it.
+pub fn open_device(ctx: &gpu::GpuContext) -> Result<(wgpu::Device, wgpu::Queue), RasterError> {
+    let wanted = wgpu::Features::DEPTH32FLOAT_STENCIL8 | wgpu::Features::TIMESTAMP_QUERY;
+    pollster::block_on(ctx.adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("raygate raster"),
+        required_features: ctx.adapter.features() & wanted,
+        required_limits: ctx.adapter.limits(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    }))
+    .map_err(|e| RasterError::Wgpu {
+        during: "opening the device",
+        message: e.to_string(),
+    })
+}
+
+pub struct RasterRenderer {
+    pub(crate) device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter: String,
+    layouts: Layouts,
+    scene_group: wgpu::BindGroup,
+    frame_buffer: wgpu::Buffer,
+    view_buffer: wgpu::Buffer,
+    view_capacity: usize,
+    view_stride: u64,
+    pub(crate) view_group: wgpu::BindGroup,
+    pub(crate) dummy: Target,
+    module: wgpu::ShaderModule,
+    /// Pipelines per sample count, built on first use.
+    pipelines: Vec<Pipelines>,
+    resolve: wgpu::RenderPipeline,
+    pub(crate) draws: Vec<DrawInstance>,
+    targets: Option<Targets>,
+}
+
+/// A storage buffer of `bytes`, at least `min` long (bindings may not be
+/// empty).
+fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], min: usize) -> wgpu::Buffer {
+    let mut contents = bytes.to_vec();
+    contents.resize(contents.len().max(min), 0);
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: &contents,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+    })
+}
+
+/// The scene's arrays as layout.wgsl binds them: frame, triangles,
+/// normals, instances, links.
+fn scene_bind_group(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    frame: &wgpu::Buffer,
+    scene: &FlatScene,
+) -> wgpu::BindGroup {
+    let buffers = [
+        storage(
+            device,
+            "raster triangles",
+            bytemuck::cast_slice(&scene.triangles),
+            256,
+        ),
+        storage(
+            device,
+            "raster normals",
+            bytemuck::cast_slice(&scene.normals),
+            256,
+        ),
+        storage(
+            device,
+            "raster instances",
+            bytemuck::cast_slice(&scene.instances),
+            256,
+        ),
+        storage(
+            device,
+            "raster links",
+            bytemuck::cast_slice(&scene.links),
+            256,
+        ),
+    ];
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("raster scene"),
+        layout: &layouts.scene,
+        entries: &[
+            (0, frame),
+            (3, &buffers[0]),
+            (4, &buffers[1]),
+            (5, &buffers[2]),
+            (6, &buffers[3]),
+        ]
+        .map(|(binding, b)| wgpu::BindGroupEntry {
+            binding,
+            resource: b.as_entire_binding(),
+        }),
+    })
+}
+
+impl RasterRenderer {
+    /// Uploads `scene` (the arrays the tracers read) and builds the
+    /// pipelines; `adapter` names the device in errors.
+    pub fn new(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter: String,
+        scene: &FlatScene,
+    ) -> Result<RasterRenderer, RasterError> {
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let renderer = Self::build(device.clone(), queue, adapter, scene);
+        let v = pollster::block_on(validation.pop());
+        let o = pollster::block_on(oom.pop());
+        match v.or(o) {
+            Some(e) => Err(RasterError::Wgpu {
+                during: "uploading the scene and building the pipelines",
+                message: e.to_string(),
+            }),
+            None => Ok(renderer),
+        }
+    }
+
+    fn build(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter: String,
+        scene: &FlatScene,
+    ) -> RasterRenderer {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("raster"),
+            source: wgpu::ShaderSource::Wgsl(crate::shader::source().into()),
+        });
+        let layouts = Layouts::new(&device);
+        let frame_buffer = storage(
+            &device,
+            "raster frame",
+            bytemuck::bytes_of(&Frame::default()),
+            0,
+        );
+        let scene_group = scene_bind_group(&device, &layouts, &frame_buffer, scene);
+        let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
+        let view_stride = (size_of::<ViewRecord>() as u64).div_ceil(align) * align;
+        let (view_buffer, view_group) = Self::view_buffer(&device, &layouts, view_stride, 1);
+        RasterRenderer {
+            pipelines: vec![Pipelines::new(&device, &module, &layouts.pipeline, 1)],
+            resolve: crate::pipelines::resolve(&device, &module, &layouts.pipeline),
+            module,
+            dummy: colour_target(&device, &layouts.texture, 1, 1),
+            draws: draw_list(scene),
+            scene_group,
+            frame_buffer,
+            view_buffer,
+            view_capacity: 1,
+            view_stride,
+            view_group,
+            layouts,
+            device,
+            queue,
+            adapter,
+            targets: None,
+        }
+    }
+
+    fn view_buffer(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        stride: u64,
+        count: usize,
+    ) -> (wgpu::Buffer, wgpu::BindGroup) {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("raster views"),
+            size: stride * count as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("raster views"),
+            layout: &layouts.view,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size_of::<ViewRecord>() as u64),
+                }),
+            }],
+        });
+        (buffer, group)
+    }
+
+    /// The dynamic offset of view `id` in the views' buffer.
+    pub(crate) fn view_offset(&self, id: usize) -> u32 {
+        (id as u64 * self.view_stride) as u32
+    }
+
+    fn write_views(&mut self, views: &[View]) {
+        if views.len() > self.view_capacity {
+            let capacity = views.len().next_power_of_two();
+            (self.view_buffer, self.view_group) =
+                Self::view_buffer(&self.device, &self.layouts, self.view_stride, capacity);
+            self.view_capacity = capacity;
+        }
+        let mut bytes = vec![0u8; self.view_stride as usize * views.len()];
+        for (i, v) in views.iter().enumerate() {
+            let record = ViewRecord {
+                clip_from_world: v.clip_from_world.as_mat4().to_cols_array(),
+                eye: v.camera.eye.as_vec3().to_array(),
+                _pad: 0.0,
+            };
+            let at = i * self.view_stride as usize;
+            bytes[at..at + size_of::<ViewRecord>()].copy_from_slice(bytemuck::bytes_of(&record));
+        }
+        self.queue.write_buffer(&self.view_buffer, 0, &bytes);
+    }
+
+    /// Renders `frame` of `scene` (the scene this renderer was made with,
+    /// or last given to [`RasterRenderer::update`]) and reads it back.
+    pub fn render(
+        &mut self,
+        scene: &FlatScene,
+        frame: &Frame,
+        options: RasterOptions,
+    ) -> Result<RasterOutput, RasterError> {
+        let start = Instant::now();
+        let (submission, stats) = self.submit(scene, frame, options, true)?;
+        let t = self.targets.as_ref().expect("targets exist");
+        let image = crate::readback::read(&self.device, t, submission, TIMEOUT)?;
+        Ok(RasterOutput {
+            image,
+            views: stats.views,
+            target_bytes: stats.target_bytes,
+            wall_ms: start.elapsed().as_secs_f64() * 1e3,
+        })
+    }
+
+    /// Draws `frame` into [`RasterRenderer::output_view`] without reading
+    /// it back: what a window presents (its blit, submitted after this on
+    /// the same queue, sees the finished image).
+    pub fn draw(
+        &mut self,
+        scene: &FlatScene,
+        frame: &Frame,
+        options: RasterOptions,
+    ) -> Result<RasterStats, RasterError> {
+        self.submit(scene, frame, options, false)
+            .map(|(_, stats)| stats)
+    }
+
+    /// The last frame's 8-bit image (`rgba8unorm`, sampleable), once a frame
+    /// has been drawn.
+    pub fn output_view(&self) -> Option<&wgpu::TextureView> {
+        self.targets.as_ref().map(|t| &t.output_view)
+    }
+
+    /// Takes the scene's new instances and links (a moved instance, a
+    /// relink): the scene buffers are uploaded again and the draw list
+    /// rebuilt.
+    pub fn update(&mut self, scene: &FlatScene) {
+        self.scene_group = scene_bind_group(&self.device, &self.layouts, &self.frame_buffer, scene);
+        self.draws = draw_list(scene);
+    }
+
+    fn check(&self, frame: &Frame, options: RasterOptions) -> Result<(), RasterError> {
+        if !SAMPLE_COUNTS.contains(&options.samples) {
+            return Err(RasterError::Samples {
+                asked: options.samples,
+            });
+        }
+        if options.method == Method::Stencil {
+            if !self
+                .device
+                .features()
+                .contains(wgpu::Features::DEPTH32FLOAT_STENCIL8)
+            {
+                return Err(RasterError::NoFloatStencil {
+                    adapter: self.adapter.clone(),
+                });
+            }
+            if frame.max_hops > MAX_STENCIL_HOPS {
+                return Err(RasterError::TooDeep {
+                    asked: frame.max_hops,
+                    max: MAX_STENCIL_HOPS,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn submit(
+        &mut self,
+        scene: &FlatScene,
+        frame: &Frame,
+        options: RasterOptions,
+        copy: bool,
+    ) -> Result<(wgpu::SubmissionIndex, RasterStats), RasterError> {
+        self.check(frame, options)?;
+        let plan_options = PlanOptions {
+            max_hops: frame.max_hops,
+            oblique: options.oblique,
+        };
+        let views = plan(scene, frame, &self.draws, plan_options)?;
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        self.queue
+            .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(frame));
+        self.write_views(&views);
+        let (w, h) = (frame.width, frame.height);
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| (t.width, t.height) != (w, h))
+        {
+            self.targets = Some(Targets::new(&self.device, &self.layouts.texture, w, h));
+        }
+        let targets = self.targets.as_mut().expect("just made");
+        targets.prepare(&self.device, &self.layouts.texture, options, &views);
+        if !self.pipelines.iter().any(|p| p.samples == options.samples) {
+            let p = Pipelines::new(
+                &self.device,
+                &self.module,
+                &self.layouts.pipeline,
+                options.samples,
+            );
+            self.pipelines.push(p);
+        }
+        let targets = self.targets.as_ref().expect("just made");
+        let pipelines = self
+            .pipelines
+            .iter()
+            .find(|p| p.samples == options.samples)
+            .expect("just made");
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        match (options.method, &pipelines.stencil) {
+            (Method::Texture, _) => crate::texture::encode(
+                self,
+                &pipelines.texture,
+                targets,
+                &mut encoder,
+                &views,
+                frame,
+            ),
+            (Method::Stencil, Some(p)) => {
+                crate::stencil::encode(self, p, targets, &mut encoder, &views, frame)
+            }
+            (Method::Stencil, None) => unreachable!("checked: the device has the stencil format"),
+        }
+        self.encode_resolve(targets, &mut encoder);
+        if copy {
+            crate::readback::encode_copy(targets, &mut encoder);
+        }
+        let submission = self.queue.submit([encoder.finish()]);
+        let v = pollster::block_on(validation.pop());
+        let o = pollster::block_on(oom.pop());
+        if let Some(e) = v.or(o) {
+            return Err(RasterError::Wgpu {
+                during: "drawing the frame",
+                message: e.to_string(),
+            });
+        }
+        let stats = RasterStats {
+            views: views.len(),
+            target_bytes: targets.bytes(&views, options),
+        };
+        Ok((submission, stats))
+    }
+
+    /// Group 0 (the scene) and group 2 (a placeholder texture) for a pass.
+    pub(crate) fn bind_common(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_bind_group(0, &self.scene_group, &[]);
+        pass.set_bind_group(2, &self.dummy.group, &[]);
+    }
+
+    fn encode_resolve(&self, t: &Targets, encoder: &mut wgpu::CommandEncoder) {
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("raster resolve"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &t.output_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.resolve);
+            pass.set_bind_group(0, &self.scene_group, &[]);
+            pass.set_bind_group(1, &self.view_group, &[0]);
+            pass.set_bind_group(2, &t.colour.group, &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
+}

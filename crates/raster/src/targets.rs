@@ -1,0 +1,214 @@
+//! What depends on the image size: the high-range colour target, depth,
+//! the 8-bit output and its readback buffer, and the render-texture slots.
+
+use crate::pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
+use crate::plan::View;
+use crate::{Method, RasterOptions};
+
+/// A colour target with its view and the bind group that samples it.
+pub(crate) struct Target {
+    _texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+    pub group: wgpu::BindGroup,
+}
+
+/// What depends on the image size.
+pub(crate) struct Targets {
+    pub width: u32,
+    pub height: u32,
+    pub colour: Target,
+    pub depth: wgpu::TextureView,
+    pub depth_stencil: Option<wgpu::TextureView>,
+    pub output: wgpu::Texture,
+    pub output_view: wgpu::TextureView,
+    pub readback: wgpu::Buffer,
+    pub padded_row: u32,
+    /// The multisampled attachments (resolved into `colour` and the slots).
+    pub msaa: Option<Msaa>,
+    /// Render-texture slots: `pool[level - 1][slot]`.
+    pub pool: Vec<Vec<Target>>,
+}
+
+impl Targets {
+    pub fn new(
+        device: &wgpu::Device,
+        texture_layout: &wgpu::BindGroupLayout,
+        width: u32,
+        height: u32,
+    ) -> Targets {
+        let output = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("raster output"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OUTPUT_FORMAT,
+            // Sampled by a window's blit, copied for readback.
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        Targets {
+            width,
+            height,
+            colour: colour_target(device, texture_layout, width, height),
+            depth: attachment(device, DEPTH_FORMAT, width, height, 1),
+            depth_stencil: None,
+            output_view: output.create_view(&Default::default()),
+            output,
+            readback: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("raster readback"),
+                size: u64::from(padded_row) * u64::from(height),
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            padded_row,
+            msaa: None,
+            pool: Vec::new(),
+        }
+    }
+
+    /// Makes what a frame with `options` draws into on top of the shared
+    /// targets: the multisampled attachments, the stencil method's
+    /// depth-stencil, the render-texture slots `views` use.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        texture_layout: &wgpu::BindGroupLayout,
+        options: RasterOptions,
+        views: &[View],
+    ) {
+        let (w, h, samples) = (self.width, self.height, options.samples);
+        if samples == 1 {
+            self.msaa = None;
+        } else if self.msaa.as_ref().is_none_or(|m| m.samples != samples) {
+            self.msaa = Some(Msaa {
+                samples,
+                colour: attachment(device, COLOUR_FORMAT, w, h, samples),
+                depth: attachment(device, DEPTH_FORMAT, w, h, samples),
+                depth_stencil: None,
+            });
+        }
+        match options.method {
+            Method::Stencil => {
+                let slot = match &mut self.msaa {
+                    Some(m) => &mut m.depth_stencil,
+                    None => &mut self.depth_stencil,
+                };
+                if slot.is_none() {
+                    *slot = Some(attachment(device, DEPTH_STENCIL_FORMAT, w, h, samples));
+                }
+            }
+            Method::Texture => {
+                for v in views.iter().skip(1) {
+                    let level = v.level as usize - 1;
+                    if self.pool.len() <= level {
+                        self.pool.resize_with(level + 1, Vec::new);
+                    }
+                    while self.pool[level].len() <= v.slot {
+                        self.pool[level].push(colour_target(device, texture_layout, w, h));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The bytes of the render targets a frame with `views` uses: colour
+    /// (half floats), depth (with stencil for that method), the output, and
+    /// one colour texture per render-texture slot.
+    pub fn bytes(&self, views: &[View], options: RasterOptions) -> u64 {
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        let (depth, slots) = match options.method {
+            Method::Texture => {
+                let slots: std::collections::HashSet<_> =
+                    views.iter().skip(1).map(|v| (v.level, v.slot)).collect();
+                (4, slots.len() as u64)
+            }
+            Method::Stencil => (5, 0),
+        };
+        // Multisampled colour and depth come on top of the resolved ones.
+        let msaa = if options.samples > 1 {
+            u64::from(options.samples) * (8 + depth)
+        } else {
+            0
+        };
+        pixels * (8 + depth + 4 + slots * 8 + msaa)
+    }
+}
+
+pub(crate) fn colour_target(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    w: u32,
+    h: u32,
+) -> Target {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("raster colour"),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: COLOUR_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&Default::default());
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("raster colour"),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::TextureView(&view),
+        }],
+    });
+    Target {
+        _texture: texture,
+        view,
+        group,
+    }
+}
+
+/// The multisampled attachments of a frame drawn with MSAA.
+pub(crate) struct Msaa {
+    pub samples: u32,
+    pub colour: wgpu::TextureView,
+    pub depth: wgpu::TextureView,
+    pub depth_stencil: Option<wgpu::TextureView>,
+}
+
+/// A render attachment that is never sampled.
+fn attachment(
+    device: &wgpu::Device,
+    format: wgpu::TextureFormat,
+    w: u32,
+    h: u32,
+    samples: u32,
+) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("raster attachment"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: samples,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
