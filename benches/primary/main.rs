@@ -1,0 +1,132 @@
+//! Primary rays, raygate's CPU tracer against its anchors in one run: the
+//! Stanford bunny alone (issue 11's view) and scene0, 1280×720, one ray per
+//! pixel, 2 threads for every tracer. Anchors: obvhs' own BVH2 and CWBVH
+//! traversal of the same rays and, with `--features embree`, Embree 3's
+//! `rtcIntersect1` per ray and its ray streams. Every tracer gets the same
+//! rays in 8×8 tiles, one tile per rayon task; rounds are interleaved so
+//! machine drift hits all alike; medians of `RAYGATE_BENCH_RUNS` (7).
+//! `cargo bench --bench primary [--features embree]`.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+#[cfg(feature = "embree")]
+mod embree_anchor;
+mod obvhs_anchor;
+mod view;
+
+use rayon::prelude::*;
+use support::{machine, median, runs};
+use trace::{NO_INSTANCE, Ray};
+use view::{TILE, View};
+
+/// One tracer of a view's primary rays: a name and a function that traces
+/// a tile of rays and returns how many hit.
+type Tracer<'a> = (String, Box<dyn Fn(&[Ray]) -> usize + Sync + 'a>);
+
+fn main() {
+    let runs = runs(7);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("a rayon pool");
+    println!("# Primary rays: raygate's CPU tracer and its anchors\n");
+    println!(
+        "Machine: {}. {}×{} primary rays, {TILE}×{TILE} tiles, 2 threads, median of {runs} interleaved rounds.\n",
+        machine(),
+        view::WIDTH,
+        view::HEIGHT
+    );
+    for view in [view::bunny(), view::scene0()] {
+        pool.install(|| bench_view(&view, runs));
+    }
+}
+
+fn bench_view(view: &View, runs: usize) {
+    let obvhs_bvh2 = obvhs_anchor::Bvh2Anchor::new(&view.world_triangles);
+    let obvhs_cwbvh = obvhs_anchor::CwBvhAnchor::new(&view.world_triangles);
+    #[cfg(feature = "embree")]
+    let embree = embree_anchor::EmbreeAnchor::new(&view.world_triangles);
+
+    let edge = view.frame.edge_tolerance;
+    let flat = &view.flat;
+    let mut tracers: Vec<Tracer> = vec![
+        (
+            "raygate CPU, traversal only (`closest_hit`)".into(),
+            Box::new(move |rays: &[Ray]| {
+                rays.iter()
+                    .filter(|r| trace::closest_hit(flat, r, NO_INSTANCE, edge).is_some())
+                    .count()
+            }),
+        ),
+        (
+            "obvhs 0.4 BVH2 (`Bvh2::ray_traverse`)".into(),
+            Box::new(|rays: &[Ray]| obvhs_bvh2.trace(rays)),
+        ),
+        (
+            "obvhs 0.4 CWBVH (`CwBvh::ray_traverse`)".into(),
+            Box::new(|rays: &[Ray]| obvhs_cwbvh.trace(rays)),
+        ),
+    ];
+    #[cfg(feature = "embree")]
+    {
+        let version = embree.version();
+        let embree = &embree;
+        tracers.push((
+            format!("Embree {version}, `rtcIntersect1` per ray"),
+            Box::new(move |rays: &[Ray]| embree.trace_single(rays)),
+        ));
+        tracers.push((
+            format!("Embree {version}, ray streams (`rtcIntersect1M`, one tile per call)"),
+            Box::new(move |rays: &[Ray]| embree.trace_stream(rays)),
+        ));
+    }
+
+    let tile = (TILE * TILE) as usize;
+    let rays = view.rays.len() as f64;
+    // Column 0 is the full render (shading included), then the tracers.
+    let mut times = vec![Vec::new(); tracers.len() + 1];
+    let mut hits = vec![0usize; tracers.len()];
+    for _ in 0..runs {
+        let start = std::time::Instant::now();
+        std::hint::black_box(trace::render(&view.flat, &view.frame));
+        times[0].push(start.elapsed().as_secs_f64() * 1e3);
+        for (i, (_, tracer)) in tracers.iter().enumerate() {
+            let start = std::time::Instant::now();
+            hits[i] = view.rays.par_chunks(tile).map(|c| tracer(c)).sum();
+            times[i + 1].push(start.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    let ms: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
+    let mrays = |ms: f64| rays / ms / 1e3;
+
+    println!(
+        "## {} ({} triangles, {} instances): {:.1}% of rays hit\n",
+        view.name,
+        view.flat.triangles.len(),
+        view.flat.instances.len(),
+        100.0 * hits[0] as f64 / rays
+    );
+    println!("| tracer | ms per frame | Mrays/s | raygate render ÷ it | raygate traversal ÷ it |");
+    println!("|---|---|---|---|---|");
+    let line = |name: &str, t: f64| {
+        println!(
+            "| {name} | {t:.1} | {:.2} | {:.2}× | {:.2}× |",
+            mrays(t),
+            t / ms[0],
+            t / ms[1]
+        )
+    };
+    line("raygate CPU reference, `render` (shading included)", ms[0]);
+    for (i, (name, _)) in tracers.iter().enumerate() {
+        line(name, ms[i + 1]);
+        if hits[i] != hits[0] {
+            println!("|  ↳ {} hits where raygate has {} | | | | |", hits[i], hits[0]);
+        }
+    }
+    println!(
+        "\nShading and image assembly: {:.1} ms of the render's {:.1} ms per frame.\n",
+        ms[0] - ms[1],
+        ms[0]
+    );
+}
