@@ -5,7 +5,10 @@
 //! `rtcIntersect1` per ray and its ray streams. Every tracer gets the same
 //! rays in 8×8 tiles, one tile per rayon task; rounds are interleaved so
 //! machine drift hits all alike; medians of `RAYGATE_BENCH_RUNS` (7).
-//! `cargo bench --bench primary [--features embree]`.
+//! `cargo bench --bench primary [--features embree]`;
+//! For profilers: `RAYGATE_PRIMARY_VIEW=bunny|scene0` traces one view,
+//! `RAYGATE_PRIMARY_ONLY=render|traversal` raygate's render or traversal
+//! only, without the anchors.
 
 #[path = "../support/mod.rs"]
 mod support;
@@ -37,12 +40,20 @@ fn main() {
         view::WIDTH,
         view::HEIGHT
     );
-    for view in [view::bunny(), view::scene0()] {
-        pool.install(|| bench_view(&view, runs));
+    let only = std::env::var("RAYGATE_PRIMARY_VIEW").unwrap_or_default();
+    let views: [(&str, fn() -> View); 2] = [("bunny", view::bunny), ("scene0", view::scene0)];
+    for (name, make) in views {
+        if only.is_empty() || only == name {
+            pool.install(|| bench_view(&make(), runs));
+        }
     }
 }
 
 fn bench_view(view: &View, runs: usize) {
+    let only = std::env::var("RAYGATE_PRIMARY_ONLY").unwrap_or_default();
+    if !only.is_empty() {
+        return profile(view, &only);
+    }
     let obvhs_bvh2 = obvhs_anchor::Bvh2Anchor::new(&view.world_triangles);
     let obvhs_cwbvh = obvhs_anchor::CwBvhAnchor::new(&view.world_triangles);
     #[cfg(feature = "embree")]
@@ -50,6 +61,7 @@ fn bench_view(view: &View, runs: usize) {
 
     let edge = view.frame.edge_tolerance;
     let flat = &view.flat;
+    #[allow(unused_mut)] // pushed to only with the embree feature
     let mut tracers: Vec<Tracer> = vec![
         (
             "raygate CPU, traversal only (`closest_hit`)".into(),
@@ -129,4 +141,29 @@ fn bench_view(view: &View, runs: usize) {
         ms[0] - ms[1],
         ms[0]
     );
+}
+
+/// One frame of raygate's render or traversal alone, for profilers.
+fn profile(view: &View, what: &str) {
+    let start = std::time::Instant::now();
+    let hits = match what {
+        "render" => {
+            std::hint::black_box(trace::render(&view.flat, &view.frame));
+            0
+        }
+        "traversal" => {
+            let edge = view.frame.edge_tolerance;
+            let tile = (TILE * TILE) as usize;
+            view.rays
+                .par_chunks(tile)
+                .map(|c| {
+                    c.iter()
+                        .filter(|r| trace::closest_hit(&view.flat, r, NO_INSTANCE, edge).is_some())
+                        .count()
+                })
+                .sum()
+        }
+        _ => panic!("RAYGATE_PRIMARY_ONLY is render or traversal, not {what:?}"),
+    };
+    println!("{} {what}: {hits} hits, {:.1} ms", view.name, start.elapsed().as_secs_f64() * 1e3);
 }

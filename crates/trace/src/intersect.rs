@@ -1,7 +1,7 @@
 //! Ray-box and ray-triangle tests (`wgsl/intersect.wgsl`).
 
 use accel::layout::{Node, Triangle};
-use glam::Vec3;
+use glam::{Vec3, Vec3A, Vec4};
 
 use crate::vec::v3;
 
@@ -29,6 +29,38 @@ pub fn ray_box(node: &Node, origin: Vec3, inv_dir: Vec3, t_min: f32, t_max: f32)
     let near = t0.min(t1).max_element().max(t_min);
     let far = (t0.max(t1).min_element() * SLAB_ROBUST).min(t_max);
     (near <= far).then_some(near)
+}
+
+/// [`ray_box`] with the box as SIMD lanes, for a finite `origin` and
+/// `inv_dir`: then no lane is NaN, so the lane-wise min and max (which
+/// differ from `f32::min` only on NaN) and the reductions give exactly
+/// [`ray_box`]'s answer.
+#[inline(always)]
+pub(crate) fn ray_box_a(
+    node: &Node,
+    origin: Vec3A,
+    inv_dir: Vec3A,
+    t_min: f32,
+    t_max: f32,
+) -> Option<f32> {
+    // The node's two rows are `min, first` and `max, count`; `w` is ignored.
+    let [lo, hi]: [[f32; 4]; 2] = bytemuck::cast(*node);
+    let t0 = (Vec3A::from_vec4(Vec4::from(lo)) - origin) * inv_dir;
+    let t1 = (Vec3A::from_vec4(Vec4::from(hi)) - origin) * inv_dir;
+    let near = max_finite(t0.min(t1).max_element(), t_min);
+    let far = min_finite(t0.max(t1).min_element() * SLAB_ROBUST, t_max);
+    (near <= far).then_some(near)
+}
+
+/// `a.max(b)` for operands that are not NaN, in one instruction.
+#[inline(always)]
+fn max_finite(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+#[inline(always)]
+fn min_finite(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
 }
 
 /// A triangle hit: distance and the barycentrics of `v1` and `v2`.
@@ -71,6 +103,50 @@ pub fn moller_trumbore(
     }
     let t = e2.dot(q) * inv_det;
     (t > t_min && t < t_max).then_some(TriangleHit { t, u, v })
+}
+
+/// [`moller_trumbore`] in SIMD lanes, operation for operation: every
+/// product, difference and sum is the same IEEE operation in the same
+/// order (a dot product adds x, y, then z; a cross product is one product
+/// minus another per lane, never fused), so the results are bit-identical.
+#[inline(always)]
+pub(crate) fn moller_trumbore_a(
+    tri: &Triangle,
+    origin: Vec3A,
+    dir: Vec3A,
+    t_min: f32,
+    t_max: f32,
+    edge_tolerance: f32,
+) -> Option<TriangleHit> {
+    let v0 = Vec3A::from_vec4(Vec4::from(tri.v0));
+    let e1 = Vec3A::from_vec4(Vec4::from(tri.v1)) - v0;
+    let e2 = Vec3A::from_vec4(Vec4::from(tri.v2)) - v0;
+    let p = cross(dir, e2);
+    let det = e1.dot(p);
+    if det == 0.0 {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let s = origin - v0;
+    let u = s.dot(p) * inv_det;
+    if !(u >= -edge_tolerance && u <= 1.0 + edge_tolerance) {
+        return None;
+    }
+    let q = cross(s, e1);
+    let v = dir.dot(q) * inv_det;
+    if !(v >= -edge_tolerance && u + v <= 1.0 + edge_tolerance) {
+        return None;
+    }
+    let t = e2.dot(q) * inv_det;
+    (t > t_min && t < t_max).then_some(TriangleHit { t, u, v })
+}
+
+/// `a × b` as `Vec3::cross` computes it (each lane `p·q − r·s`, unfused),
+/// whatever target features glam's own `Vec3A::cross` might fuse with.
+#[inline(always)]
+fn cross(a: Vec3A, b: Vec3A) -> Vec3A {
+    use glam::Vec3Swizzles;
+    (a.zxy() * b - a * b.zxy()).zxy()
 }
 
 /// Woop, Benthin & Wald 2013, "Watertight Ray/Triangle Intersection"

@@ -1,4 +1,4 @@
-//! Whole images, parallel over rows.
+//! Whole images, parallel over bands of tiles.
 
 use accel::FlatScene;
 use accel::layout::Frame;
@@ -39,29 +39,42 @@ pub fn pixel(scene: &FlatScene, frame: &Frame, x: u32, y: u32) -> (Vec3, u64, bo
     (sum / n as f32, rays, portal)
 }
 
+/// Pixels are traced in square tiles of this many pixels a side: rays of
+/// one tile run through nearly the same nodes, so they stay in cache.
+const TILE: u32 = 8;
+
+/// The image and what it cost. Bands of [`TILE`] rows run in parallel,
+/// each tile by tile; every pixel's colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     let (w, h) = (frame.width, frame.height);
-    let rows: Vec<(Vec<u8>, RenderStats)> = (0..h)
+    let bands: Vec<(Vec<u8>, RenderStats)> = (0..h.div_ceil(TILE))
         .into_par_iter()
-        .map(|y| {
-            let mut row = Vec::with_capacity(w as usize * 4);
+        .map(|band| {
+            let y0 = band * TILE;
+            let rows = TILE.min(h - y0);
+            let mut bytes = vec![0u8; (w * rows * 4) as usize];
             let mut stats = RenderStats::default();
-            for x in 0..w {
-                let (c, rays, portal) = pixel(scene, frame, x, y);
-                row.extend_from_slice(&to_rgba8(c));
-                stats.rays += rays;
-                stats.portal_pixels += portal as u64;
+            for x0 in (0..w).step_by(TILE as usize) {
+                for y in y0..y0 + rows {
+                    for x in x0..(x0 + TILE).min(w) {
+                        let (c, rays, portal) = pixel(scene, frame, x, y);
+                        let at = (((y - y0) * w + x) * 4) as usize;
+                        bytes[at..at + 4].copy_from_slice(&to_rgba8(c));
+                        stats.rays += rays;
+                        stats.portal_pixels += portal as u64;
+                    }
+                }
             }
-            (row, stats)
+            (bytes, stats)
         })
         .collect();
     let mut stats = RenderStats::default();
     let mut bytes = Vec::with_capacity((w * h * 4) as usize);
-    for (row, s) in rows {
-        bytes.extend_from_slice(&row);
+    for (band, s) in bands {
+        bytes.extend_from_slice(&band);
         stats.rays += s.rays;
         stats.portal_pixels += s.portal_pixels;
     }
-    let image = RgbaImage::from_raw(w, h, bytes).expect("rows cover the image");
+    let image = RgbaImage::from_raw(w, h, bytes).expect("bands cover the image");
     (image, stats)
 }

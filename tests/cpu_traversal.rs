@@ -1,0 +1,285 @@
+//! The fast CPU traversal returns exactly the hits of the plain one it
+//! replaced (kept below as `reference`, the formulas of `wgsl/traverse.wgsl`
+//! written out in scalar code): bit for bit, over primary rays of real
+//! views, every segment of portal paths (with the instance each skips),
+//! random rays (t ranges, axis-aligned directions) and non-finite rays.
+
+use std::path::PathBuf;
+
+use accel::FlatScene;
+use accel::layout::{Frame, Link, Node};
+use glam::{DVec3, Vec3, Vec4};
+use scene::Level;
+use trace::intersect::{moller_trumbore, ray_box, safe_inverse};
+use trace::portal::{PathVisitor, follow};
+use trace::{Hit, NO_INSTANCE, Ray, RenderSettings, closest_hit};
+use world::{Camera, World};
+
+/// The traversal as it was before it was made fast.
+mod reference {
+    use super::*;
+
+    fn transform_point(m: &accel::layout::Rows3x4, p: Vec3) -> Vec3 {
+        let p = p.extend(1.0);
+        Vec3::new(
+            Vec4::from(m[0]).dot(p),
+            Vec4::from(m[1]).dot(p),
+            Vec4::from(m[2]).dot(p),
+        )
+    }
+
+    fn transform_vector(m: &accel::layout::Rows3x4, d: Vec3) -> Vec3 {
+        let v = |r: [f32; 4]| Vec3::new(r[0], r[1], r[2]);
+        Vec3::new(v(m[0]).dot(d), v(m[1]).dot(d), v(m[2]).dot(d))
+    }
+
+    fn walk(
+        nodes: &[Node],
+        root: u32,
+        origin: Vec3,
+        inv_dir: Vec3,
+        t_min: f32,
+        t_max: &mut f32,
+        mut leaf: impl FnMut(&Node, &mut f32),
+    ) {
+        if ray_box(&nodes[root as usize], origin, inv_dir, t_min, *t_max).is_none() {
+            return;
+        }
+        let mut stack = Vec::new();
+        let mut index = root;
+        loop {
+            let node = &nodes[index as usize];
+            if node.count == 0 {
+                let (a, b) = (node.first, node.first + 1);
+                let ta = ray_box(&nodes[a as usize], origin, inv_dir, t_min, *t_max);
+                let tb = ray_box(&nodes[b as usize], origin, inv_dir, t_min, *t_max);
+                match (ta, tb) {
+                    (Some(ta), Some(tb)) => {
+                        let (near, far, t_far) = if ta <= tb { (a, b, tb) } else { (b, a, ta) };
+                        stack.push((far, t_far));
+                        index = near;
+                        continue;
+                    }
+                    (Some(_), None) => {
+                        index = a;
+                        continue;
+                    }
+                    (None, Some(_)) => {
+                        index = b;
+                        continue;
+                    }
+                    (None, None) => {}
+                }
+            } else {
+                leaf(node, t_max);
+            }
+            loop {
+                let Some((next, t_near)) = stack.pop() else {
+                    return;
+                };
+                if t_near <= *t_max {
+                    index = next;
+                    break;
+                }
+            }
+        }
+    }
+
+    pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge: f32) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        let mut t_max = ray.t_max;
+        let inv = safe_inverse(ray.dir);
+        walk(&scene.tlas_nodes, 0, ray.origin, inv, ray.t_min, &mut t_max, |leaf, t_max| {
+            let instance = leaf.first;
+            if instance == skip {
+                return;
+            }
+            let inst = &scene.instances[instance as usize];
+            let origin = transform_point(&inst.object_from_world, ray.origin);
+            let dir = transform_vector(&inst.object_from_world, ray.dir);
+            let inv = safe_inverse(dir);
+            walk(&scene.blas_nodes, inst.blas_root, origin, inv, ray.t_min, t_max, |leaf, t_max| {
+                for triangle in leaf.first..leaf.first + leaf.count {
+                    let tri = &scene.triangles[triangle as usize];
+                    if let Some(h) = moller_trumbore(tri, origin, dir, ray.t_min, *t_max, edge) {
+                        *t_max = h.t;
+                        best = Some(Hit {
+                            t: h.t,
+                            u: h.u,
+                            v: h.v,
+                            instance,
+                            triangle,
+                        });
+                    }
+                }
+            });
+        });
+        best
+    }
+}
+
+fn levels() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels")
+}
+
+fn bits(hit: Option<Hit>) -> Option<[u32; 5]> {
+    hit.map(|h| [h.t.to_bits(), h.u.to_bits(), h.v.to_bits(), h.instance, h.triangle])
+}
+
+/// How many of `rays` (each with the instance it skips) hit something;
+/// panics at the first ray where the two traversals disagree.
+fn check(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) -> usize {
+    let mut hits = 0;
+    for (ray, skip) in rays {
+        let fast = closest_hit(scene, ray, *skip, edge);
+        let plain = reference::closest_hit(scene, ray, *skip, edge);
+        assert_eq!(bits(fast), bits(plain), "ray {ray:?} skipping {skip}: {fast:?} vs {plain:?}");
+        hits += fast.is_some() as usize;
+    }
+    hits
+}
+
+fn view(level: Level, camera: Camera, width: u32, height: u32) -> (World, Frame) {
+    let mut world = World::new(level);
+    let settings = RenderSettings {
+        width,
+        height,
+        ..RenderSettings::default()
+    };
+    let frame = world.frame(&camera, &settings).unwrap();
+    (world, frame)
+}
+
+fn primary(frame: &Frame) -> Vec<(Ray, u32)> {
+    (0..frame.height)
+        .flat_map(|y| (0..frame.width).map(move |x| (x, y)))
+        .map(|(x, y)| (trace::primary_ray(frame, x, y, 0), NO_INSTANCE))
+        .collect()
+}
+
+/// The bunny alone, as the primary-ray bench sees it.
+#[test]
+fn bunny_primary_rays_hit_exactly_as_before() {
+    let text = "stanford-bunny 0 0 0 0 0 0 1 1 1\n";
+    let level = Level::parse(text, "bunny", &levels().join("models")).unwrap();
+    let (lo, hi) = level.bounds();
+    let centre = (lo + hi) * 0.5;
+    let eye = centre + DVec3::Z * (0.8 * (hi - lo).length());
+    let (world, frame) = view(level, Camera::look_at(eye, centre, 45.0), 320, 180);
+    let hits = check(world.flat(), &primary(&frame), frame.edge_tolerance);
+    println!("bunny: {hits} of {} rays hit", frame.width * frame.height);
+    assert!(hits > 10_000, "the view must show the bunny");
+}
+
+/// Collects every segment a path traces with the instance it skips.
+struct Segments(Vec<(Ray, u32)>);
+
+impl PathVisitor for Segments {
+    type Out = ();
+    fn segment(&mut self, ray: &Ray, skip: u32) {
+        self.0.push((*ray, skip));
+    }
+    fn miss(&mut self, _: &Ray) {}
+    fn surface(&mut self, _: &Ray, _: &Hit) {}
+    fn hop_limit(&mut self, _: &Ray, _: &Hit) {}
+    fn portal(&mut self, _: &Ray, _: &Hit, _: &Link, next: Ray) -> Ray {
+        next
+    }
+}
+
+/// Primary rays and every continued segment through the portals of
+/// several levels, each from its own start camera.
+#[test]
+fn portal_path_segments_hit_exactly_as_before() {
+    for name in ["scene0-colour.txt", "scene0.txt", "corridor.txt", "bunny-portal.txt", "bunny-igea.txt"] {
+        let level = Level::load(&levels().join(name)).unwrap();
+        let camera = Camera::from_spec(&level.start_camera());
+        let (world, frame) = view(level, camera, 256, 144);
+        let mut segments = Segments(Vec::new());
+        for (ray, _) in primary(&frame) {
+            follow(world.flat(), &frame, ray, NO_INSTANCE, frame.max_hops, &mut segments);
+        }
+        let hits = check(world.flat(), &segments.0, frame.edge_tolerance);
+        println!("{name}: {hits} of {} segments hit", segments.0.len());
+        assert!(hits > 0);
+    }
+}
+
+/// A small deterministic generator (xorshift), so failures reproduce.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// Random rays from inside and around scene0: random and axis-aligned
+/// directions (zero components), shortened and offset t ranges, every
+/// instance skipped in turn, edge tolerance on and off.
+#[test]
+fn random_and_axis_aligned_rays_hit_exactly_as_before() {
+    let level = Level::load(&levels().join("scene0-colour.txt")).unwrap();
+    let (world, _) = view(level.clone(), Camera::from_spec(&level.start_camera()), 64, 64);
+    let (lo, hi) = level.bounds();
+    let (lo, hi) = (lo.as_vec3() * 1.2, hi.as_vec3() * 1.2);
+    let instances = world.flat().instances.len() as u32;
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rays = Vec::new();
+    for i in 0..60_000u32 {
+        let origin = Vec3::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y), rng.range(lo.z, hi.z));
+        let mut dir = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        // A third of the rays run along a plane or an axis.
+        match i % 9 {
+            0 => dir.x = 0.0,
+            1 => dir.y = -0.0,
+            2 => dir = Vec3::new(0.0, 0.0, dir.z.signum()),
+            _ => {}
+        }
+        let dir = dir.normalize_or(Vec3::X);
+        let (t_min, t_max) = match i % 4 {
+            0 => (0.0, f32::MAX),
+            1 => (rng.range(0.0, 2.0), f32::MAX),
+            2 => (0.0, rng.range(0.5, 20.0)),
+            _ => (1e-4, f32::INFINITY),
+        };
+        let skip = if i % 5 == 0 { i % instances } else { NO_INSTANCE };
+        rays.push((Ray { origin, dir, t_min, t_max }, skip));
+    }
+    let flat = world.flat();
+    let hits = check(flat, &rays, 1e-5) + check(flat, &rays, 0.0);
+    println!("random: {hits} of {} hit", 2 * rays.len());
+    assert!(hits > rays.len() / 2);
+}
+
+/// Rays with NaN or infinite parts take the scalar path; they must behave
+/// as they always did (and not panic).
+#[test]
+fn non_finite_rays_hit_exactly_as_before() {
+    let level = Level::load(&levels().join("scene0-colour.txt")).unwrap();
+    let (world, _) = view(level.clone(), Camera::from_spec(&level.start_camera()), 64, 64);
+    let (n, i) = (f32::NAN, f32::INFINITY);
+    let good = Ray {
+        origin: Vec3::new(0.5, 1.0, 2.0),
+        dir: Vec3::new(0.3, -0.2, -0.9).normalize(),
+        t_min: 0.0,
+        t_max: f32::MAX,
+    };
+    let mut rays = Vec::new();
+    for origin in [good.origin, Vec3::new(n, 1.0, 2.0), Vec3::new(0.5, i, 2.0), Vec3::splat(-i)] {
+        for dir in [good.dir, Vec3::new(n, 0.0, -1.0), Vec3::new(0.0, -i, 0.0), Vec3::new(1e-31, 0.0, -1.0)] {
+            for (t_min, t_max) in [(0.0, f32::MAX), (n, f32::MAX), (0.0, n), (-i, i)] {
+                rays.push((Ray { origin, dir, t_min, t_max }, NO_INSTANCE));
+            }
+        }
+    }
+    let hits = check(world.flat(), &rays, 1e-5);
+    println!("non-finite: {hits} of {} hit", rays.len());
+    assert!(hits > 0, "the finite ray among them hits");
+}
