@@ -43,16 +43,57 @@ pub(crate) fn ray_box_a(
     t_min: f32,
     t_max: f32,
 ) -> Option<f32> {
-    // The node's two rows are `min, first` and `max, count`; `w` is ignored.
-    let [lo, hi]: [[f32; 4]; 2] = bytemuck::cast(*node);
-    let t0 = (Vec3A::from_vec4(Vec4::from(lo)) - origin) * inv_dir;
-    let t1 = (Vec3A::from_vec4(Vec4::from(hi)) - origin) * inv_dir;
-    let near = max_finite(t0.min(t1).max_element(), t_min);
-    let far = min_finite(t0.max(t1).min_element() * SLAB_ROBUST, t_max);
-    (near <= far).then_some(near)
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: SSE is part of x86_64; `Node` is 32 plain bytes, read
+        // unaligned as two rows `min, first` and `max, count`.
+        unsafe { ray_box_sse(node, origin.into(), inv_dir.into(), t_min, t_max) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        // The node's two rows are `min, first` and `max, count`; `w` is ignored.
+        let [lo, hi]: [[f32; 4]; 2] = bytemuck::cast(*node);
+        let t0 = (Vec3A::from_vec4(Vec4::from(lo)) - origin) * inv_dir;
+        let t1 = (Vec3A::from_vec4(Vec4::from(hi)) - origin) * inv_dir;
+        let near = max_finite(t0.min(t1).max_element(), t_min);
+        let far = min_finite(t0.max(t1).min_element() * SLAB_ROBUST, t_max);
+        (near <= far).then_some(near)
+    }
+}
+
+/// [`ray_box_a`] written out: the reductions take lanes x, y, z and fold
+/// `t_min` / `t_max` in with scalar min and max, never touching lane w.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn ray_box_sse(
+    node: &Node,
+    origin: std::arch::x86_64::__m128,
+    inv_dir: std::arch::x86_64::__m128,
+    t_min: f32,
+    t_max: f32,
+) -> Option<f32> {
+    use std::arch::x86_64::*;
+    unsafe {
+        let p = node as *const Node as *const f32;
+        let t0 = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(p), origin), inv_dir);
+        let t1 = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(p.add(4)), origin), inv_dir);
+        let lo = _mm_min_ps(t0, t1);
+        let hi = _mm_max_ps(t0, t1);
+        // near = max(max(x, y), max(z, t_min))
+        let lo_xy = _mm_max_ss(lo, _mm_shuffle_ps::<0x55>(lo, lo));
+        let lo_z = _mm_max_ss(_mm_movehl_ps(lo, lo), _mm_set_ss(t_min));
+        let near = _mm_cvtss_f32(_mm_max_ss(lo_xy, lo_z));
+        // far = min(min(min(x, y), z) · robust, t_max)
+        let hi_xy = _mm_min_ss(hi, _mm_shuffle_ps::<0x55>(hi, hi));
+        let hi_xyz = _mm_min_ss(hi_xy, _mm_movehl_ps(hi, hi));
+        let far = _mm_cvtss_f32(hi_xyz) * SLAB_ROBUST;
+        let far = min_finite(far, t_max);
+        (near <= far).then_some(near)
+    }
 }
 
 /// `a.max(b)` for operands that are not NaN, in one instruction.
+#[cfg(not(target_arch = "x86_64"))]
 #[inline(always)]
 fn max_finite(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }

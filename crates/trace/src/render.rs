@@ -27,6 +27,11 @@ pub fn to_rgba8(c: Vec3) -> [u8; 4] {
 /// traced; whether the first sample's primary ray entered a portal.
 pub fn pixel(scene: &FlatScene, frame: &Frame, x: u32, y: u32) -> (Vec3, u64, bool) {
     let n = frame.samples_per_pixel.max(1);
+    if n == 1 {
+        // One sample: the sum divided by one is the sample itself.
+        let (c, stats) = trace_path(scene, frame, primary_ray(frame, x, y, 0), |_| {});
+        return (c, u64::from(stats.rays), stats.hops > 0);
+    }
     let mut sum = Vec3::ZERO;
     let mut rays = 0u64;
     let mut portal = false;
