@@ -89,31 +89,49 @@ mod reference {
         let mut best: Option<Hit> = None;
         let mut t_max = ray.t_max;
         let inv = safe_inverse(ray.dir);
-        walk(&scene.tlas_nodes, 0, ray.origin, inv, ray.t_min, &mut t_max, |leaf, t_max| {
-            let instance = leaf.first;
-            if instance == skip {
-                return;
-            }
-            let inst = &scene.instances[instance as usize];
-            let origin = transform_point(&inst.object_from_world, ray.origin);
-            let dir = transform_vector(&inst.object_from_world, ray.dir);
-            let inv = safe_inverse(dir);
-            walk(&scene.blas_nodes, inst.blas_root, origin, inv, ray.t_min, t_max, |leaf, t_max| {
-                for triangle in leaf.first..leaf.first + leaf.count {
-                    let tri = &scene.triangles[triangle as usize];
-                    if let Some(h) = moller_trumbore(tri, origin, dir, ray.t_min, *t_max, edge) {
-                        *t_max = h.t;
-                        best = Some(Hit {
-                            t: h.t,
-                            u: h.u,
-                            v: h.v,
-                            instance,
-                            triangle,
-                        });
-                    }
+        walk(
+            &scene.tlas_nodes,
+            0,
+            ray.origin,
+            inv,
+            ray.t_min,
+            &mut t_max,
+            |leaf, t_max| {
+                let instance = leaf.first;
+                if instance == skip {
+                    return;
                 }
-            });
-        });
+                let inst = &scene.instances[instance as usize];
+                let origin = transform_point(&inst.object_from_world, ray.origin);
+                let dir = transform_vector(&inst.object_from_world, ray.dir);
+                let inv = safe_inverse(dir);
+                walk(
+                    &scene.blas_nodes,
+                    inst.blas_root,
+                    origin,
+                    inv,
+                    ray.t_min,
+                    t_max,
+                    |leaf, t_max| {
+                        for triangle in leaf.first..leaf.first + leaf.count {
+                            let tri = &scene.triangles[triangle as usize];
+                            if let Some(h) =
+                                moller_trumbore(tri, origin, dir, ray.t_min, *t_max, edge)
+                            {
+                                *t_max = h.t;
+                                best = Some(Hit {
+                                    t: h.t,
+                                    u: h.u,
+                                    v: h.v,
+                                    instance,
+                                    triangle,
+                                });
+                            }
+                        }
+                    },
+                );
+            },
+        );
         best
     }
 }
@@ -123,7 +141,15 @@ fn levels() -> PathBuf {
 }
 
 fn bits(hit: Option<Hit>) -> Option<[u32; 5]> {
-    hit.map(|h| [h.t.to_bits(), h.u.to_bits(), h.v.to_bits(), h.instance, h.triangle])
+    hit.map(|h| {
+        [
+            h.t.to_bits(),
+            h.u.to_bits(),
+            h.v.to_bits(),
+            h.instance,
+            h.triangle,
+        ]
+    })
 }
 
 /// How many of `rays` (each with the instance it skips) hit something;
@@ -133,7 +159,11 @@ fn check(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) -> usize {
     for (ray, skip) in rays {
         let fast = closest_hit(scene, ray, *skip, edge);
         let plain = reference::closest_hit(scene, ray, *skip, edge);
-        assert_eq!(bits(fast), bits(plain), "ray {ray:?} skipping {skip}: {fast:?} vs {plain:?}");
+        assert_eq!(
+            bits(fast),
+            bits(plain),
+            "ray {ray:?} skipping {skip}: {fast:?} vs {plain:?}"
+        );
         hits += fast.is_some() as usize;
     }
     hits
@@ -191,13 +221,26 @@ impl PathVisitor for Segments {
 /// several levels, each from its own start camera.
 #[test]
 fn portal_path_segments_hit_exactly_as_before() {
-    for name in ["scene0-colour.txt", "scene0.txt", "corridor.txt", "bunny-portal.txt", "bunny-igea.txt"] {
+    for name in [
+        "scene0-colour.txt",
+        "scene0.txt",
+        "corridor.txt",
+        "bunny-portal.txt",
+        "bunny-igea.txt",
+    ] {
         let level = Level::load(&levels().join(name)).unwrap();
         let camera = Camera::from_spec(&level.start_camera());
         let (world, frame) = view(level, camera, 256, 144);
         let mut segments = Segments(Vec::new());
         for (ray, _) in primary(&frame) {
-            follow(world.flat(), &frame, ray, NO_INSTANCE, frame.max_hops, &mut segments);
+            follow(
+                world.flat(),
+                &frame,
+                ray,
+                NO_INSTANCE,
+                frame.max_hops,
+                &mut segments,
+            );
         }
         let hits = check(world.flat(), &segments.0, frame.edge_tolerance);
         println!("{name}: {hits} of {} segments hit", segments.0.len());
@@ -226,15 +269,28 @@ impl Rng {
 #[test]
 fn random_and_axis_aligned_rays_hit_exactly_as_before() {
     let level = Level::load(&levels().join("scene0-colour.txt")).unwrap();
-    let (world, _) = view(level.clone(), Camera::from_spec(&level.start_camera()), 64, 64);
+    let (world, _) = view(
+        level.clone(),
+        Camera::from_spec(&level.start_camera()),
+        64,
+        64,
+    );
     let (lo, hi) = level.bounds();
     let (lo, hi) = (lo.as_vec3() * 1.2, hi.as_vec3() * 1.2);
     let instances = world.flat().instances.len() as u32;
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut rays = Vec::new();
     for i in 0..60_000u32 {
-        let origin = Vec3::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y), rng.range(lo.z, hi.z));
-        let mut dir = Vec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let origin = Vec3::new(
+            rng.range(lo.x, hi.x),
+            rng.range(lo.y, hi.y),
+            rng.range(lo.z, hi.z),
+        );
+        let mut dir = Vec3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        );
         // A third of the rays run along a plane or an axis.
         match i % 9 {
             0 => dir.x = 0.0,
@@ -249,8 +305,20 @@ fn random_and_axis_aligned_rays_hit_exactly_as_before() {
             2 => (0.0, rng.range(0.5, 20.0)),
             _ => (1e-4, f32::INFINITY),
         };
-        let skip = if i % 5 == 0 { i % instances } else { NO_INSTANCE };
-        rays.push((Ray { origin, dir, t_min, t_max }, skip));
+        let skip = if i % 5 == 0 {
+            i % instances
+        } else {
+            NO_INSTANCE
+        };
+        rays.push((
+            Ray {
+                origin,
+                dir,
+                t_min,
+                t_max,
+            },
+            skip,
+        ));
     }
     let flat = world.flat();
     let hits = check(flat, &rays, 1e-5) + check(flat, &rays, 0.0);
@@ -258,12 +326,17 @@ fn random_and_axis_aligned_rays_hit_exactly_as_before() {
     assert!(hits > rays.len() / 2);
 }
 
-/// Rays with NaN or infinite parts take the scalar path; they must behave
-/// as they always did (and not panic).
+/// Rays with NaN or infinite parts take the scalar path; they never hit a
+/// triangle, and must not panic.
 #[test]
 fn non_finite_rays_hit_exactly_as_before() {
     let level = Level::load(&levels().join("scene0-colour.txt")).unwrap();
-    let (world, _) = view(level.clone(), Camera::from_spec(&level.start_camera()), 64, 64);
+    let (world, _) = view(
+        level.clone(),
+        Camera::from_spec(&level.start_camera()),
+        64,
+        64,
+    );
     let (n, i) = (f32::NAN, f32::INFINITY);
     let good = Ray {
         origin: Vec3::new(0.5, 1.0, 2.0),
@@ -272,10 +345,28 @@ fn non_finite_rays_hit_exactly_as_before() {
         t_max: f32::MAX,
     };
     let mut rays = Vec::new();
-    for origin in [good.origin, Vec3::new(n, 1.0, 2.0), Vec3::new(0.5, i, 2.0), Vec3::splat(-i)] {
-        for dir in [good.dir, Vec3::new(n, 0.0, -1.0), Vec3::new(0.0, -i, 0.0), Vec3::new(1e-31, 0.0, -1.0)] {
+    for origin in [
+        good.origin,
+        Vec3::new(n, 1.0, 2.0),
+        Vec3::new(0.5, i, 2.0),
+        Vec3::splat(-i),
+    ] {
+        for dir in [
+            good.dir,
+            Vec3::new(n, 0.0, -1.0),
+            Vec3::new(0.0, -i, 0.0),
+            Vec3::new(1e-31, 0.0, -1.0),
+        ] {
             for (t_min, t_max) in [(0.0, f32::MAX), (n, f32::MAX), (0.0, n), (-i, i)] {
-                rays.push((Ray { origin, dir, t_min, t_max }, NO_INSTANCE));
+                rays.push((
+                    Ray {
+                        origin,
+                        dir,
+                        t_min,
+                        t_max,
+                    },
+                    NO_INSTANCE,
+                ));
             }
         }
     }

@@ -133,7 +133,10 @@ fn bench_view(view: &View, runs: usize) {
     for (i, (name, _)) in tracers.iter().enumerate() {
         line(name, ms[i + 1]);
         if hits[i] != hits[0] {
-            println!("|  ↳ {} hits where raygate has {} | | | | |", hits[i], hits[0]);
+            println!(
+                "|  ↳ {} hits where raygate has {} | | | | |",
+                hits[i], hits[0]
+            );
         }
     }
     println!(
@@ -165,5 +168,9 @@ fn profile(view: &View, what: &str) {
         }
         _ => panic!("RAYGATE_PRIMARY_ONLY is render or traversal, not {what:?}"),
     };
-    println!("{} {what}: {hits} hits, {:.1} ms", view.name, start.elapsed().as_secs_f64() * 1e3);
+    println!(
+        "{} {what}: {hits} hits, {:.1} ms",
+        view.name,
+        start.elapsed().as_secs_f64() * 1e3
+    );
 }

@@ -35,7 +35,11 @@ impl Bvh2Anchor {
             obvhs::BvhBuildParams::medium_build(),
             &mut Default::default(),
         );
-        let ordered = bvh.primitive_indices.iter().map(|&i| tris[i as usize]).collect();
+        let ordered = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| tris[i as usize])
+            .collect();
         Bvh2Anchor { bvh, ordered }
     }
 
@@ -64,7 +68,11 @@ impl CwBvhAnchor {
             obvhs::BvhBuildParams::medium_build(),
             &mut Default::default(),
         );
-        let ordered = bvh.primitive_indices.iter().map(|&i| tris[i as usize]).collect();
+        let ordered = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| tris[i as usize])
+            .collect();
         CwBvhAnchor { bvh, ordered }
     }
 

@@ -58,7 +58,9 @@ fn view(level: scene::Level, camera: Camera) -> View {
         height: HEIGHT,
         ..RenderSettings::default()
     };
-    let frame = world.frame(&camera, &settings).unwrap_or_else(|e| panic!("{e}"));
+    let frame = world
+        .frame(&camera, &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
     let origin = world.accel().origin();
     let level = world.level();
     let mut world_triangles = Vec::new();

@@ -4,10 +4,11 @@
 //! node tested per step, the nearer (the first on a tie) taken and the other
 //! pushed with its entry distance, pops skipping nodes that begin past the
 //! best hit. The arithmetic is the kernel's formula for formula; only its
-//! evaluation is fast (boxes as SIMD lanes, no per-ray stack clearing). A
-//! ray with a non-finite origin or direction takes [`crate::intersect`]'s
-//! scalar formulas instead, whose NaN handling the fast box test does not
-//! reproduce.
+//! evaluation is fast (boxes as SIMD lanes, no per-ray stack clearing), so
+//! the hits are bit for bit those of the plain scalar traversal
+//! (`tests/cpu_traversal.rs`). A ray with a non-finite origin, direction or
+//! interval (which never hits a triangle) takes [`crate::intersect`]'s
+//! scalar formulas, so even its node visits stay as they were.
 
 use std::mem::MaybeUninit;
 
