@@ -41,7 +41,8 @@ fn main() {
         view::HEIGHT
     );
     let only = std::env::var("RAYGATE_PRIMARY_VIEW").unwrap_or_default();
-    let views: [(&str, fn() -> View); 2] = [("bunny", view::bunny), ("scene0", view::scene0)];
+    type MakeView = fn() -> View;
+    let views: [(&str, MakeView); 2] = [("bunny", view::bunny), ("scene0", view::scene0)];
     for (name, make) in views {
         if only.is_empty() || only == name {
             pool.install(|| bench_view(&make(), runs));
@@ -105,7 +106,7 @@ fn bench_view(view: &View, runs: usize) {
         times[0].push(start.elapsed().as_secs_f64() * 1e3);
         for (i, (_, tracer)) in tracers.iter().enumerate() {
             let start = std::time::Instant::now();
-            hits[i] = view.rays.par_chunks(tile).map(|c| tracer(c)).sum();
+            hits[i] = view.rays.par_chunks(tile).map(tracer).sum();
             times[i + 1].push(start.elapsed().as_secs_f64() * 1e3);
         }
     }
