@@ -374,3 +374,39 @@ fn non_finite_rays_hit_exactly_as_before() {
     println!("non-finite: {hits} of {} hit", rays.len());
     assert!(hits > 0, "the finite ray among them hits");
 }
+
+/// The tiled render assembles exactly the image of its pixels traced one
+/// by one in row order, at sizes that are not multiples of the tile and
+/// with one and several samples per pixel.
+#[test]
+fn tiled_render_equals_pixels_in_row_order() {
+    let level = Level::load(&levels().join("scene0-colour.txt")).unwrap();
+    let camera = Camera::from_spec(&level.start_camera());
+    for (width, height, samples) in [(37, 13, 1), (16, 8, 1), (21, 30, 2)] {
+        let mut world = World::new(level.clone());
+        let settings = RenderSettings {
+            width,
+            height,
+            samples_per_pixel: samples,
+            ..RenderSettings::default()
+        };
+        let frame = world.frame(&camera, &settings).unwrap();
+        let (image, stats) = trace::render(world.flat(), &frame);
+        let mut rays = 0;
+        let mut portal_pixels = 0;
+        for y in 0..height {
+            for x in 0..width {
+                let (c, r, portal) = trace::render::pixel(world.flat(), &frame, x, y);
+                assert_eq!(
+                    image.get_pixel(x, y).0,
+                    trace::render::to_rgba8(c),
+                    "pixel ({x}, {y}) of {width}×{height}"
+                );
+                rays += r;
+                portal_pixels += portal as u64;
+            }
+        }
+        assert_eq!((stats.rays, stats.portal_pixels), (rays, portal_pixels));
+        assert!(portal_pixels > 0, "the view looks through a portal");
+    }
+}
