@@ -51,10 +51,8 @@ pub(crate) fn ray_box_a(
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        // The node's two rows are `min, first` and `max, count`; `w` is ignored.
-        let [lo, hi]: [[f32; 4]; 2] = bytemuck::cast(*node);
-        let t0 = (Vec3A::from_vec4(Vec4::from(lo)) - origin) * inv_dir;
-        let t1 = (Vec3A::from_vec4(Vec4::from(hi)) - origin) * inv_dir;
+        let t0 = (Vec3A::from(node.min) - origin) * inv_dir;
+        let t1 = (Vec3A::from(node.max) - origin) * inv_dir;
         let near = max_finite(t0.min(t1).max_element(), t_min);
         let far = min_finite(t0.max(t1).min_element() * SLAB_ROBUST, t_max);
         (near <= far).then_some(near)
