@@ -74,11 +74,11 @@ unsafe fn ray_box_sse(
     unsafe {
         let p = node as *const Node as *const f32;
         // Lane w holds `first` / `count`, whose bits read as f32 are
-        // subnormal: arithmetic on them is slow, so it is zeroed first.
+        // subnormal: arithmetic on them is slow, so it is zeroed first (lane
+        // w of the results is never read).
         let xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
         let lo = _mm_and_ps(_mm_loadu_ps(p), xyz);
         let hi = _mm_and_ps(_mm_loadu_ps(p.add(4)), xyz);
-        let (origin, inv_dir) = (_mm_and_ps(origin, xyz), _mm_and_ps(inv_dir, xyz));
         let t0 = _mm_mul_ps(_mm_sub_ps(lo, origin), inv_dir);
         let t1 = _mm_mul_ps(_mm_sub_ps(hi, origin), inv_dir);
         let lo = _mm_min_ps(t0, t1);
