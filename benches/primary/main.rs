@@ -5,6 +5,9 @@
 //! `rtcIntersect1` per ray and its ray streams. Every tracer gets the same
 //! rays in 8×8 tiles, one tile per rayon task; rounds are interleaved so
 //! machine drift hits all alike; medians of `RAYGATE_BENCH_RUNS` (7).
+//! The anchors trace all instances' triangles pre-transformed into one
+//! world-space mesh (for scene0 that spares them the two levels raygate
+//! walks); Embree builds with its defaults and a coherent context.
 //! `cargo bench --bench primary [--features embree]`;
 //! For profilers: `RAYGATE_PRIMARY_VIEW=bunny|scene0` traces one view,
 //! `RAYGATE_PRIMARY_ONLY=render|traversal` raygate's render or traversal
