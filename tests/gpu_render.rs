@@ -90,6 +90,7 @@ fn place(mesh: usize, at: DVec3, yaw_deg: f64, scale: DVec3, albedo: Vec3) -> In
         albedo,
         is_portal: false,
         tint: 0.0,
+        mirror: 0.0,
         name: None,
         line: 0,
     }
@@ -166,10 +167,12 @@ fn tiny_level(with_portals: bool) -> Level {
             PointLight {
                 position: DVec3::new(-2.0, 2.5, -2.0),
                 colour: Vec3::new(0.9, 0.85, 0.8),
+                radius: 0.0,
             },
             PointLight {
                 position: DVec3::new(3.0, 1.5, -8.0),
                 colour: Vec3::new(0.3, 0.3, 0.5),
+                radius: 0.0,
             },
         ],
         ambient: 0.1,
@@ -179,6 +182,9 @@ fn tiny_level(with_portals: bool) -> Level {
         },
         terminal: Vec3::new(1.0, 1.0, 0.0),
         camera: None,
+        shadows: false,
+        light_hops: 0,
+        bounces: 0,
     }
 }
 

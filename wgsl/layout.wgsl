@@ -41,7 +41,8 @@ struct Instance {
     albedo: vec3<f32>,
     blas_root: u32,
     link: u32,
-    _pad: array<u32, 3>,
+    mirror: f32,
+    _pad: array<u32, 2>,
 }
 
 struct Link {
@@ -53,7 +54,7 @@ struct Link {
 
 struct Light {
     position: vec3<f32>,
-    _pad0: u32,
+    radius: f32,
     colour: vec3<f32>,
     _pad1: u32,
 }
@@ -75,6 +76,10 @@ struct Frame {
     t_min_absolute: f32,
     samples_per_pixel: u32,
     edge_tolerance: f32,
+    shadows: u32,
+    light_hops: u32,
+    bounces: u32,
+    _pad: u32,
     lights: array<Light, 4>,
 }
 

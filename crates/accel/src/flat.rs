@@ -136,6 +136,7 @@ impl SceneAccel {
             .enumerate()
             .map(|(i, inst)| Instance {
                 albedo: inst.albedo.into(),
+                mirror: inst.mirror,
                 blas_root: accel.mesh_node_offset[inst.mesh],
                 link: NO_LINK,
                 ..accel.instance_record(i)
@@ -255,6 +256,11 @@ impl SceneAccel {
         }
         self.update_links();
         self.rebuild_tlas();
+    }
+
+    /// Sets an instance's mirror reflectance (`Instance::mirror`).
+    pub fn set_mirror(&mut self, instance: usize, mirror: f32) {
+        self.flat.instances[instance].mirror = mirror;
     }
 
     /// Sets an instance's portal tint (what its links carry).

@@ -90,7 +90,9 @@ pub struct Instance {
     pub blas_root: u32,
     /// Index into the link array, or [`NO_LINK`].
     pub link: u32,
-    pub _pad: [u32; 3],
+    /// Fraction of a ray a hit reflects (0 is no mirror); never on a portal.
+    pub mirror: f32,
+    pub _pad: [u32; 2],
 }
 
 /// One direction of a portal pair: where a ray entering the owning instance
@@ -110,7 +112,8 @@ pub struct Link {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Light {
     pub position: [f32; 3],
-    pub _pad0: u32,
+    /// Radius of a spherical area light; 0 is a point light.
+    pub radius: f32,
     pub colour: [f32; 3],
     pub _pad1: u32,
 }
@@ -155,5 +158,12 @@ pub struct Frame {
     /// `u + v` up to `1 + edge_tolerance`) so rays through shared edges of
     /// separately transformed meshes cannot slip between them. 0 is exact.
     pub edge_tolerance: f32,
+    /// 1: lights cast shadows; 0: the seed's unshadowed shading.
+    pub shadows: u32,
+    /// Most portals a light path passes (0: no light through portals).
+    pub light_hops: u32,
+    /// Diffuse bounces per path (0: direct light only).
+    pub bounces: u32,
+    pub _pad: u32,
     pub lights: [Light; MAX_LIGHTS],
 }

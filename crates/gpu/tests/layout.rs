@@ -138,6 +138,7 @@ fn every_shared_struct_matches_its_rust_twin() {
             albedo,
             blas_root,
             link,
+            mirror,
             _pad
         }),
     ));
@@ -172,7 +173,7 @@ fn every_shared_struct_matches_its_rust_twin() {
         size_of::<Light>(),
         fields!(Light {
             position,
-            _pad0,
+            radius,
             colour,
             _pad1
         }),
@@ -199,6 +200,10 @@ fn every_shared_struct_matches_its_rust_twin() {
             t_min_absolute,
             samples_per_pixel,
             edge_tolerance,
+            shadows,
+            light_hops,
+            bounces,
+            _pad,
             lights,
         }),
     ));

@@ -38,6 +38,42 @@ pub const MAX_WORLD: f64 = 1e32;
 /// shading sums finite in `f32`.
 pub const MAX_LIGHT_COLOUR: f64 = 1e6;
 
+/// Most portals a light path may pass (`% LightHops:`). Each hop multiplies
+/// the light paths a shading point traces by up to the number of directed
+/// links less one, so the bound is small.
+pub const MAX_LIGHT_HOPS: u32 = 8;
+
+/// Most diffuse bounces a path may take (`% Bounces:`).
+pub const MAX_BOUNCES: u32 = 16;
+
+/// Most light paths (a light directly, or through one chain of portals)
+/// a shading point samples: lights × (1 + chains). A level asking for
+/// more is refused at load; a world edited past it (links added at run
+/// time) keeps the shortest chains first, in link order.
+pub const MAX_LIGHT_PATHS: u64 = 64;
+
+/// The chains of 1 to `hops` directed links a light path can follow in a
+/// level with `pairs` portal pairs: `D = 2 · pairs` directed links, each
+/// followed by any link but the one that enters the portal just left (a
+/// continued ray ignores its exit portal for its first segment), so
+/// `D · (D − 1)^(k − 1)` chains of `k` links. Saturates at `u64::MAX`.
+pub fn light_chains(pairs: usize, hops: u32) -> u64 {
+    let d = 2 * pairs as u64;
+    let mut total = 0u64;
+    let mut of_length = d;
+    for _ in 0..hops {
+        total = total.saturating_add(of_length);
+        of_length = of_length.saturating_mul(d.saturating_sub(1));
+    }
+    total
+}
+
+/// Light paths a shading point samples: each light directly and through
+/// every chain of up to `hops` links ([`light_chains`]).
+pub fn light_paths(lights: usize, pairs: usize, hops: u32) -> u64 {
+    (lights as u64).saturating_mul(light_chains(pairs, hops).saturating_add(1))
+}
+
 /// Most bytes of a file's text quoted in an error message.
 pub const MAX_QUOTED_BYTES: usize = 200;
 
@@ -71,5 +107,16 @@ mod tests {
         let q = quote(&long);
         assert!(q.len() < MAX_QUOTED_BYTES + 40, "{q}");
         assert!(q.ends_with(&format!("… ({} bytes)\"", long.len())), "{q}");
+    }
+
+    #[test]
+    fn light_chains_count_directed_links_without_backtracking() {
+        assert_eq!(light_chains(0, 4), 0);
+        assert_eq!(light_chains(1, 0), 0);
+        // One pair: A→B or B→A, repeated (facing portals).
+        assert_eq!(light_chains(1, 3), 6);
+        // Two pairs: 4 + 4·3.
+        assert_eq!(light_chains(2, 2), 16);
+        assert_eq!(light_chains(1 << 40, 8), u64::MAX);
     }
 }

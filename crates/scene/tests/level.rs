@@ -599,7 +599,7 @@ fn key_errors() {
         &format!("% Light: 1 2 3\n{CUBE}"),
         1,
         15,
-        "6 numbers after Light",
+        "6 or 7 numbers after Light",
     );
     fails(
         &format!("% Light: 1 2 3 1 1 -1\n{CUBE}"),

@@ -33,6 +33,7 @@ impl World {
             instance.albedo,
             instance.tint,
         );
+        self.accel.set_mirror(index, instance.mirror);
         self.level.instances.push(instance);
         self.mark(Dirty {
             instances: true,

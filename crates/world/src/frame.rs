@@ -22,6 +22,7 @@ pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: 
     for (dst, src) in lights.iter_mut().zip(&level.lights) {
         dst.position = f32x3(src.position - origin);
         dst.colour = src.colour.to_array();
+        dst.radius = src.radius;
     }
     Frame {
         eye: f32x3(camera.eye - origin),
@@ -40,6 +41,10 @@ pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: 
         t_min_absolute: settings.t_min_absolute,
         samples_per_pixel: settings.samples_per_pixel.clamp(1, MAX_SAMPLES_PER_PIXEL),
         edge_tolerance: settings.edge_tolerance,
+        shadows: level.shadows as u32,
+        light_hops: level.light_hops.min(scene::limits::MAX_LIGHT_HOPS),
+        bounces: level.bounces.min(scene::limits::MAX_BOUNCES),
+        _pad: 0,
         lights,
     }
 }

@@ -43,9 +43,19 @@ pub fn level_text(level: &Level) -> String {
     line(format!("% Fog: {fog} {}", f32_text(level.fog.per_hop)));
     let terminal = level.terminal.to_array().map(f32_text).join(" ");
     line(format!("% Terminal: {terminal}"));
+    line(format!(
+        "% Shadows: {}",
+        if level.shadows { "on" } else { "off" }
+    ));
+    line(format!("% LightHops: {}", level.light_hops));
+    line(format!("% Bounces: {}", level.bounces));
     for light in &level.lights {
         let colour = light.colour.to_array().map(f32_text).join(" ");
-        line(format!("% Light: {} {colour}", point_text(light.position)));
+        line(format!(
+            "% Light: {} {colour} {}",
+            point_text(light.position),
+            f32_text(light.radius)
+        ));
     }
     if let Some(camera) = &level.camera {
         let up = if camera.up == glam::DVec3::Y {
@@ -85,6 +95,9 @@ pub fn level_text(level: &Level) -> String {
             instance.is_portal && linked(i),
             f32_text(instance.tint)
         );
+        if instance.mirror > 0.0 {
+            let _ = write!(text, " mirror={}", f32_text(instance.mirror));
+        }
         if let Some(name) = &instance.name {
             let _ = write!(text, " name={name}");
         }

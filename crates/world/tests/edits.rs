@@ -133,6 +133,7 @@ fn placing_and_unlinking_portals() {
         albedo: glam::Vec3::ONE,
         is_portal: true,
         tint: 0.25,
+        mirror: 0.0,
         name: Some("gun".into()),
         line: 0,
     };

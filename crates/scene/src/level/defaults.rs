@@ -65,6 +65,7 @@ impl Level {
         PointLight {
             position: self.open_spot(LIGHT_HEIGHT, &LIGHT_OUTSIDE),
             colour: Vec3::ONE,
+            radius: 0.0,
         }
     }
 

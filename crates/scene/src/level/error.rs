@@ -58,7 +58,7 @@ pub enum LevelErrorKind {
     #[error("cannot load model {}: {error}", quote(.model))]
     Mesh { model: String, error: MeshError },
     #[error(
-        "unknown key {}: expected one of ModelCount, Link, Light, Ambient, Fog, Terminal, Camera",
+        "unknown key {}: expected one of ModelCount, Link, Light, Ambient, Fog, Terminal, Camera, Shadows, LightHops, Bounces",
         quote(.key)
     )]
     UnknownKey { key: String },
@@ -93,6 +93,16 @@ pub enum LevelErrorKind {
     DuplicateName { name: String, first_line: usize },
     #[error("too many lights: expected at most {max} % Light: lines")]
     TooManyLights { max: usize },
+    #[error(
+        "LightHops {hops} with {pairs} portal pairs and {lights} lights gives {paths} light paths per shading point: expected at most {max} (lower LightHops)"
+    )]
+    TooManyLightPaths {
+        hops: u32,
+        pairs: usize,
+        lights: usize,
+        paths: u64,
+        max: u64,
+    },
     #[error("ModelCount is {declared} but the level has {found} instances: expected them to match")]
     ModelCount { declared: usize, found: usize },
     #[error("level has no instances: expected at least one model line")]

@@ -60,10 +60,25 @@ impl Parser<'_> {
             albedo: Vec3::splat(0.8),
             is_portal: model.text.to_ascii_lowercase().starts_with("portal"),
             tint: 0.0,
+            mirror: 0.0,
             name: None,
             line: line.number,
         };
         self.attributes(line, attributes, &mut instance)?;
+        if instance.is_portal && instance.mirror > 0.0 {
+            let col = attributes
+                .iter()
+                .find(|t| t.text.starts_with("mirror="))
+                .map_or(model.col, |t| t.col);
+            return Err(line.err(
+                col,
+                K::BadAttribute {
+                    attribute: format!("mirror={}", instance.mirror),
+                    expected: "mirror= on a surface that is not a portal (or portal=false)"
+                        .to_string(),
+                },
+            ));
+        }
         instance.mesh = self.mesh(line, model)?;
         if !within_world(&self.meshes[instance.mesh], world_from_object) {
             return Err(line.err(nums[0].col, K::BeyondWorld { max: MAX_WORLD }));
@@ -140,7 +155,11 @@ impl Parser<'_> {
                     Ok(v) if (0.0..=1.0).contains(&v) => instance.tint = v,
                     _ => return Err(bad("tint=t with t in 0..1")),
                 },
-                _ => return Err(bad("one of albedo=, name=, portal=, tint=")),
+                "mirror" => match value.parse::<f32>() {
+                    Ok(v) if (0.0..=1.0).contains(&v) => instance.mirror = v,
+                    _ => return Err(bad("mirror=R with R in 0..1")),
+                },
+                _ => return Err(bad("one of albedo=, name=, portal=, tint=, mirror=")),
             }
         }
         Ok(())

@@ -6,13 +6,13 @@ use super::links::PendingLink;
 use super::parse::Parser;
 use super::tokens::{Line, Tok, tokens};
 use super::{CameraSpec, Fog, LinkMapping, PointLight};
-use crate::limits::{MAX_LIGHT_COLOUR, quote};
+use crate::limits::{MAX_BOUNCES, MAX_COORD, MAX_LIGHT_COLOUR, MAX_LIGHT_HOPS, quote};
 use crate::unity;
 
 /// The tracer shades with at most this many point lights.
 pub const MAX_LIGHTS: usize = 4;
 
-const KEYS: [&str; 7] = [
+const KEYS: [&str; 10] = [
     "ModelCount",
     "Link",
     "Light",
@@ -20,6 +20,9 @@ const KEYS: [&str; 7] = [
     "Fog",
     "Terminal",
     "Camera",
+    "Shadows",
+    "LightHops",
+    "Bounces",
 ];
 
 impl<'a> Parser<'a> {
@@ -82,6 +85,23 @@ impl<'a> Parser<'a> {
                 self.terminal = Some(line.colour(key, &values, 1.0)?);
                 Ok(())
             }
+            "Shadows" => {
+                self.shadows = match values[..] {
+                    [t] if t.text.eq_ignore_ascii_case("on") => true,
+                    [t] if t.text.eq_ignore_ascii_case("off") => false,
+                    _ => return Err(one_word(line, &values, "on or off after Shadows")),
+                };
+                Ok(())
+            }
+            "LightHops" => {
+                self.light_hops = whole(line, key, &values, MAX_LIGHT_HOPS)?;
+                self.light_hops_at = Some((line.number, values[0].col));
+                Ok(())
+            }
+            "Bounces" => {
+                self.bounces = whole(line, key, &values, MAX_BOUNCES)?;
+                Ok(())
+            }
             _ => self.camera(line, key_col, &values),
         }
     }
@@ -130,10 +150,16 @@ impl<'a> Parser<'a> {
         if self.lights.len() == MAX_LIGHTS {
             return Err(line.err(key_col, K::TooManyLights { max: MAX_LIGHTS }));
         }
-        let v = line.numbers("Light", values, &["x", "y", "z", "r", "g", "b"], 6)?;
+        let names = ["x", "y", "z", "r", "g", "b", "radius"];
+        let v = line.numbers("Light", values, &names, 6)?;
+        let radius = match values.get(6) {
+            Some(t) => line.ranged(*t, "Light radius", (0.0, MAX_COORD))? as f32,
+            None => 0.0,
+        };
         self.lights.push(PointLight {
             position: unity::point([v[0], v[1], v[2]]),
-            colour: line.colour("Light", &values[3..], MAX_LIGHT_COLOUR)?,
+            colour: line.colour("Light", &values[3..6], MAX_LIGHT_COLOUR)?,
+            radius,
         });
         Ok(())
     }
@@ -187,6 +213,27 @@ impl<'a> Parser<'a> {
             up,
         });
         Ok(())
+    }
+}
+
+/// An "expected one word" error at the first token too many or missing.
+fn one_word(line: &Line, values: &[Tok], expected: &str) -> LevelError {
+    match values {
+        [] => line.expected(line.end, expected, "end of line".into()),
+        [t] => line.expected(t.col, expected, quote(t.text)),
+        [_, extra, ..] => line.expected(extra.col, expected, quote(extra.text)),
+    }
+}
+
+/// One whole number in `0..=max` after `key`.
+fn whole(line: &Line, key: &str, values: &[Tok], max: u32) -> Result<u32, LevelError> {
+    let expected = format!("one whole number from 0 to {max} after {key}");
+    match values {
+        [t] => match t.text.parse::<u32>() {
+            Ok(n) if n <= max => Ok(n),
+            _ => Err(line.expected(t.col, expected, quote(t.text))),
+        },
+        _ => Err(one_word(line, values, &expected)),
     }
 }
 

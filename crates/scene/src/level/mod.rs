@@ -44,7 +44,20 @@ pub struct Level {
     /// portals. Defaults to the fog colour.
     pub terminal: Vec3,
     pub camera: Option<CameraSpec>,
+    /// `% Shadows:`: whether lights cast shadows (default on).
+    pub shadows: bool,
+    /// `% LightHops:`: most portals light passes to reach a point (default
+    /// [`DEFAULT_LIGHT_HOPS`], lowered where the level's portal pairs would
+    /// pass [`crate::limits::MAX_LIGHT_PATHS`]; 0 switches light through
+    /// portals off), at most [`crate::limits::MAX_LIGHT_HOPS`].
+    pub light_hops: u32,
+    /// `% Bounces:`: diffuse bounces per path (default 0), at most
+    /// [`crate::limits::MAX_BOUNCES`].
+    pub bounces: u32,
 }
+
+/// `% LightHops:` when the level does not say.
+pub const DEFAULT_LIGHT_HOPS: u32 = 2;
 
 /// One placed model.
 #[derive(Clone, Debug)]
@@ -65,6 +78,9 @@ pub struct Instance {
     /// Figure 13's diffuse tint on portal surfaces: 0 shows the far side
     /// unshaded, 1 multiplies it fully by the portal's own diffuse lighting.
     pub tint: f32,
+    /// `mirror=R`: the fraction of a ray that a hit reflects (0..1; 0 is
+    /// no mirror). A portal cannot be a mirror.
+    pub mirror: f32,
     /// Optional `name=` on the instance line; links may refer to it.
     pub name: Option<String>,
     /// 1-based line of the level file that placed this instance.
@@ -135,6 +151,8 @@ impl PortalLink {
 pub struct PointLight {
     pub position: DVec3,
     pub colour: Vec3,
+    /// Radius of a spherical area light (soft shadows); 0 is a point light.
+    pub radius: f32,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

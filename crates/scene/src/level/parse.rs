@@ -14,7 +14,7 @@ use super::links::PendingLink;
 use super::models::ModelSource;
 use super::tokens::Line;
 use super::{CameraSpec, Fog, Instance, Level, PointLight};
-use crate::limits::{MAX_LEVEL_BYTES, MAX_LINE_BYTES};
+use crate::limits::{MAX_LEVEL_BYTES, MAX_LIGHT_PATHS, MAX_LINE_BYTES, light_paths};
 use crate::mesh::Mesh;
 
 pub(super) fn parse<'a>(
@@ -96,6 +96,11 @@ pub(super) struct Parser<'a> {
     pub fog: Fog,
     pub terminal: Option<Vec3>,
     pub camera: Option<CameraSpec>,
+    pub shadows: bool,
+    pub light_hops: u32,
+    pub bounces: u32,
+    /// Line and column of `% LightHops:`'s value, for the light-path cap.
+    pub light_hops_at: Option<(usize, usize)>,
     /// Declared count, with the line and column of its value.
     pub model_count: Option<(usize, usize, usize)>,
     /// Line each single-use key was first given on.
@@ -123,6 +128,10 @@ impl<'a> Parser<'a> {
             },
             terminal: None,
             camera: None,
+            shadows: true,
+            light_hops: super::DEFAULT_LIGHT_HOPS,
+            bounces: 0,
+            light_hops_at: None,
             model_count: None,
             seen: HashMap::new(),
         }
@@ -175,9 +184,35 @@ impl<'a> Parser<'a> {
             fog: self.fog,
             terminal: self.terminal.unwrap_or(self.fog.colour),
             camera: self.camera,
+            shadows: self.shadows,
+            light_hops: self.light_hops,
+            bounces: self.bounces,
         };
         if level.lights.is_empty() {
             level.lights.push(level.default_light());
+        }
+        let paths = |hops| light_paths(level.lights.len(), level.links.len(), hops);
+        if self.light_hops_at.is_none() {
+            // The default asks for no more than the cap allows.
+            while paths(level.light_hops) > MAX_LIGHT_PATHS {
+                level.light_hops -= 1;
+            }
+        }
+        let paths = paths(level.light_hops);
+        if paths > MAX_LIGHT_PATHS {
+            let (line, column) = self.light_hops_at.unwrap_or((1, 1));
+            return Err(LevelError::At {
+                file: self.file.to_string(),
+                line,
+                column,
+                kind: K::TooManyLightPaths {
+                    hops: level.light_hops,
+                    pairs: level.links.len(),
+                    lights: level.lights.len(),
+                    paths,
+                    max: MAX_LIGHT_PATHS,
+                },
+            });
         }
         Ok(level)
     }
