@@ -16,9 +16,9 @@ use std::path::Path;
 use accel::{BuildQuality, SceneAccel};
 use glam::Vec3;
 use scene::Level;
+use trace::light::{LightPaths, SampleId, lit};
 use trace::query::{LevelCoords, PathEnd, query_flat};
 use trace::render::{pixel, to_rgba8};
-use trace::shade::irradiance;
 use trace::{RenderSettings, primary_ray};
 use world::Camera;
 
@@ -69,7 +69,16 @@ fn query_ends_where_the_traced_pixel_ends_through_both_portals() {
                         let albedo = Vec3::from(accel.flat.instances[hit.instance as usize].albedo);
                         let point = coords.point_to_flat(hit.point);
                         let normal = coords.direction_to_flat(hit.normal);
-                        albedo * irradiance(&frame, point, normal)
+                        let lights = LightPaths::new(&accel.flat, &frame);
+                        albedo
+                            * lit(
+                                &accel.flat,
+                                &frame,
+                                &lights,
+                                point,
+                                normal,
+                                SampleId::SINGLE,
+                            )
                     }
                 };
                 let (got, want) = (to_rgba8(colour), to_rgba8(expected));

@@ -235,7 +235,10 @@ sphere 4 0.5 -5 0 0 0 0.7 0.7 0.7 albedo=0.1,0.6,0.9
 pyramid5faces 7 -0.5 -6 0 0 0 0.6 0.6 0.6 albedo=0.3,0.9,0.3
 planeup 5 -1.5 -5 0 0 0 4 1 4 albedo=0.7,0.7,0.7
 ";
-    let lights = "% Light: 3 3 -2 1 1 1\n% Ambient: 0.15\n";
+    // Shadows on, light through portals off: the portal level's light
+    // would also reach the objects through the pair, which the direct
+    // level has no way to show.
+    let lights = "% Light: 3 3 -2 1 1 1\n% Ambient: 0.15\n% LightHops: 0\n";
     let with_portals = format!(
         "{lights}% Link: a b doorway\n{objects}\
 planeforward 0 0 3 0 0 0 1 1 1 portal=true name=a\n\

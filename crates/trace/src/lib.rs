@@ -8,6 +8,7 @@
 pub mod camera;
 pub mod diff;
 pub mod intersect;
+pub mod light;
 pub mod limits;
 pub mod portal;
 pub mod query;
@@ -18,6 +19,7 @@ pub mod traverse;
 mod vec;
 
 pub use camera::{RenderSettings, primary_ray};
-pub use portal::{PathStats, trace_path};
+pub use light::{LightPaths, SampleId};
+pub use portal::{PathStats, trace_path, trace_sample};
 pub use render::{RenderStats, render};
 pub use traverse::{Hit, NO_INSTANCE, Ray, closest_hit};

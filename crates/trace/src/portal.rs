@@ -7,7 +7,8 @@ use accel::FlatScene;
 use accel::layout::{Frame, Link, NO_LINK};
 use glam::Vec3;
 
-use crate::shade::{irradiance, shading_normal, surface_colour};
+use crate::light::{LightPaths, SampleId, lit};
+use crate::shade::{shading_normal, surface_lit};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 use crate::vec::{max_abs_component, transform_point, transform_vector};
 
@@ -103,6 +104,8 @@ pub fn follow<V: PathVisitor>(
 struct Shader<'a, F> {
     scene: &'a FlatScene,
     frame: &'a Frame,
+    lights: &'a LightPaths,
+    sample: SampleId,
     fog: Vec3,
     weight: Vec3,
     added: Vec3,
@@ -124,7 +127,8 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
 
     #[inline(always)]
     fn surface(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
-        self.added + self.weight * surface_colour(self.scene, self.frame, hit, ray.origin, ray.dir)
+        let colour = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
+        self.added + self.weight * colour
     }
 
     #[inline(always)]
@@ -136,7 +140,15 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
     fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray {
         if link.tint > 0.0 {
             let point = ray.origin + ray.dir * hit.t;
-            let lit = irradiance(self.frame, point, shading_normal(self.scene, hit, ray.dir));
+            let normal = shading_normal(self.scene, hit, ray.dir);
+            let lit = lit(
+                self.scene,
+                self.frame,
+                self.lights,
+                point,
+                normal,
+                self.sample,
+            );
             // mix(1, lit, tint), written as WGSL's mix computes it.
             self.weight *= Vec3::ONE * (1.0 - link.tint) + lit * link.tint;
         }
@@ -151,15 +163,32 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
 
 /// Traces one camera ray through up to `frame.max_hops` portals and returns
 /// its colour. `on_segment` sees every ray traced (for hop-drift checks).
+/// Its light paths are enumerated for this one call: an image traces
+/// through [`trace_sample`] with the frame's paths built once.
 pub fn trace_path(
     scene: &FlatScene,
     frame: &Frame,
     ray: Ray,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
+    let lights = LightPaths::new(scene, frame);
+    trace_sample(scene, frame, &lights, ray, SampleId::SINGLE, on_segment)
+}
+
+/// [`trace_path`] for sample `sample` with the frame's light paths.
+pub fn trace_sample(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    ray: Ray,
+    sample: SampleId,
+    on_segment: impl FnMut(&Ray),
+) -> (Vec3, PathStats) {
     let mut shader = Shader {
         scene,
         frame,
+        lights,
+        sample,
         fog: Vec3::from(frame.fog_colour),
         weight: Vec3::ONE,
         added: Vec3::ZERO,

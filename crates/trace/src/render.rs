@@ -7,7 +7,8 @@ use image::RgbaImage;
 use rayon::prelude::*;
 
 use crate::camera::primary_ray;
-use crate::portal::trace_path;
+use crate::light::{LightPaths, SampleId};
+use crate::portal::trace_sample;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RenderStats {
@@ -26,12 +27,29 @@ pub fn to_rgba8(c: Vec3) -> [u8; 4] {
 /// kernel sums them across passes), divided by their count; the rays they
 /// traced; whether the first sample's primary ray entered a portal.
 pub fn pixel(scene: &FlatScene, frame: &Frame, x: u32, y: u32) -> (Vec3, u64, bool) {
+    pixel_lit(scene, frame, &LightPaths::new(scene, frame), x, y)
+}
+
+/// [`pixel`] with the frame's light paths built once.
+pub fn pixel_lit(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    x: u32,
+    y: u32,
+) -> (Vec3, u64, bool) {
     let n = frame.samples_per_pixel.max(1);
     let mut sum = Vec3::ZERO;
     let mut rays = 0u64;
     let mut portal = false;
     for k in 0..n {
-        let (c, stats) = trace_path(scene, frame, primary_ray(frame, x, y, k), |_| {});
+        let sample = SampleId {
+            pixel: [x, y],
+            index: k,
+            count: n,
+        };
+        let ray = primary_ray(frame, x, y, k);
+        let (c, stats) = trace_sample(scene, frame, lights, ray, sample, |_| {});
         sum += c;
         rays += u64::from(stats.rays);
         portal |= k == 0 && stats.hops > 0;
@@ -41,13 +59,14 @@ pub fn pixel(scene: &FlatScene, frame: &Frame, x: u32, y: u32) -> (Vec3, u64, bo
 
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     let (w, h) = (frame.width, frame.height);
+    let lights = LightPaths::new(scene, frame);
     let rows: Vec<(Vec<u8>, RenderStats)> = (0..h)
         .into_par_iter()
         .map(|y| {
             let mut row = Vec::with_capacity(w as usize * 4);
             let mut stats = RenderStats::default();
             for x in 0..w {
-                let (c, rays, portal) = pixel(scene, frame, x, y);
+                let (c, rays, portal) = pixel_lit(scene, frame, &lights, x, y);
                 row.extend_from_slice(&to_rgba8(c));
                 stats.rays += rays;
                 stats.portal_pixels += portal as u64;

@@ -1,10 +1,13 @@
 //! Diffuse shading (`wgsl/shade.wgsl`): albedo × Σ light colour × max(N·L, 0)
-//! plus the ambient floor. No shadows: the seed's shading model.
+//! plus the ambient floor. [`irradiance`] is the seed's model, without
+//! shadows; [`surface_lit`] adds what `crate::light` decides (shadows and
+//! light through portals) when the frame asks for it.
 
 use accel::FlatScene;
 use accel::layout::Frame;
 use glam::Vec3;
 
+use crate::light::{LightPaths, SampleId, lit};
 use crate::traverse::Hit;
 use crate::vec::{transform_normal, v3};
 
@@ -34,7 +37,24 @@ pub fn irradiance(frame: &Frame, point: Vec3, normal: Vec3) -> Vec3 {
     sum
 }
 
-/// Shaded colour of a non-portal surface.
+/// Shaded colour of a non-portal surface with the frame's lighting
+/// (shadows, light through portals); with shadows off it is
+/// [`surface_colour`], bit for bit.
+pub fn surface_lit(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    hit: &Hit,
+    ray: &crate::Ray,
+    sample: SampleId,
+) -> Vec3 {
+    let point = ray.origin + ray.dir * hit.t;
+    let normal = shading_normal(scene, hit, ray.dir);
+    let light = lit(scene, frame, lights, point, normal, sample);
+    Vec3::from(scene.instances[hit.instance as usize].albedo) * light
+}
+
+/// Shaded colour of a non-portal surface, unshadowed.
 pub fn surface_colour(
     scene: &FlatScene,
     frame: &Frame,

@@ -1,0 +1,318 @@
+//! Direct light with shadows, directly and through portals.
+//!
+//! A light reaches a shading point along a *light path*: straight, or
+//! through a chain of directed portal links. For a chain `l1 … lk` with
+//! maps `M = M_k ⋯ M_1` (each `exit_from_entry`), the light at `P` has a
+//! virtual image at `V = M⁻¹ · P`: a straight shadow ray from the point
+//! towards `V` that enters the chain's portals in order is carried by the
+//! hop loop ([`crate::portal::follow`]) onto a ray that passes `P`. The
+//! light counts when that ray enters exactly the chain's portals and then
+//! reaches `P` unblocked. Any mesh, any mapping, scaled links included:
+//! affine maps take lines to lines, so `V` is exact for all of them.
+//!
+//! Scaled links: with `s` the chain's length scale (`|det M|^(1/3)`, exact
+//! for uniform scale), the virtual light has radius `r / s` and colour
+//! `c / s²`. Radiance is unchanged along a ray (a view through a scaled
+//! portal is not darker), so what reaches the point is the light's
+//! radiance over the solid angle of its image, which is `1/s²` of the
+//! light's own at the same distance; the seed's model has no distance
+//! falloff, so the factor applies to the light's colour.
+//!
+//! Chains are enumerated once per frame on the host ([`LightPaths::new`]):
+//! they depend only on the links and lights, not on the shading point.
+//! Each shading point then traces one shadow path per light path: with `L`
+//! lights, `P` portal pairs (`D = 2P` directed links) and `N` light hops,
+//! `L · (1 + Σ_{k=1..N} D (D − 1)^(k−1))` paths of up to `k + 1` segments
+//! each, capped by [`scene::limits::MAX_LIGHT_PATHS`] (the shortest chains
+//! first). A chain's shadow ray is first tested against its first portal
+//! alone, so a point that cannot see that portal costs one bottom-level
+//! walk, not a traversal.
+
+use accel::layout::{Frame, Link, NO_LINK};
+use accel::{FlatScene, rows_to_affine};
+use glam::{DAffine3, Vec3};
+use scene::limits::{MAX_LIGHT_HOPS, MAX_LIGHT_PATHS};
+
+use crate::camera::sample_offset;
+use crate::portal::{PathVisitor, follow};
+use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit, instance_hit};
+use crate::vec::max_abs_component;
+
+/// Which sample of which pixel a path belongs to: area lights are
+/// stratified over the pixel's samples, bounces draw from it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SampleId {
+    pub pixel: [u32; 2],
+    pub index: u32,
+    pub count: u32,
+}
+
+impl SampleId {
+    /// The only sample of pixel (0, 0): a path traced on its own.
+    pub const SINGLE: SampleId = SampleId {
+        pixel: [0, 0],
+        index: 0,
+        count: 1,
+    };
+
+    /// The sample's point of the unit square for area lights: the same
+    /// stratified set as the pixel offsets ([`sample_offset`]).
+    pub fn light_square(&self) -> (f32, f32) {
+        sample_offset(self.index, self.count.max(1))
+    }
+}
+
+/// One way a light reaches shading points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightPath {
+    /// Where a shadow ray aims (the light itself, or its virtual image).
+    pub position: Vec3,
+    /// The radius of what it aims at (`radius / s`).
+    pub radius: f32,
+    /// Colour of the light as seen along this path (`colour / s²`).
+    pub colour: Vec3,
+    /// Instances the shadow ray must enter, in order (`hops` of them).
+    pub entries: [u32; MAX_LIGHT_HOPS as usize],
+    pub hops: u32,
+    /// `M`: from the virtual image's frame to the light's.
+    pub light_from_virtual: DAffine3,
+}
+
+/// Every light path of a frame, enumerated once per frame.
+#[derive(Clone, Debug, Default)]
+pub struct LightPaths {
+    pub paths: Vec<LightPath>,
+}
+
+impl LightPaths {
+    /// The frame's lights directly and, when shadows are on, through every
+    /// chain of up to `frame.light_hops` links, shortest chains first,
+    /// at most [`MAX_LIGHT_PATHS`] in all.
+    pub fn new(scene: &FlatScene, frame: &Frame) -> LightPaths {
+        let lights = &frame.lights[..(frame.light_count as usize).min(frame.lights.len())];
+        let mut paths: Vec<LightPath> = lights
+            .iter()
+            .map(|l| LightPath {
+                position: Vec3::from(l.position),
+                radius: l.radius,
+                colour: Vec3::from(l.colour),
+                entries: [NO_INSTANCE; MAX_LIGHT_HOPS as usize],
+                hops: 0,
+                light_from_virtual: DAffine3::IDENTITY,
+            })
+            .collect();
+        if frame.shadows == 0 {
+            return LightPaths { paths };
+        }
+        // The instance each directed link is entered through.
+        let mut entry_of = vec![NO_INSTANCE; scene.links.len()];
+        for (i, inst) in scene.instances.iter().enumerate() {
+            if inst.link != NO_LINK {
+                entry_of[inst.link as usize] = i as u32;
+            }
+        }
+        let hops = frame.light_hops.min(MAX_LIGHT_HOPS);
+        // Breadth first: every chain of k links before any of k + 1.
+        let mut frontier: Vec<LightPath> = paths.clone();
+        for _ in 0..hops {
+            let mut next = Vec::new();
+            for path in &frontier {
+                for (li, link) in scene.links.iter().enumerate() {
+                    let entry = entry_of[li];
+                    // Links are prepended: the new one is entered first,
+                    // and its continued ray ignores its exit portal, so
+                    // that exit cannot be the next portal entered.
+                    let next_entry = (path.hops > 0).then(|| path.entries[0]);
+                    if entry == NO_INSTANCE || next_entry == Some(link.exit_instance) {
+                        continue;
+                    }
+                    if paths.len() + next.len() >= MAX_LIGHT_PATHS as usize {
+                        break;
+                    }
+                    next.push(extend(path, link, entry));
+                }
+            }
+            paths.extend_from_slice(&next);
+            frontier = next;
+        }
+        paths.truncate(MAX_LIGHT_PATHS as usize);
+        LightPaths { paths }
+    }
+}
+
+/// `path` with one more link at its start: the shadow ray enters `entry`
+/// first, and the virtual image moves back through `link`.
+fn extend(path: &LightPath, link: &Link, entry: u32) -> LightPath {
+    let m = rows_to_affine(&link.exit_from_entry);
+    let light_from_virtual = path.light_from_virtual * m;
+    let linear = light_from_virtual.matrix3;
+    let scale = linear.determinant().abs().cbrt();
+    let light = path
+        .light_from_virtual
+        .transform_point3(path.position.as_dvec3());
+    let position = light_from_virtual.inverse().transform_point3(light);
+    let shrink = path_scale(path);
+    let mut entries = [NO_INSTANCE; MAX_LIGHT_HOPS as usize];
+    entries[0] = entry;
+    entries[1..=path.hops as usize].copy_from_slice(&path.entries[..path.hops as usize]);
+    LightPath {
+        position: position.as_vec3(),
+        radius: (f64::from(path.radius) * shrink / scale) as f32,
+        colour: (path.colour.as_dvec3() * (shrink * shrink) / (scale * scale)).as_vec3(),
+        entries,
+        hops: path.hops + 1,
+        light_from_virtual,
+    }
+}
+
+/// The length scale the path already applies (1 for a light itself).
+fn path_scale(path: &LightPath) -> f64 {
+    path.light_from_virtual.matrix3.determinant().abs().cbrt()
+}
+
+/// The offset a ray leaving a surface at `point` starts past, relative to
+/// the magnitude of its coordinates as for continued rays.
+fn leave_offset(frame: &Frame, point: Vec3) -> f32 {
+    frame.t_min_absolute + frame.t_min_relative * max_abs_component(point)
+}
+
+/// Light arriving at `point` (normal `normal`, facing the viewer) with
+/// shadows: ambient plus every light path that reaches it. With
+/// `frame.shadows == 0` it is [`crate::shade::irradiance`], bit for bit.
+pub fn lit(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    point: Vec3,
+    normal: Vec3,
+    sample: SampleId,
+) -> Vec3 {
+    if frame.shadows == 0 {
+        return crate::shade::irradiance(frame, point, normal);
+    }
+    let mut sum = Vec3::splat(frame.ambient);
+    for path in &lights.paths {
+        let target = aim(path, point, sample.light_square());
+        let to_light = target - point;
+        let cos = normal.dot(to_light.normalize_or_zero());
+        if cos <= 0.0 || !reaches(scene, frame, path, point, target) {
+            continue;
+        }
+        sum += path.colour * cos;
+    }
+    sum
+}
+
+/// The point of `path`'s light a shadow ray from `point` aims at: its
+/// centre, or for an area light the square's point mapped onto the disk
+/// that faces `point` (concentric mapping keeps the strata).
+fn aim(path: &LightPath, point: Vec3, square: (f32, f32)) -> Vec3 {
+    if path.radius <= 0.0 {
+        return path.position;
+    }
+    let w = (path.position - point).normalize_or_zero();
+    let (a, b) = w.any_orthonormal_pair();
+    let (dx, dy) = concentric_disk(square);
+    path.position + (a * dx + b * dy) * path.radius
+}
+
+/// Shirley–Chiu's map of the unit square onto the unit disk.
+pub fn concentric_disk((u, v): (f32, f32)) -> (f32, f32) {
+    let (x, y) = (2.0 * u - 1.0, 2.0 * v - 1.0);
+    if x == 0.0 && y == 0.0 {
+        return (0.0, 0.0);
+    }
+    let quarter = std::f32::consts::FRAC_PI_4;
+    let (r, phi) = if x.abs() > y.abs() {
+        (x, quarter * (y / x))
+    } else {
+        (y, 2.0 * quarter - quarter * (x / y))
+    };
+    (r * phi.cos(), r * phi.sin())
+}
+
+/// Whether a shadow ray from `point` towards `target` (on `path`'s
+/// virtual light) gets through.
+fn reaches(scene: &FlatScene, frame: &Frame, path: &LightPath, point: Vec3, target: Vec3) -> bool {
+    let offset = target - point;
+    let distance = offset.length();
+    let ray = Ray {
+        origin: point,
+        dir: offset / distance,
+        t_min: leave_offset(frame, point),
+        t_max: distance,
+    };
+    if distance.is_nan() || distance <= ray.t_min {
+        return false;
+    }
+    if path.hops == 0 {
+        return closest_hit(scene, &ray, NO_INSTANCE, frame.edge_tolerance).is_none();
+    }
+    // The first portal alone first: most points cannot see it.
+    let first = Ray {
+        t_max: f32::MAX,
+        ..ray
+    };
+    if instance_hit(scene, &first, path.entries[0], frame.edge_tolerance).is_none() {
+        return false;
+    }
+    let real_target = path
+        .light_from_virtual
+        .transform_point3(target.as_dvec3())
+        .as_vec3();
+    let mut chain = Chain {
+        path,
+        real_target,
+        crossed: 0,
+        blocked: false,
+    };
+    follow(scene, frame, first, NO_INSTANCE, path.hops, &mut chain).0
+}
+
+/// A shadow ray along a chain: each portal it enters must be the chain's
+/// next, and past the last one it must reach the light.
+struct Chain<'a> {
+    path: &'a LightPath,
+    real_target: Vec3,
+    crossed: u32,
+    blocked: bool,
+}
+
+/// A ray that hits nothing: ends a blocked chain at once.
+const NOWHERE: f32 = -1.0;
+
+impl PathVisitor for Chain<'_> {
+    type Out = bool;
+
+    fn miss(&mut self, _ray: &Ray) -> bool {
+        !self.blocked && self.crossed == self.path.hops
+    }
+
+    fn surface(&mut self, _ray: &Ray, _hit: &Hit) -> bool {
+        false
+    }
+
+    fn hop_limit(&mut self, _ray: &Ray, _hit: &Hit) -> bool {
+        false
+    }
+
+    fn portal(&mut self, _ray: &Ray, hit: &Hit, _link: &Link, mut next: Ray) -> Ray {
+        let expected = self.path.entries[self.crossed as usize];
+        self.crossed += 1;
+        if hit.instance != expected {
+            self.blocked = true;
+        } else if self.crossed == self.path.hops {
+            // The last segment ends at the light.
+            let along = (self.real_target - next.origin).dot(next.dir);
+            if along > next.t_min {
+                next.t_max = along;
+            } else {
+                self.blocked = true;
+            }
+        }
+        if self.blocked {
+            next.t_max = NOWHERE;
+        }
+        next
+    }
+}
