@@ -58,11 +58,11 @@ enum Light {
 
 /// Checks every pixel whose centre ray lands on the dark room's floor in
 /// front of the exit portal against `predict`; returns (lit, ambient)
-/// pixel counts. `lamp` is the virtual lamp.
+/// pixel counts. `lamp` is the virtual lamp, `colour` its colour.
 fn check(
     img: &RgbaImage,
     frame: &accel::layout::Frame,
-    lamp: Vec3,
+    (lamp, colour): (Vec3, f32),
     predict: impl Fn(Vec3) -> Light,
 ) -> (u32, u32) {
     let (mut lit, mut ambient) = (0, 0);
@@ -80,7 +80,7 @@ fn check(
                 Light::Edge => continue,
                 Light::Lit => {
                     lit += 1;
-                    0.8 * (0.1 + 0.8 * (lamp - q).normalize().y)
+                    0.8 * (0.1 + colour * (lamp - q).normalize().y)
                 }
                 Light::Ambient => {
                     ambient += 1;
@@ -102,29 +102,50 @@ fn a_quad_portal_lights_the_dark_room_floor_in_front_of_it() {
     // -x); the doorway puts its image 3 behind the exit quad (x = 5,
     // facing +x, y 0.5..2.5, z -1..1): V = (2, 2, 0).
     let lamp = Vec3::new(2.0, 2.0, 0.0);
-    let predict = |q: Vec3| {
-        // Where the segment V → q crosses x = 5: s = 3 / (q.x − 2).
-        let s = 3.0 / (q.x - 2.0);
-        let (y, z) = (2.0 - 2.0 * s, s * q.z);
-        let inside = (0.5 - y).max(z.abs() - 1.0).max(y - 2.5);
-        let margin = 0.02 * s.max(0.3);
-        if inside.abs() < margin {
-            Light::Edge
-        } else if inside < 0.0 {
-            Light::Lit
-        } else {
-            Light::Ambient
-        }
-    };
+    let predict = |q| through_quad(q, lamp, (0.5, 2.5), 1.0);
     let (img, frame) = render_room(&dark_room(None, ""));
-    let (lit, ambient) = check(&img, &frame, lamp, predict);
+    let (lit, ambient) = check(&img, &frame, (lamp, 0.8), predict);
     assert!(
         lit > 300 && ambient > 300,
         "{lit} lit, {ambient} ambient pixels"
     );
     let (img, frame) = render_room(&dark_room(None, "% LightHops: 0\n"));
-    let (lit, _) = check(&img, &frame, lamp, |_| Light::Ambient);
+    let (lit, _) = check(&img, &frame, (lamp, 0.8), |_| Light::Ambient);
     assert_eq!(lit, 0);
+}
+
+/// Whether the segment from `lamp` to floor point `q` crosses the exit
+/// quad at x = 5 (heights `ys`, |z| up to `half_width`).
+fn through_quad(q: Vec3, lamp: Vec3, ys: (f32, f32), half_width: f32) -> Light {
+    let s = (5.0 - lamp.x) / (q.x - lamp.x);
+    let (y, z) = (lamp.y + (q.y - lamp.y) * s, s * q.z);
+    let inside = (ys.0 - y).max(z.abs() - half_width).max(y - ys.1);
+    if inside.abs() < 0.02 {
+        Light::Edge
+    } else if inside < 0.0 {
+        Light::Lit
+    } else {
+        Light::Ambient
+    }
+}
+
+#[test]
+fn a_scaled_link_lights_with_the_scaled_image_of_the_lamp() {
+    // The exit quad scaled 1.5 at (5, 2, 0): the lamp's offset from the
+    // entry, (-3, 0.5, 0), turned half about Y and scaled, puts its image at
+    // (5, 2, 0) + (-4.5, 0.75, 0), and it keeps its colour: the floor
+    // point gets what its image in the lamp's room gets (angles are kept).
+    let exit = "planeright 5 2 0 0 0 0 1.5 1.5 1.5 portal=true name=dark-side\n\
+                planeright -5 1.5 0 0 180 0 1 1 1 portal=true name=lamp-side";
+    let lamp = Vec3::new(0.5, 2.75, 0.0);
+    let (img, frame) = render_room(&dark_room(Some(exit), ""));
+    let (lit, ambient) = check(&img, &frame, (lamp, 0.8), |q| {
+        through_quad(q, lamp, (0.5, 3.5), 1.5)
+    });
+    assert!(
+        lit > 300 && ambient > 100,
+        "{lit} lit, {ambient} ambient pixels"
+    );
 }
 
 #[test]
@@ -162,13 +183,13 @@ fn a_sphere_portal_lights_the_dark_room_floor_in_front_of_it() {
             Light::Edge
         }
     };
-    let (lit, ambient) = check(&img, &frame, lamp, predict_floor);
+    let (lit, ambient) = check(&img, &frame, (lamp, 0.8), predict_floor);
     assert!(
         lit > 100 && ambient > 300,
         "{lit} lit, {ambient} ambient pixels"
     );
     let (img, frame) = render_room(&dark_room(Some(SPHERES), "% LightHops: 0\n"));
-    let (lit, _) = check(&img, &frame, lamp, |q| {
+    let (lit, _) = check(&img, &frame, (lamp, 0.8), |q| {
         if off_sphere(q) {
             Light::Ambient
         } else {

@@ -10,13 +10,15 @@
 //! reaches `P` unblocked. Any mesh, any mapping, scaled links included:
 //! affine maps take lines to lines, so `V` is exact for all of them.
 //!
-//! Scaled links: with `s` the chain's length scale (`|det M|^(1/3)`, exact
-//! for uniform scale), the virtual light has radius `r / s` and colour
-//! `c / s²`. Radiance is unchanged along a ray (a view through a scaled
-//! portal is not darker), so what reaches the point is the light's
-//! radiance over the solid angle of its image, which is `1/s²` of the
-//! light's own at the same distance; the seed's model has no distance
-//! falloff, so the factor applies to the light's colour.
+//! Scaled links: with `s` the length scale from the virtual image's side
+//! to the light's (`|det M|^(1/3)`, exact for uniform scale), the virtual
+//! light has radius `r / s` and the light's own colour. The seed's model
+//! has no distance falloff (a light adds `c · cos θ` at any distance), and
+//! similarities keep angles, so a point lit through a chain gets exactly
+//! what its image on the light's side (`M · point`, `M`'s normal) gets
+//! directly: the view through a portal is unchanged in brightness, and so
+//! is the light. (A model with `1/d²` falloff would use the real path
+//! length `s · |V − point|` instead of the virtual one.)
 //!
 //! Chains are enumerated once per frame on the host ([`LightPaths::new`]):
 //! they depend only on the links and lights, not on the shading point.
@@ -69,7 +71,7 @@ pub struct LightPath {
     pub position: Vec3,
     /// The radius of what it aims at (`radius / s`).
     pub radius: f32,
-    /// Colour of the light as seen along this path (`colour / s²`).
+    /// Colour of the light as seen along this path (the light's own).
     pub colour: Vec3,
     /// Instances the shadow ray must enter, in order (`hops` of them).
     pub entries: [u32; MAX_LIGHT_HOPS as usize],
@@ -152,13 +154,14 @@ fn extend(path: &LightPath, link: &Link, entry: u32) -> LightPath {
         .transform_point3(path.position.as_dvec3());
     let position = light_from_virtual.inverse().transform_point3(light);
     let shrink = path_scale(path);
+    // Colour is kept: see the module comment on scaled links.
     let mut entries = [NO_INSTANCE; MAX_LIGHT_HOPS as usize];
     entries[0] = entry;
     entries[1..=path.hops as usize].copy_from_slice(&path.entries[..path.hops as usize]);
     LightPath {
         position: position.as_vec3(),
         radius: (f64::from(path.radius) * shrink / scale) as f32,
-        colour: (path.colour.as_dvec3() * (shrink * shrink) / (scale * scale)).as_vec3(),
+        colour: path.colour,
         entries,
         hops: path.hops + 1,
         light_from_virtual,
