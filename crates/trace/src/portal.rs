@@ -59,12 +59,21 @@ pub trait PathVisitor {
     /// The segment entered a portal; `next` is the continued ray, which the
     /// visitor may shorten (its `t_max`) before it is traced.
     fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray;
+    /// The segment hit a mirror of reflectance `mirror` (`Instance::mirror`)
+    /// and `next` is the reflected ray: the visitor follows it (`Some`, a
+    /// hop) or stops there as on any surface (`None`, the default: travel
+    /// and shadow rays meet a mirror as a wall).
+    fn mirror(&mut self, _ray: &Ray, _hit: &Hit, _mirror: f32, _next: Ray) -> Option<Ray> {
+        None
+    }
 }
 
-/// Follows `ray` through up to `max_hops` portals (at most
-/// [`crate::limits::MAX_HOPS`], so a ray between facing portals cannot loop
-/// without end, whatever the caller asks). `skip` is the instance the first
-/// segment ignores (`NO_INSTANCE` for a fresh ray).
+/// Follows `ray` through up to `max_hops` portals and mirrors (at most
+/// [`crate::limits::MAX_HOPS`], so a ray between facing portals or mirrors
+/// cannot loop without end, whatever the caller asks). `skip` is the
+/// instance the first segment ignores (`NO_INSTANCE` for a fresh ray). A
+/// mirror is a portal onto itself through a reflection: the reflected ray
+/// ignores that mirror for its first segment, and the hop counts.
 pub fn follow<V: PathVisitor>(
     scene: &FlatScene,
     frame: &Frame,
@@ -83,6 +92,21 @@ pub fn follow<V: PathVisitor>(
         };
         let hit = visitor.choose(scene, &ray, skip, hit);
         let inst = &scene.instances[hit.instance as usize];
+        if inst.link == NO_LINK && inst.mirror > 0.0 {
+            if stats.hops == max_hops {
+                return (visitor.hop_limit(&ray, &hit), stats);
+            }
+            let next = reflect(scene, frame, &ray, &hit);
+            match visitor.mirror(&ray, &hit, inst.mirror, next) {
+                Some(next) => {
+                    ray = next;
+                    skip = hit.instance;
+                    stats.hops += 1;
+                    continue;
+                }
+                None => return (visitor.surface(&ray, &hit), stats),
+            }
+        }
         if inst.link == NO_LINK {
             return (visitor.surface(&ray, &hit), stats);
         }
@@ -97,6 +121,21 @@ pub fn follow<V: PathVisitor>(
         // emerges from its surface and may cross its inside (sphere portals).
         skip = link.exit_instance;
         stats.hops += 1;
+    }
+}
+
+/// The ray `ray` continues on after it hits mirror `hit`: reflected about
+/// the shading normal, from the hit point, starting past the same
+/// magnitude-relative offset as a continued portal ray.
+pub fn reflect(scene: &FlatScene, frame: &Frame, ray: &Ray, hit: &Hit) -> Ray {
+    let point = ray.origin + ray.dir * hit.t;
+    let n = shading_normal(scene, hit, ray.dir);
+    let dir = (ray.dir - n * (2.0 * ray.dir.dot(n))).normalize();
+    Ray {
+        origin: point,
+        dir,
+        t_min: frame.t_min_absolute + frame.t_min_relative * max_abs_component(point),
+        t_max: f32::MAX,
     }
 }
 
@@ -134,6 +173,18 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
     #[inline(always)]
     fn hop_limit(&mut self, _ray: &Ray, _hit: &Hit) -> Vec3 {
         self.added + self.weight * Vec3::from(self.frame.terminal_colour)
+    }
+
+    /// A mirror of reflectance `r` shows `1 − r` of its own diffuse shading
+    /// and `r` of what the reflected ray sees.
+    #[inline(always)]
+    fn mirror(&mut self, ray: &Ray, hit: &Hit, r: f32, next: Ray) -> Option<Ray> {
+        if r < 1.0 {
+            let own = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
+            self.added += self.weight * own * (1.0 - r);
+        }
+        self.weight *= r;
+        Some(next)
     }
 
     #[inline(always)]
