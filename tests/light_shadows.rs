@@ -125,7 +125,9 @@ fn shadows_off_is_the_seed_image_bit_for_bit() {
     let text = std::fs::read_to_string(repo().join("levels/scene0-colour.txt")).unwrap();
     let off = level_from_text(&format!("% Shadows: off\n{text}"));
     let on = level_from_text(&text);
-    let golden = load_png(&repo().join("tests/golden/scene0-colour-start.png"));
+    // The start view's golden image as the seed's shading drew it, before
+    // shadows (kept beside the goldens, not in their list).
+    let golden = load_png(&repo().join("tests/golden/scene0-colour-start-unshadowed.png"));
     let view = |level: &Level| {
         let accel = SceneAccel::build(level, BuildQuality::default());
         let cam = world::Camera::from_spec(&level.start_camera());

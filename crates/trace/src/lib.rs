@@ -5,6 +5,7 @@
 //! a ray goes) and [`travel`] (where a body moved by one step ends up) follow
 //! the tracer's own hop loop, [`portal::follow`].
 
+pub mod bounce;
 pub mod camera;
 pub mod diff;
 pub mod intersect;

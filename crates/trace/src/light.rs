@@ -173,7 +173,7 @@ fn path_scale(path: &LightPath) -> f64 {
     path.light_from_virtual.matrix3.determinant().abs().cbrt()
 }
 
-/// The offset a ray leaving a surface at `point` starts past, relative to
+/// How far off a surface at `point` a ray leaving it starts, relative to
 /// the magnitude of its coordinates as for continued rays.
 fn leave_offset(frame: &Frame, point: Vec3) -> f32 {
     frame.t_min_absolute + frame.t_min_relative * max_abs_component(point)
@@ -198,7 +198,11 @@ pub fn lit(
         let target = aim(path, point, sample.light_square());
         let to_light = target - point;
         let cos = normal.dot(to_light.normalize_or_zero());
-        if cos <= 0.0 || !reaches(scene, frame, path, point, target) {
+        // Off the surface along its normal, towards the light: a shadow ray
+        // started past an offset along itself could start past the wall
+        // next to an edge and let light into a corner.
+        let origin = point + normal * leave_offset(frame, point);
+        if cos <= 0.0 || !reaches(scene, frame, path, origin, target) {
             continue;
         }
         sum += path.colour * cos;
@@ -234,20 +238,20 @@ pub fn concentric_disk((u, v): (f32, f32)) -> (f32, f32) {
     (r * phi.cos(), r * phi.sin())
 }
 
-/// Whether a shadow ray from `point` towards `target` (on `path`'s
-/// virtual light) gets through.
-fn reaches(scene: &FlatScene, frame: &Frame, path: &LightPath, point: Vec3, target: Vec3) -> bool {
-    let offset = target - point;
+/// Whether a shadow ray from `origin` (just off the surface) towards
+/// `target` (on `path`'s virtual light) gets through.
+fn reaches(scene: &FlatScene, frame: &Frame, path: &LightPath, origin: Vec3, target: Vec3) -> bool {
+    let offset = target - origin;
     let distance = offset.length();
-    let ray = Ray {
-        origin: point,
-        dir: offset / distance,
-        t_min: leave_offset(frame, point),
-        t_max: distance,
-    };
-    if distance.is_nan() || distance <= ray.t_min {
+    if distance.is_nan() || distance <= 0.0 {
         return false;
     }
+    let ray = Ray {
+        origin,
+        dir: offset / distance,
+        t_min: 0.0,
+        t_max: distance,
+    };
     if path.hops == 0 {
         return closest_hit(scene, &ray, NO_INSTANCE, frame.edge_tolerance).is_none();
     }

@@ -7,6 +7,7 @@ use accel::FlatScene;
 use accel::layout::{Frame, Link, NO_LINK};
 use glam::Vec3;
 
+use crate::bounce::{bounce_square, cosine_direction};
 use crate::light::{LightPaths, SampleId, lit};
 use crate::shade::{shading_normal, surface_lit};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
@@ -145,6 +146,12 @@ struct Shader<'a, F> {
     frame: &'a Frame,
     lights: &'a LightPaths,
     sample: SampleId,
+    /// Diffuse bounces still to take after the next surface hit.
+    bounces_left: u32,
+    /// Bounces taken so far (which random numbers the next one draws).
+    bounce: u32,
+    /// Where the path goes on after a bounce, set by `surface`.
+    scatter: Option<Ray>,
     fog: Vec3,
     weight: Vec3,
     added: Vec3,
@@ -166,8 +173,36 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
 
     #[inline(always)]
     fn surface(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
-        let colour = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
-        self.added + self.weight * colour
+        if self.bounces_left == 0 {
+            let colour = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
+            return self.added + self.weight * colour;
+        }
+        let point = ray.origin + ray.dir * hit.t;
+        let normal = shading_normal(self.scene, hit, ray.dir);
+        let albedo = Vec3::from(self.scene.instances[hit.instance as usize].albedo);
+        let light = lit(
+            self.scene,
+            self.frame,
+            self.lights,
+            point,
+            normal,
+            self.sample,
+        );
+        self.added += self.weight * albedo * light;
+        self.weight *= albedo;
+        let dir = cosine_direction(normal, bounce_square(self.sample, self.bounce));
+        // Off the surface along its normal rather than past an offset
+        // along the ray: a point near an edge would otherwise start past
+        // the neighbouring wall and leave a closed room.
+        let offset =
+            self.frame.t_min_absolute + self.frame.t_min_relative * max_abs_component(point);
+        self.scatter = Some(Ray {
+            origin: point + normal * offset,
+            dir,
+            t_min: 0.0,
+            t_max: f32::MAX,
+        });
+        self.added
     }
 
     #[inline(always)]
@@ -235,15 +270,36 @@ pub fn trace_sample(
     sample: SampleId,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
+    let bounces = frame.bounces.min(scene::limits::MAX_BOUNCES);
     let mut shader = Shader {
         scene,
         frame,
         lights,
         sample,
+        bounces_left: bounces,
+        bounce: 0,
+        scatter: None,
         fog: Vec3::from(frame.fog_colour),
         weight: Vec3::ONE,
         added: Vec3::ZERO,
         on_segment,
     };
-    follow(scene, frame, ray, NO_INSTANCE, frame.max_hops, &mut shader)
+    // Portal and mirror hops are not scattering events: they spend the
+    // path's one hop budget, bounces their own.
+    let mut total = PathStats::default();
+    let (mut ray, mut hops_left) = (ray, crate::limits::bounded_hops(frame.max_hops));
+    loop {
+        let (colour, stats) = follow(scene, frame, ray, NO_INSTANCE, hops_left, &mut shader);
+        total.rays += stats.rays;
+        total.hops += stats.hops;
+        hops_left -= stats.hops;
+        match shader.scatter.take() {
+            Some(next) if shader.weight.max_element() > 0.0 => {
+                ray = next;
+                shader.bounce += 1;
+                shader.bounces_left -= 1;
+            }
+            _ => return (colour, total),
+        }
+    }
 }
