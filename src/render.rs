@@ -189,6 +189,15 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let rendered = if args.cpu {
         render_cpu(scene, &frame)
     } else {
+        let missing = trace::light::features_beyond_the_seed(scene, &frame);
+        if !missing.is_empty() {
+            // Until the kernel port of issue 8, never a silently different
+            // image: say what the GPU leaves out.
+            eprintln!(
+                "warning: the GPU kernel does not trace {} yet: this image has the seed's lighting; --cpu renders them",
+                missing.join(", ")
+            );
+        }
         match render_gpu(scene, &frame, args.backend.as_deref()) {
             Ok(r) => r,
             Err(

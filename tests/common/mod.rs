@@ -49,6 +49,13 @@ pub fn cpu(scene: &FlatScene, frame: &Frame) -> RgbaImage {
     trace::render(scene, frame).0
 }
 
+/// The CPU reference with the lighting the kernel has until its port of
+/// issue 8 (shadows, light hops and bounces off): GPU parity compares
+/// like with like (`trace::light::seed_lighting`).
+pub fn cpu_seed_lighting(scene: &FlatScene, frame: &Frame) -> RgbaImage {
+    trace::render(scene, &trace::light::seed_lighting(frame)).0
+}
+
 /// A camera given in level (Unity) coordinates.
 pub fn camera(eye: [f64; 3], target: [f64; 3], fov: f64) -> Camera {
     Camera::look_at(scene::unity::point(eye), scene::unity::point(target), fov)

@@ -142,6 +142,37 @@ impl LightPaths {
     }
 }
 
+/// The frame's lighting features beyond the seed's model (shadows, light
+/// through portals, bounces, mirrors), by name: what a renderer that has
+/// only the seed's shading must say it leaves out.
+pub fn features_beyond_the_seed(scene: &FlatScene, frame: &Frame) -> Vec<&'static str> {
+    let mut out = Vec::new();
+    if frame.shadows != 0 {
+        out.push("shadows");
+        if frame.light_hops > 0 && !scene.links.is_empty() {
+            out.push("light through portals");
+        }
+    }
+    if scene.instances.iter().any(|i| i.mirror > 0.0) {
+        out.push("mirrors");
+    }
+    if frame.bounces > 0 {
+        out.push("bounces");
+    }
+    out
+}
+
+/// `frame` with only the seed's lighting: no shadows, light hops or
+/// bounces (mirrors are the scene's).
+pub fn seed_lighting(frame: &Frame) -> Frame {
+    Frame {
+        shadows: 0,
+        light_hops: 0,
+        bounces: 0,
+        ..*frame
+    }
+}
+
 /// `path` with one more link at its start: the shadow ray enters `entry`
 /// first, and the virtual image moves back through `link`.
 fn extend(path: &LightPath, link: &Link, entry: u32) -> LightPath {
