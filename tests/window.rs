@@ -34,12 +34,19 @@ impl Session {
         log
     }
 
-    /// The CPU reference of the level's start view at `WIDTH`×`HEIGHT`.
+    /// The CPU reference of the level's start view at `WIDTH`×`HEIGHT`,
+    /// with the seed's lighting (`% Shadows: off`), which is what the
+    /// kernel draws until its port of issue 8.
     fn reference(&self, out: &Path) {
         let size = [WIDTH.to_string(), HEIGHT.to_string()];
+        let text = std::fs::read_to_string(LEVEL).expect("the level");
+        let level = self.dir.join("seed-lighting.txt");
+        std::fs::write(&level, format!("% Shadows: off\n{text}")).unwrap();
+        let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
+        let _ = std::os::unix::fs::symlink(models, self.dir.join("models"));
         let cmd = self.command(&[
             "render",
-            LEVEL,
+            level.to_str().unwrap(),
             "--cpu",
             "--output",
             out.to_str().unwrap(),

@@ -72,6 +72,15 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     world.set_reorigin_distance((size * 0.05).max(1.0));
     // The renderer uploads everything at its start.
     world.take_dirty();
+    let first = world.frame(&camera, &RenderSettings::default())?;
+    let missing = trace::light::features_beyond_the_seed(world.flat(), &first);
+    if !missing.is_empty() {
+        // Until the kernel port of issue 8, say what the window leaves out.
+        eprintln!(
+            "warning: the GPU kernel does not trace {} yet: the window shows the seed's lighting; `raygate render --cpu` renders them",
+            missing.join(", ")
+        );
+    }
     let speed = (size * 0.15).max(0.5);
 
     let event_loop = EventLoop::new().map_err(|e| {
