@@ -265,7 +265,18 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             render_raster(scene, &frame, args.backend.as_deref(), options)?
         }
         (Some(Tracer::Cpu), _) => render_cpu(scene, &frame),
-        _ => render_gpu(scene, &frame, args.backend.as_deref())?,
+        _ => {
+            let missing = trace::light::features_beyond_the_seed(scene, &frame);
+            if !missing.is_empty() {
+                // Until the kernel traces issue 8's light, never a silently
+                // different image: say what the GPU leaves out.
+                eprintln!(
+                    "warning: the GPU kernel does not trace {} yet: this image has the seed's lighting; --cpu renders them",
+                    missing.join(", ")
+                );
+            }
+            render_gpu(scene, &frame, args.backend.as_deref())?
+        }
     };
     let work = rendered.work();
     let image = if (settings.width, settings.height) == (width, height) {

@@ -7,7 +7,9 @@ use accel::FlatScene;
 use accel::layout::{Frame, Link, NO_LINK};
 use glam::Vec3;
 
-use crate::shade::{irradiance, shading_normal, surface_colour};
+use crate::bounce::{bounce_square, cosine_direction};
+use crate::light::{LightPaths, SampleId, lit};
+use crate::shade::{shading_normal, surface_lit};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 use crate::vec::{max_abs_component, transform_point, transform_vector};
 
@@ -58,12 +60,21 @@ pub trait PathVisitor {
     /// The segment entered a portal; `next` is the continued ray, which the
     /// visitor may shorten (its `t_max`) before it is traced.
     fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray;
+    /// The segment hit a mirror of reflectance `mirror` (`Instance::mirror`)
+    /// and `next` is the reflected ray: the visitor follows it (`Some`, a
+    /// hop) or stops there as on any surface (`None`, the default: travel
+    /// and shadow rays meet a mirror as a wall).
+    fn mirror(&mut self, _ray: &Ray, _hit: &Hit, _mirror: f32, _next: Ray) -> Option<Ray> {
+        None
+    }
 }
 
-/// Follows `ray` through up to `max_hops` portals (at most
-/// [`crate::limits::MAX_HOPS`], so a ray between facing portals cannot loop
-/// without end, whatever the caller asks). `skip` is the instance the first
-/// segment ignores (`NO_INSTANCE` for a fresh ray).
+/// Follows `ray` through up to `max_hops` portals and mirrors (at most
+/// [`crate::limits::MAX_HOPS`], so a ray between facing portals or mirrors
+/// cannot loop without end, whatever the caller asks). `skip` is the
+/// instance the first segment ignores (`NO_INSTANCE` for a fresh ray). A
+/// mirror is a portal onto itself through a reflection: the reflected ray
+/// ignores that mirror for its first segment, and the hop counts.
 pub fn follow<V: PathVisitor>(
     scene: &FlatScene,
     frame: &Frame,
@@ -82,6 +93,21 @@ pub fn follow<V: PathVisitor>(
         };
         let hit = visitor.choose(scene, &ray, skip, hit);
         let inst = &scene.instances[hit.instance as usize];
+        if inst.link == NO_LINK && inst.mirror > 0.0 {
+            if stats.hops == max_hops {
+                return (visitor.hop_limit(&ray, &hit), stats);
+            }
+            let next = reflect(scene, frame, &ray, &hit);
+            match visitor.mirror(&ray, &hit, inst.mirror, next) {
+                Some(next) => {
+                    ray = next;
+                    skip = hit.instance;
+                    stats.hops += 1;
+                    continue;
+                }
+                None => return (visitor.surface(&ray, &hit), stats),
+            }
+        }
         if inst.link == NO_LINK {
             return (visitor.surface(&ray, &hit), stats);
         }
@@ -99,10 +125,33 @@ pub fn follow<V: PathVisitor>(
     }
 }
 
+/// The ray `ray` continues on after it hits mirror `hit`: reflected about
+/// the shading normal, from the hit point, starting past the same
+/// magnitude-relative offset as a continued portal ray.
+pub fn reflect(scene: &FlatScene, frame: &Frame, ray: &Ray, hit: &Hit) -> Ray {
+    let point = ray.origin + ray.dir * hit.t;
+    let n = shading_normal(scene, hit, ray.dir);
+    let dir = (ray.dir - n * (2.0 * ray.dir.dot(n))).normalize();
+    Ray {
+        origin: point,
+        dir,
+        t_min: frame.t_min_absolute + frame.t_min_relative * max_abs_component(point),
+        t_max: f32::MAX,
+    }
+}
+
 /// The tracer's shading along a path: fog, tints, terminal colour.
 struct Shader<'a, F> {
     scene: &'a FlatScene,
     frame: &'a Frame,
+    lights: &'a LightPaths,
+    sample: SampleId,
+    /// Diffuse bounces still to take after the next surface hit.
+    bounces_left: u32,
+    /// Bounces taken so far (which random numbers the next one draws).
+    bounce: u32,
+    /// Where the path goes on after a bounce, set by `surface`.
+    scatter: Option<Ray>,
     fog: Vec3,
     weight: Vec3,
     added: Vec3,
@@ -124,7 +173,36 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
 
     #[inline(always)]
     fn surface(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
-        self.added + self.weight * surface_colour(self.scene, self.frame, hit, ray.origin, ray.dir)
+        if self.bounces_left == 0 {
+            let colour = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
+            return self.added + self.weight * colour;
+        }
+        let point = ray.origin + ray.dir * hit.t;
+        let normal = shading_normal(self.scene, hit, ray.dir);
+        let albedo = Vec3::from(self.scene.instances[hit.instance as usize].albedo);
+        let light = lit(
+            self.scene,
+            self.frame,
+            self.lights,
+            point,
+            normal,
+            self.sample,
+        );
+        self.added += self.weight * albedo * light;
+        self.weight *= albedo;
+        let dir = cosine_direction(normal, bounce_square(self.sample, self.bounce));
+        // Off the surface along its normal rather than past an offset
+        // along the ray: a point near an edge would otherwise start past
+        // the neighbouring wall and leave a closed room.
+        let offset =
+            self.frame.t_min_absolute + self.frame.t_min_relative * max_abs_component(point);
+        self.scatter = Some(Ray {
+            origin: point + normal * offset,
+            dir,
+            t_min: 0.0,
+            t_max: f32::MAX,
+        });
+        self.added
     }
 
     #[inline(always)]
@@ -132,11 +210,31 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
         self.added + self.weight * Vec3::from(self.frame.terminal_colour)
     }
 
+    /// A mirror of reflectance `r` shows `1 − r` of its own diffuse shading
+    /// and `r` of what the reflected ray sees.
+    #[inline(always)]
+    fn mirror(&mut self, ray: &Ray, hit: &Hit, r: f32, next: Ray) -> Option<Ray> {
+        if r < 1.0 {
+            let own = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
+            self.added += self.weight * own * (1.0 - r);
+        }
+        self.weight *= r;
+        Some(next)
+    }
+
     #[inline(always)]
     fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray {
         if link.tint > 0.0 {
             let point = ray.origin + ray.dir * hit.t;
-            let lit = irradiance(self.frame, point, shading_normal(self.scene, hit, ray.dir));
+            let normal = shading_normal(self.scene, hit, ray.dir);
+            let lit = lit(
+                self.scene,
+                self.frame,
+                self.lights,
+                point,
+                normal,
+                self.sample,
+            );
             // mix(1, lit, tint), written as WGSL's mix computes it.
             self.weight *= Vec3::ONE * (1.0 - link.tint) + lit * link.tint;
         }
@@ -151,19 +249,57 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
 
 /// Traces one camera ray through up to `frame.max_hops` portals and returns
 /// its colour. `on_segment` sees every ray traced (for hop-drift checks).
+/// Its light paths are enumerated for this one call: an image traces
+/// through [`trace_sample`] with the frame's paths built once.
 pub fn trace_path(
     scene: &FlatScene,
     frame: &Frame,
     ray: Ray,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
+    let lights = LightPaths::new(scene, frame);
+    trace_sample(scene, frame, &lights, ray, SampleId::SINGLE, on_segment)
+}
+
+/// [`trace_path`] for sample `sample` with the frame's light paths.
+pub fn trace_sample(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    ray: Ray,
+    sample: SampleId,
+    on_segment: impl FnMut(&Ray),
+) -> (Vec3, PathStats) {
+    let bounces = frame.bounces.min(scene::limits::MAX_BOUNCES);
     let mut shader = Shader {
         scene,
         frame,
+        lights,
+        sample,
+        bounces_left: bounces,
+        bounce: 0,
+        scatter: None,
         fog: Vec3::from(frame.fog_colour),
         weight: Vec3::ONE,
         added: Vec3::ZERO,
         on_segment,
     };
-    follow(scene, frame, ray, NO_INSTANCE, frame.max_hops, &mut shader)
+    // Portal and mirror hops are not scattering events: they spend the
+    // path's one hop budget, bounces their own.
+    let mut total = PathStats::default();
+    let (mut ray, mut hops_left) = (ray, crate::limits::bounded_hops(frame.max_hops));
+    loop {
+        let (colour, stats) = follow(scene, frame, ray, NO_INSTANCE, hops_left, &mut shader);
+        total.rays += stats.rays;
+        total.hops += stats.hops;
+        hops_left -= stats.hops;
+        match shader.scatter.take() {
+            Some(next) if shader.weight.max_element() > 0.0 => {
+                ray = next;
+                shader.bounce += 1;
+                shader.bounces_left -= 1;
+            }
+            _ => return (colour, total),
+        }
+    }
 }

@@ -90,6 +90,7 @@ impl World {
             albedo: glam::Vec3::new(0.9, 0.9, 0.2),
             is_portal: false,
             tint: 0.0,
+            mirror: 0.0,
             name: None,
             line: 0,
         })?;

@@ -241,6 +241,7 @@ impl World {
                     albedo: colour.albedo(),
                     is_portal: true,
                     tint: 0.0,
+                    mirror: 0.0,
                     name: Some(colour.name().to_string()),
                     line: 0,
                 })

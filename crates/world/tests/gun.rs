@@ -307,6 +307,7 @@ fn a_scaled_link_scales_the_ball_and_its_speed() {
         albedo: glam::Vec3::ONE,
         is_portal: true,
         tint: 0.0,
+        mirror: 0.0,
         name: None,
         line: 0,
     };
