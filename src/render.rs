@@ -255,6 +255,20 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let frame = world.frame(&camera, &settings)?;
     let (scene, times) = (world.flat(), world.accel().times);
 
+    let on_cpu = matches!(choice.as_ref().map(|c| c.tracer), Some(Tracer::Cpu));
+    let missing = trace::light::features_beyond_the_seed(scene, &frame);
+    if !on_cpu && !missing.is_empty() {
+        // Until the kernel and the raster renderers trace issue 8's light,
+        // never a silently different image: say what they leave out.
+        eprintln!(
+            "warning: the {} does not trace {} yet: this image has the seed's lighting; --cpu renders them",
+            match args.renderer {
+                raster::RendererKind::Raster(_) => args.renderer.name(),
+                _ => "GPU kernel",
+            },
+            missing.join(", ")
+        );
+    }
     let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
         (_, raster::RendererKind::Raster(method)) => {
             let options = raster::RasterOptions {
@@ -265,18 +279,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             render_raster(scene, &frame, args.backend.as_deref(), options)?
         }
         (Some(Tracer::Cpu), _) => render_cpu(scene, &frame),
-        _ => {
-            let missing = trace::light::features_beyond_the_seed(scene, &frame);
-            if !missing.is_empty() {
-                // Until the kernel traces issue 8's light, never a silently
-                // different image: say what the GPU leaves out.
-                eprintln!(
-                    "warning: the GPU kernel does not trace {} yet: this image has the seed's lighting; --cpu renders them",
-                    missing.join(", ")
-                );
-            }
-            render_gpu(scene, &frame, args.backend.as_deref())?
-        }
+        _ => render_gpu(scene, &frame, args.backend.as_deref())?,
     };
     let work = rendered.work();
     let image = if (settings.width, settings.height) == (width, height) {

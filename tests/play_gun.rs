@@ -32,7 +32,10 @@ fn scripted_portals_walk_through_and_match_the_saved_level() {
     // The level and its models side by side in the scratch folder, so the
     // saved level finds them too.
     let level = s.dir.join("gun-room.txt");
-    std::fs::copy("levels/gun-room.txt", &level).unwrap();
+    // With the seed's lighting (`% Shadows: off`): what the kernel draws
+    // until its port of issue 8, so the window matches `render --cpu`.
+    let text = std::fs::read_to_string("levels/gun-room.txt").unwrap();
+    std::fs::write(&level, format!("% Shadows: off\n{text}")).unwrap();
     let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
     std::os::unix::fs::symlink(models, s.dir.join("models")).unwrap();
     let (shot, saved, reference) = (

@@ -128,7 +128,7 @@ fn portal_free_scene_matches_the_tracer_and_a_moved_light_does_not() {
     let lvl = level_from_text(&text);
     let cam = camera([2.0, 1.0, 2.0], [5.0, -0.5, -5.0], 60.0);
     let (accel, frame) = frame_of(&lvl, &cam, 160, 120, 4);
-    let cpu = trace::render(&accel.flat, &frame).0;
+    let cpu = common::cpu_seed_lighting(&accel.flat, &frame);
     // The same in all three renderers: the kernel is held to the project's
     // parity rule, the raster methods to theirs.
     let kernel = common::GpuBackend::new().render(&accel.flat, &frame);
@@ -163,7 +163,7 @@ fn flat_portals_with_fog_and_tint_match_the_tracer_and_each_other() {
     let r = Raster::new();
     let lvl = quad_level("");
     let (accel, frame) = frame_of(&lvl, &quad_camera(), 160, 120, 4);
-    let cpu = trace::render(&accel.flat, &frame).0;
+    let cpu = common::cpu_seed_lighting(&accel.flat, &frame);
     let texture = r.render(&accel.flat, &frame, RasterOptions::new(Method::Texture));
     let stencil = r.render(&accel.flat, &frame, RasterOptions::new(Method::Stencil));
     let portal_pixels = cpu
@@ -207,7 +207,7 @@ fn oblique_near_plane_hides_what_stands_behind_the_exit_portal() {
     let r = Raster::new();
     let lvl = quad_level(&behind_exit());
     let (accel, frame) = frame_of(&lvl, &quad_camera(), 160, 120, 4);
-    let cpu = trace::render(&accel.flat, &frame).0;
+    let cpu = common::cpu_seed_lighting(&accel.flat, &frame);
     assert_eq!(
         magenta(&cpu),
         0,
@@ -251,7 +251,7 @@ fn corridor_recursion_matches_the_tracer_at_each_depth() {
     let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
     for hops in [0, 1, 3, 6] {
         let (accel, frame) = frame_of(&lvl, &cam, 121, 81, hops);
-        let cpu = trace::render(&accel.flat, &frame).0;
+        let cpu = common::cpu_seed_lighting(&accel.flat, &frame);
         let terminal = common::count_colour(&cpu, common::rgba(common::SENTINEL));
         assert!(terminal > 0, "the hop limit shows at {hops} hops");
         for method in [Method::Texture, Method::Stencil] {
@@ -287,7 +287,7 @@ fn update_takes_a_moved_instance() {
     let moved = glam::DAffine3::from_translation(glam::DVec3::new(0.0, 0.0, 1.5))
         * accel.world_from_object(0);
     accel.move_instance(0, moved);
-    let cpu = trace::render(&accel.flat, &frame).0;
+    let cpu = common::cpu_seed_lighting(&accel.flat, &frame);
     assert!(
         report("stale", &before, &cpu) > RASTER_FRACTION,
         "the move shows in the traced view"
@@ -315,7 +315,7 @@ fn four_samples_per_pixel_approach_the_tracers_four() {
         ..settings(160, 120)
     };
     let frame = world::frame(&lvl, &cam, &s, accel.origin());
-    let cpu4 = trace::render(&accel.flat, &frame).0;
+    let cpu4 = common::cpu_seed_lighting(&accel.flat, &frame);
     for method in [Method::Texture, Method::Stencil] {
         let one = r.render(&accel.flat, &frame, RasterOptions::new(method));
         let four = r.render(

@@ -89,10 +89,18 @@ fn raster_renders_of_the_corridor_match_render_cpu() {
             .to_string_lossy()
             .into_owned()
     };
+    // The raster renderers shade as the seed does (no shadows): compare
+    // with the corridor's seed lighting.
+    let text = std::fs::read_to_string("levels/corridor.txt").unwrap();
+    let corridor = dir.join("corridor.txt");
+    std::fs::write(&corridor, format!("% Shadows: off\n{text}")).unwrap();
+    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
+    let _ = std::os::unix::fs::symlink(models, dir.join("models"));
+    let corridor = corridor.to_string_lossy().into_owned();
     let cpu = out("cpu");
     let (ok, err) = raygate(
         &[
-            &["render", "levels/corridor.txt", "--cpu", "-o", &cpu],
+            &["render", &corridor, "--cpu", "-o", &cpu],
             &size[..],
         ]
         .concat(),
@@ -104,7 +112,7 @@ fn raster_renders_of_the_corridor_match_render_cpu() {
         let args = [
             &[
                 "render",
-                "levels/corridor.txt",
+                &corridor,
                 "--renderer",
                 renderer,
                 "-o",

@@ -111,13 +111,14 @@ fn header(w: &Writer) -> String {
     // door (and the north window): the doorways along
     // row 0 line up, so the view runs on through the rooms beyond.
     let _ = writeln!(h, "% Camera: {CAMERA}");
-    // No shadows and no falloff: far lights act as directions. One from
+    // No shadows (the lights stand outside the closed rooms) and no
+    // falloff: far lights act as directions. One from
     // above for the floors, one from below for the ceilings, two low ones
     // from opposite corners so that every wall faces some light.
     for light in LIGHTS {
         let _ = writeln!(h, "% Light: {light}");
     }
-    let _ = writeln!(h, "% Ambient: 0.24\n% Fog: 0.04 0.04 0.06");
+    let _ = writeln!(h, "% Shadows: off\n% Ambient: 0.24\n% Fog: 0.04 0.04 0.06");
     for link in &w.links {
         let _ = writeln!(h, "{link}");
     }
