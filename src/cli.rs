@@ -152,6 +152,15 @@ pub struct PlayArgs {
     /// keyboard and mouse; exits at its end.
     #[arg(long)]
     pub script: Option<PathBuf>,
+    /// Trace at this fraction of the window's size, then upscale (bilinear),
+    /// as `render --scale`; a fixed scale turns dynamic resolution off.
+    #[arg(long, value_parser = validate::scale, allow_negative_numbers = true)]
+    pub scale: Option<f32>,
+    /// Frame time dynamic resolution holds, ms (default 33; not with
+    /// --scale). Without it, --script and --screenshot runs trace at full
+    /// scale, so their images do not depend on the machine's speed.
+    #[arg(long, value_parser = validate::target_ms, allow_negative_numbers = true, conflicts_with = "scale")]
+    pub target_ms: Option<f64>,
 }
 
 #[derive(Args, Debug)]

@@ -55,6 +55,11 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                 screenshot: a.screenshot.clone(),
                 backend: a.backend.clone(),
                 max_hops: a.max_hops,
+                resolution: play::dynres::resolution(
+                    a.scale,
+                    a.target_ms,
+                    script.is_some() || a.screenshot.is_some(),
+                ),
                 script,
             })
         }

@@ -52,6 +52,17 @@ pub fn scale(s: &str) -> Result<f32, String> {
     }
 }
 
+/// What `play --target-ms` must be.
+pub const TARGET_MS_RULE: &str = "a frame time in milliseconds from 1 to 1000";
+
+/// `play --target-ms`: the frame time dynamic resolution holds.
+pub fn target_ms(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if (1.0..=1000.0).contains(&v) => Ok(v),
+        _ => Err(format!("expected {TARGET_MS_RULE}, found {s:?}")),
+    }
+}
+
 /// The size traced for an `output` image at `scale`; a side may round to
 /// 0, which `trace::limits::check` refuses.
 pub fn traced_size(output: (u32, u32), scale: f32) -> (u32, u32) {
@@ -136,6 +147,17 @@ mod tests {
         assert_eq!(samples("65536"), Ok(65536));
         assert!(max_hops("1025").is_err());
         assert_eq!(max_hops("0"), Ok(0));
+    }
+
+    #[test]
+    fn target_ms_must_be_a_frame_time_in_range() {
+        for bad in ["0", "0.5", "-33", "1000.5", "nan", "inf", "", "33ms"] {
+            let err = target_ms(bad).unwrap_err();
+            assert!(err.contains(TARGET_MS_RULE), "{err}");
+        }
+        assert_eq!(target_ms("33"), Ok(33.0));
+        assert_eq!(target_ms("1"), Ok(1.0));
+        assert_eq!(target_ms("16.7"), Ok(16.7));
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! The present pass: a fullscreen triangle copies the kernel's storage
-//! texture texel for texel onto the surface (a non-sRGB surface where there
-//! is one, else the shader decodes so the displayed bytes still equal the
-//! PNG's).
+//! texture onto the surface, texel for texel at the same size, upscaled
+//! bilinearly when the kernel traced fewer pixels (play's `--scale` and
+//! dynamic resolution), onto a non-sRGB surface where there is one, else
+//! the shader decodes so the displayed bytes still equal the PNG's.
 
 use gpu::Renderer;
 use gpu::wgpu;
@@ -33,6 +34,9 @@ pub struct Blit {
     group: wgpu::BindGroup,
     /// The renderer output generation `group` binds.
     generation: u64,
+    /// Texture size over target size (`vec4`, two used).
+    ratio: wgpu::Buffer,
+    ratio_now: [f32; 2],
 }
 
 impl Blit {
@@ -48,32 +52,75 @@ impl Blit {
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("blit"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
                 },
-                count: None,
-            }],
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let ratio = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("blit ratio"),
+            size: 16,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
         });
         let pipeline = pipeline(device, &module, &layout, format, srgb_target);
-        let group = bind_group(device, &layout, renderer);
+        let group = bind_group(device, &layout, renderer, &ratio);
         Blit {
             pipeline,
             layout,
             group,
             generation: renderer.output_generation(),
+            ratio,
+            // Written before the first frame by `refresh`.
+            ratio_now: [0.0, 0.0],
         }
     }
 
-    /// Rebinds the output texture when the renderer has replaced it (a resize).
-    pub fn refresh(&mut self, device: &wgpu::Device, renderer: &Renderer) {
-        if renderer.output_generation() != self.generation {
-            self.group = bind_group(device, &self.layout, renderer);
+    /// Rebinds the output texture when the renderer has replaced it (a
+    /// resize, or `force` for a new renderer) and writes the texture/target
+    /// size ratio when it changed.
+    pub fn refresh(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        renderer: &Renderer,
+        target: (u32, u32),
+        force: bool,
+    ) {
+        if force || renderer.output_generation() != self.generation {
+            self.group = bind_group(device, &self.layout, renderer, &self.ratio);
             self.generation = renderer.output_generation();
+        }
+        let (w, h) = renderer.size();
+        let ratio = [
+            w as f32 / target.0.max(1) as f32,
+            h as f32 / target.1.max(1) as f32,
+        ];
+        if ratio != self.ratio_now {
+            let bytes: Vec<u8> = [ratio[0], ratio[1], 0.0, 0.0]
+                .iter()
+                .flat_map(|v| v.to_ne_bytes())
+                .collect();
+            queue.write_buffer(&self.ratio, 0, &bytes);
+            self.ratio_now = ratio;
         }
     }
 
@@ -148,14 +195,21 @@ fn bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     renderer: &Renderer,
+    ratio: &wgpu::Buffer,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("blit"),
         layout,
-        entries: &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: wgpu::BindingResource::TextureView(renderer.output_view()),
-        }],
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(renderer.output_view()),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: ratio.as_entire_binding(),
+            },
+        ],
     })
 }
 

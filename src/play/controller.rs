@@ -1,13 +1,16 @@
-//! Controllers turn input into camera motion: a turn applied to the camera
-//! and a displacement the caller moves it by (through portals,
-//! [`super::motion`]). Only the fly camera exists; a walk controller joins
-//! [`Controller`] as another variant.
+//! Controllers turn input into camera motion through portals: the fly
+//! camera (a turn, then one travel step, [`super::motion`]) and the walking
+//! body (`world::walk`: on the floor across the camera's up, under
+//! gravity, standing on what is below it).
 
 use std::collections::HashSet;
 
 use glam::DVec3;
 use winit::keyboard::KeyCode;
-use world::Camera;
+use world::walk::{WalkInput, WalkRules, Walker};
+use world::{Camera, World};
+
+use super::motion::{Carried, travel_camera};
 
 /// Keys held and mouse movement gathered from window events.
 #[derive(Default)]
@@ -27,17 +30,120 @@ const MAX_PITCH: f64 = 1.55;
 /// Shift's speed factor.
 const FAST: f64 = 3.0;
 
+/// Walking speed, level units per second at scale 1.
+pub const WALK_SPEED: f64 = 2.5;
+
 pub enum Controller {
     Fly(Fly),
+    Walk(Walk),
 }
 
 impl Controller {
-    /// Applies this frame's turn to `camera`; returns the displacement (world
-    /// units), `None` when untouched so the start camera stays bit for bit.
-    pub fn step(&mut self, camera: &mut Camera, input: &mut Input, dt: f64) -> Option<DVec3> {
+    /// Moves `camera` by this frame's input (and, walking, gravity); an
+    /// untouched fly camera stays bit for bit.
+    pub fn step(
+        &mut self,
+        world: &World,
+        camera: &mut Camera,
+        carried: &mut Carried,
+        input: &mut Input,
+        dt: f64,
+        max_hops: u32,
+    ) {
         match self {
-            Controller::Fly(fly) => fly.step(camera, input, dt),
+            Controller::Fly(fly) => {
+                let Some(displacement) = fly.step(camera, input, dt) else {
+                    return;
+                };
+                if displacement != DVec3::ZERO {
+                    let step = displacement * carried.scale;
+                    *camera = travel_camera(world, camera, carried, step, max_hops);
+                }
+            }
+            Controller::Walk(walk) => walk.step(world, camera, carried, input, dt, max_hops),
         }
+    }
+
+    /// Fly becomes walk (the floor across the camera's up) and back; the fly
+    /// speed is kept for the way back.
+    pub fn toggle(&mut self) {
+        *self = match self {
+            Controller::Fly(fly) => Controller::Walk(Walk {
+                fly_speed: fly.speed,
+                vertical_speed: 0.0,
+                gravity: true,
+            }),
+            Controller::Walk(walk) => Controller::Fly(Fly {
+                speed: walk.fly_speed,
+            }),
+        };
+    }
+
+    /// `fly`, `walk` or `walk, no gravity`.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Controller::Fly(_) => "fly",
+            Controller::Walk(w) if w.gravity => "walk",
+            Controller::Walk(_) => "walk, no gravity",
+        }
+    }
+}
+
+/// WASD walks on the floor, Space jumps, the mouse looks about the floor's up.
+pub struct Walk {
+    fly_speed: f64,
+    /// Speed along the up, carried between frames.
+    vertical_speed: f64,
+    pub gravity: bool,
+}
+
+impl Walk {
+    fn step(
+        &mut self,
+        world: &World,
+        camera: &mut Camera,
+        carried: &mut Carried,
+        input: &mut Input,
+        dt: f64,
+        max_hops: u32,
+    ) {
+        let keys = &input.held;
+        let axis = |pos: KeyCode, neg: KeyCode| {
+            (keys.contains(&pos) as i32 - keys.contains(&neg) as i32) as f64
+        };
+        let fast = keys.contains(&KeyCode::ShiftLeft) || keys.contains(&KeyCode::ShiftRight);
+        let distance = WALK_SPEED * dt * if fast { FAST } else { 1.0 };
+        let intent = WalkInput {
+            forward: axis(KeyCode::KeyW, KeyCode::KeyS) * distance,
+            right: axis(KeyCode::KeyD, KeyCode::KeyA) * distance,
+            jump: keys.contains(&KeyCode::Space),
+        };
+        let (dx, dy) = std::mem::take(&mut input.look);
+        let mut body = Walker {
+            scale: carried.scale,
+            ignoring: carried.ignoring,
+            vertical_speed: self.vertical_speed,
+            ..Walker::new(*camera)
+        };
+        if dx != 0.0 || dy != 0.0 {
+            world::walk::turn_on_floor(
+                &mut body.camera,
+                dx * LOOK_SENSITIVITY,
+                -dy * LOOK_SENSITIVITY,
+                MAX_PITCH,
+            );
+        }
+        let rules = WalkRules {
+            max_hops,
+            gravity: self.gravity,
+            ..WalkRules::default()
+        };
+        let body = world::walk::step(world, &body, intent, dt, &rules);
+        *camera = body.camera;
+        carried.scale = body.scale;
+        carried.ignoring = body.ignoring;
+        carried.crossed = body.crossed;
+        self.vertical_speed = body.vertical_speed;
     }
 }
 

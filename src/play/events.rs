@@ -1,5 +1,6 @@
 //! The window's event handling: resume opens the GPU side, window and
-//! device events feed the controller's input, each redraw renders a frame.
+//! device events feed the HUD and the controller's input (the keys of
+//! [`super::keys::KEYS`]), each redraw renders a frame.
 
 use std::time::Duration;
 
@@ -35,6 +36,12 @@ impl ApplicationHandler for App {
         if self.finished {
             return;
         }
+        if let Some(gfx) = self.gfx.as_mut()
+            && gfx.hud.on_event(&gfx.window, &event)
+        {
+            // A click or scroll on the HUD is the HUD's.
+            return;
+        }
         match event {
             WindowEvent::CloseRequested => {
                 self.finished = true;
@@ -67,6 +74,11 @@ impl ApplicationHandler for App {
                 (KeyCode::Tab, ElementState::Pressed) if !repeat => {
                     let on = !self.input.captured;
                     self.set_capture(on);
+                }
+                (KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::F1, ElementState::Pressed)
+                    if !repeat =>
+                {
+                    self.toggle(code);
                 }
                 (code, ElementState::Pressed) => {
                     self.input.held.insert(code);

@@ -12,11 +12,14 @@ use winit::window::Window;
 use world::World;
 
 use super::blit::{Blit, pick_format};
+use super::dynres;
+use super::hud::Hud;
 
 /// Fields drop in declaration order: GPU objects, then the surface, then
 /// the device, the window last (drivers crash tearing down a swapchain
 /// after its device or window).
 pub struct Gfx {
+    pub hud: Hud,
     pub renderer: Renderer,
     pub blit: Blit,
     pub surface: wgpu::Surface<'static>,
@@ -82,6 +85,7 @@ pub fn init(
         config.height,
     )?;
     let blit = Blit::new(&ctx.device, format, srgb_target, &renderer);
+    let hud = Hud::new(&window, &ctx.device, format);
     eprintln!(
         "raygate play: {} on {} ({:?} surface{}){}",
         world.level().name,
@@ -99,6 +103,7 @@ pub fn init(
         }
     );
     Ok(Some(Gfx {
+        hud,
         renderer,
         blit,
         surface,
@@ -110,7 +115,13 @@ pub fn init(
 }
 
 impl Gfx {
-    pub fn resize(&mut self, size: PhysicalSize<u32>) -> anyhow::Result<()> {
+    /// The surface's size, pixels.
+    pub fn window_size(&self) -> (u32, u32) {
+        (self.config.width, self.config.height)
+    }
+
+    /// Reconfigures for a window of `size`, the kernel tracing it at `scale`.
+    pub fn resize(&mut self, size: PhysicalSize<u32>, scale: f64) -> anyhow::Result<()> {
         if size.width == 0 || size.height == 0 {
             self.minimised = true;
             return Ok(());
@@ -118,7 +129,8 @@ impl Gfx {
         // The storage texture first: it checks the size against the
         // device limits, so an impossible size is an error, not a
         // misconfigured surface.
-        self.renderer.resize(size.width, size.height)?;
+        let (w, h) = dynres::traced_size((size.width, size.height), scale);
+        self.renderer.resize(w, h)?;
         self.minimised = false;
         self.config.width = size.width;
         self.config.height = size.height;

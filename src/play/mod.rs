@@ -1,13 +1,13 @@
 //! `raygate play LEVEL`: the kernel live in a window.
 //!
-//! Each frame the compute kernel writes the renderer's storage texture and
-//! a fullscreen triangle copies it texel for texel onto the surface (a
-//! non-sRGB surface where there is one, else the blit decodes so the
-//! displayed bytes still equal the PNG's). WASD moves, Space/C rise and
-//! sink, Shift is faster, holding the left mouse button (or Tab to capture
-//! the cursor) looks around, Esc quits. Motion is one travel step through
-//! portals per frame, so flying into a portal carries position,
-//! orientation and scale through it in the frame that crosses.
+//! Each frame the compute kernel writes the renderer's storage texture, a
+//! fullscreen triangle copies it onto the surface (upscaling when fewer
+//! pixels were traced: `--scale`, or dynamic resolution holding
+//! `--target-ms`), and the HUD is drawn over the surface image only, so
+//! screenshots never carry it. Fly or walk (F) through portals: motion is
+//! travel steps through portals before the frame is built, so the frame
+//! that crosses already shows the mapped view. The level file is watched
+//! and reloaded when saved, keeping the camera. Keys: [`keys::KEYS`].
 //! `--frames N` exits after N presented frames; `--screenshot` saves the
 //! last one.
 
@@ -15,9 +15,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Context as _;
-use gpu::wgpu;
 use scene::Level;
-use trace::RenderSettings;
 use winit::dpi::PhysicalSize;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::CursorGrabMode;
@@ -25,20 +23,35 @@ use world::{Camera, World};
 
 mod blit;
 mod controller;
+pub mod dynres;
 mod events;
 mod gfx;
 mod hooks;
+mod hud;
+mod keys;
 mod motion;
+mod present;
+mod reload;
 mod runner;
 mod screenshot;
 pub mod script;
 mod stats;
 
 use controller::{Controller, Fly, Input};
+use dynres::DynamicScale;
 use gfx::Gfx;
 use motion::Carried;
 use runner::{After, Runner};
 use stats::FrameStats;
+
+/// How many pixels `play` traces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Resolution {
+    /// This fraction of each side (`--scale`; 1 for scripts and screenshots).
+    Fixed(f64),
+    /// As much as holds this frame time, ms (`--target-ms`).
+    Dynamic(f64),
+}
 
 /// What `raygate play` was asked to do.
 #[derive(Clone, Debug)]
@@ -55,6 +68,7 @@ pub struct PlayOptions {
     pub max_hops: u32,
     /// Commands replayed one per frame instead of keyboard and mouse.
     pub script: Option<Vec<script::Command>>,
+    pub resolution: Resolution,
 }
 
 /// Runs the window until Esc, close, or `--frames` frames.
@@ -63,16 +77,21 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         .with_context(|| format!("cannot load {}", opts.level.display()))?;
     let (lo, hi) = level.bounds();
     let size = (hi - lo).length();
-    let mut world = World::new(level);
+    let world = World::new(level);
     let camera = world.camera();
-    // Camera-relative coordinates, as `raygate render` uses: f32 keeps its
-    // precision near the eye wherever the level sits; re-expressed around
-    // the eye once it has moved a twentieth of the level.
-    world.set_origin(camera.eye);
-    world.set_reorigin_distance((size * 0.05).max(1.0));
-    // The renderer uploads everything at its start.
-    world.take_dirty();
+    let world = prepared(world, &camera);
     let speed = (size * 0.15).max(0.5);
+    let reloader = match reload::Reloader::watch(&opts.level) {
+        Ok(r) => Some(r),
+        Err(e) => {
+            eprintln!("raygate play: {e:#}; no hot reload");
+            None
+        }
+    };
+    let dynamic = match opts.resolution {
+        Resolution::Dynamic(target) => Some(DynamicScale::new(target)),
+        Resolution::Fixed(_) => None,
+    };
 
     let event_loop = EventLoop::new().map_err(|e| {
         anyhow::anyhow!(
@@ -85,6 +104,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     if let Some(runner) = &runner {
         runner.check(&world)?;
     }
+    let opts_max_hops = opts.max_hops;
     let mut app = App {
         opts,
         runner,
@@ -102,6 +122,11 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         resize_script: hooks::resize_script()?,
         memory: hooks::MemoryReport::from_env()?,
         script_minimised: false,
+        max_hops: opts_max_hops,
+        mapping: true,
+        reloader,
+        renderer_stale: false,
+        dynamic,
     };
     event_loop
         .run_app(&mut app)
@@ -140,6 +165,26 @@ struct App {
     /// The script made the window "minimised" (zero size); the next tick
     /// restores it.
     script_minimised: bool,
+    /// The HUD's hop limit (starts at `--max-hops`).
+    max_hops: u32,
+    /// The HUD's mapping toggle: off renders with a hop limit of 0.
+    mapping: bool,
+    reloader: Option<reload::Reloader>,
+    /// A reloaded world: the renderer must be built anew.
+    renderer_stale: bool,
+    dynamic: Option<DynamicScale>,
+}
+
+/// `world` ready for the window: camera-relative coordinates, as `raygate
+/// render` uses (f32 keeps its precision near the eye wherever the level
+/// sits), re-expressed around the eye once it has moved a twentieth of the
+/// level; nothing dirty (a renderer uploads everything at its start).
+fn prepared(mut world: World, camera: &Camera) -> World {
+    let (lo, hi) = world.level().bounds();
+    world.set_origin(camera.eye);
+    world.set_reorigin_distance(((hi - lo).length() * 0.05).max(1.0));
+    world.take_dirty();
+    world
 }
 
 impl App {
@@ -152,30 +197,51 @@ impl App {
     }
 
     fn resize(&mut self, size: PhysicalSize<u32>) -> anyhow::Result<()> {
+        let scale = self.scale();
         match self.gfx.as_mut() {
-            Some(gfx) => gfx.resize(size),
+            Some(gfx) => gfx.resize(size, scale),
             None => Ok(()),
         }
     }
 
-    /// Applies the controller's turn, then moves the camera through
-    /// portals before the frame is built, so the frame shows the mapped pose.
+    /// Moves the camera by the controller before the frame is built, so
+    /// the frame shows the mapped pose.
     fn update_camera(&mut self, dt: f64) {
-        let Some(displacement) = self.controller.step(&mut self.camera, &mut self.input, dt) else {
-            // Untouched: keep the start camera bit for bit.
+        self.controller.step(
+            &self.world,
+            &mut self.camera,
+            &mut self.carried,
+            &mut self.input,
+            dt,
+            self.max_hops,
+        );
+    }
+
+    /// Takes a reloaded level (keeping the camera) or reports why not,
+    /// keeping the last good world.
+    fn poll_reload(&mut self) {
+        let Some(result) = self.reloader.as_mut().and_then(|r| r.poll()) else {
             return;
         };
-        if displacement == glam::DVec3::ZERO {
-            return;
+        let path = self.opts.level.display();
+        let hud = self.gfx.as_mut().map(|g| &mut g.hud);
+        match result {
+            Ok(world) => {
+                eprintln!("raygate play: reloaded {path}");
+                self.world = prepared(world, &self.camera);
+                self.renderer_stale = true;
+                if let Some(hud) = hud {
+                    hud.level_error = None;
+                    hud.message(format!("reloaded {path}"));
+                }
+            }
+            Err(e) => {
+                eprintln!("raygate play: {e}; keeping the last good level");
+                if let Some(hud) = hud {
+                    hud.level_error = Some(format!("{e}\n(keeping the last good level)"));
+                }
+            }
         }
-        let step = displacement * self.carried.scale;
-        self.camera = motion::travel_camera(
-            &self.world,
-            &self.camera,
-            &mut self.carried,
-            step,
-            self.opts.max_hops,
-        );
     }
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
@@ -184,8 +250,14 @@ impl App {
             .last_frame
             .map_or(0.0, |t| (now - t).as_secs_f64().min(0.25));
         self.last_frame = Some(now);
+        if let Some(control) = self.dynamic.as_mut()
+            && dt > 0.0
+        {
+            control.record(dt * 1e3);
+        }
+        self.poll_reload();
         if let Some(runner) = self.runner.as_mut() {
-            let max_hops = self.opts.max_hops;
+            let max_hops = self.max_hops;
             let world = &mut self.world;
             match runner.step(world, &mut self.camera, &mut self.carried, max_hops)? {
                 After::Render => {}
@@ -199,83 +271,21 @@ impl App {
             return Ok(());
         }
         if let (Some(path), Some(gfx)) = (self.pending_shot.take(), &self.gfx) {
-            screenshot::save(&gfx.renderer, &path)?;
+            screenshot::save(&gfx.renderer, &path, gfx.window_size())?;
         }
+        let scale = self.scale();
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(());
         };
         let name = &self.world.level().name;
         self.stats
-            .presented(now, &mut gfx.renderer, &gfx.window, name);
+            .presented(now, &mut gfx.renderer, &gfx.window, name, scale);
         self.memory.presented(self.stats.presented);
         self.next_scripted_size()?;
         if self.opts.frames.is_some_and(|n| self.stats.presented >= n) {
             self.finish(event_loop)?;
         }
         Ok(())
-    }
-
-    /// Renders the camera's frame and presents it; false when nothing was
-    /// presented (no window, minimised, surface not ready).
-    fn render_and_present(&mut self) -> anyhow::Result<bool> {
-        let Some(gfx) = self.gfx.as_mut() else {
-            return Ok(false);
-        };
-        if let Some(reason) = gfx.ctx.lost() {
-            anyhow::bail!("the GPU device was lost ({reason}); restart raygate play");
-        }
-        if gfx.minimised {
-            return Ok(false);
-        }
-        let (texture, suboptimal) = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) => (t, false),
-            // Present this one, reconfigure once it is gone.
-            wgpu::CurrentSurfaceTexture::Suboptimal(t) => (t, true),
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                let size = gfx.window.inner_size();
-                gfx.resize(size)?;
-                return Ok(false);
-            }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                return Ok(false);
-            }
-            wgpu::CurrentSurfaceTexture::Validation => {
-                anyhow::bail!("the window surface reported a validation error");
-            }
-        };
-        let settings = RenderSettings {
-            width: gfx.config.width,
-            height: gfx.config.height,
-            max_hops: self.opts.max_hops,
-            ..RenderSettings::default()
-        };
-        let frame = self.world.frame(&self.camera, &settings)?;
-        let dirty = self.world.take_dirty();
-        gfx.renderer.update(self.world.flat(), dirty)?;
-        let mut encoder = gfx
-            .ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("frame"),
-            });
-        gfx.renderer.encode_frame(&mut encoder, &frame)?;
-        gfx.blit.refresh(&gfx.ctx.device, &gfx.renderer);
-        let view = texture
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        gfx.blit.encode(&mut encoder, &view);
-        gfx.ctx.queue.submit([encoder.finish()]);
-        gfx.renderer.after_submit();
-        gfx.window.pre_present_notify();
-        gfx.ctx.queue.present(texture);
-        if suboptimal {
-            gfx.surface.configure(&gfx.ctx.device, &gfx.config);
-        }
-        let errors = gfx.ctx.take_uncaptured_errors();
-        if !errors.is_empty() {
-            anyhow::bail!("GPU error: {}", errors.join("; "));
-        }
-        Ok(true)
     }
 
     /// The `RAYGATE_PLAY_SIZES` hook: the next size, after each presented frame.
@@ -296,7 +306,7 @@ impl App {
         self.finished = true;
         event_loop.exit();
         if let (Some(path), Some(gfx)) = (&self.opts.screenshot, &self.gfx) {
-            let (w, h) = screenshot::save(&gfx.renderer, path)?;
+            let (w, h) = screenshot::save(&gfx.renderer, path, gfx.window_size())?;
             eprintln!(
                 "raygate play: {} frames, screenshot {w}x{h} -> {}",
                 self.stats.presented,
@@ -304,6 +314,31 @@ impl App {
             );
         }
         Ok(())
+    }
+
+    /// The toggle keys: F fly/walk, G gravity, H help, F1 the HUD.
+    fn toggle(&mut self, key: winit::keyboard::KeyCode) {
+        use winit::keyboard::KeyCode;
+        match key {
+            KeyCode::KeyF => self.controller.toggle(),
+            KeyCode::KeyG => {
+                if let Controller::Walk(walk) = &mut self.controller {
+                    walk.gravity = !walk.gravity;
+                }
+            }
+            KeyCode::KeyH => {
+                if let Some(gfx) = self.gfx.as_mut() {
+                    gfx.hud.help = !gfx.hud.help;
+                    gfx.hud.visible |= gfx.hud.help;
+                }
+            }
+            KeyCode::F1 => {
+                if let Some(gfx) = self.gfx.as_mut() {
+                    gfx.hud.visible = !gfx.hud.visible;
+                }
+            }
+            _ => {}
+        }
     }
 
     fn set_capture(&mut self, on: bool) {

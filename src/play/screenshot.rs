@@ -1,13 +1,23 @@
 //! Screenshots: the kernel's output texture (the frame just presented,
-//! without anything drawn over it) saved through the atomic PNG writer.
+//! without the HUD, which is drawn on the surface image only) saved through
+//! the atomic PNG writer, at the window's size: a frame traced at a lower
+//! scale is upscaled as `render --scale` upscales.
 
 use std::path::Path;
 
 use gpu::Renderer;
 
-/// Saves the renderer's last frame to `path`; returns its size.
-pub fn save(renderer: &Renderer, path: &Path) -> anyhow::Result<(u32, u32)> {
-    let image = renderer.read_output()?;
+/// Saves the renderer's last frame to `path` at `size`; returns the size.
+pub fn save(renderer: &Renderer, path: &Path, size: (u32, u32)) -> anyhow::Result<(u32, u32)> {
+    let mut image = renderer.read_output()?;
+    if image.dimensions() != size {
+        image = image::imageops::resize(
+            &image,
+            size.0,
+            size.1,
+            image::imageops::FilterType::Triangle,
+        );
+    }
     crate::output::save_png(&image, path)?;
     Ok((image.width(), image.height()))
 }

@@ -1,10 +1,13 @@
-//! Frame statistics: the window title (frame time, Mrays/s, kernel time,
-//! twice a second) and the mean frame time printed at exit.
+//! Frame statistics: the window title and the HUD's figures (frame time,
+//! Mrays/s, kernel time, scale, twice a second) and the mean frame time
+//! printed at exit.
 
 use std::time::{Duration, Instant};
 
 use gpu::Renderer;
 use winit::window::Window;
+
+use super::hud::Figures;
 
 /// How often the title is rewritten.
 const TITLE_PERIOD: Duration = Duration::from_millis(500);
@@ -17,6 +20,10 @@ pub struct FrameStats {
     presents: Option<(Instant, Instant)>,
     title_since: Option<Instant>,
     title_frames: u32,
+    /// The latest period's figures, for the HUD.
+    pub figures: Figures,
+    /// Scales of the frames presented, for the exit line.
+    scale_sum: f64,
 }
 
 impl FrameStats {
@@ -28,8 +35,10 @@ impl FrameStats {
         renderer: &mut Renderer,
         window: &Window,
         name: &str,
+        scale: f64,
     ) {
         self.presented += 1;
+        self.scale_sum += scale;
         let presented_at = Instant::now();
         let first = self.presents.map_or(presented_at, |(first, _)| first);
         self.presents = Some((first, presented_at));
@@ -47,10 +56,18 @@ impl FrameStats {
             .and_then(|s| s.gpu_ms)
             .map_or(String::new(), |g| format!(", kernel {g:.1} ms"));
         let (w, h) = renderer.size();
+        let mrays = rays_per_frame / (ms / 1e3) / 1e6;
         window.set_title(&format!(
-            "raygate - {name} - {ms:.1} ms/frame, {:.2} Mrays/s{gpu} ({w}x{h})",
-            rays_per_frame / (ms / 1e3) / 1e6,
+            "raygate - {name} - {ms:.1} ms/frame, {mrays:.2} Mrays/s{gpu}, scale {scale:.2} ({w}x{h})",
         ));
+        self.figures = Figures {
+            frame_ms: ms,
+            mrays_per_s: mrays,
+            rays_per_pixel: rays_per_frame / (w as f64 * h as f64).max(1.0),
+            portal_pixels: stats.map_or(0, |s| s.portal_pixels),
+            kernel_ms: stats.and_then(|s| s.gpu_ms),
+            ..Figures::default()
+        };
         self.title_since = Some(now);
         self.title_frames = 0;
     }
@@ -63,8 +80,9 @@ impl FrameStats {
         }
         let ms = (last - first).as_secs_f64() * 1e3 / (self.presented - 1) as f64;
         Some(format!(
-            "raygate play: {} frames presented, {ms:.1} ms/frame",
-            self.presented
+            "raygate play: {} frames presented, {ms:.1} ms/frame, mean scale {:.2}",
+            self.presented,
+            self.scale_sum / self.presented as f64
         ))
     }
 }

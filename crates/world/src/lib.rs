@@ -12,6 +12,7 @@ mod edit;
 mod error;
 mod frame;
 mod save;
+pub mod walk;
 mod world;
 
 pub use camera::Camera;

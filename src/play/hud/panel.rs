@@ -1,0 +1,91 @@
+//! What the HUD shows: the figures of the last frames, the controls that
+//! change the render, the message slot, the level's reload error and the
+//! help panel.
+
+use egui::{Color32, RichText, Ui};
+
+use super::super::keys::KEYS;
+
+/// The figures the HUD shows, refreshed by the frame loop.
+#[derive(Clone, Debug, Default)]
+pub struct Figures {
+    /// Mean frame time over the last stats period, ms.
+    pub frame_ms: f64,
+    pub mrays_per_s: f64,
+    /// Rays the kernel traced per traced pixel (the kernel keeps no hop
+    /// histogram: this mean is what its counters give).
+    pub rays_per_pixel: f64,
+    pub portal_pixels: u64,
+    /// Kernel time by GPU timestamps, where the adapter has them.
+    pub kernel_ms: Option<f64>,
+    pub traced: (u32, u32),
+    pub scale: f64,
+    /// `Some(target ms)` while dynamic resolution runs.
+    pub target_ms: Option<f64>,
+    /// The renderer's name line.
+    pub renderer: String,
+    /// `fly` or `walk`, and whether gravity is on.
+    pub mode: String,
+}
+
+/// What the HUD's controls change.
+pub struct Controls<'a> {
+    /// The hop limit while mapping is on.
+    pub max_hops: &'a mut u32,
+    /// Portals map rays to their exits; off, every portal shows the
+    /// terminal colour (a hop limit of 0).
+    pub mapping: &'a mut bool,
+    pub hop_range: std::ops::RangeInclusive<u32>,
+}
+
+pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
+    let fps = if f.frame_ms > 0.0 {
+        1e3 / f.frame_ms
+    } else {
+        0.0
+    };
+    ui.monospace(format!("{:.1} ms  {fps:.1} fps", f.frame_ms));
+    ui.monospace(format!("{:.2} Mrays/s", f.mrays_per_s));
+    if let Some(k) = f.kernel_ms {
+        ui.monospace(format!("kernel {k:.1} ms"));
+    }
+    ui.monospace(format!("portal pixels {}", f.portal_pixels));
+    ui.monospace(format!(
+        "rays/pixel {:.2} (no per-hop histogram in the kernel)",
+        f.rays_per_pixel
+    ));
+    let dynamic = match f.target_ms {
+        Some(t) => format!("dynamic, target {t:.0} ms"),
+        None => "fixed".to_owned(),
+    };
+    ui.monospace(format!(
+        "scale {:.2} ({dynamic}), traced {}x{}",
+        f.scale, f.traced.0, f.traced.1
+    ));
+    ui.monospace(format!("renderer: {}", f.renderer));
+    ui.monospace(format!("mode: {}", f.mode));
+    ui.separator();
+    ui.add_enabled(
+        *controls.mapping,
+        egui::Slider::new(controls.max_hops, controls.hop_range.clone()).text("max hops"),
+    );
+    ui.checkbox(controls.mapping, "portal mapping");
+}
+
+pub fn message(ui: &mut Ui, text: &str) {
+    ui.label(RichText::new(text).color(Color32::YELLOW).strong());
+}
+
+pub fn error(ui: &mut Ui, text: &str) {
+    ui.label(RichText::new(text).color(Color32::from_rgb(255, 90, 90)));
+}
+
+pub fn help(ui: &mut Ui) {
+    egui::Grid::new("keys").striped(true).show(ui, |ui| {
+        for (keys, what) in KEYS {
+            ui.monospace(*keys);
+            ui.label(*what);
+            ui.end_row();
+        }
+    });
+}
