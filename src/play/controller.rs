@@ -64,15 +64,24 @@ impl Controller {
         }
     }
 
-    /// Fly becomes walk (the floor across the camera's up) and back; the fly
-    /// speed is kept for the way back.
-    pub fn toggle(&mut self) {
+    /// Fly becomes walk and back; the fly speed is kept for the way back.
+    /// The walk's floor is the level's horizontal plane as the camera is
+    /// turned: +Y with the camera's roll kept (+Y with its component along
+    /// the camera's right removed), so an unrolled camera walks on y =
+    /// const and one rolled by a rotated link on the rolled floor.
+    pub fn toggle(&mut self, camera: &mut Camera) {
         *self = match self {
-            Controller::Fly(fly) => Controller::Walk(Walk {
-                fly_speed: fly.speed,
-                vertical_speed: 0.0,
-                gravity: true,
-            }),
+            Controller::Fly(fly) => {
+                let (right, image_up) = camera.basis();
+                camera.up = (DVec3::Y - right * DVec3::Y.dot(right))
+                    .try_normalize()
+                    .unwrap_or(image_up);
+                Controller::Walk(Walk {
+                    fly_speed: fly.speed,
+                    vertical_speed: 0.0,
+                    gravity: true,
+                })
+            }
             Controller::Walk(walk) => Controller::Fly(Fly {
                 speed: walk.fly_speed,
             }),

@@ -320,7 +320,7 @@ impl App {
     fn toggle(&mut self, key: winit::keyboard::KeyCode) {
         use winit::keyboard::KeyCode;
         match key {
-            KeyCode::KeyF => self.controller.toggle(),
+            KeyCode::KeyF => self.controller.toggle(&mut self.camera),
             KeyCode::KeyG => {
                 if let Controller::Walk(walk) = &mut self.controller {
                     walk.gravity = !walk.gravity;

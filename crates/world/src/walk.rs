@@ -247,7 +247,27 @@ fn move_by(
         radius: rules.radius,
         max_hops: rules.max_hops,
     };
-    let moved = travel(world.flat(), frame, start, displacement.as_vec3(), &travel_rules);
+    let step = displacement.as_vec3();
+    let mut moved = travel(world.flat(), frame, start, step, &travel_rules);
+    // Travel stops the body a radius short of a wall its step reaches; a
+    // step that ends within the radius of one (short steps, frame by frame)
+    // would creep up to it. The step lengthened by the radius finds such a
+    // wall and stops a radius short of it; it is taken when it crosses the
+    // same portals.
+    let length = step.length();
+    if length > 0.0 {
+        let reach = rules.radius * start.scale;
+        let longer = travel(
+            world.flat(),
+            frame,
+            start,
+            step * ((length + reach) / length),
+            &travel_rules,
+        );
+        if moved.contacts == 0 && longer.contacts > 0 && longer.crossed == moved.crossed {
+            moved = longer;
+        }
+    }
     let pose = moved.pose;
     let heading = pose.forward.as_dvec3().normalize();
     let up = pose.up.as_dvec3().normalize();
