@@ -44,6 +44,21 @@ pub fn check_target(path: &Path, flag: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `image` at `size`: an image traced at a lower scale (`--scale`, play's
+/// dynamic resolution) upscaled bilinearly, the one rule `render` and
+/// `play`'s screenshots share.
+pub fn at_size(image: RgbaImage, size: (u32, u32)) -> RgbaImage {
+    if image.dimensions() == size {
+        return image;
+    }
+    image::imageops::resize(
+        &image,
+        size.0,
+        size.1,
+        image::imageops::FilterType::Triangle,
+    )
+}
+
 /// Writes `image` to `path` as a PNG, atomically (see the module docs).
 pub fn save_png(image: &RgbaImage, path: &Path) -> anyhow::Result<()> {
     save_with(path, |file| encode_png(image, file))

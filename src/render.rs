@@ -202,16 +202,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             Err(e) => return Err(e.into()),
         }
     };
-    let image = if (settings.width, settings.height) == (width, height) {
-        rendered.image
-    } else {
-        image::imageops::resize(
-            &rendered.image,
-            width,
-            height,
-            image::imageops::FilterType::Triangle,
-        )
-    };
+    let image = output::at_size(rendered.image, (width, height));
     output::save_png(&image, &args.output)?;
     eprintln!(
         "{}: {}x{} traced at {}x{} on the {} in {:.1} ms ({:.2} Mrays/s, {} portal pixels); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",

@@ -67,10 +67,18 @@ fn corridor_walker(world: &World, x: f64) -> Walker {
 #[test]
 fn the_corridor_start_stands_on_its_floor() {
     let world = corridor();
-    let (body, _) = walk(&world, corridor_walker(&world, 0.6), WalkInput::default(), 3);
+    let (body, _) = walk(
+        &world,
+        corridor_walker(&world, 0.6),
+        WalkInput::default(),
+        3,
+    );
     assert!(body.grounded, "{body:?}");
     // The floor is at y = -1, the eye stays EYE_HEIGHT above it.
-    assert!((eye(&body).y - (-1.0 + EYE_HEIGHT)).abs() < 1e-4, "{body:?}");
+    assert!(
+        (eye(&body).y - (-1.0 + EYE_HEIGHT)).abs() < 1e-4,
+        "{body:?}"
+    );
 }
 
 #[test]
@@ -123,10 +131,16 @@ fn walking_off_a_ledge_falls_to_the_floor_below() {
     for (k, y) in airborne.iter().enumerate() {
         let t = (k + 1) as f64 * DT;
         let expected = (1.0 - 0.5 * GRAVITY * t * t).max(-3.0 + EYE_HEIGHT);
-        assert!((y - expected).abs() < 1e-3, "step {k}: y {y}, expected {expected}");
+        assert!(
+            (y - expected).abs() < 1e-3,
+            "step {k}: y {y}, expected {expected}"
+        );
     }
     assert!(body.grounded, "{body:?}");
-    assert!((eye(&body).y - (-3.0 + EYE_HEIGHT)).abs() < 1e-4, "{body:?}");
+    assert!(
+        (eye(&body).y - (-3.0 + EYE_HEIGHT)).abs() < 1e-4,
+        "{body:?}"
+    );
 }
 
 #[test]

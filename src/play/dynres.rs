@@ -195,7 +195,10 @@ mod tests {
         let scales = run(&mut adapter, 33.0, 2000);
         for pair in scales.windows(2) {
             let f = pair[1] / pair[0];
-            assert!(f <= MAX_FACTOR + 1e-12 && f >= 1.0 / MAX_FACTOR - 1e-12, "{pair:?}");
+            assert!(
+                f <= MAX_FACTOR + 1e-12 && f >= 1.0 / MAX_FACTOR - 1e-12,
+                "{pair:?}"
+            );
             assert!((MIN_SCALE..=1.0).contains(&pair[1]));
         }
     }

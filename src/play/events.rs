@@ -75,9 +75,10 @@ impl ApplicationHandler for App {
                     let on = !self.input.captured;
                     self.set_capture(on);
                 }
-                (KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::F1, ElementState::Pressed)
-                    if !repeat =>
-                {
+                (
+                    KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::F1,
+                    ElementState::Pressed,
+                ) if !repeat => {
                     self.toggle(code);
                 }
                 (code, ElementState::Pressed) => {

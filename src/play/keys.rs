@@ -3,7 +3,10 @@
 
 /// (keys, what they do).
 pub const KEYS: &[(&str, &str)] = &[
-    ("W A S D", "move (fly: on the level's horizontal plane; walk: on the floor)"),
+    (
+        "W A S D",
+        "move (fly: on the level's horizontal plane; walk: on the floor)",
+    ),
     ("Space / C", "fly: rise / sink; walk: Space jumps"),
     ("Shift", "move faster"),
     ("left mouse drag", "look around"),

@@ -98,7 +98,8 @@ mod tests {
     const OTHER: &str = "% ModelCount: 2\ncube 0 0 0 0 0 0 1 1 1\ncube 3 0 0 0 0 0 1 1 1\n";
 
     fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("raygate-reload-{name}-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("raygate-reload-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");

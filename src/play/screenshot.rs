@@ -9,15 +9,7 @@ use gpu::Renderer;
 
 /// Saves the renderer's last frame to `path` at `size`; returns the size.
 pub fn save(renderer: &Renderer, path: &Path, size: (u32, u32)) -> anyhow::Result<(u32, u32)> {
-    let mut image = renderer.read_output()?;
-    if image.dimensions() != size {
-        image = image::imageops::resize(
-            &image,
-            size.0,
-            size.1,
-            image::imageops::FilterType::Triangle,
-        );
-    }
+    let image = crate::output::at_size(renderer.read_output()?, size);
     crate::output::save_png(&image, path)?;
     Ok((image.width(), image.height()))
 }

@@ -130,7 +130,13 @@ pub fn turn_on_floor(camera: &mut Camera, yaw: f64, pitch: f64, max_pitch: f64) 
 
 /// The body after one step of `dt` seconds: the horizontal move, then the
 /// ground under it, then gravity's fall or a jump's rise.
-pub fn step(world: &World, walker: &Walker, input: WalkInput, dt: f64, rules: &WalkRules) -> Walker {
+pub fn step(
+    world: &World,
+    walker: &Walker,
+    input: WalkInput,
+    dt: f64,
+    rules: &WalkRules,
+) -> Walker {
     let frame = tolerances(world, walker, rules);
     let mut body = *walker;
     body.crossed = 0;
@@ -372,7 +378,11 @@ mod tests {
     fn turning_on_the_floor_keeps_the_pitch_and_turns_about_the_up() {
         let mut c = camera(DVec3::NEG_Z, DVec3::X);
         turn_on_floor(&mut c, std::f64::consts::FRAC_PI_2, 0.0, 1.5);
-        assert!(c.forward.x.abs() < 1e-12, "stays on the floor {:?}", c.forward);
+        assert!(
+            c.forward.x.abs() < 1e-12,
+            "stays on the floor {:?}",
+            c.forward
+        );
         turn_on_floor(&mut c, 0.0, 0.3, 1.5);
         assert!((c.forward.dot(DVec3::X) - 0.3f64.sin()).abs() < 1e-12);
     }
