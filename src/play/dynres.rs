@@ -196,7 +196,7 @@ mod tests {
         for pair in scales.windows(2) {
             let f = pair[1] / pair[0];
             assert!(
-                f <= MAX_FACTOR + 1e-12 && f >= 1.0 / MAX_FACTOR - 1e-12,
+                (1.0 / MAX_FACTOR - 1e-12..=MAX_FACTOR + 1e-12).contains(&f),
                 "{pair:?}"
             );
             assert!((MIN_SCALE..=1.0).contains(&pair[1]));

@@ -133,7 +133,7 @@ mod tests {
         assert_eq!(world.level().instances.len(), 2);
 
         std::fs::write(&level, "% ModelCount: 1\ncube 0 0 zero 0 0 0 1 1 1\n").unwrap();
-        let err = next_reload(&mut r).err().expect("a bad level is an error");
+        let err = next_reload(&mut r).expect_err("a bad level is an error");
         assert!(err.to_string().contains("level.txt:2"), "{err}");
 
         // An editor's save: a temporary renamed over the level.
