@@ -195,3 +195,23 @@ fn looking_down_does_not_walk_into_the_floor() {
     let e = eye(&body);
     assert!((e - DVec3::new(0.6, 0.0, 2.5)).length() < 1e-3, "{e}");
 }
+
+#[test]
+fn falling_into_a_floor_portal_comes_out_of_its_exit_and_lands_below_it() {
+    // A portal lying on the floor under the eye, linked to one 5 above
+    // another floor: the body falls through, out of the exit heading down
+    // (a doorway turns it about the portals' up) and lands on that floor.
+    let world = world_from(
+        "% ModelCount: 4\n% Link: hole sky doorway\n% Camera: 0 1 0 0 1 1\n\
+         planeup 0 0 0 0 0 0 3 1 3\n\
+         planeup 0 0.01 0 0 0 0 0.5 1 0.5 portal=true name=hole\n\
+         planeup 10 5 0 0 0 0 0.5 1 0.5 portal=true name=sky\n\
+         planeup 10 0 0 0 0 0 3 1 3\n",
+    );
+    let (body, crossed) = walk(&world, Walker::new(world.camera()), WalkInput::default(), 90);
+    assert_eq!(crossed, 1, "{body:?}");
+    assert!(body.grounded, "{body:?}");
+    let e = eye(&body);
+    assert!((e - DVec3::new(10.0, EYE_HEIGHT, 0.0)).length() < 1e-3, "{e}");
+    assert!((forward(&body) - DVec3::NEG_Z).length() < 1e-6, "{body:?}");
+}

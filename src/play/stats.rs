@@ -24,6 +24,7 @@ pub struct FrameStats {
     pub figures: Figures,
     /// Scales of the frames presented, for the exit line.
     scale_sum: f64,
+    last_scale: f64,
 }
 
 impl FrameStats {
@@ -39,6 +40,7 @@ impl FrameStats {
     ) {
         self.presented += 1;
         self.scale_sum += scale;
+        self.last_scale = scale;
         let presented_at = Instant::now();
         let first = self.presents.map_or(presented_at, |(first, _)| first);
         self.presents = Some((first, presented_at));
@@ -80,9 +82,10 @@ impl FrameStats {
         }
         let ms = (last - first).as_secs_f64() * 1e3 / (self.presented - 1) as f64;
         Some(format!(
-            "raygate play: {} frames presented, {ms:.1} ms/frame, mean scale {:.2}",
+            "raygate play: {} frames presented, {ms:.1} ms/frame, mean scale {:.2}, last {:.2}",
             self.presented,
-            self.scale_sum / self.presented as f64
+            self.scale_sum / self.presented as f64,
+            self.last_scale
         ))
     }
 }
