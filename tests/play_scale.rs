@@ -75,6 +75,32 @@ fn a_scaled_play_screenshot_matches_a_scaled_render() {
     assert!(!other.within(trace::diff::PARITY_FRACTION), "{other:?}");
 }
 
+/// The window's frames feed the controller: a target no adapter meets
+/// (1 ms) brings the scale down to its minimum in bounded steps, and frames
+/// shown in the exit line; `--script` and `--screenshot` runs without
+/// `--target-ms` stay at full scale.
+#[test]
+fn dynamic_resolution_lowers_the_scale_towards_the_target() {
+    let s = Session::new("dynres", 410);
+    let run = |extra: &[&str]| {
+        let args = [
+            &["play", LEVEL, "--width", "64", "--height", "36"][..],
+            extra,
+        ]
+        .concat();
+        played(run_with_limit(
+            s.command(&args),
+            Duration::from_secs(300),
+            "raygate play",
+        ))
+    };
+    let log = run(&["--frames", "70", "--target-ms", "1"]);
+    assert!(log.contains("last 0.25"), "{log}");
+    let shot = s.dir.join("shot.png");
+    let log = run(&["--frames", "70", "--screenshot", shot.to_str().unwrap()]);
+    assert!(log.contains("mean scale 1.00, last 1.00"), "{log}");
+}
+
 #[test]
 fn play_refuses_a_bad_target_time_and_one_with_a_fixed_scale() {
     let s = Session::new("scale-flags", 380);

@@ -208,10 +208,18 @@ fn falling_into_a_floor_portal_comes_out_of_its_exit_and_lands_below_it() {
          planeup 10 5 0 0 0 0 0.5 1 0.5 portal=true name=sky\n\
          planeup 10 0 0 0 0 0 3 1 3\n",
     );
-    let (body, crossed) = walk(&world, Walker::new(world.camera()), WalkInput::default(), 90);
+    let (body, crossed) = walk(
+        &world,
+        Walker::new(world.camera()),
+        WalkInput::default(),
+        90,
+    );
     assert_eq!(crossed, 1, "{body:?}");
     assert!(body.grounded, "{body:?}");
     let e = eye(&body);
-    assert!((e - DVec3::new(10.0, EYE_HEIGHT, 0.0)).length() < 1e-3, "{e}");
+    assert!(
+        (e - DVec3::new(10.0, EYE_HEIGHT, 0.0)).length() < 1e-3,
+        "{e}"
+    );
     assert!((forward(&body) - DVec3::NEG_Z).length() < 1e-6, "{body:?}");
 }

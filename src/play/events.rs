@@ -10,7 +10,9 @@ use winit::event_loop::ActiveEventLoop;
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::WindowId;
 
-use super::{App, gfx};
+use winit::window::CursorGrabMode;
+
+use super::{App, Controller, gfx};
 
 impl ApplicationHandler for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
@@ -145,5 +147,49 @@ impl ApplicationHandler for App {
             }
             gfx.window.request_redraw();
         }
+    }
+}
+
+impl App {
+    /// The toggle keys: F fly/walk, G gravity, H help, F1 the HUD.
+    fn toggle(&mut self, key: KeyCode) {
+        match key {
+            KeyCode::KeyF => self.controller.toggle(&mut self.camera),
+            KeyCode::KeyG => {
+                if let Controller::Walk(walk) = &mut self.controller {
+                    walk.gravity = !walk.gravity;
+                }
+            }
+            KeyCode::KeyH => {
+                if let Some(gfx) = self.gfx.as_mut() {
+                    gfx.hud.help = !gfx.hud.help;
+                    gfx.hud.visible |= gfx.hud.help;
+                }
+            }
+            KeyCode::F1 => {
+                if let Some(gfx) = self.gfx.as_mut() {
+                    gfx.hud.visible = !gfx.hud.visible;
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn set_capture(&mut self, on: bool) {
+        let Some(gfx) = &self.gfx else { return };
+        let window = &gfx.window;
+        if on {
+            let grabbed = window
+                .set_cursor_grab(CursorGrabMode::Locked)
+                .or_else(|_| window.set_cursor_grab(CursorGrabMode::Confined));
+            if grabbed.is_err() {
+                return;
+            }
+            window.set_cursor_visible(false);
+        } else {
+            let _ = window.set_cursor_grab(CursorGrabMode::None);
+            window.set_cursor_visible(true);
+        }
+        self.input.captured = on;
     }
 }

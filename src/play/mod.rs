@@ -18,7 +18,6 @@ use anyhow::Context as _;
 use scene::Level;
 use winit::dpi::PhysicalSize;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
-use winit::window::CursorGrabMode;
 use world::{Camera, World};
 
 mod blit;
@@ -246,15 +245,15 @@ impl App {
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
         let now = Instant::now();
-        let dt = self
-            .last_frame
-            .map_or(0.0, |t| (now - t).as_secs_f64().min(0.25));
+        let interval = self.last_frame.map(|t| (now - t).as_secs_f64());
         self.last_frame = Some(now);
-        if let Some(control) = self.dynamic.as_mut()
-            && dt > 0.0
-        {
-            control.record(dt * 1e3);
+        if let (Some(control), Some(seconds)) = (self.dynamic.as_mut(), interval) {
+            // The whole interval: the frame time the scale must bring down.
+            control.record(seconds * 1e3);
         }
+        // Motion takes at most a quarter second a frame: a stall is not
+        // one long leap.
+        let dt = interval.map_or(0.0, |s| s.min(0.25));
         self.poll_reload();
         if let Some(runner) = self.runner.as_mut() {
             let max_hops = self.max_hops;
@@ -314,48 +313,5 @@ impl App {
             );
         }
         Ok(())
-    }
-
-    /// The toggle keys: F fly/walk, G gravity, H help, F1 the HUD.
-    fn toggle(&mut self, key: winit::keyboard::KeyCode) {
-        use winit::keyboard::KeyCode;
-        match key {
-            KeyCode::KeyF => self.controller.toggle(&mut self.camera),
-            KeyCode::KeyG => {
-                if let Controller::Walk(walk) = &mut self.controller {
-                    walk.gravity = !walk.gravity;
-                }
-            }
-            KeyCode::KeyH => {
-                if let Some(gfx) = self.gfx.as_mut() {
-                    gfx.hud.help = !gfx.hud.help;
-                    gfx.hud.visible |= gfx.hud.help;
-                }
-            }
-            KeyCode::F1 => {
-                if let Some(gfx) = self.gfx.as_mut() {
-                    gfx.hud.visible = !gfx.hud.visible;
-                }
-            }
-            _ => {}
-        }
-    }
-
-    fn set_capture(&mut self, on: bool) {
-        let Some(gfx) = &self.gfx else { return };
-        let window = &gfx.window;
-        if on {
-            let grabbed = window
-                .set_cursor_grab(CursorGrabMode::Locked)
-                .or_else(|_| window.set_cursor_grab(CursorGrabMode::Confined));
-            if grabbed.is_err() {
-                return;
-            }
-            window.set_cursor_visible(false);
-        } else {
-            let _ = window.set_cursor_grab(CursorGrabMode::None);
-            window.set_cursor_visible(true);
-        }
-        self.input.captured = on;
     }
 }
