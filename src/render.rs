@@ -282,16 +282,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         _ => render_gpu(scene, &frame, args.backend.as_deref())?,
     };
     let work = rendered.work();
-    let image = if (settings.width, settings.height) == (width, height) {
-        rendered.image
-    } else {
-        image::imageops::resize(
-            &rendered.image,
-            width,
-            height,
-            image::imageops::FilterType::Triangle,
-        )
-    };
+    let image = output::at_size(rendered.image, (width, height));
     output::save_png(&image, &args.output)?;
     eprintln!(
         "{}: {} ({}): {}x{} traced at {}x{} on the {} in {:.1} ms ({}); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",

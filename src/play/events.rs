@@ -1,5 +1,6 @@
 //! The window's event handling: resume opens the GPU side, window and
-//! device events feed the controller's input, each redraw renders a frame.
+//! device events feed the HUD and the controller's input (the keys of
+//! [`super::keys::KEYS`]), each redraw renders a frame.
 
 use std::time::Duration;
 
@@ -9,7 +10,9 @@ use winit::event_loop::ActiveEventLoop;
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::WindowId;
 
-use super::{App, gfx};
+use winit::window::CursorGrabMode;
+
+use super::{App, Controller, gfx};
 
 impl ApplicationHandler for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
@@ -33,6 +36,12 @@ impl ApplicationHandler for App {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         if self.finished {
+            return;
+        }
+        if let Some(gfx) = self.gfx.as_mut()
+            && gfx.hud.on_event(&gfx.window, &event)
+        {
+            // A click or scroll on the HUD is the HUD's.
             return;
         }
         match event {
@@ -68,6 +77,12 @@ impl ApplicationHandler for App {
                 (KeyCode::Tab, ElementState::Pressed) if !repeat => {
                     let on = !self.input.captured;
                     self.set_capture(on);
+                }
+                (
+                    KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::F1,
+                    ElementState::Pressed,
+                ) if !repeat => {
+                    self.toggle(code);
                 }
                 (code, ElementState::Pressed) => {
                     self.input.held.insert(code);
@@ -138,5 +153,49 @@ impl ApplicationHandler for App {
             }
             gfx.window.request_redraw();
         }
+    }
+}
+
+impl App {
+    /// The toggle keys: F fly/walk, G gravity, H help, F1 the HUD.
+    fn toggle(&mut self, key: KeyCode) {
+        match key {
+            KeyCode::KeyF => self.controller.toggle(&mut self.camera),
+            KeyCode::KeyG => {
+                if let Controller::Walk(walk) = &mut self.controller {
+                    walk.gravity = !walk.gravity;
+                }
+            }
+            KeyCode::KeyH => {
+                if let Some(gfx) = self.gfx.as_mut() {
+                    gfx.hud.help = !gfx.hud.help;
+                    gfx.hud.visible |= gfx.hud.help;
+                }
+            }
+            KeyCode::F1 => {
+                if let Some(gfx) = self.gfx.as_mut() {
+                    gfx.hud.visible = !gfx.hud.visible;
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn set_capture(&mut self, on: bool) {
+        let Some(gfx) = &self.gfx else { return };
+        let window = &gfx.window;
+        if on {
+            let grabbed = window
+                .set_cursor_grab(CursorGrabMode::Locked)
+                .or_else(|_| window.set_cursor_grab(CursorGrabMode::Confined));
+            if grabbed.is_err() {
+                return;
+            }
+            window.set_cursor_visible(false);
+        } else {
+            let _ = window.set_cursor_grab(CursorGrabMode::None);
+            window.set_cursor_visible(true);
+        }
+        self.input.captured = on;
     }
 }

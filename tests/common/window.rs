@@ -156,6 +156,21 @@ pub struct Session {
 }
 
 impl Session {
+    /// `level` copied into the scratch folder with the seed's lighting
+    /// (`% Shadows: off`), beside a link to the models: what the kernel
+    /// draws until its port of issue 8, so a window compares with
+    /// `render --cpu` like with like.
+    #[allow(dead_code)]
+    pub fn seed_lit(&self, level: &str) -> PathBuf {
+        let text = std::fs::read_to_string(level).expect("the level");
+        let name = Path::new(level).file_name().expect("a level file");
+        let copy = self.dir.join(name);
+        std::fs::write(&copy, format!("% Shadows: off\n{text}")).expect("the copy");
+        let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
+        let _ = std::os::unix::fs::symlink(models, self.dir.join("models"));
+        copy
+    }
+
     pub fn new(name: &str, first_display: u32) -> Session {
         let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
             .join(format!("window-{name}-{}", std::process::id()));

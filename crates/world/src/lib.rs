@@ -14,6 +14,7 @@ mod error;
 mod frame;
 mod gun;
 mod save;
+pub mod walk;
 mod world;
 
 pub use ball::{
