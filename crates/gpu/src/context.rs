@@ -10,11 +10,9 @@ use std::sync::{Arc, Mutex};
 
 use wgpu::{Adapter, Backends, DeviceType, Features, Limits};
 
+pub use crate::bindings::KERNEL_STORAGE_BUFFERS;
+use crate::bindings::OUTPUT_FORMAT;
 use crate::error::GpuError;
-use crate::renderer::OUTPUT_FORMAT;
-
-/// Storage buffers the kernel binds in one stage (bindings 1–6, 8 and 10).
-pub const KERNEL_STORAGE_BUFFERS: u32 = 8;
 
 /// A device ready to run the kernel. Cloning shares the device.
 #[derive(Clone)]

@@ -6,8 +6,10 @@
 //! - [`shader`]: the composed kernel source and its naga validation.
 //! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`) and device
 //!   creation; `report`: `raygate info`'s adapter report.
+//! - [`bindings`]: the one table of the kernel's bindings.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
+pub mod bindings;
 pub mod context;
 mod error;
 pub mod renderer;

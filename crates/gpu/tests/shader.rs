@@ -31,36 +31,64 @@ fn kernel_is_the_seven_files_in_order() {
     );
 }
 
+/// The WGSL bindings are exactly `gpu::bindings::BINDINGS`: the same
+/// numbers, names and access, so the table that builds the bind-group
+/// layout and the bind group cannot drift from the kernel.
 #[test]
-fn kernel_bindings_are_the_documented_ones() {
+fn kernel_bindings_are_the_binding_table() {
+    use gpu::bindings::{BINDINGS, BindingKind};
     let module = gpu::shader::validate().expect("validates");
-    let mut bindings: Vec<(u32, String)> = module
+    let mut bindings: Vec<(u32, String, BindingKind)> = module
         .global_variables
         .iter()
         .filter_map(|(_, g)| {
             let b = g.binding.as_ref()?;
             assert_eq!(b.group, 0, "{:?} is not in group 0", g.name);
-            Some((b.binding, g.name.clone().unwrap_or_default()))
+            let kind = match g.space {
+                naga::AddressSpace::Storage { access }
+                    if access.contains(naga::StorageAccess::STORE) =>
+                {
+                    BindingKind::ReadWriteStorage
+                }
+                naga::AddressSpace::Storage { .. } => BindingKind::ReadStorage,
+                naga::AddressSpace::Handle => match module.types[g.ty].inner {
+                    naga::TypeInner::Image {
+                        class: naga::ImageClass::Storage { access, .. },
+                        ..
+                    } if !access.contains(naga::StorageAccess::LOAD) => BindingKind::WriteTexture,
+                    ref other => panic!("{:?}: unexpected handle {other:?}", g.name),
+                },
+                other => panic!("{:?}: unexpected address space {other:?}", g.name),
+            };
+            Some((b.binding, g.name.clone().unwrap_or_default(), kind))
         })
         .collect();
-    bindings.sort();
-    let names: Vec<(u32, &str)> = bindings.iter().map(|(b, n)| (*b, n.as_str())).collect();
-    assert_eq!(
-        names,
-        [
-            (0, "frame"),
-            (1, "tlas_nodes"),
-            (2, "blas_nodes"),
-            (3, "triangles"),
-            (4, "normals"),
-            (5, "instances"),
-            (6, "links"),
-            (7, "output"),
-            (8, "stats"),
-            (9, "pass_range"),
-            (10, "accum"),
-        ]
-    );
+    bindings.sort_by_key(|b| b.0);
+    let table: Vec<(u32, String, BindingKind)> = BINDINGS
+        .iter()
+        .map(|b| (b.number, b.name.to_string(), b.kind))
+        .collect();
+    assert_eq!(bindings, table);
+}
+
+/// The table's texture has the format the host creates it with.
+#[test]
+fn output_texture_format_is_the_hosts() {
+    let module = gpu::shader::validate().expect("validates");
+    let output = module
+        .global_variables
+        .iter()
+        .find(|(_, g)| g.name.as_deref() == Some("output"))
+        .expect("output binding")
+        .1;
+    match module.types[output.ty].inner {
+        naga::TypeInner::Image {
+            class: naga::ImageClass::Storage { format, .. },
+            ..
+        } => assert_eq!(format, naga::StorageFormat::Rgba8Unorm),
+        ref other => panic!("output is {other:?}"),
+    }
+    assert_eq!(gpu::OUTPUT_FORMAT, gpu::wgpu::TextureFormat::Rgba8Unorm);
 }
 
 #[test]

@@ -14,9 +14,7 @@
 use std::collections::HashMap;
 
 use accel::FlatScene;
-use accel::layout::{Frame, Link, MAX_SAMPLES_PER_PIXEL};
-use bytemuck::Zeroable;
-use image::RgbaImage;
+use accel::layout::{Frame, MAX_SAMPLES_PER_PIXEL};
 
 mod buffers;
 mod fault;
@@ -26,16 +24,19 @@ mod passes;
 mod pipeline;
 pub mod plan;
 mod readback;
+mod results;
+mod update;
 mod window;
 
+pub use crate::bindings::OUTPUT_FORMAT;
 pub use buffers::{GpuScene, check_scene, check_size};
 #[doc(hidden)]
 pub use fault::{FAULT_ENV, Fault};
 pub use options::KernelOptions;
 pub use plan::PassRange;
 pub use readback::SUBMISSION_TIMEOUT;
+pub use results::{PassTiming, RenderOutput, StatsSnapshot};
 
-use buffers::*;
 use output::{Accumulator, Output};
 use pipeline::{Bindings, bind_group_layout, make_bind_group, shader_error};
 use readback::{READBACK_BYTES, STATS_BYTES, Timestamps, scoped};
@@ -44,10 +45,6 @@ use window::AsyncStats;
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::shader;
-
-/// The storage texture's format; the kernel stores linear colour clamped to
-/// 0..1, exactly the bytes the CPU tracer's `to_rgba8` produces.
-pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// What the output texture holds before each frame: magenta with zero
 /// alpha. The kernel always writes alpha 1, so a pixel still equal to this
@@ -60,53 +57,6 @@ pub const POISON: wgpu::Color = wgpu::Color {
 };
 /// [`POISON`] as the bytes a readback returns.
 pub const POISON_RGBA: [u8; 4] = [255, 0, 255, 0];
-
-/// One offscreen frame.
-#[derive(Clone, Debug)]
-pub struct RenderOutput {
-    pub image: RgbaImage,
-    /// Rays traced (one per path segment), from the kernel's counter.
-    pub rays: u64,
-    /// Pixels whose first sample's primary ray entered a portal.
-    pub portal_pixels: u64,
-    /// Dispatch time of all passes from GPU timestamps, where the device
-    /// has them.
-    pub gpu_ms: Option<f64>,
-    /// Wall-clock time of the whole frame: frame uploads, passes and
-    /// readback.
-    pub wall_ms: f64,
-    /// Each dispatch of the frame, in order.
-    pub passes: Vec<PassTiming>,
-}
-
-/// One dispatch of an offscreen frame and how long it took.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PassTiming {
-    pub range: PassRange,
-    /// From GPU timestamps, where the device has them.
-    pub gpu_ms: Option<f64>,
-    /// Submit to finished wait.
-    pub wall_ms: f64,
-}
-
-impl RenderOutput {
-    /// The longest dispatch (GPU timestamps where present, else wall time).
-    pub fn longest_pass_ms(&self) -> f64 {
-        self.passes
-            .iter()
-            .map(|p| p.gpu_ms.unwrap_or(p.wall_ms))
-            .fold(0.0, f64::max)
-    }
-}
-
-/// The kernel's counters for one frame (read back asynchronously for the
-/// window).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct StatsSnapshot {
-    pub rays: u64,
-    pub portal_pixels: u64,
-    pub gpu_ms: Option<f64>,
-}
 
 /// The kernel, its pipeline(s), the scene and the output texture.
 pub struct Renderer {
@@ -206,29 +156,13 @@ impl Renderer {
                 bind_group_layouts: &[Some(&bind_layout)],
                 immediate_size: 0,
             });
-            let buffer = |label, size, usage| {
-                device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
-            use wgpu::BufferUsages as U;
-            let frame_buffer = buffer(
-                "frame",
-                std::mem::size_of::<Frame>() as u64,
-                U::STORAGE | U::COPY_DST,
-            );
-            let pass_buffer = buffer(
-                "pass range",
-                std::mem::size_of::<PassRange>() as u64,
-                U::STORAGE | U::COPY_DST,
-            );
-            let stats = buffer("stats", STATS_BYTES, U::STORAGE | U::COPY_DST | U::COPY_SRC);
-            let stats_readback =
-                buffer("stats readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
-            let pass_readback = buffer("pass readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
+            let FrameBuffers {
+                frame_buffer,
+                pass_buffer,
+                stats,
+                stats_readback,
+                pass_readback,
+            } = FrameBuffers::new(device);
             let output = Output::new(device, width, height);
             let accumulator = Accumulator::new(device, 0);
             let bind_group = make_bind_group(
@@ -294,92 +228,9 @@ impl Renderer {
         self.scene.bytes()
     }
 
-    /// Rewrites the instance array (after `SceneAccel::move_instance`,
-    /// together with [`Renderer::update_tlas`]).
-    pub fn update_instances(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
-        let grew = scoped(&self.ctx, "updating instances", || {
-            rewrite(&self.ctx, &mut self.scene.instances, &instance_bytes(scene))
-        })??;
-        if grew {
-            self.rebind();
-        }
-        Ok(())
-    }
-
-    /// Rewrites the link array and the instances (whose link indices
-    /// changed) after `SceneAccel::relink`. The pipeline is kept unless the
-    /// new links need a feature it was built without.
-    pub fn update_links(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
-        let links = padded_bytes(&scene.links, Link::zeroed());
-        let grew = scoped(&self.ctx, "updating links", || {
-            let a = rewrite(&self.ctx, &mut self.scene.links, &links)?;
-            let b = rewrite(&self.ctx, &mut self.scene.instances, &instance_bytes(scene))?;
-            Ok::<_, GpuError>(a || b)
-        })??;
-        if grew {
-            self.rebind();
-        }
-        self.scene.needs = KernelOptions::for_scene(scene, 0.0);
-        Ok(())
-    }
-
-    /// Rewrites the top-level nodes.
-    pub fn update_tlas(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
-        check_depth(scene)?;
-        let grew = scoped(&self.ctx, "updating the top level", || {
-            rewrite(
-                &self.ctx,
-                &mut self.scene.tlas_nodes,
-                &tlas_bytes(&scene.tlas_nodes),
-            )
-        })??;
-        if grew {
-            self.rebind();
-        }
-        Ok(())
-    }
-
-    /// Everything `SceneAccel::move_instance`, `relink` or `set_origin` can
-    /// change: instances, links and the top level. Bottom levels stay.
-    pub fn update_dynamic(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
-        self.update_links(scene)?;
-        self.update_tlas(scene)
-    }
-
-    /// Rewrites only the arrays `dirty` names (what a `world::World` edit
-    /// or change of origin reports). Bottom levels and the pipeline stay,
-    /// unless new links need a feature it was built without.
-    pub fn update(&mut self, scene: &FlatScene, dirty: accel::Dirty) -> Result<(), GpuError> {
-        if dirty.links {
-            // Rewrites the instances too: their link indices live there.
-            self.update_links(scene)?;
-        } else if dirty.instances {
-            self.update_instances(scene)?;
-        }
-        if dirty.tlas {
-            self.update_tlas(scene)?;
-        }
-        Ok(())
-    }
-
     /// Output size in pixels.
     pub fn size(&self) -> (u32, u32) {
         (self.output.width, self.output.height)
-    }
-
-    /// Recreates the output texture at a new size (no-op if unchanged).
-    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), GpuError> {
-        if (width, height) == self.size() {
-            return Ok(());
-        }
-        check_size(&self.ctx.device.limits(), width, height)?;
-        let device = &self.ctx.device;
-        self.output = scoped(&self.ctx, "resizing the output", || {
-            Output::new(device, width, height)
-        })?;
-        self.output_generation += 1;
-        self.rebind();
-        Ok(())
     }
 
     /// The storage texture the kernel writes (for the window's blit).
@@ -433,5 +284,49 @@ impl Renderer {
     #[doc(hidden)]
     pub fn set_fault(&mut self, fault: Fault) {
         self.fault = fault;
+    }
+}
+
+/// The small per-frame buffers: frame, pass range, counters and their
+/// readbacks.
+struct FrameBuffers {
+    frame_buffer: wgpu::Buffer,
+    pass_buffer: wgpu::Buffer,
+    stats: wgpu::Buffer,
+    stats_readback: wgpu::Buffer,
+    pass_readback: wgpu::Buffer,
+}
+
+impl FrameBuffers {
+    fn new(device: &wgpu::Device) -> FrameBuffers {
+        let buffer = |label, size, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        use wgpu::BufferUsages as U;
+        let frame_buffer = buffer(
+            "frame",
+            std::mem::size_of::<Frame>() as u64,
+            U::STORAGE | U::COPY_DST,
+        );
+        let pass_buffer = buffer(
+            "pass range",
+            std::mem::size_of::<PassRange>() as u64,
+            U::STORAGE | U::COPY_DST,
+        );
+        let stats = buffer("stats", STATS_BYTES, U::STORAGE | U::COPY_DST | U::COPY_SRC);
+        let stats_readback = buffer("stats readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
+        let pass_readback = buffer("pass readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
+        FrameBuffers {
+            frame_buffer,
+            pass_buffer,
+            stats,
+            stats_readback,
+            pass_readback,
+        }
     }
 }

@@ -3,41 +3,14 @@
 
 use super::output::{Accumulator, Output};
 use super::readback::scoped;
-use super::{GpuScene, KernelOptions, OUTPUT_FORMAT, Renderer};
+use super::{GpuScene, KernelOptions, Renderer};
+use crate::bindings::{BINDINGS, Slot};
 use crate::error::GpuError;
 use crate::shader;
 
-fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-/// The kernel's bind group layout (the bindings of wgsl/layout.wgsl and
-/// wgsl/main.wgsl).
+/// The kernel's bind group layout: one entry per row of [`BINDINGS`].
 pub(super) fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let mut entries = vec![storage_entry(0, true)];
-    entries.extend((1..=6).map(|b| storage_entry(b, true)));
-    entries.push(wgpu::BindGroupLayoutEntry {
-        binding: 7,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::StorageTexture {
-            access: wgpu::StorageTextureAccess::WriteOnly,
-            format: OUTPUT_FORMAT,
-            view_dimension: wgpu::TextureViewDimension::D2,
-        },
-        count: None,
-    });
-    entries.push(storage_entry(8, false));
-    entries.push(storage_entry(9, true));
-    entries.push(storage_entry(10, false));
+    let entries: Vec<_> = BINDINGS.iter().map(|b| b.layout_entry()).collect();
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("raygate kernel bindings"),
         entries: &entries,
@@ -54,47 +27,40 @@ pub(super) struct Bindings<'a> {
     pub(super) accumulator: &'a Accumulator,
 }
 
+impl Bindings<'_> {
+    /// The resource bound at `slot`.
+    fn resource(&self, slot: Slot) -> wgpu::BindingResource<'_> {
+        let s = self.scene;
+        let buffer = match slot {
+            Slot::Output => return wgpu::BindingResource::TextureView(&self.output.view),
+            Slot::Frame => self.frame,
+            Slot::TlasNodes => &s.tlas_nodes.buffer,
+            Slot::BlasNodes => &s.blas_nodes.buffer,
+            Slot::Triangles => &s.triangles.buffer,
+            Slot::Normals => &s.normals.buffer,
+            Slot::Instances => &s.instances.buffer,
+            Slot::Links => &s.links.buffer,
+            Slot::Stats => self.stats,
+            Slot::PassRange => self.pass,
+            Slot::Accum => &self.accumulator.buffer,
+        };
+        buffer.as_entire_binding()
+    }
+}
+
+/// The bind group: one entry per row of [`BINDINGS`].
 pub(super) fn make_bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     b: &Bindings,
 ) -> wgpu::BindGroup {
-    let arrays = [
-        &b.scene.tlas_nodes,
-        &b.scene.blas_nodes,
-        &b.scene.triangles,
-        &b.scene.normals,
-        &b.scene.instances,
-        &b.scene.links,
-    ];
-    let mut entries = vec![wgpu::BindGroupEntry {
-        binding: 0,
-        resource: b.frame.as_entire_binding(),
-    }];
-    for (i, a) in arrays.iter().enumerate() {
-        entries.push(wgpu::BindGroupEntry {
-            binding: i as u32 + 1,
-            resource: a.buffer.as_entire_binding(),
-        });
-    }
-    entries.extend([
-        wgpu::BindGroupEntry {
-            binding: 7,
-            resource: wgpu::BindingResource::TextureView(&b.output.view),
-        },
-        wgpu::BindGroupEntry {
-            binding: 8,
-            resource: b.stats.as_entire_binding(),
-        },
-        wgpu::BindGroupEntry {
-            binding: 9,
-            resource: b.pass.as_entire_binding(),
-        },
-        wgpu::BindGroupEntry {
-            binding: 10,
-            resource: b.accumulator.buffer.as_entire_binding(),
-        },
-    ]);
+    let entries: Vec<_> = BINDINGS
+        .iter()
+        .map(|binding| wgpu::BindGroupEntry {
+            binding: binding.number,
+            resource: b.resource(binding.slot),
+        })
+        .collect();
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("raygate kernel bindings"),
         layout,

@@ -1,0 +1,98 @@
+//! Changes after upload: moved or relinked instances, a new top level, a
+//! new output size. Each rewrites only the buffers that changed and
+//! rebinds only when one had to grow.
+
+use accel::FlatScene;
+use accel::layout::Link;
+use bytemuck::Zeroable;
+
+use super::buffers::{check_depth, check_size, instance_bytes, padded_bytes, rewrite, tlas_bytes};
+use super::output::Output;
+use super::readback::scoped;
+use super::{KernelOptions, Renderer};
+use crate::error::GpuError;
+
+impl Renderer {
+    /// Rewrites the instance array (after `SceneAccel::move_instance`,
+    /// together with [`Renderer::update_tlas`]).
+    pub fn update_instances(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
+        let grew = scoped(&self.ctx, "updating instances", || {
+            rewrite(&self.ctx, &mut self.scene.instances, &instance_bytes(scene))
+        })??;
+        if grew {
+            self.rebind();
+        }
+        Ok(())
+    }
+
+    /// Rewrites the link array and the instances (whose link indices
+    /// changed) after `SceneAccel::relink`. The pipeline is kept unless the
+    /// new links need a feature it was built without.
+    pub fn update_links(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
+        let links = padded_bytes(&scene.links, Link::zeroed());
+        let grew = scoped(&self.ctx, "updating links", || {
+            let a = rewrite(&self.ctx, &mut self.scene.links, &links)?;
+            let b = rewrite(&self.ctx, &mut self.scene.instances, &instance_bytes(scene))?;
+            Ok::<_, GpuError>(a || b)
+        })??;
+        if grew {
+            self.rebind();
+        }
+        self.scene.needs = KernelOptions::for_scene(scene, 0.0);
+        Ok(())
+    }
+
+    /// Rewrites the top-level nodes.
+    pub fn update_tlas(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
+        check_depth(scene)?;
+        let grew = scoped(&self.ctx, "updating the top level", || {
+            rewrite(
+                &self.ctx,
+                &mut self.scene.tlas_nodes,
+                &tlas_bytes(&scene.tlas_nodes),
+            )
+        })??;
+        if grew {
+            self.rebind();
+        }
+        Ok(())
+    }
+
+    /// Everything `SceneAccel::move_instance`, `relink` or `set_origin` can
+    /// change: instances, links and the top level. Bottom levels stay.
+    pub fn update_dynamic(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
+        self.update_links(scene)?;
+        self.update_tlas(scene)
+    }
+
+    /// Rewrites only the arrays `dirty` names (what a `world::World` edit
+    /// or change of origin reports). Bottom levels and the pipeline stay,
+    /// unless new links need a feature it was built without.
+    pub fn update(&mut self, scene: &FlatScene, dirty: accel::Dirty) -> Result<(), GpuError> {
+        if dirty.links {
+            // Rewrites the instances too: their link indices live there.
+            self.update_links(scene)?;
+        } else if dirty.instances {
+            self.update_instances(scene)?;
+        }
+        if dirty.tlas {
+            self.update_tlas(scene)?;
+        }
+        Ok(())
+    }
+
+    /// Recreates the output texture at a new size (no-op if unchanged).
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), GpuError> {
+        if (width, height) == self.size() {
+            return Ok(());
+        }
+        check_size(&self.ctx.device.limits(), width, height)?;
+        let device = &self.ctx.device;
+        self.output = scoped(&self.ctx, "resizing the output", || {
+            Output::new(device, width, height)
+        })?;
+        self.output_generation += 1;
+        self.rebind();
+        Ok(())
+    }
+}
