@@ -15,8 +15,8 @@ pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Slot {
     Frame,
-    TlasNodes,
-    BlasNodes,
+    /// Both BVH levels in one array (binding 2 is unused since).
+    Nodes,
     Triangles,
     Normals,
     Instances,
@@ -60,10 +60,9 @@ const fn binding(number: u32, name: &'static str, slot: Slot, kind: BindingKind)
 use BindingKind::{ReadStorage, ReadWriteStorage, WriteTexture};
 
 /// Every binding of the kernel, in binding order.
-pub const BINDINGS: [Binding; 11] = [
+pub const BINDINGS: [Binding; 10] = [
     binding(0, "frame", Slot::Frame, ReadStorage),
-    binding(1, "tlas_nodes", Slot::TlasNodes, ReadStorage),
-    binding(2, "blas_nodes", Slot::BlasNodes, ReadStorage),
+    binding(1, "nodes", Slot::Nodes, ReadStorage),
     binding(3, "triangles", Slot::Triangles, ReadStorage),
     binding(4, "normals", Slot::Normals, ReadStorage),
     binding(5, "instances", Slot::Instances, ReadStorage),
@@ -120,9 +119,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn numbers_and_slots_are_unique_and_in_order() {
+    fn numbers_ascend_and_slots_are_unique() {
         for (i, b) in BINDINGS.iter().enumerate() {
-            assert_eq!(b.number, i as u32, "{b:?}");
+            assert!(i == 0 || BINDINGS[i - 1].number < b.number, "{b:?}");
             assert!(
                 BINDINGS[..i]
                     .iter()

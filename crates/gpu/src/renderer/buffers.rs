@@ -50,28 +50,66 @@ pub(super) fn tlas_bytes(nodes: &[Node]) -> Vec<u8> {
     }
 }
 
-pub(super) fn scene_arrays(scene: &FlatScene) -> [(&'static str, Vec<u8>); 6] {
+/// Node slots the top level gets at the front of the node array for a top
+/// level of `len` nodes: room to grow by half again, so that instances
+/// moving every frame rarely shift the bottom levels.
+pub(super) fn tlas_capacity(len: usize) -> u32 {
+    let len = len.max(1) as u32;
+    len.saturating_add(len / 2)
+}
+
+/// Both levels in one node array, as the kernel reads them: the top level
+/// (see [`tlas_bytes`]) padded to `tlas_capacity` slots, then the bottom
+/// levels with their inner nodes' child indices moved past it (leaves keep
+/// their triangle indices).
+pub(super) fn node_bytes(scene: &FlatScene, tlas_capacity: u32) -> Vec<u8> {
+    let mut bytes = tlas_bytes(&scene.tlas_nodes);
+    bytes.resize(tlas_capacity as usize * size_of::<Node>(), 0);
+    let rebased: Vec<Node> = scene
+        .blas_nodes
+        .iter()
+        .map(|n| Node {
+            first: if n.count == 0 {
+                n.first + tlas_capacity
+            } else {
+                n.first
+            },
+            ..*n
+        })
+        .collect();
+    bytes.extend_from_slice(&padded_bytes(&rebased, Node::zeroed()));
+    bytes
+}
+
+pub(super) fn scene_arrays(scene: &FlatScene) -> [(&'static str, Vec<u8>); 5] {
+    let tlas_capacity = tlas_capacity(scene.tlas_nodes.len());
     [
-        ("tlas_nodes", tlas_bytes(&scene.tlas_nodes)),
-        (
-            "blas_nodes",
-            padded_bytes(&scene.blas_nodes, Node::zeroed()),
-        ),
         (
             "triangles",
             padded_bytes(&scene.triangles, Triangle::zeroed()),
         ),
+        ("nodes", node_bytes(scene, tlas_capacity)),
         (
             "normals",
             padded_bytes(&scene.normals, TriangleNormals::zeroed()),
         ),
-        ("instances", instance_bytes(scene)),
+        ("instances", instance_bytes(scene, tlas_capacity)),
         ("links", padded_bytes(&scene.links, Link::zeroed())),
     ]
 }
 
-pub(super) fn instance_bytes(scene: &FlatScene) -> Vec<u8> {
-    padded_bytes(&scene.instances, Instance::zeroed())
+/// The instances with their bottom-level roots as indices into the node
+/// array of [`node_bytes`].
+pub(super) fn instance_bytes(scene: &FlatScene, tlas_capacity: u32) -> Vec<u8> {
+    let rebased: Vec<Instance> = scene
+        .instances
+        .iter()
+        .map(|i| Instance {
+            blas_root: i.blas_root + tlas_capacity,
+            ..*i
+        })
+        .collect();
+    padded_bytes(&rebased, Instance::zeroed())
 }
 
 pub(super) fn check_array(
@@ -134,8 +172,10 @@ pub fn check_size(limits: &wgpu::Limits, width: u32, height: u32) -> Result<(), 
 /// The scene's arrays on the GPU.
 #[derive(Debug)]
 pub struct GpuScene {
-    pub(super) tlas_nodes: ArrayBuffer,
-    pub(super) blas_nodes: ArrayBuffer,
+    /// Both levels (see [`node_bytes`]).
+    pub(super) nodes: ArrayBuffer,
+    /// Node slots reserved for the top level at the front of `nodes`.
+    pub(super) tlas_capacity: u32,
     pub(super) triangles: ArrayBuffer,
     pub(super) normals: ArrayBuffer,
     pub(super) instances: ArrayBuffer,
@@ -148,24 +188,23 @@ impl GpuScene {
     /// Checks `scene` against the device limits, then uploads it.
     pub fn upload(ctx: &GpuContext, scene: &FlatScene) -> Result<GpuScene, GpuError> {
         check_scene(&ctx.device.limits(), scene)?;
-        let [tlas, blas, tris, normals, instances, links] =
-            scene_arrays(scene).map(|(name, bytes)| {
-                let buffer = ctx
-                    .device
-                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some(name),
-                        contents: &bytes,
-                        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                    });
-                ArrayBuffer {
-                    name,
-                    buffer,
-                    capacity: bytes.len() as u64,
-                }
-            });
+        let [tris, nodes, normals, instances, links] = scene_arrays(scene).map(|(name, bytes)| {
+            let buffer = ctx
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(name),
+                    contents: &bytes,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                });
+            ArrayBuffer {
+                name,
+                buffer,
+                capacity: bytes.len() as u64,
+            }
+        });
         Ok(GpuScene {
-            tlas_nodes: tlas,
-            blas_nodes: blas,
+            nodes,
+            tlas_capacity: tlas_capacity(scene.tlas_nodes.len()),
             triangles: tris,
             normals,
             instances,
@@ -177,8 +216,7 @@ impl GpuScene {
     /// Total bytes of scene data on the GPU.
     pub fn bytes(&self) -> u64 {
         [
-            &self.tlas_nodes,
-            &self.blas_nodes,
+            &self.nodes,
             &self.triangles,
             &self.normals,
             &self.instances,

@@ -34,8 +34,7 @@ impl Bindings<'_> {
         let buffer = match slot {
             Slot::Output => return wgpu::BindingResource::TextureView(&self.output.view),
             Slot::Frame => self.frame,
-            Slot::TlasNodes => &s.tlas_nodes.buffer,
-            Slot::BlasNodes => &s.blas_nodes.buffer,
+            Slot::Nodes => &s.nodes.buffer,
             Slot::Triangles => &s.triangles.buffer,
             Slot::Normals => &s.normals.buffer,
             Slot::Instances => &s.instances.buffer,

@@ -6,7 +6,10 @@ use accel::FlatScene;
 use accel::layout::Link;
 use bytemuck::Zeroable;
 
-use super::buffers::{check_depth, check_size, instance_bytes, padded_bytes, rewrite, tlas_bytes};
+use super::buffers::{
+    check_depth, check_size, instance_bytes, node_bytes, padded_bytes, rewrite, tlas_bytes,
+    tlas_capacity,
+};
 use super::output::Output;
 use super::readback::scoped;
 use super::{KernelOptions, Renderer};
@@ -17,7 +20,8 @@ impl Renderer {
     /// together with [`Renderer::update_tlas`]).
     pub fn update_instances(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
         let grew = scoped(&self.ctx, "updating instances", || {
-            rewrite(&self.ctx, &mut self.scene.instances, &instance_bytes(scene))
+            let bytes = instance_bytes(scene, self.scene.tlas_capacity);
+            rewrite(&self.ctx, &mut self.scene.instances, &bytes)
         })??;
         if grew {
             self.rebind();
@@ -32,7 +36,8 @@ impl Renderer {
         let links = padded_bytes(&scene.links, Link::zeroed());
         let grew = scoped(&self.ctx, "updating links", || {
             let a = rewrite(&self.ctx, &mut self.scene.links, &links)?;
-            let b = rewrite(&self.ctx, &mut self.scene.instances, &instance_bytes(scene))?;
+            let bytes = instance_bytes(scene, self.scene.tlas_capacity);
+            let b = rewrite(&self.ctx, &mut self.scene.instances, &bytes)?;
             Ok::<_, GpuError>(a || b)
         })??;
         if grew {
@@ -42,15 +47,27 @@ impl Renderer {
         Ok(())
     }
 
-    /// Rewrites the top-level nodes.
+    /// Rewrites the top-level nodes: in place while they fit the slots
+    /// reserved for them, else the whole node array with more slots (and
+    /// the instances, whose bottom-level roots move with it).
     pub fn update_tlas(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
         check_depth(scene)?;
+        let len = scene.tlas_nodes.len();
         let grew = scoped(&self.ctx, "updating the top level", || {
-            rewrite(
+            if len <= self.scene.tlas_capacity as usize {
+                let top = tlas_bytes(&scene.tlas_nodes);
+                return rewrite(&self.ctx, &mut self.scene.nodes, &top);
+            }
+            let capacity = tlas_capacity(len);
+            let a = rewrite(
                 &self.ctx,
-                &mut self.scene.tlas_nodes,
-                &tlas_bytes(&scene.tlas_nodes),
-            )
+                &mut self.scene.nodes,
+                &node_bytes(scene, capacity),
+            )?;
+            let bytes = instance_bytes(scene, capacity);
+            let b = rewrite(&self.ctx, &mut self.scene.instances, &bytes)?;
+            self.scene.tlas_capacity = capacity;
+            Ok::<_, GpuError>(a || b)
         })??;
         if grew {
             self.rebind();

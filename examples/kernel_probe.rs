@@ -1,0 +1,172 @@
+//! Renders N frames of one view with one kernel and prints the median
+//! dispatch time: the callgrind probe of issue 11.
+//!
+//! `cargo run --release --example kernel_probe -- KERNEL VIEW WIDTH HEIGHT N`
+//! with KERNEL `shipped` or `naive` and VIEW `bunny` or `scene0`; KERNEL
+//! `counts` instead counts on the CPU the boxes and triangles the naive
+//! traversal tests in obvhs' tree and in raygate's (the view's one mesh),
+//! no adapter needed.
+//!
+//! lavapipe compiles the kernel at the first dispatch and runs it on its
+//! own threads, so count the whole process and difference two runs: the
+//! instructions of one frame are `(Ir(N = 3) - Ir(N = 1)) / 2`, free of
+//! start-up, scene build and shader compilation:
+//!
+//! ```text
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+//!     target/release/examples/kernel_probe naive bunny 160 90 1
+//! ```
+
+mod support;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() != 6 {
+        eprintln!("usage: kernel_probe shipped|naive bunny|scene0 WIDTH HEIGHT N");
+        std::process::exit(2);
+    }
+    let parse = |i: usize| -> u32 {
+        args[i].parse().unwrap_or_else(|_| {
+            eprintln!("argument {i} (`{}`) is not a count", args[i]);
+            std::process::exit(2)
+        })
+    };
+    let (w, h, n) = (parse(3), parse(4), parse(5).max(1) as usize);
+    let view = support::view::by_name(&args[2], w, h).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    if args[1] == "counts" {
+        counts(&view);
+        return;
+    }
+    let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
+    let mut times = Vec::with_capacity(n);
+    let hits;
+    match args[1].as_str() {
+        "naive" => {
+            let k = support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame);
+            let mut last = None;
+            for _ in 0..n {
+                let (ms, image) = k.render();
+                times.push(ms);
+                last = Some(image);
+            }
+            hits = support::naive::hits(&last.unwrap());
+        }
+        "shipped" => {
+            let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
+            let mut r = gpu::Renderer::new(&ctx, view.flat(), options, w, h)
+                .unwrap_or_else(|e| panic!("{e}"));
+            let mut last = None;
+            for _ in 0..n {
+                let out = r.render(&view.frame).unwrap_or_else(|e| panic!("{e}"));
+                times.push(support::shipped_ms(&ctx, &out));
+                last = Some(out);
+            }
+            let flat = view.flat();
+            hits = (0..h)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .filter(|&(x, y)| {
+                    let ray = trace::primary_ray(&view.frame, x, y, 0);
+                    trace::closest_hit(flat, &ray, trace::NO_INSTANCE, view.frame.edge_tolerance)
+                        .is_some()
+                })
+                .count();
+            drop(last);
+        }
+        other => {
+            eprintln!("unknown kernel `{other}` (shipped or naive)");
+            std::process::exit(2);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "{} kernel, {} {w}x{h}: {n} frames, median {:.2} ms, {:.1}% of rays hit ({})",
+        args[1],
+        view.name,
+        times[n / 2],
+        100.0 * hits as f64 / f64::from(w * h),
+        ctx.adapter_description()
+    );
+}
+
+/// Boxes and triangles per ray of the naive traversal in obvhs' tree and in
+/// raygate's bottom level of the view's first mesh (both in world space:
+/// the views' meshes are placed unrotated at scale 1 only for the bunny).
+fn counts(view: &support::view::View) {
+    use glam::Vec3;
+    use support::counts::{Counts, Node, trace};
+    let f = &view.frame;
+    let rays: Vec<(Vec3, Vec3)> = (0..f.height)
+        .flat_map(|y| (0..f.width).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let r = trace::primary_ray(f, x, y, 0);
+            (r.origin, r.dir)
+        })
+        .collect();
+    let report = |name: &str, nodes: &[Node], root: u32, tris: &[[Vec3; 3]]| {
+        let mut c = Counts::default();
+        for &(o, d) in &rays {
+            trace(nodes, root, tris, o, d, &mut c);
+        }
+        let per = |v: u64| v as f64 / c.rays as f64;
+        println!(
+            "{name}: {} nodes, {:.1}% hit, per ray {:.1} steps, {:.1} boxes, {:.1} triangles",
+            nodes.len(),
+            100.0 * per(c.hits),
+            per(c.steps),
+            per(c.boxes),
+            per(c.triangles)
+        );
+    };
+    let (obvhs_nodes, obvhs_tris) = support::naive::build(&view.world_triangles);
+    let v = |a: [f32; 4]| Vec3::new(a[0], a[1], a[2]);
+    report(
+        "obvhs BVH2 (medium)",
+        &obvhs_nodes
+            .iter()
+            .map(|n| Node {
+                min: n.min.into(),
+                max: n.max.into(),
+                first: n.first_index,
+                count: n.prim_count,
+            })
+            .collect::<Vec<_>>(),
+        0,
+        &obvhs_tris
+            .iter()
+            .map(|t| [v(t[0]), v(t[1]), v(t[2])])
+            .collect::<Vec<_>>(),
+    );
+    // raygate's bottom level, moved into world space by the instance.
+    let flat = view.flat();
+    let inst = &flat.instances[0];
+    let m = inst.world_from_object;
+    let to_world = |p: Vec3| {
+        Vec3::new(
+            m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
+            m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
+            m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3],
+        )
+    };
+    let nodes: Vec<Node> = flat
+        .blas_nodes
+        .iter()
+        .map(|n| {
+            let (a, b) = (to_world(n.min.into()), to_world(n.max.into()));
+            Node {
+                min: a.min(b),
+                max: a.max(b),
+                first: n.first,
+                count: n.count,
+            }
+        })
+        .collect();
+    let tris: Vec<[Vec3; 3]> = flat
+        .triangles
+        .iter()
+        .map(|t| [to_world(v(t.v0)), to_world(v(t.v1)), to_world(v(t.v2))])
+        .collect();
+    report("raygate BVH2 (bottom level)", &nodes, inst.blas_root, &tris);
+}

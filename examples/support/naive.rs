@@ -1,0 +1,287 @@
+//! The host of the naive kernel (`examples/naive_kernel.wgsl`): obvhs'
+//! BVH2 over world-space triangles, uploaded once; one dispatch per frame.
+
+use accel::layout::Frame;
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec3, Vec3A};
+use gpu::wgpu;
+use wgpu::util::DeviceExt;
+
+pub const SOURCE: &str = include_str!("../naive_kernel.wgsl");
+const WORKGROUP: u32 = 8;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct ViewParams {
+    eye: [f32; 3],
+    width: u32,
+    forward: [f32; 3],
+    height: u32,
+    right: [f32; 3],
+    edge_tolerance: f32,
+    up: [f32; 3],
+    _pad: u32,
+}
+
+/// obvhs' `Bvh2Node` in its 32-byte (`small_bvh2_node`) layout.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct Node {
+    pub min: [f32; 3],
+    pub prim_count: u32,
+    pub max: [f32; 3],
+    pub first_index: u32,
+}
+
+pub struct NaiveKernel {
+    ctx: gpu::GpuContext,
+    pipeline: wgpu::ComputePipeline,
+    bind_group: wgpu::BindGroup,
+    texture: wgpu::Texture,
+    readback: wgpu::Buffer,
+    timestamps: Option<(wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer)>,
+    width: u32,
+    height: u32,
+    padded_row: u32,
+    pub nodes: usize,
+}
+
+/// obvhs' BVH2 (its medium preset) over `triangles`, and the triangles in
+/// its leaf order.
+pub fn build(triangles: &[[Vec3; 3]]) -> (Vec<Node>, Vec<[[f32; 4]; 3]>) {
+    let tris: Vec<obvhs::triangle::Triangle> = triangles
+        .iter()
+        .map(|t| obvhs::triangle::Triangle {
+            v0: Vec3A::from(t[0]),
+            v1: Vec3A::from(t[1]),
+            v2: Vec3A::from(t[2]),
+        })
+        .collect();
+    let bvh = obvhs::bvh2::builder::build_bvh2_from_tris(
+        &tris,
+        obvhs::BvhBuildParams::medium_build(),
+        &mut Default::default(),
+    );
+    let nodes = bvh
+        .nodes
+        .iter()
+        .map(|n| Node {
+            min: n.aabb.min.into(),
+            prim_count: n.prim_count,
+            max: n.aabb.max.into(),
+            first_index: n.first_index,
+        })
+        .collect();
+    let ordered = bvh
+        .primitive_indices
+        .iter()
+        .map(|&i| triangles[i as usize].map(|v| v.extend(0.0).to_array()))
+        .collect();
+    (nodes, ordered)
+}
+
+impl NaiveKernel {
+    pub fn new(ctx: &gpu::GpuContext, triangles: &[[Vec3; 3]], frame: &Frame) -> NaiveKernel {
+        let (nodes, ordered) = build(triangles);
+        let device = &ctx.device;
+        let params = ViewParams {
+            eye: frame.eye,
+            width: frame.width,
+            forward: frame.forward,
+            height: frame.height,
+            right: frame.right,
+            edge_tolerance: frame.edge_tolerance,
+            up: frame.up,
+            _pad: 0,
+        };
+        let storage = |label, bytes: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytes,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        };
+        let view_buffer = storage("naive view", bytemuck::bytes_of(&params));
+        let node_buffer = storage("naive nodes", bytemuck::cast_slice(&nodes));
+        let tri_buffer = storage("naive triangles", bytemuck::cast_slice(&ordered));
+        let (width, height) = (frame.width, frame.height);
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("naive output"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: gpu::OUTPUT_FORMAT,
+            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let padded_row = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("naive readback"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("naive kernel"),
+            source: wgpu::ShaderSource::Wgsl(SOURCE.into()),
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("naive kernel"),
+            layout: None,
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let view = texture.create_view(&Default::default());
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("naive bindings"),
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: view_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: node_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: tri_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+            ],
+        });
+        let timestamps = ctx.has_timestamps().then(|| {
+            let set = device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("naive timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            });
+            let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+                label: None,
+                size: 16,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let read = device.create_buffer(&wgpu::BufferDescriptor {
+                label: None,
+                size: 16,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            (set, resolve, read)
+        });
+        NaiveKernel {
+            ctx: ctx.clone(),
+            pipeline,
+            bind_group,
+            texture,
+            readback,
+            timestamps,
+            width,
+            height,
+            padded_row,
+            nodes: nodes.len(),
+        }
+    }
+
+    /// One frame: its dispatch time in ms (see [`super::pick_ms`]) and the
+    /// image.
+    pub fn render(&self) -> (f64, image::RgbaImage) {
+        let device = &self.ctx.device;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("naive kernel"),
+                timestamp_writes: self.timestamps.as_ref().map(|(set, _, _)| {
+                    wgpu::ComputePassTimestampWrites {
+                        query_set: set,
+                        beginning_of_pass_write_index: Some(0),
+                        end_of_pass_write_index: Some(1),
+                    }
+                }),
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.dispatch_workgroups(
+                self.width.div_ceil(WORKGROUP),
+                self.height.div_ceil(WORKGROUP),
+                1,
+            );
+        }
+        if let Some((set, resolve, read)) = &self.timestamps {
+            encoder.resolve_query_set(set, 0..2, resolve, 0);
+            encoder.copy_buffer_to_buffer(resolve, 0, read, 0, 16);
+        }
+        let start = std::time::Instant::now();
+        self.ctx.queue.submit([encoder.finish()]);
+        device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        let gpu_ms = self.timestamps.as_ref().map(|(_, _, read)| {
+            let ticks = map(device, read, |b| {
+                let t: &[u64] = bytemuck::cast_slice(b);
+                t[1].saturating_sub(t[0])
+            });
+            ticks as f64 * f64::from(self.ctx.queue.get_timestamp_period()) / 1e6
+        });
+        (
+            super::pick_ms(&self.ctx, gpu_ms, wall_ms),
+            self.read_image(),
+        )
+    }
+
+    fn read_image(&self) -> image::RgbaImage {
+        let device = &self.ctx.device;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(self.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.width,
+                height: self.height,
+                depth_or_array_layers: 1,
+            },
+        );
+        self.ctx.queue.submit([encoder.finish()]);
+        let (w, h, row) = (self.width, self.height, self.padded_row as usize);
+        map(device, &self.readback, |b| {
+            let mut pixels = Vec::with_capacity((w * h * 4) as usize);
+            for y in 0..h as usize {
+                pixels.extend_from_slice(&b[y * row..y * row + w as usize * 4]);
+            }
+            image::RgbaImage::from_raw(w, h, pixels).expect("sized")
+        })
+    }
+}
+
+fn map<T>(device: &wgpu::Device, buffer: &wgpu::Buffer, read: impl FnOnce(&[u8]) -> T) -> T {
+    let slice = buffer.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |r| r.expect("map"));
+    device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    let out = read(&slice.get_mapped_range().expect("mapped"));
+    buffer.unmap();
+    out
+}
+
+/// Pixels that are not black: rays that hit (the naive kernel shades
+/// every hit at least 0.1 grey).
+pub fn hits(image: &image::RgbaImage) -> usize {
+    image.pixels().filter(|p| p[0] != 0).count()
+}

@@ -1,0 +1,89 @@
+//! The views the kernel probes and benches trace: issue 11's bunny view
+//! (the Stanford bunny alone at the origin, the eye 1.6 × its box's
+//! half-diagonal in front of the box centre on +Z, 45° vertical field of
+//! view) and scene0 from its start camera.
+
+use std::path::PathBuf;
+
+use accel::FlatScene;
+use accel::layout::Frame;
+use glam::{DVec3, Vec3};
+use world::{Camera, World};
+
+pub struct View {
+    pub name: String,
+    pub world: World,
+    pub frame: Frame,
+    /// Every instance's triangles in the flat scene's (camera-relative)
+    /// world space: what a one-level kernel traces.
+    pub world_triangles: Vec<[Vec3; 3]>,
+}
+
+impl View {
+    pub fn flat(&self) -> &FlatScene {
+        self.world.flat()
+    }
+}
+
+fn levels() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels")
+}
+
+/// `bunny` or `scene0` at `width`×`height`.
+pub fn by_name(name: &str, width: u32, height: u32) -> Result<View, String> {
+    match name {
+        "bunny" => Ok(bunny(width, height)),
+        "scene0" => Ok(scene0(width, height)),
+        other => Err(format!("unknown view `{other}` (bunny or scene0)")),
+    }
+}
+
+pub fn bunny(width: u32, height: u32) -> View {
+    let text = "# Scene Name: bunny-alone\nstanford-bunny 0 0 0 0 0 0 1 1 1\n";
+    let level = scene::Level::parse(text, "bunny-alone", &levels().join("models"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (lo, hi) = level.bounds();
+    let centre = (lo + hi) * 0.5;
+    let half_diagonal = (hi - lo).length() * 0.5;
+    let eye = centre + DVec3::Z * (1.6 * half_diagonal);
+    view(level, Camera::look_at(eye, centre, 45.0), width, height)
+}
+
+pub fn scene0(width: u32, height: u32) -> View {
+    let level = scene::Level::load(&levels().join("scene0.txt")).unwrap_or_else(|e| panic!("{e}"));
+    let camera = Camera::from_spec(&level.start_camera());
+    view(level, camera, width, height)
+}
+
+fn view(level: scene::Level, camera: Camera, width: u32, height: u32) -> View {
+    let name = level.name.clone();
+    let mut world = World::new(level);
+    let settings = trace::RenderSettings {
+        width,
+        height,
+        ..trace::RenderSettings::default()
+    };
+    let frame = world
+        .frame(&camera, &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let origin = world.accel().origin();
+    let level = world.level();
+    let mut world_triangles = Vec::new();
+    for inst in &level.instances {
+        let mut to_world = inst.world_from_object;
+        to_world.translation -= origin;
+        let mesh = &level.meshes[inst.mesh];
+        let p = |i: u32| {
+            to_world
+                .transform_point3(mesh.positions[i as usize].as_dvec3())
+                .as_vec3()
+        };
+        world_triangles.extend(mesh.triangles.iter().map(|t| [p(t[0]), p(t[1]), p(t[2])]));
+    }
+    View {
+        name,
+        world,
+        frame,
+        world_triangles,
+    }
+}
