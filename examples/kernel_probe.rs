@@ -5,12 +5,17 @@
 //! with KERNEL `shipped` or `naive` and VIEW `bunny` or `scene0`; KERNEL
 //! `counts` instead counts on the CPU the boxes and triangles the naive
 //! traversal tests in obvhs' tree and in raygate's (the view's one mesh),
-//! no adapter needed.
+//! no adapter needed; KERNEL `naive-own-tree` runs the naive kernel over
+//! raygate's own bottom level of the view's first instance, moved into
+//! world space (for the bunny view: isolates tree quality from code).
 //!
 //! lavapipe compiles the kernel at the first dispatch and runs it on its
 //! own threads, so count the whole process and difference two runs: the
 //! instructions of one frame are `(Ir(N = 3) - Ir(N = 1)) / 2`, free of
 //! start-up, scene build and shader compilation:
+//!
+//! Files of the kernel can be swapped for experiments with
+//! `RAYGATE_WGSL=traverse.wgsl:PATH,...`.
 //!
 //! ```text
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
@@ -44,8 +49,13 @@ fn main() {
     let mut times = Vec::with_capacity(n);
     let hits;
     match args[1].as_str() {
-        "naive" => {
-            let k = support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame);
+        "naive" | "naive-own-tree" => {
+            let k = if args[1] == "naive" {
+                support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame)
+            } else {
+                let (nodes, tris) = own_tree(&view);
+                support::naive::NaiveKernel::with_tree(&ctx, &nodes, &tris, &view.frame)
+            };
             let mut last = None;
             for _ in 0..n {
                 let (ms, image) = k.render();
@@ -56,24 +66,26 @@ fn main() {
         }
         "shipped" => {
             let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
-            let mut r = gpu::Renderer::new(&ctx, view.flat(), options, w, h)
-                .unwrap_or_else(|e| panic!("{e}"));
+            let mut r =
+                gpu::Renderer::with_kernel(&ctx, view.flat(), options, w, h, &kernel_source())
+                    .unwrap_or_else(|e| panic!("{e}"));
             let mut last = None;
             for _ in 0..n {
                 let out = r.render(&view.frame).unwrap_or_else(|e| panic!("{e}"));
                 times.push(support::shipped_ms(&ctx, &out));
                 last = Some(out);
             }
-            let flat = view.flat();
-            hits = (0..h)
-                .flat_map(|y| (0..w).map(move |x| (x, y)))
-                .filter(|&(x, y)| {
-                    let ray = trace::primary_ray(&view.frame, x, y, 0);
-                    trace::closest_hit(flat, &ray, trace::NO_INSTANCE, view.frame.edge_tolerance)
-                        .is_some()
-                })
+            // Pixels that are not the background (the view's fog colour).
+            let fog = view
+                .frame
+                .fog_colour
+                .map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+            hits = last
+                .unwrap()
+                .image
+                .pixels()
+                .filter(|p| (0..3).any(|c| p[c].abs_diff(fog[c]) > 1))
                 .count();
-            drop(last);
         }
         other => {
             eprintln!("unknown kernel `{other}` (shipped or naive)");
@@ -89,6 +101,24 @@ fn main() {
         100.0 * hits as f64 / f64::from(w * h),
         ctx.adapter_description()
     );
+}
+
+/// The composed kernel, with files replaced for experiments:
+/// `RAYGATE_WGSL=traverse.wgsl:PATH[,main.wgsl:PATH...]`.
+fn kernel_source() -> String {
+    let mut source = gpu::shader::kernel_source();
+    if let Ok(list) = std::env::var("RAYGATE_WGSL") {
+        for item in list.split(',') {
+            let (name, path) = item.split_once(':').expect("NAME:PATH");
+            let (_, text) = gpu::shader::KERNEL_FILES
+                .iter()
+                .find(|(n, _)| *n == name)
+                .unwrap_or_else(|| panic!("no kernel file {name}"));
+            let new = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+            source = source.replace(text, &new);
+        }
+    }
+    source
 }
 
 /// Boxes and triangles per ray of the naive traversal in obvhs' tree and in
@@ -169,4 +199,44 @@ fn counts(view: &support::view::View) {
         .map(|t| [to_world(v(t.v0)), to_world(v(t.v1)), to_world(v(t.v2))])
         .collect();
     report("raygate BVH2 (bottom level)", &nodes, inst.blas_root, &tris);
+}
+
+/// raygate's bottom level of the view's first instance in world space, in
+/// the naive kernel's node layout, root first.
+fn own_tree(view: &support::view::View) -> (Vec<support::naive::Node>, Vec<[[f32; 4]; 3]>) {
+    let flat = view.flat();
+    let inst = &flat.instances[0];
+    let m = inst.world_from_object;
+    let to_world = |p: [f32; 3]| {
+        let r = |i: usize| m[i][0] * p[0] + m[i][1] * p[1] + m[i][2] * p[2] + m[i][3];
+        [r(0), r(1), r(2)]
+    };
+    let root = inst.blas_root;
+    // Move the root to index 0 (its children follow it in the array).
+    let nodes = flat.blas_nodes[root as usize..]
+        .iter()
+        .map(|n| {
+            let (a, b) = (to_world(n.min), to_world(n.max));
+            support::naive::Node {
+                min: [a[0].min(b[0]), a[1].min(b[1]), a[2].min(b[2])],
+                prim_count: n.count,
+                max: [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2])],
+                first_index: if n.count == 0 {
+                    n.first - root
+                } else {
+                    n.first
+                },
+            }
+        })
+        .collect();
+    let w = |v: [f32; 4]| {
+        let p = to_world([v[0], v[1], v[2]]);
+        [p[0], p[1], p[2], 0.0]
+    };
+    let tris = flat
+        .triangles
+        .iter()
+        .map(|t| [w(t.v0), w(t.v1), w(t.v2)])
+        .collect();
+    (nodes, tris)
 }

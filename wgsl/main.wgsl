@@ -27,12 +27,6 @@ struct PassRange {
 // of iterations), so this invocation's samples are not to be trusted.
 var<private> loops_cut: bool = false;
 
-// 64-bit counts as (low, high) words: the ray count of a frame outgrows u32.
-var<workgroup> group_rays_low: atomic<u32>;
-var<workgroup> group_rays_high: atomic<u32>;
-var<workgroup> group_portal_pixels: atomic<u32>;
-var<workgroup> group_samples: atomic<u32>;
-
 // The workgroup shape is the host's to choose (8x8 unless set otherwise;
 // benches/workgroup.rs measures the alternatives).
 override WORKGROUP_X: u32 = 8u;
@@ -44,27 +38,21 @@ fn add_wide(count: vec2<u32>, add: u32) -> vec2<u32> {
     return vec2<u32>(low, count.y + select(0u, 1u, low < add));
 }
 
-// Adds `add` to the 64-bit counter (`low`, `high`) from many invocations:
-// atomicAdd returns the old low word, so each add knows whether it wrapped.
-fn atomic_add_wide_group(add: vec2<u32>) {
-    let old = atomicAdd(&group_rays_low, add.x);
-    atomicAdd(&group_rays_high, add.y + select(0u, 1u, old + add.x < old));
-}
-
+// Adds `add` to the 64-bit ray counter (stats 0 low, 2 high) from many
+// invocations: atomicAdd returns the old low word, so each add knows
+// whether it wrapped. Each invocation adds to the global counters itself:
+// no workgroup sums and no barriers, which on lavapipe split the kernel
+// into coroutines and cost more than all the atomics together.
 fn atomic_add_wide_stats(add: vec2<u32>) {
     let old = atomicAdd(&stats[0], add.x);
-    atomicAdd(&stats[2], add.y + select(0u, 1u, old + add.x < old));
+    let carry = select(0u, 1u, old + add.x < old);
+    if add.y + carry != 0u {
+        atomicAdd(&stats[2], add.y + carry);
+    }
 }
 
 @compute @workgroup_size(WORKGROUP_X, WORKGROUP_Y)
-fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_index) lane: u32) {
-    if lane == 0u {
-        atomicStore(&group_rays_low, 0u);
-        atomicStore(&group_rays_high, 0u);
-        atomicStore(&group_portal_pixels, 0u);
-        atomicStore(&group_samples, 0u);
-    }
-    workgroupBarrier();
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let x = id.x;
     let y = pass_range.row_begin + id.y;
     if x < frame.width && y < pass_range.row_end && y < frame.height {
@@ -91,14 +79,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_
             let colour = clamp(sum / f32(n), vec3<f32>(0.0), vec3<f32>(1.0));
             textureStore(output, vec2<i32>(i32(x), i32(y)), vec4<f32>(colour, 1.0));
         }
-        atomic_add_wide_group(rays);
-        atomicAdd(&group_portal_pixels, select(0u, 1u, portal));
-        atomicAdd(&group_samples, traced);
-    }
-    workgroupBarrier();
-    if lane == 0u {
-        atomic_add_wide_stats(vec2<u32>(atomicLoad(&group_rays_low), atomicLoad(&group_rays_high)));
-        atomicAdd(&stats[1], atomicLoad(&group_portal_pixels));
-        atomicAdd(&stats[3], atomicLoad(&group_samples));
+        atomic_add_wide_stats(rays);
+        if portal {
+            atomicAdd(&stats[1], 1u);
+        }
+        atomicAdd(&stats[3], traced);
     }
 }

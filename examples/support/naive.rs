@@ -83,6 +83,17 @@ pub fn build(triangles: &[[Vec3; 3]]) -> (Vec<Node>, Vec<[[f32; 4]; 3]>) {
 impl NaiveKernel {
     pub fn new(ctx: &gpu::GpuContext, triangles: &[[Vec3; 3]], frame: &Frame) -> NaiveKernel {
         let (nodes, ordered) = build(triangles);
+        Self::with_tree(ctx, &nodes, &ordered, frame)
+    }
+
+    /// The naive kernel over a given world-space tree (root at 0) and its
+    /// triangles in leaf order.
+    pub fn with_tree(
+        ctx: &gpu::GpuContext,
+        nodes: &[Node],
+        ordered: &[[[f32; 4]; 3]],
+        frame: &Frame,
+    ) -> NaiveKernel {
         let device = &ctx.device;
         let params = ViewParams {
             eye: frame.eye,
@@ -102,8 +113,8 @@ impl NaiveKernel {
             })
         };
         let view_buffer = storage("naive view", bytemuck::bytes_of(&params));
-        let node_buffer = storage("naive nodes", bytemuck::cast_slice(&nodes));
-        let tri_buffer = storage("naive triangles", bytemuck::cast_slice(&ordered));
+        let node_buffer = storage("naive nodes", bytemuck::cast_slice(nodes));
+        let tri_buffer = storage("naive triangles", bytemuck::cast_slice(ordered));
         let (width, height) = (frame.width, frame.height);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("naive output"),

@@ -29,16 +29,28 @@ fn levels() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels")
 }
 
-/// `bunny` or `scene0` at `width`×`height`.
+/// `bunny` or `scene0` at `width`×`height`, at most the default hops.
 pub fn by_name(name: &str, width: u32, height: u32) -> Result<View, String> {
+    let hops = trace::RenderSettings::default().max_hops;
+    with_hops(name, width, height, hops)
+}
+
+/// [`by_name`] with at most `max_hops` portal hops per path.
+pub fn with_hops(name: &str, width: u32, height: u32, max_hops: u32) -> Result<View, String> {
+    let settings = trace::RenderSettings {
+        width,
+        height,
+        max_hops,
+        ..trace::RenderSettings::default()
+    };
     match name {
-        "bunny" => Ok(bunny(width, height)),
-        "scene0" => Ok(scene0(width, height)),
+        "bunny" => Ok(bunny(&settings)),
+        "scene0" => Ok(scene0(&settings)),
         other => Err(format!("unknown view `{other}` (bunny or scene0)")),
     }
 }
 
-pub fn bunny(width: u32, height: u32) -> View {
+pub fn bunny(settings: &trace::RenderSettings) -> View {
     let text = "# Scene Name: bunny-alone\nstanford-bunny 0 0 0 0 0 0 1 1 1\n";
     let level = scene::Level::parse(text, "bunny-alone", &levels().join("models"))
         .unwrap_or_else(|e| panic!("{e}"));
@@ -46,25 +58,20 @@ pub fn bunny(width: u32, height: u32) -> View {
     let centre = (lo + hi) * 0.5;
     let half_diagonal = (hi - lo).length() * 0.5;
     let eye = centre + DVec3::Z * (1.6 * half_diagonal);
-    view(level, Camera::look_at(eye, centre, 45.0), width, height)
+    view(level, Camera::look_at(eye, centre, 45.0), settings)
 }
 
-pub fn scene0(width: u32, height: u32) -> View {
+pub fn scene0(settings: &trace::RenderSettings) -> View {
     let level = scene::Level::load(&levels().join("scene0.txt")).unwrap_or_else(|e| panic!("{e}"));
     let camera = Camera::from_spec(&level.start_camera());
-    view(level, camera, width, height)
+    view(level, camera, settings)
 }
 
-fn view(level: scene::Level, camera: Camera, width: u32, height: u32) -> View {
+fn view(level: scene::Level, camera: Camera, settings: &trace::RenderSettings) -> View {
     let name = level.name.clone();
     let mut world = World::new(level);
-    let settings = trace::RenderSettings {
-        width,
-        height,
-        ..trace::RenderSettings::default()
-    };
     let frame = world
-        .frame(&camera, &settings)
+        .frame(&camera, settings)
         .unwrap_or_else(|e| panic!("{e}"));
     let origin = world.accel().origin();
     let level = world.level();

@@ -1,0 +1,119 @@
+//! The shipped kernel against the naive one of issue 11
+//! (`examples/naive_kernel.wgsl`) on the same adapter and rays: the bunny
+//! alone (issue 11's view) and scene0 from its start camera, 1280×720, one
+//! primary ray per pixel. Frames interleaved, medians of
+//! `RAYGATE_BENCH_RUNS` (5). Times are dispatch times: GPU timestamps on a
+//! real GPU, submit to finished wait on a CPU adapter.
+//! `cargo bench --bench kernel` (`RAYGATE_BENCH_SIZE=WxH` for another size).
+
+#[path = "../examples/support/mod.rs"]
+mod support;
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn size() -> (u32, u32) {
+    std::env::var("RAYGATE_BENCH_SIZE")
+        .ok()
+        .and_then(|s| {
+            let (w, h) = s.split_once('x')?;
+            Some((w.parse().ok()?, h.parse().ok()?))
+        })
+        .unwrap_or((1280, 720))
+}
+
+fn main() {
+    let runs: usize = std::env::var("RAYGATE_BENCH_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5)
+        .max(1);
+    let ctx = match gpu::GpuContext::new(None) {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            eprintln!("no GPU timings: {e}");
+            return;
+        }
+    };
+    let (w, h) = size();
+    println!("# Kernel: shipped against naive\n");
+    println!(
+        "Adapter: {}. {w}×{h} primary rays, median of {runs} interleaved frames.\n",
+        ctx.adapter_description()
+    );
+    println!(
+        "| view | triangles | naive ms | naive Mrays/s | shipped ms | shipped Mrays/s | shipped / naive time |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for name in ["bunny", "scene0"] {
+        let view = support::view::by_name(name, w, h).unwrap_or_else(|e| panic!("{e}"));
+        let naive = support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame);
+        let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
+        let mut shipped =
+            gpu::Renderer::new(&ctx, view.flat(), options, w, h).unwrap_or_else(|e| panic!("{e}"));
+        // Warm-up: the first dispatch of a pipeline compiles it.
+        naive.render();
+        shipped
+            .render(&view.frame)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for _ in 0..runs {
+            a.push(naive.render().0);
+            let out = shipped
+                .render(&view.frame)
+                .unwrap_or_else(|e| panic!("{e}"));
+            b.push(support::shipped_ms(&ctx, &out));
+        }
+        let (na, sh) = (median(&mut a), median(&mut b));
+        let rays = f64::from(w * h);
+        println!(
+            "| {} | {} | {na:.2} | {:.2} | {sh:.2} | {:.2} | {:.2} |",
+            view.name,
+            view.world_triangles.len(),
+            rays / na / 1e3,
+            rays / sh / 1e3,
+            sh / na
+        );
+    }
+    println!();
+    targets(&ctx, runs);
+}
+
+/// Issue 11's targets for a real GPU: scene0 at 1920×1080 with 8 hops in
+/// frames per second, and the bunny's primary rays in Grays/s.
+fn targets(ctx: &gpu::GpuContext, runs: usize) {
+    println!("| target | shipped ms | result |");
+    println!("|---|---|---|");
+    for (name, hops) in [("scene0", 8), ("bunny", 0)] {
+        let view = support::view::with_hops(name, 1920, 1080, hops.max(1))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
+        let mut r = gpu::Renderer::new(ctx, view.flat(), options, 1920, 1080)
+            .unwrap_or_else(|e| panic!("{e}"));
+        r.render(&view.frame).unwrap_or_else(|e| panic!("{e}"));
+        let mut times = Vec::new();
+        let mut rays = 0;
+        for _ in 0..runs {
+            let out = r.render(&view.frame).unwrap_or_else(|e| panic!("{e}"));
+            times.push(support::shipped_ms(ctx, &out));
+            rays = out.rays;
+        }
+        let ms = median(&mut times);
+        if hops > 0 {
+            println!(
+                "| {} 1920×1080, {hops} hops (target 2000 fps on an H100) | {ms:.3} | {:.0} fps |",
+                view.name,
+                1e3 / ms
+            );
+        } else {
+            println!(
+                "| {} 1920×1080 primary rays (target 2 Grays/s on an H100) | {ms:.3} | {:.3} Grays/s |",
+                view.name,
+                rays as f64 / ms / 1e6
+            );
+        }
+    }
+    println!();
+}
