@@ -28,9 +28,8 @@ struct TriangleHit {
     v: f32,
 }
 
-fn moller_trumbore(tri: Triangle, origin: vec3<f32>, dir: vec3<f32>, t_min: f32, t_max: f32) -> TriangleHit {
+fn moller_trumbore(tri: Triangle, origin: vec3<f32>, dir: vec3<f32>, t_min: f32, t_max: f32, tol: f32) -> TriangleHit {
     var miss = TriangleHit(false, 0.0, 0.0, 0.0);
-    let tol = frame.edge_tolerance;
     let v0 = tri.v0.xyz;
     let e1 = tri.v1.xyz - v0;
     let e2 = tri.v2.xyz - v0;

@@ -83,20 +83,11 @@ struct Frame {
 // and build a new variant for every new value, so a uniform that changes
 // per pass recompiles the kernel each dispatch and keeps every variant.
 @group(0) @binding(0) var<storage, read> frame: Frame;
-// Nodes are bound as pairs of vec4: CPU adapters (lavapipe) load a
-// storage buffer lane by lane once per load instruction, so two vec4 loads
-// beat one load per member. `node_from` rebuilds the Node. Both levels
-// share the array: the top level from index 0, the bottom levels after it
-// (crates/gpu/src/renderer/buffers.rs rebases their indices).
-struct NodeWords {
-    min_first: vec4<f32>,
-    max_count: vec4<f32>,
-}
-@group(0) @binding(1) var<storage, read> nodes: array<NodeWords>;
-
-fn node_from(w: NodeWords) -> Node {
-    return Node(w.min_first.xyz, bitcast<u32>(w.min_first.w), w.max_count.xyz, bitcast<u32>(w.max_count.w));
-}
+// Both levels share the node array: the top level from index 0, the
+// bottom levels after it (crates/gpu/src/renderer/buffers.rs rebases their
+// indices). Bound as Node itself: on lavapipe, loading the members costs
+// fewer instructions than loading two vec4 and rebuilding the Node.
+@group(0) @binding(1) var<storage, read> nodes: array<Node>;
 @group(0) @binding(3) var<storage, read> triangles: array<Triangle>;
 @group(0) @binding(4) var<storage, read> normals: array<TriangleNormals>;
 @group(0) @binding(5) var<storage, read> instances: array<Instance>;

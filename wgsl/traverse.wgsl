@@ -39,8 +39,10 @@ fn no_hit(t_max: f32) -> Hit {
 // because the direction is transformed, not normalised.
 fn closest_hit(ray: Ray, skip: u32) -> Hit {
     var best = no_hit(ray.t_max);
+    // Read once: each storage load costs a lane-by-lane gather on lavapipe.
+    let tol = frame.edge_tolerance;
     let world_inv = safe_inverse(ray.dir);
-    if ray_box(node_from(nodes[0]), ray.origin, world_inv, ray.t_min, best.t) < 0.0 {
+    if ray_box(nodes[0], ray.origin, world_inv, ray.t_min, best.t) < 0.0 {
         return best;
     }
     // Node indices; entries from an entered instance's `base` up are its.
@@ -48,12 +50,12 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
     var depth = 0u;
     var index = 0u;
     loop {
-        let node = node_from(nodes[index]);
+        let node = nodes[index];
         var next = NO_NODE;
         if node.count == 0u {
             let a = node.first;
-            let ta = ray_box(node_from(nodes[a]), ray.origin, world_inv, ray.t_min, best.t);
-            let tb = ray_box(node_from(nodes[a + 1u]), ray.origin, world_inv, ray.t_min, best.t);
+            let ta = ray_box(nodes[a], ray.origin, world_inv, ray.t_min, best.t);
+            let tb = ray_box(nodes[a + 1u], ray.origin, world_inv, ray.t_min, best.t);
             if ta >= 0.0 && tb >= 0.0 {
                 let a_first = ta <= tb;
                 stack[depth] = select(a, a + 1u, a_first);
@@ -73,17 +75,17 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
             let origin = transform_point(m, ray.origin);
             let dir = transform_vector(m, ray.dir);
             let inv_dir = safe_inverse(dir);
-            if ray_box(node_from(nodes[root]), origin, inv_dir, ray.t_min, best.t) >= 0.0 {
+            if ray_box(nodes[root], origin, inv_dir, ray.t_min, best.t) >= 0.0 {
                 let base = depth;
                 var i = root;
                 var walked = false;
                 loop {
-                    let n = node_from(nodes[i]);
+                    let n = nodes[i];
                     var down = NO_NODE;
                     if n.count == 0u {
                         let a = n.first;
-                        let ta = ray_box(node_from(nodes[a]), origin, inv_dir, ray.t_min, best.t);
-                        let tb = ray_box(node_from(nodes[a + 1u]), origin, inv_dir, ray.t_min, best.t);
+                        let ta = ray_box(nodes[a], origin, inv_dir, ray.t_min, best.t);
+                        let tb = ray_box(nodes[a + 1u], origin, inv_dir, ray.t_min, best.t);
                         if ta >= 0.0 && tb >= 0.0 {
                             let a_first = ta <= tb;
                             stack[depth] = select(a, a + 1u, a_first);
@@ -96,7 +98,7 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
                         }
                     } else {
                         for (var k = n.first; k < n.first + n.count; k += 1u) {
-                            let h = moller_trumbore(triangles[k], origin, dir, ray.t_min, best.t);
+                            let h = moller_trumbore(triangles[k], origin, dir, ray.t_min, best.t, tol);
                             if h.hit {
                                 best = Hit(h.t, h.u, h.v, entered, k);
                             }

@@ -220,8 +220,7 @@ fn array_strides_match_rust_sizes() {
         if let naga::TypeInner::Array { base, stride, .. } = ty.inner {
             let elem = module.types[base].name.as_deref().unwrap_or("");
             let rust = match elem {
-                // Nodes may also be bound as raw words of the same size.
-                "Node" | "NodeWords" => size_of::<Node>(),
+                "Node" => size_of::<Node>(),
                 "Triangle" => size_of::<Triangle>(),
                 "TriangleNormals" => size_of::<TriangleNormals>(),
                 "Instance" => size_of::<Instance>(),
