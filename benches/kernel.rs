@@ -103,7 +103,7 @@ fn targets(ctx: &gpu::GpuContext, runs: usize) {
         let ms = median(&mut times);
         if hops > 0 {
             println!(
-                "| {} 1920×1080, {hops} hops (target 2000 fps on an H100) | {ms:.3} | {:.0} fps |",
+                "| {} 1920×1080, {hops} hops (target 2000 fps on an H100) | {ms:.3} | {:.1} fps |",
                 view.name,
                 1e3 / ms
             );
