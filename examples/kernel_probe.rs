@@ -9,18 +9,24 @@
 //! raygate's own bottom level of the view's first instance, moved into
 //! world space (for the bunny view: isolates tree quality from code).
 //!
-//! lavapipe compiles the kernel at the first dispatch and runs it on its
-//! own threads, so count the whole process and difference two runs: the
-//! instructions of one frame are `(Ir(N = 3) - Ir(N = 1)) / 2`, free of
-//! start-up, scene build and shader compilation:
+//! lavapipe compiles the kernel at the first dispatch and runs the JIT'd
+//! code on its own threads; callgrind sees that code as functions of no
+//! object file (`[???]` in `callgrind_annotate`). Their exclusive
+//! instruction count divided by N is the kernel's per-frame cost, free of
+//! start-up, scene build, shader compilation and host code:
+//!
+//! ```text
+//! valgrind --tool=callgrind --callgrind-out-file=cg.out \
+//!     target/release/examples/kernel_probe naive bunny 160 90 1
+//! callgrind_annotate cg.out | grep '\[???\]' | tr -d , | awk '{s += $1} END {print s}'
+//! ```
+//!
+//! Whole-process counts are comparable between runs only with
+//! `MESA_SHADER_CACHE_DISABLE=true`: Mesa caches compiled shaders on disk.
 //!
 //! Files of the kernel can be swapped for experiments with
 //! `RAYGATE_WGSL=traverse.wgsl:PATH,...`.
 //!
-//! ```text
-//! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
-//!     target/release/examples/kernel_probe naive bunny 160 90 1
-//! ```
 
 mod support;
 
