@@ -75,6 +75,8 @@ fn main() {
             let mut r =
                 gpu::Renderer::with_kernel(&ctx, view.flat(), options, w, h, &kernel_source())
                     .unwrap_or_else(|e| panic!("{e}"));
+            // Under valgrind one pass takes minutes.
+            r.set_submission_timeout(std::time::Duration::from_secs(3600));
             let mut last = None;
             for _ in 0..n {
                 let out = r.render(&view.frame).unwrap_or_else(|e| panic!("{e}"));
