@@ -7,9 +7,11 @@
 //! - [`adapter`]: which tracer an adapter calls for, by enumeration only.
 //! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`) and device
 //!   creation; `report`: `raygate info`'s adapter report.
+//! - [`bindings`]: the one table of the kernel's bindings.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
 pub mod adapter;
+pub mod bindings;
 pub mod context;
 mod error;
 pub mod renderer;
