@@ -63,3 +63,86 @@ pub fn primary_ray(frame: &Frame, x: u32, y: u32, k: u32) -> crate::Ray {
         t_max: f32::MAX,
     }
 }
+
+/// [`primary_ray`] for the one-sample frames that whole images trace, with
+/// the terms that depend on the column alone or the row alone computed once
+/// per frame: the same operations in the same order as [`primary_ray`], so
+/// the same rays bit for bit, without two divisions per pixel.
+pub(crate) struct PixelRays {
+    eye: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    /// `u` of each column.
+    u: Vec<f32>,
+    /// `v` of each row.
+    v: Vec<f32>,
+}
+
+impl PixelRays {
+    /// `None` unless the frame takes one sample per pixel.
+    pub(crate) fn new(frame: &Frame) -> Option<PixelRays> {
+        if frame.samples_per_pixel > 1 {
+            return None;
+        }
+        let (sx, sy) = sample_offset(0, frame.samples_per_pixel);
+        let u = (0..frame.width)
+            .map(|x| 2.0 * (x as f32 + sx) / frame.width as f32 - 1.0)
+            .collect();
+        let v = (0..frame.height)
+            .map(|y| 1.0 - 2.0 * (y as f32 + sy) / frame.height as f32)
+            .collect();
+        Some(PixelRays {
+            eye: Vec3::from(frame.eye),
+            forward: Vec3::from(frame.forward),
+            right: Vec3::from(frame.right),
+            up: Vec3::from(frame.up),
+            u,
+            v,
+        })
+    }
+
+    /// The ray of pixel (x, y): `primary_ray(frame, x, y, 0)`.
+    #[inline(always)]
+    pub(crate) fn ray(&self, x: u32, y: u32) -> crate::Ray {
+        let dir = self.forward + self.right * self.u[x as usize] + self.up * self.v[y as usize];
+        crate::Ray {
+            origin: self.eye,
+            dir: dir.normalize(),
+            t_min: 0.0,
+            t_max: f32::MAX,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tables must give `primary_ray`'s rays bit for bit (`Ray`'s
+    /// `PartialEq` compares the floats exactly), on odd sizes and a tilted
+    /// basis where any reordering of the arithmetic would show.
+    #[test]
+    fn pixel_rays_are_primary_rays() {
+        let mut frame = Frame::default();
+        frame.eye = [0.3, -1.7, 2.9];
+        frame.forward = [0.11, 0.93, -0.37];
+        frame.right = [0.71, -0.13, 0.05];
+        frame.up = [-0.07, 0.29, 0.83];
+        frame.width = 97;
+        frame.height = 61;
+        frame.samples_per_pixel = 1;
+        let rays = PixelRays::new(&frame).expect("one sample");
+        for y in 0..frame.height {
+            for x in 0..frame.width {
+                assert_eq!(
+                    rays.ray(x, y),
+                    primary_ray(&frame, x, y, 0),
+                    "pixel ({x}, {y})"
+                );
+            }
+        }
+        frame.samples_per_pixel = 4;
+        assert!(PixelRays::new(&frame).is_none());
+    }
+}

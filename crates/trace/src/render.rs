@@ -6,7 +6,7 @@ use glam::Vec3;
 use image::RgbaImage;
 use rayon::prelude::*;
 
-use crate::camera::primary_ray;
+use crate::camera::{PixelRays, primary_ray};
 use crate::portal::trace_path;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -52,6 +52,15 @@ const TILE: u32 = 8;
 /// each tile by tile; every pixel's colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     let (w, h) = (frame.width, frame.height);
+    let fast = PixelRays::new(frame);
+    // One-sample frames take their rays from the per-frame tables.
+    let colour = |x: u32, y: u32| match &fast {
+        Some(rays) => {
+            let (c, stats) = trace_path(scene, frame, rays.ray(x, y), |_| {});
+            (c, u64::from(stats.rays), stats.hops > 0)
+        }
+        None => pixel(scene, frame, x, y),
+    };
     let bands: Vec<(Vec<u8>, RenderStats)> = (0..h.div_ceil(TILE))
         .into_par_iter()
         .map(|band| {
@@ -62,7 +71,7 @@ pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
             for x0 in (0..w).step_by(TILE as usize) {
                 for y in y0..y0 + rows {
                     for x in x0..(x0 + TILE).min(w) {
-                        let (c, rays, portal) = pixel(scene, frame, x, y);
+                        let (c, rays, portal) = colour(x, y);
                         let at = (((y - y0) * w + x) * 4) as usize;
                         bytes[at..at + 4].copy_from_slice(&to_rgba8(c));
                         stats.rays += rays;
