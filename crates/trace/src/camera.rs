@@ -124,14 +124,16 @@ mod tests {
     /// basis where any reordering of the arithmetic would show.
     #[test]
     fn pixel_rays_are_primary_rays() {
-        let mut frame = Frame::default();
-        frame.eye = [0.3, -1.7, 2.9];
-        frame.forward = [0.11, 0.93, -0.37];
-        frame.right = [0.71, -0.13, 0.05];
-        frame.up = [-0.07, 0.29, 0.83];
-        frame.width = 97;
-        frame.height = 61;
-        frame.samples_per_pixel = 1;
+        let mut frame = Frame {
+            eye: [0.3, -1.7, 2.9],
+            forward: [0.11, 0.93, -0.37],
+            right: [0.71, -0.13, 0.05],
+            up: [-0.07, 0.29, 0.83],
+            width: 97,
+            height: 61,
+            samples_per_pixel: 1,
+            ..Frame::default()
+        };
         let rays = PixelRays::new(&frame).expect("one sample");
         for y in 0..frame.height {
             for x in 0..frame.width {
