@@ -222,7 +222,9 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
         Some(next)
     }
 
-    #[inline(always)]
+    // Out of line: inlined, its setup (the lights, the fog) is hoisted
+    // ahead of every path's first segment, most of which never hop.
+    #[inline(never)]
     fn portal(&mut self, ray: &Ray, hit: &Hit, link: &Link, next: Ray) -> Ray {
         if link.tint > 0.0 {
             let point = ray.origin + ray.dir * hit.t;

@@ -6,7 +6,7 @@ use glam::Vec3;
 use image::RgbaImage;
 use rayon::prelude::*;
 
-use crate::camera::primary_ray;
+use crate::camera::{PixelRays, primary_ray};
 use crate::light::{LightPaths, SampleId};
 use crate::portal::trace_sample;
 
@@ -77,6 +77,20 @@ const TILE: u32 = 8;
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     let (w, h) = (frame.width, frame.height);
     let lights = LightPaths::new(scene, frame);
+    let fast = PixelRays::new(frame);
+    // One-sample frames take their rays from the per-frame tables.
+    let colour = |x: u32, y: u32| match &fast {
+        Some(rays) => {
+            let sample = SampleId {
+                pixel: [x, y],
+                index: 0,
+                count: 1,
+            };
+            let (c, stats) = trace_sample(scene, frame, &lights, rays.ray(x, y), sample, |_| {});
+            (c, u64::from(stats.rays), stats.hops > 0)
+        }
+        None => pixel_lit(scene, frame, &lights, x, y),
+    };
     let bands: Vec<(Vec<u8>, RenderStats)> = (0..h.div_ceil(TILE))
         .into_par_iter()
         .map(|band| {
@@ -87,7 +101,7 @@ pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
             for x0 in (0..w).step_by(TILE as usize) {
                 for y in y0..y0 + rows {
                     for x in x0..(x0 + TILE).min(w) {
-                        let (c, rays, portal) = pixel_lit(scene, frame, &lights, x, y);
+                        let (c, rays, portal) = colour(x, y);
                         let at = (((y - y0) * w + x) * 4) as usize;
                         bytes[at..at + 4].copy_from_slice(&to_rgba8(c));
                         stats.rays += rays;
