@@ -5,7 +5,9 @@
 //! reference (share of pixels more than 2/255 off, mean FLIP); the render
 //! targets each raster method needs; writes benches/raster_vs_rt.png, a
 //! side-by-side figure (ray traced, render texture, stencil) of a flat and a
-//! sphere portal. `cargo bench --bench raster_vs_rt`.
+//! sphere portal, and line plots of the three renderers' frame times
+//! against distance, depth and portal pairs (benches/raster_vs_rt_distance.png,
+//! raster_vs_rt_depth.png, raster_vs_rt_pairs.png). `cargo bench --bench raster_vs_rt`.
 //!
 //! Times are wall clock per frame including the readback for all three
 //! renderers (the raster renderers take no timestamps), median of
@@ -17,6 +19,7 @@ use accel::layout::Frame;
 use accel::{BuildQuality, FlatScene, SceneAccel};
 use image::RgbaImage;
 use raster::{Method, RasterOptions, RasterRenderer};
+use support::plot::{Series, lines};
 use support::*;
 use trace::diff::{PARITY_THRESHOLD, diff};
 
@@ -37,6 +40,13 @@ struct Row {
     flip: f32,
     mib: f64,
     views: usize,
+}
+
+/// The CPU reference with the lighting the kernel and the raster renderers
+/// have (shadows, light hops and bounces off), so errors compare like with
+/// like.
+fn reference(scene: &FlatScene, frame: &Frame) -> RgbaImage {
+    trace::render(scene, &trace::light::seed_lighting(frame)).0
 }
 
 fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> f32 {
@@ -98,9 +108,10 @@ impl Bench {
         }
     }
 
-    /// One table row: the three renderers on one frame.
-    fn row(&self, label: &str, accel: &SceneAccel, frame: &Frame) {
-        let reference = trace::render(&accel.flat, frame).0;
+    /// One table row: the three renderers on one frame; returns their
+    /// median ms in `RENDERERS` order.
+    fn row(&self, label: &str, accel: &SceneAccel, frame: &Frame) -> [f64; 3] {
+        let reference = reference(&accel.flat, frame);
         let rt = self.rt(&accel.flat, frame, &reference);
         let tex = self.raster(&accel.flat, frame, Method::Texture, true, &reference);
         let st = self.raster(&accel.flat, frame, Method::Stencil, true, &reference);
@@ -119,7 +130,55 @@ impl Bench {
             tex.mib,
             st.mib
         );
+        [rt.ms, tex.ms, st.ms]
     }
+}
+
+/// The renderers in the order `Bench::row` returns their times.
+const RENDERERS: [&str; 3] = ["rt", "raster-texture", "raster-stencil"];
+
+/// One line per renderer of a sweep: x and the three medians.
+#[derive(Default)]
+struct Sweep {
+    points: [Vec<(f64, f64)>; 3],
+}
+
+impl Sweep {
+    fn push(&mut self, x: f64, ms: [f64; 3]) {
+        for (line, ms) in self.points.iter_mut().zip(ms) {
+            line.push((x, ms));
+        }
+    }
+
+    /// The sweep's lines, each named by its renderer and `suffix`.
+    fn series(self, suffix: &str) -> Vec<Series> {
+        RENDERERS
+            .iter()
+            .zip(self.points)
+            .map(|(name, points)| Series {
+                name: format!("{name}{suffix}"),
+                points,
+            })
+            .collect()
+    }
+}
+
+fn plot(adapter: &str, file: &str, what: &str, x_label: &str, series: &[Series]) {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("benches")
+        .join(file);
+    lines(
+        &path,
+        &format!(
+            "ms/frame against {what} ({WIDTH}x{HEIGHT}, GPU: {})",
+            adapter.split(" (").next().unwrap_or("")
+        ),
+        x_label,
+        "ms / frame (median, wall clock with readback)",
+        series,
+    )
+    .unwrap_or_else(|e| panic!("plot {}: {e}", path.display()));
+    println!("\nPlot: {}", path.display());
 }
 
 fn header(first: &str) {
@@ -194,45 +253,77 @@ fn main() {
     let corridor = level("corridor.txt");
     let accel = SceneAccel::build(&corridor, BuildQuality::default());
     let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
+    let mut depth = Sweep::default();
     for hops in 1..=8 {
-        bench.row(
+        let ms = bench.row(
             &hops.to_string(),
             &accel,
             &frame_for(&corridor, &accel, &cam, hops),
         );
+        depth.push(hops.into(), ms);
     }
 
     println!("\n## Portal pairs in view (max_hops 2)\n");
     header("pairs");
+    let mut pairs = Sweep::default();
     for n in [1, 2, 4, 8, 16] {
         let lvl = pairs_level(n, "");
         let accel = SceneAccel::build(&lvl, BuildQuality::default());
         let cam = camera([0.0, 0.5, -4.0], [0.0, 0.5, 6.0], 60.0);
-        bench.row(&n.to_string(), &accel, &frame_for(&lvl, &accel, &cam, 2));
+        let ms = bench.row(&n.to_string(), &accel, &frame_for(&lvl, &accel, &cam, 2));
+        pairs.push(n as f64, ms);
     }
 
     println!("\n## Distance to a portal (max_hops 16)\n");
     header("level, distance");
     let flat = pairs_level(1, "");
     let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
+    let (mut flat_distance, mut sphere_distance) = (Sweep::default(), Sweep::default());
     for d in [8.0, 4.0, 2.0, 1.0, 0.5] {
         let cam = camera([0.0, 0.0, 6.0 - d], [0.0, 0.0, 6.0], 60.0);
-        bench.row(
+        let ms = bench.row(
             &format!("flat pair, {d}"),
             &flat_accel,
             &frame_for(&flat, &flat_accel, &cam, 16),
         );
+        flat_distance.push(d, ms);
     }
     let sphere = level("scene0-colour.txt");
     let sphere_accel = SceneAccel::build(&sphere, BuildQuality::default());
     for d in [6.0, 3.0, 2.0, 1.5] {
         let cam = camera([0.0, 0.02 * d, 8.49 - d], [0.0, 0.0, 8.49], 60.0);
-        bench.row(
+        let ms = bench.row(
             &format!("scene0 sphere, {d}"),
             &sphere_accel,
             &frame_for(&sphere, &sphere_accel, &cam, 16),
         );
+        sphere_distance.push(d, ms);
     }
+
+    let adapter = bench.ctx.adapter_description();
+    let mut distance = flat_distance.series(", flat pair");
+    distance.extend(sphere_distance.series(", scene0 sphere"));
+    plot(
+        &adapter,
+        "raster_vs_rt_distance.png",
+        "distance to a portal (max_hops 16)",
+        "camera distance to the portal plane (level units)",
+        &distance,
+    );
+    plot(
+        &adapter,
+        "raster_vs_rt_depth.png",
+        "recursion depth (corridor, facing portals)",
+        "max_hops (recursion depth)",
+        &depth.series(""),
+    );
+    plot(
+        &adapter,
+        "raster_vs_rt_pairs.png",
+        "portal pairs in view (max_hops 2)",
+        "portal pairs in view",
+        &pairs.series(""),
+    );
 
     figure(&bench, &flat, &flat_accel, &sphere, &sphere_accel);
 
@@ -242,7 +333,7 @@ fn main() {
     let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
     let cam = camera([0.0, 0.0, 2.0], [0.0, 0.0, 6.0], 60.0);
     let frame = frame_for(&flat, &flat_accel, &cam, 16);
-    let reference = trace::render(&flat_accel.flat, &frame).0;
+    let reference = reference(&flat_accel.flat, &frame);
     println!("| method | oblique | off / FLIP |\n| --- | --- | --- |");
     for method in [Method::Texture, Method::Stencil] {
         for oblique in [true, false] {
