@@ -5,6 +5,7 @@
 const NO_LINK: u32 = 0xffffffffu;
 const NO_INSTANCE: u32 = 0xffffffffu;
 const MAX_LIGHTS: u32 = 4u;
+const MAX_BOUNCES: u32 = 16u;
 const F32_MAX: f32 = 3.40282347e38;
 
 // Features a scene may not need; the host turns them off so the kernel
@@ -14,6 +15,11 @@ override FOG: bool = true;
 override TINT: bool = true;
 // Off when every triangle is flat: shade with the face normal.
 override SMOOTH_NORMALS: bool = true;
+// Shadow rays (`% Shadows:` on with a light), mirrors (`mirror=`), diffuse
+// bounces (`% Bounces:`).
+override SHADOWS: bool = true;
+override MIRRORS: bool = true;
+override BOUNCES: bool = true;
 
 struct Node {
     min: vec3<f32>,

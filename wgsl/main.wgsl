@@ -66,7 +66,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         var portal = false;
         var traced = 0u;
         for (var k = pass_range.sample_begin; k < pass_range.sample_end; k += 1u) {
-            let path = trace_path(primary_ray(x, y, k));
+            let path = trace_path(primary_ray(x, y, k), SampleId(vec2<u32>(x, y), k, n));
             sum += path.colour;
             rays = add_wide(rays, path.rays);
             portal = portal || (k == 0u && path.hops > 0u);

@@ -14,13 +14,30 @@ fn continue_through(m: array<vec4<f32>, 3>, point: vec3<f32>, dir: vec3<f32>) ->
     return Ray(origin, d, t_min, F32_MAX);
 }
 
-fn trace_path(primary: Ray) -> Path {
+// The ray that continues after mirror `hit`: reflected about the shading
+// normal, past the same offset as a continued portal ray.
+fn reflect_at(ray: Ray, hit: Hit) -> Ray {
+    let point = ray.origin + ray.dir * hit.t;
+    let n = shading_normal(hit, ray.dir);
+    let dir = normalize(ray.dir - n * (2.0 * dot(ray.dir, n)));
+    return Ray(point, dir, leave_offset(point), F32_MAX);
+}
+
+fn terminal(added: vec3<f32>, weight: vec3<f32>, rays: u32, hops: u32) -> Path {
+    return Path(added + weight * frame.terminal_colour, rays, hops);
+}
+
+// One sample's path: portal and mirror hops share `max_hops`; diffuse
+// bounces have their own budget and start a fresh segment (no skip).
+fn trace_path(primary: Ray, sample: SampleId) -> Path {
     var ray = primary;
     var weight = vec3<f32>(1.0);
     var added = vec3<f32>(0.0);
     var skip = NO_INSTANCE;
     var rays = 0u;
     var hops = 0u;
+    var bounces_left = select(0u, min(frame.bounces, MAX_BOUNCES), BOUNCES);
+    var bounce = 0u;
     loop {
         rays += 1u;
         let hit = closest_hit(ray, skip);
@@ -28,17 +45,51 @@ fn trace_path(primary: Ray) -> Path {
             return Path(added + weight * frame.fog_colour, rays, hops);
         }
         let link_index = instances[hit.instance].link;
+        if MIRRORS && link_index == NO_LINK {
+            let r = instances[hit.instance].mirror;
+            if r > 0.0 {
+                if hops == frame.max_hops {
+                    return terminal(added, weight, rays, hops);
+                }
+                let next = reflect_at(ray, hit);
+                // 1 - r of its own shading, r of what the reflection sees.
+                if r < 1.0 {
+                    added += weight * surface_lit(hit, ray, sample) * (1.0 - r);
+                }
+                weight *= r;
+                ray = next;
+                skip = hit.instance;
+                hops += 1u;
+                continue;
+            }
+        }
         if !PORTALS || link_index == NO_LINK {
-            return Path(added + weight * surface_colour(hit, ray.origin, ray.dir), rays, hops);
+            if !BOUNCES || bounces_left == 0u {
+                return Path(added + weight * surface_lit(hit, ray, sample), rays, hops);
+            }
+            let point = ray.origin + ray.dir * hit.t;
+            let normal = shading_normal(hit, ray.dir);
+            let albedo = instances[hit.instance].albedo;
+            added += weight * albedo * lit(point, normal, sample);
+            weight *= albedo;
+            if max(weight.x, max(weight.y, weight.z)) <= 0.0 {
+                return Path(added, rays, hops);
+            }
+            let dir = cosine_direction(normal, bounce_square(sample, bounce));
+            ray = Ray(point + normal * leave_offset(point), dir, 0.0, F32_MAX);
+            skip = NO_INSTANCE;
+            bounce += 1u;
+            bounces_left -= 1u;
+            continue;
         }
         if hops == frame.max_hops {
-            return Path(added + weight * frame.terminal_colour, rays, hops);
+            return terminal(added, weight, rays, hops);
         }
         let link = links[link_index];
         let point = ray.origin + ray.dir * hit.t;
         if TINT && link.tint > 0.0 {
-            let lit = irradiance(point, shading_normal(hit, ray.dir));
-            weight *= mix(vec3<f32>(1.0), lit, link.tint);
+            let light = lit(point, shading_normal(hit, ray.dir), sample);
+            weight *= mix(vec3<f32>(1.0), light, link.tint);
         }
         if FOG && frame.fog_per_hop > 0.0 {
             added += weight * frame.fog_colour * frame.fog_per_hop;

@@ -2,7 +2,7 @@
 //! validation with naga under the capabilities of a default wgpu device.
 
 /// The kernel's source files, in the order they are concatenated.
-pub const KERNEL_FILES: [(&str, &str); 7] = [
+pub const KERNEL_FILES: [(&str, &str); 8] = [
     ("layout.wgsl", include_str!("../../../wgsl/layout.wgsl")),
     ("camera.wgsl", include_str!("../../../wgsl/camera.wgsl")),
     (
@@ -11,6 +11,7 @@ pub const KERNEL_FILES: [(&str, &str); 7] = [
     ),
     ("traverse.wgsl", include_str!("../../../wgsl/traverse.wgsl")),
     ("shade.wgsl", include_str!("../../../wgsl/shade.wgsl")),
+    ("light.wgsl", include_str!("../../../wgsl/light.wgsl")),
     ("portal.wgsl", include_str!("../../../wgsl/portal.wgsl")),
     ("main.wgsl", include_str!("../../../wgsl/main.wgsl")),
 ];
@@ -141,22 +142,35 @@ mod tests {
                 "{name} does not default to {value}"
             );
         }
-        for name in ["PORTALS", "FOG", "TINT", "SMOOTH_NORMALS"] {
+        for name in [
+            "PORTALS",
+            "FOG",
+            "TINT",
+            "SMOOTH_NORMALS",
+            "SHADOWS",
+            "MIRRORS",
+            "BOUNCES",
+        ] {
             default_of(name);
         }
     }
 
     #[test]
-    fn stack_size_matches_the_kernel() {
+    fn constants_match_their_rust_twins() {
         let module = validate().expect("validates");
-        let (_, c) = module
-            .constants
-            .iter()
-            .find(|(_, c)| c.name.as_deref() == Some("STACK_SIZE"))
-            .expect("const STACK_SIZE in the kernel");
-        match module.global_expressions[c.init] {
-            naga::Expression::Literal(naga::Literal::U32(v)) => assert_eq!(v, STACK_SIZE),
-            ref other => panic!("STACK_SIZE is not a u32 literal: {other:?}"),
+        for (name, value) in [
+            ("STACK_SIZE", STACK_SIZE),
+            ("MAX_BOUNCES", scene::limits::MAX_BOUNCES),
+        ] {
+            let (_, c) = module
+                .constants
+                .iter()
+                .find(|(_, c)| c.name.as_deref() == Some(name))
+                .unwrap_or_else(|| panic!("const {name} in the kernel"));
+            match module.global_expressions[c.init] {
+                naga::Expression::Literal(naga::Literal::U32(v)) => assert_eq!(v, value, "{name}"),
+                ref other => panic!("{name} is not a u32 literal: {other:?}"),
+            }
         }
     }
 

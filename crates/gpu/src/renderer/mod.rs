@@ -259,12 +259,7 @@ impl Renderer {
             });
         }
         self.resize(frame.width, frame.height)?;
-        let needed = self.scene.needs.union(KernelOptions {
-            portals: false,
-            fog: frame.fog_per_hop != 0.0,
-            tint: false,
-            smooth_normals: false,
-        });
+        let needed = self.scene.needs.union(KernelOptions::for_frame(frame));
         self.ensure_pipeline(needed)?;
         self.ctx
             .queue

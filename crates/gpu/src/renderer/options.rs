@@ -17,6 +17,13 @@ pub struct KernelOptions {
     /// face normal (without it the kernel shades with the face normal and
     /// never reads the normal array).
     pub smooth_normals: bool,
+    /// `SHADOWS`: the frame has shadows on and a light (a frame's choice,
+    /// added when a frame is rendered).
+    pub shadows: bool,
+    /// `MIRRORS`: some instance has `mirror` above zero.
+    pub mirrors: bool,
+    /// `BOUNCES`: the frame asks for diffuse bounces (a frame's choice).
+    pub bounces: bool,
 }
 
 impl KernelOptions {
@@ -26,6 +33,20 @@ impl KernelOptions {
         fog: true,
         tint: true,
         smooth_normals: true,
+        shadows: true,
+        mirrors: true,
+        bounces: true,
+    };
+
+    /// Nothing on: what a frame adds to its scene's needs.
+    pub const NONE: KernelOptions = KernelOptions {
+        portals: false,
+        fog: false,
+        tint: false,
+        smooth_normals: false,
+        shadows: false,
+        mirrors: false,
+        bounces: false,
     };
 
     /// What `scene` rendered with `fog_per_hop` needs.
@@ -35,6 +56,20 @@ impl KernelOptions {
             fog: fog_per_hop != 0.0,
             tint: scene.links.iter().any(|l| l.tint > 0.0),
             smooth_normals: has_smooth_normals(scene),
+            shadows: false,
+            mirrors: scene.instances.iter().any(|i| i.mirror > 0.0),
+            bounces: false,
+        }
+    }
+
+    /// What `frame` needs beyond its scene: per-hop fog, shadows (on, with
+    /// a light), bounces.
+    pub fn for_frame(frame: &accel::layout::Frame) -> KernelOptions {
+        KernelOptions {
+            fog: frame.fog_per_hop != 0.0,
+            shadows: frame.shadows != 0 && frame.light_count > 0,
+            bounces: frame.bounces > 0,
+            ..KernelOptions::NONE
         }
     }
 
@@ -45,6 +80,9 @@ impl KernelOptions {
             fog: self.fog || other.fog,
             tint: self.tint || other.tint,
             smooth_normals: self.smooth_normals || other.smooth_normals,
+            shadows: self.shadows || other.shadows,
+            mirrors: self.mirrors || other.mirrors,
+            bounces: self.bounces || other.bounces,
         }
     }
 
@@ -53,13 +91,16 @@ impl KernelOptions {
         self.union(needed) == self
     }
 
-    pub(super) fn constants(self) -> [(&'static str, f64); 4] {
+    pub(super) fn constants(self) -> [(&'static str, f64); 7] {
         let b = |v: bool| if v { 1.0 } else { 0.0 };
         [
             ("PORTALS", b(self.portals)),
             ("FOG", b(self.fog)),
             ("TINT", b(self.tint)),
             ("SMOOTH_NORMALS", b(self.smooth_normals)),
+            ("SHADOWS", b(self.shadows)),
+            ("MIRRORS", b(self.mirrors)),
+            ("BOUNCES", b(self.bounces)),
         ]
     }
 }

@@ -26,6 +26,8 @@ impl Renderer {
         if grew {
             self.rebind();
         }
+        // An edit may have made an instance a mirror.
+        self.scene.needs = KernelOptions::for_scene(scene, 0.0);
         Ok(())
     }
 

@@ -1,0 +1,101 @@
+//! The kernel against the CPU reference on issue 8's scenes, with the
+//! lighting features on: shadows from a point light and from an area light
+//! (stratified over the pixel's samples), mirrors (full and half), and
+//! diffuse bounces (a furnace room and a lit room with a divider).
+//! Tolerance: the one parity comparator (`trace::diff`, 2/255 on at most
+//! `PARITY_FRACTION` of the pixels).
+
+mod common;
+
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+use accel::{BuildQuality, SceneAccel};
+use common::*;
+use glam::DVec3;
+use scene::Level;
+
+fn gpu() -> MutexGuard<'static, GpuBackend> {
+    static GPU: OnceLock<Mutex<GpuBackend>> = OnceLock::new();
+    GPU.get_or_init(|| Mutex::new(GpuBackend::new()))
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+}
+
+/// Renders `text` from `eye` towards `target` on both tracers and compares.
+fn assert_parity(name: &str, text: &str, eye: [f64; 3], target: [f64; 3], samples: u32) {
+    let level: Level = level_from_text(text);
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    assert_eq!(accel.origin(), DVec3::ZERO);
+    let s = trace::RenderSettings {
+        samples_per_pixel: samples,
+        ..settings(96, 64)
+    };
+    let frame = world::frame(&level, &camera(eye, target, 70.0), &s, DVec3::ZERO);
+    let mut g = gpu();
+    let before = g.unwritten;
+    let on_gpu = g.render(&accel.flat, &frame);
+    let on_cpu = trace::render(&accel.flat, &frame).0;
+    let d = trace::diff::diff(&on_gpu, &on_cpu, trace::diff::PARITY_THRESHOLD);
+    println!(
+        "{name}: {} of {} pixels differ by > 2/255 (max {})",
+        d.differing, d.pixels, d.max_delta
+    );
+    assert_eq!(g.unwritten, before, "{name}: the kernel left pixels unwritten");
+    assert!(
+        d.within(trace::diff::PARITY_FRACTION),
+        "{name}: GPU and CPU differ: {d:?}"
+    );
+}
+
+/// A floor, a square occluder above it and a light above that.
+fn occluder(radius: f32) -> String {
+    format!(
+        "% Ambient: 0.1\n% Light: 0 4 0 0.7 0.7 0.7 {radius}\n\
+         planeup 0 0 0 0 0 0 10 1 10 albedo=0.8,0.8,0.8\n\
+         planeup 0 2 0 0 0 0 0.5 1 0.5 albedo=0.2,0.9,0.2\n\
+         sphere 2 0.5 1 0 0 0 0.5 0.5 0.5 albedo=0.9,0.4,0.2\n"
+    )
+}
+
+#[test]
+fn hard_shadows_match_the_reference() {
+    assert_parity("hard shadow", &occluder(0.0), [2.5, 1.5, 0.5], [0.0, 0.0, 0.0], 1);
+}
+
+#[test]
+fn area_light_penumbrae_match_the_reference() {
+    assert_parity("area light", &occluder(0.8), [2.5, 1.5, 0.5], [0.0, 0.0, 0.0], 8);
+}
+
+const OBJECTS: &str = "% Light: 0.5 3 2 1 1 1\n% Ambient: 0.15\n\
+cube 1 0 3 0 0 0 0.5 0.5 0.5 albedo=0.9,0.3,0.1\n\
+sphere -1 0.5 4 0 0 0 0.7 0.7 0.7 albedo=0.1,0.6,0.9\n\
+planeup 0 -1 5 0 0 0 4 1 5 albedo=0.7,0.7,0.7\n\
+planeback 0 1 10 0 0 0 20 20 1 albedo=0.8,0.8,0.6\n";
+
+#[test]
+fn mirrors_match_the_reference() {
+    for r in ["1", "0.6"] {
+        let text = format!("{OBJECTS}planeforward 0 0 0 0 0 0 3 2 1 albedo=0.5,0.5,0.5 mirror={r}\n");
+        assert_parity(&format!("mirror={r}"), &text, [0.5, 0.8, 7.5], [0.0, 0.0, 0.0], 1);
+    }
+}
+
+#[test]
+fn facing_mirrors_match_the_reference_at_the_hop_limit() {
+    let text = "% Terminal: 1 0 1\n% Light: 0 0 2 1 1 1\n\
+        planeforward 0 0 0 0 0 0 5 5 1 albedo=0.5,0.5,0.5 mirror=1\n\
+        planeback 0 0 4 0 0 0 5 5 1 albedo=0.5,0.5,0.5 mirror=0.8\n";
+    assert_parity("facing mirrors", text, [0.3, 0.2, 2.0], [0.1, 0.0, 0.0], 1);
+}
+
+#[test]
+fn bounces_match_the_reference() {
+    let furnace = "% Ambient: 0.2\n% Light: 0 0 0 0 0 0\n% Bounces: 3\n\
+         cube 0 0 0 0 0 0 3 3 3 albedo=0.7,0.7,0.7\n";
+    assert_parity("furnace", furnace, [0.5, -0.3, 0.2], [2.0, 1.0, 3.0], 4);
+    let lit_room = "% Ambient: 0\n% Light: -2 1 0 1 1 1\n% Bounces: 2\n\
+         cube 0 0 0 0 0 0 3 3 3 albedo=0.7,0.7,0.7\n\
+         cube 0 0 0 0 0 0 0.1 3 2 albedo=0.7,0.7,0.7\n";
+    assert_parity("lit room", lit_room, [2.0, 0.5, 0.5], [0.0, 0.0, 0.0], 4);
+}

@@ -1,0 +1,116 @@
+// Direct light with shadows and diffuse bounces (crates/trace/src/light.rs,
+// crates/trace/src/bounce.rs): the same sample points, aims and hashes as
+// the CPU, so the kernel draws the CPU's numbers.
+
+// Which sample of which pixel a path belongs to (trace::light::SampleId).
+struct SampleId {
+    pixel: vec2<u32>,
+    index: u32,
+    count: u32,
+}
+
+// How far off a surface at `point` a ray leaving it starts.
+fn leave_offset(point: vec3<f32>) -> f32 {
+    return frame.t_min_absolute + frame.t_min_relative * max_abs_component(point);
+}
+
+// glam's `any_orthonormal_pair` (Duff et al.): its signum is -1 for -0.0,
+// so the sign is read from the sign bit, not WGSL's sign().
+fn orthonormal_pair(w: vec3<f32>) -> array<vec3<f32>, 2> {
+    let sign = select(1.0, -1.0, (bitcast<u32>(w.z) >> 31u) == 1u);
+    let a = -1.0 / (sign + w.z);
+    let b = w.x * w.y * a;
+    return array<vec3<f32>, 2>(
+        vec3<f32>(1.0 + sign * w.x * w.x * a, sign * b, -sign * w.x),
+        vec3<f32>(b, sign + w.y * w.y * a, -w.y),
+    );
+}
+
+// Shirley-Chiu's map of the unit square onto the unit disk.
+fn concentric_disk(s: vec2<f32>) -> vec2<f32> {
+    let x = 2.0 * s.x - 1.0;
+    let y = 2.0 * s.y - 1.0;
+    if x == 0.0 && y == 0.0 {
+        return vec2<f32>(0.0);
+    }
+    let quarter = 0.785398163397448309615660845819875721;
+    var r = y;
+    var phi = 2.0 * quarter - quarter * (x / y);
+    if abs(x) > abs(y) {
+        r = x;
+        phi = quarter * (y / x);
+    }
+    return vec2<f32>(r * cos(phi), r * sin(phi));
+}
+
+// The point of a light a shadow ray from `point` aims at: its centre, or
+// for an area light the square's point on the disk facing `point`.
+fn aim(position: vec3<f32>, radius: f32, point: vec3<f32>, square: vec2<f32>) -> vec3<f32> {
+    if radius <= 0.0 {
+        return position;
+    }
+    let pair = orthonormal_pair(normalize_or_zero(position - point));
+    let d = concentric_disk(square);
+    return position + (pair[0] * d.x + pair[1] * d.y) * radius;
+}
+
+// Whether a straight shadow ray from `origin` reaches `aim_point` unblocked.
+fn reaches(origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
+    let offset = aim_point - origin;
+    let distance = length(offset);
+    if distance != distance || distance <= 0.0 {
+        return false;
+    }
+    let ray = Ray(origin, offset / distance, 0.0, distance);
+    return closest_hit(ray, NO_INSTANCE).instance == NO_INSTANCE;
+}
+
+// Light arriving at `point` (normal facing the viewer): with shadows,
+// ambient plus every light that reaches it; without, `irradiance`.
+fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
+    if !SHADOWS || frame.shadows == 0u {
+        return irradiance(point, normal);
+    }
+    var sum = vec3<f32>(frame.ambient);
+    let square = sample_offset(sample.index, max(sample.count, 1u));
+    for (var i = 0u; i < frame.light_count; i += 1u) {
+        let light = frame.lights[i];
+        let aim_point = aim(light.position, light.radius, point, square);
+        let cos_theta = dot(normal, normalize_or_zero(aim_point - point));
+        // Off the surface along its normal (see the CPU's `lit`).
+        let origin = point + normal * leave_offset(point);
+        if cos_theta <= 0.0 || !reaches(origin, aim_point) {
+            continue;
+        }
+        sum += light.colour * cos_theta;
+    }
+    return sum;
+}
+
+fn surface_lit(hit: Hit, ray: Ray, sample: SampleId) -> vec3<f32> {
+    let point = ray.origin + ray.dir * hit.t;
+    let normal = shading_normal(hit, ray.dir);
+    return instances[hit.instance].albedo * lit(point, normal, sample);
+}
+
+// PCG's output hash of one word.
+fn pcg_hash(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// Two numbers in [0, 1) for bounce `bounce` of `sample`.
+fn bounce_square(sample: SampleId, bounce: u32) -> vec2<f32> {
+    let h = pcg_hash(sample.pixel.x ^ pcg_hash(sample.pixel.y ^ pcg_hash(sample.index ^ pcg_hash(bounce))));
+    let h2 = pcg_hash(h);
+    return vec2<f32>(f32(h >> 8u), f32(h2 >> 8u)) * (1.0 / 16777216.0);
+}
+
+// A direction about `normal` with density cos / pi (Malley's method).
+fn cosine_direction(normal: vec3<f32>, square: vec2<f32>) -> vec3<f32> {
+    let d = concentric_disk(square);
+    let dz = sqrt(max(1.0 - d.x * d.x - d.y * d.y, 0.0));
+    let pair = orthonormal_pair(normal);
+    return normalize(pair[0] * d.x + pair[1] * d.y + normal * dz);
+}
