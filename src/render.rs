@@ -266,12 +266,13 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         }
         (Some(Tracer::Cpu), _) => render_cpu(scene, &frame),
         _ => {
-            let missing = trace::light::features_beyond_the_seed(scene, &frame);
+            let mut missing = trace::light::features_beyond_the_seed(scene, &frame);
+            missing.retain(|f| gpu::KERNEL_LACKS.contains(f));
             if !missing.is_empty() {
-                // Until the kernel traces issue 8's light, never a silently
-                // different image: say what the GPU leaves out.
+                // Never a silently different image: say what the GPU
+                // leaves out.
                 eprintln!(
-                    "warning: the GPU kernel does not trace {} yet: this image has the seed's lighting; --cpu renders them",
+                    "warning: the GPU kernel does not trace {} yet: this image leaves it out; --cpu renders it",
                     missing.join(", ")
                 );
             }

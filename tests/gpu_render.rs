@@ -282,15 +282,7 @@ fn gpu_matches_cpu_without_portals_and_features_off() {
     let accel = SceneAccel::build(&level, BuildQuality::default());
     let frame = frame_for(&level, &accel, 64, 40);
     let options = KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
-    assert_eq!(
-        options,
-        KernelOptions {
-            portals: false,
-            fog: false,
-            tint: false,
-            smooth_normals: false,
-        }
-    );
+    assert_eq!(options, KernelOptions::NONE);
     let mut lean = Renderer::new(&ctx, &accel.flat, options, 64, 40).expect("renderer");
     let lean_out = lean.render(&frame).expect("render");
     let mut full = Renderer::new(&ctx, &accel.flat, KernelOptions::ALL, 64, 40).expect("renderer");

@@ -27,7 +27,7 @@ fn assert_parity(level_name: &str, cam: world::Camera, width: u32, height: u32) 
     let mut g = gpu();
     let before = g.unwritten;
     let on_gpu = render(&mut |sc, f| g.render(sc, f), &level, &accel, &cam, &s);
-    let on_cpu = render(&mut cpu_seed_lighting, &level, &accel, &cam, &s);
+    let on_cpu = render(&mut cpu_kernel_lighting, &level, &accel, &cam, &s);
     let d = trace::diff::diff(&on_gpu, &on_cpu, trace::diff::PARITY_THRESHOLD);
     println!(
         "{level_name} {cam:?}: {} of {} pixels differ by > 2/255 (max {})",
@@ -201,7 +201,10 @@ fn feature_switches_follow_what_each_scene_needs() {
             portals: false,
             fog: false,
             tint: false,
-            smooth_normals: true
+            smooth_normals: true,
+            shadows: false,
+            mirrors: false,
+            bounces: false,
         }
     );
     let (scene0, _, _) = needs("scene0-colour.txt");

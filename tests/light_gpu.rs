@@ -99,3 +99,41 @@ fn bounces_match_the_reference() {
          cube 0 0 0 0 0 0 0.1 3 2 albedo=0.7,0.7,0.7\n";
     assert_parity("lit room", lit_room, [2.0, 0.5, 0.5], [0.0, 0.0, 0.0], 4);
 }
+
+/// A scene and frame that use none of issue 8's features get a pipeline
+/// without them; each feature turns its own switch on, picked from the
+/// scene (mirrors) or the frame (shadows, bounces), and the lean image
+/// equals the all-features one.
+#[test]
+fn lighting_switches_follow_the_scene_and_frame() {
+    let plain = "% Shadows: off\n% Light: 0 4 0 0.7 0.7 0.7\n\
+         planeup 0 0 0 0 0 0 10 1 10 albedo=0.8,0.8,0.8\n";
+    let cases = [
+        (plain.to_string(), [false, false, false]),
+        (plain.replace("% Shadows: off\n", ""), [true, false, false]),
+        (
+            format!("{plain}planeforward 0 1 -2 0 0 0 3 2 1 mirror=0.5\n"),
+            [false, true, false],
+        ),
+        (format!("% Bounces: 1\n{plain}"), [false, false, true]),
+    ];
+    let g = gpu();
+    for (text, [shadows, mirrors, bounces]) in cases {
+        let level = level_from_text(&text);
+        let accel = SceneAccel::build(&level, BuildQuality::default());
+        let frame = world::frame(
+            &level,
+            &camera([2.5, 1.5, 0.5], [0.0, 0.0, 0.0], 70.0),
+            &settings(48, 32),
+            DVec3::ZERO,
+        );
+        let scene_needs = gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
+        let mut lean = gpu::Renderer::new(&g.ctx, &accel.flat, scene_needs, 48, 32).unwrap();
+        let image = lean.render(&frame).unwrap().image;
+        let o = lean.options();
+        assert_eq!([o.shadows, o.mirrors, o.bounces], [shadows, mirrors, bounces], "{text}");
+        let mut full =
+            gpu::Renderer::new(&g.ctx, &accel.flat, gpu::KernelOptions::ALL, 48, 32).unwrap();
+        assert_eq!(image, full.render(&frame).unwrap().image, "{text}");
+    }
+}

@@ -66,8 +66,8 @@ fn every_edit_reaches_the_gpu_through_the_dirty_set_alone() {
         assert!(!dirty.is_empty(), "{what}: an edit dirties something");
         renderer.update(world.flat(), dirty).unwrap();
         let on_gpu = renderer.render(&frame).unwrap().image;
-        // The kernel has the seed's lighting until its port of issue 8.
-        let on_cpu = trace::render(world.flat(), &trace::light::seed_lighting(&frame)).0;
+        // Without light through portals, which the kernel does not trace yet.
+        let on_cpu = trace::render(world.flat(), &common::kernel_lighting(&frame)).0;
         let d = diff(&on_gpu, &on_cpu, PARITY_THRESHOLD);
         assert!(
             d.within(PARITY_FRACTION),

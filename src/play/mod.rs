@@ -75,11 +75,12 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     // The renderer uploads everything at its start.
     world.take_dirty();
     let first = world.frame(&camera, &RenderSettings::default())?;
-    let missing = trace::light::features_beyond_the_seed(world.flat(), &first);
+    let mut missing = trace::light::features_beyond_the_seed(world.flat(), &first);
+    missing.retain(|f| gpu::KERNEL_LACKS.contains(f));
     if !missing.is_empty() {
-        // Until the kernel port of issue 8, say what the window leaves out.
+        // Say what the window leaves out.
         eprintln!(
-            "warning: the GPU kernel does not trace {} yet: the window shows the seed's lighting; `raygate render --cpu` renders them",
+            "warning: the GPU kernel does not trace {} yet: the window leaves it out; `raygate render --cpu` renders it",
             missing.join(", ")
         );
     }

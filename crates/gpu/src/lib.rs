@@ -11,6 +11,11 @@
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
 pub mod adapter;
+
+/// Issue 8's lighting features the kernel does not trace yet, named as
+/// `trace::light::features_beyond_the_seed` names them: a GPU image of a
+/// frame that uses one of them leaves it out, and says so.
+pub const KERNEL_LACKS: &[&str] = &["light through portals"];
 pub mod bindings;
 pub mod context;
 mod error;
