@@ -15,7 +15,8 @@
 //! start-up, scene build and shader compilation:
 //!
 //! Files of the kernel can be swapped for experiments with
-//! `RAYGATE_WGSL=traverse.wgsl:PATH,...`.
+//! `RAYGATE_WGSL=traverse.wgsl:PATH,...`; `RAYGATE_PROBE_SHADOWS=off`
+//! renders the view with shadows off.
 //!
 //! ```text
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
@@ -37,10 +38,15 @@ fn main() {
         })
     };
     let (w, h, n) = (parse(3), parse(4), parse(5).max(1) as usize);
-    let view = support::view::by_name(&args[2], w, h).unwrap_or_else(|e| {
+    let mut view = support::view::by_name(&args[2], w, h).unwrap_or_else(|e| {
         eprintln!("{e}");
         std::process::exit(2)
     });
+    // `RAYGATE_PROBE_SHADOWS=off`: the view without shadows (the seed's
+    // lighting), to measure what the lighting switches cost when unused.
+    if std::env::var("RAYGATE_PROBE_SHADOWS").as_deref() == Ok("off") {
+        view.frame.shadows = 0;
+    }
     if args[1] == "counts" {
         counts(&view);
         return;

@@ -40,7 +40,10 @@ fn assert_parity(name: &str, text: &str, eye: [f64; 3], target: [f64; 3], sample
         "{name}: {} of {} pixels differ by > 2/255 (max {})",
         d.differing, d.pixels, d.max_delta
     );
-    assert_eq!(g.unwritten, before, "{name}: the kernel left pixels unwritten");
+    assert_eq!(
+        g.unwritten, before,
+        "{name}: the kernel left pixels unwritten"
+    );
     assert!(
         d.within(trace::diff::PARITY_FRACTION),
         "{name}: GPU and CPU differ: {d:?}"
@@ -59,12 +62,24 @@ fn occluder(radius: f32) -> String {
 
 #[test]
 fn hard_shadows_match_the_reference() {
-    assert_parity("hard shadow", &occluder(0.0), [2.5, 1.5, 0.5], [0.0, 0.0, 0.0], 1);
+    assert_parity(
+        "hard shadow",
+        &occluder(0.0),
+        [2.5, 1.5, 0.5],
+        [0.0, 0.0, 0.0],
+        1,
+    );
 }
 
 #[test]
 fn area_light_penumbrae_match_the_reference() {
-    assert_parity("area light", &occluder(0.8), [2.5, 1.5, 0.5], [0.0, 0.0, 0.0], 8);
+    assert_parity(
+        "area light",
+        &occluder(0.8),
+        [2.5, 1.5, 0.5],
+        [0.0, 0.0, 0.0],
+        8,
+    );
 }
 
 const OBJECTS: &str = "% Light: 0.5 3 2 1 1 1\n% Ambient: 0.15\n\
@@ -76,8 +91,15 @@ planeback 0 1 10 0 0 0 20 20 1 albedo=0.8,0.8,0.6\n";
 #[test]
 fn mirrors_match_the_reference() {
     for r in ["1", "0.6"] {
-        let text = format!("{OBJECTS}planeforward 0 0 0 0 0 0 3 2 1 albedo=0.5,0.5,0.5 mirror={r}\n");
-        assert_parity(&format!("mirror={r}"), &text, [0.5, 0.8, 7.5], [0.0, 0.0, 0.0], 1);
+        let text =
+            format!("{OBJECTS}planeforward 0 0 0 0 0 0 3 2 1 albedo=0.5,0.5,0.5 mirror={r}\n");
+        assert_parity(
+            &format!("mirror={r}"),
+            &text,
+            [0.5, 0.8, 7.5],
+            [0.0, 0.0, 0.0],
+            1,
+        );
     }
 }
 
@@ -131,7 +153,11 @@ fn lighting_switches_follow_the_scene_and_frame() {
         let mut lean = gpu::Renderer::new(&g.ctx, &accel.flat, scene_needs, 48, 32).unwrap();
         let image = lean.render(&frame).unwrap().image;
         let o = lean.options();
-        assert_eq!([o.shadows, o.mirrors, o.bounces], [shadows, mirrors, bounces], "{text}");
+        assert_eq!(
+            [o.shadows, o.mirrors, o.bounces],
+            [shadows, mirrors, bounces],
+            "{text}"
+        );
         let mut full =
             gpu::Renderer::new(&g.ctx, &accel.flat, gpu::KernelOptions::ALL, 48, 32).unwrap();
         assert_eq!(image, full.render(&frame).unwrap().image, "{text}");
