@@ -143,7 +143,8 @@ fn render_gpu(
     backend: Option<&str>,
 ) -> Result<Rendered, gpu::GpuError> {
     let ctx = gpu::GpuContext::new(backend)?;
-    let options = gpu::KernelOptions::for_scene(scene, frame.fog_per_hop);
+    let options = gpu::KernelOptions::for_scene(scene, frame.fog_per_hop)
+        .union(gpu::KernelOptions::for_frame(frame));
     let mut renderer = gpu::Renderer::new(&ctx, scene, options, frame.width, frame.height)?;
     // One frame: the image is the job. Its time includes whatever pipeline
     // compilation the driver defers to the first dispatch (the benches

@@ -246,8 +246,10 @@ fn gpu_matches_cpu_on_a_tiny_portal_scene() {
     assert_eq!(
         options,
         KernelOptions {
-            smooth_normals: false,
-            ..KernelOptions::ALL
+            portals: true,
+            fog: true,
+            tint: true,
+            ..KernelOptions::NONE
         }
     );
     let mut renderer = Renderer::new(&ctx, &accel.flat, options, 96, 64).expect("renderer");

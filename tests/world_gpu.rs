@@ -55,7 +55,9 @@ fn every_edit_reaches_the_gpu_through_the_dirty_set_alone() {
     let frame = world.frame(&camera, &s).unwrap();
     world.take_dirty();
     let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
-    let options = gpu::KernelOptions::for_scene(world.flat(), frame.fog_per_hop);
+    // What the scene and the frame need: the edits keep to it.
+    let options = gpu::KernelOptions::for_scene(world.flat(), frame.fog_per_hop)
+        .union(gpu::KernelOptions::for_frame(&frame));
     let mut renderer = gpu::Renderer::new(&ctx, world.flat(), options, s.width, s.height)
         .unwrap_or_else(|e| panic!("{e}"));
     let mut previous = renderer.render(&frame).unwrap().image;
