@@ -27,7 +27,6 @@
 //! Files of the kernel can be swapped for experiments with
 //! `RAYGATE_WGSL=traverse.wgsl:PATH,...`; `RAYGATE_PROBE_SHADOWS=off`
 //! renders the view with shadows off.
-//!
 
 mod support;
 
