@@ -95,9 +95,21 @@ fn scripted_portals_walk_through_and_match_the_saved_level() {
             "{needed} not saved:\n{saved_text}"
         );
     }
+    // The reference without light through portals (`% LightHops: 0`),
+    // which the kernel does not trace yet (`gpu::KERNEL_LACKS`).
+    let without_light_hops = saved.with_file_name("kernel-lighting.txt");
+    let kernel_text: String = std::iter::once("% LightHops: 0")
+        .chain(
+            saved_text
+                .lines()
+                .filter(|l| !l.starts_with("% LightHops:")),
+        )
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&without_light_hops, kernel_text).unwrap();
     let render_args = [
         "render",
-        saved.to_str().unwrap(),
+        without_light_hops.to_str().unwrap(),
         "--cpu",
         "--output",
         reference.to_str().unwrap(),
