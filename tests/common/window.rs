@@ -156,16 +156,15 @@ pub struct Session {
 }
 
 impl Session {
-    /// `level` copied into the scratch folder with the seed's lighting
-    /// (`% Shadows: off`), beside a link to the models: what the kernel
-    /// draws until its port of issue 8, so a window compares with
-    /// `render --cpu` like with like.
+    /// `level` copied into the scratch folder without light through
+    /// portals (`% LightHops: 0`, `gpu::KERNEL_LACKS`), beside a link to
+    /// the models, so a window compares with `render --cpu` like with like.
     #[allow(dead_code)]
-    pub fn seed_lit(&self, level: &str) -> PathBuf {
+    pub fn kernel_lit(&self, level: &str) -> PathBuf {
         let text = std::fs::read_to_string(level).expect("the level");
         let name = Path::new(level).file_name().expect("a level file");
         let copy = self.dir.join(name);
-        std::fs::write(&copy, format!("% Shadows: off\n{text}")).expect("the copy");
+        std::fs::write(&copy, format!("% LightHops: 0\n{text}")).expect("the copy");
         let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
         let _ = std::os::unix::fs::symlink(models, self.dir.join("models"));
         copy
