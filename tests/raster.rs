@@ -131,7 +131,8 @@ fn portal_free_scene_matches_the_tracer_and_a_moved_light_does_not() {
     let cpu = common::cpu_seed_lighting(&accel.flat, &frame);
     // The same in all three renderers: the kernel is held to the project's
     // parity rule, the raster methods to theirs.
-    let kernel = common::GpuBackend::new().render(&accel.flat, &frame);
+    let kernel =
+        common::GpuBackend::new().render(&accel.flat, &trace::light::seed_lighting(&frame));
     assert!(
         trace::diff::matches(&kernel, &cpu),
         "the kernel must match the CPU"
