@@ -172,6 +172,10 @@ pub struct PlayArgs {
     /// scale, so their images do not depend on the machine's speed.
     #[arg(long, value_parser = validate::target_ms, allow_negative_numbers = true, conflicts_with = "scale")]
     pub target_ms: Option<f64>,
+    /// The renderer the window starts with (R switches live): rt,
+    /// raster-texture or raster-stencil, as `render --renderer`.
+    #[arg(long, value_parser = validate::renderer, default_value = "rt")]
+    pub renderer: raster::RendererKind,
 }
 
 #[derive(Args, Debug)]

@@ -55,6 +55,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                 screenshot: a.screenshot.clone(),
                 backend: a.backend.clone(),
                 max_hops: a.max_hops,
+                renderer: a.renderer,
                 resolution: play::dynres::resolution(
                     a.scale,
                     a.target_ms,

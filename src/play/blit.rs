@@ -27,13 +27,42 @@ pub fn pick_format(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureForm
     formats.first().map(|f| (*f, true))
 }
 
+/// The texture the blit shows: the kernel's output, or a raster
+/// renderer's (which carries no generation, so it is bound every frame).
+pub struct Source<'a> {
+    pub view: &'a wgpu::TextureView,
+    /// The kernel output's generation; `None` for a raster output.
+    pub generation: Option<u64>,
+    /// The texture's size, pixels.
+    pub size: (u32, u32),
+}
+
+impl<'a> Source<'a> {
+    pub fn kernel(renderer: &'a Renderer) -> Source<'a> {
+        Source {
+            view: renderer.output_view(),
+            generation: Some(renderer.output_generation()),
+            size: renderer.size(),
+        }
+    }
+
+    pub fn raster(view: &'a wgpu::TextureView, size: (u32, u32)) -> Source<'a> {
+        Source {
+            view,
+            generation: None,
+            size,
+        }
+    }
+}
+
 /// The blit pipeline and its binding of the renderer's output texture.
 pub struct Blit {
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     group: wgpu::BindGroup,
-    /// The renderer output generation `group` binds.
-    generation: u64,
+    /// The kernel output generation `group` binds (`None`: a raster
+    /// output, rebound on the next frame).
+    generation: Option<u64>,
     /// Texture size over target size (`vec4`, two used).
     ratio: wgpu::Buffer,
     ratio_now: [f32; 2],
@@ -82,12 +111,12 @@ impl Blit {
             mapped_at_creation: false,
         });
         let pipeline = pipeline(device, &module, &layout, format, srgb_target);
-        let group = bind_group(device, &layout, renderer, &ratio);
+        let group = bind_group(device, &layout, renderer.output_view(), &ratio);
         Blit {
             pipeline,
             layout,
             group,
-            generation: renderer.output_generation(),
+            generation: Some(renderer.output_generation()),
             ratio,
             // Written before the first frame by `refresh`.
             ratio_now: [0.0, 0.0],
@@ -95,21 +124,21 @@ impl Blit {
     }
 
     /// Rebinds the output texture when the renderer has replaced it (a
-    /// resize, or `force` for a new renderer) and writes the texture/target
-    /// size ratio when it changed.
+    /// resize, a switch of renderer, or `force` for a new renderer) and
+    /// writes the texture/target size ratio when it changed.
     pub fn refresh(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        renderer: &Renderer,
+        source: Source,
         target: (u32, u32),
         force: bool,
     ) {
-        if force || renderer.output_generation() != self.generation {
-            self.group = bind_group(device, &self.layout, renderer, &self.ratio);
-            self.generation = renderer.output_generation();
+        if force || source.generation.is_none() || source.generation != self.generation {
+            self.group = bind_group(device, &self.layout, source.view, &self.ratio);
+            self.generation = source.generation;
         }
-        let (w, h) = renderer.size();
+        let (w, h) = source.size;
         let ratio = [
             w as f32 / target.0.max(1) as f32,
             h as f32 / target.1.max(1) as f32,
@@ -194,7 +223,7 @@ fn pipeline(
 fn bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
-    renderer: &Renderer,
+    view: &wgpu::TextureView,
     ratio: &wgpu::Buffer,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -203,7 +232,7 @@ fn bind_group(
         entries: &[
             wgpu::BindGroupEntry {
                 binding: 0,
-                resource: wgpu::BindingResource::TextureView(renderer.output_view()),
+                resource: wgpu::BindingResource::TextureView(view),
             },
             wgpu::BindGroupEntry {
                 binding: 1,

@@ -24,6 +24,10 @@ impl ApplicationHandler for App {
             Ok(Some(gfx)) => {
                 gfx.window.request_redraw();
                 self.gfx = Some(gfx);
+                // `--renderer`: refused here where this adapter cannot draw it.
+                if let Err(e) = self.set_renderer(self.renderer) {
+                    self.fail(event_loop, e.context("--renderer"));
+                }
             }
             // No adapter: the message is printed; a clean exit.
             Ok(None) => {
@@ -79,7 +83,7 @@ impl ApplicationHandler for App {
                     self.set_capture(on);
                 }
                 (
-                    KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::F1,
+                    KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::KeyR | KeyCode::F1,
                     ElementState::Pressed,
                 ) if !repeat => {
                     self.toggle(code);
@@ -157,7 +161,7 @@ impl ApplicationHandler for App {
 }
 
 impl App {
-    /// The toggle keys: F fly/walk, G gravity, H help, F1 the HUD.
+    /// The toggle keys: F fly/walk, G gravity, H help, R renderer, F1 the HUD.
     fn toggle(&mut self, key: KeyCode) {
         match key {
             KeyCode::KeyF => self.controller.toggle(&mut self.camera),
@@ -172,6 +176,7 @@ impl App {
                     gfx.hud.visible |= gfx.hud.help;
                 }
             }
+            KeyCode::KeyR => self.cycle_renderer(),
             KeyCode::F1 => {
                 if let Some(gfx) = self.gfx.as_mut() {
                     gfx.hud.visible = !gfx.hud.visible;

@@ -21,6 +21,8 @@ use super::hud::Hud;
 pub struct Gfx {
     pub hud: Hud,
     pub renderer: Renderer,
+    /// The raster renderer, made on the first switch to a raster method.
+    pub raster: Option<raster::RasterRenderer>,
     pub blit: Blit,
     pub surface: wgpu::Surface<'static>,
     pub config: wgpu::SurfaceConfiguration,
@@ -105,6 +107,7 @@ pub fn init(
     Ok(Some(Gfx {
         hud,
         renderer,
+        raster: None,
         blit,
         surface,
         config,

@@ -14,6 +14,10 @@ pub const KEYS: &[(&str, &str)] = &[
     ("F", "switch between fly and walk"),
     ("G", "walk: gravity on / off"),
     ("H", "help panel on / off"),
+    (
+        "R",
+        "switch renderer: rt -> raster-texture -> raster-stencil (the HUD names it)",
+    ),
     ("F1", "HUD on / off"),
     ("Esc", "quit"),
 ];

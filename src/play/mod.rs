@@ -36,6 +36,7 @@ mod runner;
 mod screenshot;
 pub mod script;
 mod stats;
+mod switch;
 
 use controller::{Controller, Fly, Input};
 use dynres::DynamicScale;
@@ -69,6 +70,8 @@ pub struct PlayOptions {
     /// Commands replayed one per frame instead of keyboard and mouse.
     pub script: Option<Vec<script::Command>>,
     pub resolution: Resolution,
+    /// The renderer the window starts with (R switches).
+    pub renderer: raster::RendererKind,
 }
 
 /// Runs the window until Esc, close, or `--frames` frames.
@@ -115,6 +118,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         runner.check(&world)?;
     }
     let opts_max_hops = opts.max_hops;
+    let first_renderer = opts.renderer;
     let mut app = App {
         opts,
         runner,
@@ -138,6 +142,8 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         reloader,
         renderer_stale: false,
         dynamic,
+        renderer: first_renderer,
+        shown: None,
     };
     event_loop
         .run_app(&mut app)
@@ -186,6 +192,10 @@ struct App {
     /// A reloaded world: the renderer must be built anew.
     renderer_stale: bool,
     dynamic: Option<DynamicScale>,
+    /// The renderer drawing the frames (R switches).
+    renderer: raster::RendererKind,
+    /// The frame last drawn (a raster screenshot draws it again).
+    shown: Option<accel::layout::Frame>,
 }
 
 /// `world` ready for the window: camera-relative coordinates, as `raygate
@@ -277,6 +287,7 @@ impl App {
             match runner.step(world, &mut self.camera, &mut self.carried, gun, max_hops)? {
                 After::Render => {}
                 After::Screenshot(path) => self.pending_shot = Some(path),
+                After::Switch(kind) => self.set_renderer(kind)?,
                 After::Quit => return self.finish(event_loop),
             }
         } else {
@@ -286,8 +297,8 @@ impl App {
         if !self.render_and_present()? {
             return Ok(());
         }
-        if let (Some(path), Some(gfx)) = (self.pending_shot.take(), &self.gfx) {
-            screenshot::save(&gfx.renderer, &path, gfx.window_size())?;
+        if let Some(path) = self.pending_shot.take() {
+            self.save_shown(&path)?;
         }
         let scale = self.scale();
         let Some(gfx) = self.gfx.as_mut() else {
@@ -321,8 +332,9 @@ impl App {
     fn finish(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
         self.finished = true;
         event_loop.exit();
-        if let (Some(path), Some(gfx)) = (&self.opts.screenshot, &self.gfx) {
-            let (w, h) = screenshot::save(&gfx.renderer, path, gfx.window_size())?;
+        if let Some(path) = self.opts.screenshot.clone()
+            && let Some((w, h)) = self.save_shown(&path)?
+        {
             eprintln!(
                 "raygate play: {} frames, screenshot {w}x{h} -> {}",
                 self.stats.presented,
@@ -330,5 +342,15 @@ impl App {
             );
         }
         Ok(())
+    }
+
+    /// Saves the frame last shown (without the HUD) at the window's size;
+    /// `None` without a window.
+    fn save_shown(&mut self, path: &std::path::Path) -> anyhow::Result<Option<(u32, u32)>> {
+        let Some(gfx) = self.gfx.as_mut() else {
+            return Ok(None);
+        };
+        let image = switch::shown_image(gfx, &self.world, self.renderer, self.shown.as_ref())?;
+        screenshot::save(image, path, gfx.window_size()).map(Some)
     }
 }

@@ -7,7 +7,7 @@ use gpu::{KernelOptions, Renderer};
 use trace::RenderSettings;
 
 use super::hud::{Controls, Figures, Target};
-use super::{App, Resolution, dynres};
+use super::{App, Resolution, dynres, switch};
 
 impl App {
     /// The fraction of each window side traced for the next frame.
@@ -67,24 +67,33 @@ impl App {
                 width,
                 height,
             )?;
+            // A new world: the raster renderer too is made anew when used.
+            gfx.raster = None;
         } else {
             gfx.renderer.resize(width, height)?;
             gfx.renderer.update(self.world.flat(), dirty)?;
+            if let Some(raster) = gfx.raster.as_mut()
+                && (dirty.instances || dirty.links)
+            {
+                raster.update(self.world.flat());
+            }
         }
+        self.shown = Some(frame);
         let mut encoder = gfx
             .ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
-        gfx.renderer.encode_frame(&mut encoder, &frame)?;
-        gfx.blit.refresh(
-            &gfx.ctx.device,
-            &gfx.ctx.queue,
-            &gfx.renderer,
-            window,
-            fresh,
-        );
+        let renderers = switch::Renderers {
+            kernel: &mut gfx.renderer,
+            raster: &mut gfx.raster,
+            ctx: &gfx.ctx,
+        };
+        let (source, renderer_line) =
+            switch::draw(renderers, &self.world, self.renderer, &frame, &mut encoder)?;
+        gfx.blit
+            .refresh(&gfx.ctx.device, &gfx.ctx.queue, source, window, fresh);
         let view = texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
@@ -93,7 +102,7 @@ impl App {
             traced: (width, height),
             scale,
             target_ms: self.dynamic.as_ref().map(|d| d.target_ms()),
-            renderer: format!("rt (compute kernel, {})", gfx.ctx.adapter_description()),
+            renderer: renderer_line,
             mode: self.controller.describe().to_owned(),
             ..self.stats.figures.clone()
         };

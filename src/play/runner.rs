@@ -20,6 +20,8 @@ pub enum After {
     Render,
     /// Render, present, then save the frame here.
     Screenshot(PathBuf),
+    /// Switch to this renderer, then render and present.
+    Switch(raster::RendererKind),
     /// The script is over: exit without rendering.
     Quit,
 }
@@ -101,6 +103,7 @@ impl Runner {
             }
             Command::Place(colour) => gun.place(world, camera, colour, max_hops),
             Command::Throw => gun.throw(world, camera, max_hops),
+            Command::Renderer(kind) => return Ok(After::Switch(kind)),
             Command::Quit => return Ok(After::Quit),
         }
         Ok(After::Render)

@@ -45,6 +45,8 @@ pub enum Command {
     Place(world::PortalColour),
     /// Throws a ball along the view.
     Throw,
+    /// Draws the frames from now on with this renderer.
+    Renderer(raster::RendererKind),
     Quit,
 }
 
@@ -69,7 +71,7 @@ impl std::error::Error for ScriptError {}
 
 /// The commands a script may use, for error messages.
 const COMMANDS: &str = "turn YAW PITCH, move F R U, wait N, pose, screenshot PATH, save PATH, \
-     set NAME px py pz rx ry rz sx sy sz, link A B [doorway|window|rx,ry,rz], place 1|2, throw or quit";
+     set NAME px py pz rx ry rz sx sy sz, link A B [doorway|window|rx,ry,rz], place 1|2, throw, renderer rt|raster-texture|raster-stencil or quit";
 /// The most frames one `wait` may ask for.
 const MAX_WAIT: u32 = 1_000_000;
 
@@ -109,7 +111,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Vec<Command>, ScriptError> {
         let (least, most) = match name {
             "turn" => (2, 2),
             "move" => (3, 3),
-            "wait" | "screenshot" | "save" | "place" => (1, 1),
+            "wait" | "screenshot" | "save" | "place" | "renderer" => (1, 1),
             "pose" | "quit" | "throw" => (0, 0),
             "set" => (10, 10),
             "link" => (2, 3),
@@ -217,6 +219,9 @@ fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String
             )
         }
         "throw" => Command::Throw,
+        "renderer" => Command::Renderer(
+            crate::validate::renderer(args[0].1).map_err(|e| (args[0].0, e))?,
+        ),
         "screenshot" => Command::Screenshot(PathBuf::from(args[0].1)),
         "save" => Command::Save(PathBuf::from(args[0].1)),
         "pose" => Command::Pose,

@@ -203,10 +203,12 @@ pub(crate) fn adapter_line(info: &wgpu::AdapterInfo) -> String {
     s
 }
 
-/// What the device asks for: TIMESTAMP_QUERY where available, and the
-/// adapter's own limits (so storage buffers may be as large as it allows).
+/// What the device asks for: TIMESTAMP_QUERY where available,
+/// DEPTH32FLOAT_STENCIL8 where available (the window's raster-stencil
+/// renderer draws on this device; never required), and the adapter's own
+/// limits (so storage buffers may be as large as it allows).
 pub(crate) fn device_request(adapter: &Adapter) -> (Features, Limits) {
-    let wanted = Features::TIMESTAMP_QUERY;
+    let wanted = Features::TIMESTAMP_QUERY | Features::DEPTH32FLOAT_STENCIL8;
     (adapter.features() & wanted, adapter.limits())
 }
 

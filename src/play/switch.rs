@@ -1,0 +1,139 @@
+//! The renderer switch: `--renderer`, the R key and the script's `renderer
+//! NAME` pick the ray tracer or a raster method (crates/raster) for the
+//! window. The raster renderer is made on first use, on the window's own
+//! device and queue, and kept (updated after edits) once made; the blit
+//! shows whichever output the current renderer drew.
+
+use accel::layout::Frame;
+use gpu::wgpu;
+use image::RgbaImage;
+use raster::{Method, RasterOptions, RasterRenderer, RendererKind};
+use world::World;
+
+use super::App;
+use super::blit::Source;
+use super::gfx::Gfx;
+
+/// Why `kind` cannot draw on `device` at `max_hops`, or `None` when it can.
+pub fn unavailable(kind: RendererKind, device: &wgpu::Device, max_hops: u32) -> Option<String> {
+    if kind != RendererKind::Raster(Method::Stencil) {
+        return None;
+    }
+    if !device
+        .features()
+        .contains(wgpu::Features::DEPTH32FLOAT_STENCIL8)
+    {
+        return Some(
+            "raster-stencil needs the adapter feature DEPTH32FLOAT_STENCIL8, which this adapter lacks"
+                .to_owned(),
+        );
+    }
+    (max_hops > raster::MAX_STENCIL_HOPS).then(|| {
+        format!(
+            "raster-stencil goes at most {} portals deep (max hops {max_hops})",
+            raster::MAX_STENCIL_HOPS
+        )
+    })
+}
+
+impl App {
+    /// R: the next renderer this window can draw with, skipping (with a
+    /// HUD message) one it cannot.
+    pub(super) fn cycle_renderer(&mut self) {
+        let Some(gfx) = self.gfx.as_mut() else {
+            return;
+        };
+        let mut next = self.renderer.next();
+        while let Some(why) = unavailable(next, &gfx.ctx.device, self.max_hops) {
+            gfx.hud.message(format!("{why}: skipped"));
+            next = next.next();
+        }
+        self.renderer = next;
+        eprintln!("raygate play: renderer {}", next.name());
+    }
+
+    /// The script's `renderer NAME` (and `--renderer`): an error where this
+    /// window cannot draw with it.
+    pub(super) fn set_renderer(&mut self, kind: RendererKind) -> anyhow::Result<()> {
+        if let Some(gfx) = &self.gfx
+            && let Some(why) = unavailable(kind, &gfx.ctx.device, self.max_hops)
+        {
+            anyhow::bail!("renderer {}: {why}: use rt or raster-texture", kind.name());
+        }
+        self.renderer = kind;
+        // Scripts and their tests read which renderer drew what.
+        eprintln!("raygate play: renderer {}", kind.name());
+        Ok(())
+    }
+}
+
+/// Draws `frame` with `kind`: the kernel is encoded into `encoder`, a
+/// raster frame is submitted on the queue at once (before the encoder's
+/// blit). Returns what the blit shows and the HUD's renderer line.
+pub fn draw<'a>(
+    renderers: Renderers<'a>,
+    world: &World,
+    kind: RendererKind,
+    frame: &Frame,
+    encoder: &mut wgpu::CommandEncoder,
+) -> anyhow::Result<(Source<'a>, String)> {
+    let adapter = renderers.ctx.adapter_description();
+    let RendererKind::Raster(method) = kind else {
+        renderers.kernel.encode_frame(encoder, frame)?;
+        let line = format!("rt (compute kernel, {adapter})");
+        return Ok((Source::kernel(renderers.kernel), line));
+    };
+    let renderer = raster_renderer(renderers.raster, renderers.ctx, world)?;
+    let stats = renderer.draw(world.flat(), frame, RasterOptions::new(method))?;
+    let view = renderer
+        .output_view()
+        .ok_or_else(|| anyhow::anyhow!("the raster renderer drew no output"))?;
+    let line = format!(
+        "{} (render pipelines, {} views, {adapter})",
+        kind.name(),
+        stats.views
+    );
+    let size = (frame.width, frame.height);
+    Ok((Source::raster(view, size), line))
+}
+
+/// The window's renderers, borrowed apart from its blit.
+pub struct Renderers<'a> {
+    pub kernel: &'a mut gpu::Renderer,
+    pub raster: &'a mut Option<RasterRenderer>,
+    pub ctx: &'a gpu::GpuContext,
+}
+
+/// The raster renderer, made on first use.
+fn raster_renderer<'a>(
+    raster: &'a mut Option<RasterRenderer>,
+    ctx: &gpu::GpuContext,
+    world: &World,
+) -> anyhow::Result<&'a mut RasterRenderer> {
+    if raster.is_none() {
+        let made = RasterRenderer::new(
+            ctx.device.clone(),
+            ctx.queue.clone(),
+            ctx.adapter_description(),
+            world.flat(),
+        )?;
+        *raster = Some(made);
+    }
+    Ok(raster.as_mut().expect("made above"))
+}
+
+/// The image of the frame last shown (without the HUD), at its traced size.
+pub fn shown_image(
+    gfx: &mut Gfx,
+    world: &World,
+    kind: RendererKind,
+    frame: Option<&Frame>,
+) -> anyhow::Result<RgbaImage> {
+    match (kind, frame, gfx.raster.as_mut()) {
+        (RendererKind::Raster(method), Some(frame), Some(raster)) => {
+            let options = RasterOptions::new(method);
+            Ok(raster.render(world.flat(), frame, options)?.image)
+        }
+        _ => Ok(gfx.renderer.read_output()?),
+    }
+}

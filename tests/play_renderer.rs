@@ -1,0 +1,122 @@
+//! `play --renderer` and the script's `renderer NAME` draw the window with
+//! the raster renderers (crates/raster) as `render --renderer` does: each
+//! screenshot matches `render` of the same level and renderer within the
+//! parity tolerance (`trace::diff::PARITY_THRESHOLD` /
+//! `raster::PARITY_FRACTION`). The window runs under Xvfb.
+
+#![cfg(target_os = "linux")]
+
+#[path = "common/window.rs"]
+mod window;
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use window::{Session, describe, played, run_with_limit};
+
+const LEVEL: &str = "levels/corridor.txt";
+const SIZE: [&str; 2] = ["160", "96"];
+
+/// `render --renderer NAME` of `level` at the start view.
+fn render(s: &Session, level: &Path, name: &str) -> image::RgbaImage {
+    let out = s.dir.join(format!("render-{name}.png"));
+    let args = [
+        "render",
+        level.to_str().unwrap(),
+        "--renderer",
+        name,
+        "--output",
+        out.to_str().unwrap(),
+        "--width",
+        SIZE[0],
+        "--height",
+        SIZE[1],
+    ];
+    let run = run_with_limit(s.command(&args), Duration::from_secs(300), "render");
+    assert!(run.status.success(), "{}", describe(&run));
+    image(&out)
+}
+
+fn image(path: &Path) -> image::RgbaImage {
+    image::open(path).expect("PNG").to_rgba8()
+}
+
+fn play(s: &Session, level: &Path, extra: &[&str]) -> String {
+    let mut args = vec![
+        "play",
+        level.to_str().unwrap(),
+        "--width",
+        SIZE[0],
+        "--height",
+        SIZE[1],
+    ];
+    args.extend_from_slice(extra);
+    let out = run_with_limit(s.command(&args), Duration::from_secs(300), "raygate play");
+    played(out)
+}
+
+fn assert_matches(shot: &image::RgbaImage, reference: &image::RgbaImage, what: &str, log: &str) {
+    assert_eq!(shot.dimensions(), reference.dimensions(), "{what}\n{log}");
+    let d = trace::diff::diff(shot, reference, trace::diff::PARITY_THRESHOLD);
+    assert!(d.within(raster::PARITY_FRACTION), "{what}: {d:?}\n{log}");
+}
+
+#[test]
+fn play_with_a_raster_renderer_matches_render_with_it() {
+    let s = Session::new("renderer", 440);
+    let level = s.seed_lit(LEVEL);
+    let shot = s.dir.join("play.png");
+    let log = play(
+        &s,
+        &level,
+        &[
+            "--renderer",
+            "raster-texture",
+            "--frames",
+            "2",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+    );
+    assert!(log.contains("renderer raster-texture"), "{log}");
+    let reference = render(&s, &level, "raster-texture");
+    assert_matches(&image(&shot), &reference, "raster-texture", &log);
+}
+
+#[test]
+fn a_script_switches_renderers_mid_run() {
+    let s = Session::new("renderer-script", 460);
+    let level = s.seed_lit(LEVEL);
+    let names = ["rt", "raster-texture", "raster-stencil", "rt"];
+    let shots: Vec<PathBuf> = (0..names.len())
+        .map(|i| s.dir.join(format!("shot{i}.png")))
+        .collect();
+    let mut script = String::new();
+    for (name, shot) in names.iter().zip(&shots) {
+        script += &format!("renderer {name}\nscreenshot {}\n", shot.display());
+    }
+    script += "quit\n";
+    let file = s.dir.join("switch.txt");
+    std::fs::write(&file, script).unwrap();
+    let log = play(&s, &level, &["--script", file.to_str().unwrap()]);
+    let references: Vec<_> = names[..3].iter().map(|n| render(&s, &level, n)).collect();
+    for (i, name) in names.iter().enumerate() {
+        let reference = &references[i % 3];
+        assert_matches(&image(&shots[i]), reference, name, &log);
+    }
+    // The renderers differ somewhere, or matching each would prove nothing.
+    let apart = trace::diff::diff(&references[0], &references[1], 0);
+    assert!(apart.differing > 0, "rt and raster-texture agree exactly");
+}
+
+#[test]
+fn play_refuses_an_unknown_renderer() {
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_raygate"))
+        .args(["play", LEVEL, "--renderer", "raster"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success(), "{err}");
+    assert!(err.contains("raster-texture"), "{err}");
+}
