@@ -78,7 +78,10 @@ fn play_with_a_raster_renderer_matches_render_with_it() {
             shot.to_str().unwrap(),
         ],
     );
-    assert!(log.contains("renderer raster-texture"), "{log}");
+    assert!(
+        log.contains("drawn by raster-texture (render pipelines"),
+        "{log}"
+    );
     let reference = render(&s, &level, "raster-texture");
     assert_matches(&image(&shot), &reference, "raster-texture", &log);
 }
@@ -104,9 +107,19 @@ fn a_script_switches_renderers_mid_run() {
         let reference = &references[i % 3];
         assert_matches(&image(&shots[i]), reference, name, &log);
     }
-    // The renderers differ somewhere, or matching each would prove nothing.
-    let apart = trace::diff::diff(&references[0], &references[1], 0);
-    assert!(apart.differing > 0, "rt and raster-texture agree exactly");
+    // The raster images match the traced one within the tolerance too, so
+    // the log says which renderer drew each stretch, in order.
+    let mut rest = log.as_str();
+    for name in names {
+        let line = match name {
+            "rt" => "drawn by rt (compute kernel".to_owned(),
+            _ => format!("drawn by {name} (render pipelines"),
+        };
+        let at = rest
+            .find(&line)
+            .unwrap_or_else(|| panic!("no {line:?} in order\n{log}"));
+        rest = &rest[at + line.len()..];
+    }
 }
 
 #[test]

@@ -98,26 +98,13 @@ fn raster_renders_of_the_corridor_match_render_cpu() {
     let _ = std::os::unix::fs::symlink(models, dir.join("models"));
     let corridor = corridor.to_string_lossy().into_owned();
     let cpu = out("cpu");
-    let (ok, err) = raygate(
-        &[
-            &["render", &corridor, "--cpu", "-o", &cpu],
-            &size[..],
-        ]
-        .concat(),
-    );
+    let (ok, err) = raygate(&[&["render", &corridor, "--cpu", "-o", &cpu], &size[..]].concat());
     assert!(ok, "{err}");
     let reference = common::load_png(std::path::Path::new(&cpu));
     for renderer in ["raster-texture", "raster-stencil"] {
         let path = out(renderer);
         let args = [
-            &[
-                "render",
-                &corridor,
-                "--renderer",
-                renderer,
-                "-o",
-                &path,
-            ],
+            &["render", &corridor, "--renderer", renderer, "-o", &path],
             &size[..],
         ]
         .concat();

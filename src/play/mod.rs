@@ -144,6 +144,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         dynamic,
         renderer: first_renderer,
         shown: None,
+        drawn: None,
     };
     event_loop
         .run_app(&mut app)
@@ -196,6 +197,8 @@ struct App {
     renderer: raster::RendererKind,
     /// The frame last drawn (a raster screenshot draws it again).
     shown: Option<accel::layout::Frame>,
+    /// The renderer that drew the last frame.
+    drawn: Option<raster::RendererKind>,
 }
 
 /// `world` ready for the window: camera-relative coordinates, as `raygate

@@ -94,6 +94,11 @@ impl App {
             switch::draw(renderers, &self.world, self.renderer, &frame, &mut encoder)?;
         gfx.blit
             .refresh(&gfx.ctx.device, &gfx.ctx.queue, source, window, fresh);
+        if self.drawn != Some(self.renderer) {
+            // Scripts and their tests read which renderer drew from when.
+            eprintln!("raygate play: drawn by {renderer_line}");
+            self.drawn = Some(self.renderer);
+        }
         let view = texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());

@@ -219,9 +219,9 @@ fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String
             )
         }
         "throw" => Command::Throw,
-        "renderer" => Command::Renderer(
-            crate::validate::renderer(args[0].1).map_err(|e| (args[0].0, e))?,
-        ),
+        "renderer" => {
+            Command::Renderer(crate::validate::renderer(args[0].1).map_err(|e| (args[0].0, e))?)
+        }
         "screenshot" => Command::Screenshot(PathBuf::from(args[0].1)),
         "save" => Command::Save(PathBuf::from(args[0].1)),
         "pose" => Command::Pose,
@@ -311,6 +311,24 @@ mod tests {
         assert!(error("place 3\n").starts_with("s.txt:1:7: expected 1 or 2, found \"3\""));
         assert!(error("place\n").starts_with("s.txt:1:1: place takes 1"));
         assert!(error("throw 1\n").starts_with("s.txt:1:7: throw takes 0"));
+    }
+
+    #[test]
+    fn renderer_parses_the_names_render_takes() {
+        let commands = parse_str("renderer raster-stencil\nrenderer rt\n").unwrap();
+        assert_eq!(
+            commands,
+            vec![
+                Command::Renderer(raster::RendererKind::Raster(raster::Method::Stencil)),
+                Command::Renderer(raster::RendererKind::RayTraced),
+            ]
+        );
+        assert!(
+            error("renderer raster\n").starts_with("s.txt:1:10: "),
+            "{}",
+            error("renderer raster\n")
+        );
+        assert!(error("renderer\n").starts_with("s.txt:1:1: renderer takes 1"));
     }
 
     #[test]
