@@ -27,6 +27,7 @@ mod events;
 mod gfx;
 mod gun;
 mod hooks;
+mod hops;
 mod hud;
 mod keys;
 mod motion;
@@ -145,6 +146,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         renderer: first_renderer,
         shown: None,
         drawn: None,
+        hops: hops::Histogram::default(),
     };
     event_loop
         .run_app(&mut app)
@@ -199,6 +201,8 @@ struct App {
     shown: Option<accel::layout::Frame>,
     /// The renderer that drew the last frame.
     drawn: Option<raster::RendererKind>,
+    /// The HUD's hops histogram, probed every few frames.
+    hops: hops::Histogram,
 }
 
 /// `world` ready for the window: camera-relative coordinates, as `raygate

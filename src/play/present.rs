@@ -3,11 +3,13 @@
 //! image only, and the image is presented.
 
 use gpu::wgpu;
-use gpu::{KernelOptions, Renderer};
 use trace::RenderSettings;
 
 use super::hud::{Controls, Figures, Target};
-use super::{App, Resolution, dynres, switch};
+use super::{App, Resolution, dynres, hops, switch};
+
+/// Frames between the HUD's hop probes (a probe follows its rays on the CPU).
+const PROBE_EVERY: u32 = 4;
 
 impl App {
     /// The fraction of each window side traced for the next frame.
@@ -59,26 +61,11 @@ impl App {
         let frame = self.world.frame(&self.camera, &settings)?;
         let dirty = self.world.take_dirty();
         let fresh = std::mem::take(&mut self.renderer_stale);
-        if fresh {
-            gfx.renderer = Renderer::new(
-                &gfx.ctx,
-                self.world.flat(),
-                KernelOptions::ALL,
-                width,
-                height,
-            )?;
-            // A new world: the raster renderer too is made anew when used.
-            gfx.raster = None;
-        } else {
-            gfx.renderer.resize(width, height)?;
-            gfx.renderer.update(self.world.flat(), dirty)?;
-            if let Some(raster) = gfx.raster.as_mut()
-                && (dirty.instances || dirty.links)
-            {
-                raster.update(self.world.flat());
-            }
-        }
+        switch::prepare(gfx, &self.world, dirty, fresh, (width, height))?;
         self.shown = Some(frame);
+        if self.stats.presented.is_multiple_of(PROBE_EVERY) {
+            self.hops = hops::probe(self.world.flat(), &frame);
+        }
         let mut encoder = gfx
             .ctx
             .device
@@ -108,6 +95,7 @@ impl App {
             scale,
             target_ms: self.dynamic.as_ref().map(|d| d.target_ms()),
             renderer: renderer_line,
+            hops: self.hops.clone(),
             mode: self.controller.describe().to_owned(),
             ..self.stats.figures.clone()
         };

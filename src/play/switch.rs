@@ -97,6 +97,37 @@ pub fn draw<'a>(
     Ok((Source::raster(view, size), line))
 }
 
+/// Brings the renderers up to the world before a frame of `size`: made
+/// anew for a reloaded world (`fresh`; the raster one when next used),
+/// else resized and given the edits `dirty` reports.
+pub fn prepare(
+    gfx: &mut Gfx,
+    world: &World,
+    dirty: accel::Dirty,
+    fresh: bool,
+    (width, height): (u32, u32),
+) -> anyhow::Result<()> {
+    if fresh {
+        gfx.renderer = gpu::Renderer::new(
+            &gfx.ctx,
+            world.flat(),
+            gpu::KernelOptions::ALL,
+            width,
+            height,
+        )?;
+        gfx.raster = None;
+        return Ok(());
+    }
+    gfx.renderer.resize(width, height)?;
+    gfx.renderer.update(world.flat(), dirty)?;
+    if let Some(raster) = gfx.raster.as_mut()
+        && (dirty.instances || dirty.links)
+    {
+        raster.update(world.flat());
+    }
+    Ok(())
+}
+
 /// The window's renderers, borrowed apart from its blit.
 pub struct Renderers<'a> {
     pub kernel: &'a mut gpu::Renderer,

@@ -12,9 +12,10 @@ pub struct Figures {
     /// Mean frame time over the last stats period, ms.
     pub frame_ms: f64,
     pub mrays_per_s: f64,
-    /// Rays the kernel traced per traced pixel (the kernel keeps no hop
-    /// histogram: this mean is what its counters give).
+    /// Rays the kernel traced per traced pixel.
     pub rays_per_pixel: f64,
+    /// The CPU probe's hops histogram of the frame (`hops.rs`).
+    pub hops: crate::play::hops::Histogram,
     pub portal_pixels: u64,
     /// Kernel time by GPU timestamps, where the adapter has them.
     pub kernel_ms: Option<f64>,
@@ -50,10 +51,8 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         ui.monospace(format!("kernel {k:.1} ms"));
     }
     ui.monospace(format!("portal pixels {}", f.portal_pixels));
-    ui.monospace(format!(
-        "rays/pixel {:.2} (no per-hop histogram in the kernel)",
-        f.rays_per_pixel
-    ));
+    ui.monospace(format!("rays/pixel {:.2}", f.rays_per_pixel));
+    hops(ui, &f.hops);
     let dynamic = match f.target_ms {
         Some(t) => format!("dynamic, target {t:.0} ms"),
         None => "fixed".to_owned(),
@@ -70,6 +69,32 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         egui::Slider::new(controls.max_hops, controls.hop_range.clone()).text("max hops"),
     );
     ui.checkbox(controls.mapping, "portal mapping");
+}
+
+/// The hops histogram as bars, up to the deepest bin any probe ray
+/// reached, and the hop-limit bin.
+fn hops(ui: &mut Ui, h: &crate::play::hops::Histogram) {
+    let rays = h.rays();
+    if rays == 0 {
+        return;
+    }
+    ui.monospace(format!("hops (a CPU probe of {rays} rays)"));
+    let deepest = h.passed.iter().rposition(|&n| n > 0).unwrap_or(0);
+    let bins = h.passed[..=deepest]
+        .iter()
+        .enumerate()
+        .map(|(i, &n)| (i.to_string(), n))
+        .chain(std::iter::once(("limit".to_owned(), h.hop_limit)));
+    for (label, n) in bins {
+        ui.horizontal(|ui| {
+            ui.monospace(format!("{label:>5}"));
+            ui.add(
+                egui::ProgressBar::new(n as f32 / rays as f32)
+                    .desired_width(120.0)
+                    .text(n.to_string()),
+            );
+        });
+    }
 }
 
 pub fn message(ui: &mut Ui, text: &str) {
