@@ -133,3 +133,30 @@ fn play_refuses_an_unknown_renderer() {
     assert!(!run.status.success(), "{err}");
     assert!(err.contains("raster-texture"), "{err}");
 }
+
+/// An edit shows in the raster renderer's next frame: the cube moved by
+/// `set`, drawn by raster-texture, matches `render --renderer
+/// raster-texture` of the level the script saved, and not the frame before.
+#[test]
+fn a_scripted_edit_shows_in_the_next_raster_frame() {
+    let s = Session::new("renderer-edit", 480);
+    let level = s.seed_lit(LEVEL);
+    let (before, after, saved) = (
+        s.dir.join("before.png"),
+        s.dir.join("after.png"),
+        s.dir.join("saved.txt"),
+    );
+    let script = format!(
+        "renderer raster-texture\nscreenshot {}\nset 6 0.5 -0.75 5 0 0 0 0.25 0.25 0.25\nscreenshot {}\nsave {}\nquit\n",
+        before.display(),
+        after.display(),
+        saved.display()
+    );
+    let file = s.dir.join("edit.txt");
+    std::fs::write(&file, script).unwrap();
+    let log = play(&s, &level, &["--script", file.to_str().unwrap()]);
+    let (before, after) = (image(&before), image(&after));
+    assert_matches(&after, &render(&s, &saved, "raster-texture"), "edited", &log);
+    let moved = trace::diff::diff(&before, &after, trace::diff::PARITY_THRESHOLD);
+    assert!(!moved.within(raster::PARITY_FRACTION), "the edit does not show: {moved:?}");
+}
