@@ -156,7 +156,15 @@ fn a_scripted_edit_shows_in_the_next_raster_frame() {
     std::fs::write(&file, script).unwrap();
     let log = play(&s, &level, &["--script", file.to_str().unwrap()]);
     let (before, after) = (image(&before), image(&after));
-    assert_matches(&after, &render(&s, &saved, "raster-texture"), "edited", &log);
+    assert_matches(
+        &after,
+        &render(&s, &saved, "raster-texture"),
+        "edited",
+        &log,
+    );
     let moved = trace::diff::diff(&before, &after, trace::diff::PARITY_THRESHOLD);
-    assert!(!moved.within(raster::PARITY_FRACTION), "the edit does not show: {moved:?}");
+    assert!(
+        !moved.within(raster::PARITY_FRACTION),
+        "the edit does not show: {moved:?}"
+    );
 }

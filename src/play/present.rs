@@ -96,6 +96,7 @@ impl App {
             target_ms: self.dynamic.as_ref().map(|d| d.target_ms()),
             renderer: renderer_line,
             hops: self.hops.clone(),
+            rasterised: self.renderer != raster::RendererKind::RayTraced,
             mode: self.controller.describe().to_owned(),
             ..self.stats.figures.clone()
         };

@@ -25,6 +25,8 @@ pub struct Figures {
     pub target_ms: Option<f64>,
     /// The renderer's name line.
     pub renderer: String,
+    /// A raster renderer drew the frame: the kernel's figures are stale.
+    pub rasterised: bool,
     /// `fly` or `walk`, and whether gravity is on.
     pub mode: String,
 }
@@ -46,12 +48,16 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         0.0
     };
     ui.monospace(format!("{:.1} ms  {fps:.1} fps", f.frame_ms));
-    ui.monospace(format!("{:.2} Mrays/s", f.mrays_per_s));
-    if let Some(k) = f.kernel_ms {
-        ui.monospace(format!("kernel {k:.1} ms"));
+    if f.rasterised {
+        ui.monospace("rasterised, no rays traced");
+    } else {
+        ui.monospace(format!("{:.2} Mrays/s", f.mrays_per_s));
+        if let Some(k) = f.kernel_ms {
+            ui.monospace(format!("kernel {k:.1} ms"));
+        }
+        ui.monospace(format!("portal pixels {}", f.portal_pixels));
+        ui.monospace(format!("rays/pixel {:.2}", f.rays_per_pixel));
     }
-    ui.monospace(format!("portal pixels {}", f.portal_pixels));
-    ui.monospace(format!("rays/pixel {:.2}", f.rays_per_pixel));
     hops(ui, &f.hops);
     let dynamic = match f.target_ms {
         Some(t) => format!("dynamic, target {t:.0} ms"),
