@@ -3,11 +3,13 @@
 //! image only, and the image is presented.
 
 use gpu::wgpu;
-use gpu::{KernelOptions, Renderer};
 use trace::RenderSettings;
 
 use super::hud::{Controls, Figures, Target};
-use super::{App, Resolution, dynres};
+use super::{App, Resolution, dynres, hops, switch};
+
+/// Frames between the HUD's hop probes (a probe follows its rays on the CPU).
+const PROBE_EVERY: u32 = 4;
 
 impl App {
     /// The fraction of each window side traced for the next frame.
@@ -59,17 +61,10 @@ impl App {
         let frame = self.world.frame(&self.camera, &settings)?;
         let dirty = self.world.take_dirty();
         let fresh = std::mem::take(&mut self.renderer_stale);
-        if fresh {
-            gfx.renderer = Renderer::new(
-                &gfx.ctx,
-                self.world.flat(),
-                KernelOptions::ALL,
-                width,
-                height,
-            )?;
-        } else {
-            gfx.renderer.resize(width, height)?;
-            gfx.renderer.update(self.world.flat(), dirty)?;
+        switch::prepare(gfx, &self.world, dirty, fresh, (width, height))?;
+        self.shown = Some(frame);
+        if self.stats.presented.is_multiple_of(PROBE_EVERY) {
+            self.hops = hops::probe(self.world.flat(), &frame);
         }
         let mut encoder = gfx
             .ctx
@@ -77,14 +72,20 @@ impl App {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
-        gfx.renderer.encode_frame(&mut encoder, &frame)?;
-        gfx.blit.refresh(
-            &gfx.ctx.device,
-            &gfx.ctx.queue,
-            &gfx.renderer,
-            window,
-            fresh,
-        );
+        let renderers = switch::Renderers {
+            kernel: &mut gfx.renderer,
+            raster: &mut gfx.raster,
+            ctx: &gfx.ctx,
+        };
+        let (source, renderer_line) =
+            switch::draw(renderers, &self.world, self.renderer, &frame, &mut encoder)?;
+        gfx.blit
+            .refresh(&gfx.ctx.device, &gfx.ctx.queue, source, window, fresh);
+        if self.drawn != Some(self.renderer) {
+            // Scripts and their tests read which renderer drew from when.
+            eprintln!("raygate play: drawn by {renderer_line}");
+            self.drawn = Some(self.renderer);
+        }
         let view = texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
@@ -93,7 +94,9 @@ impl App {
             traced: (width, height),
             scale,
             target_ms: self.dynamic.as_ref().map(|d| d.target_ms()),
-            renderer: format!("rt (compute kernel, {})", gfx.ctx.adapter_description()),
+            renderer: renderer_line,
+            hops: self.hops.clone(),
+            rasterised: self.renderer != raster::RendererKind::RayTraced,
             mode: self.controller.describe().to_owned(),
             ..self.stats.figures.clone()
         };
