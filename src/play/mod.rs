@@ -141,6 +141,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         gun: gun::Gun::default(),
         max_hops: opts_max_hops,
         mapping: true,
+        swap_mapping: false,
         reloader,
         renderer_stale: false,
         dynamic,
@@ -192,6 +193,8 @@ struct App {
     max_hops: u32,
     /// The HUD's mapping toggle: off renders with a hop limit of 0.
     mapping: bool,
+    /// The HUD asked to swap every doorway link with a window link.
+    swap_mapping: bool,
     reloader: Option<reload::Reloader>,
     /// A reloaded world: the renderer must be built anew.
     renderer_stale: bool,

@@ -103,6 +103,7 @@ impl App {
         let mut controls = Controls {
             max_hops: &mut self.max_hops,
             mapping: &mut self.mapping,
+            swap_mapping: &mut self.swap_mapping,
             hop_range: 0..=trace::limits::MAX_HOPS.min(64),
         };
         let target = Target {
@@ -113,6 +114,14 @@ impl App {
             size: window,
         };
         gfx.hud.draw(&gfx.window, target, &figures, &mut controls);
+        if std::mem::take(&mut self.swap_mapping) {
+            // A live edit: the next frame uploads only the link arrays.
+            let message = match self.world.swap_doorway_and_window() {
+                Ok(n) => format!("{n} links swapped between doorway and window"),
+                Err(e) => format!("cannot swap the mappings: {e}"),
+            };
+            gfx.hud.message(message);
+        }
         gfx.ctx.queue.submit([encoder.finish()]);
         gfx.renderer.after_submit();
         gfx.window.pre_present_notify();

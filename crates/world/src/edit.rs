@@ -155,6 +155,27 @@ impl World {
         Ok(())
     }
 
+    /// Swaps every doorway link to the window mapping and every window
+    /// link to the doorway (the seed's two mappings); links with their own
+    /// rotation stay. Returns how many links changed. Only the link arrays
+    /// are rewritten.
+    pub fn swap_doorway_and_window(&mut self) -> Result<usize, WorldError> {
+        let swaps: Vec<(usize, usize, LinkMapping)> = self
+            .level
+            .links
+            .iter()
+            .filter_map(|l| match l.mapping {
+                LinkMapping::Doorway => Some((l.a, l.b, LinkMapping::Window)),
+                LinkMapping::Window => Some((l.a, l.b, LinkMapping::Doorway)),
+                LinkMapping::Euler(_) => None,
+            })
+            .collect();
+        for &(a, b, mapping) in &swaps {
+            self.link(a, b, mapping)?;
+        }
+        Ok(swaps.len())
+    }
+
     /// Drops the link portal `index` is in; returns whether there was one.
     pub fn unlink(&mut self, index: usize) -> Result<bool, WorldError> {
         self.check_index(index)?;

@@ -33,11 +33,13 @@ pub struct Figures {
 
 /// What the HUD's controls change.
 pub struct Controls<'a> {
-    /// The hop limit while mapping is on.
+    /// The hop limit while portals are on.
     pub max_hops: &'a mut u32,
     /// Portals map rays to their exits; off, every portal shows the
     /// terminal colour (a hop limit of 0).
     pub mapping: &'a mut bool,
+    /// Set when the player asks to swap the doorway and window mappings.
+    pub swap_mapping: &'a mut bool,
     pub hop_range: std::ops::RangeInclusive<u32>,
 }
 
@@ -74,7 +76,10 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         *controls.mapping,
         egui::Slider::new(controls.max_hops, controls.hop_range.clone()).text("max hops"),
     );
-    ui.checkbox(controls.mapping, "portal mapping");
+    ui.checkbox(controls.mapping, "portals (off: terminal colour)");
+    if ui.button("mapping: doorway <-> window").clicked() {
+        *controls.swap_mapping = true;
+    }
 }
 
 /// The hops histogram as bars, up to the deepest bin any probe ray
