@@ -1,13 +1,10 @@
 //! The views the primary-ray bench traces: the Stanford bunny alone at the
 //! origin (issue 11's view) and scene0 from its own camera.
 
-use std::path::PathBuf;
-
 use accel::FlatScene;
 use accel::layout::Frame;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use trace::{Ray, RenderSettings};
-use world::{Camera, World};
 
 pub const WIDTH: u32 = 1280;
 pub const HEIGHT: u32 = 720;
@@ -26,64 +23,42 @@ pub struct View {
     pub world_triangles: Vec<[Vec3; 3]>,
 }
 
-fn levels() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels")
+// The views themselves live once, beside the kernel probe and bench.
+#[allow(dead_code)]
+#[path = "../../examples/support/view.rs"]
+mod shared;
+
+fn settings() -> RenderSettings {
+    RenderSettings {
+        width: WIDTH,
+        height: HEIGHT,
+        ..RenderSettings::default()
+    }
 }
 
 /// The bunny alone at the origin, the eye 1.6 × its box's half-diagonal in
 /// front of the box centre (+Z, looking down -Z), 45° vertical field of view.
 pub fn bunny() -> View {
-    let text = "# Scene Name: bunny-alone\nstanford-bunny 0 0 0 0 0 0 1 1 1\n";
-    let level = scene::Level::parse(text, "bunny-alone", &levels().join("models"))
-        .unwrap_or_else(|e| panic!("{e}"));
-    let (lo, hi) = level.bounds();
-    let centre = (lo + hi) * 0.5;
-    let half_diagonal = (hi - lo).length() * 0.5;
-    let eye = centre + DVec3::Z * (1.6 * half_diagonal);
-    view(level, Camera::look_at(eye, centre, 45.0))
+    with_rays(shared::bunny(&settings()))
 }
 
 /// scene0 from its start camera.
 pub fn scene0() -> View {
-    let level = scene::Level::load(&levels().join("scene0.txt")).unwrap_or_else(|e| panic!("{e}"));
-    let camera = Camera::from_spec(&level.start_camera());
-    view(level, camera)
+    with_rays(shared::scene0(&settings()))
 }
 
-fn view(level: scene::Level, camera: Camera) -> View {
-    let name = level.name.clone();
-    let mut world = World::new(level);
-    let settings = RenderSettings {
-        width: WIDTH,
-        height: HEIGHT,
-        ..RenderSettings::default()
-    };
-    let frame = world
-        .frame(&camera, &settings)
-        .unwrap_or_else(|e| panic!("{e}"));
-    let origin = world.accel().origin();
-    let level = world.level();
-    let mut world_triangles = Vec::new();
-    for inst in &level.instances {
-        let mut to_world = inst.world_from_object;
-        to_world.translation -= origin;
-        let mesh = &level.meshes[inst.mesh];
-        let p = |i: u32| {
-            to_world
-                .transform_point3(mesh.positions[i as usize].as_dvec3())
-                .as_vec3()
-        };
-        world_triangles.extend(mesh.triangles.iter().map(|t| [p(t[0]), p(t[1]), p(t[2])]));
-    }
+fn with_rays(view: shared::View) -> View {
     let rays = tile_order(WIDTH, HEIGHT)
-        .map(|(x, y)| trace::primary_ray(&frame, x, y, 0))
+        .map(|(x, y)| trace::primary_ray(&view.frame, x, y, 0))
         .collect();
     View {
-        name,
-        flat: world.flat().clone(),
-        frame,
+        name: view.name,
+        flat: view.world.flat().clone(),
+        // The seed's lighting (no shadow rays): the anchors trace primary
+        // rays only, and issue 11's "shading included" meant that shading.
+        frame: trace::light::seed_lighting(&view.frame),
         rays,
-        world_triangles,
+        world_triangles: view.world_triangles,
     }
 }
 
