@@ -49,6 +49,9 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     for name in ["bunny", "scene0"] {
         let view = support::view::by_name(name, w, h).unwrap_or_else(|e| panic!("{e}"));
+        // The seed's lighting (no shadow rays): the naive kernel traces
+        // primary rays only.
+        let frame = trace::light::seed_lighting(&view.frame);
         let naive = support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame);
         let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
         let mut shipped =
@@ -56,13 +59,13 @@ fn main() {
         // Warm-up: the first dispatch of a pipeline compiles it.
         naive.render();
         shipped
-            .render(&view.frame)
+            .render(&frame)
             .unwrap_or_else(|e| panic!("{e}"));
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for _ in 0..runs {
             a.push(naive.render().0);
             let out = shipped
-                .render(&view.frame)
+                .render(&frame)
                 .unwrap_or_else(|e| panic!("{e}"));
             b.push(support::shipped_ms(&ctx, &out));
         }
@@ -89,14 +92,15 @@ fn targets(ctx: &gpu::GpuContext, runs: usize) {
     for (name, hops) in [("scene0", 8), ("bunny", 0)] {
         let view = support::view::with_hops(name, 1920, 1080, hops.max(1))
             .unwrap_or_else(|e| panic!("{e}"));
+        let frame = trace::light::seed_lighting(&view.frame);
         let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
         let mut r = gpu::Renderer::new(ctx, view.flat(), options, 1920, 1080)
             .unwrap_or_else(|e| panic!("{e}"));
-        r.render(&view.frame).unwrap_or_else(|e| panic!("{e}"));
+        r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
         let mut times = Vec::new();
         let mut rays = 0;
         for _ in 0..runs {
-            let out = r.render(&view.frame).unwrap_or_else(|e| panic!("{e}"));
+            let out = r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
             times.push(support::shipped_ms(ctx, &out));
             rays = out.rays;
         }
