@@ -58,15 +58,11 @@ fn main() {
             gpu::Renderer::new(&ctx, view.flat(), options, w, h).unwrap_or_else(|e| panic!("{e}"));
         // Warm-up: the first dispatch of a pipeline compiles it.
         naive.render();
-        shipped
-            .render(&frame)
-            .unwrap_or_else(|e| panic!("{e}"));
+        shipped.render(&frame).unwrap_or_else(|e| panic!("{e}"));
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for _ in 0..runs {
             a.push(naive.render().0);
-            let out = shipped
-                .render(&frame)
-                .unwrap_or_else(|e| panic!("{e}"));
+            let out = shipped.render(&frame).unwrap_or_else(|e| panic!("{e}"));
             b.push(support::shipped_ms(&ctx, &out));
         }
         let (na, sh) = (median(&mut a), median(&mut b));
