@@ -191,21 +191,8 @@ impl RefitIndex {
         let Some(&leaf) = self.leaf_of.get(instance).filter(|&&l| l != NO_LEAF) else {
             return false;
         };
-        let mut i = leaf as usize;
-        self.exact[i] = Bounds::new(min, max);
-        loop {
-            let n = nodes[i];
-            if n.count == 0 {
-                let first = n.first as usize;
-                self.exact[i] = self.exact[first].union(self.exact[first + 1]);
-            }
-            let b = self.exact[i];
-            nodes[i] = Node::padded(b.min.into(), b.max.into(), n.first, n.count);
-            if i == 0 {
-                break;
-            }
-            i = self.parent[i] as usize;
-        }
+        self.exact[leaf as usize] = Bounds::new(min, max);
+        self.refit_from(nodes, leaf as usize);
         self.cheap_enough()
     }
 

@@ -116,7 +116,7 @@ impl RefitIndex {
     }
 
     /// Recomputes inner boxes from node `i` up to the root.
-    fn refit_from(&mut self, nodes: &mut [Node], mut i: usize) {
+    pub(crate) fn refit_from(&mut self, nodes: &mut [Node], mut i: usize) {
         loop {
             let n = nodes[i];
             if n.count == 0 {
