@@ -27,12 +27,18 @@ pub fn pick_format(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureForm
     formats.first().map(|f| (*f, true))
 }
 
-/// The texture the blit shows: the kernel's output, or a raster
-/// renderer's (which carries no generation, so it is bound every frame).
+/// Which renderer made an output texture, with that renderer's count of
+/// the output textures it has made: the blit rebinds only when it changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Generation {
+    Kernel(u64),
+    Raster(u64),
+}
+
+/// The texture the blit shows: the kernel's output or a raster renderer's.
 pub struct Source<'a> {
     pub view: &'a wgpu::TextureView,
-    /// The kernel output's generation; `None` for a raster output.
-    pub generation: Option<u64>,
+    pub generation: Generation,
     /// The texture's size, pixels.
     pub size: (u32, u32),
 }
@@ -41,15 +47,15 @@ impl<'a> Source<'a> {
     pub fn kernel(renderer: &'a Renderer) -> Source<'a> {
         Source {
             view: renderer.output_view(),
-            generation: Some(renderer.output_generation()),
+            generation: Generation::Kernel(renderer.output_generation()),
             size: renderer.size(),
         }
     }
 
-    pub fn raster(view: &'a wgpu::TextureView, size: (u32, u32)) -> Source<'a> {
+    pub fn raster(view: &'a wgpu::TextureView, generation: u64, size: (u32, u32)) -> Source<'a> {
         Source {
             view,
-            generation: None,
+            generation: Generation::Raster(generation),
             size,
         }
     }
@@ -60,9 +66,8 @@ pub struct Blit {
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     group: wgpu::BindGroup,
-    /// The kernel output generation `group` binds (`None`: a raster
-    /// output, rebound on the next frame).
-    generation: Option<u64>,
+    /// The output texture `group` binds.
+    generation: Generation,
     /// Texture size over target size (`vec4`, two used).
     ratio: wgpu::Buffer,
     ratio_now: [f32; 2],
@@ -116,7 +121,7 @@ impl Blit {
             pipeline,
             layout,
             group,
-            generation: Some(renderer.output_generation()),
+            generation: Generation::Kernel(renderer.output_generation()),
             ratio,
             // Written before the first frame by `refresh`.
             ratio_now: [0.0, 0.0],
@@ -134,7 +139,7 @@ impl Blit {
         target: (u32, u32),
         force: bool,
     ) {
-        if force || source.generation.is_none() || source.generation != self.generation {
+        if force || source.generation != self.generation {
             self.group = bind_group(device, &self.layout, source.view, &self.ratio);
             self.generation = source.generation;
         }
@@ -144,11 +149,8 @@ impl Blit {
             h as f32 / target.1.max(1) as f32,
         ];
         if ratio != self.ratio_now {
-            let bytes: Vec<u8> = [ratio[0], ratio[1], 0.0, 0.0]
-                .iter()
-                .flat_map(|v| v.to_ne_bytes())
-                .collect();
-            queue.write_buffer(&self.ratio, 0, &bytes);
+            let padded = [ratio[0], ratio[1], 0.0, 0.0];
+            queue.write_buffer(&self.ratio, 0, bytemuck::cast_slice(&padded));
             self.ratio_now = ratio;
         }
     }

@@ -94,7 +94,8 @@ pub fn draw<'a>(
         stats.views
     );
     let size = (frame.width, frame.height);
-    Ok((Source::raster(view, size), line))
+    let generation = renderer.output_generation();
+    Ok((Source::raster(view, generation, size), line))
 }
 
 /// Brings the renderers up to the world before a frame of `size`: made

@@ -94,6 +94,9 @@ pub struct RasterRenderer {
     resolve: wgpu::RenderPipeline,
     pub(crate) draws: Vec<DrawInstance>,
     targets: Option<Targets>,
+    /// Counts the output textures made, so a window binds a new one only
+    /// when it changes.
+    output_generation: u64,
 }
 
 /// A storage buffer of `bytes`, at least `min` long (bindings may not be
@@ -220,6 +223,7 @@ impl RasterRenderer {
             queue,
             adapter,
             targets: None,
+            output_generation: 0,
         }
     }
 
@@ -314,6 +318,11 @@ impl RasterRenderer {
         self.targets.as_ref().map(|t| &t.output_view)
     }
 
+    /// Changes whenever [`Self::output_view`] names a new texture.
+    pub fn output_generation(&self) -> u64 {
+        self.output_generation
+    }
+
     /// Takes the scene's new instances and links (a moved instance, a
     /// relink): the scene buffers are uploaded again and the draw list
     /// rebuilt.
@@ -373,6 +382,7 @@ impl RasterRenderer {
             .is_none_or(|t| (t.width, t.height) != (w, h))
         {
             self.targets = Some(Targets::new(&self.device, &self.layouts.texture, w, h));
+            self.output_generation += 1;
         }
         let targets = self.targets.as_mut().expect("just made");
         targets.prepare(&self.device, &self.layouts.texture, options, &views);
