@@ -143,8 +143,10 @@ fn render_gpu(
     backend: Option<&str>,
 ) -> Result<Rendered, gpu::GpuError> {
     let ctx = gpu::GpuContext::new(backend)?;
-    let options = gpu::KernelOptions::for_scene(scene, frame.fog_per_hop)
-        .union(gpu::KernelOptions::for_frame(frame));
+    let options = gpu::KernelOptions::for_scene_and_frame(
+        gpu::KernelOptions::for_scene(scene, frame.fog_per_hop),
+        frame,
+    );
     let mut renderer = gpu::Renderer::new(&ctx, scene, options, frame.width, frame.height)?;
     // One frame: the image is the job. Its time includes whatever pipeline
     // compilation the driver defers to the first dispatch (the benches
@@ -256,22 +258,17 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let frame = world.frame(&camera, &settings)?;
     let (scene, times) = (world.flat(), world.accel().times);
 
-    let on_cpu = matches!(choice.as_ref().map(|c| c.tracer), Some(Tracer::Cpu));
-    let mut missing = trace::light::features_beyond_the_seed(scene, &frame);
-    if !matches!(args.renderer, raster::RendererKind::Raster(_)) {
-        missing.retain(|f| gpu::KERNEL_LACKS.contains(f));
-    }
-    if !on_cpu && !missing.is_empty() {
-        // Never a silently different image: say what the kernel (or a
-        // raster renderer, which has the seed's lighting) leaves out.
-        eprintln!(
-            "warning: the {} does not trace {} yet: this image leaves it out; --cpu renders it",
-            match args.renderer {
-                raster::RendererKind::Raster(_) => args.renderer.name(),
-                _ => "GPU kernel",
-            },
-            missing.join(", ")
-        );
+    if let raster::RendererKind::Raster(_) = args.renderer {
+        let missing = trace::light::features_beyond_the_seed(scene, &frame);
+        if !missing.is_empty() {
+            // Never a silently different image: a raster renderer has the
+            // seed's lighting, so say what it leaves out.
+            eprintln!(
+                "warning: the {} does not trace {}: this image leaves it out; --renderer rt renders it",
+                args.renderer.name(),
+                missing.join(", ")
+            );
+        }
     }
     let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
         (_, raster::RendererKind::Raster(method)) => {

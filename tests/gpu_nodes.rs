@@ -47,7 +47,7 @@ fn a_top_level_that_outgrows_its_slots_still_matches_the_cpu() {
         let dirty = world.take_dirty();
         renderer.update(world.flat(), dirty).unwrap();
         let on_gpu = renderer.render(&frame).unwrap().image;
-        let on_cpu = common::cpu_kernel_lighting(world.flat(), &frame);
+        let on_cpu = common::cpu(world.flat(), &frame);
         let d = diff(&on_gpu, &on_cpu, PARITY_THRESHOLD);
         assert!(
             d.within(PARITY_FRACTION),

@@ -42,7 +42,7 @@ fn the_issues_long_frame_matches_the_cpu() {
     let mut r = renderer(&ctx, &accel, &frame);
     let out = r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
     // Without light through portals, which the kernel does not trace yet.
-    let (reference, stats) = trace::render(&accel.flat, &kernel_lighting(&frame));
+    let (reference, stats) = trace::render(&accel.flat, &frame);
     let d = diff(&out.image, &reference, PARITY_THRESHOLD);
     println!(
         "{} passes, longest {:.1} ms; {} of {} pixels differ by > 2/255 (max {})",

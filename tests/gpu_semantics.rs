@@ -27,7 +27,7 @@ fn assert_parity(level_name: &str, cam: world::Camera, width: u32, height: u32) 
     let mut g = gpu();
     let before = g.unwritten;
     let on_gpu = render(&mut |sc, f| g.render(sc, f), &level, &accel, &cam, &s);
-    let on_cpu = render(&mut cpu_kernel_lighting, &level, &accel, &cam, &s);
+    let on_cpu = render(&mut cpu, &level, &accel, &cam, &s);
     let d = trace::diff::diff(&on_gpu, &on_cpu, trace::diff::PARITY_THRESHOLD);
     println!(
         "{level_name} {cam:?}: {} of {} pixels differ by > 2/255 (max {})",
@@ -203,6 +203,7 @@ fn feature_switches_follow_what_each_scene_needs() {
             tint: false,
             smooth_normals: true,
             shadows: false,
+            light_hops: false,
             mirrors: false,
             bounces: false,
         }

@@ -124,23 +124,45 @@ fn bounces_match_the_reference() {
 
 /// A scene and frame that use none of issue 8's features get a pipeline
 /// without them; each feature turns its own switch on, picked from the
-/// scene (mirrors) or the frame (shadows, bounces), and the lean image
-/// equals the all-features one.
+/// scene (mirrors), the frame (shadows, bounces) or both (light hops), and
+/// the lean image equals the all-features one.
 #[test]
 fn lighting_switches_follow_the_scene_and_frame() {
     let plain = "% Shadows: off\n% Light: 0 4 0 0.7 0.7 0.7\n\
          planeup 0 0 0 0 0 0 10 1 10 albedo=0.8,0.8,0.8\n";
+    let pair = "% Link: a b doorway\n\
+         planeforward -2 1 -2 0 0 0 1 1 1 portal=true name=a\n\
+         planeforward 2 1 -2 0 0 0 1 1 1 portal=true name=b\n";
     let cases = [
-        (plain.to_string(), [false, false, false]),
-        (plain.replace("% Shadows: off\n", ""), [true, false, false]),
+        (plain.to_string(), [false, false, false, false]),
+        (
+            plain.replace("% Shadows: off\n", ""),
+            [true, false, false, false],
+        ),
         (
             format!("{plain}planeforward 0 1 -2 0 0 0 3 2 1 mirror=0.5\n"),
-            [false, true, false],
+            [false, true, false, false],
         ),
-        (format!("% Bounces: 1\n{plain}"), [false, false, true]),
+        (
+            format!("% Bounces: 1\n{plain}"),
+            [false, false, true, false],
+        ),
+        // Light hops need shadows and portals for light to pass.
+        (format!("{plain}{pair}"), [false, false, false, false]),
+        (
+            format!("{}{pair}", plain.replace("% Shadows: off\n", "")),
+            [true, false, false, true],
+        ),
+        (
+            format!(
+                "% LightHops: 0\n{}{pair}",
+                plain.replace("% Shadows: off\n", "")
+            ),
+            [true, false, false, false],
+        ),
     ];
     let g = gpu();
-    for (text, [shadows, mirrors, bounces]) in cases {
+    for (text, [shadows, mirrors, bounces, light_hops]) in cases {
         let level = level_from_text(&text);
         let accel = SceneAccel::build(&level, BuildQuality::default());
         let frame = world::frame(
@@ -154,12 +176,116 @@ fn lighting_switches_follow_the_scene_and_frame() {
         let image = lean.render(&frame).unwrap().image;
         let o = lean.options();
         assert_eq!(
-            [o.shadows, o.mirrors, o.bounces],
-            [shadows, mirrors, bounces],
+            [o.shadows, o.mirrors, o.bounces, o.light_hops],
+            [shadows, mirrors, bounces, light_hops],
             "{text}"
         );
         let mut full =
             gpu::Renderer::new(&g.ctx, &accel.flat, gpu::KernelOptions::ALL, 48, 32).unwrap();
         assert_eq!(image, full.render(&frame).unwrap().image, "{text}");
     }
+}
+
+/// The dark room (`levels/dark-room.txt`) with `from` replaced by `to`.
+fn dark_room_with(changes: &[(&str, &str)]) -> String {
+    let mut text = std::fs::read_to_string(repo().join("levels/dark-room.txt")).unwrap();
+    for (from, to) in changes {
+        assert!(text.contains(from), "{from} is not in the dark room");
+        text = text.replace(from, to);
+    }
+    text
+}
+
+const QUAD_ENTRY: &str = "planeright -5 1.5 0 0 180 0 1 1 1 portal=true name=lamp-side";
+const QUAD_EXIT: &str = "planeright 5 1.5 0 0 0 0 1 1 1 portal=true name=dark-side";
+const DARK_VIEW: ([f64; 3], [f64; 3]) = ([9.8, 3.8, 0.0], [6.5, 0.0, 0.0]);
+
+/// Light through a portal pair, on the dark room: quads, spheres, and a
+/// 1.5× scaled exit with an area lamp (stratified over 4 samples). A
+/// kernel that ignored the chains would leave the lit patch ambient.
+#[test]
+fn light_through_a_portal_pair_matches_the_reference() {
+    let (eye, target) = DARK_VIEW;
+    assert_parity("dark room, quads", &dark_room_with(&[]), eye, target, 1);
+    let spheres = dark_room_with(&[
+        (
+            QUAD_ENTRY,
+            "portalsphere -9 1 0 0 0 0 0.6 0.6 0.6 name=lamp-side",
+        ),
+        (
+            QUAD_EXIT,
+            "portalsphere 6 1 0 0 0 0 0.6 0.6 0.6 name=dark-side",
+        ),
+    ]);
+    assert_parity("dark room, spheres", &spheres, eye, target, 1);
+    let scaled = dark_room_with(&[
+        (
+            QUAD_EXIT,
+            "planeright 5 2 0 0 0 0 1.5 1.5 1.5 portal=true name=dark-side",
+        ),
+        (
+            "% Light: -8 2 0 0.8 0.8 0.8",
+            "% Light: -8 2 0 0.8 0.8 0.8 0.4",
+        ),
+    ]);
+    assert_parity("dark room, scaled exit, area lamp", &scaled, eye, target, 4);
+}
+
+/// Three closed rooms in a row (x = -7, 7, 21), the lamp in the first:
+/// the third is lit only along chains of two links, through both pairs.
+pub fn three_rooms(light_hops: u32) -> String {
+    let mut text = format!(
+        "% Light: -8 2 0 0.8 0.8 0.8\n% Ambient: 0.1\n% LightHops: {light_hops}\n\
+         % Link: a1 b1 doorway\n% Link: a2 b2 doorway\n"
+    );
+    for x in [-7.0f32, 7.0, 21.0] {
+        text += &format!(
+            "planeup {x} 0 0 0 0 0 3 1 3 albedo=0.8,0.8,0.8\n\
+             plannedown {x} 4 0 0 0 0 3 1 3 albedo=0.9,0.9,0.9\n\
+             planeright {} 2 0 0 0 0 1 2 3 albedo=0.8,0.3,0.3\n\
+             planeleft {} 2 0 0 0 0 1 2 3 albedo=0.3,0.3,0.8\n\
+             planeforward {x} 2 -3 0 0 0 3 2 1 albedo=0.8,0.8,0.8\n\
+             planeback {x} 2 3 0 0 0 3 2 1 albedo=0.8,0.8,0.8\n",
+            x - 3.0,
+            x + 3.0
+        );
+    }
+    text += "planeright -5 1.5 0 0 180 0 1 1 1 portal=true name=a1\n\
+             planeright 5 1.5 0 0 0 0 1 1 1 portal=true name=b1\n\
+             planeright 9 1.5 0 0 180 0 1 1 1 portal=true name=a2\n\
+             planeright 19 1.5 0 0 0 0 1 1 1 portal=true name=b2\n";
+    text
+}
+
+/// Light along chains of two links (the third of three rooms, reached
+/// through both pairs), on both tracers; with one light hop the third
+/// room is ambient only, so the two-link chains are what lights it.
+#[test]
+fn light_through_a_chain_of_two_pairs_matches_the_reference() {
+    let (eye, target) = ([23.8, 3.8, 0.0], [20.5, 0.0, 0.0]);
+    for hops in [1, 2] {
+        assert_parity(
+            &format!("three rooms, LightHops {hops}"),
+            &three_rooms(hops),
+            eye,
+            target,
+            1,
+        );
+    }
+    let render = |hops| {
+        let level = level_from_text(&three_rooms(hops));
+        let accel = SceneAccel::build(&level, BuildQuality::default());
+        let frame = world::frame(
+            &level,
+            &camera(eye, target, 70.0),
+            &settings(96, 64),
+            DVec3::ZERO,
+        );
+        trace::render(&accel.flat, &frame).0
+    };
+    let d = trace::diff::diff(&render(1), &render(2), trace::diff::PARITY_THRESHOLD);
+    assert!(
+        d.differing > 200,
+        "two-link chains light too little of the third room: {d:?}"
+    );
 }

@@ -32,10 +32,7 @@ fn scripted_portals_walk_through_and_match_the_saved_level() {
     // The level and its models side by side in the scratch folder, so the
     // saved level finds them too.
     let level = s.dir.join("gun-room.txt");
-    // Without light through portals (`% LightHops: 0`), which the kernel
-    // does not trace yet, so the window matches `render --cpu`.
-    let text = std::fs::read_to_string("levels/gun-room.txt").unwrap();
-    std::fs::write(&level, format!("% LightHops: 0\n{text}")).unwrap();
+    std::fs::copy("levels/gun-room.txt", &level).unwrap();
     let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
     std::os::unix::fs::symlink(models, s.dir.join("models")).unwrap();
     let (shot, saved, reference) = (
@@ -98,21 +95,9 @@ fn scripted_portals_walk_through_and_match_the_saved_level() {
             "{needed} not saved:\n{saved_text}"
         );
     }
-    // The reference without light through portals (`% LightHops: 0`),
-    // which the kernel does not trace yet (`gpu::KERNEL_LACKS`).
-    let without_light_hops = saved.with_file_name("kernel-lighting.txt");
-    let kernel_text: String = std::iter::once("% LightHops: 0")
-        .chain(
-            saved_text
-                .lines()
-                .filter(|l| !l.starts_with("% LightHops:")),
-        )
-        .map(|l| format!("{l}\n"))
-        .collect();
-    std::fs::write(&without_light_hops, kernel_text).unwrap();
     let render_args = [
         "render",
-        without_light_hops.to_str().unwrap(),
+        saved.to_str().unwrap(),
         "--cpu",
         "--output",
         reference.to_str().unwrap(),

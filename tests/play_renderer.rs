@@ -64,7 +64,7 @@ fn assert_matches(shot: &image::RgbaImage, reference: &image::RgbaImage, what: &
 #[test]
 fn play_with_a_raster_renderer_matches_render_with_it() {
     let s = Session::new("renderer", 440);
-    let level = s.kernel_lit(LEVEL);
+    let level = s.level_copy(LEVEL);
     let shot = s.dir.join("play.png");
     let log = play(
         &s,
@@ -89,7 +89,7 @@ fn play_with_a_raster_renderer_matches_render_with_it() {
 #[test]
 fn a_script_switches_renderers_mid_run() {
     let s = Session::new("renderer-script", 460);
-    let level = s.kernel_lit(LEVEL);
+    let level = s.level_copy(LEVEL);
     let names = ["rt", "raster-texture", "raster-stencil", "rt"];
     let shots: Vec<PathBuf> = (0..names.len())
         .map(|i| s.dir.join(format!("shot{i}.png")))
@@ -140,7 +140,7 @@ fn play_refuses_an_unknown_renderer() {
 #[test]
 fn a_scripted_edit_shows_in_the_next_raster_frame() {
     let s = Session::new("renderer-edit", 480);
-    let level = s.kernel_lit(LEVEL);
+    let level = s.level_copy(LEVEL);
     let (before, after, saved) = (
         s.dir.join("before.png"),
         s.dir.join("after.png"),

@@ -48,7 +48,7 @@ fn a_scaled_play_screenshot_matches_a_scaled_render() {
         s.dir.join("half.png"),
         s.dir.join("full.png"),
     );
-    let level = s.kernel_lit(LEVEL);
+    let level = s.level_copy(LEVEL);
     let args = [
         "play",
         level.to_str().unwrap(),

@@ -23,11 +23,9 @@ const HEIGHT: u32 = 90;
 /// right sphere portal's centre (0,0,8.49).
 fn level_at_walk_start(s: &Session) -> std::path::PathBuf {
     let text = std::fs::read_to_string("levels/scene0.txt").expect("scene0");
-    // Without light through portals (`% LightHops: 0`), which the kernel
-    // does not trace yet, so the window matches `render --cpu`.
     let text = text.replacen(
         "% ModelCount",
-        "% Camera: 0 0 6 0 0 8.49 60\n% LightHops: 0\n% ModelCount",
+        "% Camera: 0 0 6 0 0 8.49 60\n% ModelCount",
         1,
     );
     let level = s.dir.join("start.txt");

@@ -35,18 +35,12 @@ impl Session {
     }
 
     /// The CPU reference of the level's start view at `WIDTH`×`HEIGHT`,
-    /// without light through portals (`% LightHops: 0`), which the kernel
-    /// does not trace yet (`gpu::KERNEL_LACKS`).
+    /// every lighting feature of the level included.
     fn reference(&self, out: &Path) {
         let size = [WIDTH.to_string(), HEIGHT.to_string()];
-        let text = std::fs::read_to_string(LEVEL).expect("the level");
-        let level = self.dir.join("kernel-lighting.txt");
-        std::fs::write(&level, format!("% LightHops: 0\n{text}")).unwrap();
-        let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
-        let _ = std::os::unix::fs::symlink(models, self.dir.join("models"));
         let cmd = self.command(&[
             "render",
-            level.to_str().unwrap(),
+            LEVEL,
             "--cpu",
             "--output",
             out.to_str().unwrap(),

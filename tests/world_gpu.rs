@@ -56,8 +56,10 @@ fn every_edit_reaches_the_gpu_through_the_dirty_set_alone() {
     world.take_dirty();
     let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
     // What the scene and the frame need: the edits keep to it.
-    let options = gpu::KernelOptions::for_scene(world.flat(), frame.fog_per_hop)
-        .union(gpu::KernelOptions::for_frame(&frame));
+    let options = gpu::KernelOptions::for_scene_and_frame(
+        gpu::KernelOptions::for_scene(world.flat(), frame.fog_per_hop),
+        &frame,
+    );
     let mut renderer = gpu::Renderer::new(&ctx, world.flat(), options, s.width, s.height)
         .unwrap_or_else(|e| panic!("{e}"));
     let mut previous = renderer.render(&frame).unwrap().image;
@@ -69,7 +71,7 @@ fn every_edit_reaches_the_gpu_through_the_dirty_set_alone() {
         renderer.update(world.flat(), dirty).unwrap();
         let on_gpu = renderer.render(&frame).unwrap().image;
         // Without light through portals, which the kernel does not trace yet.
-        let on_cpu = trace::render(world.flat(), &common::kernel_lighting(&frame)).0;
+        let on_cpu = trace::render(world.flat(), &frame).0;
         let d = diff(&on_gpu, &on_cpu, PARITY_THRESHOLD);
         assert!(
             d.within(PARITY_FRACTION),

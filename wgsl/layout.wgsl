@@ -6,6 +6,7 @@ const NO_LINK: u32 = 0xffffffffu;
 const NO_INSTANCE: u32 = 0xffffffffu;
 const MAX_LIGHTS: u32 = 4u;
 const MAX_BOUNCES: u32 = 16u;
+const MAX_LIGHT_HOPS: u32 = 8u;
 const F32_MAX: f32 = 3.40282347e38;
 
 // Features a scene may not need; the host turns them off so the kernel
@@ -18,6 +19,8 @@ override SMOOTH_NORMALS: bool = true;
 // Shadow rays (`% Shadows:` on with a light), mirrors (`mirror=`), diffuse
 // bounces (`% Bounces:`).
 override SHADOWS: bool = true;
+// Shadow rays through portal chains (`% LightHops:` above 0, with portals).
+override LIGHT_HOPS: bool = true;
 override MIRRORS: bool = true;
 override BOUNCES: bool = true;
 
@@ -65,6 +68,22 @@ struct Light {
     _pad1: u32,
 }
 
+// One way a light reaches shading points (crates/accel/src/light_paths.rs).
+struct LightPath {
+    position: vec3<f32>,
+    radius: f32,
+    colour: vec3<f32>,
+    hops: u32,
+    entries: array<u32, MAX_LIGHT_HOPS>,
+    light_from_virtual: array<vec4<f32>, 3>,
+}
+
+struct LightPaths {
+    count: u32,
+    _pad: array<u32, 3>,
+    paths: array<LightPath>,
+}
+
 struct Frame {
     eye: vec3<f32>,
     max_hops: u32,
@@ -99,6 +118,8 @@ struct Frame {
 // indices). Bound as Node itself: on lavapipe, loading the members costs
 // fewer instructions than loading two vec4 and rebuilding the Node.
 @group(0) @binding(1) var<storage, read> nodes: array<Node>;
+// The frame's light paths, enumerated on the host (accel::LightPaths).
+@group(0) @binding(2) var<storage, read> light_paths: LightPaths;
 @group(0) @binding(3) var<storage, read> triangles: array<Triangle>;
 @group(0) @binding(4) var<storage, read> normals: array<TriangleNormals>;
 @group(0) @binding(5) var<storage, read> instances: array<Instance>;

@@ -65,24 +65,80 @@ fn reaches(origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
     return closest_hit(ray, NO_INSTANCE).instance == NO_INSTANCE;
 }
 
+// Whether a shadow ray may hit `instance` at all: the box test the
+// traversal makes before it walks that instance's bottom level, so a ray
+// that fails it can never hit the instance.
+fn may_hit_instance(ray: Ray, instance: u32) -> bool {
+    let m = instances[instance].object_from_world;
+    let origin = transform_point(m, ray.origin);
+    let inv_dir = safe_inverse(transform_vector(m, ray.dir));
+    let root = nodes[instances[instance].blas_root];
+    return ray_box(root, origin, inv_dir, ray.t_min, ray.t_max) >= 0.0;
+}
+
+// Whether a shadow ray from `origin` towards `aim_point` on the virtual
+// light of light path `index` enters exactly that path's portals, in
+// order, and then reaches the real light unblocked (the CPU's `reaches`
+// with its `Chain` visitor: the same hop rules as `trace_path`).
+fn reaches_through(index: u32, origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
+    let offset = aim_point - origin;
+    let distance = length(offset);
+    if distance != distance || distance <= 0.0 {
+        return false;
+    }
+    let hops = light_paths.paths[index].hops;
+    var ray = Ray(origin, offset / distance, 0.0, F32_MAX);
+    // Most points cannot see the chain's first portal.
+    if !may_hit_instance(ray, light_paths.paths[index].entries[0]) {
+        return false;
+    }
+    let real_target = transform_point(light_paths.paths[index].light_from_virtual, aim_point);
+    var skip = NO_INSTANCE;
+    for (var crossed = 0u; crossed < hops; crossed += 1u) {
+        let hit = closest_hit(ray, skip);
+        if hit.instance == NO_INSTANCE || hit.instance != light_paths.paths[index].entries[crossed] {
+            return false;
+        }
+        let link = links[instances[hit.instance].link];
+        ray = continue_through(link.exit_from_entry, ray.origin + ray.dir * hit.t, ray.dir);
+        skip = link.exit_instance;
+    }
+    // The last segment ends at the light.
+    let along = dot(real_target - ray.origin, ray.dir);
+    if along <= ray.t_min {
+        return false;
+    }
+    ray.t_max = along;
+    return closest_hit(ray, skip).instance == NO_INSTANCE;
+}
+
 // Light arriving at `point` (normal facing the viewer): with shadows,
-// ambient plus every light that reaches it; without, `irradiance`.
+// ambient plus every light path that reaches it, in the host's order
+// (the CPU sums them in the same order); without, `irradiance`.
 fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
     if !SHADOWS || frame.shadows == 0u {
         return irradiance(point, normal);
     }
     var sum = vec3<f32>(frame.ambient);
     let square = sample_offset(sample.index, max(sample.count, 1u));
-    for (var i = 0u; i < frame.light_count; i += 1u) {
-        let light = frame.lights[i];
-        let aim_point = aim(light.position, light.radius, point, square);
+    // Off the surface along its normal (see the CPU's `lit`).
+    let origin = point + normal * leave_offset(point);
+    for (var i = 0u; i < light_paths.count; i += 1u) {
+        let position = light_paths.paths[i].position;
+        let aim_point = aim(position, light_paths.paths[i].radius, point, square);
         let cos_theta = dot(normal, normalize_or_zero(aim_point - point));
-        // Off the surface along its normal (see the CPU's `lit`).
-        let origin = point + normal * leave_offset(point);
-        if cos_theta <= 0.0 || !reaches(origin, aim_point) {
+        if cos_theta <= 0.0 {
             continue;
         }
-        sum += light.colour * cos_theta;
+        var through = false;
+        if light_paths.paths[i].hops == 0u {
+            through = reaches(origin, aim_point);
+        } else if LIGHT_HOPS {
+            through = reaches_through(i, origin, aim_point);
+        }
+        if through {
+            sum += light_paths.paths[i].colour * cos_theta;
+        }
     }
     return sum;
 }

@@ -86,12 +86,13 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let camera = world.camera();
     let mut world = prepared(world, &camera);
     let first = world.frame(&camera, &trace::RenderSettings::default())?;
-    let mut missing = trace::light::features_beyond_the_seed(world.flat(), &first);
-    missing.retain(|f| gpu::KERNEL_LACKS.contains(f));
-    if !missing.is_empty() {
-        // Say what the window leaves out.
+    let missing = trace::light::features_beyond_the_seed(world.flat(), &first);
+    if matches!(opts.renderer, raster::RendererKind::Raster(_)) && !missing.is_empty() {
+        // Say what the window leaves out: the raster renderers shade with
+        // the seed's lighting (R switches to the ray tracer, which has it).
         eprintln!(
-            "warning: the GPU kernel does not trace {} yet: the window leaves it out; `raygate render --cpu` renders it",
+            "warning: the {} does not trace {}: the window leaves it out until R selects rt",
+            opts.renderer.name(),
             missing.join(", ")
         );
     }

@@ -49,26 +49,11 @@ pub fn cpu(scene: &FlatScene, frame: &Frame) -> RgbaImage {
     trace::render(scene, frame).0
 }
 
-/// `frame` without the lighting the kernel does not trace yet
-/// (`gpu::KERNEL_LACKS`: light through portals), every other feature of
-/// issue 8 on: GPU parity compares like with like.
-pub fn kernel_lighting(frame: &Frame) -> Frame {
-    Frame {
-        light_hops: 0,
-        ..*frame
-    }
-}
-
 /// The CPU reference with the seed's lighting (no shadows, light hops or
 /// bounces): what the raster renderers draw.
 #[allow(dead_code)]
 pub fn cpu_seed_lighting(scene: &FlatScene, frame: &Frame) -> RgbaImage {
     trace::render(scene, &trace::light::seed_lighting(frame)).0
-}
-
-/// The CPU reference of [`kernel_lighting`]`(frame)`.
-pub fn cpu_kernel_lighting(scene: &FlatScene, frame: &Frame) -> RgbaImage {
-    trace::render(scene, &kernel_lighting(frame)).0
 }
 
 /// A camera given in level (Unity) coordinates.

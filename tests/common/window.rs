@@ -156,15 +156,13 @@ pub struct Session {
 }
 
 impl Session {
-    /// `level` copied into the scratch folder without light through
-    /// portals (`% LightHops: 0`, `gpu::KERNEL_LACKS`), beside a link to
-    /// the models, so a window compares with `render --cpu` like with like.
+    /// `level` copied into the scratch folder beside a link to the models,
+    /// so that what a session saves there finds them too.
     #[allow(dead_code)]
-    pub fn kernel_lit(&self, level: &str) -> PathBuf {
-        let text = std::fs::read_to_string(level).expect("the level");
+    pub fn level_copy(&self, level: &str) -> PathBuf {
         let name = Path::new(level).file_name().expect("a level file");
         let copy = self.dir.join(name);
-        std::fs::write(&copy, format!("% LightHops: 0\n{text}")).expect("the copy");
+        std::fs::copy(level, &copy).expect("the copy");
         let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
         let _ = std::os::unix::fs::symlink(models, self.dir.join("models"));
         copy

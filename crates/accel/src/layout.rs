@@ -118,6 +118,42 @@ pub struct Light {
     pub _pad1: u32,
 }
 
+/// One way a light reaches shading points: straight (`hops == 0`, the
+/// light itself) or through a chain of portals (its virtual image); built
+/// once per frame by [`crate::LightPaths::new`], read by both tracers.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct LightPath {
+    /// Where a shadow ray aims: the light, or its virtual image.
+    pub position: [f32; 3],
+    /// The radius of what it aims at (the light's over the chain's scale).
+    pub radius: f32,
+    /// The light's colour (kept along the chain: see `trace::light`).
+    pub colour: [f32; 3],
+    /// Portals the shadow ray passes, the first `hops` of `entries`.
+    pub hops: u32,
+    /// The instances the shadow ray must enter, in order.
+    pub entries: [u32; MAX_LIGHT_HOPS],
+    /// `M`: from the virtual image's frame to the light's.
+    pub light_from_virtual: Rows3x4,
+}
+
+/// The most portals a light path passes (`scene::limits::MAX_LIGHT_HOPS`;
+/// `const MAX_LIGHT_HOPS` in `wgsl/layout.wgsl` is checked against it).
+pub const MAX_LIGHT_HOPS: usize = scene::limits::MAX_LIGHT_HOPS as usize;
+
+/// The most light paths of a frame (`scene::limits::MAX_LIGHT_PATHS`): the
+/// kernel's light-path buffer holds this many after its header.
+pub const MAX_LIGHT_PATHS: usize = scene::limits::MAX_LIGHT_PATHS as usize;
+
+/// What precedes the light paths in the kernel's buffer.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct LightPathsHeader {
+    pub count: u32,
+    pub _pad: [u32; 3],
+}
+
 /// Per-frame parameters: the GPU's uniform and the CPU tracer's input.
 ///
 /// Primary ray for pixel (x, y), y = 0 at the top, sample k of

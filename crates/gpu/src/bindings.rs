@@ -15,8 +15,10 @@ pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Slot {
     Frame,
-    /// Both BVH levels in one array (binding 2 is unused since).
+    /// Both BVH levels in one array.
     Nodes,
+    /// The frame's light paths (`accel::LightPaths`), after a count.
+    LightPaths,
     Triangles,
     Normals,
     Instances,
@@ -60,9 +62,10 @@ const fn binding(number: u32, name: &'static str, slot: Slot, kind: BindingKind)
 use BindingKind::{ReadStorage, ReadWriteStorage, WriteTexture};
 
 /// Every binding of the kernel, in binding order.
-pub const BINDINGS: [Binding; 10] = [
+pub const BINDINGS: [Binding; 11] = [
     binding(0, "frame", Slot::Frame, ReadStorage),
     binding(1, "nodes", Slot::Nodes, ReadStorage),
+    binding(2, "light_paths", Slot::LightPaths, ReadStorage),
     binding(3, "triangles", Slot::Triangles, ReadStorage),
     binding(4, "normals", Slot::Normals, ReadStorage),
     binding(5, "instances", Slot::Instances, ReadStorage),

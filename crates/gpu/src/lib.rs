@@ -12,10 +12,6 @@
 
 pub mod adapter;
 
-/// Issue 8's lighting features the kernel does not trace yet, named as
-/// `trace::light::features_beyond_the_seed` names them: a GPU image of a
-/// frame that uses one of them leaves it out, and says so.
-pub const KERNEL_LACKS: &[&str] = &["light through portals"];
 pub mod bindings;
 pub mod context;
 mod error;

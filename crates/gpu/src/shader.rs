@@ -148,6 +148,7 @@ mod tests {
             "TINT",
             "SMOOTH_NORMALS",
             "SHADOWS",
+            "LIGHT_HOPS",
             "MIRRORS",
             "BOUNCES",
         ] {
@@ -161,6 +162,7 @@ mod tests {
         for (name, value) in [
             ("STACK_SIZE", STACK_SIZE),
             ("MAX_BOUNCES", scene::limits::MAX_BOUNCES),
+            ("MAX_LIGHT_HOPS", accel::layout::MAX_LIGHT_HOPS as u32),
         ] {
             let (_, c) = module
                 .constants

@@ -5,7 +5,9 @@
 
 use std::mem::{offset_of, size_of, size_of_val};
 
-use accel::layout::{Frame, Instance, Light, Link, Node, Triangle, TriangleNormals};
+use accel::layout::{
+    Frame, Instance, Light, LightPath, LightPathsHeader, Link, Node, Triangle, TriangleNormals,
+};
 use bytemuck::Zeroable;
 use naga::proc::Layouter;
 
@@ -181,6 +183,21 @@ fn every_shared_struct_matches_its_rust_twin() {
     errors.extend(check(
         &module,
         &layouter,
+        "LightPath",
+        size_of::<LightPath>(),
+        fields!(LightPath {
+            position,
+            radius,
+            colour,
+            hops,
+            entries,
+            light_from_virtual
+        }),
+    ));
+    errors.extend(light_paths_header(&module, &layouter));
+    errors.extend(check(
+        &module,
+        &layouter,
         "Frame",
         size_of::<Frame>(),
         fields!(Frame {
@@ -243,4 +260,32 @@ fn array_strides_match_rust_sizes() {
 fn frame_fits_a_uniform_buffer() {
     assert!(size_of::<Frame>() <= 16384);
     assert_eq!(size_of::<Frame>() % 16, 0);
+}
+
+/// The light-path buffer's WGSL struct is the Rust header followed by a
+/// runtime array of `LightPath` where the header ends.
+fn light_paths_header(module: &naga::Module, layouter: &Layouter) -> Vec<String> {
+    let wgsl = reflect(module, layouter, "LightPaths");
+    let header = fields!(LightPathsHeader { count, _pad });
+    let mut errors = Vec::new();
+    let names: Vec<&str> = wgsl.members.iter().map(|m| m.0.as_str()).collect();
+    if names != ["count", "_pad", "paths"] {
+        errors.push(format!("LightPaths: WGSL members {names:?}"));
+        return errors;
+    }
+    for ((name, offset, size), (w_name, w_offset, w_size)) in header.iter().zip(&wgsl.members) {
+        if (*offset, *size) != (*w_offset as usize, *w_size as usize) {
+            errors.push(format!(
+                "LightPaths.{w_name}: WGSL offset {w_offset} size {w_size}, Rust {name} offset {offset} size {size}"
+            ));
+        }
+    }
+    if wgsl.members[2].1 as usize != size_of::<LightPathsHeader>() {
+        errors.push(format!(
+            "LightPaths.paths starts at {} but the Rust header is {} bytes",
+            wgsl.members[2].1,
+            size_of::<LightPathsHeader>()
+        ));
+    }
+    errors
 }

@@ -20,9 +20,9 @@
 //! is the light. (A model with `1/d²` falloff would use the real path
 //! length `s · |V − point|` instead of the virtual one.)
 //!
-//! Chains are enumerated once per frame on the host ([`LightPaths::new`]):
-//! they depend only on the links and lights, not on the shading point.
-//! Each shading point then traces one shadow path per light path: with `L`
+//! Chains are enumerated once per frame on the host
+//! ([`accel::LightPaths`], which the kernel reads too): they depend only on
+//! the links and lights, not on the shading point. Each shading point then traces one shadow path per light path: with `L`
 //! lights, `P` portal pairs (`D = 2P` directed links) and `N` light hops,
 //! `L · (1 + Σ_{k=1..N} D (D − 1)^(k−1))` paths of up to `k + 1` segments
 //! each, capped by [`scene::limits::MAX_LIGHT_PATHS`] (the shortest chains
@@ -30,15 +30,15 @@
 //! alone, so a point that cannot see that portal costs one bottom-level
 //! walk, not a traversal.
 
-use accel::layout::{Frame, Link, NO_LINK};
-use accel::{FlatScene, rows_to_affine};
-use glam::{DAffine3, Vec3};
-use scene::limits::{MAX_LIGHT_HOPS, MAX_LIGHT_PATHS};
+use accel::FlatScene;
+pub use accel::LightPaths;
+use accel::layout::{Frame, LightPath, Link};
+use glam::Vec3;
 
 use crate::camera::sample_offset;
 use crate::portal::{PathVisitor, follow};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit, instance_hit};
-use crate::vec::max_abs_component;
+use crate::vec::{max_abs_component, transform_point};
 
 /// Which sample of which pixel a path belongs to: area lights are
 /// stratified over the pixel's samples, bounces draw from it.
@@ -61,84 +61,6 @@ impl SampleId {
     /// stratified set as the pixel offsets ([`sample_offset`]).
     pub fn light_square(&self) -> (f32, f32) {
         sample_offset(self.index, self.count.max(1))
-    }
-}
-
-/// One way a light reaches shading points.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LightPath {
-    /// Where a shadow ray aims (the light itself, or its virtual image).
-    pub position: Vec3,
-    /// The radius of what it aims at (`radius / s`).
-    pub radius: f32,
-    /// Colour of the light as seen along this path (the light's own).
-    pub colour: Vec3,
-    /// Instances the shadow ray must enter, in order (`hops` of them).
-    pub entries: [u32; MAX_LIGHT_HOPS as usize],
-    pub hops: u32,
-    /// `M`: from the virtual image's frame to the light's.
-    pub light_from_virtual: DAffine3,
-}
-
-/// Every light path of a frame, enumerated once per frame.
-#[derive(Clone, Debug, Default)]
-pub struct LightPaths {
-    pub paths: Vec<LightPath>,
-}
-
-impl LightPaths {
-    /// The frame's lights directly and, when shadows are on, through every
-    /// chain of up to `frame.light_hops` links, shortest chains first,
-    /// at most [`MAX_LIGHT_PATHS`] in all.
-    pub fn new(scene: &FlatScene, frame: &Frame) -> LightPaths {
-        let lights = &frame.lights[..(frame.light_count as usize).min(frame.lights.len())];
-        let mut paths: Vec<LightPath> = lights
-            .iter()
-            .map(|l| LightPath {
-                position: Vec3::from(l.position),
-                radius: l.radius,
-                colour: Vec3::from(l.colour),
-                entries: [NO_INSTANCE; MAX_LIGHT_HOPS as usize],
-                hops: 0,
-                light_from_virtual: DAffine3::IDENTITY,
-            })
-            .collect();
-        if frame.shadows == 0 {
-            return LightPaths { paths };
-        }
-        // The instance each directed link is entered through.
-        let mut entry_of = vec![NO_INSTANCE; scene.links.len()];
-        for (i, inst) in scene.instances.iter().enumerate() {
-            if inst.link != NO_LINK {
-                entry_of[inst.link as usize] = i as u32;
-            }
-        }
-        let hops = frame.light_hops.min(MAX_LIGHT_HOPS);
-        // Breadth first: every chain of k links before any of k + 1.
-        let mut frontier: Vec<LightPath> = paths.clone();
-        for _ in 0..hops {
-            let mut next = Vec::new();
-            for path in &frontier {
-                for (li, link) in scene.links.iter().enumerate() {
-                    let entry = entry_of[li];
-                    // Links are prepended: the new one is entered first,
-                    // and its continued ray ignores its exit portal, so
-                    // that exit cannot be the next portal entered.
-                    let next_entry = (path.hops > 0).then(|| path.entries[0]);
-                    if entry == NO_INSTANCE || next_entry == Some(link.exit_instance) {
-                        continue;
-                    }
-                    if paths.len() + next.len() >= MAX_LIGHT_PATHS as usize {
-                        break;
-                    }
-                    next.push(extend(path, link, entry));
-                }
-            }
-            paths.extend_from_slice(&next);
-            frontier = next;
-        }
-        paths.truncate(MAX_LIGHT_PATHS as usize);
-        LightPaths { paths }
     }
 }
 
@@ -173,37 +95,6 @@ pub fn seed_lighting(frame: &Frame) -> Frame {
     }
 }
 
-/// `path` with one more link at its start: the shadow ray enters `entry`
-/// first, and the virtual image moves back through `link`.
-fn extend(path: &LightPath, link: &Link, entry: u32) -> LightPath {
-    let m = rows_to_affine(&link.exit_from_entry);
-    let light_from_virtual = path.light_from_virtual * m;
-    let linear = light_from_virtual.matrix3;
-    let scale = linear.determinant().abs().cbrt();
-    let light = path
-        .light_from_virtual
-        .transform_point3(path.position.as_dvec3());
-    let position = light_from_virtual.inverse().transform_point3(light);
-    let shrink = path_scale(path);
-    // Colour is kept: see the module comment on scaled links.
-    let mut entries = [NO_INSTANCE; MAX_LIGHT_HOPS as usize];
-    entries[0] = entry;
-    entries[1..=path.hops as usize].copy_from_slice(&path.entries[..path.hops as usize]);
-    LightPath {
-        position: position.as_vec3(),
-        radius: (f64::from(path.radius) * shrink / scale) as f32,
-        colour: path.colour,
-        entries,
-        hops: path.hops + 1,
-        light_from_virtual,
-    }
-}
-
-/// The length scale the path already applies (1 for a light itself).
-fn path_scale(path: &LightPath) -> f64 {
-    path.light_from_virtual.matrix3.determinant().abs().cbrt()
-}
-
 /// How far off a surface at `point` a ray leaving it starts, relative to
 /// the magnitude of its coordinates as for continued rays.
 fn leave_offset(frame: &Frame, point: Vec3) -> f32 {
@@ -236,7 +127,7 @@ pub fn lit(
         if cos <= 0.0 || !reaches(scene, frame, path, origin, target) {
             continue;
         }
-        sum += path.colour * cos;
+        sum += Vec3::from(path.colour) * cos;
     }
     sum
 }
@@ -246,12 +137,13 @@ pub fn lit(
 /// that faces `point` (concentric mapping keeps the strata).
 fn aim(path: &LightPath, point: Vec3, square: (f32, f32)) -> Vec3 {
     if path.radius <= 0.0 {
-        return path.position;
+        return Vec3::from(path.position);
     }
-    let w = (path.position - point).normalize_or_zero();
+    let position = Vec3::from(path.position);
+    let w = (position - point).normalize_or_zero();
     let (a, b) = w.any_orthonormal_pair();
     let (dx, dy) = concentric_disk(square);
-    path.position + (a * dx + b * dy) * path.radius
+    position + (a * dx + b * dy) * path.radius
 }
 
 /// Shirley–Chiu's map of the unit square onto the unit disk.
@@ -294,10 +186,8 @@ fn reaches(scene: &FlatScene, frame: &Frame, path: &LightPath, origin: Vec3, tar
     if instance_hit(scene, &first, path.entries[0], frame.edge_tolerance).is_none() {
         return false;
     }
-    let real_target = path
-        .light_from_virtual
-        .transform_point3(target.as_dvec3())
-        .as_vec3();
+    // The kernel maps it the same way: f32 rows, no f64.
+    let real_target = transform_point(&path.light_from_virtual, target);
     let mut chain = Chain {
         path,
         real_target,

@@ -1,8 +1,11 @@
 //! The scene's storage buffers: limits checked before allocation, one
 //! upload, and in-place rewrites when instances move or portals relink.
 
-use accel::FlatScene;
-use accel::layout::{Instance, Link, Node, Triangle, TriangleNormals};
+use accel::layout::{
+    Frame, Instance, LightPath, LightPathsHeader, Link, MAX_LIGHT_PATHS, Node, Triangle,
+    TriangleNormals,
+};
+use accel::{FlatScene, LightLinks, LightPaths};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
@@ -180,9 +183,18 @@ pub struct GpuScene {
     pub(super) normals: ArrayBuffer,
     pub(super) instances: ArrayBuffer,
     pub(super) links: ArrayBuffer,
+    /// The frame's light paths: a [`LightPathsHeader`], then room for
+    /// [`MAX_LIGHT_PATHS`] of them (written by [`GpuScene::write_light_paths`]).
+    pub(super) light_paths: ArrayBuffer,
+    /// What light paths are enumerated over (kept with the links).
+    pub(super) light_links: LightLinks,
     /// Features the current links need.
     pub(super) needs: KernelOptions,
 }
+
+/// Bytes of the light-path buffer: the header and every path it can hold.
+const LIGHT_PATH_BYTES: u64 =
+    (size_of::<LightPathsHeader>() + MAX_LIGHT_PATHS * size_of::<LightPath>()) as u64;
 
 impl GpuScene {
     /// Checks `scene` against the device limits, then uploads it.
@@ -202,6 +214,16 @@ impl GpuScene {
                 capacity: bytes.len() as u64,
             }
         });
+        let light_paths = ArrayBuffer {
+            name: "light paths",
+            buffer: ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("light paths"),
+                size: LIGHT_PATH_BYTES,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            capacity: LIGHT_PATH_BYTES,
+        };
         Ok(GpuScene {
             nodes,
             tlas_capacity: tlas_capacity(scene.tlas_nodes.len()),
@@ -209,8 +231,23 @@ impl GpuScene {
             normals,
             instances,
             links,
+            light_paths,
+            light_links: LightLinks::of(scene),
             needs: KernelOptions::for_scene(scene, 0.0),
         })
+    }
+
+    /// Enumerates `frame`'s light paths over the current links and writes
+    /// them with their count (a few kilobytes, once per frame).
+    pub(super) fn write_light_paths(&self, ctx: &GpuContext, frame: &Frame) {
+        let paths = LightPaths::enumerate(&self.light_links, frame).paths;
+        let header = LightPathsHeader {
+            count: paths.len() as u32,
+            _pad: [0; 3],
+        };
+        let mut bytes = bytemuck::bytes_of(&header).to_vec();
+        bytes.extend_from_slice(bytemuck::cast_slice(&paths));
+        ctx.queue.write_buffer(&self.light_paths.buffer, 0, &bytes);
     }
 
     /// Total bytes of scene data on the GPU.
@@ -221,6 +258,7 @@ impl GpuScene {
             &self.normals,
             &self.instances,
             &self.links,
+            &self.light_paths,
         ]
         .iter()
         .map(|a| a.capacity)

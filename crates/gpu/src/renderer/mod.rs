@@ -247,8 +247,9 @@ impl Renderer {
         self.output_generation
     }
 
-    /// Prepares `frame`: checks its sample count, resizes the output to its size, makes the pipeline
-    /// cover what it needs, writes the frame buffer.
+    /// Prepares `frame`: checks its sample count, resizes the output to its
+    /// size, makes the pipeline cover what it needs, writes the frame buffer
+    /// and the frame's light paths.
     pub(super) fn prepare(&mut self, frame: &Frame) -> Result<(), GpuError> {
         self.ctx.check_alive()?;
         let samples = frame.samples_per_pixel;
@@ -259,11 +260,12 @@ impl Renderer {
             });
         }
         self.resize(frame.width, frame.height)?;
-        let needed = self.scene.needs.union(KernelOptions::for_frame(frame));
+        let needed = KernelOptions::for_scene_and_frame(self.scene.needs, frame);
         self.ensure_pipeline(needed)?;
         self.ctx
             .queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(frame));
+        self.scene.write_light_paths(&self.ctx, frame);
         Ok(())
     }
 

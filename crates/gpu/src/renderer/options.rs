@@ -20,6 +20,9 @@ pub struct KernelOptions {
     /// `SHADOWS`: the frame has shadows on and a light (a frame's choice,
     /// added when a frame is rendered).
     pub shadows: bool,
+    /// `LIGHT_HOPS`: shadow rays follow light through portal chains (the
+    /// frame has shadows and light hops, and the scene has portals).
+    pub light_hops: bool,
     /// `MIRRORS`: some instance has `mirror` above zero.
     pub mirrors: bool,
     /// `BOUNCES`: the frame asks for diffuse bounces (a frame's choice).
@@ -34,6 +37,7 @@ impl KernelOptions {
         tint: true,
         smooth_normals: true,
         shadows: true,
+        light_hops: true,
         mirrors: true,
         bounces: true,
     };
@@ -45,6 +49,7 @@ impl KernelOptions {
         tint: false,
         smooth_normals: false,
         shadows: false,
+        light_hops: false,
         mirrors: false,
         bounces: false,
     };
@@ -57,20 +62,35 @@ impl KernelOptions {
             tint: scene.links.iter().any(|l| l.tint > 0.0),
             smooth_normals: has_smooth_normals(scene),
             shadows: false,
+            light_hops: false,
             mirrors: scene.instances.iter().any(|i| i.mirror > 0.0),
             bounces: false,
         }
     }
 
     /// What `frame` needs beyond its scene: per-hop fog, shadows (on, with
-    /// a light), bounces.
+    /// a light), light hops (with shadows), bounces. Light hops count only
+    /// where the scene has portals: see [`KernelOptions::for_scene_and_frame`].
     pub fn for_frame(frame: &accel::layout::Frame) -> KernelOptions {
+        let shadows = frame.shadows != 0 && frame.light_count > 0;
         KernelOptions {
             fog: frame.fog_per_hop != 0.0,
-            shadows: frame.shadows != 0 && frame.light_count > 0,
+            shadows,
+            light_hops: shadows && frame.light_hops > 0,
             bounces: frame.bounces > 0,
             ..KernelOptions::NONE
         }
+    }
+
+    /// What a frame of a scene whose needs are `scene` needs: both, with
+    /// light hops only where the scene has portals for light to pass.
+    pub fn for_scene_and_frame(
+        scene: KernelOptions,
+        frame: &accel::layout::Frame,
+    ) -> KernelOptions {
+        let mut needed = scene.union(KernelOptions::for_frame(frame));
+        needed.light_hops &= scene.portals;
+        needed
     }
 
     /// Both sets' features.
@@ -81,6 +101,7 @@ impl KernelOptions {
             tint: self.tint || other.tint,
             smooth_normals: self.smooth_normals || other.smooth_normals,
             shadows: self.shadows || other.shadows,
+            light_hops: self.light_hops || other.light_hops,
             mirrors: self.mirrors || other.mirrors,
             bounces: self.bounces || other.bounces,
         }
@@ -91,7 +112,7 @@ impl KernelOptions {
         self.union(needed) == self
     }
 
-    pub(super) fn constants(self) -> [(&'static str, f64); 7] {
+    pub(super) fn constants(self) -> [(&'static str, f64); 8] {
         let b = |v: bool| if v { 1.0 } else { 0.0 };
         [
             ("PORTALS", b(self.portals)),
@@ -99,6 +120,7 @@ impl KernelOptions {
             ("TINT", b(self.tint)),
             ("SMOOTH_NORMALS", b(self.smooth_normals)),
             ("SHADOWS", b(self.shadows)),
+            ("LIGHT_HOPS", b(self.light_hops)),
             ("MIRRORS", b(self.mirrors)),
             ("BOUNCES", b(self.bounces)),
         ]

@@ -39,6 +39,7 @@ impl Bindings<'_> {
             Slot::Normals => &s.normals.buffer,
             Slot::Instances => &s.instances.buffer,
             Slot::Links => &s.links.buffer,
+            Slot::LightPaths => &s.light_paths.buffer,
             Slot::Stats => self.stats,
             Slot::PassRange => self.pass,
             Slot::Accum => &self.accumulator.buffer,

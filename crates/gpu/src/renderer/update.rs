@@ -26,8 +26,9 @@ impl Renderer {
         if grew {
             self.rebind();
         }
-        // An edit may have made an instance a mirror.
+        // An edit may have made an instance a mirror, or moved a portal.
         self.scene.needs = KernelOptions::for_scene(scene, 0.0);
+        self.scene.light_links = accel::LightLinks::of(scene);
         Ok(())
     }
 
@@ -46,6 +47,7 @@ impl Renderer {
             self.rebind();
         }
         self.scene.needs = KernelOptions::for_scene(scene, 0.0);
+        self.scene.light_links = accel::LightLinks::of(scene);
         Ok(())
     }
 
