@@ -9,17 +9,32 @@ mod support;
 use support::gpu::{GpuTimer, interleaved_medians};
 use support::*;
 
-/// portal.wgsl without the hop loop: one closest hit, then shade.
+/// portal.wgsl without the hop loop: one closest hit, then shade (the
+/// shadow rays' `continue_through` stays: light.wgsl calls it).
 const NO_PORTAL_CODE: &str = "
 struct Path { colour: vec3<f32>, rays: u32, hops: u32, }
-fn trace_path(primary: Ray) -> Path {
+fn continue_through(m: array<vec4<f32>, 3>, point: vec3<f32>, dir: vec3<f32>) -> Ray {
+    let origin = transform_point(m, point);
+    let t_min = frame.t_min_absolute + frame.t_min_relative * max_abs_component(origin);
+    return Ray(origin, normalize(transform_vector(m, dir)), t_min, F32_MAX);
+}
+fn trace_path(primary: Ray, sample: SampleId) -> Path {
     let hit = closest_hit(primary, NO_INSTANCE);
     if hit.instance == NO_INSTANCE {
         return Path(frame.fog_colour, 1u, 0u);
     }
-    return Path(surface_colour(hit, primary.origin, primary.dir), 1u, 0u);
+    return Path(surface_lit(hit, primary, sample), 1u, 0u);
 }
 ";
+
+/// The kernel's text of `file` (one of `gpu::shader::KERNEL_FILES`).
+fn kernel_file(file: &str) -> &'static str {
+    ::gpu::shader::KERNEL_FILES
+        .iter()
+        .find(|(name, _)| *name == file)
+        .unwrap_or_else(|| panic!("no {file} in the kernel"))
+        .1
+}
 
 fn main() {
     let runs = runs(9);
@@ -41,7 +56,7 @@ fn main() {
         ];
         if !lean.portals {
             let src = ::gpu::shader::kernel_source()
-                .replace(::gpu::shader::KERNEL_FILES[5].1, NO_PORTAL_CODE);
+                .replace(kernel_file("portal.wgsl"), NO_PORTAL_CODE);
             variants.push(("no portal code in the source".into(), lean, Some(src)));
         }
         if !lean.fog {

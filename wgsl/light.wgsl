@@ -54,17 +54,6 @@ fn aim(position: vec3<f32>, radius: f32, point: vec3<f32>, square: vec2<f32>) ->
     return position + (pair[0] * d.x + pair[1] * d.y) * radius;
 }
 
-// Whether a straight shadow ray from `origin` reaches `aim_point` unblocked.
-fn reaches(origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
-    let offset = aim_point - origin;
-    let distance = length(offset);
-    if distance != distance || distance <= 0.0 {
-        return false;
-    }
-    let ray = Ray(origin, offset / distance, 0.0, distance);
-    return closest_hit(ray, NO_INSTANCE).instance == NO_INSTANCE;
-}
-
 // Whether a shadow ray may hit `instance` at all: the box test the
 // traversal makes before it walks that instance's bottom level, so a ray
 // that fails it can never hit the instance.
@@ -76,40 +65,55 @@ fn may_hit_instance(ray: Ray, instance: u32) -> bool {
     return ray_box(root, origin, inv_dir, ray.t_min, ray.t_max) >= 0.0;
 }
 
-// Whether a shadow ray from `origin` towards `aim_point` on the virtual
-// light of light path `index` enters exactly that path's portals, in
-// order, and then reaches the real light unblocked (the CPU's `reaches`
-// with its `Chain` visitor: the same hop rules as `trace_path`).
-fn reaches_through(index: u32, origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
+// Whether a shadow ray from `origin` towards `aim_point` on light path
+// `index` gets through: straight to the light (no hops), or entering
+// exactly the path's portals in order and then reaching the real light
+// unblocked (the CPU's `reaches` with its `Chain` visitor: the hop loop's
+// rules). One closest-hit call serves every segment: the driver inlines
+// each call site, and each copy of the traversal costs compile time.
+fn reaches(index: u32, origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
     let offset = aim_point - origin;
     let distance = length(offset);
     if distance != distance || distance <= 0.0 {
         return false;
     }
     let hops = light_paths.paths[index].hops;
-    var ray = Ray(origin, offset / distance, 0.0, F32_MAX);
-    // Most points cannot see the chain's first portal.
-    if !may_hit_instance(ray, light_paths.paths[index].entries[0]) {
-        return false;
+    var ray = Ray(origin, offset / distance, 0.0, distance);
+    if hops > 0u {
+        // Most points cannot see the chain's first portal.
+        ray.t_max = F32_MAX;
+        if !LIGHT_HOPS || !may_hit_instance(ray, light_paths.paths[index].entries[0]) {
+            return false;
+        }
     }
-    let real_target = transform_point(light_paths.paths[index].light_from_virtual, aim_point);
     var skip = NO_INSTANCE;
-    for (var crossed = 0u; crossed < hops; crossed += 1u) {
+    var crossed = 0u;
+    loop {
         let hit = closest_hit(ray, skip);
-        if hit.instance == NO_INSTANCE || hit.instance != light_paths.paths[index].entries[crossed] {
+        if crossed == hops {
+            return hit.instance == NO_INSTANCE;
+        }
+        // A miss (NO_INSTANCE) is never the expected portal either.
+        if hit.instance != light_paths.paths[index].entries[crossed] {
             return false;
         }
         let link = links[instances[hit.instance].link];
         ray = continue_through(link.exit_from_entry, ray.origin + ray.dir * hit.t, ray.dir);
         skip = link.exit_instance;
+        crossed += 1u;
+        if crossed == hops {
+            // The last segment ends at the light.
+            let light = transform_point(light_paths.paths[index].light_from_virtual, aim_point);
+            let along = dot(light - ray.origin, ray.dir);
+            if along <= ray.t_min {
+                return false;
+            }
+            ray.t_max = along;
+        }
     }
-    // The last segment ends at the light.
-    let along = dot(real_target - ray.origin, ray.dir);
-    if along <= ray.t_min {
-        return false;
-    }
-    ray.t_max = along;
-    return closest_hit(ray, skip).instance == NO_INSTANCE;
+    // Unreachable unless the driver broke the loop (llvmpipe's loop limiter).
+    loops_cut = true;
+    return false;
 }
 
 // Light arriving at `point` (normal facing the viewer): with shadows,
@@ -127,16 +131,7 @@ fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
         let position = light_paths.paths[i].position;
         let aim_point = aim(position, light_paths.paths[i].radius, point, square);
         let cos_theta = dot(normal, normalize_or_zero(aim_point - point));
-        if cos_theta <= 0.0 {
-            continue;
-        }
-        var through = false;
-        if light_paths.paths[i].hops == 0u {
-            through = reaches(origin, aim_point);
-        } else if LIGHT_HOPS {
-            through = reaches_through(i, origin, aim_point);
-        }
-        if through {
+        if cos_theta > 0.0 && reaches(i, origin, aim_point) {
             sum += light_paths.paths[i].colour * cos_theta;
         }
     }
