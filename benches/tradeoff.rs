@@ -4,8 +4,13 @@
 //! and scored against it by mean FLIP (nv-flip) and by the fraction of
 //! pixels off by more than 2/255. Prints a table per view with the Pareto
 //! front over (GPU ms, FLIP) and writes benches/tradeoff_<view>.png.
-//! `cargo bench --bench tradeoff`.
+//! Then the path-traced error-against-samples curve (`convergence.rs`),
+//! plotted to benches/tradeoff_convergence.png.
+//! `cargo bench --bench tradeoff`; `-- convergence` or `-- fronts` runs
+//! one part alone.
 
+#[path = "tradeoff/convergence.rs"]
+mod convergence;
 mod support;
 
 use std::path::PathBuf;
@@ -202,6 +207,17 @@ fn upscale(img: RgbaImage) -> RgbaImage {
 
 fn main() {
     let runs = runs(3);
+    let part: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    if part.as_deref() != Some("convergence") {
+        fronts(runs);
+    }
+    if part.as_deref() != Some("fronts") {
+        convergence::run(runs);
+    }
+}
+
+/// The Pareto fronts of every knob, per view.
+fn fronts(runs: usize) {
     let gpu = GpuTimer::new();
     let adapter = gpu.as_ref().map_or("none".to_string(), |g| g.adapter());
     println!("# Speed against accuracy\n");

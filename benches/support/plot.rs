@@ -149,3 +149,66 @@ pub fn pareto_front(points: &[(String, f64, f64)]) -> Vec<usize> {
         })
         .collect()
 }
+
+/// Lines on log-log axes (every value must be positive). A series flagged
+/// `true` is drawn thin and without markers: an expected or fitted line
+/// beside the measured ones.
+pub fn log_log(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(Series, bool)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    register_font();
+    let root = BitMapBackend::new(path, (900, 540)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let all: Vec<Series> = series
+        .iter()
+        .map(|(s, _)| Series {
+            name: String::new(),
+            points: s.points.clone(),
+        })
+        .collect();
+    let (x0, x1) = range(&all, |p| p.0);
+    let (y0, y1) = range(&all, |p| p.1);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(16)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(
+            (x0 / 1.5..x1 * 1.5).log_scale(),
+            (y0 / 1.5..y1 * 1.5).log_scale(),
+        )?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    for (i, (s, thin)) in series.iter().enumerate() {
+        let c = COLOURS[i % COLOURS.len()];
+        let width = if *thin { 1 } else { 2 };
+        chart
+            .draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                c.stroke_width(width),
+            ))?
+            .label(s.name.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(width))
+            });
+        if !thin {
+            chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
