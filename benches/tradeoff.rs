@@ -174,12 +174,14 @@ fn settings_list() -> Vec<Setting> {
     v
 }
 
-/// The `raygate render --quality` preset a row is (src/render.rs).
+/// The `raygate render --quality` preset a row is (src/render.rs). These
+/// views are lit, so `exact` adds bounces there; the row is its hops and
+/// samples, and the bounces are the convergence part's.
 fn preset_of(label: &str) -> &'static str {
     match label {
         "scale 0.5" => "fast",
         "hops 16" => "balanced",
-        "hops 64 + spp 16 (= reference)" => "exact",
+        "hops 64 + spp 16 (= reference)" => "exact without bounces",
         _ => "",
     }
 }

@@ -1,4 +1,4 @@
-//! Writes the dark room (levels/dark-room.txt) with 1, 2 and 4 portal
+//! Writes the dark room (levels/dark-room.txt) with 1 to 4 portal
 //! pairs between its rooms at `% LightHops:` 0, 1 and 2, for measuring how
 //! the cost of light through portals grows with the number of pairs
 //! (issue 8; BENCHMARKS.md section 15b). Every extra pair is a smaller
@@ -66,7 +66,7 @@ fn main() {
     if !models.exists() {
         std::os::unix::fs::symlink(repo.join("levels/models"), &models).unwrap();
     }
-    for pairs in [1, 2, 4] {
+    for pairs in [1, 2, 3, 4] {
         for hops in [0, 1, 2] {
             let path = dir.join(format!("pairs-{pairs}-hops-{hops}.txt"));
             std::fs::write(&path, level_text(&base, pairs, hops)).unwrap();

@@ -2,8 +2,9 @@
 //! (issue 8): on the dark room it differs from `balanced` by the light the
 //! bounces carry, it is the render of the level with `% Bounces:` raised
 //! and the preset's samples given explicitly, `--samples` still overrides
-//! it, and the raster renderers' refusal of its sample count still names
-//! the count they were asked for.
+//! it, and a level's own higher `% Bounces:` is kept. (The raster
+//! renderers trace no bounces and keep the preset's plain sample count:
+//! their refusal of it is tests/raster_cli.rs.)
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -103,14 +104,32 @@ fn exact_bounces_light_the_dark_room_and_equal_the_explicit_render() {
     let samples = render_const("EXACT_BOUNCE_SAMPLES").to_string();
     let explicit = render(
         &variant,
-        &["--quality", "balanced", "--samples", &samples, "--max-hops", "64"],
+        &[
+            "--quality",
+            "balanced",
+            "--samples",
+            &samples,
+            "--max-hops",
+            "64",
+        ],
         "explicit.png",
     );
     // With --samples given, exact keeps it and still raises the bounces.
-    let exact_4 = render(&level, &["--quality", "exact", "--samples", "4"], "exact4.png");
+    let exact_4 = render(
+        &level,
+        &["--quality", "exact", "--samples", "4"],
+        "exact4.png",
+    );
     let explicit_4 = render(
         &variant,
-        &["--quality", "balanced", "--samples", "4", "--max-hops", "64"],
+        &[
+            "--quality",
+            "balanced",
+            "--samples",
+            "4",
+            "--max-hops",
+            "64",
+        ],
         "explicit4.png",
     );
     assert!(exact == explicit, "exact differs from the explicit render");
@@ -130,25 +149,4 @@ fn a_level_with_more_bounces_keeps_them_under_exact() {
     let kept = render(&more, &args, "more.png");
     let raised = render(&fewer, &args, "fewer.png");
     assert!(kept != raised, "the level's own bounces were lowered");
-}
-
-#[test]
-fn raster_renderers_refuse_the_exact_sample_count_by_its_number() {
-    for renderer in ["raster-texture", "raster-stencil"] {
-        let result = Command::new(BIN)
-            .args(["render", "levels/dark-room.txt", "--quality", "exact"])
-            .args(["--renderer", renderer, "-o"])
-            .arg(tmp().join("raster.png"))
-            .current_dir(repo())
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&result.stderr);
-        assert!(!result.status.success(), "{renderer}: {stderr}");
-        // The preset's own count, before any level is read: bounces (and
-        // the samples they take) are the ray tracers' only.
-        assert!(
-            stderr.contains("but 16 were asked for (--samples or --quality exact)"),
-            "{renderer}: {stderr}"
-        );
-    }
 }

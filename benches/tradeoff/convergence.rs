@@ -98,9 +98,9 @@ pub fn run(runs: usize) {
         let image = render(n);
         let e = rms(&reference, &image);
         let flip = flip_mean(&reference, &image) as f64;
-        let expected = rms_points.first().map_or(e, |&(_, e1): &(f64, f64)| {
-            e1 / (n as f64).sqrt()
-        });
+        let expected = rms_points
+            .first()
+            .map_or(e, |&(_, e1): &(f64, f64)| e1 / (n as f64).sqrt());
         println!("| {n} | {ms:.1} | {e:.2} | {expected:.2} | {flip:.4} |");
         rms_points.push((n as f64, e));
         flip_points.push((n as f64, flip));
@@ -121,7 +121,9 @@ pub fn run(runs: usize) {
         BOUNCES => "tradeoff_convergence.png".to_string(),
         b => format!("tradeoff_convergence_b{b}.png"),
     };
-    let plot = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches").join(&name);
+    let plot = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("benches")
+        .join(&name);
     log_log(
         &plot,
         &format!("dark room, {bounces} bounces, {width}x{height}: error against samples (CPU)"),
@@ -186,7 +188,9 @@ fn renderer(width: u32, height: u32) -> impl Fn(u32, u32) -> RgbaImage {
 fn bounce_depth(render: impl Fn(u32) -> RgbaImage, runs: usize) {
     let deepest = render(DEEPEST);
     let mean = |img: &RgbaImage| {
-        img.pixels().map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0).sum::<f64>()
+        img.pixels()
+            .map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0)
+            .sum::<f64>()
             / (img.width() * img.height()) as f64
     };
     println!(
