@@ -22,7 +22,8 @@ pub enum Command {
     Render(RenderArgs),
     /// Open a window on a level: WASD + mouse to move, Esc to quit.
     Play(PlayArgs),
-    /// Print the path of one ray through portals as JSON (level coordinates).
+    /// Print the path of one ray through portals and off mirrors as JSON
+    /// (level coordinates).
     Ray(RayArgs),
     /// Move a body by one step through portals and print its pose as JSON.
     Walk(WalkArgs),
@@ -188,7 +189,7 @@ pub struct RayArgs {
     /// Ray direction, level coordinates, non-zero, e.g. `--dir=0,0,-1`.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::query::direction)]
     pub dir: Vector,
-    /// Portals the ray may pass through.
+    /// Portals and mirrors the ray may pass through (each is one hop).
     #[arg(long, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: Option<u32>,
 }

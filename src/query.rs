@@ -96,6 +96,7 @@ pub fn path_json(path: &RayPath, names: &InstanceNames) -> Value {
                 "point": hit.map(|h| vector(h.point)),
                 "normal": hit.map(|h| vector(h.normal)),
                 "portal": hit.is_some_and(|h| h.portal),
+                "mirror": hit.and_then(|h| h.mirror),
             })
         })
         .collect();

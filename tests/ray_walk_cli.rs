@@ -68,6 +68,7 @@ fn ray_through_the_right_sphere_prints_both_segments() {
         "point",
         "normal",
         "portal",
+        "mirror",
     ];
     for s in segments {
         let object = s.as_object().expect("a segment object");

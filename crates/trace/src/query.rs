@@ -1,5 +1,6 @@
 //! The ray query: where a ray in level coordinates goes, segment by segment,
-//! under exactly the tracer's hop rules ([`crate::portal::follow`]).
+//! under exactly the tracer's hop rules ([`crate::portal::follow`]):
+//! through portals and off mirrors, each a hop.
 
 use accel::FlatScene;
 use accel::layout::{Frame, Link, NO_LINK};
@@ -68,6 +69,9 @@ pub struct SegmentHit {
     /// Unit shading normal, turned to face the segment (the tracer's rule).
     pub normal: DVec3,
     pub portal: bool,
+    /// The reflectance where the hit is a mirror (`mirror=R`): the path
+    /// reflects off it, or ends there at the hop limit.
+    pub mirror: Option<f32>,
 }
 
 /// One straight piece of a path, in level coordinates.
@@ -116,12 +120,15 @@ impl Recorder<'_> {
         let coords = self.coords;
         let t = hit.map(|h| f64::from(h.t));
         let hit = hit.map(|h| {
-            let link = self.scene.instances[h.instance as usize].link;
+            let inst = &self.scene.instances[h.instance as usize];
+            let portal = inst.link != NO_LINK;
             SegmentHit {
                 instance: h.instance,
                 point: coords.point_to_level(ray.origin + ray.dir * h.t),
                 normal: coords.direction_to_level(shading_normal(self.scene, h, ray.dir)),
-                portal: link != NO_LINK,
+                portal,
+                // The hop loop's rule: a portal is never a mirror.
+                mirror: (!portal && inst.mirror > 0.0).then_some(inst.mirror),
             }
         });
         self.segments.push(Segment {
@@ -155,11 +162,17 @@ impl PathVisitor for Recorder<'_> {
         self.record(ray, Some(hit));
         next
     }
+
+    /// Followed, as the image's rays follow it.
+    fn mirror(&mut self, ray: &Ray, hit: &Hit, _mirror: f32, next: Ray) -> Option<Ray> {
+        self.record(ray, Some(hit));
+        Some(next)
+    }
 }
 
 /// The path of the ray from `origin` along `direction` (level coordinates;
 /// the direction need not be unit, but must be finite and non-zero) through
-/// up to `max_hops` portals. `frame` supplies the tracer's tolerances (its
+/// up to `max_hops` portals and mirrors. `frame` supplies the tracer's tolerances (its
 /// `t_min_*` and `edge_tolerance`); its camera is not used.
 pub fn query(
     scene: &FlatScene,
