@@ -2,9 +2,10 @@
 //! `% Bounces: 2` on the CPU reference tracer at 1, 4, 16, 64 and 256
 //! samples per pixel against a high-sample render of the same frame, RMS
 //! error and mean FLIP, and the slope of log error against log samples
-//! (Monte Carlo noise falls as 1/√n: slope −0.5). CPU only: the GPU kernel
-//! does not trace light through portals yet (`gpu::KERNEL_LACKS`), and
-//! the dark room is lit through one.
+//! (Monte Carlo noise falls as 1/√n: slope −0.5). On the CPU reference
+//! only: the curve is the estimator's, which the kernel matches within the
+//! parity tolerance (tests/light_gpu.rs), and the kernel's time on a CPU
+//! adapter says little.
 //!
 //! Then the bias of stopping after a few bounces: the same frame at 0 to 12
 //! bounces against the most the tracer takes.
