@@ -174,7 +174,7 @@ fn settings_list() -> Vec<Setting> {
     v
 }
 
-/// The `raygate render --quality` preset a row is (src/render.rs). These
+/// The `raygate render --quality` preset a row is (src/preset.rs). These
 /// views are lit, so `exact` adds bounces there; the row is its hops and
 /// samples, and the bounces are the convergence part's.
 fn preset_of(label: &str) -> &'static str {

@@ -4,6 +4,7 @@ mod cli;
 mod info;
 mod output;
 mod play;
+mod preset;
 mod query;
 mod render;
 mod validate;

@@ -18,16 +18,16 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// A `pub const NAME: u32 = …;` of src/render.rs, read from the source:
+/// A `pub const NAME: u32 = …;` of src/preset.rs, read from the source:
 /// the binary crate exports nothing, and the preset's numbers have their
 /// one home there.
 fn render_const(name: &str) -> u32 {
-    let source = std::fs::read_to_string(repo().join("src/render.rs")).unwrap();
+    let source = std::fs::read_to_string(repo().join("src/preset.rs")).unwrap();
     let prefix = format!("pub const {name}: u32 = ");
     let line = source
         .lines()
         .find_map(|l| l.strip_prefix(&prefix))
-        .unwrap_or_else(|| panic!("{name} not in src/render.rs"));
+        .unwrap_or_else(|| panic!("{name} not in src/preset.rs"));
     line.trim_end_matches(';').replace('_', "").parse().unwrap()
 }
 
