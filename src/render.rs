@@ -13,41 +13,10 @@ use scene::Level;
 use trace::RenderSettings;
 use world::{Camera, World};
 
-use crate::cli::{Quality, RenderArgs, ViewArgs};
+use crate::cli::{RenderArgs, ViewArgs};
 use crate::output;
+use crate::preset::{Preset, apply_indirect, preset};
 use crate::validate::{self, Source};
-
-/// A preset: tracer settings and the render scale.
-pub struct Preset {
-    pub settings: RenderSettings,
-    pub scale: f32,
-}
-
-/// The presets, read off the measured Pareto fronts (BENCHMARKS.md,
-/// "Speed against accuracy"): `fast` is the fronts' cheapest point (half
-/// resolution, upscaled), `balanced` their cheapest full-resolution point,
-/// `exact` their most accurate (16 samples per pixel, 64 hops).
-pub fn preset(quality: Quality) -> Preset {
-    let base = RenderSettings::default();
-    match quality {
-        Quality::Fast => Preset {
-            settings: base,
-            scale: 0.5,
-        },
-        Quality::Balanced => Preset {
-            settings: base,
-            scale: 1.0,
-        },
-        Quality::Exact => Preset {
-            settings: RenderSettings {
-                max_hops: 64,
-                samples_per_pixel: 16,
-                ..base
-            },
-            scale: 1.0,
-        },
-    }
-}
 
 /// The tracer settings and the output size the view's flags ask for,
 /// every bound checked (`trace::limits`): nothing sized by them has been
@@ -235,7 +204,8 @@ fn choose_tracer(args: &RenderArgs) -> anyhow::Result<TracerChoice> {
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // What the flags alone decide fails before the level is read.
     output::check_target(&args.output, "-o")?;
-    let (settings, (width, height)) = resolve_settings(&args.view, &preset(args.quality))?;
+    let preset = preset(args.quality);
+    let (mut settings, (width, height)) = resolve_settings(&args.view, &preset)?;
     check_view_flags(&args.view)?;
     validate::renderer_flags(
         args.renderer,
@@ -249,8 +219,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         _ => Some(choose_tracer(args)?),
     };
     let t0 = Instant::now();
-    let level = Level::load(&args.level)?;
+    let mut level = Level::load(&args.level)?;
     let loaded = t0.elapsed();
+    if !matches!(args.renderer, raster::RendererKind::Raster(_)) {
+        apply_indirect(&preset, &mut level, &mut settings, args.view.samples);
+        trace::limits::check(&settings, (width, height))?;
+    }
     let camera = resolve_camera(&level, &args.level, &args.view)?;
     // Re-origined at the eye (f32 keeps its precision far from the level
     // origin), the BVH depth checked against the traversal stacks.
