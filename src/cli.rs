@@ -176,6 +176,12 @@ pub struct PlayArgs {
     /// raster-texture or raster-stencil, as `render --renderer`.
     #[arg(long, value_parser = validate::renderer, default_value = "rt")]
     pub renderer: raster::RendererKind,
+    /// While nothing moves, the ray-traced image adds a sample a frame up
+    /// to this many per pixel, then stops tracing: the image of `render
+    /// --samples N` at that pose. Default 256; 1 (no refinement) with
+    /// --script or --screenshot, whose images compare with `render`'s.
+    #[arg(long, value_parser = validate::samples, allow_negative_numbers = true)]
+    pub max_samples: Option<u32>,
 }
 
 #[derive(Args, Debug)]

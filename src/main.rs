@@ -61,6 +61,10 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                     a.target_ms,
                     script.is_some() || a.screenshot.is_some(),
                 ),
+                max_samples: play::progressive::max_samples(
+                    a.max_samples,
+                    script.is_some() || a.screenshot.is_some(),
+                ),
                 script,
             })
         }

@@ -5,17 +5,21 @@
 // passes.rs): a band of rows and a range of sample indices each. A pixel's
 // running sum is kept in `accum` between its passes, so the samples are
 // summed in order k = 0, 1, ... exactly as the CPU tracer sums them; the
-// pass that takes its last sample divides and stores the colour. Each pass
+// pass that takes its last sample divides and stores the colour (a pass
+// with `store_mean` set stores the mean so far as well: the window's
+// progressive frames take one sample each and show every step). Each pass
 // also counts the samples it traced, so a driver that cuts the loops short
 // is caught by the host instead of leaving dark pixels.
 
 // What one dispatch covers: rows [row_begin, row_end), samples
-// [sample_begin, sample_end) of every pixel in them.
+// [sample_begin, sample_end) of every pixel in them; store_mean != 0 stores
+// the mean of samples [0, sample_end) even before the last.
 struct PassRange {
     row_begin: u32,
     row_end: u32,
     sample_begin: u32,
     sample_end: u32,
+    store_mean: u32,
 }
 
 @group(0) @binding(9) var<storage, read> pass_range: PassRange;
@@ -73,10 +77,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             // A sample whose loops the driver cut short is not counted.
             traced += select(1u, 0u, loops_cut);
         }
-        if pass_range.sample_end < n {
+        let last = pass_range.sample_end >= n;
+        if !last {
             accum[index] = vec4<f32>(sum, 0.0);
-        } else {
-            let colour = clamp(sum / f32(n), vec3<f32>(0.0), vec3<f32>(1.0));
+        }
+        if last || pass_range.store_mean != 0u {
+            // The last pass's sample_end is n: the same division as ever.
+            let mean = sum / f32(pass_range.sample_end);
+            let colour = clamp(mean, vec3<f32>(0.0), vec3<f32>(1.0));
             textureStore(output, vec2<i32>(i32(x), i32(y)), vec4<f32>(colour, 1.0));
         }
         atomic_add_wide_stats(rays);

@@ -7,7 +7,9 @@
 //! screenshots never carry it. Fly or walk (F) through portals: motion is
 //! travel steps through portals before the frame is built, so the frame
 //! that crosses already shows the mapped view. The level file is watched
-//! and reloaded when saved, keeping the camera. Keys: [`keys::KEYS`].
+//! and reloaded when saved, keeping the camera. While nothing changes the
+//! ray-traced image refines, a sample a frame, up to `--max-samples`
+//! ([`progressive`]). Keys: [`keys::KEYS`].
 //! `--frames N` exits after N presented frames; `--screenshot` saves the
 //! last one.
 
@@ -32,6 +34,7 @@ mod hud;
 mod keys;
 mod motion;
 mod present;
+pub mod progressive;
 mod reload;
 mod runner;
 mod screenshot;
@@ -43,6 +46,7 @@ use controller::{Controller, Fly, Input};
 use dynres::DynamicScale;
 use gfx::Gfx;
 use motion::Carried;
+use progressive::Progressive;
 use runner::{After, Runner};
 use stats::FrameStats;
 
@@ -73,6 +77,8 @@ pub struct PlayOptions {
     pub resolution: Resolution,
     /// The renderer the window starts with (R switches).
     pub renderer: raster::RendererKind,
+    /// Samples a pixel the still ray-traced image refines to.
+    pub max_samples: u32,
 }
 
 /// Runs the window until Esc, close, or `--frames` frames.
@@ -120,6 +126,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         runner.check(&world)?;
     }
     let opts_max_hops = opts.max_hops;
+    let progressive = Progressive::new(opts.max_samples);
     let first_renderer = opts.renderer;
     let mut app = App {
         opts,
@@ -149,6 +156,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         shown: None,
         drawn: None,
         hops: hops::Histogram::default(),
+        progressive,
     };
     event_loop
         .run_app(&mut app)
@@ -207,6 +215,8 @@ struct App {
     drawn: Option<raster::RendererKind>,
     /// The HUD's hops histogram, probed every few frames.
     hops: hops::Histogram,
+    /// How far the still image has refined.
+    progressive: Progressive,
 }
 
 /// `world` ready for the window: camera-relative coordinates, as `raygate
@@ -283,8 +293,12 @@ impl App {
         let now = Instant::now();
         let interval = self.last_frame.map(|t| (now - t).as_secs_f64());
         self.last_frame = Some(now);
-        if let (Some(control), Some(seconds)) = (self.dynamic.as_mut(), interval) {
+        if let (Some(control), Some(seconds)) = (self.dynamic.as_mut(), interval)
+            && self.progressive.started()
+        {
             // The whole interval: the frame time the scale must bring down.
+            // A refining frame is not measured: a new scale would restart
+            // the refinement (`progressive`).
             control.record(seconds * 1e3);
         }
         // Motion takes at most a quarter second a frame: a stall is not
@@ -316,8 +330,10 @@ impl App {
             return Ok(());
         };
         let name = &self.world.level().name;
+        let spp = (self.renderer == raster::RendererKind::RayTraced)
+            .then(|| (self.progressive.samples(), self.progressive.cap()));
         self.stats
-            .presented(now, &mut gfx.renderer, &gfx.window, name, scale);
+            .presented(now, &mut gfx.renderer, &gfx.window, name, (scale, spp));
         self.memory.presented(self.stats.presented);
         self.next_scripted_size()?;
         if self.opts.frames.is_some_and(|n| self.stats.presented >= n) {

@@ -6,6 +6,7 @@ use gpu::wgpu;
 use trace::RenderSettings;
 
 use super::hud::{Controls, Figures, Target};
+use super::progressive::WindowFrame;
 use super::{App, Resolution, dynres, hops, switch};
 
 /// Frames between the HUD's hop probes (a probe follows its rays on the CPU).
@@ -52,16 +53,27 @@ impl App {
         };
         let window = gfx.window_size();
         let (width, height) = dynres::traced_size(window, scale);
+        let traced = self.renderer == raster::RendererKind::RayTraced;
         let settings = RenderSettings {
             width,
             height,
             max_hops: if self.mapping { self.max_hops } else { 0 },
+            // The set the kernel refines through, a sample a frame; a
+            // raster renderer reads the count as MSAA and draws one.
+            samples_per_pixel: if traced { self.progressive.cap() } else { 1 },
             ..RenderSettings::default()
         };
         let frame = self.world.frame(&self.camera, &settings)?;
         let dirty = self.world.take_dirty();
         let fresh = std::mem::take(&mut self.renderer_stale);
         switch::prepare(gfx, &self.world, dirty, fresh, (width, height))?;
+        let sample = self.progressive.window_frame(WindowFrame {
+            renderer: self.renderer,
+            frame: &frame,
+            output: gfx.renderer.output_generation(),
+            dirty,
+            fresh,
+        });
         self.shown = Some(frame);
         if self.stats.presented.is_multiple_of(PROBE_EVERY) {
             self.hops = hops::probe(self.world.flat(), &frame);
@@ -77,8 +89,13 @@ impl App {
             raster: &mut gfx.raster,
             ctx: &gfx.ctx,
         };
-        let (source, renderer_line) =
-            switch::draw(renderers, &self.world, self.renderer, &frame, &mut encoder)?;
+        let (source, renderer_line) = switch::draw(
+            renderers,
+            &self.world,
+            (self.renderer, sample),
+            &frame,
+            &mut encoder,
+        )?;
         gfx.blit
             .refresh(&gfx.ctx.device, &gfx.ctx.queue, source, window, fresh);
         if self.drawn != Some(self.renderer) {
@@ -98,6 +115,7 @@ impl App {
             hops: self.hops.clone(),
             rasterised: self.renderer != raster::RendererKind::RayTraced,
             mode: self.controller.describe().to_owned(),
+            spp: traced.then(|| (self.progressive.samples(), self.progressive.cap())),
             ..self.stats.figures.clone()
         };
         let mut controls = Controls {

@@ -1,5 +1,5 @@
 //! Frame statistics: the window title and the HUD's figures (frame time,
-//! Mrays/s, kernel time, scale, twice a second) and the mean frame time
+//! Mrays/s, kernel time, scale, samples per pixel, twice a second) and the mean frame time
 //! printed at exit.
 
 use std::time::{Duration, Instant};
@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use gpu::Renderer;
 use winit::window::Window;
 
-use super::hud::Figures;
+use super::hud::{Figures, spp_line};
 
 /// How often the title is rewritten.
 const TITLE_PERIOD: Duration = Duration::from_millis(500);
@@ -36,7 +36,7 @@ impl FrameStats {
         renderer: &mut Renderer,
         window: &Window,
         name: &str,
-        scale: f64,
+        (scale, spp): (f64, Option<(u32, u32)>),
     ) {
         self.presented += 1;
         self.scale_sum += scale;
@@ -53,14 +53,18 @@ impl FrameStats {
             return;
         }
         let ms = elapsed.as_secs_f64() * 1e3 / self.title_frames as f64;
+        // A converged image is not traced: the last counters are stale.
+        let converged = spp.is_some_and(|(n, cap)| n >= cap);
+        let stats = stats.filter(|_| !converged);
         let rays_per_frame = stats.map_or(0, |s| s.rays) as f64;
         let gpu = stats
             .and_then(|s| s.gpu_ms)
             .map_or(String::new(), |g| format!(", kernel {g:.1} ms"));
         let (w, h) = renderer.size();
         let mrays = rays_per_frame / (ms / 1e3) / 1e6;
+        let spp = spp.map_or(String::new(), |spp| format!(", {}", spp_line(spp)));
         window.set_title(&format!(
-            "raygate - {name} - {ms:.1} ms/frame, {mrays:.2} Mrays/s{gpu}, scale {scale:.2} ({w}x{h})",
+            "raygate - {name} - {ms:.1} ms/frame, {mrays:.2} Mrays/s{gpu}, scale {scale:.2} ({w}x{h}){spp}",
         ));
         self.figures = Figures {
             frame_ms: ms,

@@ -67,19 +67,22 @@ impl App {
     }
 }
 
-/// Draws `frame` with `kind`: the kernel is encoded into `encoder`, a
-/// raster frame is submitted on the queue at once (before the encoder's
-/// blit). Returns what the blit shows and the HUD's renderer line.
+/// Draws `frame` with `kind`: the kernel's `sample` (none: its output
+/// already holds the image) is encoded into `encoder`, a raster frame is
+/// submitted on the queue at once (before the encoder's blit). Returns
+/// what the blit shows and the HUD's renderer line.
 pub fn draw<'a>(
     renderers: Renderers<'a>,
     world: &World,
-    kind: RendererKind,
+    (kind, sample): (RendererKind, Option<u32>),
     frame: &Frame,
     encoder: &mut wgpu::CommandEncoder,
 ) -> anyhow::Result<(Source<'a>, String)> {
     let adapter = renderers.ctx.adapter_description();
     let RendererKind::Raster(method) = kind else {
-        renderers.kernel.encode_frame(encoder, frame)?;
+        if let Some(sample) = sample {
+            renderers.kernel.encode_frame(encoder, frame, sample)?;
+        }
         let line = format!("rt (compute kernel, {adapter})");
         return Ok((Source::kernel(renderers.kernel), line));
     };

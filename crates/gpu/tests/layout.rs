@@ -163,7 +163,8 @@ fn every_shared_struct_matches_its_rust_twin() {
             row_begin,
             row_end,
             sample_begin,
-            sample_end
+            sample_end,
+            store_mean
         }),
     ));
     errors.extend(check(

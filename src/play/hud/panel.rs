@@ -29,6 +29,9 @@ pub struct Figures {
     pub rasterised: bool,
     /// `fly` or `walk`, and whether gravity is on.
     pub mode: String,
+    /// Samples a pixel in the traced image and the cap it refines to
+    /// (`None` for a raster renderer).
+    pub spp: Option<(u32, u32)>,
 }
 
 /// What the HUD's controls change.
@@ -60,6 +63,9 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         ui.monospace(format!("portal pixels {}", f.portal_pixels));
         ui.monospace(format!("rays/pixel {:.2}", f.rays_per_pixel));
     }
+    if let Some(spp) = f.spp {
+        ui.monospace(spp_line(spp));
+    }
     hops(ui, &f.hops);
     let dynamic = match f.target_ms {
         Some(t) => format!("dynamic, target {t:.0} ms"),
@@ -79,6 +85,15 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
     ui.checkbox(controls.mapping, "portals (off: terminal colour)");
     if ui.button("mapping: doorway <-> window").clicked() {
         *controls.swap_mapping = true;
+    }
+}
+
+/// `12/256 spp`, and whether the image is done.
+pub fn spp_line((samples, cap): (u32, u32)) -> String {
+    if samples >= cap {
+        format!("{samples}/{cap} spp, converged")
+    } else {
+        format!("{samples}/{cap} spp")
     }
 }
 

@@ -100,7 +100,7 @@ impl Renderer {
     }
 
     /// Makes the accumulator hold a `width`×`height` frame.
-    fn ensure_accumulator(&mut self, width: u32, height: u32) -> Result<(), GpuError> {
+    pub(super) fn ensure_accumulator(&mut self, width: u32, height: u32) -> Result<(), GpuError> {
         let pixels = u64::from(width) * u64::from(height);
         if self.accumulator.pixels >= pixels {
             return Ok(());

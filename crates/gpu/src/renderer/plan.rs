@@ -52,6 +52,10 @@ pub struct PassRange {
     pub row_end: u32,
     pub sample_begin: u32,
     pub sample_end: u32,
+    /// 1: also store the mean of the samples so far when this is not the
+    /// pixel's last pass (the window's progressive frames show it); 0:
+    /// only the last pass stores, as offscreen frames do.
+    pub store_mean: u32,
 }
 
 impl PassRange {
@@ -136,6 +140,7 @@ impl Iterator for PassPlanner {
                 row_end: self.height,
                 sample_begin,
                 sample_end: sample_begin + runs,
+                store_mean: 0,
             });
         }
         let rows = (self.work / u64::from(self.width)).min(u64::from(self.height)) as u32;
@@ -153,6 +158,7 @@ impl Iterator for PassPlanner {
             row_end: row_begin + rows,
             sample_begin,
             sample_end: sample_begin + 1,
+            store_mean: 0,
         })
     }
 }

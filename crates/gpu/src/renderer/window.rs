@@ -1,6 +1,9 @@
 //! The window's path: a frame recorded into the window's own encoder as a
-//! single dispatch (one sample per pixel in play), and its counters read
-//! back without blocking.
+//! single dispatch of one sample per pixel, and its counters read back
+//! without blocking. Successive frames of one view add successive samples
+//! of its stratified set to the running sum in the accumulator and show
+//! the mean so far (progressive refinement, src/play/progressive.rs); the
+//! sums run in the order an offscreen render sums them.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -42,23 +45,40 @@ impl AsyncStats {
 }
 
 impl Renderer {
-    /// Records `frame` into `encoder` as one dispatch over the whole image
-    /// and all its samples, writing the output texture (the frame and pass buffers are
-    /// written through the queue, so they land before the encoder's
-    /// submission). Counters are copied for [`Renderer::poll_stats`] when
-    /// the previous copy has been read. Call [`Renderer::after_submit`]
-    /// once the encoder is submitted.
+    /// Records sample `sample` of `frame`'s set (of
+    /// `frame.samples_per_pixel`) into `encoder` as one dispatch over the
+    /// whole image, adding it to the sums of samples `0..sample` that the
+    /// previous frames of this view left in the accumulator, and writing
+    /// the mean so far to the output texture (the frame and pass buffers
+    /// are written through the queue, so they land before the encoder's
+    /// submission). After sample `n - 1` the output is bit for bit what
+    /// [`Renderer::render`] gives for `frame`. Counters are copied for
+    /// [`Renderer::poll_stats`] when the previous copy has been read. Call
+    /// [`Renderer::after_submit`] once the encoder is submitted.
+    ///
+    /// # Panics
+    /// If `sample` is not below `frame.samples_per_pixel`.
     pub fn encode_frame(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         frame: &Frame,
+        sample: u32,
     ) -> Result<(), GpuError> {
+        assert!(
+            sample < frame.samples_per_pixel,
+            "sample {sample} of a set of {}",
+            frame.samples_per_pixel
+        );
         self.prepare(frame)?;
+        if frame.samples_per_pixel > 1 {
+            self.ensure_accumulator(frame.width, frame.height)?;
+        }
         let whole = PassRange {
             row_begin: 0,
             row_end: frame.height,
-            sample_begin: 0,
-            sample_end: frame.samples_per_pixel,
+            sample_begin: sample,
+            sample_end: sample + 1,
+            store_mean: 1,
         };
         self.write_pass(&whole);
         self.encode_pass(encoder, &whole, true);

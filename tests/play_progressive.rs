@@ -1,0 +1,240 @@
+//! Progressive refinement in `raygate play` (issue 8): while the view is
+//! still, each ray-traced frame adds the next sample of the stratified set
+//! of `--max-samples N`, so after N still frames the window shows what
+//! `render --samples N` gives at that pose, within the parity tolerance
+//! (`trace::diff::PARITY_THRESHOLD` / `PARITY_FRACTION`); one frame alone
+//! does not, and a move starts over. The level is the dark room's lamp
+//! room with an area light, so soft shadows need the samples. The kernel's
+//! side (frames of one sample summing to the offscreen render bit for bit)
+//! needs no window; the window runs under Xvfb.
+
+#![cfg(target_os = "linux")]
+
+#[path = "common/window.rs"]
+mod window;
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use trace::diff::{PARITY_FRACTION, PARITY_THRESHOLD, diff};
+use window::{Session, describe, played, run_with_limit};
+
+/// Samples the still window refines to.
+const N: u32 = 16;
+const SIZE: (u32, u32) = (96, 64);
+
+/// levels/dark-room.txt seen inside its lamp room, the lamp an area light
+/// (soft shadows of the cube on the floor), without light through portals
+/// (`gpu::KERNEL_LACKS`).
+fn soft_room() -> String {
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/dark-room.txt"))
+            .expect("the dark room");
+    let swaps = [
+        (
+            "% Light: -8 2 0 0.8 0.8 0.8",
+            "% Light: -7.5 3.2 0.5 0.9 0.9 0.9 0.6",
+        ),
+        (
+            "% Camera: 9.5 3.2 2.5 5.5 0.4 0 70",
+            "% Camera: -5 2.8 2.5 -8.3 0.4 -1.6 70",
+        ),
+        ("% LightHops: 2", "% LightHops: 0"),
+    ];
+    swaps.iter().fold(text, |text, (from, to)| {
+        assert!(text.contains(from), "dark-room.txt lost {from:?}");
+        text.replace(from, to)
+    })
+}
+
+fn image(path: &Path) -> image::RgbaImage {
+    image::open(path).expect("PNG").to_rgba8()
+}
+
+/// The soft room written into the session's folder beside the models.
+fn soft_level(s: &Session) -> PathBuf {
+    let path = s.dir.join("soft-room.txt");
+    std::fs::write(&path, soft_room()).unwrap();
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
+    let _ = std::os::unix::fs::symlink(models, s.dir.join("models"));
+    path
+}
+
+/// `render LEVEL --samples N` with `extra` flags (`--cpu`, `--gpu`).
+fn render(s: &Session, level: &Path, samples: u32, extra: &str) -> image::RgbaImage {
+    let out = s.dir.join(format!("render-{samples}{extra}.png"));
+    let (w, h, n) = (SIZE.0.to_string(), SIZE.1.to_string(), samples.to_string());
+    let args = [
+        "render",
+        level.to_str().unwrap(),
+        extra,
+        "--samples",
+        &n,
+        "--width",
+        &w,
+        "--height",
+        &h,
+        "--output",
+        out.to_str().unwrap(),
+    ];
+    let run = run_with_limit(s.command(&args), Duration::from_secs(300), "render");
+    assert!(run.status.success(), "{}", describe(&run));
+    image(&out)
+}
+
+/// `play LEVEL --max-samples N --script` of `script`; the log.
+fn play(s: &Session, level: &Path, name: &str, script: &str) -> String {
+    let file = s.dir.join(format!("{name}.script"));
+    std::fs::write(&file, script).unwrap();
+    let (w, h, n) = (SIZE.0.to_string(), SIZE.1.to_string(), N.to_string());
+    let args = [
+        "play",
+        level.to_str().unwrap(),
+        "--max-samples",
+        &n,
+        "--width",
+        &w,
+        "--height",
+        &h,
+        "--script",
+        file.to_str().unwrap(),
+    ];
+    played(run_with_limit(
+        s.command(&args),
+        Duration::from_secs(300),
+        "raygate play",
+    ))
+}
+
+fn assert_matches(shot: &image::RgbaImage, reference: &image::RgbaImage, what: &str, log: &str) {
+    assert_eq!(shot.dimensions(), reference.dimensions(), "{what}\n{log}");
+    let d = diff(shot, reference, PARITY_THRESHOLD);
+    println!("{what}: {d:?}");
+    assert!(d.within(PARITY_FRACTION), "{what}: {d:?}\n{log}");
+}
+
+fn assert_differs(shot: &image::RgbaImage, reference: &image::RgbaImage, what: &str) {
+    let d = diff(shot, reference, PARITY_THRESHOLD);
+    println!("{what}: {d:?}");
+    assert!(!d.within(PARITY_FRACTION), "{what} should differ: {d:?}");
+}
+
+#[test]
+fn a_still_window_refines_to_render_samples_n_and_stops() {
+    let s = Session::new("progressive", 600);
+    let level = soft_level(&s);
+    let (one, full) = (s.dir.join("one.png"), s.dir.join("full.png"));
+    // Frame 1 traces sample 0; frames N + 1 .. N + 6 trace nothing more.
+    let script = format!(
+        "screenshot {}\nwait {}\nscreenshot {}\nquit\n",
+        one.display(),
+        N + 4,
+        full.display()
+    );
+    let log = play(&s, &level, "still", &script);
+    assert_eq!(
+        log.matches(&format!("refined to {N} samples per pixel"))
+            .count(),
+        1,
+        "{log}"
+    );
+    let (one, full) = (image(&one), image(&full));
+    let cpu = render(&s, &level, N, "--cpu");
+    assert_matches(&full, &cpu, "N still frames against render --cpu", &log);
+    assert_matches(
+        &full,
+        &render(&s, &level, N, "--gpu"),
+        "N still frames against render --gpu",
+        &log,
+    );
+    assert_differs(&one, &cpu, "one frame against N samples");
+}
+
+#[test]
+fn a_move_after_refinement_starts_over() {
+    let s = Session::new("progressive-move", 620);
+    let level = soft_level(&s);
+    let (moved, fresh, saved) = (
+        s.dir.join("moved.png"),
+        s.dir.join("fresh.png"),
+        s.dir.join("moved.txt"),
+    );
+    let script = format!(
+        "wait {}\nmove 0.4 0.2 0\nscreenshot {}\nsave {}\nquit\n",
+        N + 2,
+        moved.display(),
+        saved.display()
+    );
+    let log = play(&s, &level, "move", &script);
+    // Refined once, before the move; the two frames after it do not get there.
+    assert_eq!(log.matches("refined to").count(), 1, "{log}");
+    // A window opened at the moved pose, after as many frames (the move's
+    // and the screenshot's): the same two samples.
+    let script = format!("wait 1\nscreenshot {}\nquit\n", fresh.display());
+    let fresh_log = play(&s, &saved, "fresh", &script);
+    let moved = image(&moved);
+    assert_matches(&moved, &image(&fresh), "moved against fresh", &fresh_log);
+    assert_differs(
+        &moved,
+        &render(&s, &saved, N, "--cpu"),
+        "moved against N samples",
+    );
+}
+
+#[test]
+fn max_samples_is_checked() {
+    for bad in ["0", "65537", "-1", "2.5", "many"] {
+        let run = std::process::Command::new(window::BIN)
+            .args(["play", "levels/scene0.txt", "--max-samples", bad])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env_remove("DISPLAY")
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success(), "--max-samples {bad}: {err}");
+        assert!(err.contains("--max-samples"), "{bad}: {err}");
+        assert!(
+            err.contains("samples per pixel from 1 to 65536"),
+            "{bad}: {err}"
+        );
+    }
+}
+
+/// The kernel's side without a window: frames of one sample each, as the
+/// window records them, leave exactly the offscreen render of all N in the
+/// output, and the first alone is not it.
+#[test]
+fn one_sample_frames_sum_to_the_offscreen_render_bit_for_bit() {
+    let level = scene::Level::parse(
+        &soft_room(),
+        "soft-room",
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models"),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut world = world::World::new(level);
+    let settings = trace::RenderSettings {
+        width: SIZE.0,
+        height: SIZE.1,
+        samples_per_pixel: N,
+        ..Default::default()
+    };
+    let frame = world.frame(&world.camera(), &settings).unwrap();
+    let ctx = gpu::GpuContext::new(None)
+        .unwrap_or_else(|e| panic!("GPU tests need an adapter (they fail rather than skip): {e}"));
+    let options = gpu::KernelOptions::ALL;
+    let mut r = gpu::Renderer::new(&ctx, world.flat(), options, SIZE.0, SIZE.1).unwrap();
+    let offscreen = r.render(&frame).unwrap().image;
+    let mut first = None;
+    for k in 0..N {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        r.encode_frame(&mut encoder, &frame, k).unwrap();
+        ctx.queue.submit([encoder.finish()]);
+        r.after_submit();
+        if k == 0 {
+            first = Some(r.read_output().unwrap());
+        }
+    }
+    let last = r.read_output().unwrap();
+    assert!(last == offscreen, "{:?}", diff(&last, &offscreen, 0));
+    assert_differs(&first.unwrap(), &offscreen, "sample 0 against N");
+}
