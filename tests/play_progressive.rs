@@ -16,6 +16,7 @@ mod window;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use accel::layout::Frame;
 use trace::diff::{PARITY_FRACTION, PARITY_THRESHOLD, diff};
 use window::{Session, describe, played, run_with_limit};
 
@@ -200,11 +201,31 @@ fn max_samples_is_checked() {
     }
 }
 
+/// The CPU reference of the mean of samples `0..k` of `frame`'s set, as
+/// the window shows it after `k` still frames.
+fn cpu_first_samples(scene: &accel::FlatScene, frame: &Frame, k: u32) -> image::RgbaImage {
+    let lights = trace::LightPaths::new(scene, frame);
+    image::RgbaImage::from_fn(frame.width, frame.height, |x, y| {
+        let mut sum = glam::Vec3::ZERO;
+        for index in 0..k {
+            let sample = trace::SampleId {
+                pixel: [x, y],
+                index,
+                count: frame.samples_per_pixel,
+            };
+            let ray = trace::primary_ray(frame, x, y, index);
+            sum += trace::trace_sample(scene, frame, &lights, ray, sample, |_| {}).0;
+        }
+        image::Rgba(trace::render::to_rgba8(sum / k as f32))
+    })
+}
+
 /// The kernel's side without a window: frames of one sample each, as the
-/// window records them, leave exactly the offscreen render of all N in the
-/// output, and the first alone is not it.
+/// window records them, show the mean of the samples so far (against the
+/// CPU reference after 1 and 5 frames) and after N leave exactly the
+/// offscreen render of all N in the output; the first alone is not it.
 #[test]
-fn one_sample_frames_sum_to_the_offscreen_render_bit_for_bit() {
+fn one_sample_frames_show_the_mean_so_far_and_sum_to_the_offscreen_render() {
     let level = scene::Level::parse(
         &soft_room(),
         "soft-room",
@@ -230,8 +251,11 @@ fn one_sample_frames_sum_to_the_offscreen_render_bit_for_bit() {
         r.encode_frame(&mut encoder, &frame, k).unwrap();
         ctx.queue.submit([encoder.finish()]);
         r.after_submit();
-        if k == 0 {
-            first = Some(r.read_output().unwrap());
+        if k == 0 || k == 4 {
+            let shown = r.read_output().unwrap();
+            let cpu = cpu_first_samples(world.flat(), &frame, k + 1);
+            assert_matches(&shown, &cpu, &format!("{} frames", k + 1), "");
+            first.get_or_insert(shown);
         }
     }
     let last = r.read_output().unwrap();

@@ -294,11 +294,11 @@ impl App {
         let interval = self.last_frame.map(|t| (now - t).as_secs_f64());
         self.last_frame = Some(now);
         if let (Some(control), Some(seconds)) = (self.dynamic.as_mut(), interval)
-            && self.progressive.started()
+            && self.progressive.traced()
         {
             // The whole interval: the frame time the scale must bring down.
-            // A refining frame is not measured: a new scale would restart
-            // the refinement (`progressive`).
+            // A converged frame traces nothing and is not measured
+            // (`progressive`).
             control.record(seconds * 1e3);
         }
         // Motion takes at most a quarter second a frame: a stall is not
@@ -330,8 +330,8 @@ impl App {
             return Ok(());
         };
         let name = &self.world.level().name;
-        let spp = (self.renderer == raster::RendererKind::RayTraced)
-            .then(|| (self.progressive.samples(), self.progressive.cap()));
+        let spp =
+            (self.renderer == raster::RendererKind::RayTraced).then(|| self.progressive.spp());
         self.stats
             .presented(now, &mut gfx.renderer, &gfx.window, name, (scale, spp));
         self.memory.presented(self.stats.presented);

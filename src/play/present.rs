@@ -58,9 +58,13 @@ impl App {
             width,
             height,
             max_hops: if self.mapping { self.max_hops } else { 0 },
-            // The set the kernel refines through, a sample a frame; a
-            // raster renderer reads the count as MSAA and draws one.
-            samples_per_pixel: if traced { self.progressive.cap() } else { 1 },
+            // The set the kernel refines through, a sample a frame (one
+            // where the sums would not fit the device); a raster renderer
+            // reads the count as MSAA and draws one.
+            samples_per_pixel: match traced && gfx.renderer.can_accumulate(width, height) {
+                true => self.progressive.cap(),
+                false => 1,
+            },
             ..RenderSettings::default()
         };
         let frame = self.world.frame(&self.camera, &settings)?;
@@ -115,7 +119,7 @@ impl App {
             hops: self.hops.clone(),
             rasterised: self.renderer != raster::RendererKind::RayTraced,
             mode: self.controller.describe().to_owned(),
-            spp: traced.then(|| (self.progressive.samples(), self.progressive.cap())),
+            spp: traced.then(|| self.progressive.spp()),
             ..self.stats.figures.clone()
         };
         let mut controls = Controls {

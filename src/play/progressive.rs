@@ -6,7 +6,9 @@
 //! to the kernel's running sum (`Renderer::encode_frame`) and shows the
 //! mean. After `cap` still frames the window shows what `render --samples
 //! cap` gives at that pose; from then on the kernel is not dispatched at
-//! all, and the blit and the HUD present the last image.
+//! all, and the blit and the HUD present the last image. A window too
+//! large for the device to hold its sums (`Renderer::can_accumulate`)
+//! traces a set of one: it shows `render`'s image and does not refine.
 //!
 //! What restarts it is found by comparison, not by a list of inputs that
 //! could miss one: the frame (camera, traced size, so window resizes and
@@ -17,10 +19,12 @@
 //! are drawn over the surface only and change nothing traced. The raster
 //! renderers are deterministic and never accumulate.
 //!
-//! Dynamic resolution holds its scale while the window refines: a new
-//! scale would restart the refinement, and converged frames trace nothing,
-//! so the controller only measures frames that started a new image
-//! ([`Progressive::started`]).
+//! Dynamic resolution does not fight it: a refining frame traces one
+//! sample a pixel, as a moving one does, so the controller measures it and
+//! may still step the scale (which restarts the refinement at the new
+//! size) until the frame time is inside its dead band; a converged frame
+//! traces nothing and is not measured ([`Progressive::traced`]), so the
+//! free frames of a finished image never pull the scale up.
 
 use accel::Dirty;
 use accel::layout::{Frame, MAX_SAMPLES_PER_PIXEL};
@@ -58,8 +62,11 @@ pub struct Progressive {
     view: Option<View>,
     /// Samples summed into the image shown.
     summed: u32,
-    /// The last frame began a new image (or a raster renderer drew it).
-    started: bool,
+    /// The last frame did the work of a frame: traced a sample, or a
+    /// raster renderer drew it.
+    traced: bool,
+    /// The window was reported too large to refine.
+    told_too_large: bool,
 }
 
 impl Progressive {
@@ -70,26 +77,28 @@ impl Progressive {
             cap: cap.clamp(1, MAX_SAMPLES_PER_PIXEL),
             view: None,
             summed: 0,
-            started: true,
+            traced: false,
+            told_too_large: false,
         }
     }
 
-    /// Samples per pixel of the converged image: the frame's sample count.
+    /// `--max-samples`: the sample count of a frame that refines.
     pub fn cap(&self) -> u32 {
         self.cap
     }
 
     /// The sample the kernel traces for this frame of `view`, or `None`
-    /// when the image holds all `cap` and nothing is to be dispatched.
+    /// when the image holds all of the frame's samples (`cap`, or 1 where
+    /// the device cannot hold the sums) and nothing is to be dispatched.
     /// `edited`: the world changed since the last frame.
     pub fn next(&mut self, view: View, edited: bool) -> Option<u32> {
-        debug_assert_eq!(view.frame.samples_per_pixel, self.cap);
-        self.started = edited || self.view != Some(view);
-        if self.started {
+        debug_assert!(view.frame.samples_per_pixel <= self.cap);
+        if edited || self.view != Some(view) {
             self.view = Some(view);
             self.summed = 0;
         }
-        if self.summed >= self.cap {
+        self.traced = self.summed < view.frame.samples_per_pixel;
+        if !self.traced {
             return None;
         }
         self.summed += 1;
@@ -100,19 +109,21 @@ impl Progressive {
     pub fn drawn_elsewhere(&mut self) {
         self.view = None;
         self.summed = 0;
-        self.started = true;
+        self.traced = true;
     }
 
-    /// Samples a pixel in the image shown (0 before any traced frame).
-    pub fn samples(&self) -> u32 {
-        self.summed
+    /// The HUD's `(samples, of)`: samples a pixel in the image shown (0
+    /// before any traced frame) and the count it refines to.
+    pub fn spp(&self) -> (u32, u32) {
+        let of = self.view.map_or(self.cap, |v| v.frame.samples_per_pixel);
+        (self.summed, of)
     }
 
-    /// The last frame began a new image: the view is changing (or a
-    /// raster renderer drew), so its time is the one dynamic resolution
-    /// holds.
-    pub fn started(&self) -> bool {
-        self.started
+    /// The last frame did a frame's work (traced a sample, or a raster
+    /// renderer drew): its time is one dynamic resolution holds. False
+    /// after a converged frame, which traced nothing.
+    pub fn traced(&self) -> bool {
+        self.traced
     }
 }
 
@@ -141,9 +152,16 @@ impl Progressive {
             output: f.output,
         };
         let sample = self.next(view, f.dirty != Dirty::NONE || f.fresh);
-        if self.cap > 1 && sample == Some(self.cap - 1) {
+        let of = f.frame.samples_per_pixel;
+        if of > 1 && sample == Some(of - 1) {
             // Scripts and their tests read when the image converged.
-            eprintln!("raygate play: refined to {} samples per pixel", self.cap);
+            eprintln!("raygate play: refined to {of} samples per pixel");
+        } else if of < self.cap && !self.told_too_large {
+            self.told_too_large = true;
+            eprintln!(
+                "raygate play: {}x{} is too large for this device to refine; one sample a pixel",
+                f.frame.width, f.frame.height
+            );
         }
         sample
     }
@@ -180,13 +198,13 @@ mod tests {
             let mut p = Progressive::new(cap);
             let v = view(cap);
             assert_eq!(refine(&mut p, v), (0..cap).collect::<Vec<_>>());
-            assert_eq!(p.samples(), cap);
+            assert_eq!(p.spp().0, cap);
             // Converged: nothing more to dispatch, however long it stays.
             for _ in 0..10 {
                 assert_eq!(p.next(v, false), None);
-                assert!(!p.started());
+                assert!(!p.traced());
             }
-            assert_eq!(p.samples(), cap);
+            assert_eq!(p.spp().0, cap);
         }
     }
 
@@ -210,8 +228,7 @@ mod tests {
             let mut moved = base;
             change(&mut moved);
             assert_eq!(p.next(moved, false), Some(0), "{what}");
-            assert!(p.started(), "{what}");
-            assert_eq!(p.samples(), 1, "{what}");
+            assert_eq!(p.spp().0, 1, "{what}");
             assert_eq!(p.next(moved, false), Some(1), "{what}");
             // Back where it was is a new image too: the sums are gone.
             assert_eq!(p.next(base, false), Some(0), "{what}");
@@ -223,10 +240,19 @@ mod tests {
         let v = view(4);
         let mut p = Progressive::new(4);
         refine(&mut p, v);
+        assert!(!p.traced());
         assert_eq!(p.next(v, true), Some(0));
-        assert!(p.started());
+        assert!(p.traced());
         assert_eq!(p.next(v, false), Some(1));
-        assert!(!p.started());
+    }
+
+    #[test]
+    fn a_frame_of_fewer_samples_converges_at_its_own_count() {
+        let mut p = Progressive::new(8);
+        assert_eq!(refine(&mut p, view(1)), vec![0]);
+        assert_eq!(p.spp(), (1, 1));
+        assert_eq!(refine(&mut p, view(8)), (0..8).collect::<Vec<_>>());
+        assert_eq!(p.spp(), (8, 8));
     }
 
     #[test]
@@ -236,7 +262,7 @@ mod tests {
         p.next(v, false);
         p.next(v, false);
         p.drawn_elsewhere();
-        assert!(p.started());
+        assert!(p.traced());
         assert_eq!(p.next(v, false), Some(0));
     }
 

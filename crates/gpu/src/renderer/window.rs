@@ -8,6 +8,7 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU8, Ordering};
 
+use super::output::check_accumulator;
 use super::plan::PassRange;
 use super::readback::{READBACK_BYTES, snapshot};
 use super::{Renderer, StatsSnapshot};
@@ -88,6 +89,12 @@ impl Renderer {
             state.store(ENCODED, Ordering::Release);
         }
         Ok(())
+    }
+
+    /// Whether a `width`×`height` frame's running sums fit this device's
+    /// storage buffers: if not, only frames of one sample can be drawn.
+    pub fn can_accumulate(&self, width: u32, height: u32) -> bool {
+        check_accumulator(&self.ctx.device.limits(), width, height).is_ok()
     }
 
     /// Starts mapping the counters [`Renderer::encode_frame`] copied.
