@@ -1,6 +1,6 @@
 //! Frame statistics: the window title and the HUD's figures (frame time,
-//! Mrays/s, kernel time, scale, samples per pixel, twice a second) and the mean frame time
-//! printed at exit.
+//! Mrays/s, kernel time, scale, samples per pixel, twice a second) and the
+//! mean frame time printed at exit.
 
 use std::time::{Duration, Instant};
 
