@@ -151,34 +151,49 @@ fn a_still_window_refines_to_render_samples_n_and_stops() {
     assert_differs(&one, &cpu, "one frame against N samples");
 }
 
-#[test]
-fn a_move_after_refinement_starts_over() {
-    let s = Session::new("progressive-move", 620);
+/// After refinement, `change` (one frame) then a screenshot (the next):
+/// the window shows what a window opened on the changed world shows after
+/// two frames, not the refined image.
+fn a_change_after_refinement_starts_over(name: &str, display: u32, change: &str) {
+    let s = Session::new(name, display);
     let level = soft_level(&s);
-    let (moved, fresh, saved) = (
-        s.dir.join("moved.png"),
+    let (changed, fresh, saved) = (
+        s.dir.join("changed.png"),
         s.dir.join("fresh.png"),
-        s.dir.join("moved.txt"),
+        s.dir.join("changed.txt"),
     );
     let script = format!(
-        "wait {}\nmove 0.4 0.2 0\nscreenshot {}\nsave {}\nquit\n",
+        "wait {}\n{change}\nscreenshot {}\nsave {}\nquit\n",
         N + 2,
-        moved.display(),
+        changed.display(),
         saved.display()
     );
-    let log = play(&s, &level, "move", &script);
-    // Refined once, before the move; the two frames after it do not get there.
+    let log = play(&s, &level, name, &script);
+    // Refined once, before the change; the two frames after it do not get there.
     assert_eq!(log.matches("refined to").count(), 1, "{log}");
-    // A window opened at the moved pose, after as many frames (the move's
-    // and the screenshot's): the same two samples.
     let script = format!("wait 1\nscreenshot {}\nquit\n", fresh.display());
     let fresh_log = play(&s, &saved, "fresh", &script);
-    let moved = image(&moved);
-    assert_matches(&moved, &image(&fresh), "moved against fresh", &fresh_log);
+    let changed = image(&changed);
+    assert_matches(&changed, &image(&fresh), name, &fresh_log);
     assert_differs(
-        &moved,
+        &changed,
         &render(&s, &saved, N, "--cpu"),
-        "moved against N samples",
+        &format!("{name} against N samples"),
+    );
+}
+
+#[test]
+fn a_move_after_refinement_starts_over() {
+    a_change_after_refinement_starts_over("progressive-move", 620, "move 0.4 0.2 0");
+}
+
+/// The cube moved by `set` (a world edit, the camera still).
+#[test]
+fn an_edit_after_refinement_starts_over() {
+    a_change_after_refinement_starts_over(
+        "progressive-edit",
+        640,
+        "set 12 -8 0.4 -1.2 0 60 0 0.4 0.4 0.4",
     );
 }
 
