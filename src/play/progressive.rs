@@ -211,14 +211,16 @@ mod tests {
     #[test]
     fn anything_in_the_frame_that_changes_restarts() {
         let base = view(8);
-        let changed: Vec<(&str, Box<dyn Fn(&mut View)>)> = vec![
-            ("eye", Box::new(|v| v.frame.eye[0] += 1e-6)),
-            ("turn", Box::new(|v| v.frame.forward[1] = 1e-7)),
-            ("resize", Box::new(|v| v.frame.width = 65)),
-            ("scale step", Box::new(|v| v.frame.height = 31)),
-            ("max hops", Box::new(|v| v.frame.max_hops = 0)),
-            ("lights", Box::new(|v| v.frame.light_count = 1)),
-            ("output texture", Box::new(|v| v.output = 2)),
+        // What changes, and how.
+        type Change = (&'static str, fn(&mut View));
+        let changed: [Change; 7] = [
+            ("eye", |v| v.frame.eye[0] += 1e-6),
+            ("turn", |v| v.frame.forward[1] = 1e-7),
+            ("resize", |v| v.frame.width = 65),
+            ("scale step", |v| v.frame.height = 31),
+            ("max hops", |v| v.frame.max_hops = 0),
+            ("lights", |v| v.frame.light_count = 1),
+            ("output texture", |v| v.output = 2),
         ];
         for (what, change) in changed {
             let mut p = Progressive::new(8);
