@@ -55,8 +55,8 @@ fn main() {
             ("all features on".into(), ::gpu::KernelOptions::ALL, None),
         ];
         if !lean.portals {
-            let src = ::gpu::shader::kernel_source()
-                .replace(kernel_file("portal.wgsl"), NO_PORTAL_CODE);
+            let src =
+                ::gpu::shader::kernel_source().replace(kernel_file("portal.wgsl"), NO_PORTAL_CODE);
             variants.push(("no portal code in the source".into(), lean, Some(src)));
         }
         if !lean.fog {

@@ -72,7 +72,9 @@ fn main() {
         machine(),
         gpu.as_ref().map_or("none".into(), |g| g.adapter())
     );
-    println!("| level | variant | light paths | kernel ms | × shadows off | CPU ms | × shadows off |");
+    println!(
+        "| level | variant | light paths | kernel ms | × shadows off | CPU ms | × shadows off |"
+    );
     println!("|---|---|---|---|---|---|---|");
     for name in ["scene0-colour.txt", "dark-room.txt"] {
         let (_, accel, start) = start_view(name, width, height);
