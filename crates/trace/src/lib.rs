@@ -15,6 +15,7 @@ pub mod portal;
 pub mod query;
 pub mod render;
 pub mod shade;
+mod simd;
 pub mod travel;
 pub mod traverse;
 mod vec;

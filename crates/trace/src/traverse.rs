@@ -16,9 +16,8 @@ use accel::FlatScene;
 use accel::layout::{Node, Triangle};
 use glam::{Vec3, Vec3A};
 
-use crate::intersect::{
-    TriangleHit, moller_trumbore, moller_trumbore_a, ray_box, ray_box_a, safe_inverse,
-};
+use crate::intersect::{TriangleHit, moller_trumbore, moller_trumbore_a, ray_box, safe_inverse};
+use crate::simd::{PairRay, all_finite, ray_box_pair, safe_inverse_a, transform_ray};
 use crate::vec::{transform_point, transform_vector};
 
 /// Entries of each traversal stack; trees deeper than this are rejected
@@ -48,6 +47,9 @@ pub struct Hit {
 /// A ray prepared for one level's box and triangle tests.
 trait LevelRay: Copy {
     fn enters(&self, node: &Node, t_min: f32, t_max: f32) -> Option<f32>;
+    /// [`LevelRay::enters`] of both nodes: a mask (bit 0 for `pair[0]`,
+    /// bit 1 for `pair[1]`) and the entry distances where it is set.
+    fn enters_pair(&self, pair: &[Node; 2], t_min: f32, t_max: f32) -> (u32, f32, f32);
     fn triangle(&self, tri: &Triangle, t_min: f32, t_max: f32, edge: f32) -> Option<TriangleHit>;
 }
 
@@ -58,7 +60,18 @@ trait LevelRay: Copy {
 struct SimdRay {
     origin: Vec3A,
     dir: Vec3A,
-    inv_dir: Vec3A,
+    boxes: PairRay,
+}
+
+impl SimdRay {
+    #[inline(always)]
+    fn new(origin: Vec3A, dir: Vec3A) -> SimdRay {
+        SimdRay {
+            origin,
+            dir,
+            boxes: PairRay::new(origin, safe_inverse_a(dir)),
+        }
+    }
 }
 
 /// Anything else: [`crate::intersect`]'s scalar formulas, whose NaN
@@ -70,14 +83,21 @@ struct ScalarRay {
     inv_dir: Vec3,
 }
 
-fn simd_allowed(origin: Vec3, dir: Vec3, ray: &Ray) -> bool {
-    origin.is_finite() && dir.is_finite() && !ray.t_min.is_nan() && !ray.t_max.is_nan()
+#[inline(always)]
+fn simd_allowed(origin: Vec3A, dir: Vec3A, ray: &Ray) -> bool {
+    all_finite(origin, dir) && !ray.t_min.is_nan() && !ray.t_max.is_nan()
 }
 
 impl LevelRay for SimdRay {
     #[inline(always)]
     fn enters(&self, node: &Node, t_min: f32, t_max: f32) -> Option<f32> {
-        ray_box_a(node, self.origin, self.inv_dir, t_min, t_max)
+        let (mask, t, _) = ray_box_pair(&[*node; 2], &self.boxes, t_min, t_max);
+        (mask & 1 != 0).then_some(t)
+    }
+
+    #[inline(always)]
+    fn enters_pair(&self, pair: &[Node; 2], t_min: f32, t_max: f32) -> (u32, f32, f32) {
+        ray_box_pair(pair, &self.boxes, t_min, t_max)
     }
 
     #[inline(always)]
@@ -90,6 +110,14 @@ impl LevelRay for ScalarRay {
     #[inline(always)]
     fn enters(&self, node: &Node, t_min: f32, t_max: f32) -> Option<f32> {
         ray_box(node, self.origin, self.inv_dir, t_min, t_max)
+    }
+
+    #[inline(always)]
+    fn enters_pair(&self, pair: &[Node; 2], t_min: f32, t_max: f32) -> (u32, f32, f32) {
+        let a = self.enters(&pair[0], t_min, t_max);
+        let b = self.enters(&pair[1], t_min, t_max);
+        let mask = a.is_some() as u32 | (b.is_some() as u32) << 1;
+        (mask, a.unwrap_or(0.0), b.unwrap_or(0.0))
     }
 
     #[inline(always)]
@@ -153,11 +181,12 @@ fn walk(
         let node = &nodes[index as usize];
         if node.count == 0 {
             let a = node.first;
-            let pair = &nodes[a as usize..a as usize + 2];
-            let ta = ray.enters(&pair[0], t_min, *t_max);
-            let tb = ray.enters(&pair[1], t_min, *t_max);
-            match (ta, tb) {
-                (Some(ta), Some(tb)) => {
+            let pair: &[Node; 2] = nodes[a as usize..a as usize + 2]
+                .try_into()
+                .expect("a range of two nodes");
+            let (mask, ta, tb) = ray.enters_pair(pair, t_min, *t_max);
+            match mask {
+                3 => {
                     let (near, far, t_far) = if ta <= tb {
                         (a, a + 1, tb)
                     } else {
@@ -167,15 +196,15 @@ fn walk(
                     index = near;
                     continue;
                 }
-                (Some(_), None) => {
+                1 => {
                     index = a;
                     continue;
                 }
-                (None, Some(_)) => {
+                2 => {
                     index = a + 1;
                     continue;
                 }
-                (None, None) => {}
+                _ => {}
             }
         } else {
             leaf(node, t_max);
@@ -198,7 +227,6 @@ fn walk(
 pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32) -> Option<Hit> {
     let mut best: Option<Hit> = None;
     let mut t_max = ray.t_max;
-    let inv_dir = safe_inverse(ray.dir);
     let visit = |leaf: &Node, t_max: &mut f32| {
         let instance = leaf.first;
         if instance != skip {
@@ -206,18 +234,14 @@ pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32)
         }
     };
     let nodes = &scene.tlas_nodes;
-    if simd_allowed(ray.origin, ray.dir, ray) {
-        let world = SimdRay {
-            origin: ray.origin.into(),
-            dir: ray.dir.into(),
-            inv_dir: inv_dir.into(),
-        };
+    if simd_allowed(ray.origin.into(), ray.dir.into(), ray) {
+        let world = SimdRay::new(ray.origin.into(), ray.dir.into());
         walk(nodes, 0, &world, ray.t_min, &mut t_max, visit);
     } else {
         let world = ScalarRay {
             origin: ray.origin,
             dir: ray.dir,
-            inv_dir,
+            inv_dir: safe_inverse(ray.dir),
         };
         walk(nodes, 0, &world, ray.t_min, &mut t_max, visit);
     }
@@ -251,21 +275,15 @@ fn hit_instance(
 ) {
     let inst = &scene.instances[instance as usize];
     // Object space keeps t: the direction is transformed, not normalised.
-    let origin = transform_point(&inst.object_from_world, ray.origin);
-    let dir = transform_vector(&inst.object_from_world, ray.dir);
-    let inv_dir = safe_inverse(dir);
+    let (origin, dir) = transform_ray(&inst.object_from_world, ray.origin, ray.dir);
     if simd_allowed(origin, dir, ray) {
-        let object = SimdRay {
-            origin: origin.into(),
-            dir: dir.into(),
-            inv_dir: inv_dir.into(),
-        };
+        let object = SimdRay::new(origin, dir);
         walk_triangles(scene, ray, &object, instance, edge_tolerance, t_max, best);
     } else {
         let object = ScalarRay {
-            origin,
-            dir,
-            inv_dir,
+            origin: transform_point(&inst.object_from_world, ray.origin),
+            dir: transform_vector(&inst.object_from_world, ray.dir),
+            inv_dir: safe_inverse(transform_vector(&inst.object_from_world, ray.dir)),
         };
         walk_triangles(scene, ray, &object, instance, edge_tolerance, t_max, best);
     }
