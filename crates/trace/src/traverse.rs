@@ -225,12 +225,37 @@ fn walk(
 /// The closest hit along `ray` over the whole scene, ignoring instance
 /// `skip` (the portal a continued ray emerges from).
 pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32) -> Option<Hit> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX.
+        return unsafe { closest_hit_avx(scene, ray, skip, edge_tolerance) };
+    }
+    closest_hit_here::<false>(scene, ray, skip, edge_tolerance)
+}
+
+/// [`closest_hit`] compiled for AVX: the same SSE arithmetic in VEX
+/// encoding, whose three-operand forms spare the register copies.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn closest_hit_avx(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32) -> Option<Hit> {
+    closest_hit_here::<true>(scene, ray, skip, edge_tolerance)
+}
+
+/// The top level; `AVX`: the bottom levels in [`hit_instance_avx`] (a
+/// closure is compiled without its caller's target features).
+#[inline(always)]
+fn closest_hit_here<const AVX: bool>(
+    scene: &FlatScene,
+    ray: &Ray,
+    skip: u32,
+    edge_tolerance: f32,
+) -> Option<Hit> {
     let mut best: Option<Hit> = None;
     let mut t_max = ray.t_max;
     let visit = |leaf: &Node, t_max: &mut f32| {
         let instance = leaf.first;
         if instance != skip {
-            hit_instance(scene, ray, instance, edge_tolerance, t_max, &mut best);
+            hit_instance_for::<AVX>(scene, ray, instance, edge_tolerance, t_max, &mut best);
         }
     };
     let nodes = &scene.tlas_nodes;
@@ -260,6 +285,36 @@ pub fn instance_hit(
     let mut t_max = ray.t_max;
     hit_instance(scene, ray, instance, edge_tolerance, &mut t_max, &mut best);
     best
+}
+
+#[inline(always)]
+fn hit_instance_for<const AVX: bool>(
+    scene: &FlatScene,
+    ray: &Ray,
+    instance: u32,
+    edge_tolerance: f32,
+    t_max: &mut f32,
+    best: &mut Option<Hit>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: only `closest_hit_avx`, on a CPU with AVX, gets here.
+        return unsafe { hit_instance_avx(scene, ray, instance, edge_tolerance, t_max, best) };
+    }
+    hit_instance(scene, ray, instance, edge_tolerance, t_max, best)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn hit_instance_avx(
+    scene: &FlatScene,
+    ray: &Ray,
+    instance: u32,
+    edge_tolerance: f32,
+    t_max: &mut f32,
+    best: &mut Option<Hit>,
+) {
+    hit_instance(scene, ray, instance, edge_tolerance, t_max, best)
 }
 
 /// Tests one instance's bottom level, lowering `*t_max` and replacing
