@@ -81,7 +81,7 @@ pub fn build(boxes: &[Bounds], params: BuildParams, max_depth: u32) -> Tree {
         prims,
         nodes: vec![PLACEHOLDER],
         depth: 0,
-        bins: vec![Bin::EMPTY; params.bins],
+        bins: vec![Bin::EMPTY; 3 * params.bins],
         right_areas: vec![0.0; params.bins],
     };
     let mut tasks = vec![Task {
@@ -211,9 +211,10 @@ impl Builder {
         }
     }
 
-    /// The cheapest binned SAH split along the axis where the centres
-    /// spread widest (the other axes rarely win, and binning them would
-    /// triple the build), if they spread at all.
+    /// The cheapest binned SAH split over all three axes (each primitive
+    /// binned on every axis in one pass), if the centres spread at all.
+    /// Binning only the widest axis builds faster but misses the better
+    /// planes of the other two often enough to cost traversal steps.
     fn sah_split(
         &mut self,
         start: usize,
@@ -225,19 +226,38 @@ impl Builder {
         if bins < 2 {
             return None;
         }
-        let axis = widest_axis(centres);
-        let scale = bin_scale(centres, axis, bins)?;
+        let scales = [0, 1, 2].map(|axis| bin_scale(centres, axis, bins));
+        if scales.iter().all(Option::is_none) {
+            return None;
+        }
         self.bins.fill(Bin::EMPTY);
-        let min = centres.min[axis];
+        let (per_axis, min) = (self.bins.len() / 3, centres.min);
         for p in &self.prims[start..end] {
-            let b = p.bounds();
-            let bin = &mut self.bins[bin_of(b.centre()[axis], min, scale, bins)];
-            bin.bounds = bin.bounds.union(b);
-            bin.count += 1;
+            let (b, c) = (p.bounds(), p.centre());
+            for (axis, scale) in scales.iter().enumerate() {
+                if let Some(scale) = *scale {
+                    let bin =
+                        &mut self.bins[axis * per_axis + bin_of(c[axis], min[axis], scale, bins)];
+                    bin.bounds = bin.bounds.union(b);
+                    bin.count += 1;
+                }
+            }
         }
         let n = end - start;
-        let plane = sah::best_plane(&self.bins, &mut self.right_areas, n, bounds.half_area());
-        plane.map(|p| Split { axis, ..p })
+        let mut best: Option<Split> = None;
+        for (axis, axis_bins) in self.bins.chunks_exact(per_axis).enumerate() {
+            if scales[axis].is_none() {
+                continue;
+            }
+            let plane = sah::best_plane(axis_bins, &mut self.right_areas, n, bounds.half_area());
+            if let Some(plane) = plane.map(|p| Split { axis, ..p }) {
+                // Ties keep the earlier axis.
+                if best.is_none_or(|b| plane.cost < b.cost) {
+                    best = Some(plane);
+                }
+            }
+        }
+        best
     }
 
     /// Moves the primitives of `split`'s left side to the front; returns
