@@ -224,6 +224,7 @@ fn walk(
 
 /// The closest hit along `ray` over the whole scene, ignoring instance
 /// `skip` (the portal a continued ray emerges from).
+#[inline]
 pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32) -> Option<Hit> {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx") {
