@@ -108,6 +108,59 @@ unsafe fn ray_box_pair_sse(
     }
 }
 
+/// [`ray_box_pair`] in AVX: each child's 32-byte node is one 256-bit
+/// load, so one unpack transposes both corners' x and y, and one
+/// subtraction and one product cover them.
+///
+/// # Safety
+/// Only for a CPU with AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+pub(crate) unsafe fn ray_box_pair_avx(
+    pair: &[Node; 2],
+    ray: &PairRay,
+    t_min: f32,
+    t_max: f32,
+) -> (u32, f32, f32) {
+    use std::arch::x86_64::*;
+    let p = pair.as_ptr() as *const f32;
+    // SAFETY: `[Node; 2]` is 64 plain bytes, read unaligned as two nodes.
+    let (a, b) = unsafe { (_mm256_loadu_ps(p), _mm256_loadu_ps(p.add(8))) };
+    // [a.x, b.x, a.y, b.y] of the min corners, then of the max corners;
+    // [a.z, b.z, first, first] of the min corners, then of the max.
+    let xy = _mm256_unpacklo_ps(a, b);
+    let zw = _mm256_unpackhi_ps(a, b);
+    let (o_xy, i_xy): (__m128, __m128) = (ray.origin_xy.into(), ray.inv_xy.into());
+    let o_xy = _mm256_set_m128(o_xy, o_xy);
+    let i_xy = _mm256_set_m128(i_xy, i_xy);
+    let t_xy = _mm256_mul_ps(_mm256_sub_ps(xy, o_xy), i_xy);
+    let (t0_xy, t1_xy) = (
+        _mm256_castps256_ps128(t_xy),
+        _mm256_extractf128_ps::<1>(t_xy),
+    );
+    let z = _mm_movelh_ps(_mm256_castps256_ps128(zw), _mm256_extractf128_ps::<1>(zw));
+    let (o_z, i_z): (__m128, __m128) = (ray.origin_z.into(), ray.inv_z.into());
+    let t_z = _mm_mul_ps(_mm_sub_ps(z, o_z), i_z);
+    let t_z_swap = _mm_shuffle_ps::<0x4E>(t_z, t_z);
+    let near_xy = _mm_min_ps(t0_xy, t1_xy);
+    let far_xy = _mm_max_ps(t0_xy, t1_xy);
+    let near_z = _mm_min_ps(t_z, t_z_swap);
+    let far_z = _mm_max_ps(t_z, t_z_swap);
+    let near = _mm_max_ps(
+        _mm_max_ps(near_xy, _mm_movehl_ps(near_xy, near_xy)),
+        _mm_max_ps(near_z, _mm_set1_ps(t_min)),
+    );
+    let far = _mm_min_ps(_mm_min_ps(far_xy, _mm_movehl_ps(far_xy, far_xy)), far_z);
+    let far = _mm_min_ps(
+        _mm_mul_ps(far, _mm_set1_ps(SLAB_ROBUST)),
+        _mm_set1_ps(t_max),
+    );
+    let mask = (_mm_movemask_ps(_mm_cmple_ps(near, far)) & 3) as u32;
+    let near_b = _mm_shuffle_ps::<0x55>(near, near);
+    (mask, _mm_cvtss_f32(near), _mm_cvtss_f32(near_b))
+}
+
 /// `intersect::safe_inverse` in lanes (a lane-wise division rounds as the
 /// scalar one does).
 #[inline(always)]
@@ -236,6 +289,12 @@ mod tests {
             let ray = PairRay::new(origin.into(), inv.into());
             let (mask, ta, tb) = ray_box_pair(&pair, &ray, t_min, t_max);
             let want = pair.map(|n| ray_box(&n, origin, inv, t_min, t_max));
+            #[cfg(target_arch = "x86_64")]
+            if std::is_x86_feature_detected!("avx") {
+                // SAFETY: the CPU has AVX.
+                let wide = unsafe { ray_box_pair_avx(&pair, &ray, t_min, t_max) };
+                assert_eq!(wide, (mask, ta, tb), "AVX: pair {pair:?}");
+            }
             let got = [(mask & 1 != 0).then_some(ta), (mask & 2 != 0).then_some(tb)];
             assert_eq!(got, want, "pair {pair:?}, origin {origin}, inv {inv}");
             entered += mask.count_ones();

@@ -56,16 +56,17 @@ trait LevelRay: Copy {
 /// The common case, in SIMD lanes: origin and direction finite and the
 /// ray's interval not NaN, so that no lane is ever NaN and the lane-wise
 /// tests give the scalar ones' answers exactly ([`simd_allowed`]).
+/// `WIDE`: the box pairs in AVX ([`crate::simd::ray_box_pair_avx`]).
 #[derive(Clone, Copy)]
-struct SimdRay {
+struct SimdRay<const WIDE: bool> {
     origin: Vec3A,
     dir: Vec3A,
     boxes: PairRay,
 }
 
-impl SimdRay {
+impl<const WIDE: bool> SimdRay<WIDE> {
     #[inline(always)]
-    fn new(origin: Vec3A, dir: Vec3A) -> SimdRay {
+    fn new(origin: Vec3A, dir: Vec3A) -> SimdRay<WIDE> {
         SimdRay {
             origin,
             dir,
@@ -88,7 +89,7 @@ fn simd_allowed(origin: Vec3A, dir: Vec3A, ray: &Ray) -> bool {
     all_finite(origin, dir) && !ray.t_min.is_nan() && !ray.t_max.is_nan()
 }
 
-impl LevelRay for SimdRay {
+impl<const WIDE: bool> LevelRay for SimdRay<WIDE> {
     #[inline(always)]
     fn enters(&self, node: &Node, t_min: f32, t_max: f32) -> Option<f32> {
         let (mask, t, _) = ray_box_pair(&[*node; 2], &self.boxes, t_min, t_max);
@@ -97,6 +98,12 @@ impl LevelRay for SimdRay {
 
     #[inline(always)]
     fn enters_pair(&self, pair: &[Node; 2], t_min: f32, t_max: f32) -> (u32, f32, f32) {
+        #[cfg(target_arch = "x86_64")]
+        if WIDE {
+            // SAFETY: only `hit_instance_avx`, on a CPU with AVX, makes a
+            // wide ray.
+            return unsafe { crate::simd::ray_box_pair_avx(pair, &self.boxes, t_min, t_max) };
+        }
         ray_box_pair(pair, &self.boxes, t_min, t_max)
     }
 
@@ -261,7 +268,7 @@ fn closest_hit_here<const AVX: bool>(
     };
     let nodes = &scene.tlas_nodes;
     if simd_allowed(ray.origin.into(), ray.dir.into(), ray) {
-        let world = SimdRay::new(ray.origin.into(), ray.dir.into());
+        let world = SimdRay::<false>::new(ray.origin.into(), ray.dir.into());
         walk(nodes, 0, &world, ray.t_min, &mut t_max, visit);
     } else {
         let world = ScalarRay {
@@ -284,7 +291,7 @@ pub fn instance_hit(
 ) -> Option<Hit> {
     let mut best = None;
     let mut t_max = ray.t_max;
-    hit_instance(scene, ray, instance, edge_tolerance, &mut t_max, &mut best);
+    hit_instance::<false>(scene, ray, instance, edge_tolerance, &mut t_max, &mut best);
     best
 }
 
@@ -302,7 +309,7 @@ fn hit_instance_for<const AVX: bool>(
         // SAFETY: only `closest_hit_avx`, on a CPU with AVX, gets here.
         return unsafe { hit_instance_avx(scene, ray, instance, edge_tolerance, t_max, best) };
     }
-    hit_instance(scene, ray, instance, edge_tolerance, t_max, best)
+    hit_instance::<false>(scene, ray, instance, edge_tolerance, t_max, best)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -315,13 +322,13 @@ fn hit_instance_avx(
     t_max: &mut f32,
     best: &mut Option<Hit>,
 ) {
-    hit_instance(scene, ray, instance, edge_tolerance, t_max, best)
+    hit_instance::<true>(scene, ray, instance, edge_tolerance, t_max, best)
 }
 
 /// Tests one instance's bottom level, lowering `*t_max` and replacing
 /// `*best` with every closer hit.
 #[inline(always)]
-fn hit_instance(
+fn hit_instance<const WIDE: bool>(
     scene: &FlatScene,
     ray: &Ray,
     instance: u32,
@@ -333,7 +340,7 @@ fn hit_instance(
     // Object space keeps t: the direction is transformed, not normalised.
     let (origin, dir) = transform_ray(&inst.object_from_world, ray.origin, ray.dir);
     if simd_allowed(origin, dir, ray) {
-        let object = SimdRay::new(origin, dir);
+        let object = SimdRay::<WIDE>::new(origin, dir);
         walk_triangles(scene, ray, &object, instance, edge_tolerance, t_max, best);
     } else {
         let object = ScalarRay {
