@@ -241,6 +241,17 @@ pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32)
     closest_hit_here::<false>(scene, ray, skip, edge_tolerance)
 }
 
+/// [`closest_hit`] without its AVX path, for tests on CPUs that have AVX.
+#[doc(hidden)]
+pub fn closest_hit_sse(
+    scene: &FlatScene,
+    ray: &Ray,
+    skip: u32,
+    edge_tolerance: f32,
+) -> Option<Hit> {
+    closest_hit_here::<false>(scene, ray, skip, edge_tolerance)
+}
+
 /// [`closest_hit`] compiled for AVX: the same SSE arithmetic in VEX
 /// encoding, whose three-operand forms spare the register copies.
 #[cfg(target_arch = "x86_64")]
