@@ -164,9 +164,6 @@ fn check(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) -> usize {
             bits(plain),
             "ray {ray:?} skipping {skip}: {fast:?} vs {plain:?}"
         );
-        // The SSE path too, which a CPU with AVX never takes otherwise.
-        let sse = trace::traverse::closest_hit_sse(scene, ray, *skip, edge);
-        assert_eq!(bits(sse), bits(plain), "SSE: ray {ray:?} skipping {skip}");
         hits += fast.is_some() as usize;
     }
     hits

@@ -7,7 +7,7 @@ use crate::vec::v3;
 
 /// Ize's robust slab test bound (2·γ(3)): widening the far distance by this
 /// keeps rays that graze a box face from skipping the box.
-pub(crate) const SLAB_ROBUST: f32 = 1.000_000_4;
+const SLAB_ROBUST: f32 = 1.000_000_4;
 
 /// `1 / d` with zero components replaced by a tiny signed value, so slabs
 /// never compute `0 · ∞ = NaN`.
@@ -29,6 +29,83 @@ pub fn ray_box(node: &Node, origin: Vec3, inv_dir: Vec3, t_min: f32, t_max: f32)
     let near = t0.min(t1).max_element().max(t_min);
     let far = (t0.max(t1).min_element() * SLAB_ROBUST).min(t_max);
     (near <= far).then_some(near)
+}
+
+/// [`ray_box`] with the box as SIMD lanes, for a finite `origin` and
+/// `inv_dir`: then no lane is NaN, so the lane-wise min and max (which
+/// differ from `f32::min` only on NaN) and the reductions give exactly
+/// [`ray_box`]'s answer.
+#[inline(always)]
+pub(crate) fn ray_box_a(
+    node: &Node,
+    origin: Vec3A,
+    inv_dir: Vec3A,
+    t_min: f32,
+    t_max: f32,
+) -> Option<f32> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: SSE is part of x86_64; `Node` is 32 plain bytes, read
+        // unaligned as two rows `min, first` and `max, count`.
+        unsafe { ray_box_sse(node, origin.into(), inv_dir.into(), t_min, t_max) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let t0 = (Vec3A::from(node.min) - origin) * inv_dir;
+        let t1 = (Vec3A::from(node.max) - origin) * inv_dir;
+        let near = max_finite(t0.min(t1).max_element(), t_min);
+        let far = min_finite(t0.max(t1).min_element() * SLAB_ROBUST, t_max);
+        (near <= far).then_some(near)
+    }
+}
+
+/// [`ray_box_a`] written out: the reductions take lanes x, y, z and fold
+/// `t_min` / `t_max` in with scalar min and max, never touching lane w.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn ray_box_sse(
+    node: &Node,
+    origin: std::arch::x86_64::__m128,
+    inv_dir: std::arch::x86_64::__m128,
+    t_min: f32,
+    t_max: f32,
+) -> Option<f32> {
+    use std::arch::x86_64::*;
+    unsafe {
+        let p = node as *const Node as *const f32;
+        // Lane w holds `first` / `count`, whose bits read as f32 are
+        // subnormal: arithmetic on them is slow, so it is zeroed first (lane
+        // w of the results is never read).
+        let xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+        let lo = _mm_and_ps(_mm_loadu_ps(p), xyz);
+        let hi = _mm_and_ps(_mm_loadu_ps(p.add(4)), xyz);
+        let t0 = _mm_mul_ps(_mm_sub_ps(lo, origin), inv_dir);
+        let t1 = _mm_mul_ps(_mm_sub_ps(hi, origin), inv_dir);
+        let lo = _mm_min_ps(t0, t1);
+        let hi = _mm_max_ps(t0, t1);
+        // near = max(max(x, y), max(z, t_min))
+        let lo_xy = _mm_max_ss(lo, _mm_shuffle_ps::<0x55>(lo, lo));
+        let lo_z = _mm_max_ss(_mm_movehl_ps(lo, lo), _mm_set_ss(t_min));
+        let near = _mm_cvtss_f32(_mm_max_ss(lo_xy, lo_z));
+        // far = min(min(min(x, y), z) · robust, t_max)
+        let hi_xy = _mm_min_ss(hi, _mm_shuffle_ps::<0x55>(hi, hi));
+        let hi_xyz = _mm_min_ss(hi_xy, _mm_movehl_ps(hi, hi));
+        let far = _mm_cvtss_f32(hi_xyz) * SLAB_ROBUST;
+        let far = min_finite(far, t_max);
+        (near <= far).then_some(near)
+    }
+}
+
+/// `a.max(b)` for operands that are not NaN, in one instruction.
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn max_finite(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+#[inline(always)]
+fn min_finite(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
 }
 
 /// A triangle hit: distance and the barycentrics of `v1` and `v2`.

@@ -15,7 +15,6 @@ pub mod portal;
 pub mod query;
 pub mod render;
 pub mod shade;
-mod simd;
 pub mod travel;
 pub mod traverse;
 mod vec;

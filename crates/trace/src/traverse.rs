@@ -16,8 +16,9 @@ use accel::FlatScene;
 use accel::layout::{Node, Triangle};
 use glam::{Vec3, Vec3A};
 
-use crate::intersect::{TriangleHit, moller_trumbore, moller_trumbore_a, ray_box, safe_inverse};
-use crate::simd::{PairRay, all_finite, ray_box_pair, safe_inverse_a, transform_ray};
+use crate::intersect::{
+    TriangleHit, moller_trumbore, moller_trumbore_a, ray_box, ray_box_a, safe_inverse,
+};
 use crate::vec::{transform_point, transform_vector};
 
 /// Entries of each traversal stack; trees deeper than this are rejected
@@ -47,32 +48,17 @@ pub struct Hit {
 /// A ray prepared for one level's box and triangle tests.
 trait LevelRay: Copy {
     fn enters(&self, node: &Node, t_min: f32, t_max: f32) -> Option<f32>;
-    /// [`LevelRay::enters`] of both nodes: a mask (bit 0 for `pair[0]`,
-    /// bit 1 for `pair[1]`) and the entry distances where it is set.
-    fn enters_pair(&self, pair: &[Node; 2], t_min: f32, t_max: f32) -> (u32, f32, f32);
     fn triangle(&self, tri: &Triangle, t_min: f32, t_max: f32, edge: f32) -> Option<TriangleHit>;
 }
 
 /// The common case, in SIMD lanes: origin and direction finite and the
 /// ray's interval not NaN, so that no lane is ever NaN and the lane-wise
 /// tests give the scalar ones' answers exactly ([`simd_allowed`]).
-/// `WIDE`: the box pairs in AVX ([`crate::simd::ray_box_pair_avx`]).
 #[derive(Clone, Copy)]
-struct SimdRay<const WIDE: bool> {
+struct SimdRay {
     origin: Vec3A,
     dir: Vec3A,
-    boxes: PairRay,
-}
-
-impl<const WIDE: bool> SimdRay<WIDE> {
-    #[inline(always)]
-    fn new(origin: Vec3A, dir: Vec3A) -> SimdRay<WIDE> {
-        SimdRay {
-            origin,
-            dir,
-            boxes: PairRay::new(origin, safe_inverse_a(dir)),
-        }
-    }
+    inv_dir: Vec3A,
 }
 
 /// Anything else: [`crate::intersect`]'s scalar formulas, whose NaN
@@ -84,27 +70,14 @@ struct ScalarRay {
     inv_dir: Vec3,
 }
 
-#[inline(always)]
-fn simd_allowed(origin: Vec3A, dir: Vec3A, ray: &Ray) -> bool {
-    all_finite(origin, dir) && !ray.t_min.is_nan() && !ray.t_max.is_nan()
+fn simd_allowed(origin: Vec3, dir: Vec3, ray: &Ray) -> bool {
+    origin.is_finite() && dir.is_finite() && !ray.t_min.is_nan() && !ray.t_max.is_nan()
 }
 
-impl<const WIDE: bool> LevelRay for SimdRay<WIDE> {
+impl LevelRay for SimdRay {
     #[inline(always)]
     fn enters(&self, node: &Node, t_min: f32, t_max: f32) -> Option<f32> {
-        let (mask, t, _) = ray_box_pair(&[*node; 2], &self.boxes, t_min, t_max);
-        (mask & 1 != 0).then_some(t)
-    }
-
-    #[inline(always)]
-    fn enters_pair(&self, pair: &[Node; 2], t_min: f32, t_max: f32) -> (u32, f32, f32) {
-        #[cfg(target_arch = "x86_64")]
-        if WIDE {
-            // SAFETY: only `hit_instance_avx`, on a CPU with AVX, makes a
-            // wide ray.
-            return unsafe { crate::simd::ray_box_pair_avx(pair, &self.boxes, t_min, t_max) };
-        }
-        ray_box_pair(pair, &self.boxes, t_min, t_max)
+        ray_box_a(node, self.origin, self.inv_dir, t_min, t_max)
     }
 
     #[inline(always)]
@@ -117,14 +90,6 @@ impl LevelRay for ScalarRay {
     #[inline(always)]
     fn enters(&self, node: &Node, t_min: f32, t_max: f32) -> Option<f32> {
         ray_box(node, self.origin, self.inv_dir, t_min, t_max)
-    }
-
-    #[inline(always)]
-    fn enters_pair(&self, pair: &[Node; 2], t_min: f32, t_max: f32) -> (u32, f32, f32) {
-        let a = self.enters(&pair[0], t_min, t_max);
-        let b = self.enters(&pair[1], t_min, t_max);
-        let mask = a.is_some() as u32 | (b.is_some() as u32) << 1;
-        (mask, a.unwrap_or(0.0), b.unwrap_or(0.0))
     }
 
     #[inline(always)]
@@ -188,12 +153,11 @@ fn walk(
         let node = &nodes[index as usize];
         if node.count == 0 {
             let a = node.first;
-            let pair: &[Node; 2] = nodes[a as usize..a as usize + 2]
-                .try_into()
-                .expect("a range of two nodes");
-            let (mask, ta, tb) = ray.enters_pair(pair, t_min, *t_max);
-            match mask {
-                3 => {
+            let pair = &nodes[a as usize..a as usize + 2];
+            let ta = ray.enters(&pair[0], t_min, *t_max);
+            let tb = ray.enters(&pair[1], t_min, *t_max);
+            match (ta, tb) {
+                (Some(ta), Some(tb)) => {
                     let (near, far, t_far) = if ta <= tb {
                         (a, a + 1, tb)
                     } else {
@@ -203,15 +167,15 @@ fn walk(
                     index = near;
                     continue;
                 }
-                1 => {
+                (Some(_), None) => {
                     index = a;
                     continue;
                 }
-                2 => {
+                (None, Some(_)) => {
                     index = a + 1;
                     continue;
                 }
-                _ => {}
+                (None, None) => {}
             }
         } else {
             leaf(node, t_max);
@@ -231,61 +195,29 @@ fn walk(
 
 /// The closest hit along `ray` over the whole scene, ignoring instance
 /// `skip` (the portal a continued ray emerges from).
-#[inline]
 pub fn closest_hit(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32) -> Option<Hit> {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX.
-        return unsafe { closest_hit_avx(scene, ray, skip, edge_tolerance) };
-    }
-    closest_hit_here::<false>(scene, ray, skip, edge_tolerance)
-}
-
-/// [`closest_hit`] without its AVX path, for tests on CPUs that have AVX.
-#[doc(hidden)]
-pub fn closest_hit_sse(
-    scene: &FlatScene,
-    ray: &Ray,
-    skip: u32,
-    edge_tolerance: f32,
-) -> Option<Hit> {
-    closest_hit_here::<false>(scene, ray, skip, edge_tolerance)
-}
-
-/// [`closest_hit`] compiled for AVX: the same SSE arithmetic in VEX
-/// encoding, whose three-operand forms spare the register copies.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn closest_hit_avx(scene: &FlatScene, ray: &Ray, skip: u32, edge_tolerance: f32) -> Option<Hit> {
-    closest_hit_here::<true>(scene, ray, skip, edge_tolerance)
-}
-
-/// The top level; `AVX`: the bottom levels in [`hit_instance_avx`] (a
-/// closure is compiled without its caller's target features).
-#[inline(always)]
-fn closest_hit_here<const AVX: bool>(
-    scene: &FlatScene,
-    ray: &Ray,
-    skip: u32,
-    edge_tolerance: f32,
-) -> Option<Hit> {
     let mut best: Option<Hit> = None;
     let mut t_max = ray.t_max;
+    let inv_dir = safe_inverse(ray.dir);
     let visit = |leaf: &Node, t_max: &mut f32| {
         let instance = leaf.first;
         if instance != skip {
-            hit_instance_for::<AVX>(scene, ray, instance, edge_tolerance, t_max, &mut best);
+            hit_instance(scene, ray, instance, edge_tolerance, t_max, &mut best);
         }
     };
     let nodes = &scene.tlas_nodes;
-    if simd_allowed(ray.origin.into(), ray.dir.into(), ray) {
-        let world = SimdRay::<false>::new(ray.origin.into(), ray.dir.into());
+    if simd_allowed(ray.origin, ray.dir, ray) {
+        let world = SimdRay {
+            origin: ray.origin.into(),
+            dir: ray.dir.into(),
+            inv_dir: inv_dir.into(),
+        };
         walk(nodes, 0, &world, ray.t_min, &mut t_max, visit);
     } else {
         let world = ScalarRay {
             origin: ray.origin,
             dir: ray.dir,
-            inv_dir: safe_inverse(ray.dir),
+            inv_dir,
         };
         walk(nodes, 0, &world, ray.t_min, &mut t_max, visit);
     }
@@ -302,44 +234,14 @@ pub fn instance_hit(
 ) -> Option<Hit> {
     let mut best = None;
     let mut t_max = ray.t_max;
-    hit_instance::<false>(scene, ray, instance, edge_tolerance, &mut t_max, &mut best);
+    hit_instance(scene, ray, instance, edge_tolerance, &mut t_max, &mut best);
     best
-}
-
-#[inline(always)]
-fn hit_instance_for<const AVX: bool>(
-    scene: &FlatScene,
-    ray: &Ray,
-    instance: u32,
-    edge_tolerance: f32,
-    t_max: &mut f32,
-    best: &mut Option<Hit>,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if AVX {
-        // SAFETY: only `closest_hit_avx`, on a CPU with AVX, gets here.
-        return unsafe { hit_instance_avx(scene, ray, instance, edge_tolerance, t_max, best) };
-    }
-    hit_instance::<false>(scene, ray, instance, edge_tolerance, t_max, best)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn hit_instance_avx(
-    scene: &FlatScene,
-    ray: &Ray,
-    instance: u32,
-    edge_tolerance: f32,
-    t_max: &mut f32,
-    best: &mut Option<Hit>,
-) {
-    hit_instance::<true>(scene, ray, instance, edge_tolerance, t_max, best)
 }
 
 /// Tests one instance's bottom level, lowering `*t_max` and replacing
 /// `*best` with every closer hit.
 #[inline(always)]
-fn hit_instance<const WIDE: bool>(
+fn hit_instance(
     scene: &FlatScene,
     ray: &Ray,
     instance: u32,
@@ -349,15 +251,21 @@ fn hit_instance<const WIDE: bool>(
 ) {
     let inst = &scene.instances[instance as usize];
     // Object space keeps t: the direction is transformed, not normalised.
-    let (origin, dir) = transform_ray(&inst.object_from_world, ray.origin, ray.dir);
+    let origin = transform_point(&inst.object_from_world, ray.origin);
+    let dir = transform_vector(&inst.object_from_world, ray.dir);
+    let inv_dir = safe_inverse(dir);
     if simd_allowed(origin, dir, ray) {
-        let object = SimdRay::<WIDE>::new(origin, dir);
+        let object = SimdRay {
+            origin: origin.into(),
+            dir: dir.into(),
+            inv_dir: inv_dir.into(),
+        };
         walk_triangles(scene, ray, &object, instance, edge_tolerance, t_max, best);
     } else {
         let object = ScalarRay {
-            origin: transform_point(&inst.object_from_world, ray.origin),
-            dir: transform_vector(&inst.object_from_world, ray.dir),
-            inv_dir: safe_inverse(transform_vector(&inst.object_from_world, ray.dir)),
+            origin,
+            dir,
+            inv_dir,
         };
         walk_triangles(scene, ray, &object, instance, edge_tolerance, t_max, best);
     }
