@@ -321,3 +321,34 @@ fn widest_axis(centres: Bounds) -> usize {
         .max_by(|&a, &b| extent[a].total_cmp(&extent[b]))
         .unwrap_or(0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two rows of small boxes, 5 apart in y, whose centres spread 10
+    /// along x: the widest centre axis is x, but only a split in y
+    /// separates the rows.
+    #[test]
+    fn the_split_axis_is_the_cheapest_not_the_widest() {
+        let boxes: Vec<Bounds> = (0..64)
+            .map(|i| {
+                let c = Vec3A::new((i / 2) as f32 * 10.0 / 31.0, (i % 2) as f32 * 5.0, 0.0);
+                Bounds::new(c - 0.1, c + 0.1)
+            })
+            .collect();
+        let params = BuildParams {
+            bins: 16,
+            max_leaf: 8,
+        };
+        let tree = build(&boxes, params, 32);
+        let root = tree.nodes[0];
+        assert_eq!(root.count, 0, "the root splits");
+        let (a, b) = (
+            tree.nodes[root.first as usize],
+            tree.nodes[root.first as usize + 1],
+        );
+        let apart = a.bounds.max.y < b.bounds.min.y || b.bounds.max.y < a.bounds.min.y;
+        assert!(apart, "the root's children overlap in y: {a:?} {b:?}");
+    }
+}

@@ -4,9 +4,9 @@
 use crate::bounds::Bounds;
 
 /// SAH cost of visiting an inner node (both children's boxes tested),
-/// relative to testing one primitive. Both tracers trace the bunny in about
-/// as many instructions from 1 to 2 (fewer steps, more triangle tests); 2
-/// gives leaves of about three triangles and a third fewer nodes to fetch.
+/// relative to testing one primitive. Raising it from 1 to 2 trades steps
+/// for triangle tests at about the same instruction count on both tracers
+/// (BENCHMARKS.md section 4) and leaves far fewer nodes to fetch.
 const TRAVERSAL_COST: f32 = 2.0;
 
 /// The primitives whose centres fall in one slice of a node's centre range.
