@@ -120,7 +120,8 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<Renderer, GpuError> {
-        Self::with_kernel(ctx, scene, options, width, height, &shader::kernel_source())
+        let source = shader::kernel_source_for(crate::adapter::walk_for(ctx));
+        Self::with_kernel(ctx, scene, options, width, height, &source)
     }
 
     /// [`Renderer::new`] with other WGSL than the composed kernel (same
