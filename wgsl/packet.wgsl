@@ -1,15 +1,19 @@
-// The closest hit as a subgroup packet walk, for CPU adapters: the host
-// composes this file in place of traverse.wgsl (the per-ray walk, which
-// GPUs keep) where the adapter is a CPU adapter with subgroups
-// (crates/gpu/src/shader.rs, crates/gpu/src/adapter.rs).
+// The closest hit as a subgroup packet walk: composed in place of
+// traverse.wgsl (the per-ray walk, the default) where `RAYGATE_WALK=packet`
+// asks for it and the device has subgroups (crates/gpu/src/shader.rs,
+// crates/gpu/src/adapter.rs).
 //
-// llvmpipe runs a subgroup as the lanes of one SIMD register; a load at a
-// lane-divergent address is a lane-by-lane gather, a load at a uniform
-// address one load. So the whole subgroup visits one node sequence: each
-// lane tests its own ray against the node's children, `subgroupAny`
-// decides whether a child is entered and the ballot of the lanes' own
-// preferences its order, and every node index, stack entry and loop bound
-// stays uniform. A lane takes part in a node only where it entered every
+// The idea: llvmpipe runs a subgroup as the lanes of one SIMD register,
+// and a load at a lane-divergent address is a lane-by-lane gather where a
+// load at a uniform address could be one load. Mesa 22.3 does not make
+// that saving (storage loads loop over the lanes either way), so on
+// lavapipe this walk costs more than the per-ray one (BENCHMARKS.md
+// section 13); it is kept for drivers that do.
+//
+// The whole subgroup visits one node sequence: each lane tests its own ray
+// against the node's children, `subgroupAny` decides whether a child is
+// entered and the ballot of the lanes' own preferences its order, and
+// every node index, stack entry and loop bound stays uniform. A lane takes part in a node only where it entered every
 // box on the way (`taking`, and `pushed` for stack entries), as the
 // per-ray walk would, and a popped node's box is tested again against the
 // lane's best hit (the per-ray walk's test at push time and its cull at

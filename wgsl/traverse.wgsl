@@ -16,9 +16,10 @@
 // hit: its boxes are tested against it anyway, which costs less on
 // lavapipe than a second stack word and a pop loop.
 //
-// On CPU adapters with subgroups the host composes packet.wgsl in place of
-// this file (crates/gpu/src/shader.rs); the hit record and the stack size
-// both walks share are in intersect.wgsl.
+// `RAYGATE_WALK=packet` composes packet.wgsl, a subgroup packet walk, in
+// place of this file (crates/gpu/src/shader.rs; slower on lavapipe, see
+// BENCHMARKS.md section 13); the hit record and the stack size both walks
+// share are in intersect.wgsl.
 
 // The closest hit over the scene, ignoring instance `skip`. Inside an
 // instance the ray is in its object space; t is shared with world space
