@@ -26,7 +26,8 @@
 //!
 //! Files of the kernel can be swapped for experiments with
 //! `RAYGATE_WGSL=traverse.wgsl:PATH,...`; `RAYGATE_PROBE_SHADOWS=off`
-//! renders the view with shadows off.
+//! renders the view with shadows off; `RAYGATE_WALK=packet` runs the
+//! subgroup packet walk (`wgsl/packet.wgsl`) instead of the per-ray one.
 
 mod support;
 
