@@ -1,9 +1,7 @@
 //! The shipped kernel against the naive one of issue 11
 //! (`examples/naive_kernel.wgsl`) on the same adapter and rays: the bunny
 //! alone (issue 11's view) and scene0 from its start camera, 1280×720, one
-//! primary ray per pixel; the shipped kernel with its per-ray walk and,
-//! where the device has subgroups, with the packet walk
-//! (`wgsl/packet.wgsl`). Frames interleaved, medians of
+//! primary ray per pixel. Frames interleaved, medians of
 //! `RAYGATE_BENCH_RUNS` (5). Times are dispatch times: GPU timestamps on a
 //! real GPU, submit to finished wait on a CPU adapter.
 //! `cargo bench --bench kernel` (`RAYGATE_BENCH_SIZE=WxH` for another size).
@@ -45,11 +43,10 @@ fn main() {
         "Adapter: {}. {w}×{h} primary rays, median of {runs} interleaved frames.\n",
         ctx.adapter_description()
     );
-    let packet = ctx.subgroups().is_some();
     println!(
-        "| view | triangles | naive ms | naive Mrays/s | shipped ms | shipped Mrays/s | shipped / naive time | packet ms | packet / naive time |"
+        "| view | triangles | naive ms | naive Mrays/s | shipped ms | shipped Mrays/s | shipped / naive time |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|");
     for name in ["bunny", "scene0"] {
         let view = support::view::by_name(name, w, h).unwrap_or_else(|e| panic!("{e}"));
         // The seed's lighting (no shadow rays): the naive kernel traces
@@ -57,38 +54,21 @@ fn main() {
         let frame = trace::light::seed_lighting(&view.frame);
         let naive = support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame);
         let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
-        let kernel = |walk| {
-            let source = gpu::shader::kernel_source_for(walk);
-            gpu::Renderer::with_kernel(&ctx, view.flat(), options, w, h, &source)
-                .unwrap_or_else(|e| panic!("{e}"))
-        };
-        let mut shipped = kernel(gpu::shader::Walk::PerRay);
-        let mut packed = packet.then(|| kernel(gpu::shader::Walk::Packet));
+        let mut shipped =
+            gpu::Renderer::new(&ctx, view.flat(), options, w, h).unwrap_or_else(|e| panic!("{e}"));
         // Warm-up: the first dispatch of a pipeline compiles it.
         naive.render();
-        for r in std::iter::once(&mut shipped).chain(packed.as_mut()) {
-            r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
-        }
-        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+        shipped.render(&frame).unwrap_or_else(|e| panic!("{e}"));
+        let (mut a, mut b) = (Vec::new(), Vec::new());
         for _ in 0..runs {
             a.push(naive.render().0);
             let out = shipped.render(&frame).unwrap_or_else(|e| panic!("{e}"));
             b.push(support::shipped_ms(&ctx, &out));
-            if let Some(r) = packed.as_mut() {
-                let out = r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
-                c.push(support::shipped_ms(&ctx, &out));
-            }
         }
         let (na, sh) = (median(&mut a), median(&mut b));
         let rays = f64::from(w * h);
-        let pk = if c.is_empty() {
-            "no subgroups | |".to_string()
-        } else {
-            let pk = median(&mut c);
-            format!("{pk:.2} | {:.2} |", pk / na)
-        };
         println!(
-            "| {} | {} | {na:.2} | {:.2} | {sh:.2} | {:.2} | {:.2} | {pk}",
+            "| {} | {} | {na:.2} | {:.2} | {sh:.2} | {:.2} | {:.2} |",
             view.name,
             view.world_triangles.len(),
             rays / na / 1e3,

@@ -26,8 +26,7 @@
 //!
 //! Files of the kernel can be swapped for experiments with
 //! `RAYGATE_WGSL=traverse.wgsl:PATH,...`; `RAYGATE_PROBE_SHADOWS=off`
-//! renders the view with shadows off; `RAYGATE_WALK=packet` runs the
-//! subgroup packet walk (`wgsl/packet.wgsl`) instead of the per-ray one.
+//! renders the view with shadows off.
 
 mod support;
 
@@ -58,7 +57,6 @@ fn main() {
         return;
     }
     let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
-    eprintln!("subgroups: {:?}", ctx.subgroups());
     let mut times = Vec::with_capacity(n);
     let hits;
     match args[1].as_str() {
@@ -80,7 +78,7 @@ fn main() {
         "shipped" => {
             let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);
             let mut r =
-                gpu::Renderer::with_kernel(&ctx, view.flat(), options, w, h, &kernel_source(&ctx))
+                gpu::Renderer::with_kernel(&ctx, view.flat(), options, w, h, &kernel_source())
                     .unwrap_or_else(|e| panic!("{e}"));
             // Under valgrind one pass takes minutes.
             r.set_submission_timeout(std::time::Duration::from_secs(3600));
@@ -120,10 +118,8 @@ fn main() {
 
 /// The composed kernel, with files replaced for experiments:
 /// `RAYGATE_WGSL=traverse.wgsl:PATH[,main.wgsl:PATH...]`.
-fn kernel_source(ctx: &gpu::GpuContext) -> String {
-    let walk = gpu::adapter::walk_for(ctx);
-    eprintln!("walk: {walk:?}");
-    let mut source = gpu::shader::kernel_source_for(walk);
+fn kernel_source() -> String {
+    let mut source = gpu::shader::kernel_source();
     if let Ok(list) = std::env::var("RAYGATE_WGSL") {
         for item in list.split(',') {
             let (name, path) = item.split_once(':').expect("NAME:PATH");

@@ -56,24 +56,3 @@ fn moller_trumbore(tri: Triangle, origin: vec3<f32>, dir: vec3<f32>, t_min: f32,
     }
     return miss;
 }
-
-// The closest-hit record and the traversal stack of both walks
-// (traverse.wgsl per ray, packet.wgsl per subgroup).
-
-// Entries of the traversal stack, shared by the top level and the bottom
-// level in progress; the host rejects trees whose depths add up to more.
-const STACK_SIZE: u32 = 64u;
-// A step that found nothing to descend into: pop.
-const NO_NODE: u32 = 0xffffffffu;
-
-struct Hit {
-    t: f32,
-    u: f32,
-    v: f32,
-    instance: u32,
-    triangle: u32,
-}
-
-fn no_hit(t_max: f32) -> Hit {
-    return Hit(t_max, 0.0, 0.0, NO_INSTANCE, 0u);
-}

@@ -15,11 +15,24 @@
 // stack entry is one word. A popped node is not culled against the best
 // hit: its boxes are tested against it anyway, which costs less on
 // lavapipe than a second stack word and a pop loop.
-//
-// `RAYGATE_WALK=packet` composes packet.wgsl, a subgroup packet walk, in
-// place of this file (crates/gpu/src/shader.rs; slower on lavapipe, see
-// BENCHMARKS.md section 13); the hit record and the stack size both walks
-// share are in intersect.wgsl.
+
+// Entries of the traversal stack, shared by the top level and the bottom
+// level in progress; the host rejects trees whose depths add up to more.
+const STACK_SIZE: u32 = 64u;
+// A step that found nothing to descend into: pop.
+const NO_NODE: u32 = 0xffffffffu;
+
+struct Hit {
+    t: f32,
+    u: f32,
+    v: f32,
+    instance: u32,
+    triangle: u32,
+}
+
+fn no_hit(t_max: f32) -> Hit {
+    return Hit(t_max, 0.0, 0.0, NO_INSTANCE, 0u);
+}
 
 // The closest hit over the scene, ignoring instance `skip`. Inside an
 // instance the ray is in its object space; t is shared with world space

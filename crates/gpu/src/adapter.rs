@@ -11,9 +11,8 @@
 
 use wgpu::{AdapterInfo, DeviceType};
 
-use crate::context::{GpuContext, choose, new_instance, requested_backends};
+use crate::context::{choose, new_instance, requested_backends};
 use crate::error::GpuError;
-use crate::shader::Walk;
 
 /// Lower-case fragments of the names of software rasterisers, for drivers
 /// that report the device type as `Other`. WARP's adapter name is
@@ -87,52 +86,4 @@ pub fn default_tracer(best: Result<AdapterInfo, GpuError>) -> Result<TracerChoic
         Err(e) => return Err(e),
     };
     Ok(TracerChoice { tracer, why })
-}
-
-/// Environment variable forcing the kernel's walk: `packet` or `per-ray`
-/// (tests and benches run both; unset, [`walk_for`] decides).
-pub const WALK_VAR: &str = "RAYGATE_WALK";
-
-/// The walk the kernel uses on `ctx`: the per-ray walk unless
-/// [`WALK_VAR`] asks for the packet walk and the device has subgroups.
-///
-/// The packet walk is not the default even on CPU adapters: on lavapipe
-/// (Mesa 22.3) it costs more than the per-ray walk (BENCHMARKS.md section
-/// 13), because llvmpipe still runs a storage load at a uniform address
-/// lane by lane, predicates uniform branches and counts votes lane by
-/// lane; it is kept for drivers that do better and as a cross-check.
-pub fn walk_for(ctx: &GpuContext) -> Walk {
-    let forced = std::env::var(WALK_VAR).ok();
-    choose_walk(forced.as_deref(), ctx.subgroups().is_some())
-}
-
-/// [`walk_for`]'s rule on its inputs.
-pub fn choose_walk(forced: Option<&str>, has_subgroups: bool) -> Walk {
-    let wanted = match forced {
-        Some("packet") => true,
-        None | Some("per-ray") => false,
-        Some(other) => {
-            log::warn!("{WALK_VAR}={other} is neither `packet` nor `per-ray`; ignored");
-            false
-        }
-    };
-    if wanted && has_subgroups {
-        Walk::Packet
-    } else {
-        Walk::PerRay
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_packet_walk_only_when_asked_and_possible() {
-        assert_eq!(choose_walk(None, true), Walk::PerRay);
-        assert_eq!(choose_walk(Some("per-ray"), true), Walk::PerRay);
-        assert_eq!(choose_walk(Some("packet"), true), Walk::Packet);
-        assert_eq!(choose_walk(Some("packet"), false), Walk::PerRay);
-        assert_eq!(choose_walk(Some("fast"), true), Walk::PerRay);
-    }
 }

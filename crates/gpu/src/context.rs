@@ -205,12 +205,10 @@ pub(crate) fn adapter_line(info: &wgpu::AdapterInfo) -> String {
 
 /// What the device asks for: TIMESTAMP_QUERY where available,
 /// DEPTH32FLOAT_STENCIL8 where available (the window's raster-stencil
-/// renderer draws on this device; never required), SUBGROUP where
-/// available (the packet walk, `RAYGATE_WALK=packet`, needs it; never
-/// required), and the adapter's own limits (so storage buffers may be as
-/// large as it allows).
+/// renderer draws on this device; never required), and the adapter's own
+/// limits (so storage buffers may be as large as it allows).
 pub(crate) fn device_request(adapter: &Adapter) -> (Features, Limits) {
-    let wanted = Features::TIMESTAMP_QUERY | Features::DEPTH32FLOAT_STENCIL8 | Features::SUBGROUP;
+    let wanted = Features::TIMESTAMP_QUERY | Features::DEPTH32FLOAT_STENCIL8;
     (adapter.features() & wanted, adapter.limits())
 }
 
@@ -320,15 +318,6 @@ impl GpuContext {
     /// Whether the device has GPU timestamp queries.
     pub fn has_timestamps(&self) -> bool {
         self.device.features().contains(Features::TIMESTAMP_QUERY)
-    }
-
-    /// Whether the device has subgroup operations (WGSL `enable subgroups;`)
-    /// and, if so, its smallest and largest subgroup sizes.
-    pub fn subgroups(&self) -> Option<(u32, u32)> {
-        self.device
-            .features()
-            .contains(Features::SUBGROUP)
-            .then_some((self.info.subgroup_min_size, self.info.subgroup_max_size))
     }
 
     /// Why the device was lost, once it has been.

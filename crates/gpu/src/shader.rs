@@ -16,23 +16,6 @@ pub const KERNEL_FILES: [(&str, &str); 8] = [
     ("main.wgsl", include_str!("../../../wgsl/main.wgsl")),
 ];
 
-/// The subgroup packet walk (`wgsl/packet.wgsl`): composed in place of
-/// `traverse.wgsl` by [`kernel_source_for`] with [`Walk::Packet`].
-pub const PACKET_FILE: (&str, &str) = ("packet.wgsl", include_str!("../../../wgsl/packet.wgsl"));
-
-/// How the kernel walks the BVH.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Walk {
-    /// Each invocation walks its own ray (`traverse.wgsl`): what a GPU
-    /// runs best.
-    PerRay,
-    /// The invocations of a subgroup walk one node sequence together
-    /// (`packet.wgsl`, needs `wgpu::Features::SUBGROUP`): node loads at
-    /// uniform addresses, which a CPU adapter runs as one load instead of
-    /// one per lane.
-    Packet,
-}
-
 /// The compute entry point.
 pub const ENTRY_POINT: &str = "main";
 
@@ -58,23 +41,6 @@ pub fn kernel_source() -> String {
         }
     }
     out
-}
-
-/// The whole kernel with the given walk. (naga 30 takes subgroup builtins
-/// without `enable subgroups;`, which it does not parse yet: the device's
-/// `Features::SUBGROUP` is what allows them.)
-pub fn kernel_source_for(walk: Walk) -> String {
-    match walk {
-        Walk::PerRay => kernel_source(),
-        Walk::Packet => {
-            let (traverse, packet) = (KERNEL_FILES[3], PACKET_FILE);
-            kernel_source().replacen(
-                &format!("// ---- wgsl/{} ----\n{}", traverse.0, traverse.1),
-                &format!("// ---- wgsl/{} ----\n{}", packet.0, packet.1),
-                1,
-            )
-        }
-    }
 }
 
 /// Maps a line of [`kernel_source`] (1-based) back to `file:line`.
@@ -110,26 +76,8 @@ pub fn validate() -> Result<naga::Module, String> {
     validate_source(&kernel_source()).map(|(module, _)| module)
 }
 
-/// [`validate`] for the kernel with `walk`: the packet walk under the
-/// default capabilities plus subgroup operations (what a device with
-/// `Features::SUBGROUP` grants).
-pub fn validate_walk(walk: Walk) -> Result<naga::Module, String> {
-    let caps = match walk {
-        Walk::PerRay => default_capabilities(),
-        Walk::Packet => default_capabilities() | naga::valid::Capabilities::SUBGROUP,
-    };
-    validate_source_with(&kernel_source_for(walk), caps).map(|(module, _)| module)
-}
-
 /// [`validate`] on any WGSL text; also returns the module info.
 pub fn validate_source(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
-    validate_source_with(source, default_capabilities())
-}
-
-fn validate_source_with(
-    source: &str,
-    caps: naga::valid::Capabilities,
-) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
     let module = naga::front::wgsl::parse_str(source).map_err(|e| {
         let located = e
             .location(source)
@@ -140,7 +88,8 @@ fn validate_source_with(
             e.emit_to_string_with_path(source, "kernel.wgsl")
         )
     })?;
-    let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), caps);
+    let mut validator =
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), default_capabilities());
     let info = validator.validate(&module).map_err(|e| {
         let located = e
             .location(source)
@@ -225,20 +174,6 @@ mod tests {
                 ref other => panic!("{name} is not a u32 literal: {other:?}"),
             }
         }
-    }
-
-    #[test]
-    fn the_packet_walk_validates_with_subgroups_only() {
-        if let Err(e) = validate_walk(Walk::Packet) {
-            panic!("the packet walk does not validate:\n{e}");
-        }
-        // Without subgroups it must not: the host builds it only where the
-        // device has them.
-        assert!(validate_source(&kernel_source_for(Walk::Packet)).is_err());
-        let packet = kernel_source_for(Walk::Packet);
-        assert!(packet.contains(PACKET_FILE.1));
-        assert!(!packet.contains(KERNEL_FILES[3].1));
-        assert_eq!(kernel_source_for(Walk::PerRay), kernel_source());
     }
 
     #[test]

@@ -120,8 +120,7 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<Renderer, GpuError> {
-        let source = shader::kernel_source_for(crate::adapter::walk_for(ctx));
-        Self::with_kernel(ctx, scene, options, width, height, &source)
+        Self::with_kernel(ctx, scene, options, width, height, &shader::kernel_source())
     }
 
     /// [`Renderer::new`] with other WGSL than the composed kernel (same
