@@ -52,19 +52,9 @@ fn make_a_mirror(scene: &mut accel::FlatScene) {
     }
 }
 
-fn size() -> (u32, u32) {
-    std::env::var("RAYGATE_BENCH_SIZE")
-        .ok()
-        .and_then(|s| {
-            let (w, h) = s.split_once('x')?;
-            Some((w.parse().ok()?, h.parse().ok()?))
-        })
-        .unwrap_or((320, 180))
-}
-
 fn main() {
     let runs = runs(5);
-    let (width, height) = size();
+    let (width, height) = size_from_env("RAYGATE_BENCH_SIZE", (320, 180));
     let gpu = GpuTimer::new();
     println!("# Cost of the lighting features\n");
     println!(

@@ -83,7 +83,22 @@ fn bad_renderer_values_and_combinations_are_refused_before_the_level_is_read() {
 fn raster_renders_of_the_corridor_match_render_cpu() {
     let dir = std::env::temp_dir().join(format!("raygate-raster-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let size = ["--width", "96", "--height", "64", "--max-hops", "3"];
+    // A hair off the level's camera, which looks straight down the
+    // corridor's axis: from there the corridor's corner edges pass exactly
+    // through pixel centres, and a ray through an edge shared by a wall and
+    // the floor is an exact tie that a rasteriser's fill rule and the
+    // tracer's traversal order break differently (a change of BVH flips
+    // them). The off-axis view is generic: no pixel centre lies on an edge.
+    let size = [
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--max-hops",
+        "3",
+        "--eye=0.0137,0.0071,1.5",
+        "--target=0.0137,0.0071,10",
+    ];
     let out = |name: &str| {
         dir.join(format!("{name}.png"))
             .to_string_lossy()

@@ -66,6 +66,17 @@ pub fn runs(default: usize) -> usize {
         .unwrap_or(default)
 }
 
+/// A `WxH` size from environment variable `var`, else `default`.
+pub fn size_from_env(var: &str, default: (u32, u32)) -> (u32, u32) {
+    std::env::var(var)
+        .ok()
+        .and_then(|s| {
+            let (w, h) = s.split_once('x')?;
+            Some((w.parse().ok()?, h.parse().ok()?))
+        })
+        .unwrap_or(default)
+}
+
 pub fn machine() -> String {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let cpu = std::fs::read_to_string("/proc/cpuinfo")

@@ -22,7 +22,7 @@ use image::RgbaImage;
 
 use super::flip_mean;
 use crate::support::plot::{Series, log_log};
-use crate::support::{level, median_ms};
+use crate::support::{level, median_ms, size_from_env};
 use trace::RenderSettings;
 use world::Camera;
 
@@ -37,16 +37,6 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
-}
-
-fn size() -> (u32, u32) {
-    std::env::var("RAYGATE_CONVERGENCE_SIZE")
-        .ok()
-        .and_then(|v| {
-            let (w, h) = v.split_once('x')?;
-            Some((w.parse().ok()?, h.parse().ok()?))
-        })
-        .unwrap_or((64, 36))
 }
 
 /// Root mean square difference over every colour channel, in 1/255 units.
@@ -76,7 +66,7 @@ pub fn log_log_slope(points: &[(f64, f64)]) -> f64 {
 }
 
 pub fn run(runs: usize) {
-    let (width, height) = size();
+    let (width, height) = size_from_env("RAYGATE_CONVERGENCE_SIZE", (64, 36));
     let reference_samples: u32 = env_or("RAYGATE_CONVERGENCE_REFERENCE", 4096);
     let bounces: u32 = env_or("RAYGATE_CONVERGENCE_BOUNCES", BOUNCES);
     let render_at = renderer(width, height);
