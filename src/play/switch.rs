@@ -115,7 +115,7 @@ pub fn prepare(
         gfx.renderer = gpu::Renderer::new(
             &gfx.ctx,
             world.flat(),
-            gpu::KernelOptions::ALL,
+            super::gfx::kernel_options(world),
             width,
             height,
         )?;
