@@ -82,7 +82,7 @@ pub fn init(
     let renderer = Renderer::new(
         &ctx,
         world.flat(),
-        kernel_options(world),
+        KernelOptions::ALL,
         config.width,
         config.height,
     )?;
@@ -139,48 +139,5 @@ impl Gfx {
         self.config.height = size.height;
         self.surface.configure(&self.ctx.device, &self.config);
         Ok(())
-    }
-}
-
-/// The kernel the window starts with: the features the world's scene and
-/// its frames use (a level's lighting keys and fog hold for every frame).
-/// A feature an edit adds later (a first portal, a mirror) compiles its
-/// pipeline once, on the first frame that needs it (`Renderer`'s pipelines
-/// are kept by feature set); carrying every feature from the start would
-/// cost every frame instead (BENCHMARKS.md section 5).
-pub fn kernel_options(world: &World) -> KernelOptions {
-    let settings = trace::RenderSettings::default();
-    let frame = world::frame(
-        world.level(),
-        &world.camera(),
-        &settings,
-        world.accel().origin(),
-    );
-    let scene = KernelOptions::for_scene(world.flat(), frame.fog_per_hop);
-    KernelOptions::for_scene_and_frame(scene, &frame)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn world(text: &str) -> World {
-        let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
-        World::new(scene::Level::parse(text, "test-level", &models).unwrap())
-    }
-
-    /// The window's first kernel carries what the level uses, nothing more.
-    #[test]
-    fn the_window_starts_with_the_features_the_level_uses() {
-        let plain = "% Shadows: off\ncube 0 0 -3 0 0 0 1 1 1\n";
-        assert_eq!(kernel_options(&world(plain)), KernelOptions::NONE);
-        let pair = "% Link: a b doorway\n\
-            planeforward -2 0 -3 0 0 0 1 1 1 portal=true name=a\n\
-            planeforward 2 0 -3 0 0 0 1 1 1 portal=true name=b\n";
-        let lit = kernel_options(&world(&format!("cube 0 0 -3 0 0 0 1 1 1\n{pair}")));
-        assert!(lit.portals && lit.shadows && lit.light_hops);
-        assert!(!lit.mirrors && !lit.bounces && !lit.fog && !lit.tint);
-        let bounced = kernel_options(&world("% Bounces: 1\ncube 0 0 -3 0 0 0 1 1 1 mirror=0.5\n"));
-        assert!(bounced.bounces && bounced.mirrors && bounced.shadows && !bounced.portals);
     }
 }

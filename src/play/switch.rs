@@ -115,7 +115,7 @@ pub fn prepare(
         gfx.renderer = gpu::Renderer::new(
             &gfx.ctx,
             world.flat(),
-            super::gfx::kernel_options(world),
+            gpu::KernelOptions::ALL,
             width,
             height,
         )?;
