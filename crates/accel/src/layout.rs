@@ -14,6 +14,9 @@ pub const STACK_SIZE: u32 = 64;
 
 /// `Instance::link` of an instance that is not a portal.
 pub const NO_LINK: u32 = u32::MAX;
+/// An instance index that names no instance: a miss, nothing to skip, an
+/// unused light-path entry (`NO_INSTANCE` in `wgsl/layout.wgsl`).
+pub const NO_INSTANCE: u32 = u32::MAX;
 /// At most this many point lights (the uniform holds a fixed array).
 pub const MAX_LIGHTS: usize = 4;
 

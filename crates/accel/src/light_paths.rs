@@ -18,11 +18,10 @@
 
 use glam::DAffine3;
 
-use crate::layout::{Frame, LightPath, Link, MAX_LIGHT_HOPS, MAX_LIGHT_PATHS, NO_LINK};
+use crate::layout::{
+    Frame, LightPath, Link, MAX_LIGHT_HOPS, MAX_LIGHT_PATHS, NO_INSTANCE, NO_LINK,
+};
 use crate::{FlatScene, affine_to_rows, rows_to_affine};
-
-/// An instance index that names no instance (`trace`'s `NO_INSTANCE`).
-const NO_INSTANCE: u32 = u32::MAX;
 
 /// The portal links light can follow: each directed link with the
 /// instance it is entered through. What a renderer keeps of a scene to

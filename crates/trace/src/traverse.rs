@@ -24,8 +24,7 @@ use crate::vec::{transform_point, transform_vector};
 /// Entries of each traversal stack; trees deeper than this are rejected
 /// before tracing (`accel::FlatScene::check_depth`).
 pub const STACK_SIZE: usize = accel::layout::STACK_SIZE as usize;
-/// `skip` value that skips no instance.
-pub const NO_INSTANCE: u32 = u32::MAX;
+pub use accel::layout::NO_INSTANCE;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ray {

@@ -245,9 +245,14 @@ impl GpuScene {
             count: paths.len() as u32,
             _pad: [0; 3],
         };
-        let mut bytes = bytemuck::bytes_of(&header).to_vec();
-        bytes.extend_from_slice(bytemuck::cast_slice(&paths));
-        ctx.queue.write_buffer(&self.light_paths.buffer, 0, &bytes);
+        let buffer = &self.light_paths.buffer;
+        ctx.queue
+            .write_buffer(buffer, 0, bytemuck::bytes_of(&header));
+        if !paths.is_empty() {
+            let at = size_of::<LightPathsHeader>() as u64;
+            ctx.queue
+                .write_buffer(buffer, at, bytemuck::cast_slice(&paths));
+        }
     }
 
     /// Total bytes of scene data on the GPU.
