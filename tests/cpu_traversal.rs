@@ -2,7 +2,8 @@
 //! replaced (kept below as `reference`, the formulas of `wgsl/traverse.wgsl`
 //! written out in scalar code): bit for bit, over primary rays of real
 //! views, every segment of portal paths (with the instance each skips),
-//! random rays (t ranges, axis-aligned directions) and non-finite rays.
+//! random rays (t ranges, axis-aligned directions) and non-finite rays;
+//! so does the render's packet traversal (`trace::packet`), four at a time.
 
 use std::path::PathBuf;
 
@@ -12,7 +13,7 @@ use glam::{DVec3, Vec3, Vec4};
 use scene::Level;
 use trace::intersect::{moller_trumbore, ray_box, safe_inverse};
 use trace::portal::{PathVisitor, follow};
-use trace::{Hit, NO_INSTANCE, Ray, RenderSettings, closest_hit};
+use trace::{Hit, NO_INSTANCE, Ray, RenderSettings, closest_hit, packet};
 use world::{Camera, World};
 
 /// The traversal as it was before it was made fast.
@@ -166,7 +167,31 @@ fn check(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) -> usize {
         );
         hits += fast.is_some() as usize;
     }
+    check_packets(scene, rays, edge);
     hits
+}
+
+/// The packet traversal gives the plain traversal's hits bit for bit: the
+/// fresh rays (no instance skipped) four at a time, in their order, so
+/// neighbouring pixels of a view share a packet and random rays do not.
+fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
+    let fresh: Vec<Ray> = rays
+        .iter()
+        .filter(|(_, skip)| *skip == NO_INSTANCE)
+        .map(|(ray, _)| *ray)
+        .collect();
+    for quad in fresh.chunks_exact(packet::LANES) {
+        let quad: &[Ray; packet::LANES] = quad.try_into().unwrap();
+        let hits = packet::closest_hits(scene, quad, edge);
+        for (ray, hit) in quad.iter().zip(hits) {
+            let plain = reference::closest_hit(scene, ray, NO_INSTANCE, edge);
+            assert_eq!(
+                bits(hit),
+                bits(plain),
+                "ray {ray:?} in a packet: {hit:?} vs {plain:?}"
+            );
+        }
+    }
 }
 
 fn view(level: Level, camera: Camera, width: u32, height: u32) -> (World, Frame) {
@@ -408,5 +433,86 @@ fn tiled_render_equals_pixels_in_row_order() {
         }
         assert_eq!((stats.rays, stats.portal_pixels), (rays, portal_pixels));
         assert!(portal_pixels > 0, "the view looks through a portal");
+    }
+}
+
+/// Two leaves whose triangles overlap in the plane z = 0, so that a ray
+/// through the overlap hits both at exactly the same `t` (every input is a
+/// small dyadic number and every determinant a power of two, so the
+/// arithmetic is exact). Leaf A's box reaches up to z = 3 over the whole
+/// square, leaf B's only over its small square but up to z = 5: a steep ray
+/// enters B first, a shallow one from -x enters A first, and each ray's own
+/// traversal keeps the triangle it reaches first.
+fn tie_scene() -> FlatScene {
+    let tri = |a: [f32; 3], b: [f32; 3], c: [f32; 3]| accel::layout::Triangle {
+        v0: [a[0], a[1], a[2], 0.0],
+        v1: [b[0], b[1], b[2], 0.0],
+        v2: [c[0], c[1], c[2], 0.0],
+    };
+    let triangles = vec![
+        // Leaf A: the large square's lower triangle, and a sliver at z = 3
+        // in its far corner that only stretches the box.
+        tri([0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]),
+        tri([3.5, 3.5, 3.0], [4.0, 3.5, 3.0], [3.5, 4.0, 3.0]),
+        // Leaf B: a small triangle inside the first, and a sliver at z = 5.
+        tri([1.0, 1.0, 0.0], [2.0, 1.0, 0.0], [1.0, 2.0, 0.0]),
+        tri([1.0, 1.0, 5.0], [1.5, 1.0, 5.0], [1.0, 1.5, 5.0]),
+    ];
+    let leaf = |min: [f32; 3], max: [f32; 3], first: u32| Node::padded(min, max, first, 2);
+    let a = leaf([0.0, 0.0, 0.0], [4.0, 4.0, 3.0], 0);
+    let b = leaf([1.0, 1.0, 0.0], [2.0, 2.0, 5.0], 2);
+    let root = Node::padded([0.0, 0.0, 0.0], [4.0, 4.0, 5.0], 1, 0);
+    let identity = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ];
+    FlatScene {
+        tlas_nodes: vec![Node::padded([0.0, 0.0, 0.0], [4.0, 4.0, 5.0], 0, 1)],
+        blas_nodes: vec![root, a, b],
+        normals: vec![Default::default(); triangles.len()],
+        triangles,
+        instances: vec![accel::layout::Instance {
+            world_from_object: identity,
+            object_from_world: identity,
+            link: accel::layout::NO_LINK,
+            ..Default::default()
+        }],
+        tlas_depth: 1,
+        blas_depth: 2,
+        ..Default::default()
+    }
+}
+
+/// Where two lanes of one packet would visit the tied leaves in opposite
+/// orders, each still gets the triangle its own traversal gets; the test
+/// first checks that the two orders really disagree.
+#[test]
+fn packets_break_exact_ties_as_each_ray_alone() {
+    let scene = tie_scene();
+    let at = |origin: [f32; 3], dir: [f32; 3]| Ray {
+        origin: Vec3::from(origin),
+        dir: Vec3::from(dir),
+        t_min: 0.0,
+        t_max: f32::MAX,
+    };
+    // Both reach (1.25, 1.25, 0) at t = 4: steeply from above B's square,
+    // shallowly from -x at height 1 (below A's top, beside B's box).
+    let steep = at([1.25, 1.25, 4.0], [0.0, 0.0, -1.0]);
+    let shallow = at([0.25, 1.25, 1.0], [0.25, 0.0, -0.25]);
+    let alone = |ray: &Ray| reference::closest_hit(&scene, ray, NO_INSTANCE, 0.0).unwrap();
+    let (s, h) = (alone(&steep), alone(&shallow));
+    assert_eq!((s.t, h.t), (4.0, 4.0), "both rays hit the overlap at t = 4");
+    assert_eq!(
+        (s.triangle, h.triangle),
+        (2, 0),
+        "each ray keeps its first leaf's triangle"
+    );
+    for quad in [
+        [steep, shallow, steep, shallow],
+        [shallow, steep, shallow, steep],
+        [shallow, shallow, shallow, steep],
+    ] {
+        check_packets(&scene, &quad.map(|r| (r, NO_INSTANCE)), 0.0);
     }
 }

@@ -10,8 +10,8 @@
 //! walks); Embree builds with its defaults and a coherent context.
 //! `cargo bench --bench primary [--features embree]`;
 //! For profilers: `RAYGATE_PRIMARY_VIEW=bunny|scene0` traces one view,
-//! `RAYGATE_PRIMARY_ONLY=render|traversal` raygate's render or traversal
-//! only, without the anchors.
+//! `RAYGATE_PRIMARY_ONLY=render|traversal|packets` raygate's render, its
+//! single-ray or its packet traversal only, without the anchors, `RAYGATE_PRIMARY_FRAMES` times (1).
 
 #[path = "../support/mod.rs"]
 mod support;
@@ -76,6 +76,10 @@ fn bench_view(view: &View, runs: usize) {
             }),
         ),
         (
+            "raygate CPU, 2×2 packets (`packet::closest_hits`, as `render` traces)".into(),
+            Box::new(move |rays: &[Ray]| packet_hits(flat, rays, edge)),
+        ),
+        (
             "obvhs 0.4 BVH2 (`Bvh2::ray_traverse`)".into(),
             Box::new(|rays: &[Ray]| obvhs_bvh2.trace(rays)),
         ),
@@ -123,14 +127,14 @@ fn bench_view(view: &View, runs: usize) {
         view.flat.instances.len(),
         100.0 * hits[0] as f64 / rays
     );
-    println!("| tracer | ms per frame | Mrays/s | raygate render ÷ it | raygate traversal ÷ it |");
+    println!("| tracer | ms per frame | Mrays/s | raygate render ÷ it | raygate packets ÷ it |");
     println!("|---|---|---|---|---|");
     let line = |name: &str, t: f64| {
         println!(
             "| {name} | {t:.1} | {:.2} | {:.2}× | {:.2}× |",
             mrays(t),
             t / ms[0],
-            t / ms[1]
+            t / ms[2]
         )
     };
     line("raygate CPU reference, `render` (shading included)", ms[0]);
@@ -144,14 +148,50 @@ fn bench_view(view: &View, runs: usize) {
         }
     }
     println!(
-        "\nShading and image assembly: {:.1} ms of the render's {:.1} ms per frame.\n",
-        ms[0] - ms[1],
+        "\nShading and image assembly: {:.1} ms of the render's {:.1} ms per frame (render minus its packet traversal).\n",
+        ms[0] - ms[2],
         ms[0]
     );
 }
 
-/// One frame of raygate's render or traversal alone, for profilers.
+/// How many of a tile's rays hit, traced as `render` traces them: in 2×2
+/// quads of pixels, one packet each (any rays left over, in fours).
+fn packet_hits(flat: &accel::FlatScene, rays: &[Ray], edge: f32) -> usize {
+    let count = |rays: &[Ray]| {
+        // A short packet's spare lanes trace copies of its last ray.
+        let quad = std::array::from_fn(|k| rays[k.min(rays.len() - 1)]);
+        let hits = trace::packet::closest_hits(flat, &quad, edge);
+        hits[..rays.len()].iter().filter(|h| h.is_some()).count()
+    };
+    if rays.len() != (TILE * TILE) as usize {
+        return rays.chunks(trace::packet::LANES).map(count).sum();
+    }
+    let side = TILE as usize;
+    let mut hits = 0;
+    for y in (0..side).step_by(2) {
+        for x in (0..side).step_by(2) {
+            let at = |dx: usize, dy: usize| rays[(y + dy) * side + x + dx];
+            hits += count(&[at(0, 0), at(1, 0), at(0, 1), at(1, 1)]);
+        }
+    }
+    hits
+}
+
+/// Frames of raygate's render or traversal alone, for profilers
+/// (`RAYGATE_PRIMARY_FRAMES`, default 1, so that the trace outweighs the load).
 fn profile(view: &View, what: &str) {
+    let frames: usize = match std::env::var("RAYGATE_PRIMARY_FRAMES") {
+        Ok(n) => n
+            .parse()
+            .unwrap_or_else(|_| panic!("RAYGATE_PRIMARY_FRAMES is a count, not {n:?}")),
+        Err(_) => 1,
+    };
+    for _ in 0..frames {
+        profile_frame(view, what);
+    }
+}
+
+fn profile_frame(view: &View, what: &str) {
     let start = std::time::Instant::now();
     let hits = match what {
         "render" => {
@@ -170,7 +210,14 @@ fn profile(view: &View, what: &str) {
                 })
                 .sum()
         }
-        _ => panic!("RAYGATE_PRIMARY_ONLY is render or traversal, not {what:?}"),
+        "packets" => {
+            let (edge, tile) = (view.frame.edge_tolerance, (TILE * TILE) as usize);
+            view.rays
+                .par_chunks(tile)
+                .map(|c| packet_hits(&view.flat, c, edge))
+                .sum()
+        }
+        _ => panic!("RAYGATE_PRIMARY_ONLY is render, traversal or packets, not {what:?}"),
     };
     println!(
         "{} {what}: {hits} hits, {:.1} ms",

@@ -3,7 +3,7 @@
 //! tracer reads only the layout.
 
 use accel::layout::Frame;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 /// Image size and the accuracy knobs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,16 +102,27 @@ impl PixelRays {
         })
     }
 
-    /// The ray of pixel (x, y): `primary_ray(frame, x, y, 0)`.
+    /// The rays of four pixels, `primary_ray(frame, x, y, 0)` of each, in
+    /// SIMD lanes: the same operations in the same order (`Vec3`'s `dot`
+    /// sums `(x + y) + z`, `normalize` multiplies by `1 / sqrt`), so the
+    /// same rays bit for bit.
     #[inline(always)]
-    pub(crate) fn ray(&self, x: u32, y: u32) -> crate::Ray {
-        let dir = self.forward + self.right * self.u[x as usize] + self.up * self.v[y as usize];
-        crate::Ray {
+    pub(crate) fn rays(&self, pixels: [(u32, u32); 4]) -> [crate::Ray; 4] {
+        let u = Vec4::from_array(pixels.map(|(x, _)| self.u[x as usize]));
+        let v = Vec4::from_array(pixels.map(|(_, y)| self.v[y as usize]));
+        let axis =
+            |f: f32, r: f32, up: f32| Vec4::splat(f) + Vec4::splat(r) * u + Vec4::splat(up) * v;
+        let x = axis(self.forward.x, self.right.x, self.up.x);
+        let y = axis(self.forward.y, self.right.y, self.up.y);
+        let z = axis(self.forward.z, self.right.z, self.up.z);
+        let recip = Vec4::ONE / (x * x + y * y + z * z).sqrt();
+        let (x, y, z) = (x * recip, y * recip, z * recip);
+        std::array::from_fn(|k| crate::Ray {
             origin: self.eye,
-            dir: dir.normalize(),
+            dir: Vec3::new(x[k], y[k], z[k]),
             t_min: 0.0,
             t_max: f32::MAX,
-        }
+        })
     }
 }
 
@@ -137,11 +148,10 @@ mod tests {
         let rays = PixelRays::new(&frame).expect("one sample");
         for y in 0..frame.height {
             for x in 0..frame.width {
-                assert_eq!(
-                    rays.ray(x, y),
-                    primary_ray(&frame, x, y, 0),
-                    "pixel ({x}, {y})"
-                );
+                let quad = [(x, y), (0, y), (x, 0), (frame.width - 1 - x, y)];
+                for (ray, (qx, qy)) in rays.rays(quad).into_iter().zip(quad) {
+                    assert_eq!(ray, primary_ray(&frame, qx, qy, 0), "pixel ({qx}, {qy})");
+                }
             }
         }
         frame.samples_per_pixel = 4;

@@ -7,7 +7,7 @@ use crate::vec::v3;
 
 /// Ize's robust slab test bound (2·γ(3)): widening the far distance by this
 /// keeps rays that graze a box face from skipping the box.
-const SLAB_ROBUST: f32 = 1.000_000_4;
+pub(crate) const SLAB_ROBUST: f32 = 1.000_000_4;
 
 /// `1 / d` with zero components replaced by a tiny signed value, so slabs
 /// never compute `0 · ∞ = NaN`.

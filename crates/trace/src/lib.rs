@@ -11,6 +11,7 @@ pub mod diff;
 pub mod intersect;
 pub mod light;
 pub mod limits;
+pub mod packet;
 pub mod portal;
 pub mod query;
 pub mod render;

@@ -78,17 +78,36 @@ pub trait PathVisitor {
 pub fn follow<V: PathVisitor>(
     scene: &FlatScene,
     frame: &Frame,
+    ray: Ray,
+    skip: u32,
+    max_hops: u32,
+    visitor: &mut V,
+) -> (V::Out, PathStats) {
+    follow_traced(scene, frame, ray, skip, max_hops, visitor, None)
+}
+
+/// [`follow`] whose first segment's closest hit the caller has traced
+/// already (`first`, for `ray` with `skip`: the render's packets); `None`
+/// traces it here.
+fn follow_traced<V: PathVisitor>(
+    scene: &FlatScene,
+    frame: &Frame,
     mut ray: Ray,
     mut skip: u32,
     max_hops: u32,
     visitor: &mut V,
+    mut first: Option<Option<Hit>>,
 ) -> (V::Out, PathStats) {
     let mut stats = PathStats::default();
     let max_hops = crate::limits::bounded_hops(max_hops);
     loop {
         visitor.segment(&ray, skip);
         stats.rays += 1;
-        let Some(hit) = closest_hit(scene, &ray, skip, frame.edge_tolerance) else {
+        let found = match first.take() {
+            Some(traced) => traced,
+            None => closest_hit(scene, &ray, skip, frame.edge_tolerance),
+        };
+        let Some(hit) = found else {
             return (visitor.miss(&ray), stats);
         };
         let hit = visitor.choose(scene, &ray, skip, hit);
@@ -272,6 +291,20 @@ pub fn trace_sample(
     sample: SampleId,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
+    trace_sample_from(scene, frame, lights, ray, None, sample, on_segment)
+}
+
+/// [`trace_sample`] of a camera ray whose closest hit the caller may have
+/// traced already (`first`: `closest_hit(scene, &ray, NO_INSTANCE, ..)`).
+pub(crate) fn trace_sample_from(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    ray: Ray,
+    mut first: Option<Option<Hit>>,
+    sample: SampleId,
+    on_segment: impl FnMut(&Ray),
+) -> (Vec3, PathStats) {
     let bounces = frame.bounces.min(scene::limits::MAX_BOUNCES);
     let mut shader = Shader {
         scene,
@@ -291,7 +324,15 @@ pub fn trace_sample(
     let mut total = PathStats::default();
     let (mut ray, mut hops_left) = (ray, crate::limits::bounded_hops(frame.max_hops));
     loop {
-        let (colour, stats) = follow(scene, frame, ray, NO_INSTANCE, hops_left, &mut shader);
+        let (colour, stats) = follow_traced(
+            scene,
+            frame,
+            ray,
+            NO_INSTANCE,
+            hops_left,
+            &mut shader,
+            first.take(),
+        );
         total.rays += stats.rays;
         total.hops += stats.hops;
         hops_left -= stats.hops;

@@ -8,7 +8,8 @@ use rayon::prelude::*;
 
 use crate::camera::{PixelRays, primary_ray};
 use crate::light::{LightPaths, SampleId};
-use crate::portal::trace_sample;
+use crate::packet;
+use crate::portal::{trace_sample, trace_sample_from};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RenderStats {
@@ -73,39 +74,79 @@ pub fn pixel_lit(
 const TILE: u32 = 8;
 
 /// The image and what it cost. Bands of [`TILE`] rows run in parallel,
-/// each tile by tile; every pixel's colour depends on that pixel alone.
+/// each tile by tile and each tile in 2×2 quads, whose four camera rays
+/// one-sample frames trace as one packet ([`crate::packet`]); every
+/// pixel's colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     let (w, h) = (frame.width, frame.height);
     let lights = LightPaths::new(scene, frame);
     let fast = PixelRays::new(frame);
-    // One-sample frames take their rays from the per-frame tables.
-    let colour = |x: u32, y: u32| match &fast {
-        Some(rays) => {
-            let sample = SampleId {
-                pixel: [x, y],
-                index: 0,
-                count: 1,
-            };
-            let (c, stats) = trace_sample(scene, frame, &lights, rays.ray(x, y), sample, |_| {});
-            (c, u64::from(stats.rays), stats.hops > 0)
+    let sample = |x, y| SampleId {
+        pixel: [x, y],
+        index: 0,
+        count: 1,
+    };
+    // The pixels of the quad at (x, y) inside the image and the band, then
+    // their colours, rays traced and whether the first sample hopped.
+    let quad = |x: u32, y: u32, y_end: u32| {
+        let pixels = [(x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1)];
+        let inside = pixels.map(|(px, py)| px < w && py < y_end);
+        let mut colours = [(Vec3::ZERO, 0, false); 4];
+        match &fast {
+            Some(rays) => {
+                // Lanes outside the image trace a copy of an inside ray.
+                let quad_rays =
+                    rays.rays(pixels.map(|(px, py)| (px.min(w - 1), py.min(y_end - 1))));
+                let hits = packet::closest_hits(scene, &quad_rays, frame.edge_tolerance);
+                for k in 0..4 {
+                    if inside[k] {
+                        let (px, py) = pixels[k];
+                        let first = Some(hits[k]);
+                        let (c, stats) = trace_sample_from(
+                            scene,
+                            frame,
+                            &lights,
+                            quad_rays[k],
+                            first,
+                            sample(px, py),
+                            |_| {},
+                        );
+                        colours[k] = (c, u64::from(stats.rays), stats.hops > 0);
+                    }
+                }
+            }
+            None => {
+                for k in 0..4 {
+                    if inside[k] {
+                        let (px, py) = pixels[k];
+                        colours[k] = pixel_lit(scene, frame, &lights, px, py);
+                    }
+                }
+            }
         }
-        None => pixel_lit(scene, frame, &lights, x, y),
+        (pixels, inside, colours)
     };
     let bands: Vec<(Vec<u8>, RenderStats)> = (0..h.div_ceil(TILE))
         .into_par_iter()
         .map(|band| {
             let y0 = band * TILE;
-            let rows = TILE.min(h - y0);
-            let mut bytes = vec![0u8; (w * rows * 4) as usize];
+            let y_end = (y0 + TILE).min(h);
+            let mut bytes = vec![0u8; (w * (y_end - y0) * 4) as usize];
             let mut stats = RenderStats::default();
             for x0 in (0..w).step_by(TILE as usize) {
-                for y in y0..y0 + rows {
-                    for x in x0..(x0 + TILE).min(w) {
-                        let (c, rays, portal) = colour(x, y);
-                        let at = (((y - y0) * w + x) * 4) as usize;
-                        bytes[at..at + 4].copy_from_slice(&to_rgba8(c));
-                        stats.rays += rays;
-                        stats.portal_pixels += portal as u64;
+                for y in (y0..y_end).step_by(2) {
+                    for x in (x0..(x0 + TILE).min(w)).step_by(2) {
+                        let (pixels, inside, colours) = quad(x, y, y_end);
+                        for k in 0..4 {
+                            if !inside[k] {
+                                continue;
+                            }
+                            let ((px, py), (c, rays, portal)) = (pixels[k], colours[k]);
+                            let at = (((py - y0) * w + px) * 4) as usize;
+                            bytes[at..at + 4].copy_from_slice(&to_rgba8(c));
+                            stats.rays += rays;
+                            stats.portal_pixels += portal as u64;
+                        }
                     }
                 }
             }

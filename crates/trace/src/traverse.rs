@@ -69,7 +69,7 @@ struct ScalarRay {
     inv_dir: Vec3,
 }
 
-fn simd_allowed(origin: Vec3, dir: Vec3, ray: &Ray) -> bool {
+pub(crate) fn simd_allowed(origin: Vec3, dir: Vec3, ray: &Ray) -> bool {
     origin.is_finite() && dir.is_finite() && !ray.t_min.is_nan() && !ray.t_max.is_nan()
 }
 
