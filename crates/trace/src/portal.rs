@@ -89,6 +89,7 @@ pub fn follow<V: PathVisitor>(
 /// [`follow`] whose first segment's closest hit the caller has traced
 /// already (`first`, for `ray` with `skip`: the render's packets); `None`
 /// traces it here.
+#[inline]
 fn follow_traced<V: PathVisitor>(
     scene: &FlatScene,
     frame: &Frame,
@@ -296,6 +297,7 @@ pub fn trace_sample(
 
 /// [`trace_sample`] of a camera ray whose closest hit the caller may have
 /// traced already (`first`: `closest_hit(scene, &ray, NO_INSTANCE, ..)`).
+#[inline]
 pub(crate) fn trace_sample_from(
     scene: &FlatScene,
     frame: &Frame,

@@ -74,55 +74,51 @@ pub fn pixel_lit(
 const TILE: u32 = 8;
 
 /// The image and what it cost. Bands of [`TILE`] rows run in parallel,
-/// each tile by tile and each tile in 2×2 quads, whose four camera rays
-/// one-sample frames trace as one packet ([`crate::packet`]); every
-/// pixel's colour depends on that pixel alone.
+/// each tile by tile and each tile in 2×2 quads, whose four camera rays of
+/// a sample are traced as one packet ([`crate::packet`]); every pixel's
+/// colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     let (w, h) = (frame.width, frame.height);
     let lights = LightPaths::new(scene, frame);
     let fast = PixelRays::new(frame);
-    let sample = |x, y| SampleId {
-        pixel: [x, y],
-        index: 0,
-        count: 1,
-    };
+    let n = frame.samples_per_pixel.max(1);
     // The pixels of the quad at (x, y) inside the image and the band, then
-    // their colours, rays traced and whether the first sample hopped.
+    // their colours, rays traced and whether the first sample hopped: each
+    // sample's four camera rays in one packet, each pixel's samples summed
+    // in order as in `pixel_lit`.
     let quad = |x: u32, y: u32, y_end: u32| {
         let pixels = [(x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1)];
         let inside = pixels.map(|(px, py)| px < w && py < y_end);
+        // Lanes outside the image trace a copy of an inside pixel's ray.
+        let lane_pixels = pixels.map(|(px, py)| (px.min(w - 1), py.min(y_end - 1)));
         let mut colours = [(Vec3::ZERO, 0, false); 4];
-        match &fast {
-            Some(rays) => {
-                // Lanes outside the image trace a copy of an inside ray.
-                let quad_rays =
-                    rays.rays(pixels.map(|(px, py)| (px.min(w - 1), py.min(y_end - 1))));
-                let hits = packet::closest_hits(scene, &quad_rays, frame.edge_tolerance);
-                for k in 0..4 {
-                    if inside[k] {
-                        let (px, py) = pixels[k];
-                        let first = Some(hits[k]);
-                        let (c, stats) = trace_sample_from(
-                            scene,
-                            frame,
-                            &lights,
-                            quad_rays[k],
-                            first,
-                            sample(px, py),
-                            |_| {},
-                        );
-                        colours[k] = (c, u64::from(stats.rays), stats.hops > 0);
-                    }
+        for k in 0..n {
+            let rays = match &fast {
+                Some(table) => table.rays(lane_pixels),
+                None => lane_pixels.map(|(px, py)| primary_ray(frame, px, py, k)),
+            };
+            let hits = packet::closest_hits(scene, &rays, frame.edge_tolerance);
+            for lane in 0..4 {
+                if !inside[lane] {
+                    continue;
                 }
+                let (px, py) = pixels[lane];
+                let sample = SampleId {
+                    pixel: [px, py],
+                    index: k,
+                    count: n,
+                };
+                let first = Some(hits[lane]);
+                let (c, stats) =
+                    trace_sample_from(scene, frame, &lights, rays[lane], first, sample, |_| {});
+                let (sum, traced, portal) = &mut colours[lane];
+                *sum += c;
+                *traced += u64::from(stats.rays);
+                *portal |= k == 0 && stats.hops > 0;
             }
-            None => {
-                for k in 0..4 {
-                    if inside[k] {
-                        let (px, py) = pixels[k];
-                        colours[k] = pixel_lit(scene, frame, &lights, px, py);
-                    }
-                }
-            }
+        }
+        for (sum, _, _) in &mut colours {
+            *sum /= n as f32;
         }
         (pixels, inside, colours)
     };

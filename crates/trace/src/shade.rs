@@ -14,6 +14,7 @@ use crate::vec::{transform_normal, v3};
 /// World-space shading normal at `hit`, interpolated from the vertex normals
 /// by the barycentrics and turned to face the incoming ray (triangles are
 /// double-sided).
+#[inline]
 pub fn shading_normal(scene: &FlatScene, hit: &Hit, dir: Vec3) -> Vec3 {
     let n = &scene.normals[hit.triangle as usize];
     let w = 1.0 - hit.u - hit.v;
