@@ -104,6 +104,7 @@ fn leave_offset(frame: &Frame, point: Vec3) -> f32 {
 /// Light arriving at `point` (normal `normal`, facing the viewer) with
 /// shadows: ambient plus every light path that reaches it. With
 /// `frame.shadows == 0` it is [`crate::shade::irradiance`], bit for bit.
+#[inline]
 pub fn lit(
     scene: &FlatScene,
     frame: &Frame,

@@ -14,7 +14,7 @@ use crate::vec::{transform_normal, v3};
 /// World-space shading normal at `hit`, interpolated from the vertex normals
 /// by the barycentrics and turned to face the incoming ray (triangles are
 /// double-sided).
-#[inline]
+#[inline(always)]
 pub fn shading_normal(scene: &FlatScene, hit: &Hit, dir: Vec3) -> Vec3 {
     let n = &scene.normals[hit.triangle as usize];
     let w = 1.0 - hit.u - hit.v;
@@ -29,6 +29,7 @@ pub fn shading_normal(scene: &FlatScene, hit: &Hit, dir: Vec3) -> Vec3 {
 }
 
 /// Light arriving at `point` with normal `normal`: ambient + Σ c · max(N·L, 0).
+#[inline(always)]
 pub fn irradiance(frame: &Frame, point: Vec3, normal: Vec3) -> Vec3 {
     let mut sum = Vec3::splat(frame.ambient);
     for light in &frame.lights[..frame.light_count as usize] {
@@ -41,6 +42,7 @@ pub fn irradiance(frame: &Frame, point: Vec3, normal: Vec3) -> Vec3 {
 /// Shaded colour of a non-portal surface with the frame's lighting
 /// (shadows, light through portals); with shadows off it is
 /// [`surface_colour`], bit for bit.
+#[inline(always)]
 pub fn surface_lit(
     scene: &FlatScene,
     frame: &Frame,
