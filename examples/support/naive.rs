@@ -9,6 +9,47 @@ use wgpu::util::DeviceExt;
 
 pub const SOURCE: &str = include_str!("../naive_kernel.wgsl");
 const WORKGROUP: u32 = 8;
+/// Texels per row of the node and triangle textures (a power of two).
+const TEXTURE_WIDTH: u32 = 4096;
+
+/// The naive kernel reading nodes and triangles from textures.
+fn texture_source() -> String {
+    let s = SOURCE
+        .replace(
+            "@group(0) @binding(1) var<storage, read> nodes: array<Node>;",
+            "@group(0) @binding(1) var node_texels: texture_2d<u32>;",
+        )
+        .replace(
+            "@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;",
+            "@group(0) @binding(2) var triangle_texels: texture_2d<u32>;",
+        )
+        .replace("nodes[index]", "node_at(index)")
+        .replace("nodes[a]", "node_at(a)")
+        .replace("nodes[a + 1u]", "node_at(a + 1u)")
+        .replace("nodes[0]", "node_at(0u)")
+        .replace("triangles[k]", "triangle_at(k)")
+        .replace("triangles[best]", "triangle_at(best)");
+    format!(
+        "{s}
+const TEXTURE_WIDTH: u32 = {TEXTURE_WIDTH}u;
+fn texel(t: texture_2d<u32>, i: u32) -> vec4<u32> {{
+    return textureLoad(t, vec2<u32>(i & (TEXTURE_WIDTH - 1u), i / TEXTURE_WIDTH), 0);
+}}
+fn node_at(i: u32) -> Node {{
+    let a = texel(node_texels, 2u * i);
+    let b = texel(node_texels, 2u * i + 1u);
+    return Node(bitcast<vec3<f32>>(a.xyz), a.w, bitcast<vec3<f32>>(b.xyz), b.w);
+}}
+fn triangle_at(i: u32) -> Triangle {{
+    return Triangle(
+        bitcast<vec4<f32>>(texel(triangle_texels, 3u * i)),
+        bitcast<vec4<f32>>(texel(triangle_texels, 3u * i + 1u)),
+        bitcast<vec4<f32>>(texel(triangle_texels, 3u * i + 2u)),
+    );
+}}
+"
+    )
+}
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -113,8 +154,40 @@ impl NaiveKernel {
             })
         };
         let view_buffer = storage("naive view", bytemuck::bytes_of(&params));
+        // `RAYGATE_NAIVE_TEXTURES=1`: nodes and triangles as rgba32uint
+        // textures (the same bytes, one texel per 16), fetched with
+        // textureLoad instead of storage-buffer loads.
+        let textures = std::env::var("RAYGATE_NAIVE_TEXTURES").as_deref() == Ok("1");
+        let texture_of = |label, bytes: &[u8]| {
+            let texels = bytes.len() / 16;
+            let rows = texels.div_ceil(TEXTURE_WIDTH as usize).max(1);
+            let mut data = bytes.to_vec();
+            data.resize(rows * TEXTURE_WIDTH as usize * 16, 0);
+            let t = device.create_texture_with_data(
+                &ctx.queue,
+                &wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: TEXTURE_WIDTH,
+                        height: rows as u32,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba32Uint,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                &data,
+            );
+            t.create_view(&Default::default())
+        };
         let node_buffer = storage("naive nodes", bytemuck::cast_slice(nodes));
         let tri_buffer = storage("naive triangles", bytemuck::cast_slice(ordered));
+        let node_view = texture_of("naive node texels", bytemuck::cast_slice(nodes));
+        let tri_view = texture_of("naive triangle texels", bytemuck::cast_slice(ordered));
         let (width, height) = (frame.width, frame.height);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("naive output"),
@@ -139,7 +212,11 @@ impl NaiveKernel {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("naive kernel"),
-            source: wgpu::ShaderSource::Wgsl(SOURCE.into()),
+            source: wgpu::ShaderSource::Wgsl(if textures {
+                texture_source().into()
+            } else {
+                SOURCE.into()
+            }),
         });
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("naive kernel"),
@@ -160,11 +237,19 @@ impl NaiveKernel {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: node_buffer.as_entire_binding(),
+                    resource: if textures {
+                        wgpu::BindingResource::TextureView(&node_view)
+                    } else {
+                        node_buffer.as_entire_binding()
+                    },
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: tri_buffer.as_entire_binding(),
+                    resource: if textures {
+                        wgpu::BindingResource::TextureView(&tri_view)
+                    } else {
+                        tri_buffer.as_entire_binding()
+                    },
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,
