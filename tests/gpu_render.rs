@@ -482,16 +482,32 @@ fn bad_image_sizes_are_errors() {
 fn oversized_scenes_name_the_limit_without_a_gpu() {
     let level = tiny_level(true);
     let flat = SceneAccel::build(&level, BuildQuality::default()).flat;
-    let tri_bytes = (flat.triangles.len() * std::mem::size_of::<accel::layout::Triangle>()) as u64;
+    // The normals are the largest storage buffer (the triangles and nodes
+    // are textures, checked below).
+    let normal_bytes =
+        (flat.normals.len() * std::mem::size_of::<accel::layout::TriangleNormals>()) as u64;
     let limits = wgpu::Limits {
-        max_storage_buffer_binding_size: tri_bytes - 16,
+        max_storage_buffer_binding_size: normal_bytes - 16,
         ..wgpu::Limits::default()
     };
     let err = check_scene(&limits, &flat).unwrap_err().to_string();
-    assert!(err.contains("triangles"), "{err}");
+    assert!(err.contains("normals"), "{err}");
     assert!(err.contains("max_storage_buffer_binding_size"), "{err}");
-    assert!(err.contains(&(tri_bytes - 16).to_string()), "{err}");
-    assert!(err.contains(&tri_bytes.to_string()), "{err}");
+    assert!(err.contains(&(normal_bytes - 16).to_string()), "{err}");
+    assert!(err.contains(&normal_bytes.to_string()), "{err}");
+
+    // Texture arrays are rows of 4096 texels: 3000 triangles (9000 texels)
+    // take three, one more than a device with 2-texel-high textures has.
+    let mut many = flat.clone();
+    many.triangles.resize(3000, Default::default());
+    many.normals.resize(3000, Default::default());
+    let limits = wgpu::Limits {
+        max_texture_dimension_2d: 2,
+        ..wgpu::Limits::default()
+    };
+    let err = check_scene(&limits, &many).unwrap_err().to_string();
+    assert!(err.contains("triangles array is 144000 bytes"), "{err}");
+    assert!(err.contains("max_texture_dimension_2d"), "{err}");
 
     let limits = wgpu::Limits {
         max_buffer_size: 100,

@@ -115,12 +115,14 @@ struct Frame {
 @group(0) @binding(0) var<storage, read> frame: Frame;
 // Both levels share the node array: the top level from index 0, the
 // bottom levels after it (crates/gpu/src/renderer/buffers.rs rebases their
-// indices). Bound as Node itself: on lavapipe, loading the members costs
-// fewer instructions than loading two vec4 and rebuilding the Node.
-@group(0) @binding(1) var<storage, read> nodes: array<Node>;
+// indices). The nodes and triangles, which traversal reads most, are
+// textures of the arrays' own bytes (crates/gpu/src/renderer/texels.rs):
+// lavapipe fetches texels with gathers, where every storage-buffer load is
+// a loop over the lanes; read them with node_at and triangle_at.
+@group(0) @binding(1) var nodes: texture_2d<u32>;
 // The frame's light paths, enumerated on the host (accel::LightPaths).
 @group(0) @binding(2) var<storage, read> light_paths: LightPaths;
-@group(0) @binding(3) var<storage, read> triangles: array<Triangle>;
+@group(0) @binding(3) var triangles: texture_2d<u32>;
 @group(0) @binding(4) var<storage, read> normals: array<TriangleNormals>;
 @group(0) @binding(5) var<storage, read> instances: array<Instance>;
 @group(0) @binding(6) var<storage, read> links: array<Link>;
@@ -128,6 +130,28 @@ struct Frame {
 // 0, 2: rays traced (low, high word), 1: pixels whose first primary ray
 // entered a portal, 3: samples traced by the current pass.
 @group(0) @binding(8) var<storage, read_write> stats: array<atomic<u32>, 4>;
+
+// Texels per row of the node and triangle textures (gpu::bindings::TEXEL_ROW).
+const TEXEL_ROW: u32 = 4096u;
+
+// Texel i of an array bound as texels.
+fn texel(array: texture_2d<u32>, i: u32) -> vec4<u32> {
+    return textureLoad(array, vec2<u32>(i & (TEXEL_ROW - 1u), i / TEXEL_ROW), 0);
+}
+
+fn node_at(i: u32) -> Node {
+    let lo = texel(nodes, 2u * i);
+    let hi = texel(nodes, 2u * i + 1u);
+    return Node(bitcast<vec3<f32>>(lo.xyz), lo.w, bitcast<vec3<f32>>(hi.xyz), hi.w);
+}
+
+fn triangle_at(i: u32) -> Triangle {
+    return Triangle(
+        bitcast<vec4<f32>>(texel(triangles, 3u * i)),
+        bitcast<vec4<f32>>(texel(triangles, 3u * i + 1u)),
+        bitcast<vec4<f32>>(texel(triangles, 3u * i + 2u)),
+    );
+}
 
 struct Ray {
     origin: vec3<f32>,

@@ -61,7 +61,7 @@ fn may_hit_instance(ray: Ray, instance: u32) -> bool {
     let m = instances[instance].object_from_world;
     let origin = transform_point(m, ray.origin);
     let inv_dir = safe_inverse(transform_vector(m, ray.dir));
-    let root = nodes[instances[instance].blas_root];
+    let root = node_at(instances[instance].blas_root);
     return ray_box(root, origin, inv_dir, ray.t_min, ray.t_max) >= 0.0;
 }
 

@@ -9,7 +9,7 @@ fn shading_normal(hit: Hit, dir: vec3<f32>) -> vec3<f32> {
         object = n.n0.xyz * w + n.n1.xyz * hit.u + n.n2.xyz * hit.v;
     }
     if dot(object, object) == 0.0 {
-        let tri = triangles[hit.triangle];
+        let tri = triangle_at(hit.triangle);
         object = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
     }
     let world = normalize_or_zero(transform_normal(instances[hit.instance].object_from_world, object));

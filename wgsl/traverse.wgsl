@@ -42,7 +42,7 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
     // Read once: each storage load costs a lane-by-lane gather on lavapipe.
     let tol = frame.edge_tolerance;
     let world_inv = safe_inverse(ray.dir);
-    if ray_box(nodes[0], ray.origin, world_inv, ray.t_min, best.t) < 0.0 {
+    if ray_box(node_at(0), ray.origin, world_inv, ray.t_min, best.t) < 0.0 {
         return best;
     }
     // Node indices; entries from an entered instance's `base` up are its.
@@ -50,12 +50,12 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
     var depth = 0u;
     var index = 0u;
     loop {
-        let node = nodes[index];
+        let node = node_at(index);
         var next = NO_NODE;
         if node.count == 0u {
             let a = node.first;
-            let ta = ray_box(nodes[a], ray.origin, world_inv, ray.t_min, best.t);
-            let tb = ray_box(nodes[a + 1u], ray.origin, world_inv, ray.t_min, best.t);
+            let ta = ray_box(node_at(a), ray.origin, world_inv, ray.t_min, best.t);
+            let tb = ray_box(node_at(a + 1u), ray.origin, world_inv, ray.t_min, best.t);
             if ta >= 0.0 && tb >= 0.0 {
                 let a_first = ta <= tb;
                 stack[depth] = select(a, a + 1u, a_first);
@@ -75,17 +75,17 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
             let origin = transform_point(m, ray.origin);
             let dir = transform_vector(m, ray.dir);
             let inv_dir = safe_inverse(dir);
-            if ray_box(nodes[root], origin, inv_dir, ray.t_min, best.t) >= 0.0 {
+            if ray_box(node_at(root), origin, inv_dir, ray.t_min, best.t) >= 0.0 {
                 let base = depth;
                 var i = root;
                 var walked = false;
                 loop {
-                    let n = nodes[i];
+                    let n = node_at(i);
                     var down = NO_NODE;
                     if n.count == 0u {
                         let a = n.first;
-                        let ta = ray_box(nodes[a], origin, inv_dir, ray.t_min, best.t);
-                        let tb = ray_box(nodes[a + 1u], origin, inv_dir, ray.t_min, best.t);
+                        let ta = ray_box(node_at(a), origin, inv_dir, ray.t_min, best.t);
+                        let tb = ray_box(node_at(a + 1u), origin, inv_dir, ray.t_min, best.t);
                         if ta >= 0.0 && tb >= 0.0 {
                             let a_first = ta <= tb;
                             stack[depth] = select(a, a + 1u, a_first);
@@ -98,7 +98,7 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
                         }
                     } else {
                         for (var k = n.first; k < n.first + n.count; k += 1u) {
-                            let h = moller_trumbore(triangles[k], origin, dir, ray.t_min, best.t, tol);
+                            let h = moller_trumbore(triangle_at(k), origin, dir, ray.t_min, best.t, tol);
                             if h.hit {
                                 best = Hit(h.t, h.u, h.v, entered, k);
                             }

@@ -1,6 +1,7 @@
 //! The kernel's bindings: one table ([`BINDINGS`]) that the bind-group
 //! layout, the bind group and the adapter check
-//! ([`KERNEL_STORAGE_BUFFERS`]) are all derived from. The WGSL twins
+//! ([`KERNEL_STORAGE_BUFFERS`], [`KERNEL_SAMPLED_TEXTURES`]) are all
+//! derived from. The WGSL twins
 //! (`@group(0) @binding(n) var<...> name` in wgsl/layout.wgsl and
 //! wgsl/main.wgsl) are checked against it by crates/gpu/tests/shader.rs.
 //!
@@ -10,6 +11,19 @@
 /// The storage texture's format; the kernel stores linear colour clamped to
 /// 0..1, exactly the bytes the CPU tracer's `to_rgba8` produces.
 pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// Bytes per texel of a [`BindingKind::ReadTexels`] array (`rgba32uint`).
+pub const TEXEL_BYTES: u64 = 16;
+
+/// Texels per row of a [`BindingKind::ReadTexels`] array: element `i`'s
+/// texels start at texel `i · size / 16`, row `t / TEXEL_ROW`, column
+/// `t % TEXEL_ROW` (`const TEXEL_ROW` in wgsl/layout.wgsl is its twin). A
+/// power of two, so that the kernel's division is a shift; every WebGPU
+/// device takes textures this wide.
+pub const TEXEL_ROW: u32 = 4096;
+
+/// The format of a [`BindingKind::ReadTexels`] array.
+pub const TEXEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
 /// What a binding holds (each is one resource the renderer owns).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -38,6 +52,11 @@ pub enum BindingKind {
     ReadWriteStorage,
     /// `texture_storage_2d<OUTPUT_FORMAT, write>`.
     WriteTexture,
+    /// `texture_2d<u32>`: an array's bytes as [`TEXEL_FORMAT`] texels,
+    /// [`TEXEL_ROW`] to a row, read with `textureLoad`. The hot arrays are
+    /// bound this way: lavapipe fetches texels with gathers where it loops
+    /// over the lanes for every storage-buffer load (BENCHMARKS.md 13).
+    ReadTexels,
 }
 
 /// One binding of group 0.
@@ -59,14 +78,14 @@ const fn binding(number: u32, name: &'static str, slot: Slot, kind: BindingKind)
     }
 }
 
-use BindingKind::{ReadStorage, ReadWriteStorage, WriteTexture};
+use BindingKind::{ReadStorage, ReadTexels, ReadWriteStorage, WriteTexture};
 
 /// Every binding of the kernel, in binding order.
 pub const BINDINGS: [Binding; 11] = [
     binding(0, "frame", Slot::Frame, ReadStorage),
-    binding(1, "nodes", Slot::Nodes, ReadStorage),
+    binding(1, "nodes", Slot::Nodes, ReadTexels),
     binding(2, "light_paths", Slot::LightPaths, ReadStorage),
-    binding(3, "triangles", Slot::Triangles, ReadStorage),
+    binding(3, "triangles", Slot::Triangles, ReadTexels),
     binding(4, "normals", Slot::Normals, ReadStorage),
     binding(5, "instances", Slot::Instances, ReadStorage),
     binding(6, "links", Slot::Links, ReadStorage),
@@ -76,11 +95,12 @@ pub const BINDINGS: [Binding; 11] = [
     binding(10, "accum", Slot::Accum, ReadWriteStorage),
 ];
 
-const fn count_storage(bindings: &[Binding]) -> u32 {
+const fn count_kind(bindings: &[Binding], storage: bool) -> u32 {
     let mut n = 0;
     let mut i = 0;
     while i < bindings.len() {
-        if !matches!(bindings[i].kind, WriteTexture) {
+        let is_storage = matches!(bindings[i].kind, ReadStorage | ReadWriteStorage);
+        if is_storage == storage && !matches!(bindings[i].kind, WriteTexture) {
             n += 1;
         }
         i += 1;
@@ -88,9 +108,12 @@ const fn count_storage(bindings: &[Binding]) -> u32 {
     n
 }
 
-/// Storage buffers the kernel binds in its one stage (every binding of
-/// [`BINDINGS`] but the output texture).
-pub const KERNEL_STORAGE_BUFFERS: u32 = count_storage(&BINDINGS);
+/// Storage buffers the kernel binds in its one stage.
+pub const KERNEL_STORAGE_BUFFERS: u32 = count_kind(&BINDINGS, true);
+
+/// Sampled textures (the [`BindingKind::ReadTexels`] arrays) the kernel
+/// binds in its one stage.
+pub const KERNEL_SAMPLED_TEXTURES: u32 = count_kind(&BINDINGS, false);
 
 impl Binding {
     /// This binding's entry of the bind-group layout.
@@ -110,6 +133,11 @@ impl Binding {
                     access: wgpu::StorageTextureAccess::WriteOnly,
                     format: OUTPUT_FORMAT,
                     view_dimension: wgpu::TextureViewDimension::D2,
+                },
+                ReadTexels => wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Uint,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
                 },
             },
             count: None,
@@ -135,7 +163,18 @@ mod tests {
     }
 
     #[test]
-    fn storage_count_excludes_only_the_texture() {
-        assert_eq!(KERNEL_STORAGE_BUFFERS as usize, BINDINGS.len() - 1);
+    fn counts_split_the_table() {
+        assert_eq!(KERNEL_SAMPLED_TEXTURES, 2, "nodes and triangles");
+        assert_eq!(
+            (KERNEL_STORAGE_BUFFERS + KERNEL_SAMPLED_TEXTURES) as usize,
+            BINDINGS.len() - 1,
+            "every binding but the output texture"
+        );
+    }
+
+    #[test]
+    fn texel_rows_divide_by_shifting() {
+        assert!(TEXEL_ROW.is_power_of_two());
+        assert_eq!(TEXEL_FORMAT.block_copy_size(None), Some(TEXEL_BYTES as u32));
     }
 }

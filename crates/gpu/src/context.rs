@@ -10,7 +10,8 @@ use std::sync::{Arc, Mutex};
 
 use wgpu::{Adapter, Backends, DeviceType, Features, Limits};
 
-pub use crate::bindings::KERNEL_STORAGE_BUFFERS;
+pub use crate::bindings::{KERNEL_SAMPLED_TEXTURES, KERNEL_STORAGE_BUFFERS};
+use crate::bindings::TEXEL_ROW;
 use crate::bindings::OUTPUT_FORMAT;
 use crate::error::GpuError;
 
@@ -116,6 +117,18 @@ pub fn unsuitable_reason(adapter: &Adapter) -> Option<String> {
         reasons.push(format!(
             "max_storage_buffers_per_shader_stage is {} (the kernel needs {KERNEL_STORAGE_BUFFERS})",
             limits.max_storage_buffers_per_shader_stage
+        ));
+    }
+    if limits.max_sampled_textures_per_shader_stage < KERNEL_SAMPLED_TEXTURES {
+        reasons.push(format!(
+            "max_sampled_textures_per_shader_stage is {} (the kernel needs {KERNEL_SAMPLED_TEXTURES})",
+            limits.max_sampled_textures_per_shader_stage
+        ));
+    }
+    if limits.max_texture_dimension_2d < TEXEL_ROW {
+        reasons.push(format!(
+            "max_texture_dimension_2d is {} (the kernel's scene textures are {TEXEL_ROW} texels wide)",
+            limits.max_texture_dimension_2d
         ));
     }
     if limits.max_storage_textures_per_shader_stage < 1 {

@@ -163,6 +163,7 @@ mod tests {
             ("STACK_SIZE", STACK_SIZE),
             ("MAX_BOUNCES", scene::limits::MAX_BOUNCES),
             ("MAX_LIGHT_HOPS", accel::layout::MAX_LIGHT_HOPS as u32),
+            ("TEXEL_ROW", crate::bindings::TEXEL_ROW),
         ] {
             let (_, c) = module
                 .constants

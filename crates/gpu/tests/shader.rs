@@ -57,6 +57,15 @@ fn kernel_bindings_are_the_binding_table() {
                         class: naga::ImageClass::Storage { access, .. },
                         ..
                     } if !access.contains(naga::StorageAccess::LOAD) => BindingKind::WriteTexture,
+                    naga::TypeInner::Image {
+                        dim: naga::ImageDimension::D2,
+                        arrayed: false,
+                        class:
+                            naga::ImageClass::Sampled {
+                                kind: naga::ScalarKind::Uint,
+                                multi: false,
+                            },
+                    } => BindingKind::ReadTexels,
                     ref other => panic!("{:?}: unexpected handle {other:?}", g.name),
                 },
                 other => panic!("{:?}: unexpected address space {other:?}", g.name),

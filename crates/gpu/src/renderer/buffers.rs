@@ -10,6 +10,8 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::KernelOptions;
+use super::texels::{TexelArray, check_texels};
+use crate::bindings::{BINDINGS, BindingKind};
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::shader;
@@ -84,6 +86,8 @@ pub(super) fn node_bytes(scene: &FlatScene, tlas_capacity: u32) -> Vec<u8> {
     bytes
 }
 
+/// The scene's arrays, each with its name: the name of the binding that
+/// holds it (see [`crate::bindings::BINDINGS`]).
 pub(super) fn scene_arrays(scene: &FlatScene) -> [(&'static str, Vec<u8>); 5] {
     let tlas_capacity = tlas_capacity(scene.tlas_nodes.len());
     [
@@ -152,13 +156,19 @@ pub(super) fn check_depth(scene: &FlatScene) -> Result<(), GpuError> {
 }
 
 /// Whether `scene` fits a device with `limits`: every array's byte size
-/// against `max_storage_buffer_binding_size` and `max_buffer_size`, and the
+/// against `max_storage_buffer_binding_size` and `max_buffer_size` (the
+/// texel arrays' rows against `max_texture_dimension_2d`), and the
 /// BVH depths (top plus bottom: the kernel shares one stack) against
 /// `STACK_SIZE`. Nothing is allocated.
 pub fn check_scene(limits: &wgpu::Limits, scene: &FlatScene) -> Result<(), GpuError> {
     check_depth(scene)?;
     for (name, bytes) in scene_arrays(scene) {
-        check_array(limits, name, bytes.len() as u64)?;
+        let size = bytes.len() as u64;
+        let binding = BINDINGS.iter().find(|b| b.name == name);
+        match binding.map(|b| b.kind) {
+            Some(BindingKind::ReadTexels) => check_texels(limits, name, size)?,
+            _ => check_array(limits, name, size)?,
+        }
     }
     Ok(())
 }
@@ -176,10 +186,10 @@ pub fn check_size(limits: &wgpu::Limits, width: u32, height: u32) -> Result<(), 
 #[derive(Debug)]
 pub struct GpuScene {
     /// Both levels (see [`node_bytes`]).
-    pub(super) nodes: ArrayBuffer,
+    pub(super) nodes: TexelArray,
     /// Node slots reserved for the top level at the front of `nodes`.
     pub(super) tlas_capacity: u32,
-    pub(super) triangles: ArrayBuffer,
+    pub(super) triangles: TexelArray,
     pub(super) normals: ArrayBuffer,
     pub(super) instances: ArrayBuffer,
     pub(super) links: ArrayBuffer,
@@ -200,7 +210,8 @@ impl GpuScene {
     /// Checks `scene` against the device limits, then uploads it.
     pub fn upload(ctx: &GpuContext, scene: &FlatScene) -> Result<GpuScene, GpuError> {
         check_scene(&ctx.device.limits(), scene)?;
-        let [tris, nodes, normals, instances, links] = scene_arrays(scene).map(|(name, bytes)| {
+        let [tris, nodes, normals, instances, links] = scene_arrays(scene);
+        let buffer = |(name, bytes): (&'static str, Vec<u8>)| {
             let buffer = ctx
                 .device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -213,7 +224,10 @@ impl GpuScene {
                 buffer,
                 capacity: bytes.len() as u64,
             }
-        });
+        };
+        let texels = |(name, bytes): (&'static str, Vec<u8>)| TexelArray::upload(ctx, name, &bytes);
+        let (tris, nodes) = (texels(tris)?, texels(nodes)?);
+        let (normals, instances, links) = (buffer(normals), buffer(instances), buffer(links));
         let light_paths = ArrayBuffer {
             name: "light paths",
             buffer: ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -257,9 +271,8 @@ impl GpuScene {
 
     /// Total bytes of scene data on the GPU.
     pub fn bytes(&self) -> u64 {
-        [
-            &self.nodes,
-            &self.triangles,
+        let texels = self.nodes.capacity() + self.triangles.capacity();
+        let buffers: u64 = [
             &self.normals,
             &self.instances,
             &self.links,
@@ -267,7 +280,8 @@ impl GpuScene {
         ]
         .iter()
         .map(|a| a.capacity)
-        .sum()
+        .sum();
+        texels + buffers
     }
 }
 

@@ -25,6 +25,7 @@ mod pipeline;
 pub mod plan;
 mod readback;
 mod results;
+mod texels;
 mod update;
 mod window;
 

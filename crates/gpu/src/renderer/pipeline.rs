@@ -31,11 +31,12 @@ impl Bindings<'_> {
     /// The resource bound at `slot`.
     fn resource(&self, slot: Slot) -> wgpu::BindingResource<'_> {
         let s = self.scene;
+        let texture = wgpu::BindingResource::TextureView;
         let buffer = match slot {
-            Slot::Output => return wgpu::BindingResource::TextureView(&self.output.view),
+            Slot::Output => return texture(&self.output.view),
+            Slot::Nodes => return texture(&s.nodes.view),
+            Slot::Triangles => return texture(&s.triangles.view),
             Slot::Frame => self.frame,
-            Slot::Nodes => &s.nodes.buffer,
-            Slot::Triangles => &s.triangles.buffer,
             Slot::Normals => &s.normals.buffer,
             Slot::Instances => &s.instances.buffer,
             Slot::Links => &s.links.buffer,

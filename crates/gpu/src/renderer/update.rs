@@ -60,14 +60,13 @@ impl Renderer {
         let grew = scoped(&self.ctx, "updating the top level", || {
             if len <= self.scene.tlas_capacity as usize {
                 let top = tlas_bytes(&scene.tlas_nodes);
-                return rewrite(&self.ctx, &mut self.scene.nodes, &top);
+                return self.scene.nodes.rewrite(&self.ctx, &top);
             }
             let capacity = tlas_capacity(len);
-            let a = rewrite(
-                &self.ctx,
-                &mut self.scene.nodes,
-                &node_bytes(scene, capacity),
-            )?;
+            let a = self
+                .scene
+                .nodes
+                .rewrite(&self.ctx, &node_bytes(scene, capacity))?;
             let bytes = instance_bytes(scene, capacity);
             let b = rewrite(&self.ctx, &mut self.scene.instances, &bytes)?;
             self.scene.tlas_capacity = capacity;
