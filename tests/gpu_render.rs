@@ -482,19 +482,19 @@ fn bad_image_sizes_are_errors() {
 fn oversized_scenes_name_the_limit_without_a_gpu() {
     let level = tiny_level(true);
     let flat = SceneAccel::build(&level, BuildQuality::default()).flat;
-    // The normals are the largest storage buffer (the triangles and nodes
-    // are textures, checked below).
-    let normal_bytes =
-        (flat.normals.len() * std::mem::size_of::<accel::layout::TriangleNormals>()) as u64;
+    // The links are the scene's one storage buffer (the arrays every ray
+    // reads are textures, checked below).
+    let link_bytes = (flat.links.len() * std::mem::size_of::<accel::layout::Link>()) as u64;
+    assert!(link_bytes > 100, "the level has portals");
     let limits = wgpu::Limits {
-        max_storage_buffer_binding_size: normal_bytes - 16,
+        max_storage_buffer_binding_size: link_bytes - 16,
         ..wgpu::Limits::default()
     };
     let err = check_scene(&limits, &flat).unwrap_err().to_string();
-    assert!(err.contains("normals"), "{err}");
+    assert!(err.contains("links"), "{err}");
     assert!(err.contains("max_storage_buffer_binding_size"), "{err}");
-    assert!(err.contains(&(normal_bytes - 16).to_string()), "{err}");
-    assert!(err.contains(&normal_bytes.to_string()), "{err}");
+    assert!(err.contains(&(link_bytes - 16).to_string()), "{err}");
+    assert!(err.contains(&link_bytes.to_string()), "{err}");
 
     // Texture arrays are rows of 4096 texels: 3000 triangles (9000 texels)
     // take three, one more than a device with 2-texel-high textures has.
@@ -525,9 +525,11 @@ fn oversized_updates_are_errors_on_the_device() {
     let level = tiny_level(true);
     let mut flat = SceneAccel::build(&level, BuildQuality::default()).flat;
     let mut renderer = Renderer::new(&ctx, &flat, KernelOptions::ALL, 8, 8).expect("renderer");
-    let limit = ctx.device.limits().max_storage_buffer_binding_size;
-    // One more instance than the binding can hold, without allocating it:
-    // check the arithmetic path directly through check_scene.
+    // The instances are a texture of rows of 4096 texels of 16 bytes.
+    let limit = u64::from(ctx.device.limits().max_texture_dimension_2d) * 4096 * 16;
+    // One more instance than the texture can hold, where that is few
+    // enough to build on the host: the update is refused before any
+    // texture is made.
     let per = std::mem::size_of::<accel::layout::Instance>() as u64;
     if limit / per < 4_000_000 {
         flat.instances = vec![flat.instances[0]; (limit / per + 1) as usize];
@@ -543,8 +545,9 @@ fn oversized_updates_are_errors_on_the_device() {
             "{err}"
         );
     }
-    // Growing within the limits recreates the buffer and keeps rendering.
-    flat.instances = vec![flat.instances[0]; 40];
+    // Growing within the limits recreates the texture and keeps rendering:
+    // 600 instances take two rows where the level's took one.
+    flat.instances = vec![flat.instances[0]; 600];
     renderer.update_instances(&flat).expect("grow");
 }
 

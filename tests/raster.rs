@@ -293,7 +293,7 @@ fn update_takes_a_moved_instance() {
         report("stale", &before, &cpu) > RASTER_FRACTION,
         "the move shows in the traced view"
     );
-    renderer.update(&accel.flat);
+    renderer.update(&accel.flat).unwrap();
     let after = renderer.render(&accel.flat, &frame, options).unwrap().image;
     let f = report("updated", &after, &cpu);
     assert!(f <= RASTER_FRACTION, "after update: {f}");

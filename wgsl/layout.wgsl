@@ -51,7 +51,7 @@ struct Instance {
     blas_root: u32,
     link: u32,
     mirror: f32,
-    _pad: array<u32, 2>,
+    _pad: vec2<u32>,
 }
 
 struct Link {
@@ -115,16 +115,17 @@ struct Frame {
 @group(0) @binding(0) var<storage, read> frame: Frame;
 // Both levels share the node array: the top level from index 0, the
 // bottom levels after it (crates/gpu/src/renderer/buffers.rs rebases their
-// indices). The nodes and triangles, which traversal reads most, are
-// textures of the arrays' own bytes (crates/gpu/src/renderer/texels.rs):
-// lavapipe fetches texels with gathers, where every storage-buffer load is
-// a loop over the lanes; read them with node_at and triangle_at.
+// indices). The arrays every ray reads (nodes, triangles, normals,
+// instances) are textures of their own bytes (crates/gpu/src/renderer/
+// texels.rs): lavapipe fetches texels with gathers, where every
+// storage-buffer load is a loop over the lanes. Read them with node_at,
+// triangle_at, normals_at and instance_at.
 @group(0) @binding(1) var nodes: texture_2d<u32>;
 // The frame's light paths, enumerated on the host (accel::LightPaths).
 @group(0) @binding(2) var<storage, read> light_paths: LightPaths;
 @group(0) @binding(3) var triangles: texture_2d<u32>;
-@group(0) @binding(4) var<storage, read> normals: array<TriangleNormals>;
-@group(0) @binding(5) var<storage, read> instances: array<Instance>;
+@group(0) @binding(4) var normals: texture_2d<u32>;
+@group(0) @binding(5) var instances: texture_2d<u32>;
 @group(0) @binding(6) var<storage, read> links: array<Link>;
 @group(0) @binding(7) var output: texture_storage_2d<rgba8unorm, write>;
 // 0, 2: rays traced (low, high word), 1: pixels whose first primary ray
@@ -151,6 +152,25 @@ fn triangle_at(i: u32) -> Triangle {
         bitcast<vec4<f32>>(texel(triangles, 3u * i + 1u)),
         bitcast<vec4<f32>>(texel(triangles, 3u * i + 2u)),
     );
+}
+
+fn vec4_at(array: texture_2d<u32>, i: u32) -> vec4<f32> {
+    return bitcast<vec4<f32>>(texel(array, i));
+}
+
+fn normals_at(i: u32) -> TriangleNormals {
+    return TriangleNormals(vec4_at(normals, 3u * i), vec4_at(normals, 3u * i + 1u), vec4_at(normals, 3u * i + 2u));
+}
+
+// An instance is 8 texels: world_from_object, object_from_world, then
+// (albedo, blas_root) and (link, mirror, pad).
+fn instance_at(i: u32) -> Instance {
+    let at = 8u * i;
+    let world_from_object = array<vec4<f32>, 3>(vec4_at(instances, at), vec4_at(instances, at + 1u), vec4_at(instances, at + 2u));
+    let object_from_world = array<vec4<f32>, 3>(vec4_at(instances, at + 3u), vec4_at(instances, at + 4u), vec4_at(instances, at + 5u));
+    let a = texel(instances, at + 6u);
+    let b = texel(instances, at + 7u);
+    return Instance(world_from_object, object_from_world, bitcast<vec3<f32>>(a.xyz), a.w, b.x, bitcast<f32>(b.y), b.zw);
 }
 
 struct Ray {

@@ -58,10 +58,10 @@ fn aim(position: vec3<f32>, radius: f32, point: vec3<f32>, square: vec2<f32>) ->
 // traversal makes before it walks that instance's bottom level, so a ray
 // that fails it can never hit the instance.
 fn may_hit_instance(ray: Ray, instance: u32) -> bool {
-    let m = instances[instance].object_from_world;
+    let m = instance_at(instance).object_from_world;
     let origin = transform_point(m, ray.origin);
     let inv_dir = safe_inverse(transform_vector(m, ray.dir));
-    let root = node_at(instances[instance].blas_root);
+    let root = node_at(instance_at(instance).blas_root);
     return ray_box(root, origin, inv_dir, ray.t_min, ray.t_max) >= 0.0;
 }
 
@@ -97,7 +97,7 @@ fn reaches(index: u32, origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
         if hit.instance != light_paths.paths[index].entries[crossed] {
             return false;
         }
-        let link = links[instances[hit.instance].link];
+        let link = links[instance_at(hit.instance).link];
         ray = continue_through(link.exit_from_entry, ray.origin + ray.dir * hit.t, ray.dir);
         skip = link.exit_instance;
         crossed += 1u;
@@ -141,7 +141,7 @@ fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
 fn surface_lit(hit: Hit, ray: Ray, sample: SampleId) -> vec3<f32> {
     let point = ray.origin + ray.dir * hit.t;
     let normal = shading_normal(hit, ray.dir);
-    return instances[hit.instance].albedo * lit(point, normal, sample);
+    return instance_at(hit.instance).albedo * lit(point, normal, sample);
 }
 
 // PCG's output hash of one word.

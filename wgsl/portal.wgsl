@@ -44,9 +44,9 @@ fn trace_path(primary: Ray, sample: SampleId) -> Path {
         if hit.instance == NO_INSTANCE {
             return Path(added + weight * frame.fog_colour, rays, hops);
         }
-        let link_index = instances[hit.instance].link;
+        let link_index = instance_at(hit.instance).link;
         if MIRRORS && link_index == NO_LINK {
-            let r = instances[hit.instance].mirror;
+            let r = instance_at(hit.instance).mirror;
             if r > 0.0 {
                 if hops == frame.max_hops {
                     return terminal(added, weight, rays, hops);
@@ -69,7 +69,7 @@ fn trace_path(primary: Ray, sample: SampleId) -> Path {
             }
             let point = ray.origin + ray.dir * hit.t;
             let normal = shading_normal(hit, ray.dir);
-            let albedo = instances[hit.instance].albedo;
+            let albedo = instance_at(hit.instance).albedo;
             added += weight * albedo * lit(point, normal, sample);
             weight *= albedo;
             if max(weight.x, max(weight.y, weight.z)) <= 0.0 {

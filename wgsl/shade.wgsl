@@ -4,7 +4,7 @@
 fn shading_normal(hit: Hit, dir: vec3<f32>) -> vec3<f32> {
     var object = vec3<f32>(0.0);
     if SMOOTH_NORMALS {
-        let n = normals[hit.triangle];
+        let n = normals_at(hit.triangle);
         let w = 1.0 - hit.u - hit.v;
         object = n.n0.xyz * w + n.n1.xyz * hit.u + n.n2.xyz * hit.v;
     }
@@ -12,7 +12,7 @@ fn shading_normal(hit: Hit, dir: vec3<f32>) -> vec3<f32> {
         let tri = triangle_at(hit.triangle);
         object = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
     }
-    let world = normalize_or_zero(transform_normal(instances[hit.instance].object_from_world, object));
+    let world = normalize_or_zero(transform_normal(instance_at(hit.instance).object_from_world, object));
     return select(world, -world, dot(world, dir) > 0.0);
 }
 
@@ -30,5 +30,5 @@ fn irradiance(point: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
 fn surface_colour(hit: Hit, origin: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
     let point = origin + dir * hit.t;
     let normal = shading_normal(hit, dir);
-    return instances[hit.instance].albedo * irradiance(point, normal);
+    return instance_at(hit.instance).albedo * irradiance(point, normal);
 }

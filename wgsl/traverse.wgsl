@@ -70,8 +70,8 @@ fn closest_hit(ray: Ray, skip: u32) -> Hit {
             // A top-level leaf holds one instance: walk its bottom level
             // in object space until its stack entries run out.
             let entered = node.first;
-            let m = instances[entered].object_from_world;
-            let root = instances[entered].blas_root;
+            let m = instance_at(entered).object_from_world;
+            let root = instance_at(entered).blas_root;
             let origin = transform_point(m, ray.origin);
             let dir = transform_vector(m, ray.dir);
             let inv_dir = safe_inverse(dir);

@@ -127,7 +127,7 @@ pub fn prepare(
     if let Some(raster) = gfx.raster.as_mut()
         && (dirty.instances || dirty.links)
     {
-        raster.update(world.flat());
+        raster.update(world.flat())?;
     }
     Ok(())
 }

@@ -86,8 +86,8 @@ pub const BINDINGS: [Binding; 11] = [
     binding(1, "nodes", Slot::Nodes, ReadTexels),
     binding(2, "light_paths", Slot::LightPaths, ReadStorage),
     binding(3, "triangles", Slot::Triangles, ReadTexels),
-    binding(4, "normals", Slot::Normals, ReadStorage),
-    binding(5, "instances", Slot::Instances, ReadStorage),
+    binding(4, "normals", Slot::Normals, ReadTexels),
+    binding(5, "instances", Slot::Instances, ReadTexels),
     binding(6, "links", Slot::Links, ReadStorage),
     binding(7, "output", Slot::Output, WriteTexture),
     binding(8, "stats", Slot::Stats, ReadWriteStorage),
@@ -164,7 +164,10 @@ mod tests {
 
     #[test]
     fn counts_split_the_table() {
-        assert_eq!(KERNEL_SAMPLED_TEXTURES, 2, "nodes and triangles");
+        assert_eq!(
+            KERNEL_SAMPLED_TEXTURES, 4,
+            "nodes, triangles, normals, instances"
+        );
         assert_eq!(
             (KERNEL_STORAGE_BUFFERS + KERNEL_SAMPLED_TEXTURES) as usize,
             BINDINGS.len() - 1,

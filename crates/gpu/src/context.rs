@@ -10,9 +10,9 @@ use std::sync::{Arc, Mutex};
 
 use wgpu::{Adapter, Backends, DeviceType, Features, Limits};
 
-pub use crate::bindings::{KERNEL_SAMPLED_TEXTURES, KERNEL_STORAGE_BUFFERS};
-use crate::bindings::TEXEL_ROW;
 use crate::bindings::OUTPUT_FORMAT;
+use crate::bindings::TEXEL_ROW;
+pub use crate::bindings::{KERNEL_SAMPLED_TEXTURES, KERNEL_STORAGE_BUFFERS};
 use crate::error::GpuError;
 
 /// A device ready to run the kernel. Cloning shares the device.

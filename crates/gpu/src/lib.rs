@@ -1,5 +1,5 @@
 //! raygate's GPU path: the flattened scene ([`accel::FlatScene`]) uploaded
-//! once into storage buffers, traced per pixel by the WGSL kernel in
+//! once into textures and storage buffers, traced per pixel by the WGSL kernel in
 //! `wgsl/` (one compute invocation per pixel), read back as an image or left
 //! in a storage texture for the window to present.
 //!
@@ -8,6 +8,7 @@
 //! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`) and device
 //!   creation; `report`: `raygate info`'s adapter report.
 //! - [`bindings`]: the one table of the kernel's bindings.
+//! - [`texels`]: scene arrays as textures of their own bytes.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
 pub mod adapter;
@@ -18,6 +19,7 @@ mod error;
 pub mod renderer;
 mod report;
 pub mod shader;
+pub mod texels;
 
 pub use context::{GpuContext, requested_backends};
 pub use error::{GpuError, NO_ADAPTER_HELP};

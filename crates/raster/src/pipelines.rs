@@ -13,6 +13,10 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// optional feature (24-bit fixed depth loses reversed depth's precision).
 pub const DEPTH_STENCIL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32FloatStencil8;
 
+/// The kernel bindings (`gpu::bindings::BINDINGS`) the raster shader
+/// reads: frame, triangles, normals, instances, links.
+pub const SCENE_BINDINGS: [u32; 5] = [0, 3, 4, 5, 6];
+
 pub struct Layouts {
     pub scene: wgpu::BindGroupLayout,
     pub view: wgpu::BindGroupLayout,
@@ -35,10 +39,14 @@ fn storage(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
 
 impl Layouts {
     pub fn new(device: &wgpu::Device) -> Layouts {
-        // layout.wgsl's bindings: frame, triangles, normals, instances, links.
+        // layout.wgsl's bindings: frame, triangles, normals, instances,
+        // links, as the kernel's binding table declares them.
         let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("raster scene"),
-            entries: &[0, 3, 4, 5, 6].map(|b| storage(b, false)),
+            entries: &SCENE_BINDINGS.map(|number| wgpu::BindGroupLayoutEntry {
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ..gpu::bindings::BINDINGS[number as usize].layout_entry()
+            }),
         });
         let view = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("raster view"),

@@ -33,7 +33,7 @@ struct Varyings {
 fn vs_mesh(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instance: u32) -> Varyings {
     let triangle = vertex / 3u;
     let corner = vertex % 3u;
-    let tri = triangles[triangle];
+    let tri = triangle_at(triangle);
     var p = tri.v0.xyz;
     var uv = vec2<f32>(0.0, 0.0);
     if corner == 1u {
@@ -43,7 +43,7 @@ fn vs_mesh(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instance
         p = tri.v2.xyz;
         uv = vec2<f32>(0.0, 1.0);
     }
-    let world = transform_point(instances[instance].world_from_object, p);
+    let world = transform_point(instance_at(instance).world_from_object, p);
     var out: Varyings;
     out.position = view.clip_from_world * vec4<f32>(world, 1.0);
     out.world = world;
@@ -84,7 +84,7 @@ struct Hop {
 
 fn hop(v: Varyings) -> Hop {
     let hit = fragment_hit(v);
-    let link = links[instances[hit.instance].link];
+    let link = links[instance_at(hit.instance).link];
     var weight = vec3<f32>(1.0);
     if link.tint > 0.0 {
         let dir = fragment_dir(v);

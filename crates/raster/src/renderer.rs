@@ -11,8 +11,10 @@ use bytemuck::{Pod, Zeroable};
 use image::RgbaImage;
 use wgpu::util::DeviceExt;
 
+use gpu::texels::TexelArray;
+
 use crate::meshes::{DrawInstance, draw_list};
-use crate::pipelines::{Layouts, Pipelines};
+use crate::pipelines::{Layouts, Pipelines, SCENE_BINDINGS};
 use crate::plan::{PlanOptions, View, plan};
 use crate::targets::{Target, Targets, colour_target};
 use crate::{Method, RasterError, RasterOptions};
@@ -112,54 +114,42 @@ fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], min: usize) -> wgpu
 }
 
 /// The scene's arrays as layout.wgsl binds them: frame, triangles,
-/// normals, instances, links.
+/// normals, instances (textures of their bytes, `gpu::texels`), links.
 fn scene_bind_group(
     device: &wgpu::Device,
+    queue: &wgpu::Queue,
     layouts: &Layouts,
     frame: &wgpu::Buffer,
     scene: &FlatScene,
-) -> wgpu::BindGroup {
-    let buffers = [
-        storage(
-            device,
-            "raster triangles",
-            bytemuck::cast_slice(&scene.triangles),
-            256,
-        ),
-        storage(
-            device,
-            "raster normals",
-            bytemuck::cast_slice(&scene.normals),
-            256,
-        ),
-        storage(
-            device,
-            "raster instances",
-            bytemuck::cast_slice(&scene.instances),
-            256,
-        ),
-        storage(
-            device,
-            "raster links",
-            bytemuck::cast_slice(&scene.links),
-            256,
-        ),
+) -> Result<wgpu::BindGroup, RasterError> {
+    let texels = |name, bytes: &[u8]| TexelArray::upload(device, queue, name, bytes);
+    let triangles = texels("raster triangles", bytemuck::cast_slice(&scene.triangles))?;
+    let normals = texels("raster normals", bytemuck::cast_slice(&scene.normals))?;
+    let instances = texels("raster instances", bytemuck::cast_slice(&scene.instances))?;
+    let links = storage(
+        device,
+        "raster links",
+        bytemuck::cast_slice(&scene.links),
+        256,
+    );
+    let view = wgpu::BindingResource::TextureView;
+    let resources = [
+        frame.as_entire_binding(),
+        view(triangles.view()),
+        view(normals.view()),
+        view(instances.view()),
+        links.as_entire_binding(),
     ];
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
+    let entries: Vec<_> = SCENE_BINDINGS
+        .into_iter()
+        .zip(resources)
+        .map(|(binding, resource)| wgpu::BindGroupEntry { binding, resource })
+        .collect();
+    Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("raster scene"),
         layout: &layouts.scene,
-        entries: &[
-            (0, frame),
-            (3, &buffers[0]),
-            (4, &buffers[1]),
-            (5, &buffers[2]),
-            (6, &buffers[3]),
-        ]
-        .map(|(binding, b)| wgpu::BindGroupEntry {
-            binding,
-            resource: b.as_entire_binding(),
-        }),
-    })
+        entries: &entries,
+    }))
 }
 
 impl RasterRenderer {
@@ -181,7 +171,7 @@ impl RasterRenderer {
                 during: "uploading the scene and building the pipelines",
                 message: e.to_string(),
             }),
-            None => Ok(renderer),
+            None => renderer,
         }
     }
 
@@ -190,7 +180,7 @@ impl RasterRenderer {
         queue: wgpu::Queue,
         adapter: String,
         scene: &FlatScene,
-    ) -> RasterRenderer {
+    ) -> Result<RasterRenderer, RasterError> {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("raster"),
             source: wgpu::ShaderSource::Wgsl(crate::shader::source().into()),
@@ -202,11 +192,11 @@ impl RasterRenderer {
             bytemuck::bytes_of(&Frame::default()),
             0,
         );
-        let scene_group = scene_bind_group(&device, &layouts, &frame_buffer, scene);
+        let scene_group = scene_bind_group(&device, &queue, &layouts, &frame_buffer, scene)?;
         let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
         let view_stride = (size_of::<ViewRecord>() as u64).div_ceil(align) * align;
         let (view_buffer, view_group) = Self::view_buffer(&device, &layouts, view_stride, 1);
-        RasterRenderer {
+        Ok(RasterRenderer {
             pipelines: vec![Pipelines::new(&device, &module, &layouts.pipeline, 1)],
             resolve: crate::pipelines::resolve(&device, &module, &layouts.pipeline),
             module,
@@ -224,7 +214,7 @@ impl RasterRenderer {
             adapter,
             targets: None,
             output_generation: 0,
-        }
+        })
     }
 
     fn view_buffer(
@@ -326,9 +316,16 @@ impl RasterRenderer {
     /// Takes the scene's new instances and links (a moved instance, a
     /// relink): the scene buffers are uploaded again and the draw list
     /// rebuilt.
-    pub fn update(&mut self, scene: &FlatScene) {
-        self.scene_group = scene_bind_group(&self.device, &self.layouts, &self.frame_buffer, scene);
+    pub fn update(&mut self, scene: &FlatScene) -> Result<(), RasterError> {
+        self.scene_group = scene_bind_group(
+            &self.device,
+            &self.queue,
+            &self.layouts,
+            &self.frame_buffer,
+            scene,
+        )?;
         self.draws = draw_list(scene);
+        Ok(())
     }
 
     fn check(&self, frame: &Frame, options: RasterOptions) -> Result<(), RasterError> {

@@ -10,11 +10,11 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::KernelOptions;
-use super::texels::{TexelArray, check_texels};
 use crate::bindings::{BINDINGS, BindingKind};
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::shader;
+use crate::texels::{TexelArray, check_texels};
 
 /// One storage buffer holding a scene array.
 #[derive(Debug)]
@@ -190,8 +190,8 @@ pub struct GpuScene {
     /// Node slots reserved for the top level at the front of `nodes`.
     pub(super) tlas_capacity: u32,
     pub(super) triangles: TexelArray,
-    pub(super) normals: ArrayBuffer,
-    pub(super) instances: ArrayBuffer,
+    pub(super) normals: TexelArray,
+    pub(super) instances: TexelArray,
     pub(super) links: ArrayBuffer,
     /// The frame's light paths: a [`LightPathsHeader`], then room for
     /// [`MAX_LIGHT_PATHS`] of them (written by [`GpuScene::write_light_paths`]).
@@ -225,9 +225,12 @@ impl GpuScene {
                 capacity: bytes.len() as u64,
             }
         };
-        let texels = |(name, bytes): (&'static str, Vec<u8>)| TexelArray::upload(ctx, name, &bytes);
+        let texels = |(name, bytes): (&'static str, Vec<u8>)| {
+            TexelArray::upload(&ctx.device, &ctx.queue, name, &bytes)
+        };
         let (tris, nodes) = (texels(tris)?, texels(nodes)?);
-        let (normals, instances, links) = (buffer(normals), buffer(instances), buffer(links));
+        let (normals, instances) = (texels(normals)?, texels(instances)?);
+        let links = buffer(links);
         let light_paths = ArrayBuffer {
             name: "light paths",
             buffer: ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -271,17 +274,11 @@ impl GpuScene {
 
     /// Total bytes of scene data on the GPU.
     pub fn bytes(&self) -> u64 {
-        let texels = self.nodes.capacity() + self.triangles.capacity();
-        let buffers: u64 = [
-            &self.normals,
-            &self.instances,
-            &self.links,
-            &self.light_paths,
-        ]
-        .iter()
-        .map(|a| a.capacity)
-        .sum();
-        texels + buffers
+        let texels: u64 = [&self.nodes, &self.triangles, &self.normals, &self.instances]
+            .iter()
+            .map(|a| a.capacity())
+            .sum();
+        texels + self.links.capacity + self.light_paths.capacity
     }
 }
 

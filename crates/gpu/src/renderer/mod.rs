@@ -25,7 +25,6 @@ mod pipeline;
 pub mod plan;
 mod readback;
 mod results;
-mod texels;
 mod update;
 mod window;
 

@@ -34,11 +34,11 @@ impl Bindings<'_> {
         let texture = wgpu::BindingResource::TextureView;
         let buffer = match slot {
             Slot::Output => return texture(&self.output.view),
-            Slot::Nodes => return texture(&s.nodes.view),
-            Slot::Triangles => return texture(&s.triangles.view),
+            Slot::Nodes => return texture(s.nodes.view()),
+            Slot::Triangles => return texture(s.triangles.view()),
+            Slot::Normals => return texture(s.normals.view()),
+            Slot::Instances => return texture(s.instances.view()),
             Slot::Frame => self.frame,
-            Slot::Normals => &s.normals.buffer,
-            Slot::Instances => &s.instances.buffer,
             Slot::Links => &s.links.buffer,
             Slot::LightPaths => &s.light_paths.buffer,
             Slot::Stats => self.stats,

@@ -21,7 +21,9 @@ impl Renderer {
     pub fn update_instances(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
         let grew = scoped(&self.ctx, "updating instances", || {
             let bytes = instance_bytes(scene, self.scene.tlas_capacity);
-            rewrite(&self.ctx, &mut self.scene.instances, &bytes)
+            self.scene
+                .instances
+                .rewrite(&self.ctx.device, &self.ctx.queue, &bytes)
         })??;
         if grew {
             self.rebind();
@@ -40,7 +42,10 @@ impl Renderer {
         let grew = scoped(&self.ctx, "updating links", || {
             let a = rewrite(&self.ctx, &mut self.scene.links, &links)?;
             let bytes = instance_bytes(scene, self.scene.tlas_capacity);
-            let b = rewrite(&self.ctx, &mut self.scene.instances, &bytes)?;
+            let b = self
+                .scene
+                .instances
+                .rewrite(&self.ctx.device, &self.ctx.queue, &bytes)?;
             Ok::<_, GpuError>(a || b)
         })??;
         if grew {
@@ -60,15 +65,22 @@ impl Renderer {
         let grew = scoped(&self.ctx, "updating the top level", || {
             if len <= self.scene.tlas_capacity as usize {
                 let top = tlas_bytes(&scene.tlas_nodes);
-                return self.scene.nodes.rewrite(&self.ctx, &top);
+                return self
+                    .scene
+                    .nodes
+                    .rewrite(&self.ctx.device, &self.ctx.queue, &top);
             }
             let capacity = tlas_capacity(len);
+            let bytes = node_bytes(scene, capacity);
             let a = self
                 .scene
                 .nodes
-                .rewrite(&self.ctx, &node_bytes(scene, capacity))?;
+                .rewrite(&self.ctx.device, &self.ctx.queue, &bytes)?;
             let bytes = instance_bytes(scene, capacity);
-            let b = rewrite(&self.ctx, &mut self.scene.instances, &bytes)?;
+            let b = self
+                .scene
+                .instances
+                .rewrite(&self.ctx.device, &self.ctx.queue, &bytes)?;
             self.scene.tlas_capacity = capacity;
             Ok::<_, GpuError>(a || b)
         })??;

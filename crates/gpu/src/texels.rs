@@ -1,20 +1,21 @@
 //! Scene arrays bound as textures ([`BindingKind::ReadTexels`]): the array's
 //! bytes unchanged, 16 to a texel, [`TEXEL_ROW`] texels to a row, the last
 //! row padded with zeros. The layout the CPU tracer reads is the same; only
-//! the kernel's loads change (`texel` in wgsl/layout.wgsl).
+//! the shaders' loads change (`texel` in wgsl/layout.wgsl). The kernel's
+//! renderer and the raster renderers, which share layout.wgsl, both bind
+//! their arrays this way.
 //!
 //! [`BindingKind::ReadTexels`]: crate::bindings::BindingKind::ReadTexels
 
 use crate::bindings::{TEXEL_BYTES, TEXEL_FORMAT, TEXEL_ROW};
-use crate::context::GpuContext;
 use crate::error::GpuError;
 
 /// One scene array in a texture.
 #[derive(Debug)]
-pub(super) struct TexelArray {
-    pub(super) name: &'static str,
+pub struct TexelArray {
+    name: &'static str,
     texture: wgpu::Texture,
-    pub(super) view: wgpu::TextureView,
+    view: wgpu::TextureView,
     /// Rows allocated (at least one).
     rows: u32,
 }
@@ -29,11 +30,7 @@ fn rows_for(bytes: u64) -> u64 {
 
 /// Whether an array of `size` bytes fits a texture on a device with
 /// `limits` (its rows against `max_texture_dimension_2d`).
-pub(super) fn check_texels(
-    limits: &wgpu::Limits,
-    array: &'static str,
-    size: u64,
-) -> Result<(), GpuError> {
+pub fn check_texels(limits: &wgpu::Limits, array: &'static str, size: u64) -> Result<(), GpuError> {
     let max_rows = u64::from(limits.max_texture_dimension_2d);
     if rows_for(size) > max_rows {
         return Err(GpuError::SceneTooLarge {
@@ -47,9 +44,9 @@ pub(super) fn check_texels(
 }
 
 impl TexelArray {
-    /// A texture of `rows` rows holding `bytes` (checked by the caller).
-    fn allocate(ctx: &GpuContext, name: &'static str, rows: u32) -> TexelArray {
-        let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+    /// A texture of `rows` rows (checked by the caller).
+    fn allocate(device: &wgpu::Device, name: &'static str, rows: u32) -> TexelArray {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some(name),
             size: wgpu::Extent3d {
                 width: TEXEL_ROW,
@@ -72,31 +69,38 @@ impl TexelArray {
         }
     }
 
-    /// Checks `bytes` against the device limits, then uploads them.
-    pub(super) fn upload(
-        ctx: &GpuContext,
+    /// Checks `bytes` (a multiple of 16 long) against the device limits,
+    /// then uploads them.
+    pub fn upload(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
         name: &'static str,
         bytes: &[u8],
     ) -> Result<TexelArray, GpuError> {
-        check_texels(&ctx.device.limits(), name, bytes.len() as u64)?;
-        let array = TexelArray::allocate(ctx, name, rows_for(bytes.len() as u64) as u32);
-        array.write(ctx, bytes);
+        check_texels(&device.limits(), name, bytes.len() as u64)?;
+        let array = TexelArray::allocate(device, name, rows_for(bytes.len() as u64) as u32);
+        array.write(queue, bytes);
         Ok(array)
     }
 
+    /// What a bind group binds.
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.view
+    }
+
     /// Bytes allocated.
-    pub(super) fn capacity(&self) -> u64 {
+    pub fn capacity(&self) -> u64 {
         u64::from(self.rows) * ROW_BYTES
     }
 
     /// Writes `bytes` from the start: whole rows, then the part of the
     /// last row they reach (a multiple of 16 bytes, as every array is).
-    fn write(&self, ctx: &GpuContext, bytes: &[u8]) {
+    fn write(&self, queue: &wgpu::Queue, bytes: &[u8]) {
         debug_assert_eq!(bytes.len() as u64 % TEXEL_BYTES, 0);
         let full_rows = bytes.len() as u64 / ROW_BYTES;
         let rest = (bytes.len() as u64 - full_rows * ROW_BYTES) / TEXEL_BYTES;
         let write = |row: u64, data: &[u8], width: u32, height: u32| {
-            ctx.queue.write_texture(
+            queue.write_texture(
                 wgpu::TexelCopyTextureInfo {
                     texture: &self.texture,
                     mip_level: 0,
@@ -132,20 +136,25 @@ impl TexelArray {
     /// Rewrites the array's first `bytes.len()` bytes, growing it (a new
     /// texture, by half again) only when they do not fit; the rest stays.
     /// Returns whether the texture was replaced.
-    pub(super) fn rewrite(&mut self, ctx: &GpuContext, bytes: &[u8]) -> Result<bool, GpuError> {
+    pub fn rewrite(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        bytes: &[u8],
+    ) -> Result<bool, GpuError> {
         let size = bytes.len() as u64;
-        let limits = ctx.device.limits();
+        let limits = device.limits();
         check_texels(&limits, self.name, size)?;
         if size <= self.capacity() {
-            self.write(ctx, bytes);
+            self.write(queue, bytes);
             return Ok(false);
         }
         let needed = rows_for(size);
         let rows = (needed + needed / 2)
             .min(u64::from(limits.max_texture_dimension_2d))
             .max(needed);
-        *self = TexelArray::allocate(ctx, self.name, rows as u32);
-        self.write(ctx, bytes);
+        *self = TexelArray::allocate(device, self.name, rows as u32);
+        self.write(queue, bytes);
         Ok(true)
     }
 }
