@@ -108,18 +108,20 @@ struct Frame {
     lights: array<Light, 4>,
 }
 
-// The frame (and main.wgsl's pass range) are read-only storage, not
-// uniforms: Mesa's CPU drivers inline small uniform buffers into the shader
-// and build a new variant for every new value, so a uniform that changes
-// per pass recompiles the kernel each dispatch and keeps every variant.
-@group(0) @binding(0) var<storage, read> frame: Frame;
+// Every shader that includes this file declares `frame` (the Frame the
+// functions below read) its own way: the kernel (main.wgsl) as a private
+// copy loaded once per invocation from texels, the raster shaders as
+// storage. Never a uniform: Mesa's CPU drivers inline small uniform
+// buffers into the shader and build a new variant for every new value, so
+// a uniform that changes per pass recompiles each dispatch and keeps every
+// variant.
 // Both levels share the node array: the top level from index 0, the
 // bottom levels after it (crates/gpu/src/renderer/buffers.rs rebases their
 // indices). The arrays every ray reads (nodes, triangles, normals,
 // instances) are textures of their own bytes (crates/gpu/src/renderer/
 // texels.rs): lavapipe fetches texels with gathers, where every
-// storage-buffer load is a loop over the lanes. Read them with node_at,
-// triangle_at, normals_at and instance_at.
+// storage-buffer load is a loop over the lanes (BENCHMARKS.md 13). Read
+// them with node_at, triangle_at, normals_at and instance_at.
 @group(0) @binding(1) var nodes: texture_2d<u32>;
 // The frame's light paths, enumerated on the host (accel::LightPaths).
 @group(0) @binding(2) var<storage, read> light_paths: LightPaths;

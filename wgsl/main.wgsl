@@ -22,6 +22,38 @@ struct PassRange {
     store_mean: u32,
 }
 
+// The frame as texels (crates/gpu/src/texels.rs), copied once per
+// invocation into `frame`, which every function reads: one gather per
+// texel instead of a lane-by-lane storage load at each use.
+@group(0) @binding(0) var frame_texels: texture_2d<u32>;
+var<private> frame: Frame;
+
+// Texels 0-7 are the fields up to the lights, then two per light.
+fn load_frame() -> Frame {
+    let t = array<vec4<u32>, 8>(
+        texel(frame_texels, 0u), texel(frame_texels, 1u), texel(frame_texels, 2u), texel(frame_texels, 3u),
+        texel(frame_texels, 4u), texel(frame_texels, 5u), texel(frame_texels, 6u), texel(frame_texels, 7u),
+    );
+    var lights: array<Light, 4>;
+    for (var i = 0u; i < 4u; i += 1u) {
+        let a = texel(frame_texels, 8u + 2u * i);
+        let b = texel(frame_texels, 9u + 2u * i);
+        lights[i] = Light(bitcast<vec3<f32>>(a.xyz), bitcast<f32>(a.w), bitcast<vec3<f32>>(b.xyz), b.w);
+    }
+    let f = bitcast<vec4<f32>>(t[6]);
+    return Frame(
+        bitcast<vec3<f32>>(t[0].xyz), t[0].w,
+        bitcast<vec3<f32>>(t[1].xyz), t[1].w,
+        bitcast<vec3<f32>>(t[2].xyz), t[2].w,
+        bitcast<vec3<f32>>(t[3].xyz), t[3].w,
+        bitcast<vec3<f32>>(t[4].xyz), bitcast<f32>(t[4].w),
+        bitcast<vec3<f32>>(t[5].xyz), bitcast<f32>(t[5].w),
+        f.x, f.y, t[6].z, f.w,
+        t[7].x, t[7].y, t[7].z, t[7].w,
+        lights,
+    );
+}
+
 @group(0) @binding(9) var<storage, read> pass_range: PassRange;
 // A pixel's running sum while its samples span several passes (xyz; w unused).
 @group(0) @binding(10) var<storage, read_write> accum: array<vec4<f32>>;
@@ -57,6 +89,7 @@ fn atomic_add_wide_stats(add: vec2<u32>) {
 
 @compute @workgroup_size(WORKGROUP_X, WORKGROUP_Y)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    frame = load_frame();
     let x = id.x;
     let y = pass_range.row_begin + id.y;
     if x < frame.width && y < pass_range.row_end && y < frame.height {

@@ -82,7 +82,7 @@ use BindingKind::{ReadStorage, ReadTexels, ReadWriteStorage, WriteTexture};
 
 /// Every binding of the kernel, in binding order.
 pub const BINDINGS: [Binding; 11] = [
-    binding(0, "frame", Slot::Frame, ReadStorage),
+    binding(0, "frame_texels", Slot::Frame, ReadTexels),
     binding(1, "nodes", Slot::Nodes, ReadTexels),
     binding(2, "light_paths", Slot::LightPaths, ReadStorage),
     binding(3, "triangles", Slot::Triangles, ReadTexels),
@@ -165,8 +165,8 @@ mod tests {
     #[test]
     fn counts_split_the_table() {
         assert_eq!(
-            KERNEL_SAMPLED_TEXTURES, 4,
-            "nodes, triangles, normals, instances"
+            KERNEL_SAMPLED_TEXTURES, 5,
+            "frame, nodes, triangles, normals, instances"
         );
         assert_eq!(
             (KERNEL_STORAGE_BUFFERS + KERNEL_SAMPLED_TEXTURES) as usize,

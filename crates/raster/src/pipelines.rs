@@ -40,12 +40,16 @@ fn storage(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
 impl Layouts {
     pub fn new(device: &wgpu::Device) -> Layouts {
         // layout.wgsl's bindings: frame, triangles, normals, instances,
-        // links, as the kernel's binding table declares them.
+        // links, as the kernel's binding table declares them (but the frame).
         let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("raster scene"),
-            entries: &SCENE_BINDINGS.map(|number| wgpu::BindGroupLayoutEntry {
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ..gpu::bindings::BINDINGS[number as usize].layout_entry()
+            entries: &SCENE_BINDINGS.map(|number| match number {
+                // The frame is storage here (see raster.wgsl).
+                0 => storage(0, false),
+                _ => wgpu::BindGroupLayoutEntry {
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ..gpu::bindings::BINDINGS[number as usize].layout_entry()
+                },
             }),
         });
         let view = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

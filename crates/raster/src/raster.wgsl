@@ -6,6 +6,10 @@
 // traverse.wgsl's closest_hit (unused here) sets this kernel flag.
 var<private> loops_cut: bool = false;
 
+// The frame the shading functions read (layout.wgsl leaves its binding to
+// each shader): written once per frame, read as storage.
+@group(0) @binding(0) var<storage, read> frame: Frame;
+
 // A view: the clip matrix and the eye it looks from (the tracer's ray
 // origin, for the side a normal faces).
 struct View {

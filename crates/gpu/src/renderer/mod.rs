@@ -45,6 +45,7 @@ use window::AsyncStats;
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::shader;
+use crate::texels::TexelArray;
 
 /// What the output texture holds before each frame: magenta with zero
 /// alpha. The kernel always writes alpha 1, so a pixel still equal to this
@@ -69,7 +70,8 @@ pub struct Renderer {
     /// current one. Switching back needs no recompilation.
     pipelines: HashMap<KernelOptions, wgpu::ComputePipeline>,
     options: KernelOptions,
-    frame_buffer: wgpu::Buffer,
+    /// The frame record (`accel::layout::Frame`) as texels.
+    frame_texels: TexelArray,
     pass_buffer: wgpu::Buffer,
     stats: wgpu::Buffer,
     stats_readback: wgpu::Buffer,
@@ -157,12 +159,12 @@ impl Renderer {
                 immediate_size: 0,
             });
             let FrameBuffers {
-                frame_buffer,
+                frame_texels,
                 pass_buffer,
                 stats,
                 stats_readback,
                 pass_readback,
-            } = FrameBuffers::new(device);
+            } = FrameBuffers::new(device, &ctx.queue)?;
             let output = Output::new(device, width, height);
             let accumulator = Accumulator::new(device, 0);
             let bind_group = make_bind_group(
@@ -170,7 +172,7 @@ impl Renderer {
                 &bind_layout,
                 &Bindings {
                     scene: &scene_gpu,
-                    frame: &frame_buffer,
+                    frame: &frame_texels,
                     stats: &stats,
                     output: &output,
                     pass: &pass_buffer,
@@ -185,7 +187,7 @@ impl Renderer {
                 module,
                 pipelines: HashMap::new(),
                 options,
-                frame_buffer,
+                frame_texels,
                 pass_buffer,
                 stats,
                 stats_readback,
@@ -262,9 +264,9 @@ impl Renderer {
         self.resize(frame.width, frame.height)?;
         let needed = KernelOptions::for_scene_and_frame(self.scene.needs, frame);
         self.ensure_pipeline(needed)?;
-        self.ctx
-            .queue
-            .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(frame));
+        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        self.frame_texels
+            .rewrite(device, queue, bytemuck::bytes_of(frame))?;
         self.scene.write_light_paths(&self.ctx, frame);
         Ok(())
     }
@@ -287,7 +289,7 @@ impl Renderer {
 /// The small per-frame buffers: frame, pass range, counters and their
 /// readbacks.
 struct FrameBuffers {
-    frame_buffer: wgpu::Buffer,
+    frame_texels: TexelArray,
     pass_buffer: wgpu::Buffer,
     stats: wgpu::Buffer,
     stats_readback: wgpu::Buffer,
@@ -295,7 +297,7 @@ struct FrameBuffers {
 }
 
 impl FrameBuffers {
-    fn new(device: &wgpu::Device) -> FrameBuffers {
+    fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Result<FrameBuffers, GpuError> {
         let buffer = |label, size, usage| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
@@ -305,11 +307,8 @@ impl FrameBuffers {
             })
         };
         use wgpu::BufferUsages as U;
-        let frame_buffer = buffer(
-            "frame",
-            std::mem::size_of::<Frame>() as u64,
-            U::STORAGE | U::COPY_DST,
-        );
+        let frame = Frame::default();
+        let frame_texels = TexelArray::upload(device, queue, "frame", bytemuck::bytes_of(&frame))?;
         let pass_buffer = buffer(
             "pass range",
             std::mem::size_of::<PassRange>() as u64,
@@ -318,12 +317,12 @@ impl FrameBuffers {
         let stats = buffer("stats", STATS_BYTES, U::STORAGE | U::COPY_DST | U::COPY_SRC);
         let stats_readback = buffer("stats readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
         let pass_readback = buffer("pass readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
-        FrameBuffers {
-            frame_buffer,
+        Ok(FrameBuffers {
+            frame_texels,
             pass_buffer,
             stats,
             stats_readback,
             pass_readback,
-        }
+        })
     }
 }

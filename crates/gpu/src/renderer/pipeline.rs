@@ -7,6 +7,7 @@ use super::{GpuScene, KernelOptions, Renderer};
 use crate::bindings::{BINDINGS, Slot};
 use crate::error::GpuError;
 use crate::shader;
+use crate::texels::TexelArray;
 
 /// The kernel's bind group layout: one entry per row of [`BINDINGS`].
 pub(super) fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
@@ -20,7 +21,7 @@ pub(super) fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
 /// Everything the kernel binds.
 pub(super) struct Bindings<'a> {
     pub(super) scene: &'a GpuScene,
-    pub(super) frame: &'a wgpu::Buffer,
+    pub(super) frame: &'a TexelArray,
     pub(super) stats: &'a wgpu::Buffer,
     pub(super) output: &'a Output,
     pub(super) pass: &'a wgpu::Buffer,
@@ -34,11 +35,11 @@ impl Bindings<'_> {
         let texture = wgpu::BindingResource::TextureView;
         let buffer = match slot {
             Slot::Output => return texture(&self.output.view),
+            Slot::Frame => return texture(self.frame.view()),
             Slot::Nodes => return texture(s.nodes.view()),
             Slot::Triangles => return texture(s.triangles.view()),
             Slot::Normals => return texture(s.normals.view()),
             Slot::Instances => return texture(s.instances.view()),
-            Slot::Frame => self.frame,
             Slot::Links => &s.links.buffer,
             Slot::LightPaths => &s.light_paths.buffer,
             Slot::Stats => self.stats,
@@ -140,7 +141,7 @@ impl Renderer {
             &self.bind_layout,
             &Bindings {
                 scene: &self.scene,
-                frame: &self.frame_buffer,
+                frame: &self.frame_texels,
                 stats: &self.stats,
                 output: &self.output,
                 pass: &self.pass_buffer,
