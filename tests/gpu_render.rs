@@ -478,24 +478,12 @@ fn bad_image_sizes_are_errors() {
 
 /// Limits are checked on the CPU with the scene's real byte sizes, so an
 /// oversized scene is a clear error naming the limit, never a wgpu panic.
+/// Every scene array is a texture (`gpu::texels`): its rows are what a
+/// device limits.
 #[test]
 fn oversized_scenes_name_the_limit_without_a_gpu() {
     let level = tiny_level(true);
     let flat = SceneAccel::build(&level, BuildQuality::default()).flat;
-    // The links are the scene's one storage buffer (the arrays every ray
-    // reads are textures, checked below).
-    let link_bytes = (flat.links.len() * std::mem::size_of::<accel::layout::Link>()) as u64;
-    assert!(link_bytes > 100, "the level has portals");
-    let limits = wgpu::Limits {
-        max_storage_buffer_binding_size: link_bytes - 16,
-        ..wgpu::Limits::default()
-    };
-    let err = check_scene(&limits, &flat).unwrap_err().to_string();
-    assert!(err.contains("links"), "{err}");
-    assert!(err.contains("max_storage_buffer_binding_size"), "{err}");
-    assert!(err.contains(&(link_bytes - 16).to_string()), "{err}");
-    assert!(err.contains(&link_bytes.to_string()), "{err}");
-
     // Texture arrays are rows of 4096 texels: 3000 triangles (9000 texels)
     // take three, one more than a device with 2-texel-high textures has.
     let mut many = flat.clone();
@@ -508,13 +496,7 @@ fn oversized_scenes_name_the_limit_without_a_gpu() {
     let err = check_scene(&limits, &many).unwrap_err().to_string();
     assert!(err.contains("triangles array is 144000 bytes"), "{err}");
     assert!(err.contains("max_texture_dimension_2d"), "{err}");
-
-    let limits = wgpu::Limits {
-        max_buffer_size: 100,
-        ..wgpu::Limits::default()
-    };
-    let err = check_scene(&limits, &flat).unwrap_err().to_string();
-    assert!(err.contains("max_buffer_size is 100"), "{err}");
+    assert!(err.contains("is 131072 bytes"), "two rows of 65536: {err}");
 
     assert!(check_scene(&wgpu::Limits::default(), &flat).is_ok());
 }

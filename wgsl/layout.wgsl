@@ -123,12 +123,13 @@ struct Frame {
 // storage-buffer load is a loop over the lanes (BENCHMARKS.md 13). Read
 // them with node_at, triangle_at, normals_at and instance_at.
 @group(0) @binding(1) var nodes: texture_2d<u32>;
-// The frame's light paths, enumerated on the host (accel::LightPaths).
-@group(0) @binding(2) var<storage, read> light_paths: LightPaths;
+// The frame's light paths, enumerated on the host (accel::LightPaths): a
+// LightPaths header texel, then the paths (light_path_at).
+@group(0) @binding(2) var light_paths: texture_2d<u32>;
 @group(0) @binding(3) var triangles: texture_2d<u32>;
 @group(0) @binding(4) var normals: texture_2d<u32>;
 @group(0) @binding(5) var instances: texture_2d<u32>;
-@group(0) @binding(6) var<storage, read> links: array<Link>;
+@group(0) @binding(6) var links: texture_2d<u32>;
 @group(0) @binding(7) var output: texture_storage_2d<rgba8unorm, write>;
 // 0, 2: rays traced (low, high word), 1: pixels whose first primary ray
 // entered a portal, 3: samples traced by the current pass.
@@ -173,6 +174,35 @@ fn instance_at(i: u32) -> Instance {
     let a = texel(instances, at + 6u);
     let b = texel(instances, at + 7u);
     return Instance(world_from_object, object_from_world, bitcast<vec3<f32>>(a.xyz), a.w, b.x, bitcast<f32>(b.y), b.zw);
+}
+
+fn link_at(i: u32) -> Link {
+    let at = 4u * i;
+    let m = array<vec4<f32>, 3>(vec4_at(links, at), vec4_at(links, at + 1u), vec4_at(links, at + 2u));
+    let rest = texel(links, at + 3u);
+    return Link(m, rest.x, bitcast<f32>(rest.y), rest.zw);
+}
+
+fn light_path_count() -> u32 {
+    return texel(light_paths, 0u).x;
+}
+
+// Path i is 7 texels after the header's one: (position, radius),
+// (colour, hops), entries 0-3, entries 4-7, light_from_virtual.
+fn light_path_at(i: u32) -> LightPath {
+    let at = 1u + 7u * i;
+    let a = texel(light_paths, at);
+    let b = texel(light_paths, at + 1u);
+    let e0 = texel(light_paths, at + 2u);
+    let e1 = texel(light_paths, at + 3u);
+    let entries = array<u32, MAX_LIGHT_HOPS>(e0.x, e0.y, e0.z, e0.w, e1.x, e1.y, e1.z, e1.w);
+    let m = array<vec4<f32>, 3>(vec4_at(light_paths, at + 4u), vec4_at(light_paths, at + 5u), vec4_at(light_paths, at + 6u));
+    return LightPath(bitcast<vec3<f32>>(a.xyz), bitcast<f32>(a.w), bitcast<vec3<f32>>(b.xyz), b.w, entries, m);
+}
+
+// Entry k of path i, without building the path.
+fn light_path_entry(i: u32, k: u32) -> u32 {
+    return texel(light_paths, 3u + 7u * i + k / 4u)[k % 4u];
 }
 
 struct Ray {

@@ -77,12 +77,12 @@ fn reaches(index: u32, origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
     if distance != distance || distance <= 0.0 {
         return false;
     }
-    let hops = light_paths.paths[index].hops;
+    let hops = light_path_at(index).hops;
     var ray = Ray(origin, offset / distance, 0.0, distance);
     if hops > 0u {
         // Most points cannot see the chain's first portal.
         ray.t_max = F32_MAX;
-        if !LIGHT_HOPS || !may_hit_instance(ray, light_paths.paths[index].entries[0]) {
+        if !LIGHT_HOPS || !may_hit_instance(ray, light_path_entry(index, 0)) {
             return false;
         }
     }
@@ -94,16 +94,16 @@ fn reaches(index: u32, origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
             return hit.instance == NO_INSTANCE;
         }
         // A miss (NO_INSTANCE) is never the expected portal either.
-        if hit.instance != light_paths.paths[index].entries[crossed] {
+        if hit.instance != light_path_entry(index, crossed) {
             return false;
         }
-        let link = links[instance_at(hit.instance).link];
+        let link = link_at(instance_at(hit.instance).link);
         ray = continue_through(link.exit_from_entry, ray.origin + ray.dir * hit.t, ray.dir);
         skip = link.exit_instance;
         crossed += 1u;
         if crossed == hops {
             // The last segment ends at the light.
-            let light = transform_point(light_paths.paths[index].light_from_virtual, aim_point);
+            let light = transform_point(light_path_at(index).light_from_virtual, aim_point);
             let along = dot(light - ray.origin, ray.dir);
             if along <= ray.t_min {
                 return false;
@@ -127,12 +127,12 @@ fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
     let square = sample_offset(sample.index, max(sample.count, 1u));
     // Off the surface along its normal (see the CPU's `lit`).
     let origin = point + normal * leave_offset(point);
-    for (var i = 0u; i < light_paths.count; i += 1u) {
-        let position = light_paths.paths[i].position;
-        let aim_point = aim(position, light_paths.paths[i].radius, point, square);
+    for (var i = 0u; i < light_path_count(); i += 1u) {
+        let position = light_path_at(i).position;
+        let aim_point = aim(position, light_path_at(i).radius, point, square);
         let cos_theta = dot(normal, normalize_or_zero(aim_point - point));
         if cos_theta > 0.0 && reaches(i, origin, aim_point) {
-            sum += light_paths.paths[i].colour * cos_theta;
+            sum += light_path_at(i).colour * cos_theta;
         }
     }
     return sum;

@@ -85,7 +85,7 @@ fn trace_path(primary: Ray, sample: SampleId) -> Path {
         if hops == frame.max_hops {
             return terminal(added, weight, rays, hops);
         }
-        let link = links[link_index];
+        let link = link_at(link_index);
         let point = ray.origin + ray.dir * hit.t;
         if TINT && link.tint > 0.0 {
             let light = lit(point, shading_normal(hit, ray.dir), sample);

@@ -84,11 +84,11 @@ use BindingKind::{ReadStorage, ReadTexels, ReadWriteStorage, WriteTexture};
 pub const BINDINGS: [Binding; 11] = [
     binding(0, "frame_texels", Slot::Frame, ReadTexels),
     binding(1, "nodes", Slot::Nodes, ReadTexels),
-    binding(2, "light_paths", Slot::LightPaths, ReadStorage),
+    binding(2, "light_paths", Slot::LightPaths, ReadTexels),
     binding(3, "triangles", Slot::Triangles, ReadTexels),
     binding(4, "normals", Slot::Normals, ReadTexels),
     binding(5, "instances", Slot::Instances, ReadTexels),
-    binding(6, "links", Slot::Links, ReadStorage),
+    binding(6, "links", Slot::Links, ReadTexels),
     binding(7, "output", Slot::Output, WriteTexture),
     binding(8, "stats", Slot::Stats, ReadWriteStorage),
     binding(9, "pass_range", Slot::PassRange, ReadStorage),
@@ -165,8 +165,8 @@ mod tests {
     #[test]
     fn counts_split_the_table() {
         assert_eq!(
-            KERNEL_SAMPLED_TEXTURES, 5,
-            "frame, nodes, triangles, normals, instances"
+            KERNEL_SAMPLED_TEXTURES, 7,
+            "the frame and every scene array"
         );
         assert_eq!(
             (KERNEL_STORAGE_BUFFERS + KERNEL_SAMPLED_TEXTURES) as usize,

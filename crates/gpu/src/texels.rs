@@ -79,7 +79,7 @@ impl TexelArray {
     ) -> Result<TexelArray, GpuError> {
         check_texels(&device.limits(), name, bytes.len() as u64)?;
         let array = TexelArray::allocate(device, name, rows_for(bytes.len() as u64) as u32);
-        array.write(queue, bytes);
+        array.write_at(queue, 0, bytes);
         Ok(array)
     }
 
@@ -93,43 +93,58 @@ impl TexelArray {
         u64::from(self.rows) * ROW_BYTES
     }
 
-    /// Writes `bytes` from the start: whole rows, then the part of the
-    /// last row they reach (a multiple of 16 bytes, as every array is).
-    fn write(&self, queue: &wgpu::Queue, bytes: &[u8]) {
-        debug_assert_eq!(bytes.len() as u64 % TEXEL_BYTES, 0);
-        let full_rows = bytes.len() as u64 / ROW_BYTES;
-        let rest = (bytes.len() as u64 - full_rows * ROW_BYTES) / TEXEL_BYTES;
-        let write = |row: u64, data: &[u8], width: u32, height: u32| {
+    /// Writes `bytes` (a multiple of 16 long) from texel `first` on: the
+    /// rest of a started row, whole rows at once, then the start of the
+    /// last. Panics past the capacity, which callers size beforehand.
+    pub fn write_at(&self, queue: &wgpu::Queue, first: u64, bytes: &[u8]) {
+        assert_eq!(
+            bytes.len() as u64 % TEXEL_BYTES,
+            0,
+            "{}: whole texels",
+            self.name
+        );
+        let end = first * TEXEL_BYTES + bytes.len() as u64;
+        assert!(
+            end <= self.capacity(),
+            "{}: write past the texture",
+            self.name
+        );
+        let row_texels = u64::from(TEXEL_ROW);
+        let (mut texel, mut data) = (first, bytes);
+        while !data.is_empty() {
+            let (row, column) = (texel / row_texels, texel % row_texels);
+            let left = data.len() as u64 / TEXEL_BYTES;
+            let (width, height) = if column == 0 && left >= row_texels {
+                (row_texels, left / row_texels)
+            } else {
+                ((row_texels - column).min(left), 1)
+            };
+            let (part, rest) = data.split_at((width * height * TEXEL_BYTES) as usize);
             queue.write_texture(
                 wgpu::TexelCopyTextureInfo {
                     texture: &self.texture,
                     mip_level: 0,
                     origin: wgpu::Origin3d {
-                        x: 0,
+                        x: column as u32,
                         y: row as u32,
                         z: 0,
                     },
                     aspect: wgpu::TextureAspect::All,
                 },
-                data,
+                part,
                 wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(ROW_BYTES as u32),
-                    rows_per_image: Some(height),
+                    bytes_per_row: Some((width * TEXEL_BYTES) as u32),
+                    rows_per_image: Some(height as u32),
                 },
                 wgpu::Extent3d {
-                    width,
-                    height,
+                    width: width as u32,
+                    height: height as u32,
                     depth_or_array_layers: 1,
                 },
             );
-        };
-        let split = (full_rows * ROW_BYTES) as usize;
-        if full_rows > 0 {
-            write(0, &bytes[..split], TEXEL_ROW, full_rows as u32);
-        }
-        if rest > 0 {
-            write(full_rows, &bytes[split..], rest as u32, 1);
+            texel += width * height;
+            data = rest;
         }
     }
 
@@ -146,7 +161,7 @@ impl TexelArray {
         let limits = device.limits();
         check_texels(&limits, self.name, size)?;
         if size <= self.capacity() {
-            self.write(queue, bytes);
+            self.write_at(queue, 0, bytes);
             return Ok(false);
         }
         let needed = rows_for(size);
@@ -154,7 +169,7 @@ impl TexelArray {
             .min(u64::from(limits.max_texture_dimension_2d))
             .max(needed);
         *self = TexelArray::allocate(device, self.name, rows as u32);
-        self.write(queue, bytes);
+        self.write_at(queue, 0, bytes);
         Ok(true)
     }
 }

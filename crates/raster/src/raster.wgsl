@@ -88,7 +88,7 @@ struct Hop {
 
 fn hop(v: Varyings) -> Hop {
     let hit = fragment_hit(v);
-    let link = links[instance_at(hit.instance).link];
+    let link = link_at(instance_at(hit.instance).link);
     var weight = vec3<f32>(1.0);
     if link.tint > 0.0 {
         let dir = fragment_dir(v);

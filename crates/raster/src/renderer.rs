@@ -114,7 +114,8 @@ fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], min: usize) -> wgpu
 }
 
 /// The scene's arrays as layout.wgsl binds them: frame, triangles,
-/// normals, instances (textures of their bytes, `gpu::texels`), links.
+/// normals, instances, links (the last four textures of their bytes,
+/// `gpu::texels`).
 fn scene_bind_group(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -126,19 +127,14 @@ fn scene_bind_group(
     let triangles = texels("raster triangles", bytemuck::cast_slice(&scene.triangles))?;
     let normals = texels("raster normals", bytemuck::cast_slice(&scene.normals))?;
     let instances = texels("raster instances", bytemuck::cast_slice(&scene.instances))?;
-    let links = storage(
-        device,
-        "raster links",
-        bytemuck::cast_slice(&scene.links),
-        256,
-    );
+    let links = texels("raster links", bytemuck::cast_slice(&scene.links))?;
     let view = wgpu::BindingResource::TextureView;
     let resources = [
         frame.as_entire_binding(),
         view(triangles.view()),
         view(normals.view()),
         view(instances.view()),
-        links.as_entire_binding(),
+        view(links.view()),
     ];
     let entries: Vec<_> = SCENE_BINDINGS
         .into_iter()

@@ -1,5 +1,6 @@
-//! The scene's storage buffers: limits checked before allocation, one
-//! upload, and in-place rewrites when instances move or portals relink.
+//! The scene's arrays on the GPU (textures of their bytes, `crate::texels`):
+//! limits checked before allocation, one upload, and in-place rewrites when
+//! instances move or portals relink.
 
 use accel::layout::{
     Frame, Instance, LightPath, LightPathsHeader, Link, MAX_LIGHT_PATHS, Node, Triangle,
@@ -7,23 +8,12 @@ use accel::layout::{
 };
 use accel::{FlatScene, LightLinks, LightPaths};
 use bytemuck::{Pod, Zeroable};
-use wgpu::util::DeviceExt;
 
 use super::KernelOptions;
-use crate::bindings::{BINDINGS, BindingKind};
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::shader;
 use crate::texels::{TexelArray, check_texels};
-
-/// One storage buffer holding a scene array.
-#[derive(Debug)]
-pub(super) struct ArrayBuffer {
-    pub(super) name: &'static str,
-    pub(super) buffer: wgpu::Buffer,
-    /// Bytes allocated (at least one element, see [`padded_bytes`]).
-    pub(super) capacity: u64,
-}
 
 pub(super) fn padded_bytes<T: Pod + Zeroable>(items: &[T], pad: T) -> Vec<u8> {
     if items.is_empty() {
@@ -86,8 +76,8 @@ pub(super) fn node_bytes(scene: &FlatScene, tlas_capacity: u32) -> Vec<u8> {
     bytes
 }
 
-/// The scene's arrays, each with its name: the name of the binding that
-/// holds it (see [`crate::bindings::BINDINGS`]).
+/// The scene's arrays, each with its name: the name of the binding (a
+/// texel array, see [`crate::bindings::BINDINGS`]) that holds it.
 pub(super) fn scene_arrays(scene: &FlatScene) -> [(&'static str, Vec<u8>); 5] {
     let tlas_capacity = tlas_capacity(scene.tlas_nodes.len());
     [
@@ -119,31 +109,6 @@ pub(super) fn instance_bytes(scene: &FlatScene, tlas_capacity: u32) -> Vec<u8> {
     padded_bytes(&rebased, Instance::zeroed())
 }
 
-pub(super) fn check_array(
-    limits: &wgpu::Limits,
-    array: &'static str,
-    size: u64,
-) -> Result<(), GpuError> {
-    let checks = [
-        (
-            "max_storage_buffer_binding_size",
-            limits.max_storage_buffer_binding_size,
-        ),
-        ("max_buffer_size", limits.max_buffer_size),
-    ];
-    for (limit, limit_value) in checks {
-        if size > limit_value {
-            return Err(GpuError::SceneTooLarge {
-                array,
-                size,
-                limit,
-                limit_value,
-            });
-        }
-    }
-    Ok(())
-}
-
 pub(super) fn check_depth(scene: &FlatScene) -> Result<(), GpuError> {
     if !scene.fits_stack(shader::STACK_SIZE) {
         return Err(GpuError::BvhTooDeep {
@@ -155,20 +120,14 @@ pub(super) fn check_depth(scene: &FlatScene) -> Result<(), GpuError> {
     Ok(())
 }
 
-/// Whether `scene` fits a device with `limits`: every array's byte size
-/// against `max_storage_buffer_binding_size` and `max_buffer_size` (the
-/// texel arrays' rows against `max_texture_dimension_2d`), and the
+/// Whether `scene` fits a device with `limits`: every array's texture rows
+/// against `max_texture_dimension_2d` (see [`crate::texels`]), and the
 /// BVH depths (top plus bottom: the kernel shares one stack) against
 /// `STACK_SIZE`. Nothing is allocated.
 pub fn check_scene(limits: &wgpu::Limits, scene: &FlatScene) -> Result<(), GpuError> {
     check_depth(scene)?;
     for (name, bytes) in scene_arrays(scene) {
-        let size = bytes.len() as u64;
-        let binding = BINDINGS.iter().find(|b| b.name == name);
-        match binding.map(|b| b.kind) {
-            Some(BindingKind::ReadTexels) => check_texels(limits, name, size)?,
-            _ => check_array(limits, name, size)?,
-        }
+        check_texels(limits, name, bytes.len() as u64)?;
     }
     Ok(())
 }
@@ -192,10 +151,10 @@ pub struct GpuScene {
     pub(super) triangles: TexelArray,
     pub(super) normals: TexelArray,
     pub(super) instances: TexelArray,
-    pub(super) links: ArrayBuffer,
+    pub(super) links: TexelArray,
     /// The frame's light paths: a [`LightPathsHeader`], then room for
     /// [`MAX_LIGHT_PATHS`] of them (written by [`GpuScene::write_light_paths`]).
-    pub(super) light_paths: ArrayBuffer,
+    pub(super) light_paths: TexelArray,
     /// What light paths are enumerated over (kept with the links).
     pub(super) light_links: LightLinks,
     /// Features the current links need.
@@ -203,44 +162,21 @@ pub struct GpuScene {
 }
 
 /// Bytes of the light-path buffer: the header and every path it can hold.
-const LIGHT_PATH_BYTES: u64 =
-    (size_of::<LightPathsHeader>() + MAX_LIGHT_PATHS * size_of::<LightPath>()) as u64;
+const LIGHT_PATH_BYTES: usize =
+    size_of::<LightPathsHeader>() + MAX_LIGHT_PATHS * size_of::<LightPath>();
 
 impl GpuScene {
     /// Checks `scene` against the device limits, then uploads it.
     pub fn upload(ctx: &GpuContext, scene: &FlatScene) -> Result<GpuScene, GpuError> {
         check_scene(&ctx.device.limits(), scene)?;
         let [tris, nodes, normals, instances, links] = scene_arrays(scene);
-        let buffer = |(name, bytes): (&'static str, Vec<u8>)| {
-            let buffer = ctx
-                .device
-                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(name),
-                    contents: &bytes,
-                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                });
-            ArrayBuffer {
-                name,
-                buffer,
-                capacity: bytes.len() as u64,
-            }
-        };
         let texels = |(name, bytes): (&'static str, Vec<u8>)| {
             TexelArray::upload(&ctx.device, &ctx.queue, name, &bytes)
         };
         let (tris, nodes) = (texels(tris)?, texels(nodes)?);
         let (normals, instances) = (texels(normals)?, texels(instances)?);
-        let links = buffer(links);
-        let light_paths = ArrayBuffer {
-            name: "light paths",
-            buffer: ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("light paths"),
-                size: LIGHT_PATH_BYTES,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
-            capacity: LIGHT_PATH_BYTES,
-        };
+        let links = texels(links)?;
+        let light_paths = texels(("light paths", vec![0; LIGHT_PATH_BYTES]))?;
         Ok(GpuScene {
             nodes,
             tlas_capacity: tlas_capacity(scene.tlas_nodes.len()),
@@ -262,57 +198,26 @@ impl GpuScene {
             count: paths.len() as u32,
             _pad: [0; 3],
         };
-        let buffer = &self.light_paths.buffer;
-        ctx.queue
-            .write_buffer(buffer, 0, bytemuck::bytes_of(&header));
+        let texels = &self.light_paths;
+        texels.write_at(&ctx.queue, 0, bytemuck::bytes_of(&header));
         if !paths.is_empty() {
-            let at = size_of::<LightPathsHeader>() as u64;
-            ctx.queue
-                .write_buffer(buffer, at, bytemuck::cast_slice(&paths));
+            let first = (size_of::<LightPathsHeader>() as u64) / crate::bindings::TEXEL_BYTES;
+            texels.write_at(&ctx.queue, first, bytemuck::cast_slice(&paths));
         }
     }
 
     /// Total bytes of scene data on the GPU.
     pub fn bytes(&self) -> u64 {
-        let texels: u64 = [&self.nodes, &self.triangles, &self.normals, &self.instances]
-            .iter()
-            .map(|a| a.capacity())
-            .sum();
-        texels + self.links.capacity + self.light_paths.capacity
+        [
+            &self.nodes,
+            &self.triangles,
+            &self.normals,
+            &self.instances,
+            &self.links,
+            &self.light_paths,
+        ]
+        .iter()
+        .map(|a| a.capacity())
+        .sum()
     }
-}
-
-/// Rewrites `array` with `bytes`, growing it (a new buffer) only when it
-/// does not fit. Returns whether the buffer was replaced.
-pub(super) fn rewrite(
-    ctx: &GpuContext,
-    array: &mut ArrayBuffer,
-    bytes: &[u8],
-) -> Result<bool, GpuError> {
-    let size = bytes.len() as u64;
-    let limits = ctx.device.limits();
-    check_array(&limits, array.name, size)?;
-    if size <= array.capacity {
-        ctx.queue.write_buffer(&array.buffer, 0, bytes);
-        return Ok(false);
-    }
-    // Room to grow by half again, within the limits; 4-byte multiple.
-    let cap = limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size)
-        & !3;
-    let capacity = (size + size / 2).min(cap).max(size).next_multiple_of(4);
-    let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(array.name),
-        size: capacity,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    ctx.queue.write_buffer(&buffer, 0, bytes);
-    *array = ArrayBuffer {
-        name: array.name,
-        buffer,
-        capacity,
-    };
-    Ok(true)
 }

@@ -7,8 +7,7 @@ use accel::layout::Link;
 use bytemuck::Zeroable;
 
 use super::buffers::{
-    check_depth, check_size, instance_bytes, node_bytes, padded_bytes, rewrite, tlas_bytes,
-    tlas_capacity,
+    check_depth, check_size, instance_bytes, node_bytes, padded_bytes, tlas_bytes, tlas_capacity,
 };
 use super::output::Output;
 use super::readback::scoped;
@@ -40,7 +39,8 @@ impl Renderer {
     pub fn update_links(&mut self, scene: &FlatScene) -> Result<(), GpuError> {
         let links = padded_bytes(&scene.links, Link::zeroed());
         let grew = scoped(&self.ctx, "updating links", || {
-            let a = rewrite(&self.ctx, &mut self.scene.links, &links)?;
+            let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+            let a = self.scene.links.rewrite(device, queue, &links)?;
             let bytes = instance_bytes(scene, self.scene.tlas_capacity);
             let b = self
                 .scene
