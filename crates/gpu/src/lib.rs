@@ -6,7 +6,8 @@
 //! - [`shader`]: the composed kernel source and its naga validation.
 //! - [`adapter`]: which tracer an adapter calls for, by enumeration only.
 //! - [`context`]: adapter choice (`--backend`, `WGPU_BACKEND`) and device
-//!   creation; `report`: `raygate info`'s adapter report.
+//!   creation, among the adapters [`requirements`] accepts; `report`:
+//!   `raygate info`'s adapter report.
 //! - [`bindings`]: the one table of the kernel's bindings.
 //! - [`texels`]: scene arrays as textures of their own bytes.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
@@ -18,6 +19,7 @@ pub mod context;
 mod error;
 pub mod renderer;
 mod report;
+pub mod requirements;
 pub mod shader;
 pub mod texels;
 

@@ -26,6 +26,7 @@ mod pipelines;
 pub mod plan;
 mod readback;
 mod renderer;
+mod scene;
 pub mod shader;
 mod stencil;
 mod targets;

@@ -9,13 +9,11 @@ use accel::FlatScene;
 use accel::layout::Frame;
 use bytemuck::{Pod, Zeroable};
 use image::RgbaImage;
-use wgpu::util::DeviceExt;
-
-use gpu::texels::TexelArray;
 
 use crate::meshes::{DrawInstance, draw_list};
-use crate::pipelines::{Layouts, Pipelines, SCENE_BINDINGS};
+use crate::pipelines::{Layouts, Pipelines};
 use crate::plan::{PlanOptions, View, plan};
+use crate::scene::{scene_bind_group, storage};
 use crate::targets::{Target, Targets, colour_target};
 use crate::{Method, RasterError, RasterOptions};
 
@@ -99,53 +97,6 @@ pub struct RasterRenderer {
     /// Counts the output textures made, so a window binds a new one only
     /// when it changes.
     output_generation: u64,
-}
-
-/// A storage buffer of `bytes`, at least `min` long (bindings may not be
-/// empty).
-fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], min: usize) -> wgpu::Buffer {
-    let mut contents = bytes.to_vec();
-    contents.resize(contents.len().max(min), 0);
-    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some(label),
-        contents: &contents,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-    })
-}
-
-/// The scene's arrays as layout.wgsl binds them: frame, triangles,
-/// normals, instances, links (the last four textures of their bytes,
-/// `gpu::texels`).
-fn scene_bind_group(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    layouts: &Layouts,
-    frame: &wgpu::Buffer,
-    scene: &FlatScene,
-) -> Result<wgpu::BindGroup, RasterError> {
-    let texels = |name, bytes: &[u8]| TexelArray::upload(device, queue, name, bytes);
-    let triangles = texels("raster triangles", bytemuck::cast_slice(&scene.triangles))?;
-    let normals = texels("raster normals", bytemuck::cast_slice(&scene.normals))?;
-    let instances = texels("raster instances", bytemuck::cast_slice(&scene.instances))?;
-    let links = texels("raster links", bytemuck::cast_slice(&scene.links))?;
-    let view = wgpu::BindingResource::TextureView;
-    let resources = [
-        frame.as_entire_binding(),
-        view(triangles.view()),
-        view(normals.view()),
-        view(instances.view()),
-        view(links.view()),
-    ];
-    let entries: Vec<_> = SCENE_BINDINGS
-        .into_iter()
-        .zip(resources)
-        .map(|(binding, resource)| wgpu::BindGroupEntry { binding, resource })
-        .collect();
-    Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("raster scene"),
-        layout: &layouts.scene,
-        entries: &entries,
-    }))
 }
 
 impl RasterRenderer {
