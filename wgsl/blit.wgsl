@@ -9,8 +9,9 @@
 override SRGB_TARGET: bool = false;
 
 @group(0) @binding(0) var src: texture_2d<f32>;
-// Texture size over target size, per axis.
-@group(0) @binding(1) var<uniform> ratio: vec4<f32>;
+// Texture size over target size, per axis, in one texel: not a uniform,
+// which Mesa's CPU drivers inline, compiling a shader variant per value.
+@group(0) @binding(1) var ratio_texel: texture_2d<f32>;
 
 @vertex
 fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
@@ -28,10 +29,10 @@ fn texel(p: vec2<i32>, last: vec2<i32>) -> vec3<f32> {
     return textureLoad(src, clamp(p, vec2<i32>(0), last), 0).rgb;
 }
 
-fn upscaled(pos: vec2<f32>) -> vec3<f32> {
+fn upscaled(pos: vec2<f32>, ratio: vec2<f32>) -> vec3<f32> {
     let last = vec2<i32>(textureDimensions(src)) - vec2<i32>(1);
     // Fragment centres at x + 0.5 map to texel-centre coordinates.
-    let p = pos * ratio.xy - 0.5;
+    let p = pos * ratio - 0.5;
     let base = floor(p);
     let f = p - base;
     let i = vec2<i32>(base);
@@ -42,11 +43,12 @@ fn upscaled(pos: vec2<f32>) -> vec3<f32> {
 
 @fragment
 fn fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let ratio = textureLoad(ratio_texel, vec2<i32>(0), 0).xy;
     var c: vec3<f32>;
-    if all(ratio.xy == vec2<f32>(1.0)) {
+    if all(ratio == vec2<f32>(1.0)) {
         c = textureLoad(src, vec2<i32>(pos.xy), 0).rgb;
     } else {
-        c = upscaled(pos.xy);
+        c = upscaled(pos.xy, ratio);
     }
     if SRGB_TARGET {
         return vec4<f32>(srgb_to_linear(c), 1.0);

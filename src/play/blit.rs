@@ -68,8 +68,11 @@ pub struct Blit {
     group: wgpu::BindGroup,
     /// The output texture `group` binds.
     generation: Generation,
-    /// Texture size over target size (`vec4`, two used).
-    ratio: wgpu::Buffer,
+    /// Texture size over target size (one `rgba32float` texel, two used):
+    /// a texture, not a uniform, because Mesa's CPU drivers inline a small
+    /// uniform into the shader and compile and keep a new variant for every
+    /// value (dynamic resolution moves this one).
+    ratio: wgpu::Texture,
     ratio_now: [f32; 2],
 }
 
@@ -100,20 +103,28 @@ impl Blit {
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
                     },
                     count: None,
                 },
             ],
         });
-        let ratio = device.create_buffer(&wgpu::BufferDescriptor {
+        let ratio = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("blit ratio"),
-            size: 16,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
         });
         let pipeline = pipeline(device, &module, &layout, format, srgb_target);
         let group = bind_group(device, &layout, renderer.output_view(), &ratio);
@@ -150,7 +161,20 @@ impl Blit {
         ];
         if ratio != self.ratio_now {
             let padded = [ratio[0], ratio[1], 0.0, 0.0];
-            queue.write_buffer(&self.ratio, 0, bytemuck::cast_slice(&padded));
+            queue.write_texture(
+                self.ratio.as_image_copy(),
+                bytemuck::cast_slice(&padded),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(16),
+                    rows_per_image: Some(1),
+                },
+                wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+            );
             self.ratio_now = ratio;
         }
     }
@@ -226,8 +250,9 @@ fn bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     view: &wgpu::TextureView,
-    ratio: &wgpu::Buffer,
+    ratio: &wgpu::Texture,
 ) -> wgpu::BindGroup {
+    let ratio = ratio.create_view(&Default::default());
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("blit"),
         layout,
@@ -238,7 +263,7 @@ fn bind_group(
             },
             wgpu::BindGroupEntry {
                 binding: 1,
-                resource: ratio.as_entire_binding(),
+                resource: wgpu::BindingResource::TextureView(&ratio),
             },
         ],
     })
