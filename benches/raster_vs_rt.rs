@@ -63,7 +63,11 @@ fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> f32 {
 }
 
 impl Bench {
+    /// The kernel with the raster renderers' lighting (the seed's: no
+    /// shadow rays), so that the three draw the same image and the row
+    /// times the portals, not the kernel's extra lighting.
     fn rt(&self, scene: &FlatScene, frame: &Frame, reference: &RgbaImage) -> Row {
+        let frame = &trace::light::seed_lighting(frame);
         let options = ::gpu::KernelOptions::for_scene(scene, frame.fog_per_hop);
         let mut r =
             ::gpu::Renderer::new(&self.ctx, scene, options, frame.width, frame.height).unwrap();
@@ -373,7 +377,7 @@ fn figure(
         let frame = frame_for(lvl, accel, cam, 16);
         let options = ::gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
         let mut rt = ::gpu::Renderer::new(&bench.ctx, &accel.flat, options, WIDTH, HEIGHT).unwrap();
-        let mut images = vec![rt.render(&frame).unwrap().image];
+        let mut images = vec![rt.render(&trace::light::seed_lighting(&frame)).unwrap().image];
         for method in [Method::Texture, Method::Stencil] {
             let mut r = RasterRenderer::new(
                 bench.device.clone(),
