@@ -377,7 +377,11 @@ fn figure(
         let frame = frame_for(lvl, accel, cam, 16);
         let options = ::gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
         let mut rt = ::gpu::Renderer::new(&bench.ctx, &accel.flat, options, WIDTH, HEIGHT).unwrap();
-        let mut images = vec![rt.render(&trace::light::seed_lighting(&frame)).unwrap().image];
+        let mut images = vec![
+            rt.render(&trace::light::seed_lighting(&frame))
+                .unwrap()
+                .image,
+        ];
         for method in [Method::Texture, Method::Stencil] {
             let mut r = RasterRenderer::new(
                 bench.device.clone(),
