@@ -128,11 +128,11 @@ fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
     // Off the surface along its normal (see the CPU's `lit`).
     let origin = point + normal * leave_offset(point);
     for (var i = 0u; i < light_path_count(); i += 1u) {
-        let position = light_path_at(i).position;
-        let aim_point = aim(position, light_path_at(i).radius, point, square);
+        let path = light_path_at(i);
+        let aim_point = aim(path.position, path.radius, point, square);
         let cos_theta = dot(normal, normalize_or_zero(aim_point - point));
         if cos_theta > 0.0 && reaches(i, origin, aim_point) {
-            sum += light_path_at(i).colour * cos_theta;
+            sum += path.colour * cos_theta;
         }
     }
     return sum;

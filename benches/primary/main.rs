@@ -11,7 +11,9 @@
 //! `cargo bench --bench primary [--features embree]`;
 //! For profilers: `RAYGATE_PRIMARY_VIEW=bunny|scene0` traces one view,
 //! `RAYGATE_PRIMARY_ONLY=render|traversal|packets` raygate's render, its
-//! single-ray or its packet traversal only, without the anchors, `RAYGATE_PRIMARY_FRAMES` times (1).
+//! single-ray or its packet traversal only, without the anchors,
+//! `RAYGATE_PRIMARY_FRAMES` times (1); packets also print how many lanes
+//! were traced again alone.
 
 #[path = "../support/mod.rs"]
 mod support;
@@ -157,24 +159,34 @@ fn bench_view(view: &View, runs: usize) {
 /// How many of a tile's rays hit, traced as `render` traces them: in 2×2
 /// quads of pixels, one packet each (any rays left over, in fours).
 fn packet_hits(flat: &accel::FlatScene, rays: &[Ray], edge: f32) -> usize {
+    packet_hits_counted(flat, rays, edge).0
+}
+
+/// [`packet_hits`] and how many lanes the packets traced again alone.
+fn packet_hits_counted(flat: &accel::FlatScene, rays: &[Ray], edge: f32) -> (usize, usize) {
     let count = |rays: &[Ray]| {
         // A short packet's spare lanes trace copies of its last ray.
         let quad = std::array::from_fn(|k| rays[k.min(rays.len() - 1)]);
-        let hits = trace::packet::closest_hits(flat, &quad, edge);
-        hits[..rays.len()].iter().filter(|h| h.is_some()).count()
+        let (hits, again) = trace::packet::closest_hits_counted(flat, &quad, edge);
+        let hit = hits[..rays.len()].iter().filter(|h| h.is_some()).count();
+        (hit, again as usize)
     };
+    let add = |a: (usize, usize), b: (usize, usize)| (a.0 + b.0, a.1 + b.1);
     if rays.len() != (TILE * TILE) as usize {
-        return rays.chunks(trace::packet::LANES).map(count).sum();
+        return rays
+            .chunks(trace::packet::LANES)
+            .map(count)
+            .fold((0, 0), add);
     }
     let side = TILE as usize;
-    let mut hits = 0;
+    let mut total = (0, 0);
     for y in (0..side).step_by(2) {
         for x in (0..side).step_by(2) {
             let at = |dx: usize, dy: usize| rays[(y + dy) * side + x + dx];
-            hits += count(&[at(0, 0), at(1, 0), at(0, 1), at(1, 1)]);
+            total = add(total, count(&[at(0, 0), at(1, 0), at(0, 1), at(1, 1)]));
         }
     }
-    hits
+    total
 }
 
 /// Frames of raygate's render or traversal alone, for profilers
@@ -212,10 +224,18 @@ fn profile_frame(view: &View, what: &str) {
         }
         "packets" => {
             let (edge, tile) = (view.frame.edge_tolerance, (TILE * TILE) as usize);
-            view.rays
+            let (hits, again) = view
+                .rays
                 .par_chunks(tile)
-                .map(|c| packet_hits(&view.flat, c, edge))
-                .sum()
+                .map(|c| packet_hits_counted(&view.flat, c, edge))
+                .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+            println!(
+                "{} packets: {again} of {} lanes traced again alone ({:.2}%)",
+                view.name,
+                view.rays.len(),
+                100.0 * again as f64 / view.rays.len() as f64
+            );
+            hits
         }
         _ => panic!("RAYGATE_PRIMARY_ONLY is render, traversal or packets, not {what:?}"),
     };

@@ -36,11 +36,46 @@ pub fn check_texels(limits: &wgpu::Limits, array: &'static str, size: u64) -> Re
         return Err(GpuError::SceneTooLarge {
             array,
             size,
-            limit: "max_texture_dimension_2d (rows of the array's texture, 4096 texels of 16 bytes each)",
+            limit: "max_texture_dimension_2d (the rows of the array's texture, TEXEL_ROW texels each)",
             limit_value: max_rows * ROW_BYTES,
         });
     }
     Ok(())
+}
+
+/// A rectangle of texels one texture write covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Block {
+    row: u64,
+    column: u64,
+    width: u64,
+    height: u64,
+}
+
+/// The writes that put `count` texels in order from texel `first` on: the
+/// rest of a started row, then whole rows at once, then the start of the
+/// last row.
+fn blocks(first: u64, count: u64) -> impl Iterator<Item = Block> {
+    let row_texels = u64::from(TEXEL_ROW);
+    let (mut texel, end) = (first, first + count);
+    std::iter::from_fn(move || {
+        if texel == end {
+            return None;
+        }
+        let (row, column, left) = (texel / row_texels, texel % row_texels, end - texel);
+        let (width, height) = if column == 0 && left >= row_texels {
+            (row_texels, left / row_texels)
+        } else {
+            ((row_texels - column).min(left), 1)
+        };
+        texel += width * height;
+        Some(Block {
+            row,
+            column,
+            width,
+            height,
+        })
+    })
 }
 
 impl TexelArray {
@@ -93,9 +128,9 @@ impl TexelArray {
         u64::from(self.rows) * ROW_BYTES
     }
 
-    /// Writes `bytes` (a multiple of 16 long) from texel `first` on: the
-    /// rest of a started row, whole rows at once, then the start of the
-    /// last. Panics past the capacity, which callers size beforehand.
+    /// Writes `bytes` (a multiple of 16 long) from texel `first` on, in the
+    /// writes [`blocks`] lays out. Panics past the capacity, which callers
+    /// size beforehand.
     pub fn write_at(&self, queue: &wgpu::Queue, first: u64, bytes: &[u8]) {
         assert_eq!(
             bytes.len() as u64 % TEXEL_BYTES,
@@ -109,24 +144,16 @@ impl TexelArray {
             "{}: write past the texture",
             self.name
         );
-        let row_texels = u64::from(TEXEL_ROW);
-        let (mut texel, mut data) = (first, bytes);
-        while !data.is_empty() {
-            let (row, column) = (texel / row_texels, texel % row_texels);
-            let left = data.len() as u64 / TEXEL_BYTES;
-            let (width, height) = if column == 0 && left >= row_texels {
-                (row_texels, left / row_texels)
-            } else {
-                ((row_texels - column).min(left), 1)
-            };
-            let (part, rest) = data.split_at((width * height * TEXEL_BYTES) as usize);
+        let mut data = bytes;
+        for block in blocks(first, bytes.len() as u64 / TEXEL_BYTES) {
+            let (part, rest) = data.split_at((block.width * block.height * TEXEL_BYTES) as usize);
             queue.write_texture(
                 wgpu::TexelCopyTextureInfo {
                     texture: &self.texture,
                     mip_level: 0,
                     origin: wgpu::Origin3d {
-                        x: column as u32,
-                        y: row as u32,
+                        x: block.column as u32,
+                        y: block.row as u32,
                         z: 0,
                     },
                     aspect: wgpu::TextureAspect::All,
@@ -134,16 +161,15 @@ impl TexelArray {
                 part,
                 wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some((width * TEXEL_BYTES) as u32),
-                    rows_per_image: Some(height as u32),
+                    bytes_per_row: Some((block.width * TEXEL_BYTES) as u32),
+                    rows_per_image: Some(block.height as u32),
                 },
                 wgpu::Extent3d {
-                    width: width as u32,
-                    height: height as u32,
+                    width: block.width as u32,
+                    height: block.height as u32,
                     depth_or_array_layers: 1,
                 },
             );
-            texel += width * height;
             data = rest;
         }
     }
@@ -184,6 +210,42 @@ mod tests {
         assert_eq!(rows_for(16), 1);
         assert_eq!(rows_for(ROW_BYTES), 1);
         assert_eq!(rows_for(ROW_BYTES + 16), 2);
+    }
+
+    /// Every texel from `first` on lands exactly once, in order, and no
+    /// write runs past a row's end.
+    #[test]
+    fn writes_cover_each_texel_once_in_rows() {
+        let row = u64::from(TEXEL_ROW);
+        for (first, count) in [
+            (0, 0),
+            (0, 1),
+            (1, 7),
+            (0, row),
+            (0, 3 * row + 5),
+            (row - 2, 2 * row + 9),
+            (5, row - 5),
+        ] {
+            let mut next = first;
+            for b in blocks(first, count) {
+                assert_eq!(b.row * row + b.column, next, "{first}+{count}: {b:?}");
+                assert!(
+                    b.column + b.width <= row && b.width > 0 && b.height > 0,
+                    "{b:?}"
+                );
+                assert!(
+                    b.height == 1 || b.column == 0,
+                    "whole rows start a row: {b:?}"
+                );
+                next += b.width * b.height;
+            }
+            assert_eq!(next, first + count, "{first}+{count}");
+        }
+        // A started row, its whole rows in one write, then the rest.
+        let shapes: Vec<_> = blocks(row - 2, 2 * row + 9)
+            .map(|b| (b.width, b.height))
+            .collect();
+        assert_eq!(shapes, [(2, 1), (row, 2), (7, 1)]);
     }
 
     #[test]

@@ -310,6 +310,17 @@ fn hit_instance(
 /// The closest hits of four fresh rays (no instance skipped), each exactly
 /// `closest_hit(scene, &rays[k], NO_INSTANCE, edge)`.
 pub fn closest_hits(scene: &FlatScene, rays: &[Ray; LANES], edge: f32) -> [Option<Hit>; LANES] {
+    closest_hits_counted(scene, rays, edge).0
+}
+
+/// [`closest_hits`] and how many of the lanes were traced again alone (a
+/// near coincidence, or a ray the SIMD formulas cannot take): the retrace
+/// share the primary bench reports.
+pub fn closest_hits_counted(
+    scene: &FlatScene,
+    rays: &[Ray; LANES],
+    edge: f32,
+) -> ([Option<Hit>; LANES], u32) {
     let mut best = Best {
         t_max: Vec4::from_array(rays.map(|r| r.t_max)),
         hits: [None; LANES],
@@ -341,12 +352,11 @@ pub fn closest_hits(scene: &FlatScene, rays: &[Ray; LANES], edge: f32) -> [Optio
         );
     }
     let again = (best.unsure | !usable).bitmask();
-
     let mut hits = best.hits;
     for (k, hit) in hits.iter_mut().enumerate() {
         if again & (1 << k) != 0 {
             *hit = closest_hit(scene, &rays[k], NO_INSTANCE, edge);
         }
     }
-    hits
+    (hits, again.count_ones())
 }

@@ -264,9 +264,9 @@ impl Renderer {
         self.resize(frame.width, frame.height)?;
         let needed = KernelOptions::for_scene_and_frame(self.scene.needs, frame);
         self.ensure_pipeline(needed)?;
-        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        // The frame record's size never changes: its texture was sized for it.
         self.frame_texels
-            .rewrite(device, queue, bytemuck::bytes_of(frame))?;
+            .write_at(&self.ctx.queue, 0, bytemuck::bytes_of(frame));
         self.scene.write_light_paths(&self.ctx, frame);
         Ok(())
     }
