@@ -9,27 +9,10 @@
 #[path = "../examples/support/mod.rs"]
 mod support;
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn size() -> (u32, u32) {
-    std::env::var("RAYGATE_BENCH_SIZE")
-        .ok()
-        .and_then(|s| {
-            let (w, h) = s.split_once('x')?;
-            Some((w.parse().ok()?, h.parse().ok()?))
-        })
-        .unwrap_or((1280, 720))
-}
+use support::{median, runs, size};
 
 fn main() {
-    let runs: usize = std::env::var("RAYGATE_BENCH_RUNS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(5)
-        .max(1);
+    let runs = runs();
     let ctx = match gpu::GpuContext::new(None) {
         Ok(ctx) => ctx,
         Err(e) => {

@@ -5,7 +5,7 @@
 
 mod common;
 
-use accel::{BuildQuality, SceneAccel};
+use accel::{BuildQuality, Merge, SceneAccel};
 use common::*;
 use glam::{DVec3, Vec3};
 use image::RgbaImage;
@@ -128,8 +128,11 @@ fn shadows_off_is_the_seed_image_bit_for_bit() {
     // The start view's golden image as the seed's shading drew it, before
     // shadows (kept beside the goldens, not in their list).
     let golden = load_png(&repo().join("tests/golden/scene0-colour-start-unshadowed.png"));
+    // Unmerged, as the golden was drawn: merged trees hold the triangles in
+    // world space, which rounds a few pixels differently (within parity,
+    // crates/world/tests/merge.rs), and this comparison is bit for bit.
     let view = |level: &Level| {
-        let accel = SceneAccel::build(level, BuildQuality::default());
+        let accel = SceneAccel::build_with(level, BuildQuality::default(), Merge::None);
         let cam = world::Camera::from_spec(&level.start_camera());
         render(&mut cpu, level, &accel, &cam, &settings(320, 180))
     };

@@ -157,6 +157,14 @@ fn triangle_at(i: u32) -> Triangle {
     );
 }
 
+// The instance whose record shades a hit on triangle i of `instance`'s
+// tree (accel::layout::Triangle::owner: v0.w holds the bits of the owner
+// plus one in a merged tree, zero elsewhere).
+fn source_instance(instance: u32, i: u32) -> u32 {
+    let owner = texel(triangles, 3u * i).w;
+    return select(owner - 1u, instance, owner == 0u);
+}
+
 fn vec4_at(array: texture_2d<u32>, i: u32) -> vec4<f32> {
     return bitcast<vec4<f32>>(texel(array, i));
 }

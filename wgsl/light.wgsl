@@ -141,7 +141,7 @@ fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
 fn surface_lit(hit: Hit, ray: Ray, sample: SampleId) -> vec3<f32> {
     let point = ray.origin + ray.dir * hit.t;
     let normal = shading_normal(hit, ray.dir);
-    return instance_at(hit.instance).albedo * lit(point, normal, sample);
+    return albedo_of(hit) * lit(point, normal, sample);
 }
 
 // PCG's output hash of one word.

@@ -69,7 +69,7 @@ fn trace_path(primary: Ray, sample: SampleId) -> Path {
             }
             let point = ray.origin + ray.dir * hit.t;
             let normal = shading_normal(hit, ray.dir);
-            let albedo = instance_at(hit.instance).albedo;
+            let albedo = albedo_of(hit);
             added += weight * albedo * lit(point, normal, sample);
             weight *= albedo;
             if max(weight.x, max(weight.y, weight.z)) <= 0.0 {

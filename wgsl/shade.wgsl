@@ -16,6 +16,11 @@ fn shading_normal(hit: Hit, dir: vec3<f32>) -> vec3<f32> {
     return select(world, -world, dot(world, dir) > 0.0);
 }
 
+// The albedo of the instance whose record shades `hit` (trace::shade::albedo).
+fn albedo_of(hit: Hit) -> vec3<f32> {
+    return instance_at(source_instance(hit.instance, hit.triangle)).albedo;
+}
+
 // ambient + sum of light colour * max(N.L, 0).
 fn irradiance(point: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
     var sum = vec3<f32>(frame.ambient);
@@ -30,5 +35,5 @@ fn irradiance(point: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
 fn surface_colour(hit: Hit, origin: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
     let point = origin + dir * hit.t;
     let normal = shading_normal(hit, dir);
-    return instance_at(hit.instance).albedo * irradiance(point, normal);
+    return albedo_of(hit) * irradiance(point, normal);
 }

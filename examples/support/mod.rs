@@ -1,5 +1,6 @@
-//! Shared by the kernel examples and `benches/kernel.rs`: the views and the
-//! naive kernel's host.
+//! Shared by the kernel examples and the kernel benches (`benches/kernel.rs`,
+//! `benches/merge.rs`): the views, the naive kernel's host and the benches'
+//! knobs.
 #![allow(dead_code)]
 
 pub mod counts;
@@ -23,4 +24,30 @@ pub fn shipped_ms(ctx: &gpu::GpuContext, out: &gpu::RenderOutput) -> f64 {
         .iter()
         .map(|p| pick_ms(ctx, p.gpu_ms, p.wall_ms))
         .sum()
+}
+
+/// The middle of `v` once sorted (the upper middle for an even count).
+pub fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// `RAYGATE_BENCH_SIZE=WxH`, else 1280×720.
+pub fn size() -> (u32, u32) {
+    std::env::var("RAYGATE_BENCH_SIZE")
+        .ok()
+        .and_then(|s| {
+            let (w, h) = s.split_once('x')?;
+            Some((w.parse().ok()?, h.parse().ok()?))
+        })
+        .unwrap_or((1280, 720))
+}
+
+/// `RAYGATE_BENCH_RUNS`, else 5; at least 1.
+pub fn runs() -> usize {
+    std::env::var("RAYGATE_BENCH_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5)
+        .max(1)
 }

@@ -60,14 +60,32 @@ impl Node {
     }
 }
 
-/// A triangle's object-space vertices (`w` is unused and zero), stored in
-/// the order the bottom-level BVH's leaves refer to them.
+/// A triangle's object-space vertices, stored in the order the
+/// bottom-level BVH's leaves refer to them. `v0`'s `w` holds the bits of
+/// its [`Triangle::owner`] plus one (zero for none); the other `w`s are
+/// unused and zero.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Triangle {
     pub v0: [f32; 4],
     pub v1: [f32; 4],
     pub v2: [f32; 4],
+}
+
+impl Triangle {
+    /// The instance a triangle of a merged tree came from, whose record
+    /// shades it (`accel::Merge`); `None` for a triangle of a mesh's own
+    /// tree, which the hit instance's record shades. WGSL twin:
+    /// `source_instance` in layout.wgsl.
+    pub fn owner(&self) -> Option<u32> {
+        self.v0[3].to_bits().checked_sub(1)
+    }
+
+    pub fn with_owner(self, owner: u32) -> Triangle {
+        let mut v0 = self.v0;
+        v0[3] = f32::from_bits(owner + 1);
+        Triangle { v0, ..self }
+    }
 }
 
 /// Object-space vertex normals of the triangle with the same index.

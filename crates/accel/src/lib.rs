@@ -8,6 +8,7 @@ mod bounds;
 mod build;
 mod dirty;
 mod flat;
+mod graft;
 pub mod layout;
 mod light_paths;
 mod sah;
@@ -17,6 +18,8 @@ mod transform;
 
 pub use blas::{BuildQuality, MAX_MESH_DEPTH, MeshBvh};
 pub use dirty::Dirty;
-pub use flat::{BuildTimes, FlatScene, SceneAccel};
+pub use flat::{
+    BuildTimes, FlatScene, MERGE_MAX_MESH_TRIANGLES, MERGE_MAX_TRIANGLES, Merge, SceneAccel,
+};
 pub use light_paths::{LightLinks, LightPaths};
 pub use transform::{affine_to_rows, rows_to_affine};

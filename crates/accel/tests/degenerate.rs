@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use accel::layout::{Node, STACK_SIZE};
-use accel::{BuildQuality, MAX_MESH_DEPTH, MeshBvh, SceneAccel};
+use accel::{BuildQuality, MAX_MESH_DEPTH, Merge, MeshBvh, SceneAccel};
 use glam::{DVec3, Vec3};
 use scene::{Level, Mesh};
 
@@ -45,9 +45,10 @@ fn leaves(nodes: &[Node], root: u32) -> (Vec<(u32, u32)>, u32) {
 
 /// Builds, re-origins as the renderer does, and checks the top level: one
 /// instance per leaf, each of `expected` exactly once, depth as reported and
-/// within the stack together with the bottom level.
+/// within the stack together with the bottom level. Unmerged: these are
+/// top levels of many instances (merged, the cubes would be one tree).
 fn check_level(level: &Level, expected: impl Iterator<Item = u32>) -> SceneAccel {
-    let mut accel = SceneAccel::build(level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(level, BuildQuality::default(), Merge::None);
     accel.set_origin(DVec3::new(1.5, 2.0, -3.0));
     let flat = &accel.flat;
     let (tlas_leaves, depth) = leaves(&flat.tlas_nodes, 0);
@@ -112,7 +113,7 @@ fn set_origin_refits_the_top_level_without_rebuilding_it() {
             (i / 10 % 10) as f64,
         ]
     }));
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let shape = |nodes: &[Node]| nodes.iter().map(|n| (n.first, n.count)).collect::<Vec<_>>();
     let before = shape(&accel.flat.tlas_nodes);
     let offset = DVec3::new(1000.25, -3.0, 7.5);

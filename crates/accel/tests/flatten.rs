@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use accel::layout::{NO_LINK, Node};
-use accel::{BuildQuality, FlatScene, SceneAccel, rows_to_affine};
+use accel::{BuildQuality, FlatScene, Merge, SceneAccel, rows_to_affine};
 use glam::{DAffine3, DVec3, Vec3};
 use scene::Level;
 
@@ -49,8 +49,14 @@ fn check_tree(nodes: &[Node], root: u32, prims: usize) -> Vec<u32> {
 fn check_scene(flat: &FlatScene) {
     let tris = flat.triangles.len();
     assert_eq!(flat.normals.len(), tris);
-    for inst in &flat.instances {
+    // Members merged under another instance's record have no leaf.
+    let mut hidden = Vec::new();
+    for (i, inst) in flat.instances.iter().enumerate() {
         let covered = check_tree(&flat.blas_nodes, inst.blas_root, tris);
+        let owners = covered
+            .iter()
+            .filter_map(|&t| flat.triangles[t as usize].owner());
+        hidden.extend(owners.filter(|&o| o != i as u32));
         let root = &flat.blas_nodes[inst.blas_root as usize];
         for &t in &covered {
             let tri = &flat.triangles[t as usize];
@@ -71,8 +77,10 @@ fn check_scene(flat: &FlatScene) {
     leaves.sort();
     assert_eq!(
         leaves,
-        (0..flat.instances.len() as u32).collect::<Vec<_>>(),
-        "every instance in one TLAS leaf"
+        (0..flat.instances.len() as u32)
+            .filter(|i| !hidden.contains(i))
+            .collect::<Vec<_>>(),
+        "every instance but the merged ones in one TLAS leaf"
     );
 }
 
@@ -150,8 +158,9 @@ fn link_maps_entry_points_onto_the_exit_portal() {
 
 #[test]
 fn moving_an_instance_rebuilds_only_the_top_level() {
+    // Unmerged: a merged build undoes its merges first (tests/merge.rs).
     let level = level("scene0.txt");
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let before = accel.flat.clone();
     let cube = 1;
     let moved =

@@ -1,11 +1,13 @@
 //! Moving one instance refits the top level along its leaf while the tree
 //! stays good, and rebuilds it otherwise; either way every box still holds
-//! what is under it.
+//! what is under it. (Unmerged builds throughout: a merged build undoes its
+//! merges at the first edit and is then one of these; tests/merge.rs checks
+//! that.)
 
 use std::path::PathBuf;
 
 use accel::layout::Node;
-use accel::{BuildQuality, SceneAccel};
+use accel::{BuildQuality, Merge, SceneAccel};
 use glam::{DAffine3, DVec3, Vec3};
 use scene::Level;
 
@@ -49,7 +51,7 @@ fn shape(nodes: &[Node]) -> Vec<(u32, u32)> {
 #[test]
 fn a_small_move_refits_the_leaf_and_keeps_the_tree() {
     let level = scene0();
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let before = accel.flat.tlas_nodes.clone();
     let cube = 1;
     let x = DAffine3::from_translation(DVec3::new(0.0, 0.05, 0.0)) * accel.world_from_object(cube);
@@ -73,14 +75,14 @@ fn grid() -> Level {
 #[test]
 fn a_move_that_spoils_the_tree_rebuilds_it_as_a_fresh_build_would() {
     let mut level = grid();
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let cube = 0;
     // To the far corner: every box from its old leaf up would span the grid.
     let x =
         DAffine3::from_translation(DVec3::new(12.0, 12.0, -12.0)) * accel.world_from_object(cube);
     accel.move_instance(cube, x);
     level.instances[cube].world_from_object = x;
-    let fresh = SceneAccel::build(&level, BuildQuality::default());
+    let fresh = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     assert_eq!(accel.flat.tlas_nodes, fresh.flat.tlas_nodes);
     assert_eq!(accel.flat.instances, fresh.flat.instances);
 }
@@ -88,7 +90,7 @@ fn a_move_that_spoils_the_tree_rebuilds_it_as_a_fresh_build_would() {
 #[test]
 fn many_moves_keep_every_box_holding_its_instances() {
     let level = scene0();
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let sphere = 2;
     let home = accel.world_from_object(sphere);
     let mut x = home;
@@ -103,7 +105,7 @@ fn many_moves_keep_every_box_holding_its_instances() {
 #[test]
 fn moving_onto_another_instance_rebuilds_so_the_copy_is_skipped() {
     let level = scene0();
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let leaves = |a: &SceneAccel| a.flat.tlas_nodes.iter().filter(|n| n.count == 1).count();
     assert_eq!(leaves(&accel), 16);
     // The two portal spheres share a mesh: give one the other's transform.

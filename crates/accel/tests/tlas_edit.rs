@@ -4,11 +4,12 @@
 //! one leaf per instance that a fresh build would give one (exact copies
 //! of an earlier instance get none, and the walk below makes some), every box
 //! holding what is under it, `2·leaves − 1` nodes, and its stated depth.
+//! (Unmerged builds throughout, as in refit.rs.)
 
 use std::path::PathBuf;
 
 use accel::layout::Node;
-use accel::{BuildQuality, SceneAccel};
+use accel::{BuildQuality, Merge, SceneAccel};
 use glam::{DAffine3, DVec3, Vec3};
 use scene::Level;
 
@@ -70,7 +71,7 @@ fn assert_valid(accel: &SceneAccel, level: &Level, meshes: &[usize], x: &[DAffin
 #[test]
 fn adds_and_removes_keep_a_valid_top_level_without_rebuilding() {
     let level = grid();
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let mut meshes: Vec<usize> = level.instances.iter().map(|i| i.mesh).collect();
     let mut x: Vec<DAffine3> = level
         .instances
@@ -90,7 +91,7 @@ fn adds_and_removes_keep_a_valid_top_level_without_rebuilding() {
         if step % 2 == 0 {
             let at = DVec3::new(next(15) as f64, next(15) as f64, next(12) as f64 + 0.5);
             let xf = DAffine3::from_translation(at);
-            accel.add_instance(meshes[1], xf, glam::Vec3::ONE, 0.0);
+            accel.add_instance(meshes[1], xf, glam::Vec3::ONE, 0.0, false);
             meshes.push(meshes[1]);
             x.push(xf);
         } else {
@@ -111,11 +112,11 @@ fn adds_and_removes_keep_a_valid_top_level_without_rebuilding() {
 #[test]
 fn adding_then_removing_an_instance_restores_the_tree() {
     let level = grid();
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let before = accel.flat.tlas_nodes.clone();
     assert_eq!(accel.times.tlas_rebuilds, 1, "the build");
     let xf = DAffine3::from_translation(DVec3::new(4.5, 4.5, 4.5));
-    let added = accel.add_instance(level.instances[1].mesh, xf, glam::Vec3::ONE, 0.0);
+    let added = accel.add_instance(level.instances[1].mesh, xf, glam::Vec3::ONE, 0.0, false);
     assert_eq!(accel.flat.tlas_nodes.len(), before.len() + 2);
     accel.remove_instance(added);
     // The same tree, the same boxes: only node slots may differ, and here
@@ -131,7 +132,7 @@ fn adding_then_removing_an_instance_restores_the_tree() {
 fn adding_many_then_removing_the_last_each_time_keeps_a_valid_tree() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../levels/scene0.txt");
     let level = Level::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    let mut accel = SceneAccel::build(&level, BuildQuality::default());
+    let mut accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let mut meshes: Vec<usize> = level.instances.iter().map(|i| i.mesh).collect();
     let mut x: Vec<DAffine3> = level
         .instances
@@ -141,7 +142,7 @@ fn adding_many_then_removing_the_last_each_time_keeps_a_valid_tree() {
     for k in 0..400 {
         let at = DVec3::splat(0.5 + k as f64 * 1e-3);
         let xf = DAffine3::from_translation(at) * x[1];
-        accel.add_instance(meshes[1], xf, glam::Vec3::ONE, 0.0);
+        accel.add_instance(meshes[1], xf, glam::Vec3::ONE, 0.0, false);
         meshes.push(meshes[1]);
         x.push(xf);
         assert_valid(&accel, &level, &meshes, &x);

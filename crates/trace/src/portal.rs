@@ -9,7 +9,7 @@ use glam::Vec3;
 
 use crate::bounce::{bounce_square, cosine_direction};
 use crate::light::{LightPaths, SampleId, lit};
-use crate::shade::{shading_normal, surface_lit};
+use crate::shade::{albedo, shading_normal, surface_lit};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 use crate::vec::{max_abs_component, transform_point, transform_vector};
 
@@ -199,7 +199,7 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
         }
         let point = ray.origin + ray.dir * hit.t;
         let normal = shading_normal(self.scene, hit, ray.dir);
-        let albedo = Vec3::from(self.scene.instances[hit.instance as usize].albedo);
+        let albedo = albedo(self.scene, hit);
         let light = lit(
             self.scene,
             self.frame,

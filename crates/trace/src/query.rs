@@ -123,7 +123,7 @@ impl Recorder<'_> {
             let inst = &self.scene.instances[h.instance as usize];
             let portal = inst.link != NO_LINK;
             SegmentHit {
-                instance: h.instance,
+                instance: self.scene.source_instance(h.instance, h.triangle),
                 point: coords.point_to_level(ray.origin + ray.dir * h.t),
                 normal: coords.direction_to_level(shading_normal(self.scene, h, ray.dir)),
                 portal,

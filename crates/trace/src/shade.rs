@@ -54,7 +54,7 @@ pub fn surface_lit(
     let point = ray.origin + ray.dir * hit.t;
     let normal = shading_normal(scene, hit, ray.dir);
     let light = lit(scene, frame, lights, point, normal, sample);
-    Vec3::from(scene.instances[hit.instance as usize].albedo) * light
+    albedo(scene, hit) * light
 }
 
 /// Shaded colour of a non-portal surface, unshadowed.
@@ -67,5 +67,13 @@ pub fn surface_colour(
 ) -> Vec3 {
     let point = origin + dir * hit.t;
     let normal = shading_normal(scene, hit, dir);
-    Vec3::from(scene.instances[hit.instance as usize].albedo) * irradiance(frame, point, normal)
+    albedo(scene, hit) * irradiance(frame, point, normal)
+}
+
+/// The albedo of the instance whose record shades `hit` (the member a
+/// merged tree's triangle came from). WGSL twin: `albedo_of` in shade.wgsl.
+#[inline(always)]
+pub fn albedo(scene: &FlatScene, hit: &Hit) -> Vec3 {
+    let source = scene.source_instance(hit.instance, hit.triangle);
+    Vec3::from(scene.instances[source as usize].albedo)
 }

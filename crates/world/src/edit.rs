@@ -32,6 +32,7 @@ impl World {
             instance.world_from_object,
             instance.albedo,
             instance.tint,
+            instance.is_portal,
         );
         self.accel.set_mirror(index, instance.mirror);
         self.level.instances.push(instance);

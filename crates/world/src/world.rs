@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use accel::layout::{Frame, STACK_SIZE};
-use accel::{BuildQuality, Dirty, FlatScene, SceneAccel};
+use accel::{BuildQuality, Dirty, FlatScene, Merge, SceneAccel};
 use glam::DVec3;
 use scene::{CameraSpec, Level, LevelError};
 use trace::RenderSettings;
@@ -32,7 +32,13 @@ impl World {
     }
 
     pub fn with_quality(level: Level, quality: BuildQuality) -> World {
-        let accel = SceneAccel::build(&level, quality);
+        World::with_merge(level, quality, Merge::Static)
+    }
+
+    /// [`World::with_quality`], merging static instances or not
+    /// ([`accel::Merge`]); the first edit of an instance undoes merges.
+    pub fn with_merge(level: Level, quality: BuildQuality, merge: Merge) -> World {
+        let accel = SceneAccel::build_with(&level, quality, merge);
         World {
             level,
             accel,

@@ -5,7 +5,7 @@
 
 mod common;
 
-use accel::Dirty;
+use accel::{BuildQuality, Dirty, Merge, SceneAccel};
 use common::{assert_fresh, assert_fresh_but_refit, image, level};
 use scene::{Instance, LinkMapping, Placement};
 use world::{World, WorldError};
@@ -66,7 +66,9 @@ fn moving_a_portal_rewrites_its_links_too() {
 #[test]
 fn adding_an_instance_keeps_the_bottom_levels() {
     let mut world = scene0();
-    let blas = world.flat().blas_nodes.clone();
+    // Those of an unmerged build: the first edit undoes the merges.
+    let unmerged = SceneAccel::build_with(world.level(), BuildQuality::default(), Merge::None);
+    let blas = unmerged.flat.blas_nodes;
     let mut copy = world.level().instances[SPHERE].clone();
     copy.placement.position = [-8.0, -1.0, 3.0];
     copy.name = Some("second".into());

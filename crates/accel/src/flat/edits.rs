@@ -19,6 +19,21 @@ impl SceneAccel {
     /// level change; bottom levels stay. The top level is refit along the
     /// instance's leaf where that keeps it good enough, else rebuilt.
     pub fn move_instance(&mut self, instance: usize, world_from_object: DAffine3) {
+        // A linked portal never merges: moving it leaves the merges as a
+        // build of the moved scene would make them.
+        let linked = self
+            .pairs
+            .iter()
+            .any(|&(a, b, _)| a == instance || b == instance);
+        if !linked
+            || self
+                .merges
+                .groups
+                .iter()
+                .any(|g| g.members.contains(&instance))
+        {
+            self.unmerge();
+        }
         let old = self.placement(instance);
         self.world_from_object[instance] = world_from_object;
         self.write_transforms(instance);
@@ -57,12 +72,16 @@ impl SceneAccel {
     /// so a GPU copy made before must be made anew ([`crate::Dirty`] has no
     /// flag for them: they change only here).
     pub fn add_mesh(&mut self, mesh: &scene::Mesh, quality: BuildQuality) -> usize {
+        // The merged trees follow every mesh's own, as in a build: taken off
+        // and merged again after the new mesh (a mesh no instance uses yet
+        // changes no merge).
+        let merged = self.unmerge();
         let bvh = MeshBvh::build(mesh, quality);
         let deeper = bvh.depth > self.flat.blas_depth;
         let offset = self.flat.append_mesh(&bvh);
         self.mesh_node_offset.push(offset);
         self.meshes.push(bvh);
-        if deeper && !self.flat.fits_stack(STACK_SIZE) {
+        if !self.merge_again(merged) && deeper && !self.flat.fits_stack(STACK_SIZE) {
             self.rebuild_tlas();
         }
         self.meshes.len() - 1
@@ -70,15 +89,20 @@ impl SceneAccel {
 
     /// Places a new instance of mesh `mesh` (already built) last: its
     /// record and the top level change; bottom levels stay. Returns its
-    /// index.
+    /// index. A portal never merges, so adding one (a portal gun's first
+    /// shot) keeps the merges; anything else undoes them.
     pub fn add_instance(
         &mut self,
         mesh: usize,
         world_from_object: DAffine3,
         albedo: glam::Vec3,
         tint: f32,
+        is_portal: bool,
     ) -> usize {
         assert!(mesh < self.meshes.len(), "mesh {mesh} is not built");
+        if !is_portal {
+            self.unmerge();
+        }
         let instance = self.world_from_object.len();
         self.world_from_object.push(world_from_object);
         self.instance_mesh.push(mesh);
@@ -139,6 +163,7 @@ impl SceneAccel {
                 .all(|&(a, b, _)| a != instance && b != instance),
             "instance {instance} is still linked"
         );
+        self.unmerge();
         // A copy that the top level skipped needs a leaf once its original
         // is gone: only a rebuild gives it one.
         let copied = self.shares_placement(instance);
@@ -165,6 +190,9 @@ impl SceneAccel {
 
     /// Sets an instance's mirror reflectance (`Instance::mirror`).
     pub fn set_mirror(&mut self, instance: usize, mirror: f32) {
+        if self.flat.instances[instance].mirror != mirror {
+            self.unmerge();
+        }
         self.flat.instances[instance].mirror = mirror;
     }
 
@@ -193,8 +221,18 @@ impl SceneAccel {
         m
     }
 
+    /// Where instance `instance`'s record places its tree, relative to the
+    /// origin: its own placement, or for the lead of a merged tree the
+    /// tree's anchor.
+    fn traced_relative(&self, instance: usize) -> DAffine3 {
+        match self.merges.led_by(instance) {
+            Some(group) => DAffine3::from_translation(group.anchor - self.origin),
+            None => self.relative(instance),
+        }
+    }
+
     pub(super) fn instance_record(&self, instance: usize) -> Instance {
-        let m = self.relative(instance);
+        let m = self.traced_relative(instance);
         Instance {
             world_from_object: affine_to_rows(&m),
             object_from_world: affine_to_rows(&m.inverse()),
@@ -230,7 +268,7 @@ impl SceneAccel {
 
     /// What makes two instances the same surface: the mesh and the exact
     /// transform.
-    fn placement(&self, instance: usize) -> (usize, [u64; 12]) {
+    pub(super) fn placement(&self, instance: usize) -> (usize, [u64; 12]) {
         let m = self.world_from_object[instance];
         let cols = [
             m.matrix3.x_axis,
@@ -247,9 +285,12 @@ impl SceneAccel {
 
     /// World bounds relative to the origin; `None` for an empty mesh.
     pub(super) fn instance_world_bounds(&self, instance: usize) -> Option<(Vec3A, Vec3A)> {
-        let (min, max) = self.meshes[self.instance_mesh[instance]].bounds?;
+        let (min, max) = match self.merges.led_by(instance) {
+            Some(group) => group.bounds,
+            None => self.meshes[self.instance_mesh[instance]].bounds?,
+        };
         Some(tlas::world_bounds(
-            &self.relative(instance),
+            &self.traced_relative(instance),
             min.as_dvec3(),
             max.as_dvec3(),
         ))
@@ -258,12 +299,16 @@ impl SceneAccel {
     /// Rebuilds the top level over every instance with triangles except
     /// exact copies (same mesh, same transform) of an earlier one: their
     /// surfaces coincide, so rays hit the earlier one anyway, and a ray
-    /// would otherwise test every copy behind the first hit.
+    /// would otherwise test every copy behind the first hit. Members of a
+    /// merged tree other than its lead have no leaf either.
     pub(super) fn rebuild_tlas(&mut self) {
         let start = Instant::now();
         let mut placements = HashSet::with_capacity(self.world_from_object.len());
+        let hidden = self.merges.hidden(self.world_from_object.len());
         let bounds: Vec<_> = (0..self.world_from_object.len())
-            .filter(|&i| placements.insert(self.placement(i)))
+            // Copies of a hidden member stay leafless too: its triangles
+            // are in the merged tree.
+            .filter(|&i| placements.insert(self.placement(i)) && !hidden[i])
             .filter_map(|i| {
                 let (lo, hi) = self.instance_world_bounds(i)?;
                 Some((i as u32, lo, hi))

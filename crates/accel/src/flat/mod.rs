@@ -10,6 +10,9 @@ use crate::layout::{Instance, Link, NO_LINK, Node, Triangle, TriangleNormals};
 use crate::tlas;
 
 mod edits;
+mod merge;
+
+pub use merge::{MERGE_MAX_MESH_TRIANGLES, MERGE_MAX_TRIANGLES, Merge};
 
 /// The flattened arrays, one per GPU storage buffer.
 #[derive(Clone, Debug, Default)]
@@ -24,6 +27,17 @@ pub struct FlatScene {
     /// the traversal stacks must hold this many entries.
     pub tlas_depth: u32,
     pub blas_depth: u32,
+}
+
+impl FlatScene {
+    /// The instance whose record shades a hit on `triangle` of `instance`'s
+    /// tree: `instance` itself unless the triangle is in a merged tree
+    /// ([`Triangle::owner`]). What ray queries report as the hit instance.
+    pub fn source_instance(&self, instance: u32, triangle: u32) -> u32 {
+        self.triangles[triangle as usize]
+            .owner()
+            .unwrap_or(instance)
+    }
 }
 
 impl FlatScene {
@@ -102,12 +116,18 @@ pub struct SceneAccel {
     /// rendering keeps f32 coordinates small far from the level origin).
     origin: DVec3,
     tlas_index: tlas::RefitIndex,
+    merges: merge::Merges,
     pub flat: FlatScene,
     pub times: BuildTimes,
 }
 
 impl SceneAccel {
+    /// Builds `level`'s acceleration data, its static instances merged.
     pub fn build(level: &Level, quality: BuildQuality) -> SceneAccel {
+        Self::build_with(level, quality, Merge::Static)
+    }
+
+    pub fn build_with(level: &Level, quality: BuildQuality, merge: Merge) -> SceneAccel {
         let start = Instant::now();
         let meshes: Vec<MeshBvh> = level
             .meshes
@@ -132,6 +152,7 @@ impl SceneAccel {
             tints: level.instances.iter().map(|i| i.tint).collect(),
             origin: DVec3::ZERO,
             tlas_index: tlas::RefitIndex::default(),
+            merges: merge::Merges::default(),
             flat,
             times: BuildTimes {
                 blas: blas_time,
@@ -151,6 +172,11 @@ impl SceneAccel {
                 ..accel.instance_record(i)
             })
             .collect();
+        if merge == Merge::Static {
+            let start = Instant::now();
+            accel.merge_static(level, quality);
+            accel.times.blas += start.elapsed();
+        }
         accel.update_links();
         accel.rebuild_tlas();
         accel

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use accel::{BuildQuality, FlatScene, SceneAccel};
+use accel::{BuildQuality, FlatScene, Merge, SceneAccel};
 use image::RgbaImage;
 use scene::Level;
 use trace::RenderSettings;
@@ -42,10 +42,21 @@ pub fn image(world: &mut World, camera: &Camera) -> RgbaImage {
     trace::render(world.flat(), &frame).0
 }
 
+/// A fresh build of the world's level as the world holds it: merged while
+/// only links or the origin changed, unmerged once an instance or mesh
+/// edit has undone the merges.
+fn fresh_build(world: &World) -> SceneAccel {
+    let merge = match world.accel().merged_instances() {
+        0 => Merge::None,
+        _ => Merge::Static,
+    };
+    SceneAccel::build_with(world.level(), BuildQuality::default(), merge)
+}
+
 /// Asserts the world's flat arrays equal a fresh build of its level (the
 /// builder is deterministic, so equal means bit for bit).
 pub fn assert_fresh(world: &World) {
-    let fresh = SceneAccel::build(world.level(), BuildQuality::default());
+    let fresh = fresh_build(world);
     assert_eq!(world.origin(), fresh.origin(), "compare at the same origin");
     assert_same_flat(world.flat(), &fresh.flat);
 }
@@ -54,7 +65,7 @@ pub fn assert_fresh(world: &World) {
 /// for the top level, which may have been refit along the moved leaf
 /// instead of rebuilt; it must trace to the same image.
 pub fn assert_fresh_but_refit(world: &World) {
-    let fresh = SceneAccel::build(world.level(), BuildQuality::default());
+    let fresh = fresh_build(world);
     assert_eq!(world.origin(), fresh.origin(), "compare at the same origin");
     let mut refit = world.flat().clone();
     refit.tlas_nodes = fresh.flat.tlas_nodes.clone();
