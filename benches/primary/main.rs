@@ -1,6 +1,6 @@
 //! Primary rays, raygate's CPU tracer against its anchors in one run: the
-//! Stanford bunny alone (issue 11's view) and scene0, 1280×720, one ray per
-//! pixel, 2 threads for every tracer. Anchors: obvhs' own BVH2 and CWBVH
+//! Stanford bunny alone (issue 11's view), scene0 and the large level,
+//! 1280×720, one ray per pixel, 2 threads for every tracer. Anchors: obvhs' own BVH2 and CWBVH
 //! traversal of the same rays and, with `--features embree`, Embree 3's
 //! `rtcIntersect1` per ray and its ray streams. Every tracer gets the same
 //! rays in 8×8 tiles, one tile per rayon task; rounds are interleaved so
@@ -9,7 +9,7 @@
 //! world-space mesh (for scene0 that spares them the two levels raygate
 //! walks); Embree builds with its defaults and a coherent context.
 //! `cargo bench --bench primary [--features embree]`;
-//! For profilers: `RAYGATE_PRIMARY_VIEW=bunny|scene0` traces one view,
+//! For profilers: `RAYGATE_PRIMARY_VIEW=bunny|scene0|large` traces one view,
 //! `RAYGATE_PRIMARY_ONLY=render|traversal|packets` raygate's render, its
 //! single-ray or its packet traversal only, without the anchors,
 //! `RAYGATE_PRIMARY_FRAMES` times (1); packets also print how many lanes
@@ -47,7 +47,11 @@ fn main() {
     );
     let only = std::env::var("RAYGATE_PRIMARY_VIEW").unwrap_or_default();
     type MakeView = fn() -> View;
-    let views: [(&str, MakeView); 2] = [("bunny", view::bunny), ("scene0", view::scene0)];
+    let views: [(&str, MakeView); 3] = [
+        ("bunny", view::bunny),
+        ("scene0", view::scene0),
+        ("large", view::large),
+    ];
     for (name, make) in views {
         if only.is_empty() || only == name {
             pool.install(|| bench_view(&make(), runs));
@@ -123,8 +127,9 @@ fn bench_view(view: &View, runs: usize) {
     let mrays = |ms: f64| rays / ms / 1e3;
 
     println!(
-        "## {} ({} triangles, {} instances): {:.1}% of rays hit\n",
+        "## {} ({} triangles instanced, {} stored, {} instances): {:.1}% of rays hit\n",
         view.name,
+        view.world_triangles.len(),
         view.flat.triangles.len(),
         view.flat.instances.len(),
         100.0 * hits[0] as f64 / rays

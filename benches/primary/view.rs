@@ -1,5 +1,6 @@
 //! The views the primary-ray bench traces: the Stanford bunny alone at the
-//! origin (issue 11's view) and scene0 from its own camera.
+//! origin (issue 11's view), scene0 and the large level from their own
+//! cameras.
 
 use accel::FlatScene;
 use accel::layout::Frame;
@@ -45,6 +46,11 @@ pub fn bunny() -> View {
 /// scene0 from its start camera.
 pub fn scene0() -> View {
     with_rays(shared::scene0(&settings()))
+}
+
+/// The large level from its start camera.
+pub fn large() -> View {
+    with_rays(shared::large(&settings()))
 }
 
 fn with_rays(view: shared::View) -> View {

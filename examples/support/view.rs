@@ -1,7 +1,7 @@
 //! The views the kernel probes and benches trace: issue 11's bunny view
 //! (the Stanford bunny alone at the origin, the eye 1.6 × its box's
 //! half-diagonal in front of the box centre on +Z, 45° vertical field of
-//! view) and scene0 from its start camera.
+//! view), scene0 and the large level from their start cameras.
 
 use std::path::PathBuf;
 
@@ -46,7 +46,8 @@ pub fn with_hops(name: &str, width: u32, height: u32, max_hops: u32) -> Result<V
     match name {
         "bunny" => Ok(bunny(&settings)),
         "scene0" => Ok(scene0(&settings)),
-        other => Err(format!("unknown view `{other}` (bunny or scene0)")),
+        "large" => Ok(large(&settings)),
+        other => Err(format!("unknown view `{other}` (bunny, scene0 or large)")),
     }
 }
 
@@ -62,7 +63,16 @@ pub fn bunny(settings: &trace::RenderSettings) -> View {
 }
 
 pub fn scene0(settings: &trace::RenderSettings) -> View {
-    let level = scene::Level::load(&levels().join("scene0.txt")).unwrap_or_else(|e| panic!("{e}"));
+    start_view("scene0.txt", settings)
+}
+
+/// The large level (20 rooms, 48 portals, 3 M triangles).
+pub fn large(settings: &trace::RenderSettings) -> View {
+    start_view("large.txt", settings)
+}
+
+fn start_view(file: &str, settings: &trace::RenderSettings) -> View {
+    let level = scene::Level::load(&levels().join(file)).unwrap_or_else(|e| panic!("{e}"));
     let camera = Camera::from_spec(&level.start_camera());
     view(level, camera, settings)
 }
