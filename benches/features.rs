@@ -92,6 +92,16 @@ fn main() {
                 None,
             ));
         }
+        if !lean.merged {
+            variants.push((
+                "+ MERGED".into(),
+                ::gpu::KernelOptions {
+                    merged: true,
+                    ..lean
+                },
+                None,
+            ));
+        }
         let mut renderers: Vec<::gpu::Renderer> = variants
             .iter()
             .map(|(_, options, source)| match source {

@@ -6,7 +6,7 @@
 use std::sync::{Mutex, OnceLock};
 
 use accel::layout::Frame;
-use accel::{BuildQuality, FlatScene, SceneAccel};
+use accel::{BuildQuality, FlatScene, Merge, SceneAccel};
 use glam::{DAffine3, DMat3, DVec3, Vec3};
 use gpu::renderer::{POISON_RGBA, check_scene};
 use gpu::{GpuContext, GpuError, KernelOptions, Renderer};
@@ -242,13 +242,15 @@ fn gpu_matches_cpu_on_a_tiny_portal_scene() {
     let accel = SceneAccel::build(&level, BuildQuality::default());
     let frame = frame_for(&level, &accel, 96, 64);
     let options = KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
-    // Portals, fog and tint, on flat-shaded meshes only.
+    // Portals, fog and tint, on flat-shaded meshes only, the touching
+    // walls merged.
     assert_eq!(
         options,
         KernelOptions {
             portals: true,
             fog: true,
             tint: true,
+            merged: true,
             ..KernelOptions::NONE
         }
     );
@@ -281,7 +283,9 @@ fn gpu_matches_cpu_on_a_tiny_portal_scene() {
 fn gpu_matches_cpu_without_portals_and_features_off() {
     let ctx = gpu();
     let level = tiny_level(false);
-    let accel = SceneAccel::build(&level, BuildQuality::default());
+    // Unmerged, so that every feature is off (merged, its touching boxes
+    // would need MERGED).
+    let accel = SceneAccel::build_with(&level, BuildQuality::default(), Merge::None);
     let frame = frame_for(&level, &accel, 64, 40);
     let options = KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
     assert_eq!(options, KernelOptions::NONE);

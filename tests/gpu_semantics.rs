@@ -206,10 +206,15 @@ fn feature_switches_follow_what_each_scene_needs() {
             light_hops: false,
             mirrors: false,
             bounces: false,
+            merged: false,
         }
     );
     let (scene0, _, _) = needs("scene0-colour.txt");
     assert!(scene0.portals && scene0.smooth_normals && !scene0.fog && !scene0.tint);
+    assert!(
+        scene0.merged,
+        "scene0-colour's walls are merged: {scene0:?}"
+    );
     let (corridor, _, _) = needs("corridor.txt");
     assert!(
         corridor.portals && !corridor.smooth_normals,

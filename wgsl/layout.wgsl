@@ -23,6 +23,8 @@ override SHADOWS: bool = true;
 override LIGHT_HOPS: bool = true;
 override MIRRORS: bool = true;
 override BOUNCES: bool = true;
+// Off when no triangle is in a merged tree: shade by the hit instance.
+override MERGED: bool = true;
 
 struct Node {
     min: vec3<f32>,
@@ -161,6 +163,9 @@ fn triangle_at(i: u32) -> Triangle {
 // tree (accel::layout::Triangle::owner: v0.w holds the bits of the owner
 // plus one in a merged tree, zero elsewhere).
 fn source_instance(instance: u32, i: u32) -> u32 {
+    if !MERGED {
+        return instance;
+    }
     let owner = texel(triangles, 3u * i).w;
     return select(owner - 1u, instance, owner == 0u);
 }

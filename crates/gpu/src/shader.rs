@@ -151,6 +151,7 @@ mod tests {
             "LIGHT_HOPS",
             "MIRRORS",
             "BOUNCES",
+            "MERGED",
         ] {
             default_of(name);
         }

@@ -27,6 +27,11 @@ pub struct KernelOptions {
     pub mirrors: bool,
     /// `BOUNCES`: the frame asks for diffuse bounces (a frame's choice).
     pub bounces: bool,
+    /// `MERGED`: some triangle is in a merged tree and names the instance
+    /// that shades it (`accel::layout::Triangle::owner`); without it the
+    /// kernel shades with the hit instance's record and never reads the
+    /// owner.
+    pub merged: bool,
 }
 
 impl KernelOptions {
@@ -40,6 +45,7 @@ impl KernelOptions {
         light_hops: true,
         mirrors: true,
         bounces: true,
+        merged: true,
     };
 
     /// Nothing on: what a frame adds to its scene's needs.
@@ -52,6 +58,7 @@ impl KernelOptions {
         light_hops: false,
         mirrors: false,
         bounces: false,
+        merged: false,
     };
 
     /// What `scene` rendered with `fog_per_hop` needs.
@@ -65,6 +72,8 @@ impl KernelOptions {
             light_hops: false,
             mirrors: scene.instances.iter().any(|i| i.mirror > 0.0),
             bounces: false,
+            // Merged trees follow the meshes' own: look from the end.
+            merged: scene.triangles.iter().rev().any(|t| t.owner().is_some()),
         }
     }
 
@@ -104,6 +113,7 @@ impl KernelOptions {
             light_hops: self.light_hops || other.light_hops,
             mirrors: self.mirrors || other.mirrors,
             bounces: self.bounces || other.bounces,
+            merged: self.merged || other.merged,
         }
     }
 
@@ -112,7 +122,7 @@ impl KernelOptions {
         self.union(needed) == self
     }
 
-    pub(super) fn constants(self) -> [(&'static str, f64); 8] {
+    pub(super) fn constants(self) -> [(&'static str, f64); 9] {
         let b = |v: bool| if v { 1.0 } else { 0.0 };
         [
             ("PORTALS", b(self.portals)),
@@ -123,6 +133,7 @@ impl KernelOptions {
             ("LIGHT_HOPS", b(self.light_hops)),
             ("MIRRORS", b(self.mirrors)),
             ("BOUNCES", b(self.bounces)),
+            ("MERGED", b(self.merged)),
         ]
     }
 }
