@@ -231,6 +231,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let mut world = World::new(level);
     let frame = world.frame(&camera, &settings)?;
     let (scene, times) = (world.flat(), world.accel().times);
+    let merged = world.accel().merged_trees();
 
     if let raster::RendererKind::Raster(_) = args.renderer {
         let missing = trace::light::features_beyond_the_seed(scene, &frame);
@@ -260,7 +261,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let image = output::at_size(rendered.image, (width, height));
     output::save_png(&image, &args.output)?;
     eprintln!(
-        "{}: {} ({}): {}x{} traced at {}x{} on the {} in {:.1} ms ({}); load {:.1} ms, BVH {:.1} ms + {:.2} ms -> {}",
+        "{}: {} ({}): {}x{} traced at {}x{} on the {} in {:.1} ms ({}); load {:.1} ms, BVH {:.1} ms + {:.2} ms{} -> {}",
         args.level.display(),
         match choice.as_ref().map(|c| c.tracer) {
             Some(Tracer::Cpu) => "cpu tracer",
@@ -278,6 +279,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         loaded.as_secs_f64() * 1e3,
         times.blas.as_secs_f64() * 1e3,
         times.tlas.as_secs_f64() * 1e3,
+        match merged {
+            (0, _) => String::new(),
+            (1, n) => format!(" ({n} static instances merged into 1 tree)"),
+            (trees, n) => format!(" ({n} static instances merged into {trees} trees)"),
+        },
         args.output.display()
     );
     Ok(())

@@ -222,6 +222,12 @@ impl SceneAccel {
         true
     }
 
+    /// How many merged trees there are and how many instances they hold.
+    pub fn merged_trees(&self) -> (usize, usize) {
+        let members = self.merges.groups.iter().map(|g| g.members.len()).sum();
+        (self.merges.groups.len(), members)
+    }
+
     /// How many instances are merged under another's record.
     pub fn merged_instances(&self) -> usize {
         self.merges.groups.iter().map(|g| g.members.len() - 1).sum()
