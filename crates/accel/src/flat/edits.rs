@@ -25,13 +25,7 @@ impl SceneAccel {
             .pairs
             .iter()
             .any(|&(a, b, _)| a == instance || b == instance);
-        if !linked
-            || self
-                .merges
-                .groups
-                .iter()
-                .any(|g| g.members.contains(&instance))
-        {
+        if !linked || self.merges.contain(instance) {
             self.unmerge();
         }
         let old = self.placement(instance);

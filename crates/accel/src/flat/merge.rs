@@ -90,6 +90,11 @@ impl Merges {
         self.groups.iter().find(|g| g.lead == instance)
     }
 
+    /// Whether `instance` is in a merged tree.
+    pub fn contain(&self, instance: usize) -> bool {
+        self.groups.iter().any(|g| g.members.contains(&instance))
+    }
+
     /// Per instance of `count`: whether it is merged under another's
     /// record (and so has no top-level leaf).
     pub fn hidden(&self, count: usize) -> Vec<bool> {
