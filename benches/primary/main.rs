@@ -13,7 +13,8 @@
 //! `RAYGATE_PRIMARY_ONLY=render|traversal|packets` raygate's render, its
 //! single-ray or its packet traversal only, without the anchors,
 //! `RAYGATE_PRIMARY_FRAMES` times (1); packets also print how many lanes
-//! were traced again alone.
+//! were traced again alone. `RAYGATE_MERGE=none` builds every instance its
+//! own tree (`accel::Merge::None`).
 
 #[path = "../support/mod.rs"]
 mod support;

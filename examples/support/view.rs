@@ -77,9 +77,19 @@ fn start_view(file: &str, settings: &trace::RenderSettings) -> View {
     view(level, camera, settings)
 }
 
+/// `RAYGATE_MERGE=none` builds the views with every instance its own tree
+/// (`accel::Merge::None`), `static` or unset merges as `render` does.
+fn merge_from_env() -> accel::Merge {
+    match std::env::var("RAYGATE_MERGE").as_deref() {
+        Err(_) | Ok("static") => accel::Merge::Static,
+        Ok("none") => accel::Merge::None,
+        Ok(other) => panic!("RAYGATE_MERGE is static or none, not {other:?}"),
+    }
+}
+
 fn view(level: scene::Level, camera: Camera, settings: &trace::RenderSettings) -> View {
     let name = level.name.clone();
-    let mut world = World::new(level);
+    let mut world = World::with_merge(level, accel::BuildQuality::default(), merge_from_env());
     let frame = world
         .frame(&camera, settings)
         .unwrap_or_else(|e| panic!("{e}"));
