@@ -5,6 +5,7 @@
 use gpu::wgpu;
 use trace::RenderSettings;
 
+use super::gfx::Gfx;
 use super::hud::{Controls, Figures, Target};
 use super::progressive::WindowFrame;
 use super::{App, Resolution, dynres, hops, switch};
@@ -26,124 +27,55 @@ impl App {
     /// presented (no window, minimised, surface not ready).
     pub(super) fn render_and_present(&mut self) -> anyhow::Result<bool> {
         let scale = self.scale();
-        let Some(gfx) = self.gfx.as_mut() else {
+        // Taken out for the frame so that the frame's steps can borrow the
+        // rest of the app beside it; put back whatever they return.
+        let Some(mut gfx) = self.gfx.take() else {
             return Ok(false);
         };
+        let presented = self.present(&mut gfx, scale);
+        self.gfx = Some(gfx);
+        presented
+    }
+
+    fn present(&mut self, gfx: &mut Gfx, scale: f64) -> anyhow::Result<bool> {
         if let Some(reason) = gfx.ctx.lost() {
             anyhow::bail!("the GPU device was lost ({reason}); restart raygate play");
         }
         if gfx.minimised {
             return Ok(false);
         }
-        let (texture, suboptimal) = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) => (t, false),
-            // Present this one, reconfigure once it is gone.
-            wgpu::CurrentSurfaceTexture::Suboptimal(t) => (t, true),
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                let size = gfx.window.inner_size();
-                gfx.resize(size, scale)?;
-                return Ok(false);
-            }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                return Ok(false);
-            }
-            wgpu::CurrentSurfaceTexture::Validation => {
-                anyhow::bail!("the window surface reported a validation error");
-            }
+        let Some((texture, suboptimal)) = acquire(gfx, scale)? else {
+            return Ok(false);
         };
         let window = gfx.window_size();
-        let (width, height) = dynres::traced_size(window, scale);
-        let traced = self.renderer == raster::RendererKind::RayTraced;
-        let settings = RenderSettings {
-            width,
-            height,
-            max_hops: if self.mapping { self.max_hops } else { 0 },
-            // The set the kernel refines through, a sample a frame (one
-            // where the sums would not fit the device); a raster renderer
-            // reads the count as MSAA and draws one.
-            samples_per_pixel: match traced && gfx.renderer.can_accumulate(width, height) {
-                true => self.progressive.cap(),
-                false => 1,
-            },
-            ..RenderSettings::default()
-        };
+        let traced_size = dynres::traced_size(window, scale);
+        let settings = self.settings(gfx, traced_size);
         let frame = self.world.frame(&self.camera, &settings)?;
-        let dirty = self.world.take_dirty();
-        let fresh = std::mem::take(&mut self.renderer_stale);
-        switch::prepare(gfx, &self.world, dirty, fresh, (width, height))?;
-        let sample = self.progressive.window_frame(WindowFrame {
-            renderer: self.renderer,
-            frame: &frame,
-            output: gfx.renderer.output_generation(),
-            dirty,
-            fresh,
-        });
-        self.shown = Some(frame);
-        if self.stats.presented.is_multiple_of(PROBE_EVERY) {
-            self.hops = hops::probe(self.world.flat(), &frame);
-        }
         let mut encoder = gfx
             .ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
-        let renderers = switch::Renderers {
-            kernel: &mut gfx.renderer,
-            raster: &mut gfx.raster,
-            ctx: &gfx.ctx,
-        };
-        let (source, renderer_line) = switch::draw(
-            renderers,
-            &self.world,
-            (self.renderer, sample),
-            &frame,
-            &mut encoder,
-        )?;
-        gfx.blit
-            .refresh(&gfx.ctx.device, &gfx.ctx.queue, source, window, fresh);
-        if self.drawn != Some(self.renderer) {
-            // Scripts and their tests read which renderer drew from when.
-            eprintln!("raygate play: drawn by {renderer_line}");
-            self.drawn = Some(self.renderer);
-        }
+        let sizes = (traced_size, window);
+        let renderer_line = self.draw(gfx, &frame, sizes, &mut encoder)?;
+        self.shown = Some(frame);
         let view = texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
         gfx.blit.encode(&mut encoder, &view);
         let figures = Figures {
-            traced: (width, height),
+            traced: traced_size,
             scale,
             target_ms: self.dynamic.as_ref().map(|d| d.target_ms()),
             renderer: renderer_line,
             hops: self.hops.clone(),
             rasterised: self.renderer != raster::RendererKind::RayTraced,
             mode: self.controller.describe().to_owned(),
-            spp: traced.then(|| self.progressive.spp()),
+            spp: (self.renderer == raster::RendererKind::RayTraced).then(|| self.progressive.spp()),
             ..self.stats.figures.clone()
         };
-        let mut controls = Controls {
-            max_hops: &mut self.max_hops,
-            mapping: &mut self.mapping,
-            swap_mapping: &mut self.swap_mapping,
-            hop_range: 0..=trace::limits::MAX_HOPS.min(64),
-        };
-        let target = Target {
-            device: &gfx.ctx.device,
-            queue: &gfx.ctx.queue,
-            encoder: &mut encoder,
-            view: &view,
-            size: window,
-        };
-        gfx.hud.draw(&gfx.window, target, &figures, &mut controls);
-        if std::mem::take(&mut self.swap_mapping) {
-            // A live edit: the next frame uploads only the link arrays.
-            let message = match self.world.swap_doorway_and_window() {
-                Ok(n) => format!("{n} links swapped between doorway and window"),
-                Err(e) => format!("cannot swap the mappings: {e}"),
-            };
-            gfx.hud.message(message);
-        }
+        self.draw_hud(gfx, (&mut encoder, &view, window), &figures);
         gfx.ctx.queue.submit([encoder.finish()]);
         gfx.renderer.after_submit();
         gfx.window.pre_present_notify();
@@ -157,4 +89,117 @@ impl App {
         }
         Ok(true)
     }
+
+    /// The next frame's settings at `(width, height)` traced pixels.
+    fn settings(&self, gfx: &Gfx, (width, height): (u32, u32)) -> RenderSettings {
+        let traced = self.renderer == raster::RendererKind::RayTraced;
+        RenderSettings {
+            width,
+            height,
+            max_hops: if self.mapping { self.max_hops } else { 0 },
+            // The set the kernel refines through, a sample a frame (one
+            // where the sums would not fit the device); a raster renderer
+            // reads the count as MSAA and draws one.
+            samples_per_pixel: match traced && gfx.renderer.can_accumulate(width, height) {
+                true => self.progressive.cap(),
+                false => 1,
+            },
+            ..RenderSettings::default()
+        }
+    }
+
+    /// Brings the renderers up to date with the world, draws `frame` (of
+    /// `traced_size` pixels) with the chosen one and blits it for a
+    /// `window`-sized surface; returns the line naming what drew.
+    fn draw(
+        &mut self,
+        gfx: &mut Gfx,
+        frame: &accel::layout::Frame,
+        (traced_size, window): ((u32, u32), (u32, u32)),
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> anyhow::Result<String> {
+        let dirty = self.world.take_dirty();
+        let fresh = std::mem::take(&mut self.renderer_stale);
+        switch::prepare(gfx, &self.world, dirty, fresh, traced_size)?;
+        let sample = self.progressive.window_frame(WindowFrame {
+            renderer: self.renderer,
+            frame,
+            output: gfx.renderer.output_generation(),
+            dirty,
+            fresh,
+        });
+        if self.stats.presented.is_multiple_of(PROBE_EVERY) {
+            self.hops = hops::probe(self.world.flat(), frame);
+        }
+        let renderers = switch::Renderers {
+            kernel: &mut gfx.renderer,
+            raster: &mut gfx.raster,
+            ctx: &gfx.ctx,
+        };
+        let (source, renderer_line) = switch::draw(
+            renderers,
+            &self.world,
+            (self.renderer, sample),
+            frame,
+            encoder,
+        )?;
+        gfx.blit
+            .refresh(&gfx.ctx.device, &gfx.ctx.queue, source, window, fresh);
+        if self.drawn != Some(self.renderer) {
+            // Scripts and their tests read which renderer drew from when.
+            eprintln!("raygate play: drawn by {renderer_line}");
+            self.drawn = Some(self.renderer);
+        }
+        Ok(renderer_line)
+    }
+
+    /// The HUD over the presented image, and the mapping swap its button
+    /// asks for (a live edit: the next frame uploads only the link arrays).
+    fn draw_hud(
+        &mut self,
+        gfx: &mut Gfx,
+        (encoder, view, size): (&mut wgpu::CommandEncoder, &wgpu::TextureView, (u32, u32)),
+        figures: &Figures,
+    ) {
+        let target = Target {
+            device: &gfx.ctx.device,
+            queue: &gfx.ctx.queue,
+            encoder,
+            view,
+            size,
+        };
+        let mut controls = Controls {
+            max_hops: &mut self.max_hops,
+            mapping: &mut self.mapping,
+            swap_mapping: &mut self.swap_mapping,
+            hop_range: 0..=trace::limits::MAX_HOPS.min(64),
+        };
+        gfx.hud.draw(&gfx.window, target, figures, &mut controls);
+        if std::mem::take(&mut self.swap_mapping) {
+            let message = match self.world.swap_doorway_and_window() {
+                Ok(n) => format!("{n} links swapped between doorway and window"),
+                Err(e) => format!("cannot swap the mappings: {e}"),
+            };
+            gfx.hud.message(message);
+        }
+    }
+}
+
+/// The surface's next image and whether it is suboptimal (present it, then
+/// reconfigure); `None` where there is none to draw this time (the surface
+/// was outdated and is reconfigured, or timed out or is occluded).
+fn acquire(gfx: &mut Gfx, scale: f64) -> anyhow::Result<Option<(wgpu::SurfaceTexture, bool)>> {
+    Ok(match gfx.surface.get_current_texture() {
+        wgpu::CurrentSurfaceTexture::Success(t) => Some((t, false)),
+        wgpu::CurrentSurfaceTexture::Suboptimal(t) => Some((t, true)),
+        wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+            let size = gfx.window.inner_size();
+            gfx.resize(size, scale)?;
+            None
+        }
+        wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => None,
+        wgpu::CurrentSurfaceTexture::Validation => {
+            anyhow::bail!("the window surface reported a validation error");
+        }
+    })
 }
