@@ -2,7 +2,8 @@
 //! against every instance its own: the CPU render and the kernel on the same
 //! frames, interleaved, medians of `RAYGATE_BENCH_RUNS` (5). scene0 and
 //! scene0-colour from their start cameras with the seed's lighting (primary
-//! rays and portal hops), the large level from its start camera.
+//! rays and portal hops), the large level from its start camera; and each
+//! build's bottom-level time (one build each).
 //! `cargo bench --bench merge` (`RAYGATE_BENCH_SIZE=WxH`, default 1280×720).
 
 use std::path::PathBuf;
@@ -65,6 +66,11 @@ impl Side {
         }
     }
 
+    /// The bottom levels' build, the merge included.
+    fn build_ms(&self) -> f64 {
+        self.world.accel().times.blas.as_secs_f64() * 1e3
+    }
+
     fn leaves(&self) -> usize {
         self.world
             .flat()
@@ -90,9 +96,9 @@ fn main() {
         rayon::current_num_threads()
     );
     println!(
-        "| level | top-level leaves, own / merged | CPU own ms | CPU merged ms | merged / own | kernel own ms | kernel merged ms | merged / own |"
+        "| level | top-level leaves, own / merged | bottom levels built in ms, own / merged | CPU own ms | CPU merged ms | merged / own | kernel own ms | kernel merged ms | merged / own |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     let levels = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels");
     for name in ["scene0.txt", "scene0-colour.txt", "large.txt"] {
         let level = scene::Level::load(&levels.join(name)).unwrap_or_else(|e| panic!("{e}"));
@@ -118,10 +124,12 @@ fn main() {
             _ => "- | - | -".into(),
         };
         println!(
-            "| {} | {} / {} | {co:.1} | {cm:.1} | {:.2} | {kernel} |",
+            "| {} | {} / {} | {:.1} / {:.1} | {co:.1} | {cm:.1} | {:.2} | {kernel} |",
             level.name,
             own.leaves(),
             merged.leaves(),
+            own.build_ms(),
+            merged.build_ms(),
             cm / co
         );
     }

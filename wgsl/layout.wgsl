@@ -107,7 +107,7 @@ struct Frame {
     light_hops: u32,
     bounces: u32,
     _pad: u32,
-    lights: array<Light, 4>,
+    lights: array<Light, MAX_LIGHTS>,
 }
 
 // Every shader that includes this file declares `frame` (the Frame the
@@ -120,10 +120,10 @@ struct Frame {
 // Both levels share the node array: the top level from index 0, the
 // bottom levels after it (crates/gpu/src/renderer/buffers.rs rebases their
 // indices). The arrays every ray reads (nodes, triangles, normals,
-// instances) are textures of their own bytes (crates/gpu/src/renderer/
-// texels.rs): lavapipe fetches texels with gathers, where every
-// storage-buffer load is a loop over the lanes (BENCHMARKS.md 13). Read
-// them with node_at, triangle_at, normals_at and instance_at.
+// instances) are textures of their own bytes (crates/gpu/src/texels.rs):
+// lavapipe fetches texels with gathers, where every storage-buffer load is
+// a loop over the lanes (BENCHMARKS.md 13). Read them with node_at,
+// triangle_at, normals_at and instance_at.
 @group(0) @binding(1) var nodes: texture_2d<u32>;
 // The frame's light paths, enumerated on the host (accel::LightPaths): a
 // LightPaths header texel, then the paths (light_path_at).

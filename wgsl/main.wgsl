@@ -34,8 +34,8 @@ fn load_frame() -> Frame {
         texel(frame_texels, 0u), texel(frame_texels, 1u), texel(frame_texels, 2u), texel(frame_texels, 3u),
         texel(frame_texels, 4u), texel(frame_texels, 5u), texel(frame_texels, 6u), texel(frame_texels, 7u),
     );
-    var lights: array<Light, 4>;
-    for (var i = 0u; i < 4u; i += 1u) {
+    var lights: array<Light, MAX_LIGHTS>;
+    for (var i = 0u; i < MAX_LIGHTS; i += 1u) {
         let a = texel(frame_texels, 8u + 2u * i);
         let b = texel(frame_texels, 9u + 2u * i);
         lights[i] = Light(bitcast<vec3<f32>>(a.xyz), bitcast<f32>(a.w), bitcast<vec3<f32>>(b.xyz), b.w);

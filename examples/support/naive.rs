@@ -4,15 +4,16 @@
 use accel::layout::Frame;
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec3A};
+use gpu::bindings::TEXEL_ROW;
+use gpu::texels::TexelArray;
 use gpu::wgpu;
 use wgpu::util::DeviceExt;
 
 pub const SOURCE: &str = include_str!("../naive_kernel.wgsl");
 const WORKGROUP: u32 = 8;
-/// Texels per row of the node and triangle textures (a power of two).
-const TEXTURE_WIDTH: u32 = 4096;
 
-/// The naive kernel reading nodes and triangles from textures.
+/// The naive kernel reading nodes and triangles from textures laid out as
+/// `gpu::texels` lays out the shipped kernel's.
 fn texture_source() -> String {
     let s = SOURCE
         .replace(
@@ -31,7 +32,7 @@ fn texture_source() -> String {
         .replace("triangles[best]", "triangle_at(best)");
     format!(
         "{s}
-const TEXTURE_WIDTH: u32 = {TEXTURE_WIDTH}u;
+const TEXTURE_WIDTH: u32 = {TEXEL_ROW}u;
 fn texel(t: texture_2d<u32>, i: u32) -> vec4<u32> {{
     return textureLoad(t, vec2<u32>(i & (TEXTURE_WIDTH - 1u), i / TEXTURE_WIDTH), 0);
 }}
@@ -121,6 +122,21 @@ pub fn build(triangles: &[[Vec3; 3]]) -> (Vec<Node>, Vec<[[f32; 4]; 3]>) {
     (nodes, ordered)
 }
 
+/// The nodes and the triangles, as storage buffers or as texels.
+enum Arrays {
+    Buffers([wgpu::Buffer; 2]),
+    Texels(Box<[TexelArray; 2]>),
+}
+
+impl Arrays {
+    fn resource(&self, k: usize) -> wgpu::BindingResource<'_> {
+        match self {
+            Arrays::Buffers(b) => b[k].as_entire_binding(),
+            Arrays::Texels(t) => wgpu::BindingResource::TextureView(t[k].view()),
+        }
+    }
+}
+
 impl NaiveKernel {
     pub fn new(ctx: &gpu::GpuContext, triangles: &[[Vec3; 3]], frame: &Frame) -> NaiveKernel {
         let (nodes, ordered) = build(triangles);
@@ -154,40 +170,26 @@ impl NaiveKernel {
             })
         };
         let view_buffer = storage("naive view", bytemuck::bytes_of(&params));
-        // `RAYGATE_NAIVE_TEXTURES=1`: nodes and triangles as rgba32uint
-        // textures (the same bytes, one texel per 16), fetched with
-        // textureLoad instead of storage-buffer loads.
+        // `RAYGATE_NAIVE_TEXTURES=1`: nodes and triangles as textures of
+        // their bytes (`gpu::texels`, as the shipped kernel binds them),
+        // fetched with textureLoad instead of storage-buffer loads.
         let textures = std::env::var("RAYGATE_NAIVE_TEXTURES").as_deref() == Ok("1");
-        let texture_of = |label, bytes: &[u8]| {
-            let texels = bytes.len() / 16;
-            let rows = texels.div_ceil(TEXTURE_WIDTH as usize).max(1);
-            let mut data = bytes.to_vec();
-            data.resize(rows * TEXTURE_WIDTH as usize * 16, 0);
-            let t = device.create_texture_with_data(
-                &ctx.queue,
-                &wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width: TEXTURE_WIDTH,
-                        height: rows as u32,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba32Uint,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                },
-                wgpu::util::TextureDataOrder::LayerMajor,
-                &data,
-            );
-            t.create_view(&Default::default())
+        let (node_bytes, tri_bytes) = (bytemuck::cast_slice(nodes), bytemuck::cast_slice(ordered));
+        let arrays = if textures {
+            let texels = |name, bytes| {
+                TexelArray::upload(device, &ctx.queue, name, bytes)
+                    .unwrap_or_else(|e| panic!("{e}"))
+            };
+            Arrays::Texels(Box::new([
+                texels("naive node texels", node_bytes),
+                texels("naive triangle texels", tri_bytes),
+            ]))
+        } else {
+            Arrays::Buffers([
+                storage("naive nodes", node_bytes),
+                storage("naive triangles", tri_bytes),
+            ])
         };
-        let node_buffer = storage("naive nodes", bytemuck::cast_slice(nodes));
-        let tri_buffer = storage("naive triangles", bytemuck::cast_slice(ordered));
-        let node_view = texture_of("naive node texels", bytemuck::cast_slice(nodes));
-        let tri_view = texture_of("naive triangle texels", bytemuck::cast_slice(ordered));
         let (width, height) = (frame.width, frame.height);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("naive output"),
@@ -237,19 +239,11 @@ impl NaiveKernel {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: if textures {
-                        wgpu::BindingResource::TextureView(&node_view)
-                    } else {
-                        node_buffer.as_entire_binding()
-                    },
+                    resource: arrays.resource(0),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: if textures {
-                        wgpu::BindingResource::TextureView(&tri_view)
-                    } else {
-                        tri_buffer.as_entire_binding()
-                    },
+                    resource: arrays.resource(1),
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,

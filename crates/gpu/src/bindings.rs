@@ -69,6 +69,14 @@ pub struct Binding {
     pub kind: BindingKind,
 }
 
+/// The binding that holds `slot`.
+pub fn binding_of(slot: Slot) -> &'static Binding {
+    BINDINGS
+        .iter()
+        .find(|b| b.slot == slot)
+        .expect("every slot has a binding")
+}
+
 const fn binding(number: u32, name: &'static str, slot: Slot, kind: BindingKind) -> Binding {
     Binding {
         number,

@@ -165,6 +165,7 @@ mod tests {
             ("MAX_BOUNCES", scene::limits::MAX_BOUNCES),
             ("MAX_LIGHT_HOPS", accel::layout::MAX_LIGHT_HOPS as u32),
             ("TEXEL_ROW", crate::bindings::TEXEL_ROW),
+            ("MAX_LIGHTS", accel::layout::MAX_LIGHTS as u32),
         ] {
             let (_, c) = module
                 .constants

@@ -1,5 +1,6 @@
 //! The render pipelines of both raster methods, from one shader module.
 
+use gpu::bindings::{Slot, binding_of};
 use wgpu::{CompareFunction as Cmp, StencilOperation as Op};
 
 /// The high-range colour of every view (the tracer keeps f32 until the
@@ -14,8 +15,14 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const DEPTH_STENCIL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32FloatStencil8;
 
 /// The kernel bindings (`gpu::bindings::BINDINGS`) the raster shader
-/// reads: frame, triangles, normals, instances, links.
-pub const SCENE_BINDINGS: [u32; 5] = [0, 3, 4, 5, 6];
+/// reads, as layout.wgsl declares them.
+pub const SCENE_SLOTS: [Slot; 5] = [
+    Slot::Frame,
+    Slot::Triangles,
+    Slot::Normals,
+    Slot::Instances,
+    Slot::Links,
+];
 
 pub struct Layouts {
     pub scene: wgpu::BindGroupLayout,
@@ -43,13 +50,16 @@ impl Layouts {
         // links, as the kernel's binding table declares them (but the frame).
         let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("raster scene"),
-            entries: &SCENE_BINDINGS.map(|number| match number {
-                // The frame is storage here (see raster.wgsl).
-                0 => storage(0, false),
-                _ => wgpu::BindGroupLayoutEntry {
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ..gpu::bindings::BINDINGS[number as usize].layout_entry()
-                },
+            entries: &SCENE_SLOTS.map(|slot| {
+                let binding = binding_of(slot);
+                match slot {
+                    // The frame is storage here (see raster.wgsl).
+                    Slot::Frame => storage(binding.number, false),
+                    _ => wgpu::BindGroupLayoutEntry {
+                        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                        ..binding.layout_entry()
+                    },
+                }
             }),
         });
         let view = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

@@ -2,11 +2,12 @@
 //! shader reads, as layout.wgsl binds them.
 
 use accel::FlatScene;
+use gpu::bindings::binding_of;
 use gpu::texels::TexelArray;
 use wgpu::util::DeviceExt;
 
 use crate::RasterError;
-use crate::pipelines::{Layouts, SCENE_BINDINGS};
+use crate::pipelines::{Layouts, SCENE_SLOTS};
 
 /// A storage buffer of `bytes`, at least `min` long (bindings may not be
 /// empty).
@@ -48,10 +49,13 @@ pub(crate) fn scene_bind_group(
         view(instances.view()),
         view(links.view()),
     ];
-    let entries: Vec<_> = SCENE_BINDINGS
+    let entries: Vec<_> = SCENE_SLOTS
         .into_iter()
         .zip(resources)
-        .map(|(binding, resource)| wgpu::BindGroupEntry { binding, resource })
+        .map(|(slot, resource)| wgpu::BindGroupEntry {
+            binding: binding_of(slot).number,
+            resource,
+        })
         .collect();
     Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("raster scene"),

@@ -61,19 +61,42 @@ impl KernelOptions {
         merged: false,
     };
 
-    /// What `scene` rendered with `fog_per_hop` needs.
+    /// What `scene` rendered with `fog_per_hop` needs: its records' needs
+    /// and its triangles'.
     pub fn for_scene(scene: &FlatScene, fog_per_hop: f32) -> KernelOptions {
+        Self::for_records(scene, fog_per_hop).union(Self::for_triangles(scene))
+    }
+
+    /// What `scene`'s instance and link records need (with `fog_per_hop`):
+    /// what an edit of the records can change.
+    pub fn for_records(scene: &FlatScene, fog_per_hop: f32) -> KernelOptions {
         KernelOptions {
             portals: !scene.links.is_empty(),
             fog: fog_per_hop != 0.0,
             tint: scene.links.iter().any(|l| l.tint > 0.0),
-            smooth_normals: has_smooth_normals(scene),
-            shadows: false,
-            light_hops: false,
             mirrors: scene.instances.iter().any(|i| i.mirror > 0.0),
-            bounces: false,
+            ..KernelOptions::NONE
+        }
+    }
+
+    /// What `scene`'s triangles need: fixed once they are uploaded (record
+    /// edits leave the bottom-level arrays on the GPU as they are).
+    fn for_triangles(scene: &FlatScene) -> KernelOptions {
+        KernelOptions {
+            smooth_normals: has_smooth_normals(scene),
             // Merged trees follow the meshes' own: look from the end.
             merged: scene.triangles.iter().rev().any(|t| t.owner().is_some()),
+            ..KernelOptions::NONE
+        }
+    }
+
+    /// `self` with `scene`'s record needs in place of its own, the triangle
+    /// needs kept: what the scene needs after an edit of its records.
+    pub(super) fn with_records_of(self, scene: &FlatScene) -> KernelOptions {
+        KernelOptions {
+            smooth_normals: self.smooth_normals,
+            merged: self.merged,
+            ..Self::for_records(scene, 0.0)
         }
     }
 
@@ -151,4 +174,34 @@ pub(super) fn has_smooth_normals(scene: &FlatScene) -> bool {
             .iter()
             .any(|&c| v(c).normalize_or_zero().dot(face).abs() < 1.0 - 1e-6)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn record_edits_keep_the_triangle_needs_and_take_the_records() {
+        let mut scene = FlatScene::default();
+        assert_eq!(
+            KernelOptions::ALL.with_records_of(&scene),
+            KernelOptions {
+                smooth_normals: true,
+                merged: true,
+                ..KernelOptions::NONE
+            }
+        );
+        scene.instances.push(accel::layout::Instance {
+            mirror: 0.5,
+            ..Default::default()
+        });
+        let needs = KernelOptions::NONE.with_records_of(&scene);
+        assert_eq!(
+            needs,
+            KernelOptions {
+                mirrors: true,
+                ..KernelOptions::NONE
+            }
+        );
+    }
 }

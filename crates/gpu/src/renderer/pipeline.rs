@@ -28,25 +28,24 @@ pub(super) struct Bindings<'a> {
     pub(super) accumulator: &'a Accumulator,
 }
 
-impl Bindings<'_> {
+impl<'a> Bindings<'a> {
     /// The resource bound at `slot`.
-    fn resource(&self, slot: Slot) -> wgpu::BindingResource<'_> {
+    fn resource(&self, slot: Slot) -> wgpu::BindingResource<'a> {
         let s = self.scene;
-        let texture = wgpu::BindingResource::TextureView;
-        let buffer = match slot {
-            Slot::Output => return texture(&self.output.view),
-            Slot::Frame => return texture(self.frame.view()),
-            Slot::Nodes => return texture(s.nodes.view()),
-            Slot::Triangles => return texture(s.triangles.view()),
-            Slot::Normals => return texture(s.normals.view()),
-            Slot::Instances => return texture(s.instances.view()),
-            Slot::Links => return texture(s.links.view()),
-            Slot::LightPaths => return texture(s.light_paths.view()),
-            Slot::Stats => self.stats,
-            Slot::PassRange => self.pass,
-            Slot::Accum => &self.accumulator.buffer,
-        };
-        buffer.as_entire_binding()
+        let texels = |array: &'a TexelArray| wgpu::BindingResource::TextureView(array.view());
+        match slot {
+            Slot::Output => wgpu::BindingResource::TextureView(&self.output.view),
+            Slot::Frame => texels(self.frame),
+            Slot::Nodes => texels(&s.nodes),
+            Slot::Triangles => texels(&s.triangles),
+            Slot::Normals => texels(&s.normals),
+            Slot::Instances => texels(&s.instances),
+            Slot::Links => texels(&s.links),
+            Slot::LightPaths => texels(&s.light_paths),
+            Slot::Stats => self.stats.as_entire_binding(),
+            Slot::PassRange => self.pass.as_entire_binding(),
+            Slot::Accum => self.accumulator.buffer.as_entire_binding(),
+        }
     }
 }
 

@@ -6,12 +6,12 @@ use accel::FlatScene;
 use accel::layout::Link;
 use bytemuck::Zeroable;
 
+use super::Renderer;
 use super::buffers::{
     check_depth, check_size, instance_bytes, node_bytes, padded_bytes, tlas_bytes, tlas_capacity,
 };
 use super::output::Output;
 use super::readback::scoped;
-use super::{KernelOptions, Renderer};
 use crate::error::GpuError;
 
 impl Renderer {
@@ -28,7 +28,7 @@ impl Renderer {
             self.rebind();
         }
         // An edit may have made an instance a mirror, or moved a portal.
-        self.scene.needs = KernelOptions::for_scene(scene, 0.0);
+        self.scene.needs = self.scene.needs.with_records_of(scene);
         self.scene.light_links = accel::LightLinks::of(scene);
         Ok(())
     }
@@ -42,16 +42,13 @@ impl Renderer {
             let (device, queue) = (&self.ctx.device, &self.ctx.queue);
             let a = self.scene.links.rewrite(device, queue, &links)?;
             let bytes = instance_bytes(scene, self.scene.tlas_capacity);
-            let b = self
-                .scene
-                .instances
-                .rewrite(&self.ctx.device, &self.ctx.queue, &bytes)?;
+            let b = self.scene.instances.rewrite(device, queue, &bytes)?;
             Ok::<_, GpuError>(a || b)
         })??;
         if grew {
             self.rebind();
         }
-        self.scene.needs = KernelOptions::for_scene(scene, 0.0);
+        self.scene.needs = self.scene.needs.with_records_of(scene);
         self.scene.light_links = accel::LightLinks::of(scene);
         Ok(())
     }
