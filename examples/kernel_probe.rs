@@ -65,7 +65,13 @@ fn main() {
                 support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame)
             } else {
                 let (nodes, tris) = own_tree(&view);
-                support::naive::NaiveKernel::with_tree(&ctx, &nodes, &tris, &view.frame)
+                support::naive::NaiveKernel::with_tree(
+                    &ctx,
+                    &nodes,
+                    &tris,
+                    &view.frame,
+                    support::naive::Variant::from_env(),
+                )
             };
             let mut last = None;
             for _ in 0..n {

@@ -6,6 +6,7 @@
 pub mod counts;
 pub mod naive;
 pub mod view;
+pub mod wide;
 
 /// A dispatch's time: GPU timestamps on a real GPU, submit to finished
 /// wait on a CPU adapter (lavapipe's timestamps come back near zero for

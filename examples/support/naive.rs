@@ -137,10 +137,33 @@ impl Arrays {
     }
 }
 
+/// How the naive kernel stores and walks its tree.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Variant {
+    /// Nodes and triangles as textures of their bytes (`gpu::texels`, as
+    /// the shipped kernel binds them), fetched with textureLoad instead of
+    /// storage-buffer loads.
+    pub textures: bool,
+    /// The tree collapsed into a BVH4 and walked four boxes at a time
+    /// (`super::wide`).
+    pub wide: bool,
+}
+
+impl Variant {
+    /// `RAYGATE_NAIVE_TEXTURES=1`, `RAYGATE_NAIVE_WIDE=4`.
+    pub fn from_env() -> Variant {
+        let is = |name, value| std::env::var(name).as_deref() == Ok(value);
+        Variant {
+            textures: is("RAYGATE_NAIVE_TEXTURES", "1"),
+            wide: is("RAYGATE_NAIVE_WIDE", "4"),
+        }
+    }
+}
+
 impl NaiveKernel {
     pub fn new(ctx: &gpu::GpuContext, triangles: &[[Vec3; 3]], frame: &Frame) -> NaiveKernel {
         let (nodes, ordered) = build(triangles);
-        Self::with_tree(ctx, &nodes, &ordered, frame)
+        Self::with_tree(ctx, &nodes, &ordered, frame, Variant::from_env())
     }
 
     /// The naive kernel over a given world-space tree (root at 0) and its
@@ -150,7 +173,9 @@ impl NaiveKernel {
         nodes: &[Node],
         ordered: &[[[f32; 4]; 3]],
         frame: &Frame,
+        variant: Variant,
     ) -> NaiveKernel {
+        let Variant { textures, wide } = variant;
         let device = &ctx.device;
         let params = ViewParams {
             eye: frame.eye,
@@ -170,11 +195,17 @@ impl NaiveKernel {
             })
         };
         let view_buffer = storage("naive view", bytemuck::bytes_of(&params));
-        // `RAYGATE_NAIVE_TEXTURES=1`: nodes and triangles as textures of
-        // their bytes (`gpu::texels`, as the shipped kernel binds them),
-        // fetched with textureLoad instead of storage-buffer loads.
-        let textures = std::env::var("RAYGATE_NAIVE_TEXTURES").as_deref() == Ok("1");
-        let (node_bytes, tri_bytes) = (bytemuck::cast_slice(nodes), bytemuck::cast_slice(ordered));
+        let wide_nodes = if wide {
+            super::wide::collapse(nodes)
+        } else {
+            Vec::new()
+        };
+        let node_bytes = if wide {
+            bytemuck::cast_slice(&wide_nodes)
+        } else {
+            bytemuck::cast_slice(nodes)
+        };
+        let tri_bytes = bytemuck::cast_slice(ordered);
         let arrays = if textures {
             let texels = |name, bytes| {
                 TexelArray::upload(device, &ctx.queue, name, bytes)
@@ -214,10 +245,10 @@ impl NaiveKernel {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("naive kernel"),
-            source: wgpu::ShaderSource::Wgsl(if textures {
-                texture_source().into()
-            } else {
-                SOURCE.into()
+            source: wgpu::ShaderSource::Wgsl(match (wide, textures) {
+                (true, _) => super::wide::source(SOURCE, textures).into(),
+                (false, true) => texture_source().into(),
+                (false, false) => SOURCE.into(),
             }),
         });
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {

@@ -1,0 +1,101 @@
+//! Wide nodes on this adapter, in the simplest kernel that shows them: the
+//! naive kernel over obvhs' BVH2 against the same tree collapsed into a
+//! BVH4 (`support::wide`), each from storage buffers and from texels,
+//! frames interleaved so machine drift hits all four alike. Prints each
+//! one's median and BVH4 ÷ BVH2, and checks the two trees find the same
+//! hits (all but exact ties, at most 0.1% of pixels).
+//!
+//! `cargo run --release --example wide_probe -- [bunny|scene0|large] [WIDTH HEIGHT [N]]`
+//! (default: bunny 1280 720 5).
+
+mod support;
+
+use support::naive::{NaiveKernel, Variant};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let name = args.first().map_or("bunny", String::as_str);
+    let num = |i: usize, default: u32| -> u32 {
+        args.get(i).map_or(default, |a| {
+            a.parse().unwrap_or_else(|_| {
+                eprintln!("`{a}` is not a count");
+                std::process::exit(2)
+            })
+        })
+    };
+    let (w, h, n) = (num(1, 1280), num(2, 720), num(3, 5).max(1) as usize);
+    let view = support::view::by_name(name, w, h).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
+    let (nodes, ordered) = support::naive::build(&view.world_triangles);
+    // Storage buffers only where the triangles fit one binding (the large
+    // level's do not on lavapipe).
+    let triangle_bytes = std::mem::size_of_val(ordered.as_slice()) as u64;
+    let fits = triangle_bytes <= ctx.device.limits().max_storage_buffer_binding_size;
+    let storages: &[bool] = if fits { &[false, true] } else { &[true] };
+    let kernels: Vec<(Variant, NaiveKernel)> = storages
+        .iter()
+        .flat_map(|&textures| [false, true].map(|wide| Variant { textures, wide }))
+        .map(|variant| {
+            let kernel = NaiveKernel::with_tree(&ctx, &nodes, &ordered, &view.frame, variant);
+            (variant, kernel)
+        })
+        .collect();
+    // Warm-up (the first dispatch compiles), and the hits compared.
+    let images: Vec<image::RgbaImage> = kernels.iter().map(|(_, k)| k.render().1).collect();
+    // Exact ties (a ray through a shared edge, within the edge tolerance)
+    // may go to either triangle as the visit order changes; anything more
+    // is a wrong walk.
+    let differing = images
+        .iter()
+        .map(|i| {
+            i.pixels()
+                .zip(images[0].pixels())
+                .filter(|(a, b)| a != b)
+                .count()
+        })
+        .max()
+        .unwrap_or(0);
+    if differing * 1000 > (w * h) as usize {
+        let hits: Vec<usize> = images.iter().map(support::naive::hits).collect();
+        eprintln!("the walks disagree on {differing} pixels (hits: {hits:?})");
+        std::process::exit(1);
+    }
+    let mut times = vec![Vec::with_capacity(n); kernels.len()];
+    for _ in 0..n {
+        for (t, (_, k)) in times.iter_mut().zip(&kernels) {
+            t.push(k.render().0);
+        }
+    }
+    let medians: Vec<f64> = times.iter_mut().map(|t| support::median(t)).collect();
+    let rays = f64::from(w * h);
+    println!(
+        "{} {w}x{h}, {n} interleaved frames, on {}",
+        view.name,
+        ctx.adapter_description()
+    );
+    println!(
+        "obvhs BVH2: {} nodes; BVH4: {} nodes; {} triangles; {:.1}% hit; {differing} pixels differ (ties)",
+        nodes.len(),
+        support::wide::collapse(&nodes).len(),
+        ordered.len(),
+        100.0 * support::naive::hits(&images[0]) as f64 / rays
+    );
+    for (pair, m) in kernels.chunks(2).zip(medians.chunks(2)) {
+        let storage = if pair[0].0.textures {
+            "texels"
+        } else {
+            "buffers"
+        };
+        println!(
+            "{storage}: BVH2 {:.1} ms ({:.2} Mrays/s), BVH4 {:.1} ms ({:.2} Mrays/s); BVH4 / BVH2 = {:.2}",
+            m[0],
+            rays / m[0] / 1e3,
+            m[1],
+            rays / m[1] / 1e3,
+            m[1] / m[0]
+        );
+    }
+}
