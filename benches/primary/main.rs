@@ -65,11 +65,34 @@ fn bench_view(view: &View, runs: usize) {
     if !only.is_empty() {
         return profile(view, &only);
     }
-    let obvhs_bvh2 = obvhs_anchor::Bvh2Anchor::new(&view.world_triangles);
-    let obvhs_cwbvh = obvhs_anchor::CwBvhAnchor::new(&view.world_triangles);
-    #[cfg(feature = "embree")]
-    let embree = embree_anchor::EmbreeAnchor::new(&view.world_triangles);
+    let anchors = Anchors::new(view);
+    let tracers = tracers(view, &anchors);
+    let (ms, hits) = time_rounds(view, &tracers, runs);
+    print_table(view, &tracers, &ms, &hits);
+}
 
+/// The other tracers' structures over the view's world-space triangles.
+struct Anchors {
+    obvhs_bvh2: obvhs_anchor::Bvh2Anchor,
+    obvhs_cwbvh: obvhs_anchor::CwBvhAnchor,
+    #[cfg(feature = "embree")]
+    embree: embree_anchor::EmbreeAnchor,
+}
+
+impl Anchors {
+    fn new(view: &View) -> Anchors {
+        Anchors {
+            obvhs_bvh2: obvhs_anchor::Bvh2Anchor::new(&view.world_triangles),
+            obvhs_cwbvh: obvhs_anchor::CwBvhAnchor::new(&view.world_triangles),
+            #[cfg(feature = "embree")]
+            embree: embree_anchor::EmbreeAnchor::new(&view.world_triangles),
+        }
+    }
+}
+
+/// raygate's traversals and the anchors', in the table's order (after the
+/// render, which `time_rounds` times itself).
+fn tracers<'a>(view: &'a View, anchors: &'a Anchors) -> Vec<Tracer<'a>> {
     let edge = view.frame.edge_tolerance;
     let flat = &view.flat;
     #[allow(unused_mut)] // pushed to only with the embree feature
@@ -88,17 +111,17 @@ fn bench_view(view: &View, runs: usize) {
         ),
         (
             "obvhs 0.4 BVH2 (`Bvh2::ray_traverse`)".into(),
-            Box::new(|rays: &[Ray]| obvhs_bvh2.trace(rays)),
+            Box::new(|rays: &[Ray]| anchors.obvhs_bvh2.trace(rays)),
         ),
         (
             "obvhs 0.4 CWBVH (`CwBvh::ray_traverse`)".into(),
-            Box::new(|rays: &[Ray]| obvhs_cwbvh.trace(rays)),
+            Box::new(|rays: &[Ray]| anchors.obvhs_cwbvh.trace(rays)),
         ),
     ];
     #[cfg(feature = "embree")]
     {
+        let embree = &anchors.embree;
         let version = embree.version();
-        let embree = &embree;
         tracers.push((
             format!("Embree {version}, `rtcIntersect1` per ray"),
             Box::new(move |rays: &[Ray]| embree.trace_single(rays)),
@@ -108,10 +131,13 @@ fn bench_view(view: &View, runs: usize) {
             Box::new(move |rays: &[Ray]| embree.trace_stream(rays)),
         ));
     }
+    tracers
+}
 
+/// Median ms per frame of the render (index 0) and of each tracer (index
+/// i + 1), rounds interleaved; and how many rays each tracer hit.
+fn time_rounds(view: &View, tracers: &[Tracer], runs: usize) -> (Vec<f64>, Vec<usize>) {
     let tile = (TILE * TILE) as usize;
-    let rays = view.rays.len() as f64;
-    // Column 0 is the full render (shading included), then the tracers.
     let mut times = vec![Vec::new(); tracers.len() + 1];
     let mut hits = vec![0usize; tracers.len()];
     for _ in 0..runs {
@@ -124,9 +150,14 @@ fn bench_view(view: &View, runs: usize) {
             times[i + 1].push(start.elapsed().as_secs_f64() * 1e3);
         }
     }
-    let ms: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
-    let mrays = |ms: f64| rays / ms / 1e3;
+    (times.iter_mut().map(|t| median(t)).collect(), hits)
+}
 
+/// The view's table: each tracer's time, rate and the render's and the
+/// packets' ratios to it (`ms[2]` is the packet traversal).
+fn print_table(view: &View, tracers: &[Tracer], ms: &[f64], hits: &[usize]) {
+    let rays = view.rays.len() as f64;
+    let mrays = |ms: f64| rays / ms / 1e3;
     println!(
         "## {} ({} triangles instanced, {} stored, {} instances): {:.1}% of rays hit\n",
         view.name,
