@@ -252,57 +252,16 @@ fn main() {
         bench.ctx.adapter_description()
     );
 
-    println!("## Recursion depth (levels/corridor.txt, facing portals)\n");
-    header("max_hops");
-    let corridor = level("corridor.txt");
-    let accel = SceneAccel::build(&corridor, BuildQuality::default());
-    let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
-    let mut depth = Sweep::default();
-    for hops in 1..=8 {
-        let ms = bench.row(
-            &hops.to_string(),
-            &accel,
-            &frame_for(&corridor, &accel, &cam, hops),
-        );
-        depth.push(hops.into(), ms);
-    }
-
-    println!("\n## Portal pairs in view (max_hops 2)\n");
-    header("pairs");
-    let mut pairs = Sweep::default();
-    for n in [1, 2, 4, 8, 16] {
-        let lvl = pairs_level(n, "");
-        let accel = SceneAccel::build(&lvl, BuildQuality::default());
-        let cam = camera([0.0, 0.5, -4.0], [0.0, 0.5, 6.0], 60.0);
-        let ms = bench.row(&n.to_string(), &accel, &frame_for(&lvl, &accel, &cam, 2));
-        pairs.push(n as f64, ms);
-    }
-
+    let depth = depth_sweep(&bench);
+    let pairs = pairs_sweep(&bench);
     println!("\n## Distance to a portal (max_hops 16)\n");
     header("level, distance");
     let flat = pairs_level(1, "");
     let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
-    let (mut flat_distance, mut sphere_distance) = (Sweep::default(), Sweep::default());
-    for d in [8.0, 4.0, 2.0, 1.0, 0.5] {
-        let cam = camera([0.0, 0.0, 6.0 - d], [0.0, 0.0, 6.0], 60.0);
-        let ms = bench.row(
-            &format!("flat pair, {d}"),
-            &flat_accel,
-            &frame_for(&flat, &flat_accel, &cam, 16),
-        );
-        flat_distance.push(d, ms);
-    }
+    let flat_distance = flat_distance_sweep(&bench, &flat, &flat_accel);
     let sphere = level("scene0-colour.txt");
     let sphere_accel = SceneAccel::build(&sphere, BuildQuality::default());
-    for d in [6.0, 3.0, 2.0, 1.5] {
-        let cam = camera([0.0, 0.02 * d, 8.49 - d], [0.0, 0.0, 8.49], 60.0);
-        let ms = bench.row(
-            &format!("scene0 sphere, {d}"),
-            &sphere_accel,
-            &frame_for(&sphere, &sphere_accel, &cam, 16),
-        );
-        sphere_distance.push(d, ms);
-    }
+    let sphere_distance = sphere_distance_sweep(&bench, &sphere, &sphere_accel);
 
     let adapter = bench.ctx.adapter_description();
     let mut distance = flat_distance.series(", flat pair");
@@ -330,9 +289,77 @@ fn main() {
     );
 
     figure(&bench, &flat, &flat_accel, &sphere, &sphere_accel);
+    behind_the_exit(&bench);
+}
 
+/// Frame time against max_hops in the corridor of facing portals.
+fn depth_sweep(bench: &Bench) -> Sweep {
+    println!("## Recursion depth (levels/corridor.txt, facing portals)\n");
+    header("max_hops");
+    let corridor = level("corridor.txt");
+    let accel = SceneAccel::build(&corridor, BuildQuality::default());
+    let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
+    let mut depth = Sweep::default();
+    for hops in 1..=8 {
+        let ms = bench.row(
+            &hops.to_string(),
+            &accel,
+            &frame_for(&corridor, &accel, &cam, hops),
+        );
+        depth.push(hops.into(), ms);
+    }
+    depth
+}
+
+/// Frame time against the number of portal pairs in view.
+fn pairs_sweep(bench: &Bench) -> Sweep {
+    println!("\n## Portal pairs in view (max_hops 2)\n");
+    header("pairs");
+    let mut pairs = Sweep::default();
+    for n in [1, 2, 4, 8, 16] {
+        let lvl = pairs_level(n, "");
+        let accel = SceneAccel::build(&lvl, BuildQuality::default());
+        let cam = camera([0.0, 0.5, -4.0], [0.0, 0.5, 6.0], 60.0);
+        let ms = bench.row(&n.to_string(), &accel, &frame_for(&lvl, &accel, &cam, 2));
+        pairs.push(n as f64, ms);
+    }
+    pairs
+}
+
+/// Frame time against the camera's distance to a flat portal.
+fn flat_distance_sweep(bench: &Bench, flat: &scene::Level, accel: &SceneAccel) -> Sweep {
+    let mut sweep = Sweep::default();
+    for d in [8.0, 4.0, 2.0, 1.0, 0.5] {
+        let cam = camera([0.0, 0.0, 6.0 - d], [0.0, 0.0, 6.0], 60.0);
+        let ms = bench.row(
+            &format!("flat pair, {d}"),
+            accel,
+            &frame_for(flat, accel, &cam, 16),
+        );
+        sweep.push(d, ms);
+    }
+    sweep
+}
+
+/// Frame time against the camera's distance to scene0's sphere portal.
+fn sphere_distance_sweep(bench: &Bench, sphere: &scene::Level, accel: &SceneAccel) -> Sweep {
+    let mut sweep = Sweep::default();
+    for d in [6.0, 3.0, 2.0, 1.5] {
+        let cam = camera([0.0, 0.02 * d, 8.49 - d], [0.0, 0.0, 8.49], 60.0);
+        let ms = bench.row(
+            &format!("scene0 sphere, {d}"),
+            accel,
+            &frame_for(sphere, accel, &cam, 16),
+        );
+        sweep.push(d, ms);
+    }
+    sweep
+}
+
+/// Both raster methods' error, oblique near plane on and off, where a box
+/// stands between a flat exit portal and the camera that looks out of it.
+fn behind_the_exit(bench: &Bench) {
     println!("\n## What stands behind a flat exit portal, oblique near plane off (max_hops 16)\n");
-    // A box between the exit portal and the camera that looks out of it.
     let flat = pairs_level(1, "cube 30 0 -17.5 0 30 0 0.3 0.3 0.3 albedo=1,0,1\n");
     let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
     let cam = camera([0.0, 0.0, 2.0], [0.0, 0.0, 6.0], 60.0);
