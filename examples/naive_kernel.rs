@@ -9,21 +9,8 @@
 mod support;
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let name = args.first().map_or("bunny", String::as_str);
-    let num = |i: usize, default: u32| -> u32 {
-        args.get(i).map_or(default, |a| {
-            a.parse().unwrap_or_else(|_| {
-                eprintln!("`{a}` is not a count");
-                std::process::exit(2)
-            })
-        })
-    };
-    let (w, h, n) = (num(1, 1280), num(2, 720), num(3, 5).max(1) as usize);
-    let view = support::view::by_name(name, w, h).unwrap_or_else(|e| {
-        eprintln!("{e}");
-        std::process::exit(2)
-    });
+    let (view, n) = support::view::from_args();
+    let (w, h) = (view.frame.width, view.frame.height);
     let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
     let naive = support::naive::NaiveKernel::new(&ctx, &view.world_triangles, &view.frame);
     let options = gpu::KernelOptions::for_scene(view.flat(), view.frame.fog_per_hop);

@@ -80,15 +80,32 @@ fn intersect(tri: Triangle, origin: vec3<f32>, dir: vec3<f32>, t_max: f32) -> f3
     return select(t_max, t, t > 0.0 && t < t_max);
 }
 
+// The primary ray's direction through pixel `id`'s centre.
+fn primary_dir(id: vec2<u32>) -> vec3<f32> {
+    let u = 2.0 * (f32(id.x) + 0.5) / f32(view.width) - 1.0;
+    let v = 1.0 - 2.0 * (f32(id.y) + 0.5) / f32(view.height);
+    return normalize(view.forward + view.right * u + view.up * v);
+}
+
+// Flat grey by how squarely the ray meets triangle `best`; a miss
+// (`best` 0xffffffff) is black: the host counts hits as pixels that are not.
+fn shade(best: u32, dir: vec3<f32>) -> vec4<f32> {
+    var colour = vec3<f32>(0.0);
+    if best != 0xffffffffu {
+        let tri = triangles[best];
+        let n = normalize(cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz));
+        colour = vec3<f32>(0.1 + 0.9 * abs(dot(n, dir)));
+    }
+    return vec4<f32>(colour, 1.0);
+}
+
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= view.width || id.y >= view.height {
         return;
     }
-    let u = 2.0 * (f32(id.x) + 0.5) / f32(view.width) - 1.0;
-    let v = 1.0 - 2.0 * (f32(id.y) + 0.5) / f32(view.height);
     let origin = view.eye;
-    let dir = normalize(view.forward + view.right * u + view.up * v);
+    let dir = primary_dir(id.xy);
     let inv_dir = safe_inverse(dir);
 
     var best_t = F32_MAX;
@@ -135,12 +152,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         index = stack[depth];
     }
 
-    // A miss is black: the host counts hits as pixels that are not.
-    var colour = vec3<f32>(0.0);
-    if best != 0xffffffffu {
-        let tri = triangles[best];
-        let n = normalize(cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz));
-        colour = vec3<f32>(0.1 + 0.9 * abs(dot(n, dir)));
-    }
-    textureStore(output, vec2<i32>(id.xy), vec4<f32>(colour, 1.0));
+    textureStore(output, vec2<i32>(id.xy), shade(best, dir));
 }

@@ -29,6 +29,27 @@ fn levels() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels")
 }
 
+/// The command line `[VIEW [WIDTH HEIGHT [N]]]` (default: bunny 1280 720
+/// 5): the view, and N, at least 1. Exits with status 2 on a bad argument.
+pub fn from_args() -> (View, usize) {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let name = args.first().map_or("bunny", String::as_str);
+    let num = |i: usize, default: u32| -> u32 {
+        args.get(i).map_or(default, |a| {
+            a.parse().unwrap_or_else(|_| {
+                eprintln!("`{a}` is not a count");
+                std::process::exit(2)
+            })
+        })
+    };
+    let (w, h, n) = (num(1, 1280), num(2, 720), num(3, 5).max(1) as usize);
+    let view = by_name(name, w, h).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    (view, n)
+}
+
 /// `bunny` or `scene0` at `width`×`height`, at most the default hops.
 pub fn by_name(name: &str, width: u32, height: u32) -> Result<View, String> {
     let hops = trace::RenderSettings::default().max_hops;

@@ -150,7 +150,8 @@ fn triangle_at(i: u32) -> Triangle { return triangles_in_order[i]; }
         .replace(
             "@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;",
             &nodes,
-        );
+        )
+        .replace("triangles[best]", "triangle_at(best)");
     // Up to three pushes a level where the BVH2 made one.
     let shared = shared.replace(
         "const STACK_SIZE: u32 = 64u;",
@@ -190,10 +191,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= view.width || id.y >= view.height {
         return;
     }
-    let u = 2.0 * (f32(id.x) + 0.5) / f32(view.width) - 1.0;
-    let v = 1.0 - 2.0 * (f32(id.y) + 0.5) / f32(view.height);
     let origin = view.eye;
-    let dir = normalize(view.forward + view.right * u + view.up * v);
+    let dir = primary_dir(id.xy);
     let inv_dir = safe_inverse(dir);
 
     var best_t = F32_MAX;
@@ -237,13 +236,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         link = stack[depth];
     }
 
-    // A miss is black: the host counts hits as pixels that are not.
-    var colour = vec3<f32>(0.0);
-    if best != 0xffffffffu {
-        let tri = triangle_at(best);
-        let n = normalize(cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz));
-        colour = vec3<f32>(0.1 + 0.9 * abs(dot(n, dir)));
-    }
-    textureStore(output, vec2<i32>(id.xy), vec4<f32>(colour, 1.0));
+    textureStore(output, vec2<i32>(id.xy), shade(best, dir));
 }
 "#;
