@@ -35,7 +35,7 @@ fn main() {
     let rays = f64::from(w * h);
     println!("{} {w}x{h} on {}", view.name, ctx.adapter_description());
     println!(
-        "naive kernel ({} obvhs nodes, {} triangles): {na:.1} ms, {:.2} Mrays/s, {:.1}% hit",
+        "naive kernel ({} nodes, {} triangles): {na:.1} ms, {:.2} Mrays/s, {:.1}% hit",
         naive.nodes,
         view.world_triangles.len(),
         rays / na / 1e3,

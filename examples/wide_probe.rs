@@ -65,8 +65,8 @@ fn main() {
     );
     println!(
         "obvhs BVH2: {} nodes; BVH4: {} nodes; {} triangles; {:.1}% hit; {differing} pixels differ (ties)",
-        nodes.len(),
-        support::wide::collapse(&nodes).len(),
+        kernels[0].1.nodes,
+        kernels[1].1.nodes,
         ordered.len(),
         100.0 * support::naive::hits(&images[0]) as f64 / rays
     );

@@ -31,15 +31,26 @@ fn texture_source() -> String {
         .replace("triangles[k]", "triangle_at(k)")
         .replace("triangles[best]", "triangle_at(best)");
     format!(
-        "{s}
-const TEXTURE_WIDTH: u32 = {TEXEL_ROW}u;
-fn texel(t: texture_2d<u32>, i: u32) -> vec4<u32> {{
-    return textureLoad(t, vec2<u32>(i & (TEXTURE_WIDTH - 1u), i / TEXTURE_WIDTH), 0);
-}}
+        "{s}{}
 fn node_at(i: u32) -> Node {{
     let a = texel(node_texels, 2u * i);
     let b = texel(node_texels, 2u * i + 1u);
     return Node(bitcast<vec3<f32>>(a.xyz), a.w, bitcast<vec3<f32>>(b.xyz), b.w);
+}}
+",
+        texel_fetch()
+    )
+}
+
+/// The texel fetch of `gpu::texels`' layout and `triangle_at` over the
+/// `triangle_texels` binding: what every texel variant of the naive kernel
+/// reads triangles with.
+pub fn texel_fetch() -> String {
+    format!(
+        "
+const TEXTURE_WIDTH: u32 = {TEXEL_ROW}u;
+fn texel(t: texture_2d<u32>, i: u32) -> vec4<u32> {{
+    return textureLoad(t, vec2<u32>(i & (TEXTURE_WIDTH - 1u), i / TEXTURE_WIDTH), 0);
 }}
 fn triangle_at(i: u32) -> Triangle {{
     return Triangle(
@@ -85,6 +96,7 @@ pub struct NaiveKernel {
     width: u32,
     height: u32,
     padded_row: u32,
+    /// Nodes as stored: BVH2 nodes, or BVH4 nodes for the wide variant.
     pub nodes: usize,
 }
 
@@ -195,15 +207,10 @@ impl NaiveKernel {
             })
         };
         let view_buffer = storage("naive view", bytemuck::bytes_of(&params));
-        let wide_nodes = if wide {
-            super::wide::collapse(nodes)
-        } else {
-            Vec::new()
-        };
-        let node_bytes = if wide {
-            bytemuck::cast_slice(&wide_nodes)
-        } else {
-            bytemuck::cast_slice(nodes)
+        let wide_nodes = wide.then(|| super::wide::collapse(nodes));
+        let (node_bytes, node_count) = match &wide_nodes {
+            Some(w) => (bytemuck::cast_slice(w), w.len()),
+            None => (bytemuck::cast_slice(nodes), nodes.len()),
         };
         let tri_bytes = bytemuck::cast_slice(ordered);
         let arrays = if textures {
@@ -312,7 +319,7 @@ impl NaiveKernel {
             width,
             height,
             padded_row,
-            nodes: nodes.len(),
+            nodes: node_count,
         }
     }
 

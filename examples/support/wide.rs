@@ -6,7 +6,6 @@
 
 use super::naive::Node;
 use bytemuck::{Pod, Zeroable};
-use gpu::bindings::TEXEL_ROW;
 
 /// A BVH4 node: child `i`'s box is `(lo_x[i], lo_y[i], lo_z[i])` to
 /// `(hi_x[i], ...)`. `child[i]` is a link: `count << LEAF_SHIFT | first`
@@ -108,12 +107,10 @@ pub fn source(naive: &str, textures: bool) -> String {
     let nodes = if textures {
         format!(
             "@group(0) @binding(1) var node_texels: texture_2d<u32>;
-const TEXTURE_WIDTH: u32 = {TEXEL_ROW}u;
+@group(0) @binding(2) var triangle_texels: texture_2d<u32>;
+{}
 fn texel_f(t: texture_2d<u32>, i: u32) -> vec4<f32> {{
     return bitcast<vec4<f32>>(texel(t, i));
-}}
-fn texel(t: texture_2d<u32>, i: u32) -> vec4<u32> {{
-    return textureLoad(t, vec2<u32>(i & (TEXTURE_WIDTH - 1u), i / TEXTURE_WIDTH), 0);
 }}
 fn node_at(i: u32) -> Node4 {{
     let b = 7u * i;
@@ -124,15 +121,8 @@ fn node_at(i: u32) -> Node4 {{
         texel(node_texels, b + 6u),
     );
 }}
-@group(0) @binding(2) var triangle_texels: texture_2d<u32>;
-fn triangle_at(i: u32) -> Triangle {{
-    return Triangle(
-        texel_f(triangle_texels, 3u * i),
-        texel_f(triangle_texels, 3u * i + 1u),
-        texel_f(triangle_texels, 3u * i + 2u),
-    );
-}}
-"
+",
+            super::naive::texel_fetch()
         )
     } else {
         "@group(0) @binding(1) var<storage, read> nodes4: array<Node4>;

@@ -69,7 +69,7 @@ impl SceneAccel {
         // The merged trees follow every mesh's own, as in a build: taken off
         // and merged again after the new mesh (a mesh no instance uses yet
         // changes no merge).
-        let merged = self.unmerge();
+        let merged = self.take_merges();
         let bvh = MeshBvh::build(mesh, quality);
         let deeper = bvh.depth > self.flat.blas_depth;
         let offset = self.flat.append_mesh(&bvh);

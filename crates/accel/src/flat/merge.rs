@@ -125,11 +125,7 @@ impl SceneAccel {
                 candidates.push(i);
             }
         }
-        self.merges.unmerged = (
-            self.flat.blas_nodes.len(),
-            self.flat.triangles.len(),
-            self.flat.blas_depth,
-        );
+        self.note_unmerged_sizes();
         let boxes: Vec<_> = candidates
             .iter()
             .map(|&i| {
@@ -140,6 +136,16 @@ impl SceneAccel {
         for cluster in clusters(&boxes).into_iter().filter(|c| c.len() >= 2) {
             self.merge_group(cluster.iter().map(|&k| candidates[k]).collect(), quality);
         }
+    }
+
+    /// Records the bottom-level sizes the merged trees are appended after,
+    /// which [`SceneAccel::take_merges`] cuts back to.
+    fn note_unmerged_sizes(&mut self) {
+        self.merges.unmerged = (
+            self.flat.blas_nodes.len(),
+            self.flat.triangles.len(),
+            self.flat.blas_depth,
+        );
     }
 
     /// Builds one group's world-space tree, appends it and points the
@@ -187,9 +193,19 @@ impl SceneAccel {
         self.write_transforms(lead);
     }
 
-    /// Undoes every merge (module docs); a no-op without merges. Returns
-    /// the groups' members.
+    /// Undoes every merge (module docs) and rebuilds the top level; a
+    /// no-op without merges. Returns the groups' members.
     pub(crate) fn unmerge(&mut self) -> Vec<Vec<usize>> {
+        let members = self.take_merges();
+        if !members.is_empty() {
+            self.rebuild_tlas();
+        }
+        members
+    }
+
+    /// [`SceneAccel::unmerge`] without the top-level rebuild, for a caller
+    /// that merges again at once ([`SceneAccel::merge_again`] rebuilds it).
+    pub(crate) fn take_merges(&mut self) -> Vec<Vec<usize>> {
         let groups = std::mem::take(&mut self.merges.groups);
         if groups.is_empty() {
             return Vec::new();
@@ -204,7 +220,6 @@ impl SceneAccel {
         self.flat.triangles.truncate(triangles);
         self.flat.normals.truncate(triangles);
         self.flat.blas_depth = depth;
-        self.rebuild_tlas();
         groups.into_iter().map(|g| g.members).collect()
     }
 
@@ -215,11 +230,7 @@ impl SceneAccel {
         if groups.is_empty() {
             return false;
         }
-        self.merges.unmerged = (
-            self.flat.blas_nodes.len(),
-            self.flat.triangles.len(),
-            self.flat.blas_depth,
-        );
+        self.note_unmerged_sizes();
         for members in groups {
             self.merge_group(members, self.merges.quality);
         }
