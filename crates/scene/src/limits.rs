@@ -22,6 +22,11 @@ pub const MAX_LINE_BYTES: usize = 1 << 20;
 /// lines; this allows hundreds of thousands of them.
 pub const MAX_LEVEL_BYTES: u64 = 64 << 20;
 
+/// Largest glTF file, and largest buffer one may name: a glTF level
+/// carries its meshes, so it has room for meshes near [`MAX_TRIANGLES`]
+/// (12 bytes a vertex, 12 an indexed triangle).
+pub const MAX_GLTF_BYTES: u64 = 1 << 30;
+
 /// Largest magnitude of any coordinate: mesh vertices, and positions,
 /// scales and camera points in levels. The tracer's `f32` arithmetic
 /// overflows on larger values long before.

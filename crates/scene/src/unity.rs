@@ -46,6 +46,49 @@ pub fn world_from_object(position: [f64; 3], rotation_deg: [f64; 3], scale: [f64
     DAffine3::from_mat3_translation(linear, point(position))
 }
 
+/// Unity Euler angles (degrees) of a Unity-frame rotation: the inverse of
+/// [`unity_rotation`], choosing Z = 0 at the poles (X = ±90°).
+pub fn unity_euler_deg(r: DMat3) -> [f64; 3] {
+    // Element (i, j) of R is r.col(j)[i].
+    let m = |i: usize, j: usize| r.col(j)[i];
+    let sin_x = (-m(1, 2)).clamp(-1.0, 1.0);
+    let x = sin_x.asin();
+    let (y, z) = if sin_x.abs() < 1.0 - 1e-12 {
+        (m(0, 2).atan2(m(2, 2)), m(1, 0).atan2(m(1, 1)))
+    } else if sin_x < 0.0 {
+        // Rx(−90°): row 0 is (cos(y + z), −sin(y + z), 0).
+        ((-m(0, 1)).atan2(m(0, 0)), 0.0)
+    } else {
+        // Rx(+90°): row 0 is (cos(y − z), sin(y − z), 0).
+        (m(0, 1).atan2(m(0, 0)), 0.0)
+    };
+    [x, y, z].map(f64::to_degrees)
+}
+
+/// An engine object-to-world transform as a Unity position, Euler
+/// rotation (degrees) and scale: the inverse of [`world_from_object`] for
+/// any transform without shear (a mirroring one gets a negative X scale).
+pub fn decompose(x: DAffine3) -> ([f64; 3], [f64; 3], [f64; 3]) {
+    let f = DMat3::from_diagonal(FLIP);
+    let linear = f * x.matrix3 * f;
+    let mut scale = DVec3::new(
+        linear.x_axis.length(),
+        linear.y_axis.length(),
+        linear.z_axis.length(),
+    );
+    if linear.determinant() < 0.0 {
+        scale.x = -scale.x;
+    }
+    let safe = |s: f64| if s == 0.0 { 1.0 } else { s };
+    let rotation = DMat3::from_cols(
+        linear.x_axis / safe(scale.x),
+        linear.y_axis / safe(scale.y),
+        linear.z_axis / safe(scale.z),
+    );
+    let position = to_level(x.translation).to_array();
+    (position, unity_euler_deg(rotation), scale.to_array())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -97,6 +140,21 @@ mod tests {
             x.transform_vector3(DVec3::X),
             DVec3::new(0.0, 0.0, 2.0)
         ));
+    }
+
+    #[test]
+    fn decompose_inverts_world_from_object() {
+        for (p, r, s) in [
+            ([1.0, 2.0, 3.0], [10.0, 20.0, 30.0], [1.0, 2.0, 3.0]),
+            ([0.0; 3], [-90.0, 37.0, 0.0], [0.5, 0.5, 0.5]),
+            ([-4.0, 0.0, 9.0], [45.0, 180.0, -60.0], [-2.0, 1.0, 1.0]),
+        ] {
+            let x = world_from_object(p, r, s);
+            let (p2, r2, s2) = decompose(x);
+            let y = world_from_object(p2, r2, s2);
+            assert!(x.abs_diff_eq(y, 1e-12), "{x:?} vs {y:?}");
+            assert_eq!(p2, p);
+        }
     }
 
     #[test]

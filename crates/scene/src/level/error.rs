@@ -17,27 +17,35 @@ pub enum LevelError {
         column: usize,
         kind: LevelErrorKind,
     },
+    /// A glTF level: `at` is the JSON path (`accessors[2].count`) or the
+    /// node the problem belongs to.
+    #[error("{file}: {at}: {message}")]
+    Gltf {
+        file: String,
+        at: String,
+        message: String,
+    },
 }
 
 impl LevelError {
     pub fn line(&self) -> Option<usize> {
         match self {
             LevelError::At { line, .. } => Some(*line),
-            LevelError::Read { .. } => None,
+            LevelError::Read { .. } | LevelError::Gltf { .. } => None,
         }
     }
 
     pub fn column(&self) -> Option<usize> {
         match self {
             LevelError::At { column, .. } => Some(*column),
-            LevelError::Read { .. } => None,
+            LevelError::Read { .. } | LevelError::Gltf { .. } => None,
         }
     }
 
     pub fn kind(&self) -> Option<&LevelErrorKind> {
         match self {
             LevelError::At { kind, .. } => Some(kind),
-            LevelError::Read { .. } => None,
+            LevelError::Read { .. } | LevelError::Gltf { .. } => None,
         }
     }
 }

@@ -1,5 +1,5 @@
 //! Reading a level file from disk: the only file system access of level
-//! loading besides the models (`ModelDir`). A file larger than
+//! loading besides the models (`ModelDir`) and a glTF level's buffers. A file larger than
 //! [`MAX_LEVEL_BYTES`] is refused by its size, or, where it has none, after
 //! reading one byte more, never read whole.
 
@@ -11,6 +11,17 @@ use super::{Level, LevelError};
 use crate::limits::MAX_LEVEL_BYTES;
 
 pub(super) fn load(path: &Path) -> Result<Level, LevelError> {
+    if crate::gltf::is_gltf(path) {
+        return crate::gltf::load(path);
+    }
+    let bytes = read_capped(path, MAX_LEVEL_BYTES)?;
+    let file = path.display().to_string();
+    let model_dir = path.parent().unwrap_or(Path::new("")).join("models");
+    super::parse::parse(&bytes, &file, &mut ModelDir { dir: &model_dir })
+}
+
+/// A level file's bytes, refused when longer than `max`.
+pub fn read_capped(path: &Path, max: u64) -> Result<Vec<u8>, LevelError> {
     let file = path.display().to_string();
     let read_error = |message: String| LevelError::Read {
         file: file.clone(),
@@ -19,17 +30,19 @@ pub(super) fn load(path: &Path) -> Result<Level, LevelError> {
     let handle = std::fs::File::open(path).map_err(|e| read_error(e.to_string()))?;
     if handle
         .metadata()
-        .is_ok_and(|m| m.is_file() && m.len() > MAX_LEVEL_BYTES)
+        .is_ok_and(|m| m.is_file() && m.len() > max)
     {
-        return Err(super::parse::too_large(&file));
+        return Err(super::parse::too_large(&file, max));
     }
     // Not every file knows its size (pipes, devices); one byte past the cap
     // is enough for the parser to refuse it.
     let mut bytes = Vec::new();
     handle
-        .take(MAX_LEVEL_BYTES + 1)
+        .take(max + 1)
         .read_to_end(&mut bytes)
         .map_err(|e| read_error(e.to_string()))?;
-    let model_dir = path.parent().unwrap_or(Path::new("")).join("models");
-    super::parse::parse(&bytes, &file, &mut ModelDir { dir: &model_dir })
+    if bytes.len() as u64 > max {
+        return Err(super::parse::too_large(&file, max));
+    }
+    Ok(bytes)
 }

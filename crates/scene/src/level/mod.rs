@@ -21,6 +21,7 @@ pub use error::{LevelError, LevelErrorKind};
 pub use instance::{TRANSFORM_FIELDS, within_world};
 pub use keys::{MAX_LIGHTS, PORTAL_SIZE_RANGE};
 pub use links::f32_safe;
+pub use load::read_capped;
 pub use models::{ModelDir, ModelError, ModelSource};
 
 /// A loaded level, in engine coordinates (right-handed, Y up).
@@ -57,6 +58,9 @@ pub struct Level {
     /// `% Bounces:`: diffuse bounces per path (default 0), at most
     /// [`crate::limits::MAX_BOUNCES`].
     pub bounces: u32,
+    /// The coordinates the level's file, and every interface that shows
+    /// or takes its points, speak.
+    pub frame: crate::LevelFrame,
 }
 
 /// `% LightHops:` when the level does not say.
@@ -181,7 +185,8 @@ pub struct CameraSpec {
 
 impl Level {
     /// Parses a level file and loads the models it names from the
-    /// `models/` folder beside it.
+    /// `models/` folder beside it; a `.gltf` or `.glb` file is read as
+    /// glTF ([`crate::gltf`]).
     pub fn load(path: &std::path::Path) -> Result<Level, LevelError> {
         load::load(path)
     }

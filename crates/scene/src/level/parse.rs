@@ -23,7 +23,7 @@ pub(super) fn parse<'a>(
     models: &'a mut dyn ModelSource,
 ) -> Result<Level, LevelError> {
     if bytes.len() as u64 > MAX_LEVEL_BYTES {
-        return Err(too_large(file));
+        return Err(too_large(file, MAX_LEVEL_BYTES));
     }
     let text = utf8(bytes, file)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -55,10 +55,10 @@ pub(super) fn parse<'a>(
 }
 
 /// A level file past [`MAX_LEVEL_BYTES`].
-pub(super) fn too_large(file: &str) -> LevelError {
+pub(super) fn too_large(file: &str, max: u64) -> LevelError {
     LevelError::Read {
         file: file.to_string(),
-        message: format!("larger than {MAX_LEVEL_BYTES} bytes: expected a level file (short text)"),
+        message: format!("larger than {max} bytes: expected a level file"),
     }
 }
 
@@ -190,6 +190,7 @@ impl<'a> Parser<'a> {
             shadows: self.shadows,
             light_hops: self.light_hops,
             bounces: self.bounces,
+            frame: crate::LevelFrame::Unity,
         };
         if level.lights.is_empty() {
             level.lights.push(level.default_light());

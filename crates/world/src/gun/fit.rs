@@ -84,20 +84,7 @@ pub(super) fn slide(
 /// floor or ceiling, `Rx = ∓90°`) only `ry − rz` or `ry + rz` is defined,
 /// and `rz` is taken as 0.
 pub fn unity_euler_deg(r: DMat3) -> [f64; 3] {
-    // R's rows: r.row(i); element (i, j) = r.col(j)[i].
-    let m = |i: usize, j: usize| r.col(j)[i];
-    let sin_x = (-m(1, 2)).clamp(-1.0, 1.0);
-    let x = sin_x.asin();
-    let (y, z) = if sin_x.abs() < 1.0 - 1e-12 {
-        (m(0, 2).atan2(m(2, 2)), m(1, 0).atan2(m(1, 1)))
-    } else if sin_x < 0.0 {
-        // Rx(−90°): row 0 is (cos(y + z), −sin(y + z), 0).
-        ((-m(0, 1)).atan2(m(0, 0)), 0.0)
-    } else {
-        // Rx(+90°): row 0 is (cos(y − z), sin(y − z), 0).
-        (m(0, 1).atan2(m(0, 0)), 0.0)
-    };
-    [x, y, z].map(f64::to_degrees)
+    scene::unity::unity_euler_deg(r)
 }
 
 #[cfg(test)]

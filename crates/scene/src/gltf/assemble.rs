@@ -1,0 +1,384 @@
+//! A glTF document to a [`Level`]: what the file says is gathered from the
+//! JSON, written as level text (in the text format's frame) with the
+//! meshes served from memory, and judged by the text parser, so every
+//! rule on values, links, lights and the camera has one home. The parser's
+//! errors are moved back to the JSON path or node they came from, and the
+//! exact composed transforms replace the Euler placements the text
+//! carried.
+
+use std::collections::HashMap;
+
+use glam::{DAffine3, DVec3};
+
+use super::buffers::{self, ResourceSource};
+use super::json::At;
+use super::lights::{self, Camera, Light};
+use super::{GltfError, container, extras, materials, meshes, nodes};
+use crate::level::{LevelErrorKind, MAX_LIGHTS, ModelError, f32_safe, within_world};
+use crate::limits::{MAX_GLTF_BYTES, MAX_WORLD, quote};
+use crate::mesh::Mesh;
+use crate::{Level, LevelError, LevelFrame, unity};
+
+/// Extensions a file may require: the only one raygate reads.
+const SUPPORTED: [&str; 1] = ["KHR_lights_punctual"];
+
+/// A node that places a mesh.
+struct Placed {
+    world: DAffine3,
+    slot: usize,
+    /// The `albedo=` attribute of the node's material, if it sets one.
+    albedo: Option<String>,
+    name: Option<String>,
+    /// `nodes[3] "Door"`: how errors and warnings name it.
+    who: String,
+    extras: extras::NodeExtras,
+}
+
+/// Everything the level text is written from.
+#[derive(Default)]
+struct Gathered {
+    name: Option<String>,
+    scene_path: String,
+    keys: Vec<(String, String)>,
+    placed: Vec<Placed>,
+    /// Distinct meshes in order of first use, with their glTF names.
+    meshes: Vec<Option<Mesh>>,
+    mesh_names: Vec<String>,
+    lights: Vec<Light>,
+    camera: Option<Camera>,
+}
+
+pub(super) fn read(
+    bytes: &[u8],
+    file: &str,
+    files: &mut dyn ResourceSource,
+) -> Result<Level, LevelError> {
+    if bytes.len() as u64 > MAX_GLTF_BYTES {
+        return Err(LevelError::Read {
+            file: file.to_string(),
+            message: format!("larger than {MAX_GLTF_BYTES} bytes: expected a glTF level"),
+        });
+    }
+    let gathered = gather(bytes, file, files).map_err(|e| e.in_file(file))?;
+    build(gathered, file)
+}
+
+fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Gathered, GltfError> {
+    let c = container::split(bytes)?;
+    let value: serde_json::Value = serde_json::from_slice(c.json).map_err(|e| GltfError::At {
+        path: "the JSON".into(),
+        message: format!("{e}: expected glTF's JSON"),
+    })?;
+    let root = At::root(&value);
+    check_header(&root)?;
+    let buffers = buffers::load(&root, c.bin, files)?;
+    check_images(&root)?;
+    let mut g = Gathered::default();
+    let scene_index = root.whole_or("scene", 0)?;
+    let scene = root.need("scenes")?.index(scene_index)?;
+    g.scene_path = scene.path.clone();
+    g.name = scene
+        .get("name")?
+        .map(|n| n.string())
+        .transpose()?
+        .map(str::to_string);
+    g.keys = extras::scene(&scene, file)?;
+    let mut slot_of: HashMap<String, usize> = HashMap::new();
+    let mut albedo_of: HashMap<usize, Option<String>> = HashMap::new();
+    for p in nodes::walk(&root)? {
+        let node = root.need("nodes")?.index(p.node)?;
+        let name = node
+            .get("name")?
+            .map(|n| n.string())
+            .transpose()?
+            .map(str::to_string);
+        let who = match &name {
+            Some(n) => format!("{} {}", node.path, quote(n)),
+            None => node.path.clone(),
+        };
+        if let Some(light) = lights::light(&root, &node, p.world, file)? {
+            if g.lights.len() < MAX_LIGHTS {
+                g.lights.push(light);
+            } else {
+                log::warn!(
+                    "{file}: {}: refused: raygate shades at most {MAX_LIGHTS} lights",
+                    light.path
+                );
+            }
+        }
+        if g.camera.is_none() {
+            g.camera = lights::camera(&root, &node, p.world, file)?;
+        }
+        let node_extras = extras::node(&node, &who, file)?;
+        let Some(mesh_at) = node.get("mesh")? else {
+            if !node_extras.attributes.is_empty() || node_extras.link.is_some() {
+                log::warn!("{file}: {who}: raygate extras on a node without a mesh: ignored");
+            }
+            continue;
+        };
+        let index = mesh_at.whole()?;
+        let key = meshes::geometry_key(&root, index)?;
+        let slot = match slot_of.get(&key) {
+            Some(&slot) => slot,
+            None => {
+                g.meshes
+                    .push(Some(meshes::convert(&root, &buffers, index, file)?));
+                g.mesh_names.push(meshes::mesh_name(&root, index)?);
+                slot_of.insert(key, g.meshes.len() - 1);
+                g.meshes.len() - 1
+            }
+        };
+        let albedo = match albedo_of.get(&index) {
+            Some(a) => a.clone(),
+            None => {
+                let a = materials::albedo(&root, meshes::material(&root, index)?, file)?;
+                albedo_of.insert(index, a.clone());
+                a
+            }
+        };
+        if g.meshes[slot]
+            .as_ref()
+            .is_some_and(|m| m.triangles.is_empty())
+        {
+            log::warn!("{file}: {who}: its mesh has no triangles: skipped");
+            continue;
+        }
+        g.placed.push(Placed {
+            world: p.world,
+            slot,
+            albedo,
+            name,
+            who,
+            extras: node_extras,
+        });
+    }
+    Ok(g)
+}
+
+/// glTF 2 only, and no required extension raygate does not read.
+fn check_header(root: &At) -> Result<(), GltfError> {
+    let version = root.need("asset")?.need("version")?;
+    if !version.string()?.starts_with('2') {
+        return Err(version.err("expected glTF version 2.x"));
+    }
+    let Some(required) = root.get("extensionsRequired")? else {
+        return Ok(());
+    };
+    let mut unknown = Vec::new();
+    for e in required.items()? {
+        let name = e.string()?;
+        if !SUPPORTED.contains(&name) {
+            unknown.push(quote(name));
+        }
+    }
+    if unknown.is_empty() {
+        return Ok(());
+    }
+    Err(required.err(format!(
+        "requires {}: raygate supports only {}",
+        unknown.join(", "),
+        SUPPORTED.join(", ")
+    )))
+}
+
+/// Image URIs are never read, but one that would leave the level's folder
+/// is refused like a buffer's.
+fn check_images(root: &At) -> Result<(), GltfError> {
+    let Some(images) = root.get("images")? else {
+        return Ok(());
+    };
+    for image in images.items()? {
+        if let Some(uri) = image.get("uri")? {
+            let text = uri.string()?;
+            if !text.starts_with("data:") {
+                buffers::local_path(text).map_err(|m| uri.err(m))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Level text lines and where in the document each came from.
+#[derive(Default)]
+struct Text {
+    text: String,
+    origins: Vec<String>,
+}
+
+impl Text {
+    fn line(&mut self, line: String, origin: &str) {
+        self.text.push_str(&line);
+        self.text.push('\n');
+        self.origins.push(origin.to_string());
+    }
+}
+
+fn nums(v: DVec3) -> String {
+    v.to_array().map(|x| x.to_string()).join(" ")
+}
+
+fn build(mut g: Gathered, file: &str) -> Result<Level, LevelError> {
+    let text = write_text(&g).map_err(|e| e.in_file(file))?;
+    let mut models = |model: &str| -> Result<Mesh, ModelError> {
+        let slot: Option<usize> = model.strip_prefix("mesh").and_then(|s| s.parse().ok());
+        match slot
+            .and_then(|s| g.meshes.get_mut(s))
+            .and_then(Option::take)
+        {
+            Some(mesh) => Ok(mesh),
+            None => Err(ModelError::NotFound {
+                tried: vec![model.to_string()],
+            }),
+        }
+    };
+    let mut level = Level::parse_bytes(text.text.as_bytes(), file, &mut models)
+        .map_err(|e| relocate(e, &text.origins, file))?;
+    for (instance, placed) in level.instances.iter_mut().zip(&g.placed) {
+        let x = placed.world;
+        if !f32_safe(x.inverse()) || !within_world(&level.meshes[instance.mesh], x) {
+            return Err(LevelError::Gltf {
+                file: file.to_string(),
+                at: placed.who.clone(),
+                message: format!("placed mesh is not invertible or reaches beyond ±{MAX_WORLD:e}"),
+            });
+        }
+        instance.world_from_object = x;
+        instance.name = placed.name.clone();
+        instance.line = 0;
+    }
+    for name in &mut level.mesh_names {
+        let slot: usize = name
+            .strip_prefix("mesh")
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0);
+        if let Some(real) = g.mesh_names.get(slot) {
+            *name = real.clone();
+        }
+    }
+    level.frame = LevelFrame::Gltf;
+    Ok(level)
+}
+
+/// The level text, in the text format's (Unity) frame.
+fn write_text(g: &Gathered) -> Result<Text, GltfError> {
+    let mut t = Text::default();
+    let name = g
+        .name
+        .as_deref()
+        .unwrap_or("")
+        .replace(char::is_control, " ");
+    if name.trim().is_empty() {
+        t.line("#".into(), &g.scene_path);
+    } else {
+        t.line(format!("# Scene Name: {name}"), &g.scene_path);
+    }
+    for (line, origin) in &g.keys {
+        t.line(line.clone(), origin);
+    }
+    for light in &g.lights {
+        let p = nums(unity::to_level(light.position));
+        let c = light.colour.map(|c| c.to_string()).join(" ");
+        let r = light.radius.map(|r| format!(" {r}")).unwrap_or_default();
+        t.line(format!("% Light: {p} {c}{r}"), &light.path);
+    }
+    if let Some(c) = &g.camera {
+        let eye = nums(unity::to_level(c.eye));
+        let target = nums(unity::to_level(c.eye + c.forward));
+        let up = nums(unity::to_level(c.up));
+        t.line(
+            format!("% Camera: {eye} {target} {} {up}", c.fov_deg),
+            &c.path,
+        );
+    }
+    links(g, &mut t)?;
+    for p in &g.placed {
+        let (position, rotation, scale) = unity::decompose(p.world);
+        let numbers = [position, rotation, scale]
+            .iter()
+            .flatten()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let mut line = format!("mesh{} {numbers}", p.slot);
+        for attribute in p.albedo.iter().chain(&p.extras.attributes) {
+            line.push(' ');
+            line.push_str(attribute);
+        }
+        t.line(line, &p.who);
+    }
+    Ok(t)
+}
+
+/// `% Link:` lines from the nodes' `link` extras, naming instances by
+/// index. Both portals of a pair may name each other; the first to do so
+/// gives the mapping, and the other may only repeat it.
+fn links(g: &Gathered, t: &mut Text) -> Result<(), GltfError> {
+    let mut by_name: HashMap<&str, Vec<usize>> = HashMap::new();
+    for (i, p) in g.placed.iter().enumerate() {
+        if let Some(n) = &p.name {
+            by_name.entry(n.as_str()).or_default().push(i);
+        }
+    }
+    let mut pairs: HashMap<(usize, usize), Option<&str>> = HashMap::new();
+    for (a, p) in g.placed.iter().enumerate() {
+        let Some(partner) = &p.extras.link else {
+            continue;
+        };
+        let at = || format!("{}.extras.link", p.who);
+        let err = |message: String| GltfError::At {
+            path: at(),
+            message,
+        };
+        let b = match by_name.get(partner.as_str()).map(Vec::as_slice) {
+            Some([b]) => *b,
+            Some(_) => {
+                return Err(err(format!(
+                    "{} names several nodes: expected a unique node name",
+                    quote(partner)
+                )));
+            }
+            None => {
+                return Err(err(format!(
+                    "no node with a mesh is named {}: expected the partner portal's name",
+                    quote(partner)
+                )));
+            }
+        };
+        let mapping = p.extras.mapping.as_deref();
+        match pairs.get(&(a.min(b), a.max(b))) {
+            Some(first) if mapping.is_some() && mapping != *first => {
+                return Err(err(
+                    "both portals give a mapping and they differ: expected it on one of them"
+                        .into(),
+                ));
+            }
+            Some(_) => continue,
+            None => {
+                pairs.insert((a.min(b), a.max(b)), mapping);
+            }
+        }
+        let m = mapping.unwrap_or("doorway");
+        t.line(format!("% Link: {a} {b} {m}"), &at());
+    }
+    Ok(())
+}
+
+/// A text parser error moved to the JSON path its line came from.
+fn relocate(e: LevelError, origins: &[String], file: &str) -> LevelError {
+    let LevelError::At { line, kind, .. } = e else {
+        return e;
+    };
+    let at = origins
+        .get(line.wrapping_sub(1))
+        .cloned()
+        .unwrap_or_else(|| "the document".into());
+    let message = match kind {
+        LevelErrorKind::Empty => "no node of the scene has a mesh: expected at least one".into(),
+        kind => kind.to_string(),
+    };
+    LevelError::Gltf {
+        file: file.to_string(),
+        at,
+        message,
+    }
+}
