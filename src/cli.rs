@@ -27,6 +27,9 @@ pub enum Command {
     Ray(RayArgs),
     /// Move a body by one step through portals and print its pose as JSON.
     Walk(WalkArgs),
+    /// Convert a level between the text format and glTF (`.glb`, `.gltf`),
+    /// either way; the extensions choose.
+    Convert(ConvertArgs),
     /// List GPU adapters, the one raygate picks, its limits and features.
     Info {
         /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else all).
@@ -100,7 +103,7 @@ pub struct ViewArgs {
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Level file (e.g. levels/scene0.txt).
+    /// Level file (e.g. levels/scene0.txt, or glTF: a .glb or .gltf).
     pub level: PathBuf,
     /// Output image; PNG, the only format written.
     #[arg(short, long, default_value = "out.png")]
@@ -186,8 +189,18 @@ pub struct PlayArgs {
 }
 
 #[derive(Args, Debug)]
+pub struct ConvertArgs {
+    /// Level to read (.txt, .glb or .gltf).
+    pub input: PathBuf,
+    /// Level to write (.txt, .glb or .gltf); a text level's models go to
+    /// the `models/` folder beside it.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
 pub struct RayArgs {
-    /// Level file (e.g. levels/scene0.txt).
+    /// Level file (e.g. levels/scene0.txt, or glTF: a .glb or .gltf).
     pub level: PathBuf,
     /// Ray origin, level coordinates, e.g. `--eye=-3.5,0,2`.
     #[arg(long, allow_hyphen_values = true)]
@@ -202,7 +215,7 @@ pub struct RayArgs {
 
 #[derive(Args, Debug)]
 pub struct WalkArgs {
-    /// Level file (e.g. levels/scene0.txt).
+    /// Level file (e.g. levels/scene0.txt, or glTF: a .glb or .gltf).
     pub level: PathBuf,
     /// Start position, level coordinates, e.g. `--eye=0,0,6`.
     #[arg(long, allow_hyphen_values = true)]

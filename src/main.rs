@@ -1,6 +1,7 @@
 //! raygate: real-time ray-traced portals.
 
 mod cli;
+mod convert;
 mod info;
 mod output;
 mod play;
@@ -27,6 +28,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
         cli::Command::Render(args) => render::run(args),
         cli::Command::Ray(args) => query::run_ray(args),
         cli::Command::Walk(args) => query::run_walk(args),
+        cli::Command::Convert(args) => convert::run(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.

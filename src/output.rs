@@ -1,4 +1,4 @@
-//! Images on disk: a target checked before any work, and a write that
+//! Images (and converted levels) on disk: a target checked before any work, and a write that
 //! either completes or leaves nothing behind. The PNG goes to a temporary
 //! file beside the target; every write, the flush and the `sync_all` are
 //! checked, and only then is it renamed over the target, so a full disk or
@@ -63,6 +63,15 @@ pub fn at_size(image: RgbaImage, size: (u32, u32)) -> RgbaImage {
 pub fn save_png(image: &RgbaImage, path: &Path) -> anyhow::Result<()> {
     save_with(path, |file| encode_png(image, file))
         .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Writes `bytes` to `path` atomically, as [`save_png`] writes an image.
+pub fn save_bytes(bytes: &[u8], path: &Path) -> anyhow::Result<()> {
+    save_with(path, |mut file| {
+        file.write_all(bytes)?;
+        Ok(file)
+    })
+    .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Encodes `image` as a PNG into `sink`, buffered, and returns the sink

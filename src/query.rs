@@ -3,7 +3,6 @@
 
 use accel::layout::Frame;
 use glam::DVec3;
-use scene::unity;
 use serde_json::{Value, json};
 use trace::RenderSettings;
 use trace::query::{InstanceNames, LevelCoords, RayPath, query};
@@ -28,9 +27,10 @@ fn framed(
         max_hops,
         ..RenderSettings::default()
     };
+    let frame = world.level().frame;
     let (eye, target) = (
-        unity::point(eye.to_array()),
-        unity::point((eye + dir).to_array()),
+        frame.point(eye.to_array()),
+        frame.point((eye + dir).to_array()),
     );
     let camera = world::Camera::look_at(eye, target, scene::camera::DEFAULT_FOV_DEG);
     let frame = world.frame(&camera, &settings)?;
@@ -65,6 +65,7 @@ pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {
     let (world, frame) = framed(&args.level, eye, dir, max_hops)?;
     let coords = LevelCoords {
         origin: world.origin(),
+        frame: world.level().frame,
     };
     let path = query(world.flat(), &frame, coords, eye, dir, max_hops);
     println!(
@@ -117,6 +118,7 @@ pub fn run_walk(args: &WalkArgs) -> anyhow::Result<()> {
     let (world, frame) = framed(&args.level, eye, target - eye, rules.max_hops)?;
     let coords = LevelCoords {
         origin: world.origin(),
+        frame: world.level().frame,
     };
     let forward = coords.direction_to_flat(target - eye);
     let start = Pose::new(coords.point_to_flat(eye), forward, glam::Vec3::Y);

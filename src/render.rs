@@ -45,10 +45,16 @@ pub fn resolve_settings(
 /// before the level is read.
 pub fn check_view_flags(view: &ViewArgs) -> anyhow::Result<()> {
     if let (Some(eye), Some(target)) = (view.eye, view.target) {
-        let (eye, target) = (Source::Flag("--eye", eye), Source::Flag("--target", target));
+        // Either frame gives the same answers: its flip keeps points apart
+        // and directions apart.
+        let f = scene::LevelFrame::Unity;
+        let (eye, target) = (
+            Source::Flag("--eye", eye, f),
+            Source::Flag("--target", target, f),
+        );
         validate::look(&eye, &target)?;
         if let Some(up) = view.up {
-            validate::up(&eye, &target, &Source::Flag("--up", up))?;
+            validate::up(&eye, &target, &Source::Flag("--up", up, f))?;
         }
     }
     Ok(())
@@ -59,20 +65,23 @@ pub fn check_view_flags(view: &ViewArgs) -> anyhow::Result<()> {
 /// a view direction.
 pub fn resolve_camera(level: &Level, file: &Path, view: &ViewArgs) -> anyhow::Result<Camera> {
     let start = level.start_camera();
-    let eye = view.eye.map_or(Source::Level("eye", start.eye, file), |v| {
-        Source::Flag("--eye", v)
-    });
+    let f = level.frame;
+    let eye = view
+        .eye
+        .map_or(Source::Level("eye", start.eye, file, f), |v| {
+            Source::Flag("--eye", v, f)
+        });
     let target = view
         .target
-        .map_or(Source::Level("target", start.target, file), |v| {
-            Source::Flag("--target", v)
+        .map_or(Source::Level("target", start.target, file, f), |v| {
+            Source::Flag("--target", v, f)
         });
     validate::look(&eye, &target)?;
     // An up given by the flag or the level must suit the view. The default
     // +Y is only a reference: for a vertical view the camera's basis
     // borrows an axis.
-    let up = view.up.map_or(Source::Level("up", start.up, file), |v| {
-        Source::Flag("--up", v)
+    let up = view.up.map_or(Source::Level("up", start.up, file, f), |v| {
+        Source::Flag("--up", v, f)
     });
     if view.up.is_some() || start.up != glam::DVec3::Y {
         validate::up(&eye, &target, &up)?;

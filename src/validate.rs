@@ -5,6 +5,7 @@
 //! flag, before anything is read or allocated.
 
 use glam::DVec3;
+use scene::LevelFrame;
 use scene::camera::{FOV_RULE, TARGET_RULE, UP_RULE, fov_ok, look_ok, up_ok};
 use trace::limits;
 
@@ -110,19 +111,20 @@ pub fn traced_size(output: (u32, u32), scale: f32) -> (u32, u32) {
     (side(output.0), side(output.1))
 }
 
-/// Where a camera point came from, for messages.
+/// Where a camera point came from, for messages; flags speak the level's
+/// frame.
 pub enum Source<'a> {
-    Flag(&'static str, Vector),
+    Flag(&'static str, Vector, LevelFrame),
     /// The level's `% Camera:` (or default) camera, engine coordinates.
-    Level(&'static str, DVec3, &'a std::path::Path),
+    Level(&'static str, DVec3, &'a std::path::Path, LevelFrame),
 }
 
 impl Source<'_> {
     /// The point in engine coordinates.
     pub fn point(&self) -> DVec3 {
         match self {
-            Source::Flag(_, v) => scene::unity::point(v.0.to_array()),
-            Source::Level(_, p, _) => *p,
+            Source::Flag(_, v, frame) => frame.point(v.0.to_array()),
+            Source::Level(_, p, ..) => *p,
         }
     }
 }
@@ -131,12 +133,11 @@ impl std::fmt::Display for Source<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let xyz = |v: DVec3| format!("{},{},{}", v.x, v.y, v.z);
         match self {
-            Source::Flag(flag, v) => write!(f, "{flag} {}", xyz(v.0)),
-            // Shown in level coordinates (the flip is its own inverse).
-            Source::Level(what, p, file) => write!(
+            Source::Flag(flag, v, _) => write!(f, "{flag} {}", xyz(v.0)),
+            Source::Level(what, p, file, frame) => write!(
                 f,
                 "the camera {what} {} of {}",
-                xyz(scene::unity::point(p.to_array())),
+                xyz(frame.to_level(*p)),
                 file.display()
             ),
         }

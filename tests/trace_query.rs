@@ -38,6 +38,7 @@ fn query_ends_where_the_traced_pixel_ends_through_both_portals() {
     accel.set_origin(eye);
     let coords = LevelCoords {
         origin: accel.origin(),
+        frame: scene::LevelFrame::Unity,
     };
     let portals: HashSet<u32> = (0..level.instances.len() as u32)
         .filter(|&i| level.instances[i as usize].is_portal)
@@ -124,7 +125,10 @@ fn the_render_origin_does_not_change_the_path() {
         accel.set_origin(origin);
         let camera = Camera::look_at(origin, origin + glam::DVec3::NEG_Z, 60.0);
         let frame = world::frame(&level, &camera, &RenderSettings::default(), origin);
-        let coords = LevelCoords { origin };
+        let coords = LevelCoords {
+            origin,
+            frame: scene::LevelFrame::Unity,
+        };
         trace::query::query(&accel.flat, &frame, coords, eye, dir, 16)
     })
     .collect();

@@ -42,6 +42,7 @@ fn world(level: Level) -> World {
     let frame = world::frame(&level, &camera, &RenderSettings::default(), accel.origin());
     let coords = LevelCoords {
         origin: accel.origin(),
+        frame: scene::LevelFrame::Unity,
     };
     World {
         level,

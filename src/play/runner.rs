@@ -5,7 +5,7 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
-use scene::CameraSpec;
+use scene::{CameraSpec, Placement};
 use world::{Camera, World};
 
 use super::controller::turn;
@@ -83,14 +83,18 @@ impl Runner {
                 *camera = travel_camera(world, camera, carried, displacement, max_hops);
             }
             Command::Wait(n) => self.waiting = n.saturating_sub(1),
-            Command::Pose => println!("{}", pose_json(&level_pose(camera, carried))),
+            Command::Pose => {
+                let pose = level_pose(camera, carried, world.level().frame);
+                println!("{}", pose_json(&pose));
+            }
             Command::Screenshot(path) => return Ok(After::Screenshot(path)),
             Command::Save(path) => {
                 world.set_camera(camera_spec(camera));
-                world.save(&path)?;
+                world.save_level(&path)?;
             }
             Command::Set { name, placement } => {
                 let index = instance(world, &name)?;
+                let placement = stored_placement(world.level().frame, placement);
                 world
                     .move_instance(index, placement)
                     .map_err(|e| anyhow::anyhow!("set {name}: {e}"))?;
@@ -129,13 +133,25 @@ fn instance(world: &World, name: &str) -> anyhow::Result<usize> {
     }
 }
 
+/// A script's placement (level coordinates) as the Unity placement an
+/// instance stores.
+fn stored_placement(frame: scene::LevelFrame, p: Placement) -> Placement {
+    let [position, rotation_deg, scale] =
+        frame.to_unity_placement([p.position, p.rotation_deg, p.scale]);
+    Placement {
+        position,
+        rotation_deg,
+        scale,
+    }
+}
+
 /// The camera's pose in level coordinates, with the traveller's scale.
-fn level_pose(camera: &Camera, carried: &Carried) -> LevelPose {
+fn level_pose(camera: &Camera, carried: &Carried, frame: scene::LevelFrame) -> LevelPose {
     let (_, up) = camera.basis();
     LevelPose {
-        eye: scene::unity::to_level(camera.eye),
-        forward: scene::unity::to_level(camera.forward),
-        up: scene::unity::to_level(up),
+        eye: frame.to_level(camera.eye),
+        forward: frame.to_level(camera.forward),
+        up: frame.to_level(up),
         scale: carried.scale,
         crossed: carried.crossed,
     }

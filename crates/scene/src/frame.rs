@@ -6,7 +6,7 @@
 //! `set`, the JSON they print) converts through the level's frame, so a
 //! glTF level is addressed in the coordinates its file and Blender show.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 use crate::unity;
 
@@ -44,6 +44,22 @@ impl LevelFrame {
             LevelFrame::Gltf => v,
         }
     }
+
+    /// A placement given in this frame (position, Euler degrees applied Z,
+    /// then X, then Y about this frame's axes, scale) as the Unity
+    /// placement an instance stores.
+    pub fn to_unity_placement(self, placement: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+        let [position, rotation_deg, scale] = placement;
+        match self {
+            LevelFrame::Unity => placement,
+            LevelFrame::Gltf => {
+                let f = DMat3::from_diagonal(DVec3::new(1.0, 1.0, -1.0));
+                let r = f * unity::unity_rotation(rotation_deg) * f;
+                let p = unity::to_level(DVec3::from_array(position)).to_array();
+                [p, unity::unity_euler_deg(r), scale]
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -60,5 +76,20 @@ mod tests {
         for frame in [LevelFrame::Unity, LevelFrame::Gltf] {
             assert_eq!(frame.to_level(frame.point(p)), DVec3::from_array(p));
         }
+    }
+
+    #[test]
+    fn a_gltf_placement_places_in_gltf_axes() {
+        let placement = [[1.0, 2.0, 3.0], [0.0, 90.0, 0.0], [2.0, 1.0, 1.0]];
+        let [p, r, s] = LevelFrame::Gltf.to_unity_placement(placement);
+        let x = unity::world_from_object(p, r, s);
+        assert_eq!(x.translation, DVec3::new(1.0, 2.0, 3.0));
+        // A quarter turn about glTF's +Y takes +X to −Z; scale 2 first.
+        let image = x.transform_vector3(DVec3::X);
+        assert!(
+            (image - DVec3::new(0.0, 0.0, -2.0)).length() < 1e-12,
+            "{image:?}"
+        );
+        assert_eq!(LevelFrame::Unity.to_unity_placement(placement), placement);
     }
 }

@@ -5,36 +5,37 @@
 use accel::FlatScene;
 use accel::layout::{Frame, Link, NO_LINK};
 use glam::{DVec3, Vec3};
-use scene::{Level, unity};
+use scene::{Level, LevelFrame};
 
 use crate::portal::{PathVisitor, follow};
 use crate::shade::shading_normal;
 use crate::traverse::{Hit, NO_INSTANCE, Ray};
 
-/// Level (Unity, left-handed) coordinates in f64 against the flat scene's
-/// (engine, right-handed, relative to the render origin, f32).
+/// Level coordinates (the level's [`LevelFrame`]) in f64 against the flat
+/// scene's (engine, right-handed, relative to the render origin, f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LevelCoords {
     /// The engine point stored as zero in the flat arrays
     /// (`accel::SceneAccel::origin`).
     pub origin: DVec3,
+    pub frame: LevelFrame,
 }
 
 impl LevelCoords {
     pub fn point_to_flat(&self, p: DVec3) -> Vec3 {
-        (unity::point(p.to_array()) - self.origin).as_vec3()
+        (self.frame.point(p.to_array()) - self.origin).as_vec3()
     }
 
     pub fn direction_to_flat(&self, d: DVec3) -> Vec3 {
-        unity::direction(d.to_array()).as_vec3()
+        self.frame.direction(d.to_array()).as_vec3()
     }
 
     pub fn point_to_level(&self, p: Vec3) -> DVec3 {
-        unity::to_level(p.as_dvec3() + self.origin)
+        self.frame.to_level(p.as_dvec3() + self.origin)
     }
 
     pub fn direction_to_level(&self, d: Vec3) -> DVec3 {
-        unity::to_level(d.as_dvec3())
+        self.frame.to_level(d.as_dvec3())
     }
 }
 

@@ -176,8 +176,10 @@ impl World {
         let size = self.portal_size();
         let dir = dir.try_normalize().ok_or(Refusal::Nothing)?;
         let frame = self.tolerance_frame(max_hops);
+        // The gun works in its placements' frame, which is Unity's.
         let coords = LevelCoords {
             origin: self.origin(),
+            frame: scene::LevelFrame::Unity,
         };
         let path = query(self.flat(), &frame, coords, eye, dir, max_hops);
         let last = path.segments.last().ok_or(Refusal::Nothing)?;

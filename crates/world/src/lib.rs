@@ -14,6 +14,7 @@ mod error;
 mod frame;
 mod gun;
 mod save;
+mod save_gltf;
 pub mod walk;
 mod world;
 

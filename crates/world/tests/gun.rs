@@ -370,6 +370,7 @@ fn rays_into_the_portal_hit_it_before_the_wall_even_grazing() {
     let frame = world.frame(&world.camera(), &common::settings()).unwrap();
     let coords = trace::query::LevelCoords {
         origin: world.origin(),
+        frame: scene::LevelFrame::Unity,
     };
     let mut rays = 0;
     // Eyes along the room, from the far wall to 0.05 off the left wall

@@ -6,6 +6,7 @@ use glam::Vec3;
 
 mod normals;
 mod obj;
+mod obj_write;
 mod ply;
 mod ply_header;
 mod source;
@@ -13,6 +14,7 @@ mod source;
 use source::Source;
 
 pub use normals::{drop_degenerate_triangles, smooth_vertex_normals};
+pub use obj_write::obj_text;
 
 /// An indexed triangle mesh in its own object space.
 ///
