@@ -83,9 +83,30 @@ fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Ga
         .transpose()?
         .map(str::to_string);
     g.keys = extras::scene(&scene, file)?;
-    let mut slot_of: HashMap<String, usize> = HashMap::new();
-    let mut albedo_of: HashMap<usize, Option<String>> = HashMap::new();
+    let mut cache = Cache::default();
     for p in nodes::walk(&root)? {
+        g.visit(&root, &buffers, &p, file, &mut cache)?;
+    }
+    Ok(g)
+}
+
+/// Meshes already converted, by geometry, and albedos by glTF mesh.
+#[derive(Default)]
+struct Cache {
+    slot_of: HashMap<String, usize>,
+    albedo_of: HashMap<usize, Option<String>>,
+}
+
+impl Gathered {
+    /// What one node of the scene adds: a light, the camera, an instance.
+    fn visit(
+        &mut self,
+        root: &At,
+        buffers: &[std::borrow::Cow<'_, [u8]>],
+        p: &nodes::Placed,
+        file: &str,
+        cache: &mut Cache,
+    ) -> Result<(), GltfError> {
         let node = root.need("nodes")?.index(p.node)?;
         let name = node
             .get("name")?
@@ -96,9 +117,9 @@ fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Ga
             Some(n) => format!("{} {}", node.path, quote(n)),
             None => node.path.clone(),
         };
-        if let Some(light) = lights::light(&root, &node, p.world, file)? {
-            if g.lights.len() < MAX_LIGHTS {
-                g.lights.push(light);
+        if let Some(light) = lights::light(root, &node, p.world, file)? {
+            if self.lights.len() < MAX_LIGHTS {
+                self.lights.push(light);
             } else {
                 log::warn!(
                     "{file}: {}: refused: raygate shades at most {MAX_LIGHTS} lights",
@@ -106,44 +127,34 @@ fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Ga
                 );
             }
         }
-        if g.camera.is_none() {
-            g.camera = lights::camera(&root, &node, p.world, file)?;
+        if self.camera.is_none() {
+            self.camera = lights::camera(root, &node, p.world, file)?;
         }
         let node_extras = extras::node(&node, &who, file)?;
         let Some(mesh_at) = node.get("mesh")? else {
             if !node_extras.attributes.is_empty() || node_extras.link.is_some() {
                 log::warn!("{file}: {who}: raygate extras on a node without a mesh: ignored");
             }
-            continue;
+            return Ok(());
         };
         let index = mesh_at.whole()?;
-        let key = meshes::geometry_key(&root, index)?;
-        let slot = match slot_of.get(&key) {
-            Some(&slot) => slot,
-            None => {
-                g.meshes
-                    .push(Some(meshes::convert(&root, &buffers, index, file)?));
-                g.mesh_names.push(meshes::mesh_name(&root, index)?);
-                slot_of.insert(key, g.meshes.len() - 1);
-                g.meshes.len() - 1
-            }
-        };
-        let albedo = match albedo_of.get(&index) {
+        let slot = self.slot(root, buffers, index, file, cache)?;
+        let albedo = match cache.albedo_of.get(&index) {
             Some(a) => a.clone(),
             None => {
-                let a = materials::albedo(&root, meshes::material(&root, index)?, file)?;
-                albedo_of.insert(index, a.clone());
+                let a = materials::albedo(root, meshes::material(root, index)?, file)?;
+                cache.albedo_of.insert(index, a.clone());
                 a
             }
         };
-        if g.meshes[slot]
+        if self.meshes[slot]
             .as_ref()
             .is_some_and(|m| m.triangles.is_empty())
         {
             log::warn!("{file}: {who}: its mesh has no triangles: skipped");
-            continue;
+            return Ok(());
         }
-        g.placed.push(Placed {
+        self.placed.push(Placed {
             world: p.world,
             slot,
             albedo,
@@ -151,8 +162,28 @@ fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Ga
             who,
             extras: node_extras,
         });
+        Ok(())
     }
-    Ok(g)
+
+    /// The distinct mesh glTF mesh `index` is, converted on first use.
+    fn slot(
+        &mut self,
+        root: &At,
+        buffers: &[std::borrow::Cow<'_, [u8]>],
+        index: usize,
+        file: &str,
+        cache: &mut Cache,
+    ) -> Result<usize, GltfError> {
+        let key = meshes::geometry_key(root, index)?;
+        if let Some(&slot) = cache.slot_of.get(&key) {
+            return Ok(slot);
+        }
+        self.meshes
+            .push(Some(meshes::convert(root, buffers, index, file)?));
+        self.mesh_names.push(meshes::mesh_name(root, index)?);
+        cache.slot_of.insert(key, self.meshes.len() - 1);
+        Ok(self.meshes.len() - 1)
+    }
 }
 
 /// glTF 2 only, and no required extension raygate does not read.

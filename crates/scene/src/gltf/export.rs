@@ -76,65 +76,8 @@ fn shorts(v: Vec3) -> Value {
 fn document(level: &Level, embed: Option<()>) -> (Value, Vec<u8>) {
     let mut bin = Binary::default();
     let data: Vec<MeshAccessors> = level.meshes.iter().map(|m| bin.mesh(m)).collect();
-    let mut meshes = Vec::new();
-    let mut materials = Vec::new();
-    // One glTF mesh per (mesh, albedo): the albedo is a material, and
-    // glTF meshes of one level mesh share its accessors.
-    let mut mesh_of: HashMap<(usize, [u32; 3]), usize> = HashMap::new();
-    let mut nodes = Vec::new();
-    let names = node_names(level);
-    for (i, inst) in level.instances.iter().enumerate() {
-        let key = (inst.mesh, inst.albedo.to_array().map(f32::to_bits));
-        let mesh = *mesh_of.entry(key).or_insert_with(|| {
-            materials.push(json!({
-                "pbrMetallicRoughness": {
-                    "baseColorFactor": [short(inst.albedo.x), short(inst.albedo.y), short(inst.albedo.z), 1.0],
-                    "metallicFactor": 0.0,
-                    "roughnessFactor": 1.0,
-                },
-            }));
-            let a = data[inst.mesh];
-            meshes.push(json!({
-                "name": level.mesh_names[inst.mesh],
-                "primitives": [{
-                    "attributes": { "POSITION": a.position, "NORMAL": a.normal },
-                    "indices": a.indices,
-                    "material": materials.len() - 1,
-                }],
-            }));
-            meshes.len() - 1
-        });
-        let mut node = transform(inst.world_from_object, Some(&inst.placement));
-        node.insert("mesh".into(), json!(mesh));
-        if let Some(name) = &names[i] {
-            node.insert("name".into(), json!(name));
-        }
-        let extras = node_extras(level, i, &names);
-        if !extras.is_empty() {
-            node.insert("extras".into(), Value::Object(extras));
-        }
-        nodes.push(Value::Object(node));
-    }
-    let mut lights = Vec::new();
-    for light in &level.lights {
-        let m = light.colour.max_element();
-        let (colour, intensity) = if m > 1.0 {
-            (light.colour / m, m)
-        } else {
-            (light.colour, 1.0)
-        };
-        let mut l =
-            json!({ "type": "point", "color": shorts(colour), "intensity": short(intensity) });
-        if light.radius > 0.0 {
-            l["extras"] = json!({ "radius": short(light.radius) });
-        }
-        lights.push(l);
-        nodes.push(json!({
-            "name": format!("Light{}", lights.len()),
-            "translation": light.position.to_array(),
-            "extensions": { "KHR_lights_punctual": { "light": lights.len() - 1 } },
-        }));
-    }
+    let (mut nodes, meshes, materials) = instance_nodes(level, &data);
+    let lights = light_nodes(level, &mut nodes);
     let mut cameras = Vec::new();
     if let Some(c) = &level.camera {
         cameras.push(json!({
@@ -170,6 +113,76 @@ fn document(level: &Level, embed: Option<()>) -> (Value, Vec<u8>) {
         doc["extensions"] = json!({ "KHR_lights_punctual": { "lights": lights } });
     }
     (doc, bin.bytes)
+}
+
+/// One node per instance, and the glTF meshes and materials they use: one
+/// glTF mesh per (mesh, albedo), since the albedo is a material, and glTF
+/// meshes of one level mesh share its accessors.
+fn instance_nodes(level: &Level, data: &[MeshAccessors]) -> (Vec<Value>, Vec<Value>, Vec<Value>) {
+    let (mut nodes, mut meshes, mut materials) = (Vec::new(), Vec::new(), Vec::new());
+    let mut mesh_of: HashMap<(usize, [u32; 3]), usize> = HashMap::new();
+    let names = node_names(level);
+    for (i, inst) in level.instances.iter().enumerate() {
+        let key = (inst.mesh, inst.albedo.to_array().map(f32::to_bits));
+        let mesh = *mesh_of.entry(key).or_insert_with(|| {
+            let [r, g, b] = inst.albedo.to_array().map(short);
+            materials.push(json!({
+                "pbrMetallicRoughness": {
+                    "baseColorFactor": [r, g, b, 1.0],
+                    "metallicFactor": 0.0,
+                    "roughnessFactor": 1.0,
+                },
+            }));
+            let a = data[inst.mesh];
+            meshes.push(json!({
+                "name": level.mesh_names[inst.mesh],
+                "primitives": [{
+                    "attributes": { "POSITION": a.position, "NORMAL": a.normal },
+                    "indices": a.indices,
+                    "material": materials.len() - 1,
+                }],
+            }));
+            meshes.len() - 1
+        });
+        let mut node = transform(inst.world_from_object, Some(&inst.placement));
+        node.insert("mesh".into(), json!(mesh));
+        if let Some(name) = &names[i] {
+            node.insert("name".into(), json!(name));
+        }
+        let extras = node_extras(level, i, &names);
+        if !extras.is_empty() {
+            node.insert("extras".into(), Value::Object(extras));
+        }
+        nodes.push(Value::Object(node));
+    }
+    (nodes, meshes, materials)
+}
+
+/// The lights as `KHR_lights_punctual` point lights (glTF colours are at
+/// most 1, so a brighter one carries the excess as intensity), each on a
+/// node appended to `nodes`.
+fn light_nodes(level: &Level, nodes: &mut Vec<Value>) -> Vec<Value> {
+    let mut lights = Vec::new();
+    for light in &level.lights {
+        let m = light.colour.max_element();
+        let (colour, intensity) = if m > 1.0 {
+            (light.colour / m, m)
+        } else {
+            (light.colour, 1.0)
+        };
+        let mut l =
+            json!({ "type": "point", "color": shorts(colour), "intensity": short(intensity) });
+        if light.radius > 0.0 {
+            l["extras"] = json!({ "radius": short(light.radius) });
+        }
+        lights.push(l);
+        nodes.push(json!({
+            "name": format!("Light{}", lights.len()),
+            "translation": light.position.to_array(),
+            "extensions": { "KHR_lights_punctual": { "light": lights.len() - 1 } },
+        }));
+    }
+    lights
 }
 
 /// Node names: each instance's own, and a made-up unique one for each
