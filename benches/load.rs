@@ -5,7 +5,7 @@
 //!
 //!   cargo bench --bench load [-- ROUNDS]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use scene::Level;
@@ -18,7 +18,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[i]
 }
 
-fn time_ms(path: &PathBuf) -> f64 {
+fn time_ms(path: &Path) -> f64 {
     let start = Instant::now();
     let level = Level::load(path).unwrap_or_else(|e| panic!("{e}"));
     let ms = start.elapsed().as_secs_f64() * 1e3;
