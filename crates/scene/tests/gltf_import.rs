@@ -304,3 +304,40 @@ fn external_buffers_are_read_from_the_levels_folder() {
     assert_eq!(level.meshes[0].triangles.len(), 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_blender_authored_level_keeps_its_portals_lights_and_camera() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels/blender-gallery.glb");
+    let level = scene::Level::load(&path).unwrap();
+    assert_eq!(level.name, "blender-gallery");
+    let named = |n: &str| {
+        level
+            .instances
+            .iter()
+            .position(|i| i.name.as_deref() == Some(n))
+            .unwrap()
+    };
+    let (a, b) = (named("PortalA"), named("PortalB"));
+    assert_eq!(level.links.len(), 1);
+    assert_eq!((level.links[0].a, level.links[0].b), (a, b));
+    assert_eq!(level.links[0].mapping, LinkMapping::Doorway);
+    // Linked duplicates in Blender: one mesh, two instances.
+    assert_eq!(level.instances[a].mesh, level.instances[b].mesh);
+    assert_eq!(level.instances[named("Mirror")].mirror, 0.85);
+    // Blender's Z-up turned into glTF's Y-up: portal A's front (its −Z)
+    // faces +X, into the room, from the left wall.
+    let x = level.instances[a].world_from_object;
+    assert!(
+        (x.translation - DVec3::new(-5.95, 1.5, 0.0)).length() < 1e-5,
+        "{x:?}"
+    );
+    assert!((x.transform_vector3(DVec3::NEG_Z).normalize() - DVec3::X).length() < 1e-5);
+    // Lighting Mode: Raw keeps the 1 W lamp white.
+    assert_eq!(level.lights.len(), 2);
+    assert!((level.lights[0].colour - Vec3::ONE).abs().max_element() < 1e-6);
+    assert!((level.lights[0].position - DVec3::new(0.0, 3.5, 0.0)).length() < 1e-5);
+    let camera = level.camera.unwrap();
+    assert!((camera.fov_deg - 60.0).abs() < 1e-3, "{camera:?}");
+    assert_eq!((level.ambient, level.light_hops), (0.12, 1));
+}

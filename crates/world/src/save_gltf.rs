@@ -40,3 +40,30 @@ impl World {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use crate::World;
+
+    #[test]
+    fn glb_and_gltf_targets_save_glb_and_gltf_and_load_back() {
+        let levels = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels");
+        let world = World::load(&levels.join("scene0.txt")).unwrap();
+        let dir = std::env::temp_dir().join(format!("raygate-save-gltf-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for name in ["saved.glb", "saved.gltf"] {
+            let path = dir.join(name);
+            world.save_level(&path).unwrap();
+            let bytes = std::fs::read(&path).unwrap();
+            assert_eq!(bytes.starts_with(b"glTF"), name.ends_with(".glb"), "{name}");
+            let back = World::load(&path).unwrap();
+            assert_eq!(back.level().instances.len(), world.level().instances.len());
+            assert_eq!(back.level().frame, scene::LevelFrame::Gltf);
+        }
+        // Only the two files: no temporary left behind.
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
