@@ -15,12 +15,14 @@ use std::path::Path;
 use crate::level::{Level, LevelError};
 
 mod accessors;
+mod as_text;
 mod assemble;
 mod buffers;
 mod container;
 mod export;
 mod export_mesh;
 mod extras;
+mod gathered;
 mod json;
 mod lights;
 mod materials;
