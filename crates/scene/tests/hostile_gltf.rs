@@ -276,3 +276,30 @@ fn mangled_files_never_panic() {
         }
     }
 }
+
+/// Answers every read with a panic: a test's file must be refused first.
+struct NeverRead;
+
+impl scene::gltf::ResourceSource for NeverRead {
+    fn read(&mut self, uri: &str, max: u64) -> Result<Vec<u8>, String> {
+        panic!("read {uri} ({max} bytes) although the buffers' sum is past the cap");
+    }
+}
+
+#[test]
+fn buffers_naming_one_big_file_are_capped_together_before_reading() {
+    let mut d = quad_doc();
+    let big = scene::limits::MAX_GLTF_BYTES / 2 + 1;
+    d.json["buffers"] = json!([
+        { "byteLength": big, "uri": "big.bin" },
+        { "byteLength": big, "uri": "big.bin" },
+    ]);
+    let text = serde_json::to_vec(&d.json).unwrap();
+    let e = parse_bytes(&text, "t.gltf", &mut NeverRead)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("buffers[1].byteLength: buffers of more than"),
+        "{e}"
+    );
+}

@@ -13,7 +13,9 @@ use super::gathered::{Gathered, Placed};
 use super::json::At;
 use super::{GltfError, as_text, container, extras, lights, materials, meshes, nodes};
 use crate::level::{MAX_LIGHTS, ModelError, f32_safe, within_world};
-use crate::limits::{MAX_GLTF_BYTES, MAX_WORLD, quote};
+use crate::limits::{
+    MAX_GLTF_BYTES, MAX_LEVEL_BYTES, MAX_TRIANGLES, MAX_VERTICES, MAX_WORLD, quote,
+};
 use crate::mesh::Mesh;
 use crate::{Level, LevelError, LevelFrame};
 
@@ -36,6 +38,17 @@ pub(super) fn read(
 
 fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Gathered, GltfError> {
     let c = container::split(bytes)?;
+    // The JSON describes the level, as a text level does; the bulk data
+    // lives in buffers.
+    if c.json.len() as u64 > MAX_LEVEL_BYTES {
+        return Err(GltfError::At {
+            path: "the JSON".into(),
+            message: format!(
+                "{} bytes: expected at most {MAX_LEVEL_BYTES} (meshes belong in buffers)",
+                c.json.len()
+            ),
+        });
+    }
     let value: serde_json::Value = serde_json::from_slice(c.json).map_err(|e| GltfError::At {
         path: "the JSON".into(),
         message: format!("{e}: expected glTF's JSON"),
@@ -65,7 +78,11 @@ fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Ga
 #[derive(Default)]
 struct Cache {
     slot_of: HashMap<String, usize>,
+    slot_of_mesh: HashMap<usize, usize>,
     albedo_of: HashMap<usize, Option<String>>,
+    /// Vertices and triangles of the distinct meshes so far.
+    vertices: usize,
+    triangles: usize,
 }
 
 impl Gathered {
@@ -145,15 +162,32 @@ impl Gathered {
         file: &str,
         cache: &mut Cache,
     ) -> Result<usize, GltfError> {
-        let key = meshes::geometry_key(root, index)?;
-        if let Some(&slot) = cache.slot_of.get(&key) {
+        if let Some(&slot) = cache.slot_of_mesh.get(&index) {
             return Ok(slot);
         }
-        self.meshes
-            .push(Some(meshes::convert(root, buffers, index, file)?));
-        self.mesh_names.push(meshes::mesh_name(root, index)?);
-        cache.slot_of.insert(key, self.meshes.len() - 1);
-        Ok(self.meshes.len() - 1)
+        let key = meshes::geometry_key(root, index)?;
+        let slot = match cache.slot_of.get(&key) {
+            Some(&slot) => slot,
+            None => {
+                let mesh = meshes::convert(root, buffers, index, file)?;
+                // Meshes may share accessors, so the file's size alone does
+                // not bound them: the level's distinct meshes together stay
+                // within the caps one mesh has.
+                cache.vertices += mesh.positions.len();
+                cache.triangles += mesh.triangles.len();
+                if cache.vertices > MAX_VERTICES || cache.triangles > MAX_TRIANGLES {
+                    return Err(root.need("meshes")?.index(index)?.err(format!(
+                        "the level's meshes have more than {MAX_VERTICES} vertices or {MAX_TRIANGLES} triangles together: expected fewer"
+                    )));
+                }
+                self.meshes.push(Some(mesh));
+                self.mesh_names.push(meshes::mesh_name(root, index)?);
+                cache.slot_of.insert(key, self.meshes.len() - 1);
+                self.meshes.len() - 1
+            }
+        };
+        cache.slot_of_mesh.insert(index, slot);
+        Ok(slot)
     }
 }
 

@@ -90,15 +90,22 @@ pub(super) fn load<'a>(
     let Some(buffers) = root.get("buffers")? else {
         return Ok(Vec::new());
     };
+    // Several buffers may name one file: their sum is capped, not each,
+    // before any is read.
+    let mut total: u64 = 0;
+    for buffer in buffers.items()? {
+        let declared = buffer.need("byteLength")?;
+        total = total.saturating_add(declared.whole()? as u64);
+        if total > MAX_GLTF_BYTES {
+            return Err(declared.err(format!(
+                "buffers of more than {MAX_GLTF_BYTES} bytes together: expected fewer"
+            )));
+        }
+    }
     let mut out = Vec::new();
     for (i, buffer) in buffers.items()?.into_iter().enumerate() {
         let declared = buffer.need("byteLength")?;
         let length = declared.whole()?;
-        if length as u64 > MAX_GLTF_BYTES {
-            return Err(declared.err(format!(
-                "{length} bytes: expected a buffer of at most {MAX_GLTF_BYTES} bytes"
-            )));
-        }
         let bytes: Cow<'a, [u8]> = match buffer.get("uri")? {
             None if i == 0 && bin.is_some() => Cow::Borrowed(bin.unwrap_or_default()),
             None => {
