@@ -27,6 +27,12 @@ pub const MAX_LEVEL_BYTES: u64 = 64 << 20;
 /// (12 bytes a vertex, 12 an indexed triangle).
 pub const MAX_GLTF_BYTES: u64 = 1 << 30;
 
+/// Largest JSON part of a glTF level (the whole `.gltf`, or a `.glb`'s
+/// JSON chunk): it describes nodes, materials and lights, about a kilobyte
+/// each, while the bulk data lives in buffers. Held as a JSON tree it takes
+/// some 40 times its size, so this keeps a hostile one within a gigabyte.
+pub const MAX_GLTF_JSON_BYTES: u64 = 16 << 20;
+
 /// Largest magnitude of any coordinate: mesh vertices, and positions,
 /// scales and camera points in levels. The tracer's `f32` arithmetic
 /// overflows on larger values long before.

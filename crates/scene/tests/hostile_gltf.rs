@@ -303,3 +303,26 @@ fn buffers_naming_one_big_file_are_capped_together_before_reading() {
         "{e}"
     );
 }
+
+#[test]
+fn a_json_part_past_its_cap_is_refused_before_parsing() {
+    let cap = scene::limits::MAX_GLTF_JSON_BYTES as usize;
+    let mut text = serde_json::to_vec(&quad_doc().json).unwrap();
+    text.resize(cap + 1, b' ');
+    let e = parse_bytes(&text, "t.gltf", &mut NoFiles)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("the JSON") && e.contains("expected at most"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_scene_listing_one_node_millions_of_times_is_refused_at_the_second() {
+    let mut d = quad_doc();
+    d.json["scenes"][0]["nodes"] = json!(vec![0; 2_000_000]);
+    let start = std::time::Instant::now();
+    d.refused("scenes[0].nodes[1]", "reached twice");
+    assert!(start.elapsed().as_secs_f64() < 5.0);
+}

@@ -14,7 +14,7 @@ use super::json::At;
 use super::{GltfError, as_text, container, extras, lights, materials, meshes, nodes};
 use crate::level::{MAX_LIGHTS, ModelError, f32_safe, within_world};
 use crate::limits::{
-    MAX_GLTF_BYTES, MAX_LEVEL_BYTES, MAX_TRIANGLES, MAX_VERTICES, MAX_WORLD, quote,
+    MAX_GLTF_BYTES, MAX_GLTF_JSON_BYTES, MAX_TRIANGLES, MAX_VERTICES, MAX_WORLD, quote,
 };
 use crate::mesh::Mesh;
 use crate::{Level, LevelError, LevelFrame};
@@ -38,13 +38,11 @@ pub(super) fn read(
 
 fn gather(bytes: &[u8], file: &str, files: &mut dyn ResourceSource) -> Result<Gathered, GltfError> {
     let c = container::split(bytes)?;
-    // The JSON describes the level, as a text level does; the bulk data
-    // lives in buffers.
-    if c.json.len() as u64 > MAX_LEVEL_BYTES {
+    if c.json.len() as u64 > MAX_GLTF_JSON_BYTES {
         return Err(GltfError::At {
             path: "the JSON".into(),
             message: format!(
-                "{} bytes: expected at most {MAX_LEVEL_BYTES} (meshes belong in buffers)",
+                "{} bytes: expected at most {MAX_GLTF_JSON_BYTES} (meshes belong in buffers)",
                 c.json.len()
             ),
         });

@@ -103,7 +103,7 @@ pub(super) fn load<'a>(
         }
     }
     let mut out = Vec::new();
-    for (i, buffer) in buffers.items()?.into_iter().enumerate() {
+    for (i, buffer) in buffers.items()?.enumerate() {
         let declared = buffer.need("byteLength")?;
         let length = declared.whole()?;
         let bytes: Cow<'a, [u8]> = match buffer.get("uri")? {

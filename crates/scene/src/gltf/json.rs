@@ -73,8 +73,9 @@ impl<'a> At<'a> {
         })
     }
 
-    /// The elements of an array.
-    pub fn items(&self) -> Result<Vec<At<'a>>, GltfError> {
+    /// The elements of an array, each with its path (made as it is met, so
+    /// a long array costs nothing until read).
+    pub fn items(&self) -> Result<impl Iterator<Item = At<'a>> + '_, GltfError> {
         let items = self
             .value
             .as_array()
@@ -82,8 +83,7 @@ impl<'a> At<'a> {
         Ok(items
             .iter()
             .enumerate()
-            .map(|(i, value)| self.element(value, i))
-            .collect())
+            .map(|(i, value)| self.element(value, i)))
     }
 
     /// Element `i` of an array member such as `nodes`, with its path.

@@ -17,55 +17,64 @@ pub(super) struct Placed {
 }
 
 /// The displayed scene's nodes in depth-first order (a parent before its
-/// children, children in file order).
+/// children, children in file order). Each reference is checked when it is
+/// met, so the pending stack never holds a node twice and stays within the
+/// node count, whatever the file claims.
 pub(super) fn walk(root: &At) -> Result<Vec<Placed>, GltfError> {
-    let scenes = root.need("scenes")?;
-    let chosen = match root.get("scene")? {
-        Some(s) => s.whole()?,
-        None => 0,
-    };
-    let scene = scenes.index(chosen)?;
+    let scene = root.need("scenes")?.index(root.whole_or("scene", 0)?)?;
     let nodes = root.get("nodes")?;
     let count = match &nodes {
         Some(n) => n.len()?,
         None => 0,
     };
     let mut seen = vec![false; count];
-    let mut out = Vec::new();
-    let mut stack: Vec<(At, DAffine3)> = Vec::new();
+    let mut out: Vec<Placed> = Vec::new();
+    // (node, index in `out` of its parent).
+    let mut stack: Vec<(usize, Option<usize>)> = Vec::new();
     if let Some(roots) = scene.get("nodes")? {
-        // Reversed, so that popping visits them in file order.
-        stack.extend(
-            roots
-                .items()?
-                .into_iter()
-                .rev()
-                .map(|r| (r, DAffine3::IDENTITY)),
-        );
+        push(&roots, None, &mut seen, &mut stack)?;
     }
-    while let Some((reference, parent)) = stack.pop() {
-        let i = reference.whole()?;
-        let Some(nodes) = nodes.as_ref().filter(|_| i < count) else {
-            return Err(reference.err(format!("no such node: there are {count}")));
-        };
-        if std::mem::replace(&mut seen[i], true) {
-            return Err(reference.err(format!(
-                "node {i} is reached twice: expected a tree of nodes (no cycles, one parent each)"
-            )));
-        }
+    while let Some((i, parent)) = stack.pop() {
+        let Some(nodes) = &nodes else { break };
         let node = nodes.index(i)?;
-        let world = parent * local(&node)?;
+        let above = parent.map_or(DAffine3::IDENTITY, |p| out[p].world);
+        let world = above * local(&node)?;
         if !f32_safe(world) {
             return Err(
                 node.err("transform is not finite or exceeds ±1e30 once composed with its parents")
             );
         }
-        if let Some(children) = node.get("children")? {
-            stack.extend(children.items()?.into_iter().rev().map(|c| (c, world)));
-        }
         out.push(Placed { node: i, world });
+        if let Some(children) = node.get("children")? {
+            push(&children, Some(out.len() - 1), &mut seen, &mut stack)?;
+        }
     }
     Ok(out)
+}
+
+/// Checks the node references in `list` and stacks them (reversed, so that
+/// they pop in file order).
+fn push(
+    list: &At,
+    parent: Option<usize>,
+    seen: &mut [bool],
+    stack: &mut Vec<(usize, Option<usize>)>,
+) -> Result<(), GltfError> {
+    let start = stack.len();
+    for reference in list.items()? {
+        let i = reference.whole()?;
+        let Some(flag) = seen.get_mut(i) else {
+            return Err(reference.err(format!("no such node: there are {}", seen.len())));
+        };
+        if std::mem::replace(flag, true) {
+            return Err(reference.err(format!(
+                "node {i} is reached twice: expected a tree of nodes (no cycles, one parent each)"
+            )));
+        }
+        stack.push((i, parent));
+    }
+    stack[start..].reverse();
+    Ok(())
 }
 
 /// A node's own transform: its matrix, or `T·R·S`.
