@@ -96,6 +96,33 @@ fn shipped_levels_render_identically_as_glb_and_back_as_text() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+#[test]
+fn the_blender_level_converts_to_text_and_gltf_and_renders_identically() {
+    let dir = scratch("blender");
+    let glb = common::repo().join("levels/blender-gallery.glb");
+    let (text, gltf) = (dir.join("gallery.txt"), dir.join("gallery.gltf"));
+    ok(&[
+        "convert",
+        glb.to_str().unwrap(),
+        "-o",
+        text.to_str().unwrap(),
+    ]);
+    ok(&[
+        "convert",
+        glb.to_str().unwrap(),
+        "-o",
+        gltf.to_str().unwrap(),
+    ]);
+    // Blender's ".001" suffix is a valid model name.
+    assert!(dir.join("models/planeforward.001.obj").is_file());
+    let original = render(&glb);
+    for other in [&text, &gltf] {
+        let d = diff(&original, &render(other), PARITY_THRESHOLD);
+        assert_eq!(d.differing, 0, "{}: {d:?}", other.display());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 fn ray_json(level: &str, eye: [f64; 3], dir: [f64; 3]) -> Value {
     let v = |p: [f64; 3]| format!("{},{},{}", p[0], p[1], p[2]);
     let out = ok(&[
