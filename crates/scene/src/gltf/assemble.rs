@@ -21,6 +21,7 @@ use crate::{Level, LevelError, LevelFrame};
 
 /// Extensions a file may require: the only one raygate reads.
 const SUPPORTED: [&str; 1] = ["KHR_lights_punctual"];
+
 pub(super) fn read(
     bytes: &[u8],
     file: &str,
