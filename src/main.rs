@@ -9,11 +9,13 @@ mod preset;
 mod query;
 mod render;
 mod validate;
+mod warnings;
 
 use anyhow::Context;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    warnings::install();
     match run(&cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {

@@ -12,7 +12,7 @@ use std::process::{Command, Output};
 use accel::{BuildQuality, SceneAccel};
 use image::RgbaImage;
 use scene::{Level, LevelFrame};
-use serde_json::Value;
+use serde_json::{Value, json};
 use trace::diff::{PARITY_THRESHOLD, diff};
 use world::Camera;
 
@@ -119,6 +119,48 @@ fn the_blender_level_converts_to_text_and_gltf_and_renders_identically() {
     for other in [&text, &gltf] {
         let d = diff(&original, &render(other), PARITY_THRESHOLD);
         assert_eq!(d.differing, 0, "{}: {d:?}", other.display());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn what_a_gltf_level_asks_for_and_raygate_refuses_is_a_warning() {
+    let dir = scratch("warn");
+    let gltf = dir.join("scene0.gltf");
+    ok(&["convert", "levels/scene0.txt", "-o", gltf.to_str().unwrap()]);
+    let mut doc: Value = serde_json::from_slice(&std::fs::read(&gltf).unwrap()).unwrap();
+    let points = json!({ "attributes": { "POSITION": 0 }, "mode": 0 });
+    doc["meshes"][0]["primitives"]
+        .as_array_mut()
+        .unwrap()
+        .push(points);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = json!({ "index": 0 });
+    doc["extensions"]["KHR_lights_punctual"]["lights"][0]["type"] = json!("spot");
+    doc["nodes"][0]["extras"] = json!({ "glow": 1 });
+    std::fs::write(&gltf, serde_json::to_vec(&doc).unwrap()).unwrap();
+    let png = dir.join("out.png");
+    let out = ok(&[
+        "render",
+        gltf.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--cpu",
+        "--width",
+        "32",
+        "--height",
+        "18",
+    ]);
+    let log = String::from_utf8_lossy(&out.stderr);
+    for needle in [
+        "has 1 point or line primitive(s): skipped",
+        "materials[0]: base-colour texture refused",
+        "lights[0]: spot light refused",
+        "unknown extras key \"glow\"",
+    ] {
+        assert!(
+            log.contains(&format!("warning: {}", gltf.display())) && log.contains(needle),
+            "{needle}:\n{log}"
+        );
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
