@@ -175,4 +175,22 @@ mod tests {
         assert!(r.poll().is_none());
         let _ = std::fs::remove_dir_all(&dir);
     }
+
+    #[test]
+    fn a_gltf_level_reloads_when_written_again() {
+        let dir = scratch("gltf");
+        let models = dir.join("models");
+        let glb = |text: &str| {
+            let level = scene::Level::parse(text, "t.txt", &models).unwrap();
+            scene::gltf::to_glb(&level).unwrap()
+        };
+        let level = dir.join("level.glb");
+        std::fs::write(&level, glb(GOOD)).unwrap();
+        let mut r = Reloader::watch(&level).unwrap();
+        std::fs::write(&level, glb(OTHER)).unwrap();
+        let world = next_reload(&mut r).expect("the new level loads");
+        assert_eq!(world.level().instances.len(), 2);
+        assert_eq!(world.level().frame, scene::LevelFrame::Gltf);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
