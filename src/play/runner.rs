@@ -5,7 +5,7 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
-use scene::{CameraSpec, Placement};
+use scene::{CameraSpec, LinkMapping, Placement};
 use world::{Camera, World};
 
 use super::controller::turn;
@@ -101,6 +101,12 @@ impl Runner {
             }
             Command::Link { a, b, mapping } => {
                 let (ia, ib) = (instance(world, &a)?, instance(world, &b)?);
+                let mapping = match mapping {
+                    LinkMapping::Euler(deg) => {
+                        LinkMapping::Euler(world.level().frame.to_unity_euler(deg))
+                    }
+                    other => other,
+                };
                 world
                     .link(ia, ib, mapping)
                     .map_err(|e| anyhow::anyhow!("link {a} {b}: {e}"))?;

@@ -53,13 +53,34 @@ impl LevelFrame {
         match self {
             LevelFrame::Unity => placement,
             LevelFrame::Gltf => {
-                let f = DMat3::from_diagonal(DVec3::new(1.0, 1.0, -1.0));
-                let r = f * unity::unity_rotation(rotation_deg) * f;
                 let p = unity::to_level(DVec3::from_array(position)).to_array();
-                [p, unity::unity_euler_deg(r), scale]
+                [p, self.to_unity_euler(rotation_deg), scale]
             }
         }
     }
+
+    /// Euler degrees given in this frame (Z, then X, then Y about this
+    /// frame's axes: a placement's rotation, a link's `rx,ry,rz` mapping)
+    /// as the text format's Unity angles of the same rotation.
+    pub fn to_unity_euler(self, deg: [f64; 3]) -> [f64; 3] {
+        match self {
+            LevelFrame::Unity => deg,
+            LevelFrame::Gltf => mirrored_euler(deg),
+        }
+    }
+
+    /// The inverse of [`LevelFrame::to_unity_euler`].
+    pub fn from_unity_euler(self, deg: [f64; 3]) -> [f64; 3] {
+        // Mirroring is its own inverse.
+        self.to_unity_euler(deg)
+    }
+}
+
+/// The Euler angles of `F·R·F` for the rotation `R` of `deg`: the same
+/// turn seen in the other frame.
+fn mirrored_euler(deg: [f64; 3]) -> [f64; 3] {
+    let f = DMat3::from_diagonal(DVec3::new(1.0, 1.0, -1.0));
+    unity::unity_euler_deg(f * unity::unity_rotation(deg) * f)
 }
 
 #[cfg(test)]
@@ -91,5 +112,20 @@ mod tests {
             "{image:?}"
         );
         assert_eq!(LevelFrame::Unity.to_unity_placement(placement), placement);
+    }
+
+    #[test]
+    fn euler_angles_map_to_the_same_rotation_both_ways() {
+        let g = [10.0, 120.0, -35.0];
+        let u = LevelFrame::Gltf.to_unity_euler(g);
+        // The text format's rotation of u, in the engine, is g's rotation
+        // taken in the engine (glTF) frame directly.
+        let engine = unity::rotation(u);
+        assert!((engine - unity::unity_rotation(g)).abs_diff_eq(DMat3::ZERO, 1e-12));
+        let back = LevelFrame::Gltf.from_unity_euler(u);
+        assert!(
+            back.iter().zip(g).all(|(a, b)| (a - b).abs() < 1e-9),
+            "{back:?}"
+        );
     }
 }

@@ -62,7 +62,8 @@ pub fn unity_euler_deg(r: DMat3) -> [f64; 3] {
         // Rx(+90°): row 0 is (cos(y − z), sin(y − z), 0).
         (m(0, 1).atan2(m(0, 0)), 0.0)
     };
-    [x, y, z].map(f64::to_degrees)
+    // Adding 0 turns −0 into 0, which level text shows plainly.
+    [x, y, z].map(|a| a.to_degrees() + 0.0)
 }
 
 /// An engine object-to-world transform as a Unity position, Euler
@@ -85,7 +86,7 @@ pub fn decompose(x: DAffine3) -> ([f64; 3], [f64; 3], [f64; 3]) {
         linear.y_axis / safe(scale.y),
         linear.z_axis / safe(scale.z),
     );
-    let position = to_level(x.translation).to_array();
+    let position = to_level(x.translation).to_array().map(|v| v + 0.0);
     (position, unity_euler_deg(rotation), scale.to_array())
 }
 

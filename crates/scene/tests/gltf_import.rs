@@ -239,7 +239,15 @@ fn extras_make_portals_links_tints_and_mirrors() {
     assert_eq!(level.links.len(), 1);
     let link = &level.links[0];
     assert_eq!((link.a, link.b), (1, 2));
-    assert_eq!(link.mapping, LinkMapping::Euler([0.0, 90.0, 0.0]));
+    // A quarter turn about glTF's +Y: the text format's −90 (Unity's
+    // frame is mirrored), the same rotation in the engine.
+    assert_eq!(link.mapping, LinkMapping::Euler([0.0, -90.0, 0.0]));
+    let quarter = glam::DMat3::from_rotation_y(std::f64::consts::FRAC_PI_2);
+    assert!(
+        link.rotation.abs_diff_eq(quarter, 1e-12),
+        "{:?}",
+        link.rotation
+    );
     assert!(level.instances[1].is_portal && level.instances[2].is_portal);
     assert_eq!(level.instances[1].tint, 0.25);
 

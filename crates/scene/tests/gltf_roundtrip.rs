@@ -50,12 +50,22 @@ fn same_level(a: &Level, b: &Level, what: &str) {
             "{what}: instance {i}"
         );
     }
-    let pairs = |l: &Level| -> Vec<(usize, usize, scene::LinkMapping)> {
-        let mut v: Vec<_> = l.links.iter().map(|k| (k.a, k.b, k.mapping)).collect();
+    // Euler mappings travel as glTF-frame angles: the same rotation, to
+    // rounding.
+    let pairs = |l: &Level| -> Vec<(usize, usize, glam::DMat3)> {
+        let mut v: Vec<_> = l.links.iter().map(|k| (k.a, k.b, k.rotation)).collect();
         v.sort_by_key(|k| (k.0, k.1));
         v
     };
-    assert_eq!(pairs(a), pairs(b), "{what}: links");
+    let (pa, pb) = (pairs(a), pairs(b));
+    assert_eq!(pa.len(), pb.len(), "{what}: links");
+    for ((a0, b0, r0), (a1, b1, r1)) in pa.iter().zip(&pb) {
+        assert_eq!((a0, b0), (a1, b1), "{what}: links");
+        assert!(
+            r0.abs_diff_eq(*r1, 1e-12),
+            "{what}: link rotation {r0:?} vs {r1:?}"
+        );
+    }
     assert_eq!(a.lights.len(), b.lights.len(), "{what}");
     for (l, m) in a.lights.iter().zip(&b.lights) {
         assert_eq!(l.position, m.position, "{what}");

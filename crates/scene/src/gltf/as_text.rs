@@ -129,10 +129,24 @@ fn links(g: &Gathered, t: &mut Text) -> Result<(), GltfError> {
                 pairs.insert((a.min(b), a.max(b)), mapping);
             }
         }
-        let m = mapping.unwrap_or("doorway");
+        let m = mapping.map_or_else(|| "doorway".to_string(), unity_mapping);
         t.line(format!("% Link: {a} {b} {m}"), &at());
     }
     Ok(())
+}
+
+/// A mapping's `rx,ry,rz`, given about glTF's axes, as the text format's
+/// Unity angles; anything else goes to the text parser as it is (which
+/// judges it).
+fn unity_mapping(text: &str) -> String {
+    let parts: Option<Vec<f64>> = text.split(',').map(|p| p.parse().ok()).collect();
+    match parts.as_deref() {
+        Some(&[x, y, z]) if [x, y, z].iter().all(|v| v.is_finite()) => {
+            let u = crate::LevelFrame::Gltf.to_unity_euler([x, y, z]);
+            u.map(|v| v.to_string()).join(",")
+        }
+        _ => text.to_string(),
+    }
 }
 
 /// A text parser error moved to the JSON path its line came from.

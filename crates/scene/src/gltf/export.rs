@@ -217,7 +217,10 @@ fn node_extras(level: &Level, i: usize, names: &[Option<String>]) -> Map<String,
         let mapping = match l.mapping {
             LinkMapping::Doorway => "doorway".to_string(),
             LinkMapping::Window => "window".to_string(),
-            LinkMapping::Euler(d) => d.map(|v| v.to_string()).join(","),
+            LinkMapping::Euler(d) => crate::LevelFrame::Gltf
+                .from_unity_euler(d)
+                .map(|v| v.to_string())
+                .join(","),
         };
         extras.insert("mapping".into(), json!(mapping));
     }
