@@ -1,7 +1,8 @@
 //! The WGSL kernel on glTF levels: every shipped level written as `.glb`
-//! and read back renders on the kernel exactly as its text version does
-//! (0 pixels over the parity threshold), and within the GPU parity
-//! tolerance of the CPU tracer's image of the text level.
+//! and read back, and that written back as text, renders on the kernel
+//! exactly as its text version does (0 pixels over the parity threshold),
+//! and within the GPU parity tolerance of the CPU tracer's image of the
+//! text level.
 
 mod common;
 
@@ -31,9 +32,15 @@ fn shipped_levels_render_identically_as_glb_on_the_kernel() {
     for path in levels {
         let text = Level::load(&path).unwrap();
         let glb = parse_bytes(&to_glb(&text).unwrap(), "t.glb", &mut NoFiles).unwrap();
-        let (a, b) = (render(&mut kernel, &text), render(&mut kernel, &glb));
-        let d = diff(&a, &b, PARITY_THRESHOLD);
-        assert_eq!(d.differing, 0, "{}: {d:?}", path.display());
+        // And back to text: its models are the shipped ones, by name.
+        let models = common::repo().join("levels/models");
+        let back = Level::parse(&world::level_text(&glb), "back.txt", &models).unwrap();
+        let a = render(&mut kernel, &text);
+        for other in [&glb, &back] {
+            let d = diff(&a, &render(&mut kernel, other), PARITY_THRESHOLD);
+            assert_eq!(d.differing, 0, "{}: {d:?}", path.display());
+        }
+        let b = render(&mut kernel, &glb);
         let cpu = render(&mut common::cpu, &text);
         assert!(
             matches(&b, &cpu),
