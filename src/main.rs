@@ -13,6 +13,7 @@ use anyhow::Context;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    gpu::probes::quiet_platform_probes();
     match run(&cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {

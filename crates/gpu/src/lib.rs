@@ -10,6 +10,7 @@
 //!   `raygate info`'s adapter report.
 //! - [`bindings`]: the one table of the kernel's bindings.
 //! - [`texels`]: scene arrays as textures of their own bytes.
+//! - [`probes`]: platform probes that cannot serve kept off stderr.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
 pub mod adapter;
@@ -17,6 +18,7 @@ pub mod adapter;
 pub mod bindings;
 pub mod context;
 mod error;
+pub mod probes;
 pub mod renderer;
 mod report;
 pub mod requirements;
