@@ -98,9 +98,11 @@ impl Rendered {
         if self.rays == 0 {
             return "rasterised, no rays traced".into();
         }
+        let (w, h) = self.image.dimensions();
         format!(
-            "{:.2} Mrays/s, {} portal pixels",
+            "{:.2} Mrays/s, {:.2} rays/pixel, {} portal pixels",
             self.rays as f64 / self.ms / 1e3,
+            self.rays as f64 / (f64::from(w) * f64::from(h)).max(1.0),
             self.portal_pixels
         )
     }

@@ -13,13 +13,18 @@
 
 // What one dispatch covers: rows [row_begin, row_end), samples
 // [sample_begin, sample_end) of every pixel in them; store_mean != 0 stores
-// the mean of samples [0, sample_end) even before the last.
+// the mean of samples [0, sample_end) even before the last. A pixel whose
+// sample `portal_sample` passed a portal counts as a portal pixel: the
+// frame's first sample, so that a frame that is one sample of a refining
+// view (the window's) counts its own pixels, and one split into passes
+// counts each pixel once.
 struct PassRange {
     row_begin: u32,
     row_end: u32,
     sample_begin: u32,
     sample_end: u32,
     store_mean: u32,
+    portal_sample: u32,
 }
 
 // The frame as texels (crates/gpu/src/texels.rs), copied once per
@@ -106,7 +111,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             let path = trace_path(primary_ray(x, y, k), SampleId(vec2<u32>(x, y), k, n));
             sum += path.colour;
             rays = add_wide(rays, path.rays);
-            portal = portal || (k == 0u && path.hops > 0u);
+            portal = portal || (k == pass_range.portal_sample && path.hops > 0u);
             // A sample whose loops the driver cut short is not counted.
             traced += select(1u, 0u, loops_cut);
         }

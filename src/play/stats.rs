@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use gpu::Renderer;
 use winit::window::Window;
 
-use super::hud::{Figures, spp_line};
+use super::hud::{Counted, Figures, spp_line};
 
 /// How often the title is rewritten.
 const TITLE_PERIOD: Duration = Duration::from_millis(500);
@@ -53,11 +53,12 @@ impl FrameStats {
             return;
         }
         let ms = elapsed.as_secs_f64() * 1e3 / self.title_frames as f64;
-        // A converged image is not traced: the last counters are stale.
+        // A converged image is not traced: no rays per second, but what
+        // the shown image holds is still what its last traced frame counted.
         let converged = spp.is_some_and(|(n, cap)| n >= cap);
-        let stats = stats.filter(|_| !converged);
-        let rays_per_frame = stats.map_or(0, |s| s.rays) as f64;
-        let gpu = stats
+        let tracing = stats.filter(|_| !converged);
+        let rays_per_frame = tracing.map_or(0, |s| s.rays) as f64;
+        let gpu = tracing
             .and_then(|s| s.gpu_ms)
             .map_or(String::new(), |g| format!(", kernel {g:.1} ms"));
         let (w, h) = renderer.size();
@@ -69,24 +70,28 @@ impl FrameStats {
         self.figures = Figures {
             frame_ms: ms,
             mrays_per_s: mrays,
-            rays_per_pixel: rays_per_frame / (w as f64 * h as f64).max(1.0),
-            portal_pixels: stats.map_or(0, |s| s.portal_pixels),
-            kernel_ms: stats.and_then(|s| s.gpu_ms),
+            counted: stats.map(Counted::from),
+            kernel_ms: tracing.and_then(|s| s.gpu_ms),
             ..Figures::default()
         };
         self.title_since = Some(now);
         self.title_frames = 0;
     }
 
-    /// The exit line: frames presented and their mean period.
+    /// The exit line: frames presented and their mean period, and the
+    /// HUD's per-frame counts as they stood.
     pub fn summary(&self) -> Option<String> {
         let (first, last) = self.presents?;
         if self.presented < 2 {
             return None;
         }
         let ms = (last - first).as_secs_f64() * 1e3 / (self.presented - 1) as f64;
+        let counted = self
+            .figures
+            .counted
+            .map_or(String::new(), |c| format!("; HUD: {}", c.line()));
         Some(format!(
-            "raygate play: {} frames presented, {ms:.1} ms/frame, mean scale {:.2}, last {:.2}",
+            "raygate play: {} frames presented, {ms:.1} ms/frame, mean scale {:.2}, last {:.2}{counted}",
             self.presented,
             self.scale_sum / self.presented as f64,
             self.last_scale

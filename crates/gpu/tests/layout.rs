@@ -166,7 +166,8 @@ fn every_shared_struct_matches_its_rust_twin() {
             row_end,
             sample_begin,
             sample_end,
-            store_mean
+            store_mean,
+            portal_sample
         }),
     ));
     errors.extend(check(

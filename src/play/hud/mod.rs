@@ -11,7 +11,7 @@ use winit::window::Window;
 mod fonts;
 mod panel;
 
-pub use panel::{Controls, Figures, spp_line};
+pub use panel::{Controls, Counted, Figures, spp_line};
 
 /// How long a message stays up.
 pub const MESSAGE_TIME: Duration = Duration::from_secs(4);

@@ -12,11 +12,10 @@ pub struct Figures {
     /// Mean frame time over the last stats period, ms.
     pub frame_ms: f64,
     pub mrays_per_s: f64,
-    /// Rays the kernel traced per traced pixel.
-    pub rays_per_pixel: f64,
+    /// The latest traced frame's counts, of that frame's own size.
+    pub counted: Option<Counted>,
     /// The CPU probe's hops histogram of the frame (`hops.rs`).
     pub hops: crate::play::hops::Histogram,
-    pub portal_pixels: u64,
     /// Kernel time by GPU timestamps, where the adapter has them.
     pub kernel_ms: Option<f64>,
     pub traced: (u32, u32),
@@ -32,6 +31,45 @@ pub struct Figures {
     /// Samples a pixel in the traced image and the cap it refines to
     /// (`None` for a raster renderer).
     pub spp: Option<(u32, u32)>,
+}
+
+/// One traced frame's counts, per its own traced pixels: the counters
+/// reach the window frames after they were traced, when the traced size
+/// may have changed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Counted {
+    pub rays: u64,
+    /// Pixels whose sample of that frame passed a portal or a mirror.
+    pub portal_pixels: u64,
+    pub traced: (u32, u32),
+}
+
+impl From<gpu::StatsSnapshot> for Counted {
+    fn from(s: gpu::StatsSnapshot) -> Counted {
+        Counted {
+            rays: s.rays,
+            portal_pixels: s.portal_pixels,
+            traced: s.traced,
+        }
+    }
+}
+
+impl Counted {
+    pub fn rays_per_pixel(&self) -> f64 {
+        let (w, h) = self.traced;
+        self.rays as f64 / (f64::from(w) * f64::from(h)).max(1.0)
+    }
+
+    /// The HUD's line, also the exit line's: `render`'s summary of the
+    /// same view at `traced` pixels counts the same portal pixels.
+    pub fn line(&self) -> String {
+        let (w, h) = self.traced;
+        format!(
+            "portal pixels {} of {w}x{h}, rays/pixel {:.2}",
+            self.portal_pixels,
+            self.rays_per_pixel()
+        )
+    }
 }
 
 /// What the HUD's controls change.
@@ -60,8 +98,9 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         if let Some(k) = f.kernel_ms {
             ui.monospace(format!("kernel {k:.1} ms"));
         }
-        ui.monospace(format!("portal pixels {}", f.portal_pixels));
-        ui.monospace(format!("rays/pixel {:.2}", f.rays_per_pixel));
+        if let Some(counted) = &f.counted {
+            ui.monospace(counted.line());
+        }
     }
     if let Some(spp) = f.spp {
         ui.monospace(spp_line(spp));

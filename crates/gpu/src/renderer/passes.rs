@@ -68,7 +68,7 @@ impl Renderer {
             &self.ctx,
             &self.stats_readback,
             self.submission_timeout,
-            |b| snapshot(b, None),
+            |b| snapshot(b, None, (frame.width, frame.height)),
         )?;
         let image = map_read(
             &self.ctx,

@@ -56,6 +56,10 @@ pub struct PassRange {
     /// pixel's last pass (the window's progressive frames show it); 0:
     /// only the last pass stores, as offscreen frames do.
     pub store_mean: u32,
+    /// The sample whose hops decide whether a pixel counts as a portal
+    /// pixel: the frame's first (0 offscreen, the window frame's own sample
+    /// when a frame is one sample of a refining view).
+    pub portal_sample: u32,
 }
 
 impl PassRange {
@@ -141,6 +145,7 @@ impl Iterator for PassPlanner {
                 sample_begin,
                 sample_end: sample_begin + runs,
                 store_mean: 0,
+                portal_sample: 0,
             });
         }
         let rows = (self.work / u64::from(self.width)).min(u64::from(self.height)) as u32;
@@ -159,6 +164,7 @@ impl Iterator for PassPlanner {
             sample_begin,
             sample_end: sample_begin + 1,
             store_mean: 0,
+            portal_sample: 0,
         })
     }
 }

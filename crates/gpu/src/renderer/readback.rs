@@ -61,14 +61,19 @@ impl Timestamps {
     }
 }
 
-/// The counters in a stats readback (`bytes`), with the dispatch time
-/// where `timestamps` exist.
-pub(super) fn snapshot(bytes: &[u8], timestamps: Option<&Timestamps>) -> StatsSnapshot {
+/// The counters in a stats readback (`bytes`) of a frame of `traced`
+/// pixels, with the dispatch time where `timestamps` exist.
+pub(super) fn snapshot(
+    bytes: &[u8],
+    timestamps: Option<&Timestamps>,
+    traced: (u32, u32),
+) -> StatsSnapshot {
     let words: &[u32] = bytemuck::cast_slice(&bytes[..STATS_BYTES as usize]);
     StatsSnapshot {
         rays: u64::from(words[0]) | u64::from(words[2]) << 32,
         portal_pixels: u64::from(words[1]),
         gpu_ms: timestamps.and_then(|t| t.ms(&bytes[TIMESTAMP_OFFSET as usize..])),
+        traced,
     }
 }
 

@@ -49,4 +49,8 @@ pub struct StatsSnapshot {
     pub rays: u64,
     pub portal_pixels: u64,
     pub gpu_ms: Option<f64>,
+    /// The traced size of the frame these counters are of: the window's
+    /// counters arrive frames later, when the scale may have moved on, so
+    /// per-pixel figures divide by this, not by the current size.
+    pub traced: (u32, u32),
 }

@@ -27,6 +27,9 @@ const FAILED: u8 = 4;
 pub(super) struct AsyncStats {
     buffer: wgpu::Buffer,
     state: Arc<AtomicU8>,
+    /// The traced size of the frame whose counters the buffer holds or
+    /// will hold.
+    copied_from: (u32, u32),
     latest: Option<StatsSnapshot>,
 }
 
@@ -40,6 +43,7 @@ impl AsyncStats {
                 mapped_at_creation: false,
             }),
             state: Arc::new(AtomicU8::new(IDLE)),
+            copied_from: (0, 0),
             latest: None,
         }
     }
@@ -80,6 +84,7 @@ impl Renderer {
             sample_begin: sample,
             sample_end: sample + 1,
             store_mean: 1,
+            portal_sample: sample,
         };
         self.write_pass(&whole);
         self.encode_pass(encoder, &whole, true);
@@ -87,6 +92,7 @@ impl Renderer {
         if state.load(Ordering::Acquire) == IDLE {
             self.encode_stats_copy(encoder, &self.async_stats.buffer);
             state.store(ENCODED, Ordering::Release);
+            self.async_stats.copied_from = (frame.width, frame.height);
         }
         Ok(())
     }
@@ -121,7 +127,13 @@ impl Renderer {
                 .buffer
                 .get_mapped_range(..)
                 .ok()
-                .map(|view| snapshot(&view, self.timestamps.as_ref()));
+                .map(|view| {
+                    snapshot(
+                        &view,
+                        self.timestamps.as_ref(),
+                        self.async_stats.copied_from,
+                    )
+                });
             self.async_stats.buffer.unmap();
             if snapshot.is_some() {
                 self.async_stats.latest = snapshot;
