@@ -35,6 +35,9 @@ pub enum Command {
     },
 }
 
+/// The image and window size when no `--width`/`--height` is given.
+pub const DEFAULT_SIZE: (u32, u32) = (1280, 720);
+
 /// A vector `x,y,z`. Values starting with a minus sign also work as
 /// `--eye=-3.5,0,2` (or `--eye -3.5,0,2`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,10 +71,10 @@ impl std::str::FromStr for Vector {
 #[derive(Args, Debug, Clone)]
 pub struct ViewArgs {
     /// Image width, pixels.
-    #[arg(long, default_value_t = 1280, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.0, value_parser = validate::side, allow_negative_numbers = true)]
     pub width: u32,
     /// Image height, pixels.
-    #[arg(long, default_value_t = 720, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.1, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
     /// Camera position in the level's own coordinates, e.g. `--eye=-3.5,0,2`.
     #[arg(long, allow_hyphen_values = true)]
@@ -143,10 +146,10 @@ pub enum Quality {
 pub struct PlayArgs {
     pub level: PathBuf,
     /// Window width, pixels.
-    #[arg(long, default_value_t = 1280, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.0, value_parser = validate::side, allow_negative_numbers = true)]
     pub width: u32,
     /// Window height, pixels.
-    #[arg(long, default_value_t = 720, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.1, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
     /// Render this many frames, then exit.
     #[arg(long)]
@@ -190,11 +193,22 @@ pub struct RayArgs {
     /// Level file (e.g. levels/scene0.txt).
     pub level: PathBuf,
     /// Ray origin, level coordinates, e.g. `--eye=-3.5,0,2`.
-    #[arg(long, allow_hyphen_values = true)]
-    pub eye: Vector,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pixel")]
+    pub eye: Option<Vector>,
     /// Ray direction, level coordinates, non-zero, e.g. `--dir=0,0,-1`.
-    #[arg(long, allow_hyphen_values = true, value_parser = crate::query::direction)]
-    pub dir: Vector,
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::query::direction,
+          required_unless_present = "pixel")]
+    pub dir: Option<Vector>,
+    /// Instead of `--eye`/`--dir`: the ray of pixel X,Y (from the top left)
+    /// of `render`'s image of the level camera's view, e.g. `--pixel 640,360`.
+    #[arg(long, value_parser = crate::pixel::parse, conflicts_with_all = ["eye", "dir"])]
+    pub pixel: Option<(u32, u32)>,
+    /// With `--pixel`: the image's width, as `render --width` [default: 1280].
+    #[arg(long, value_parser = validate::side, allow_negative_numbers = true, requires = "pixel")]
+    pub width: Option<u32>,
+    /// With `--pixel`: the image's height, as `render --height` [default: 720].
+    #[arg(long, value_parser = validate::side, allow_negative_numbers = true, requires = "pixel")]
+    pub height: Option<u32>,
     /// Portals and mirrors the ray may pass through (each is one hop).
     #[arg(long, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: Option<u32>,

@@ -3,6 +3,7 @@
 mod cli;
 mod info;
 mod output;
+mod pixel;
 mod play;
 mod preset;
 mod query;
@@ -26,7 +27,10 @@ fn main() -> std::process::ExitCode {
 fn run(cli: &cli::Cli) -> anyhow::Result<()> {
     match &cli.command {
         cli::Command::Render(args) => render::run(args),
-        cli::Command::Ray(args) => query::run_ray(args),
+        cli::Command::Ray(args) => match args.pixel {
+            Some(pixel) => pixel::run(args, pixel),
+            None => query::run_ray(args),
+        },
         cli::Command::Walk(args) => query::run_walk(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {

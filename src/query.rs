@@ -60,7 +60,15 @@ pub fn radius(s: &str) -> Result<f32, String> {
 }
 
 pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {
-    let (eye, dir) = (args.eye.0, args.dir.0);
+    let (Some(eye), Some(dir)) = (args.eye, args.dir) else {
+        anyhow::bail!("ray: --eye and --dir, or --pixel, are required");
+    };
+    // clap leaves `requires` unchecked where `--pixel` would conflict.
+    anyhow::ensure!(
+        args.width.is_none() && args.height.is_none(),
+        "ray: --width and --height give the image of --pixel; with --eye and --dir there is none"
+    );
+    let (eye, dir) = (eye.0, dir.0);
     let max_hops = args.max_hops.unwrap_or(RenderSettings::default().max_hops);
     let (world, frame) = framed(&args.level, eye, dir, max_hops)?;
     let coords = LevelCoords {
