@@ -186,6 +186,7 @@ fn tiny_level(with_portals: bool) -> Level {
         shadows: false,
         light_hops: 0,
         bounces: 0,
+        portal_rim: None,
     }
 }
 

@@ -53,7 +53,8 @@ struct Instance {
     blas_root: u32,
     link: u32,
     mirror: f32,
-    _pad: vec2<u32>,
+    rim_colour: u32,
+    rim_width: f32,
 }
 
 struct Link {
@@ -186,7 +187,7 @@ fn instance_at(i: u32) -> Instance {
     let object_from_world = array<vec4<f32>, 3>(vec4_at(instances, at + 3u), vec4_at(instances, at + 4u), vec4_at(instances, at + 5u));
     let a = texel(instances, at + 6u);
     let b = texel(instances, at + 7u);
-    return Instance(world_from_object, object_from_world, bitcast<vec3<f32>>(a.xyz), a.w, b.x, bitcast<f32>(b.y), b.zw);
+    return Instance(world_from_object, object_from_world, bitcast<vec3<f32>>(a.xyz), a.w, b.x, bitcast<f32>(b.y), b.z, bitcast<f32>(b.w));
 }
 
 fn link_at(i: u32) -> Link {

@@ -97,8 +97,14 @@ fn reaches(index: u32, origin: vec3<f32>, aim_point: vec3<f32>) -> bool {
         if hit.instance != light_path_entry(index, crossed) {
             return false;
         }
-        let link = link_at(instance_at(hit.instance).link);
-        ray = continue_through(link.exit_from_entry, ray.origin + ray.dir * hit.t, ray.dir);
+        // A portal's rim blocks the light like any surface.
+        let entered = instance_at(hit.instance);
+        let point = ray.origin + ray.dir * hit.t;
+        if on_rim(entered, point) {
+            return false;
+        }
+        let link = link_at(entered.link);
+        ray = continue_through(link.exit_from_entry, point, ray.dir);
         skip = link.exit_instance;
         crossed += 1u;
         if crossed == hops {
@@ -141,7 +147,7 @@ fn lit(point: vec3<f32>, normal: vec3<f32>, sample: SampleId) -> vec3<f32> {
 fn surface_lit(hit: Hit, ray: Ray, sample: SampleId) -> vec3<f32> {
     let point = ray.origin + ray.dir * hit.t;
     let normal = shading_normal(hit, ray.dir);
-    return albedo_of(hit) * lit(point, normal, sample);
+    return albedo_of(hit, point) * lit(point, normal, sample);
 }
 
 // PCG's output hash of one word.

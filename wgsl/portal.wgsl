@@ -63,13 +63,16 @@ fn trace_path(primary: Ray, sample: SampleId) -> Path {
                 continue;
             }
         }
-        if !PORTALS || link_index == NO_LINK {
+        // A portal's rim is an opaque surface like any other.
+        let on_portal_rim = PORTALS && link_index != NO_LINK
+            && on_rim(instance_at(hit.instance), ray.origin + ray.dir * hit.t);
+        if !PORTALS || link_index == NO_LINK || on_portal_rim {
             if !BOUNCES || bounces_left == 0u {
                 return Path(added + weight * surface_lit(hit, ray, sample), rays, hops);
             }
             let point = ray.origin + ray.dir * hit.t;
             let normal = shading_normal(hit, ray.dir);
-            let albedo = albedo_of(hit);
+            let albedo = albedo_of(hit, point);
             added += weight * albedo * lit(point, normal, sample);
             weight *= albedo;
             if max(weight.x, max(weight.y, weight.z)) <= 0.0 {

@@ -16,9 +16,27 @@ fn shading_normal(hit: Hit, dir: vec3<f32>) -> vec3<f32> {
     return select(world, -world, dot(world, dir) > 0.0);
 }
 
-// The albedo of the instance whose record shades `hit` (trace::shade::albedo).
-fn albedo_of(hit: Hit) -> vec3<f32> {
-    return instance_at(source_instance(hit.instance, hit.triangle)).albedo;
+// Whether `point` on `inst` lies on its rim: within `rim_width` level
+// units of the unit quad's edge in the object's XY plane (trace::rim).
+fn on_rim(inst: Instance, point: vec3<f32>) -> bool {
+    if inst.rim_width <= 0.0 {
+        return false;
+    }
+    let p = transform_point(inst.object_from_world, point);
+    let m = inst.world_from_object;
+    let sx = length(vec3<f32>(m[0].x, m[1].x, m[2].x));
+    let sy = length(vec3<f32>(m[0].y, m[1].y, m[2].y));
+    return (0.5 - abs(p.x)) * sx < inst.rim_width || (0.5 - abs(p.y)) * sy < inst.rim_width;
+}
+
+// The albedo of the instance whose record shades the hit at `point`, its
+// rim's colour on a rim (trace::shade::albedo).
+fn albedo_of(hit: Hit, point: vec3<f32>) -> vec3<f32> {
+    let inst = instance_at(source_instance(hit.instance, hit.triangle));
+    if on_rim(inst, point) {
+        return unpack4x8unorm(inst.rim_colour).xyz;
+    }
+    return inst.albedo;
 }
 
 // ambient + sum of light colour * max(N.L, 0).
@@ -35,5 +53,5 @@ fn irradiance(point: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
 fn surface_colour(hit: Hit, origin: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
     let point = origin + dir * hit.t;
     let normal = shading_normal(hit, dir);
-    return albedo_of(hit) * irradiance(point, normal);
+    return albedo_of(hit, point) * irradiance(point, normal);
 }

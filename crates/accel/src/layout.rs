@@ -113,7 +113,26 @@ pub struct Instance {
     pub link: u32,
     /// Fraction of a ray a hit reflects (0 is no mirror); never on a portal.
     pub mirror: f32,
-    pub _pad: [u32; 2],
+    /// A portal's rim colour, [`pack_rgb8`]: meaningful where `rim_width`
+    /// is above zero.
+    pub rim_colour: u32,
+    /// Width of a portal quad's rim, level units: the band of the unit
+    /// quad `[-0.5, 0.5]²` of the object's XY plane (the gun's portal
+    /// model) within this distance of its edge is an opaque surface of
+    /// `rim_colour`; the rest passes rays as any portal. 0: no rim.
+    pub rim_width: f32,
+}
+
+/// An RGB colour in 0..1 as 8 bits a channel, red in the lowest byte
+/// (WGSL's `unpack4x8unorm` reads it back).
+pub fn pack_rgb8(c: [f32; 3]) -> u32 {
+    let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u32;
+    byte(c[0]) | byte(c[1]) << 8 | byte(c[2]) << 16
+}
+
+/// [`pack_rgb8`]'s colour, as `unpack4x8unorm` gives it.
+pub fn unpack_rgb8(packed: u32) -> [f32; 3] {
+    [0, 8, 16].map(|shift| ((packed >> shift) & 0xff) as f32 / 255.0)
 }
 
 /// One direction of a portal pair: where a ray entering the owning instance

@@ -141,7 +141,8 @@ fn every_shared_struct_matches_its_rust_twin() {
             blas_root,
             link,
             mirror,
-            _pad
+            rim_colour,
+            rim_width
         }),
     ));
     errors.extend(check(

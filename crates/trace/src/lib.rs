@@ -15,6 +15,7 @@ pub mod packet;
 pub mod portal;
 pub mod query;
 pub mod render;
+pub mod rim;
 pub mod shade;
 pub mod travel;
 pub mod traverse;

@@ -9,6 +9,7 @@ use glam::Vec3;
 
 use crate::bounce::{bounce_square, cosine_direction};
 use crate::light::{LightPaths, SampleId, lit};
+use crate::rim::on_rim;
 use crate::shade::{albedo, shading_normal, surface_lit};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 use crate::vec::{max_abs_component, transform_point, transform_vector};
@@ -128,7 +129,8 @@ fn follow_traced<V: PathVisitor>(
                 None => return (visitor.surface(&ray, &hit), stats),
             }
         }
-        if inst.link == NO_LINK {
+        // A portal's rim is an opaque surface like any other.
+        if inst.link == NO_LINK || on_rim(inst, ray.origin + ray.dir * hit.t) {
             return (visitor.surface(&ray, &hit), stats);
         }
         if stats.hops == max_hops {
@@ -199,7 +201,7 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
         }
         let point = ray.origin + ray.dir * hit.t;
         let normal = shading_normal(self.scene, hit, ray.dir);
-        let albedo = albedo(self.scene, hit);
+        let albedo = albedo(self.scene, hit, point);
         let light = lit(
             self.scene,
             self.frame,

@@ -8,6 +8,7 @@ use accel::layout::Frame;
 use glam::Vec3;
 
 use crate::light::{LightPaths, SampleId, lit};
+use crate::rim::{on_rim, rim_colour};
 use crate::traverse::Hit;
 use crate::vec::{transform_normal, v3};
 
@@ -54,7 +55,7 @@ pub fn surface_lit(
     let point = ray.origin + ray.dir * hit.t;
     let normal = shading_normal(scene, hit, ray.dir);
     let light = lit(scene, frame, lights, point, normal, sample);
-    albedo(scene, hit) * light
+    albedo(scene, hit, point) * light
 }
 
 /// Shaded colour of a non-portal surface, unshadowed.
@@ -67,13 +68,18 @@ pub fn surface_colour(
 ) -> Vec3 {
     let point = origin + dir * hit.t;
     let normal = shading_normal(scene, hit, dir);
-    albedo(scene, hit) * irradiance(frame, point, normal)
+    albedo(scene, hit, point) * irradiance(frame, point, normal)
 }
 
-/// The albedo of the instance whose record shades `hit` (the member a
-/// merged tree's triangle came from). WGSL twin: `albedo_of` in shade.wgsl.
+/// The albedo of the instance whose record shades `hit` at `point` (the
+/// member a merged tree's triangle came from), its rim's colour on a
+/// portal's rim. WGSL twin: `albedo_of` in shade.wgsl.
 #[inline(always)]
-pub fn albedo(scene: &FlatScene, hit: &Hit) -> Vec3 {
+pub fn albedo(scene: &FlatScene, hit: &Hit, point: Vec3) -> Vec3 {
     let source = scene.source_instance(hit.instance, hit.triangle);
-    Vec3::from(scene.instances[source as usize].albedo)
+    let inst = &scene.instances[source as usize];
+    if on_rim(inst, point) {
+        return rim_colour(inst);
+    }
+    Vec3::from(inst.albedo)
 }

@@ -36,6 +36,7 @@ impl World {
         );
         self.accel.set_mirror(index, instance.mirror);
         self.level.instances.push(instance);
+        self.apply_rim(index);
         self.mark(Dirty {
             instances: true,
             links: false,
@@ -94,6 +95,7 @@ impl World {
         instance.placement = placement;
         instance.world_from_object = x;
         self.accel.move_instance(index, x);
+        self.apply_rim(index);
         self.mark(Dirty {
             instances: true,
             links: !links.is_empty(),

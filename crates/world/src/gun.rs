@@ -15,10 +15,12 @@ use trace::query::{LevelCoords, PathEnd, query};
 use crate::{World, WorldError};
 
 mod fit;
+mod rim;
 mod surface;
 
 pub use fit::unity_euler_deg;
 use fit::{portal_basis, slide};
+pub use rim::{RIM_FRACTION, rim_of};
 use surface::{Surface, overlap};
 
 /// The portal quad's model: a unit square in the model's XY plane centred
@@ -69,11 +71,11 @@ impl PortalColour {
         }
     }
 
-    /// What the portal shows while it has no partner.
+    /// What the portal shows while it has no partner: its colour.
     fn albedo(self) -> glam::Vec3 {
         match self {
-            PortalColour::One => glam::Vec3::new(0.1, 0.4, 1.0),
-            PortalColour::Two => glam::Vec3::new(1.0, 0.5, 0.1),
+            PortalColour::One => scene::level::DEFAULT_PORTAL_RIM[0],
+            PortalColour::Two => scene::level::DEFAULT_PORTAL_RIM[1],
         }
     }
 }

@@ -49,6 +49,10 @@ pub fn level_text(level: &Level) -> String {
     ));
     line(format!("% LightHops: {}", level.light_hops));
     line(format!("% Bounces: {}", level.bounces));
+    line(format!(
+        "% PortalRim: {}",
+        scene::level::portal_rim_text(level.portal_rim)
+    ));
     for light in &level.lights {
         let colour = light.colour.to_array().map(f32_text).join(" ");
         line(format!(

@@ -39,13 +39,15 @@ impl World {
     /// ([`accel::Merge`]); the first edit of an instance undoes merges.
     pub fn with_merge(level: Level, quality: BuildQuality, merge: Merge) -> World {
         let accel = SceneAccel::build_with(&level, quality, merge);
-        World {
+        let mut world = World {
             level,
             accel,
             reorigin_distance: 0.0,
             dirty: Dirty::NONE,
             balls: Vec::new(),
-        }
+        };
+        world.apply_rims();
+        world
     }
 
     pub fn load(path: &Path) -> Result<World, LevelError> {

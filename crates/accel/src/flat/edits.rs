@@ -183,6 +183,14 @@ impl SceneAccel {
     }
 
     /// Sets an instance's mirror reflectance (`Instance::mirror`).
+    /// Gives portal `instance` a rim of `colour` (RGB) and `width` level
+    /// units, or none (`width` 0); see [`Instance::rim_width`].
+    pub fn set_rim(&mut self, instance: usize, colour: glam::Vec3, width: f32) {
+        let inst = &mut self.flat.instances[instance];
+        inst.rim_colour = crate::layout::pack_rgb8(colour.to_array());
+        inst.rim_width = width;
+    }
+
     pub fn set_mirror(&mut self, instance: usize, mirror: f32) {
         if self.flat.instances[instance].mirror != mirror {
             self.unmerge();

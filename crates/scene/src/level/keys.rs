@@ -17,7 +17,7 @@ pub const MAX_LIGHTS: usize = 4;
 /// more than rounding.
 pub const PORTAL_SIZE_RANGE: (f64, f64) = (1e-3, 1e6);
 
-const KEYS: [&str; 11] = [
+const KEYS: [&str; 12] = [
     "ModelCount",
     "PortalSize",
     "Link",
@@ -29,6 +29,7 @@ const KEYS: [&str; 11] = [
     "Shadows",
     "LightHops",
     "Bounces",
+    "PortalRim",
 ];
 
 impl<'a> Parser<'a> {
@@ -113,6 +114,10 @@ impl<'a> Parser<'a> {
             }
             "Bounces" => {
                 self.bounces = whole(line, key, &values, MAX_BOUNCES)?;
+                Ok(())
+            }
+            "PortalRim" => {
+                self.portal_rim = super::rim::portal_rim(line, &values)?;
                 Ok(())
             }
             _ => self.camera(line, key_col, &values),

@@ -14,6 +14,7 @@ mod links;
 mod load;
 mod models;
 mod parse;
+mod rim;
 mod tokens;
 
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
@@ -22,6 +23,7 @@ pub use instance::{TRANSFORM_FIELDS, within_world};
 pub use keys::{MAX_LIGHTS, PORTAL_SIZE_RANGE};
 pub use links::f32_safe;
 pub use models::{ModelDir, ModelError, ModelSource};
+pub use rim::{DEFAULT_PORTAL_RIM, portal_rim_text};
 
 /// A loaded level, in engine coordinates (right-handed, Y up).
 #[derive(Clone, Debug)]
@@ -57,6 +59,9 @@ pub struct Level {
     /// `% Bounces:`: diffuse bounces per path (default 0), at most
     /// [`crate::limits::MAX_BOUNCES`].
     pub bounces: u32,
+    /// `% PortalRim:`: the colours of the portal gun's two portals' rims,
+    /// first and second (default [`DEFAULT_PORTAL_RIM`]); `None` is off.
+    pub portal_rim: Option<[Vec3; 2]>,
 }
 
 /// `% LightHops:` when the level does not say.

@@ -100,6 +100,7 @@ pub(super) struct Parser<'a> {
     pub shadows: bool,
     pub light_hops: u32,
     pub bounces: u32,
+    pub portal_rim: Option<[Vec3; 2]>,
     /// Line and column of `% LightHops:`'s value, for the light-path cap.
     pub light_hops_at: Option<(usize, usize)>,
     /// Declared count, with the line and column of its value.
@@ -133,6 +134,7 @@ impl<'a> Parser<'a> {
             shadows: true,
             light_hops: super::DEFAULT_LIGHT_HOPS,
             bounces: 0,
+            portal_rim: Some(super::rim::DEFAULT_PORTAL_RIM),
             light_hops_at: None,
             model_count: None,
             seen: HashMap::new(),
@@ -190,6 +192,7 @@ impl<'a> Parser<'a> {
             shadows: self.shadows,
             light_hops: self.light_hops,
             bounces: self.bounces,
+            portal_rim: self.portal_rim,
         };
         if level.lights.is_empty() {
             level.lights.push(level.default_light());
