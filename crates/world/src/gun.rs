@@ -169,6 +169,20 @@ impl World {
         dir: DVec3,
         max_hops: u32,
     ) -> Result<Placed, Refusal> {
+        let (placed, mesh) = self.aim_portal(colour, eye, dir, max_hops)?;
+        self.put_portal(placed, mesh, self.portal_size())
+    }
+
+    /// Where [`World::shoot_portal`] would place portal `colour`, with the
+    /// portal model's mesh, or why it would refuse; changes nothing, so the
+    /// crosshair can tell before the click.
+    pub fn aim_portal(
+        &self,
+        colour: PortalColour,
+        eye: DVec3,
+        dir: DVec3,
+        max_hops: u32,
+    ) -> Result<(Placed, usize), Refusal> {
         let mesh = self
             .level
             .mesh_names
@@ -211,7 +225,7 @@ impl World {
         if self.overlaps_other(&placed, size, surface.tolerance) {
             return Err(Refusal::Overlaps);
         }
-        self.put_portal(placed, mesh, size)
+        Ok((placed, mesh))
     }
 
     /// Moves or adds the portal, then links the pair if both exist.
