@@ -381,3 +381,39 @@ fn limits_are_errors() {
         .unwrap();
     assert_eq!(ok.views, raster::MAX_STENCIL_HOPS as usize + 2);
 }
+
+/// The gun's portals' rims in both raster methods: drawn as the tracer
+/// draws them (an opaque band of the rim's colour), within the raster
+/// tolerance of the CPU reference with the seed's lighting; without the
+/// rims the same view is over it, so the comparison sees them.
+#[test]
+fn portal_rims_match_the_tracer_in_both_methods() {
+    let r = Raster::new();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/gun-portals.txt");
+    let render_all = |rims: bool| {
+        let mut world = world::World::load(&path).expect("the level");
+        if !rims {
+            for i in 0..world.level().instances.len() {
+                world.clear_rim(i);
+            }
+        }
+        let cam = world.camera();
+        let frame = world.frame(&cam, &settings(160, 90)).expect("a frame");
+        let cpu = common::cpu_seed_lighting(world.flat(), &frame);
+        let images: Vec<RgbaImage> = [Method::Texture, Method::Stencil]
+            .into_iter()
+            .map(|m| r.render(world.flat(), &frame, RasterOptions::new(m)))
+            .collect();
+        (cpu, images)
+    };
+    let (cpu, images) = render_all(true);
+    for (method, img) in [Method::Texture, Method::Stencil].into_iter().zip(&images) {
+        let f = report(&format!("rims {method:?}"), img, &cpu);
+        assert!(f <= RASTER_FRACTION, "{method:?}: {f}");
+    }
+    // The rims are a thin band (about 1.7% of the pixels): without them
+    // the image fails the tolerance the rims pass.
+    let (_, without) = render_all(false);
+    let f = report("rims left out", &without[0], &cpu);
+    assert!(f > RASTER_FRACTION, "the rims went unnoticed: {f}");
+}

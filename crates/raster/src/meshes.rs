@@ -18,6 +18,9 @@ pub struct DrawInstance {
     pub end: u32,
     /// Whether the instance is a portal (has a link).
     pub portal: bool,
+    /// Whether the portal has a rim (`Instance::rim_width`), which the
+    /// stencil method draws as a surface before marking the rest.
+    pub rim: bool,
     /// World box (relative to the flat arrays' origin).
     pub min: DVec3,
     pub max: DVec3,
@@ -84,6 +87,7 @@ fn describe(scene: &FlatScene, instance: u32) -> Option<DrawInstance> {
         first,
         end,
         portal: inst.link != NO_LINK,
+        rim: inst.link != NO_LINK && inst.rim_width > 0.0,
         min,
         max,
         plane: flat_plane(&points, (max - min).max_element()),

@@ -248,6 +248,7 @@ pub struct TexturePipelines {
 pub struct StencilPipelines {
     pub surface: wgpu::RenderPipeline,
     pub terminal: wgpu::RenderPipeline,
+    pub rim: wgpu::RenderPipeline,
     pub mark: wgpu::RenderPipeline,
     pub fog: wgpu::RenderPipeline,
     pub scale_keep: wgpu::RenderPipeline,
@@ -340,6 +341,13 @@ impl StencilPipelines {
                 samples,
                 "stencil terminal",
                 "fs_terminal",
+                drawn,
+                Blend::Replace,
+            )),
+            rim: b(mesh(
+                samples,
+                "stencil rim",
+                "fs_rim",
                 drawn,
                 Blend::Replace,
             )),

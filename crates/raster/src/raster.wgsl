@@ -67,15 +67,39 @@ fn fragment_dir(v: Varyings) -> vec3<f32> {
     return normalize_or_zero(v.world - view.eye);
 }
 
-@fragment
-fn fs_surface(v: Varyings) -> @location(0) vec4<f32> {
+fn surface(v: Varyings) -> vec4<f32> {
     let hit = fragment_hit(v);
     return vec4<f32>(surface_colour(hit, view.eye, fragment_dir(v)), 1.0);
 }
 
-// A portal past the hop limit (wgsl/portal.wgsl's hop-limit branch).
+@fragment
+fn fs_surface(v: Varyings) -> @location(0) vec4<f32> {
+    return surface(v);
+}
+
+// A portal's fragment on its rim, which is an opaque surface as the
+// tracer's hop loop has it (shade.wgsl's on_rim).
+fn on_portal_rim(v: Varyings) -> bool {
+    return on_rim(instance_at(v.instance), v.world);
+}
+
+// The stencil method's rim: a portal's rim drawn as a surface, the rest
+// left to the portal's passes.
+@fragment
+fn fs_rim(v: Varyings) -> @location(0) vec4<f32> {
+    if !on_portal_rim(v) {
+        discard;
+    }
+    return surface(v);
+}
+
+// A portal past the hop limit (wgsl/portal.wgsl's hop-limit branch); its
+// rim is still a surface.
 @fragment
 fn fs_terminal(v: Varyings) -> @location(0) vec4<f32> {
+    if on_portal_rim(v) {
+        return surface(v);
+    }
     return vec4<f32>(frame.terminal_colour, 1.0);
 }
 
@@ -106,6 +130,9 @@ fn hop(v: Varyings) -> Hop {
 // Render-texture portal: the view through it, sampled at this pixel.
 @fragment
 fn fs_portal_texture(v: Varyings) -> @location(0) vec4<f32> {
+    if on_portal_rim(v) {
+        return surface(v);
+    }
     let h = hop(v);
     let seen = textureLoad(inner, vec2<i32>(v.position.xy), 0).rgb;
     return vec4<f32>(h.add + h.scale * seen, 1.0);
@@ -123,9 +150,12 @@ fn fs_portal_add(v: Varyings) -> @location(0) vec4<f32> {
     return vec4<f32>(hop(v).add, 0.0);
 }
 
-// Marks a portal's pixels in the stencil; no colour.
+// Marks a portal's pixels in the stencil, its rim's left out; no colour.
 @fragment
 fn fs_mark(v: Varyings) {
+    if on_portal_rim(v) {
+        discard;
+    }
 }
 
 // A triangle over the whole target at the far depth (0: depth is reversed).

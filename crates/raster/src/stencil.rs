@@ -101,6 +101,12 @@ fn draw_view(
     {
         pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
     }
+    // Rims first, so that a portal's marking leaves them drawn.
+    let rims = r.draws.iter().filter(|d| d.rim && d.instance != view.skip);
+    pass.set_pipeline(&p.rim);
+    for d in rims {
+        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+    }
     for (index, d) in r.draws.iter().enumerate() {
         if !d.portal || d.instance == view.skip {
             continue;

@@ -65,7 +65,7 @@ impl SampleId {
 }
 
 /// The frame's lighting features beyond the seed's model (shadows, light
-/// through portals, bounces, mirrors, portal rims), by name: what a renderer that has
+/// through portals, bounces, mirrors), by name: what a renderer that has
 /// only the seed's shading must say it leaves out.
 pub fn features_beyond_the_seed(scene: &FlatScene, frame: &Frame) -> Vec<&'static str> {
     let mut out = Vec::new();
@@ -80,9 +80,6 @@ pub fn features_beyond_the_seed(scene: &FlatScene, frame: &Frame) -> Vec<&'stati
     }
     if frame.bounces > 0 {
         out.push("bounces");
-    }
-    if scene.instances.iter().any(|i| i.rim_width > 0.0) {
-        out.push("portal rims");
     }
     out
 }

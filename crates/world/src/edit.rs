@@ -252,7 +252,7 @@ impl World {
             .collect()
     }
 
-    fn mark(&mut self, dirty: Dirty) {
+    pub(crate) fn mark(&mut self, dirty: Dirty) {
         self.dirty = self.dirty.union(dirty);
     }
 

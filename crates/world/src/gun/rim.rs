@@ -37,6 +37,13 @@ impl World {
         self.accel.set_rim(index, colour, width);
     }
 
+    /// Takes instance `index`'s rim away until its next edit: for a
+    /// comparison with the same view without rims.
+    pub fn clear_rim(&mut self, index: usize) {
+        self.accel.set_rim(index, Vec3::ZERO, 0.0);
+        self.mark(accel::Dirty::ALL);
+    }
+
     /// [`World::apply_rim`] for every instance: after a build.
     pub(crate) fn apply_rims(&mut self) {
         for index in 0..self.level.instances.len() {
