@@ -52,7 +52,7 @@ impl std::str::FromStr for Vector {
         // The bound a level's camera points obey.
         let num = |p: &str| -> Result<f64, String> {
             match p.parse::<f64>() {
-                Ok(v) if v.is_finite() && v.abs() <= MAX_COORD => Ok(v),
+                Ok(v) if scene::limits::coordinate_ok(v) => Ok(v),
                 _ => Err(format!(
                     "expected a number between -{MAX_COORD:e} and {MAX_COORD:e} in {s:?}, found {p:?}"
                 )),

@@ -189,3 +189,59 @@ fn bad_flags_are_refused_with_what_to_do() {
         "none.txt",
     );
 }
+
+/// The corridor written to a scratch folder (with the models it names)
+/// with `edit` applied to its text.
+fn corridor_copy(name: &str, edit: impl Fn(&str) -> String) -> std::path::PathBuf {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    for model in [
+        "planeup",
+        "plannedown",
+        "planeright",
+        "planeleft",
+        "planeforward",
+        "cube",
+    ] {
+        let file = format!("models/{model}.obj");
+        std::fs::copy(repo.join("levels").join(&file), dir.join(&file)).unwrap();
+    }
+    let text = std::fs::read_to_string(repo.join("levels/corridor.txt")).unwrap();
+    let level = dir.join("corridor.txt");
+    std::fs::write(&level, edit(&text)).unwrap();
+    level
+}
+
+#[test]
+fn a_link_too_small_to_travel_is_refused_and_a_long_walk_crosses() {
+    // North scaled by 1e-20: the walk through it printed a null pose.
+    let tiny = corridor_copy("tiny-link", |t| {
+        t.replace("0 180 0 1 1 1", "0 180 0 1e-20 1e-20 1e-20")
+    });
+    let tiny = tiny.to_str().unwrap();
+    let walk = [
+        "walk",
+        tiny,
+        "--eye=0,0,2",
+        "--target=0,0,10",
+        "--move=0,0,-5",
+    ];
+    refused(&walk, "factor of at most 1e6");
+    refused(
+        &["ray", tiny, "--eye=0,0,2", "--dir=0,0,-1"],
+        "factor of at most 1e6",
+    );
+    // A step whose square overflows f32 used to return the start, crossed 0.
+    let plain = corridor_copy("long-walk", str::to_string);
+    let v = json(&[
+        "walk",
+        plain.to_str().unwrap(),
+        "--eye=0,0,2",
+        "--target=0,0,10",
+        "--move=0,0,1e30",
+    ]);
+    assert!(v["crossed"].as_u64().unwrap() > 0, "{v}");
+    let eye = vec3(&v["eye"]);
+    assert!(eye.iter().all(|c| c.is_finite()), "{v}");
+}

@@ -153,14 +153,16 @@ fn tokens(line: &str) -> Vec<(usize, &str)> {
 
 /// One command from its checked-count arguments; errors carry a column.
 fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String)> {
+    // Every number obeys the coordinate rule `--move` and the level do.
     let number = |i: usize, what: &str| -> Result<f64, (usize, String)> {
         let (column, token) = args[i];
         match token.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err((
-                column,
-                format!("expected a finite number for {what}, found {token:?}"),
-            )),
+            Ok(v) if scene::limits::coordinate_ok(v) => Ok(v),
+            _ => {
+                let max = scene::limits::MAX_COORD;
+                let expected = format!("a finite number for {what} between -{max:e} and {max:e}");
+                Err((column, format!("expected {expected}, found {token:?}")))
+            }
         }
     };
     Ok(match name {
@@ -289,6 +291,8 @@ mod tests {
         assert!(error("move 1 2 3 4\n").starts_with("s.txt:1:12: move takes 3"));
         assert!(error("turn 1 NaN\n").starts_with("s.txt:1:8: expected a finite number"));
         assert!(error("move inf 0 0\n").starts_with("s.txt:1:6: expected a finite number"));
+        // The bound `walk --move` has: a longer step cannot travel in f32.
+        assert!(error("move 1e31 0 0\n").starts_with("s.txt:1:6: expected a finite number"));
         assert!(error("wait -1\n").starts_with("s.txt:1:6: expected frames"));
         assert!(error("wait 99999999\n").starts_with("s.txt:1:6: expected frames"));
         assert!(error("set a 1 2 3 0 0 0 1 1\n").starts_with("s.txt:1:1: set takes 10"));

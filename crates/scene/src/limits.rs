@@ -33,6 +33,27 @@ pub const MAX_COORD: f64 = 1e30;
 /// below `f32::MAX`.
 pub const MAX_WORLD: f64 = 1e32;
 
+/// Whether `v` is a coordinate every interface accepts: finite and within
+/// ±[`MAX_COORD`] (level numbers, `--eye`, a step's displacement).
+pub fn coordinate_ok(v: f64) -> bool {
+    v.is_finite() && v.abs() <= MAX_COORD
+}
+
+/// Most a portal link may scale what passes it (and the least, its
+/// inverse), and the widest range of sizes one travel step may leave a
+/// body in. A body's lengths, squared to normalise its directions, must
+/// stay well inside `f32`'s range (about 1e-38 to 3e38): past a factor of
+/// 1e6 either way the rounding of a crossing already shows, and after a
+/// few crossings the squares underflow to 0 and the pose becomes NaN.
+pub const MAX_TRAVEL_SCALE: f64 = 1e6;
+
+/// Whether a size relative to the start (a link's scale factor, or a
+/// travelling body's scale) may be travelled in `f32`: finite, within a
+/// factor of [`MAX_TRAVEL_SCALE`] of 1 either way.
+pub fn travel_scale_ok(scale: f64) -> bool {
+    scale.is_finite() && (1.0 / MAX_TRAVEL_SCALE..=MAX_TRAVEL_SCALE).contains(&scale)
+}
+
 /// Brightest light colour component. Any component of 1 or more already
 /// saturates a fully white surface, so this is only there to keep the
 /// shading sums finite in `f32`.

@@ -186,7 +186,8 @@ pub fn travel(
     let mut contacts = 0;
     let mut last_dir = None;
     for _ in 0..=MAX_SLIDES {
-        let length = rest.length();
+        // In f64: the squares of a long step's components overflow f32.
+        let length = rest.as_dvec3().length() as f32;
         if length == 0.0 || !length.is_finite() {
             break;
         }
@@ -244,11 +245,32 @@ pub fn travel(
         Some(dir) if skip != NO_INSTANCE && inside(scene, frame, skip, pose.position, dir) => skip,
         _ => NO_INSTANCE,
     };
+    if !travels(&pose) {
+        // The step would leave a pose f32 cannot carry on with: it stops
+        // where it began, as at a wall.
+        return Moved {
+            pose: start,
+            crossed: 0,
+            contacts: contacts + 1,
+        };
+    }
     Moved {
         pose,
         crossed,
         contacts,
     }
+}
+
+/// Whether `pose` can travel on in `f32`: a finite position within the
+/// world bound, finite axes, and a scale within
+/// [`scene::limits::travel_scale_ok`].
+pub fn travels(pose: &Pose) -> bool {
+    let bound = scene::limits::MAX_WORLD as f32;
+    pose.position.is_finite()
+        && pose.position.abs().max_element() <= bound
+        && pose.forward.is_finite()
+        && pose.up.is_finite()
+        && scene::limits::travel_scale_ok(f64::from(pose.scale))
 }
 
 /// Whether `position` is still inside the closed portal `instance` it came

@@ -173,7 +173,8 @@ impl World {
         // probe one radius longer finds the surface the ball itself
         // reaches this step, and stops it a radius short of it.
         let reach = rules.radius * pose.scale;
-        let probe = engine_step * (1.0 + reach / engine_step.length().max(f32::MIN_POSITIVE));
+        let length = (engine_step.as_dvec3().length() as f32).max(f32::MIN_POSITIVE);
+        let probe = engine_step * (1.0 + reach / length);
         let landed = travel(self.flat(), &frame, pose, probe, &rules);
         let moved = if landed.contacts > 0 {
             landed

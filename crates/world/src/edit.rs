@@ -5,7 +5,7 @@
 
 use accel::Dirty;
 use glam::{DAffine3, DMat3};
-use scene::level::{f32_safe, within_world};
+use scene::level::{f32_safe, link_travels, within_world};
 use scene::{Instance, LinkMapping, Placement, PortalLink};
 
 use crate::{World, WorldError};
@@ -308,8 +308,7 @@ impl World {
     }
 }
 
-/// The loader's link check: `M = X_b · R · X_a⁻¹` and its inverse survive
-/// rounding to f32.
+/// The loader's link check ([`link_travels`]) on `M = X_b · R · X_a⁻¹`.
 fn check_mapping(
     a: usize,
     b: usize,
@@ -318,7 +317,7 @@ fn check_mapping(
     rotation: DMat3,
 ) -> Result<(), WorldError> {
     let m = xb * DAffine3::from_mat3(rotation) * xa.inverse();
-    if f32_safe(m) && f32_safe(m.inverse()) {
+    if link_travels(m) {
         Ok(())
     } else {
         Err(WorldError::BadLink { a, b })

@@ -260,14 +260,15 @@ fn move_by(
     // would creep up to it. The step lengthened by the radius finds such a
     // wall and stops a radius short of it; it is taken when it crosses the
     // same portals.
-    let length = step.length();
+    // In f64: the squares of a long step's components overflow f32.
+    let length = displacement.length();
     if length > 0.0 {
-        let reach = rules.radius * start.scale;
+        let reach = f64::from(rules.radius * start.scale);
         let longer = travel(
             world.flat(),
             frame,
             start,
-            step * ((length + reach) / length),
+            (displacement * ((length + reach) / length)).as_vec3(),
             &travel_rules,
         );
         if moved.contacts == 0 && longer.contacts > 0 && longer.crossed == moved.crossed {

@@ -77,7 +77,8 @@ pub enum LevelErrorKind {
     #[error("placed model reaches beyond ±{max:e}: expected a smaller position or scale")]
     BeyondWorld { max: f64 },
     #[error(
-        "link between {a} and {b} over- or underflows: expected portals of less different scale"
+        "link between {a} and {b} over- or underflows: expected portals whose sizes differ by a factor of at most {:e}",
+        crate::limits::MAX_TRAVEL_SCALE
     )]
     BadLink { a: String, b: String },
     #[error("the level's models have more than {max} triangles together: expected fewer")]

@@ -7,7 +7,7 @@ use super::error::{LevelError, LevelErrorKind as K};
 use super::parse::Parser;
 use super::tokens::Tok;
 use super::{LinkMapping, PortalLink};
-use crate::limits::{MAX_COORD, cut, quote};
+use crate::limits::{MAX_COORD, cut, quote, travel_scale_ok};
 
 /// A `% Link:` line, resolved once every instance is known.
 pub(super) struct PendingLink<'a> {
@@ -128,7 +128,7 @@ impl Parser<'_> {
         let xa = self.instances[a].world_from_object;
         let xb = self.instances[b].world_from_object;
         let m = xb * DAffine3::from_mat3(rotation) * xa.inverse();
-        if f32_safe(m) && f32_safe(m.inverse()) {
+        if link_travels(m) {
             return Ok(());
         }
         let kind = K::BadLink {
@@ -137,6 +137,21 @@ impl Parser<'_> {
         };
         Err(self.at(line, column, kind))
     }
+}
+
+/// Whether a link's mapping `m` can carry rays and bodies in `f32`: `m`
+/// and its inverse survive rounding ([`f32_safe`]) and neither scales any
+/// axis by more than [`MAX_TRAVEL_SCALE`](crate::limits::MAX_TRAVEL_SCALE) (a body crossing it stays within
+/// [`travel_scale_ok`]).
+pub fn link_travels(m: DAffine3) -> bool {
+    let inverse = m.inverse();
+    let scales_ok = |x: &DAffine3| {
+        let l = x.matrix3;
+        [l.x_axis, l.y_axis, l.z_axis]
+            .iter()
+            .all(|axis| travel_scale_ok(axis.length()))
+    };
+    f32_safe(m) && f32_safe(inverse) && scales_ok(&m) && scales_ok(&inverse)
 }
 
 /// Whether every entry of `x` is finite and within ±[`MAX_COORD`].

@@ -20,7 +20,7 @@ pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
 pub use instance::{TRANSFORM_FIELDS, within_world};
 pub use keys::{MAX_LIGHTS, PORTAL_SIZE_RANGE};
-pub use links::f32_safe;
+pub use links::{f32_safe, link_travels};
 pub use models::{ModelDir, ModelError, ModelSource};
 
 /// A loaded level, in engine coordinates (right-handed, Y up).
