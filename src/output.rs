@@ -1,16 +1,14 @@
 //! Images on disk: a target checked before any work, and a write that
-//! either completes or leaves nothing behind. The PNG goes to a temporary
-//! file beside the target; every write, the flush and the `sync_all` are
-//! checked, and only then is it renamed over the target, so a full disk or
-//! any other failure reports an error, removes the temporary file and
-//! leaves an existing target as it was.
+//! either completes or leaves nothing behind
+//! ([`scene::files::write_atomic`]).
 
-use std::fs::{self, File, OpenOptions};
+use std::fs;
 use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::Context;
 use image::{ImageEncoder, RgbaImage};
+use scene::files::{parent, write_atomic};
 
 /// The formats raygate writes, for messages.
 pub const FORMATS: &str = "PNG (a file name ending in .png)";
@@ -33,7 +31,8 @@ pub fn check_target(path: &Path, flag: &str) -> anyhow::Result<()> {
     if let Ok(meta) = fs::metadata(path) {
         anyhow::ensure!(
             meta.is_file(),
-            "{flag} {shown}: expected a new or a regular file, found a folder or a device"
+            "{flag} {shown}: expected a new or a regular file, found {}",
+            scene::files::describe(&meta)
         );
         // The rename would replace a read-only file that a write could not.
         anyhow::ensure!(
@@ -61,7 +60,7 @@ pub fn at_size(image: RgbaImage, size: (u32, u32)) -> RgbaImage {
 
 /// Writes `image` to `path` as a PNG, atomically (see the module docs).
 pub fn save_png(image: &RgbaImage, path: &Path) -> anyhow::Result<()> {
-    save_with(path, |file| encode_png(image, file))
+    write_atomic(path, |file| encode_png(image, file))
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
@@ -84,59 +83,10 @@ pub fn encode_png<W: Write>(image: &RgbaImage, sink: W) -> io::Result<W> {
     out.into_inner().map_err(io::IntoInnerError::into_error)
 }
 
-/// The folder a target lives in ("." for a bare file name).
-fn parent(path: &Path) -> &Path {
-    match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir,
-        _ => Path::new("."),
-    }
-}
-
-/// Runs `write` on a new temporary file beside `path`, syncs it and renames
-/// it over `path`; on any failure removes it.
-fn save_with(path: &Path, write: impl FnOnce(File) -> io::Result<File>) -> io::Result<()> {
-    // Through a symlink the file it names is replaced, not the link.
-    let target = match fs::symlink_metadata(path) {
-        Ok(meta) if meta.file_type().is_symlink() => fs::canonicalize(path)?,
-        _ => path.to_path_buf(),
-    };
-    let (temp, file) = create_temp(&target)?;
-    let result = (|| {
-        if let Ok(old) = fs::metadata(&target) {
-            file.set_permissions(old.permissions())?;
-        }
-        write(file)?.sync_all()?;
-        fs::rename(&temp, &target)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&temp);
-    }
-    result
-}
-
-/// A new file `.NAME.tmp-PID-N` in the target's folder (the same file
-/// system, so the rename is atomic), never an existing one.
-fn create_temp(target: &Path) -> io::Result<(PathBuf, File)> {
-    let name = target
-        .file_name()
-        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "expected a file name"))?;
-    let dir = parent(target);
-    let mut n = 0u32;
-    loop {
-        let mut temp_name = std::ffi::OsString::from(".");
-        temp_name.push(name);
-        temp_name.push(format!(".tmp-{}-{n}", std::process::id()));
-        let temp = dir.join(temp_name);
-        match OpenOptions::new().write(true).create_new(true).open(&temp) {
-            Ok(file) => return Ok((temp, file)),
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && n < 100 => n += 1,
-            Err(e) => return Err(e),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
+    use std::path::PathBuf;
+
     use super::*;
 
     /// Accepts `room` bytes, then fails every write as a full disk does.
@@ -207,33 +157,6 @@ mod tests {
             )
             .is_ok()
         );
-    }
-
-    #[test]
-    fn a_failed_write_leaves_nothing_and_keeps_the_old_target() {
-        let dir = scratch("failed");
-        let target = dir.join("out.png");
-        fs::write(&target, b"old").unwrap();
-        let err = save_with(&target, |_| {
-            Err(io::Error::from(io::ErrorKind::StorageFull))
-        });
-        assert_eq!(err.unwrap_err().kind(), io::ErrorKind::StorageFull);
-        assert_eq!(fs::read(&target).unwrap(), b"old");
-        assert_eq!(entries(&dir), ["out.png"]);
-        fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn a_failed_rename_leaves_nothing_and_keeps_what_was_there() {
-        // A non-empty folder cannot be renamed over, even by root.
-        let dir = scratch("rename");
-        let target = dir.join("out.png");
-        fs::create_dir(&target).unwrap();
-        fs::write(target.join("keep"), b"kept").unwrap();
-        assert!(save_png(&small_image(), &target).is_err());
-        assert_eq!(entries(&dir), ["out.png"]);
-        assert_eq!(fs::read(target.join("keep")).unwrap(), b"kept");
-        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

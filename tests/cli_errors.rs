@@ -269,3 +269,34 @@ fn a_write_that_fails_midway_is_reported_and_keeps_the_old_file() {
     assert_eq!(entries(&dir), ["out.png"], "no temporary file left behind");
     fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Under a file-size limit alone (SIGXFSZ at its default, which kills the
+/// process) the render used to die and leave `.out.png.tmp-*` behind.
+/// raygate ignores the signal itself: the write fails with "File too
+/// large", is reported, and the temporary file is removed.
+#[cfg(unix)]
+#[test]
+fn a_file_size_limit_is_reported_not_fatal() {
+    let dir = scratch("xfsz");
+    let out = dir.join("out.png");
+    fs::write(&out, b"old").unwrap();
+    let script = format!(
+        "ulimit -f 2; exec \"$0\" render {} --cpu --width 64 --height 64 -o \"$1\"",
+        level("scene0-colour.txt")
+    );
+    let run = Command::new("sh")
+        .args(["-c", &script, BIN, out.to_str().unwrap()])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run sh");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(
+        run.status.code(),
+        Some(1),
+        "an error, not a signal:\n{stderr}"
+    );
+    assert!(stderr.contains("File too large"), "{stderr}");
+    assert_eq!(fs::read(&out).unwrap(), b"old");
+    assert_eq!(entries(&dir), ["out.png"], "no temporary file left behind");
+    fs::remove_dir_all(&dir).unwrap();
+}

@@ -7,6 +7,7 @@
 //! in Unity, not mirrored.
 
 pub mod camera;
+pub mod files;
 pub mod level;
 pub mod limits;
 pub mod mesh;

@@ -15,13 +15,32 @@ impl World {
         level_text(&self.level)
     }
 
-    /// Writes [`World::to_level_text`] to `path`. Models are found beside
-    /// a level file, so save it where the level's `models/` folder is.
+    /// Writes [`World::to_level_text`] to `path` atomically
+    /// ([`scene::files::write_atomic`]): on any failure an existing file
+    /// is kept. A camera the loader would refuse (a non-finite point, a
+    /// target on the eye) is refused before anything is written. Models
+    /// are found beside a level file, so save it where the level's
+    /// `models/` folder is.
     pub fn save(&self, path: &Path) -> Result<(), WorldError> {
-        std::fs::write(path, self.to_level_text()).map_err(|e| WorldError::Write {
+        let error = |message: String| WorldError::Write {
             path: path.display().to_string(),
-            message: e.to_string(),
-        })
+            message,
+        };
+        if let Some(c) = &self.level.camera {
+            let ok = scene::camera::look_ok(c.eye, c.target)
+                && scene::camera::fov_ok(c.fov_deg)
+                && scene::camera::up_ok(c.eye, c.target, c.up);
+            if !ok {
+                return Err(error(format!(
+                    "the camera (eye {}, target {}): expected {}",
+                    c.eye,
+                    c.target,
+                    scene::camera::TARGET_RULE
+                )));
+            }
+        }
+        scene::files::write_bytes_atomic(path, self.to_level_text().as_bytes())
+            .map_err(|e| error(e.to_string()))
     }
 }
 

@@ -117,3 +117,92 @@ fn save_writes_a_file_and_reports_where_it_cannot() {
     assert!(err.to_string().contains("missing"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A scratch folder holding `corridor.txt` with `old` in it.
+fn folder_with_old_level(name: &str, old: &[u8]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("world-save-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("corridor.txt"), old).unwrap();
+    dir
+}
+
+fn entries(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// Run by [`a_save_past_a_file_size_limit_keeps_the_old_level`] in a child
+/// process under that limit; does nothing on its own.
+#[test]
+#[ignore = "run by a_save_past_a_file_size_limit_keeps_the_old_level"]
+fn save_into_the_folder_named_by_the_environment() {
+    let Ok(dir) = std::env::var("RAYGATE_SAVE_INTO") else {
+        return;
+    };
+    let world = World::new(level("scene0.txt"));
+    let err = world.save(&std::path::Path::new(&dir).join("corridor.txt"));
+    println!("result: {err:?}");
+}
+
+/// The save used to truncate the old level before writing: under a file
+/// size limit (with `SIGXFSZ` ignored, as raygate does) the old file was
+/// lost. Now the old file stays, the error is reported and no temporary
+/// file is left.
+#[cfg(unix)]
+#[test]
+fn a_save_past_a_file_size_limit_keeps_the_old_level() {
+    let old = b"old level\n";
+    let dir = folder_with_old_level("limit", old);
+    assert!(World::new(level("scene0.txt")).to_level_text().len() > 1024);
+    let exe = std::env::current_exe().unwrap();
+    // An ignored signal stays ignored across exec; `ulimit -f` counts KiB.
+    let script = "trap '' XFSZ; ulimit -f 1; exec \"$0\" --ignored --exact \
+                  save_into_the_folder_named_by_the_environment --nocapture";
+    let out = std::process::Command::new("bash")
+        .args(["-c", script])
+        .arg(&exe)
+        .env("RAYGATE_SAVE_INTO", &dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("result: Err(Write"), "{stdout}");
+    assert!(stdout.contains("File too large"), "{stdout}");
+    assert_eq!(std::fs::read(dir.join("corridor.txt")).unwrap(), old);
+    assert_eq!(entries(&dir), ["corridor.txt"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `std::fs::write` on a FIFO blocked until a reader came: the save now
+/// refuses what is not a regular file, at once, and leaves it in place.
+#[cfg(unix)]
+#[test]
+fn a_save_onto_a_fifo_is_refused_without_blocking() {
+    let dir = folder_with_old_level("fifo", b"");
+    let fifo = dir.join("level.txt");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.unwrap().success());
+    let err = World::new(level("corridor.txt")).save(&fifo).unwrap_err();
+    assert!(err.to_string().contains("found a FIFO"), "{err}");
+    assert_eq!(entries(&dir), ["corridor.txt", "level.txt"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A camera that became non-finite is never written (`% Camera: NaN`
+/// would not load).
+#[test]
+fn a_non_finite_camera_is_not_saved() {
+    let dir = folder_with_old_level("nan", b"old\n");
+    let mut world = World::new(level("corridor.txt"));
+    let mut spec = world.level().start_camera();
+    spec.eye.x = f64::NAN;
+    world.set_camera(spec);
+    let err = world.save(&dir.join("corridor.txt")).unwrap_err();
+    assert!(err.to_string().contains("camera"), "{err}");
+    assert_eq!(std::fs::read(dir.join("corridor.txt")).unwrap(), b"old\n");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
