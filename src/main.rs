@@ -8,6 +8,7 @@ mod preset;
 mod query;
 mod render;
 mod validate;
+mod warnings;
 
 use anyhow::Context;
 use clap::Parser;

@@ -233,18 +233,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let (scene, times) = (world.flat(), world.accel().times);
     let merged = world.accel().merged_trees();
 
-    if let raster::RendererKind::Raster(_) = args.renderer {
-        let missing = trace::light::features_beyond_the_seed(scene, &frame);
-        if !missing.is_empty() {
-            // Never a silently different image: a raster renderer has the
-            // seed's lighting, so say what it leaves out.
-            eprintln!(
-                "warning: the {} does not trace {}: this image leaves it out; --renderer rt renders it",
-                args.renderer.name(),
-                missing.join(", ")
-            );
-        }
-    }
+    crate::warnings::empty_models(world.level());
+    crate::warnings::raster_lighting(
+        args.renderer,
+        &trace::light::features_beyond_the_seed(scene, &frame),
+        "this image leaves it out; --renderer rt renders it",
+    );
     let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
         (_, raster::RendererKind::Raster(method)) => {
             let options = raster::RasterOptions {

@@ -82,6 +82,9 @@ pub struct PlayOptions {
 }
 
 /// Runs the window until Esc, close, or `--frames` frames.
+/// What the window does about lighting a raster renderer leaves out.
+pub const RASTER_REMEDY: &str = "the window leaves it out until R selects rt";
+
 pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let level = Level::load(&opts.level)
         .with_context(|| format!("cannot load {}", opts.level.display()))?;
@@ -92,16 +95,12 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let camera = world.camera();
     let mut world = prepared(world, &camera);
     let first = world.frame(&camera, &trace::RenderSettings::default())?;
-    let missing = trace::light::features_beyond_the_seed(world.flat(), &first);
-    if matches!(opts.renderer, raster::RendererKind::Raster(_)) && !missing.is_empty() {
-        // Say what the window leaves out: the raster renderers shade with
-        // the seed's lighting (R switches to the ray tracer, which has it).
-        eprintln!(
-            "warning: the {} does not trace {}: the window leaves it out until R selects rt",
-            opts.renderer.name(),
-            missing.join(", ")
-        );
-    }
+    crate::warnings::empty_models(world.level());
+    crate::warnings::raster_lighting(
+        opts.renderer,
+        &trace::light::features_beyond_the_seed(world.flat(), &first),
+        RASTER_REMEDY,
+    );
     let speed = (size * 0.15).max(0.5);
     let reloader = match reload::Reloader::watch(&opts.level) {
         Ok(r) => Some(r),
@@ -313,7 +312,10 @@ impl App {
             match runner.step(world, &mut self.camera, &mut self.carried, gun, max_hops)? {
                 After::Render => {}
                 After::Screenshot(path) => self.pending_shot = Some(path),
-                After::Switch(kind) => self.set_renderer(kind)?,
+                After::Switch(kind) => {
+                    self.set_renderer(kind)?;
+                    self.warn_lighting(kind);
+                }
                 After::Quit => return self.finish(event_loop),
             }
         } else {

@@ -26,6 +26,9 @@ pub struct Reloader {
     _watcher: notify::RecommendedWatcher,
     /// When the latest change to the file was seen, if not yet reloaded.
     changed: Option<Instant>,
+    /// The load under way on its own thread: the frame's thread never
+    /// touches the file (a FIFO in its place would block it in `open`).
+    loading: Option<Receiver<Result<World, LevelError>>>,
 }
 
 impl Reloader {
@@ -51,11 +54,12 @@ impl Reloader {
             events,
             _watcher: watcher,
             changed: None,
+            loading: None,
         })
     }
 
-    /// Never blocks: `Some` once a change has settled, with the world read
-    /// from the file or why it could not be.
+    /// Never blocks: `Some` once a change has settled and the file has been
+    /// read (on another thread), with the world or why it could not be.
     pub fn poll(&mut self) -> Option<Result<World, LevelError>> {
         self.poll_at(Instant::now())
     }
@@ -68,12 +72,32 @@ impl Reloader {
                 Err(TryRecvError::Empty | TryRecvError::Disconnected) => break,
             }
         }
+        if let Some(loading) = &self.loading {
+            return match loading.try_recv() {
+                Ok(result) => {
+                    self.loading = None;
+                    Some(result)
+                }
+                Err(TryRecvError::Empty) => None,
+                Err(TryRecvError::Disconnected) => {
+                    self.loading = None;
+                    None
+                }
+            };
+        }
         let changed = self.changed?;
         if now.duration_since(changed) < DEBOUNCE {
             return None;
         }
         self.changed = None;
-        Some(World::load(&self.path))
+        let (sender, receiver) = channel();
+        let path = self.path.clone();
+        std::thread::spawn(move || {
+            // The window may have closed meanwhile: nobody to tell.
+            let _ = sender.send(World::load(&path));
+        });
+        self.loading = Some(receiver);
+        None
     }
 
     /// Whether `event` touches the level file (by name: a rename over it
@@ -161,6 +185,22 @@ mod tests {
         std::thread::sleep(DEBOUNCE * 3);
         let again = (0..3).filter_map(|_| r.poll()).count();
         assert!(again <= 1, "{again}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A FIFO in the level's place used to block the frame's thread in
+    /// `open`: it is refused, from a thread, and polling never blocks.
+    #[test]
+    fn a_level_replaced_by_a_fifo_is_refused_without_blocking() {
+        let dir = scratch("fifo");
+        let level = dir.join("level.txt");
+        std::fs::write(&level, GOOD).unwrap();
+        let mut r = Reloader::watch(&level).unwrap();
+        std::fs::remove_file(&level).unwrap();
+        let made = std::process::Command::new("mkfifo").arg(&level).status();
+        assert!(made.unwrap().success());
+        let err = next_reload(&mut r).expect_err("a FIFO is no level");
+        assert!(err.to_string().contains("found a FIFO"), "{err}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 

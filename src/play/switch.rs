@@ -52,6 +52,16 @@ impl App {
         eprintln!("raygate play: renderer {}", next.name());
     }
 
+    /// The warning `--renderer` gives at start, for a script's switch to
+    /// a raster renderer in the world as it is now.
+    pub(super) fn warn_lighting(&self, kind: RendererKind) {
+        let settings = trace::RenderSettings::default();
+        let origin = self.world.origin();
+        let frame = world::frame(self.world.level(), &self.camera, &settings, origin);
+        let missing = trace::light::features_beyond_the_seed(self.world.flat(), &frame);
+        crate::warnings::raster_lighting(kind, &missing, super::RASTER_REMEDY);
+    }
+
     /// The script's `renderer NAME` (and `--renderer`): an error where this
     /// window cannot draw with it.
     pub(super) fn set_renderer(&mut self, kind: RendererKind) -> anyhow::Result<()> {

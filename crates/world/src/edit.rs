@@ -52,13 +52,10 @@ impl World {
         if let Some(i) = self.level.mesh_names.iter().position(|n| n == name) {
             return Ok(i);
         }
-        use scene::level::{ModelDir, ModelError, ModelSource};
+        use scene::level::{ModelDir, ModelSource};
         let mesh = ModelDir { dir }.mesh(name).map_err(|e| WorldError::Model {
             name: name.to_string(),
-            message: match e {
-                ModelError::NotFound { tried } => format!("not found (tried {})", tried.join(", ")),
-                ModelError::Mesh(e) => e.to_string(),
-            },
+            message: e.to_string(),
         })?;
         let total: usize = self.level.meshes.iter().map(|m| m.triangles.len()).sum();
         if total + mesh.triangles.len() > scene::limits::MAX_TRIANGLES {

@@ -54,6 +54,8 @@ pub enum LevelErrorKind {
     NotFinite { what: String, found: String },
     #[error("unknown model {}: expected {}", quote(.model), alternatives(.tried))]
     UnknownModel { model: String, tried: Vec<String> },
+    #[error("model {}: {message}", quote(.model))]
+    ModelNotFile { model: String, message: String },
     // Shown inline rather than as `source()` so that it is printed once.
     #[error("cannot load model {}: {error}", quote(.model))]
     Mesh { model: String, error: MeshError },

@@ -176,6 +176,10 @@ impl Parser<'_> {
             let kind = match e {
                 ModelError::NotFound { tried } => K::UnknownModel { model: name, tried },
                 ModelError::Mesh(error) => K::Mesh { model: name, error },
+                e @ ModelError::NotRegular { .. } => K::ModelNotFile {
+                    model: name,
+                    message: e.to_string(),
+                },
             };
             line.err(model.col, kind)
         })?;

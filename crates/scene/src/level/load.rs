@@ -16,6 +16,8 @@ pub(super) fn load(path: &Path) -> Result<Level, LevelError> {
         file: file.clone(),
         message,
     };
+    // Before opening: a FIFO would block the open, a device never end.
+    crate::files::regular_or_absent(path).map_err(|e| read_error(e.to_string()))?;
     let handle = std::fs::File::open(path).map_err(|e| read_error(e.to_string()))?;
     if handle
         .metadata()
@@ -23,8 +25,8 @@ pub(super) fn load(path: &Path) -> Result<Level, LevelError> {
     {
         return Err(super::parse::too_large(&file));
     }
-    // Not every file knows its size (pipes, devices); one byte past the cap
-    // is enough for the parser to refuse it.
+    // The size may have grown since it was read; one byte past the cap is
+    // enough for the parser to refuse it.
     let mut bytes = Vec::new();
     handle
         .take(MAX_LEVEL_BYTES + 1)

@@ -12,8 +12,23 @@ use crate::mesh::{Mesh, MeshError};
 pub enum ModelError {
     /// No such model; `tried` lists where it was looked for.
     NotFound { tried: Vec<String> },
+    /// Something is at `path` but it is `found` (a folder, a FIFO, a
+    /// device, a broken symbolic link), not a model file.
+    NotRegular { path: String, found: String },
     /// It was found but could not be loaded.
     Mesh(MeshError),
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelError::NotFound { tried } => write!(f, "not found (tried {})", tried.join(", ")),
+            ModelError::NotRegular { path, found } => {
+                write!(f, "{path} is {found}: expected a regular OBJ or PLY file")
+            }
+            ModelError::Mesh(e) => e.fmt(f),
+        }
+    }
 }
 
 /// Resolves a model name (the first word of an instance line) to its mesh.
@@ -39,11 +54,36 @@ impl ModelSource for ModelDir<'_> {
             .iter()
             .map(|ext| self.dir.join(format!("{model}.{ext}")))
             .collect();
-        match tried.iter().find(|p| p.is_file()) {
-            Some(path) => Mesh::load(path).map_err(ModelError::Mesh),
-            None => Err(ModelError::NotFound {
-                tried: tried.iter().map(|p| p.display().to_string()).collect(),
-            }),
+        for path in &tried {
+            if let Some(found) = found_at(path)? {
+                return Mesh::load(found).map_err(ModelError::Mesh);
+            }
         }
+        Err(ModelError::NotFound {
+            tried: tried.iter().map(|p| p.display().to_string()).collect(),
+        })
+    }
+}
+
+/// `Some(path)` when a regular file is there (directly or through a
+/// symbolic link), `None` when nothing is; anything else that is there is
+/// named, never opened (a FIFO would block).
+fn found_at(path: &Path) -> Result<Option<&Path>, ModelError> {
+    let not_regular = |found: String| ModelError::NotRegular {
+        path: path.display().to_string(),
+        found,
+    };
+    let Ok(link) = std::fs::symlink_metadata(path) else {
+        return Ok(None);
+    };
+    match std::fs::metadata(path) {
+        Ok(meta) if meta.is_file() => Ok(Some(path)),
+        Ok(meta) => Err(not_regular(crate::files::describe(&meta).to_string())),
+        Err(_) if link.file_type().is_symlink() => {
+            let to =
+                std::fs::read_link(path).map_or_else(|_| "?".into(), |t| t.display().to_string());
+            Err(not_regular(format!("a broken symbolic link to {to}")))
+        }
+        Err(e) => Err(not_regular(format!("unreadable ({e})"))),
     }
 }

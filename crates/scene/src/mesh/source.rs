@@ -26,6 +26,8 @@ impl<'a> Source<'a> {
     pub fn open(&self) -> io::Result<(Box<dyn BufRead + 'a>, u64)> {
         match self {
             Source::File(path) => {
+                // Before opening: a FIFO would block the open.
+                crate::files::regular_or_absent(path)?;
                 let file = File::open(path)?;
                 let len = file.metadata()?.len();
                 Ok((Box::new(BufReader::new(file)), len))
