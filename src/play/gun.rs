@@ -71,13 +71,37 @@ impl super::App {
             MouseButton::Right => PortalColour::Two,
             _ => return,
         };
-        let hops = self.opts.max_hops;
+        let hops = self.max_hops;
         self.gun.place(&mut self.world, &self.camera, colour, hops);
     }
 
     /// [`THROW_KEY`] pressed.
     pub(super) fn on_throw(&mut self) {
-        let hops = self.opts.max_hops;
+        let hops = self.max_hops;
         self.gun.throw(&mut self.world, &self.camera, hops);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The window has one hop limit, the HUD's (`App::max_hops`, which
+    /// starts at `--max-hops`): clicks, throws, balls, scripts and frames
+    /// all follow it. A click and the balls used to read the command
+    /// line's value, so after the HUD changed it a scripted `place` and a
+    /// click shot through different numbers of portals. `--max-hops` is
+    /// read once, where the window starts.
+    #[test]
+    fn the_window_reads_the_command_line_hop_limit_once() {
+        let sources = [
+            include_str!("mod.rs"),
+            include_str!("gun.rs"),
+            include_str!("runner.rs"),
+            include_str!("controller.rs"),
+            include_str!("present.rs"),
+            include_str!("events.rs"),
+        ];
+        let needle = ["opts", ".max_hops"].concat();
+        let reads: usize = sources.iter().map(|s| s.matches(&needle).count()).sum();
+        assert_eq!(reads, 1, "{needle} read {reads} times");
     }
 }

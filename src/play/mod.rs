@@ -125,6 +125,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     if let Some(runner) = &runner {
         runner.check(&world)?;
     }
+    // The window's one hop limit (the HUD's) starts here.
     let opts_max_hops = opts.max_hops;
     let progressive = Progressive::new(opts.max_samples);
     let first_renderer = opts.renderer;
@@ -197,7 +198,8 @@ struct App {
     script_minimised: bool,
     /// The portal gun's last message (the HUD's slot).
     gun: gun::Gun,
-    /// The HUD's hop limit (starts at `--max-hops`).
+    /// The window's one hop limit, the HUD's (starts at `--max-hops`):
+    /// frames, travel, the gun, balls and scripts all follow it.
     max_hops: u32,
     /// The HUD's mapping toggle: off renders with a hop limit of 0.
     mapping: bool,
@@ -321,7 +323,7 @@ impl App {
         } else {
             self.update_camera(dt);
         }
-        self.world.step_balls(self.opts.max_hops);
+        self.world.step_balls(self.max_hops);
         if !self.render_and_present()? {
             return Ok(());
         }
