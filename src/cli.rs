@@ -148,8 +148,8 @@ pub struct PlayArgs {
     /// Window height, pixels.
     #[arg(long, default_value_t = 720, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
-    /// Render this many frames, then exit.
-    #[arg(long)]
+    /// Render this many frames (1 or more), then exit.
+    #[arg(long, value_parser = validate::frames, allow_negative_numbers = true)]
     pub frames: Option<u32>,
     /// Save the last presented frame as a PNG.
     #[arg(long)]

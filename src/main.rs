@@ -52,9 +52,6 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                 Some(path) => Some(play::script::load(path)?),
                 None => None,
             };
-            for shot in play::script::screenshots(script.iter().flatten()) {
-                output::check_target(shot, "--script screenshot")?;
-            }
             let settings = trace::RenderSettings {
                 width: a.width,
                 height: a.height,

@@ -17,11 +17,18 @@ pub const FORMATS: &str = "PNG (a file name ending in .png)";
 /// unsupported extension, a missing parent folder, a folder or device in
 /// the way. `flag` names where the path came from (`-o`, `--screenshot`).
 pub fn check_target(path: &Path, flag: &str) -> anyhow::Result<()> {
-    let shown = path.display();
     let png = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    anyhow::ensure!(png, "{flag} {shown}: expected {FORMATS}");
+    anyhow::ensure!(png, "{flag} {}: expected {FORMATS}", path.display());
+    check_writable(path, flag)
+}
+
+/// Refuses a path no file can be written to: a missing parent folder, a
+/// folder, FIFO or device in the way, a read-only file. `flag` names
+/// where the path came from.
+pub fn check_writable(path: &Path, flag: &str) -> anyhow::Result<()> {
+    let shown = path.display();
     let dir = parent(path);
     anyhow::ensure!(
         dir.is_dir(),

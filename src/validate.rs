@@ -32,6 +32,12 @@ pub fn max_hops(s: &str) -> Result<u32, String> {
     whole(s, limits::hops_ok, limits::hops_rule())
 }
 
+/// `play --frames`: at least one frame (none would open a window only to
+/// close it having shown nothing).
+pub fn frames(s: &str) -> Result<u32, String> {
+    whole(s, |n| n >= 1, "a number of frames, 1 or more".into())
+}
+
 /// `--renderer`: one of [`raster::RendererKind::ALL`] by name.
 pub fn renderer(s: &str) -> Result<raster::RendererKind, String> {
     raster::RendererKind::from_name(s).ok_or_else(|| {

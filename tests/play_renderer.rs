@@ -107,6 +107,12 @@ fn a_script_switches_renderers_mid_run() {
         let reference = &references[i % 3];
         assert_matches(&image(&shots[i]), reference, name, &log);
     }
+    // A scripted switch warns as --renderer does of the lighting a raster
+    // renderer leaves out (it used to switch in silence).
+    for name in ["raster-texture", "raster-stencil"] {
+        let warning = format!("warning: the {name} does not trace shadows");
+        assert!(log.contains(&warning), "no {warning:?}\n{log}");
+    }
     // The raster images match the traced one within the tolerance too, so
     // the log says which renderer drew each stretch, in order.
     let mut rest = log.as_str();

@@ -33,6 +33,7 @@ mod hops;
 mod hud;
 mod keys;
 mod motion;
+pub mod precheck;
 mod present;
 pub mod progressive;
 mod reload;
@@ -73,7 +74,7 @@ pub struct PlayOptions {
     pub backend: Option<String>,
     pub max_hops: u32,
     /// Commands replayed one per frame instead of keyboard and mouse.
-    pub script: Option<Vec<script::Command>>,
+    pub script: Option<script::Script>,
     pub resolution: Resolution,
     /// The renderer the window starts with (R switches).
     pub renderer: raster::RendererKind,
@@ -101,6 +102,10 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         &trace::light::features_beyond_the_seed(world.flat(), &first),
         RASTER_REMEDY,
     );
+    // Before any window or display is needed.
+    if let Some(script) = &opts.script {
+        precheck::enforce(script, &world)?;
+    }
     let speed = (size * 0.15).max(0.5);
     let reloader = match reload::Reloader::watch(&opts.level) {
         Ok(r) => Some(r),
@@ -121,10 +126,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         )
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let runner = opts.script.take().map(Runner::new);
-    if let Some(runner) = &runner {
-        runner.check(&world)?;
-    }
+    let runner = opts.script.take().map(|s| Runner::new(s.commands()));
     // The window's one hop limit (the HUD's) starts here.
     let opts_max_hops = opts.max_hops;
     let progressive = Progressive::new(opts.max_samples);

@@ -40,25 +40,6 @@ impl Runner {
         }
     }
 
-    /// Fails on a `set` or `link` naming no instance, before any window
-    /// opens (`place` and `throw` only append instances, so the level's
-    /// names and indices resolve now as they will then).
-    pub fn check(&self, world: &World) -> anyhow::Result<()> {
-        for command in &self.commands {
-            match command {
-                Command::Set { name, .. } => {
-                    instance(world, name)?;
-                }
-                Command::Link { a, b, .. } => {
-                    instance(world, a)?;
-                    instance(world, b)?;
-                }
-                _ => {}
-            }
-        }
-        Ok(())
-    }
-
     /// Runs this frame's command on the camera and world.
     pub fn step(
         &mut self,

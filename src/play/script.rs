@@ -50,6 +50,40 @@ pub enum Command {
     Quit,
 }
 
+/// A command and where the script gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    pub command: Command,
+    pub line: usize,
+    /// 1-based columns of the command's name, then of each argument.
+    pub columns: Vec<usize>,
+}
+
+/// A parsed script file.
+#[derive(Clone, Debug)]
+pub struct Script {
+    pub file: PathBuf,
+    pub steps: Vec<Step>,
+}
+
+impl Script {
+    /// The error for `step`'s token `token` (0: the command's name, then
+    /// its arguments from 1).
+    pub fn error(&self, step: &Step, token: usize, message: String) -> ScriptError {
+        ScriptError {
+            file: self.file.clone(),
+            line: step.line,
+            column: step.columns.get(token).copied().unwrap_or(1),
+            message,
+        }
+    }
+
+    /// The commands in order, for the runner.
+    pub fn commands(&self) -> Vec<Command> {
+        self.steps.iter().map(|s| s.command.clone()).collect()
+    }
+}
+
 /// A script that does not parse: where and why.
 #[derive(Debug)]
 pub struct ScriptError {
@@ -75,25 +109,40 @@ const COMMANDS: &str = "turn YAW PITCH, move F R U, wait N, pose, screenshot PAT
 /// The most frames one `wait` may ask for.
 const MAX_WAIT: u32 = 1_000_000;
 
-/// Reads and parses a script file.
-pub fn load(path: &Path) -> anyhow::Result<Vec<Command>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow::anyhow!("cannot read the script {}: {e}", path.display()))?;
-    Ok(parse(&text, path)?)
-}
+/// The longest script file read (a script is a short list of commands).
+const MAX_SCRIPT_BYTES: u64 = 16 << 20;
 
-/// The screenshot paths a script writes (checked before the window opens).
-pub fn screenshots<'a>(
-    commands: impl Iterator<Item = &'a Command>,
-) -> impl Iterator<Item = &'a Path> {
-    commands.filter_map(|c| match c {
-        Command::Screenshot(path) => Some(path.as_path()),
-        _ => None,
+/// Reads and parses a script file (a regular file only: a FIFO would block).
+pub fn load(path: &Path) -> anyhow::Result<Script> {
+    let shown = path.display();
+    let cannot = |e: &dyn fmt::Display| anyhow::anyhow!("cannot read the script {shown}: {e}");
+    scene::files::regular_or_absent(path).map_err(|e| cannot(&e))?;
+    let size = std::fs::metadata(path).map_err(|e| cannot(&e))?.len();
+    if size > MAX_SCRIPT_BYTES {
+        return Err(cannot(&format!(
+            "larger than {MAX_SCRIPT_BYTES} bytes: expected a script (short text)"
+        )));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| cannot(&e))?;
+    Ok(Script {
+        file: path.to_path_buf(),
+        steps: parse_steps(&text, path)?,
     })
 }
 
 /// Parses a script: one command a line; blank lines and `#` comments are skipped.
+#[cfg(test)]
 pub fn parse(text: &str, file: &Path) -> Result<Vec<Command>, ScriptError> {
+    Ok(parse_steps(text, file)?
+        .into_iter()
+        .map(|s| s.command)
+        .collect())
+}
+
+/// [`parse`], keeping where each command is. A UTF-8 byte-order mark at
+/// the start is skipped, as levels skip it.
+pub fn parse_steps(text: &str, file: &Path) -> Result<Vec<Step>, ScriptError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut commands = Vec::new();
     for (index, raw) in text.lines().enumerate() {
         let content = raw.split('#').next().unwrap_or("");
@@ -129,7 +178,11 @@ pub fn parse(text: &str, file: &Path) -> Result<Vec<Command>, ScriptError> {
             let message = format!("{name} takes {want} argument(s), found {}", args.len());
             return Err(error(column, message));
         }
-        commands.push(command(name, args).map_err(|(c, m)| error(c, m))?);
+        commands.push(Step {
+            command: command(name, args).map_err(|(c, m)| error(c, m))?,
+            line: index + 1,
+            columns: tokens.iter().map(|t| t.0).collect(),
+        });
     }
     Ok(commands)
 }
@@ -247,118 +300,4 @@ fn mapping(token: &str) -> Option<LinkMapping> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn parse_str(text: &str) -> Result<Vec<Command>, ScriptError> {
-        parse(text, Path::new("s.txt"))
-    }
-
-    #[test]
-    fn parses_every_command_and_skips_comments() {
-        let text = "# a script\nturn 90 -5\n\n  move 4 0 0.5 # forward\nwait 3\npose\n\
-                    screenshot a.png\nsave b.txt\nquit\n";
-        let commands = parse_str(text).unwrap();
-        assert_eq!(
-            commands,
-            vec![
-                Command::Turn {
-                    yaw: 90.0,
-                    pitch: -5.0
-                },
-                Command::Move {
-                    forward: 4.0,
-                    right: 0.0,
-                    up: 0.5
-                },
-                Command::Wait(3),
-                Command::Pose,
-                Command::Screenshot("a.png".into()),
-                Command::Save("b.txt".into()),
-                Command::Quit,
-            ]
-        );
-    }
-
-    fn error(text: &str) -> String {
-        parse_str(text).unwrap_err().to_string()
-    }
-
-    #[test]
-    fn errors_name_line_column_and_what_was_expected() {
-        assert!(error("pose\n  jump 1\n").starts_with("s.txt:2:3: unknown command \"jump\""));
-        assert!(error("turn 1\n").starts_with("s.txt:1:1: turn takes 2 argument(s), found 1"));
-        assert!(error("move 1 2 3 4\n").starts_with("s.txt:1:12: move takes 3"));
-        assert!(error("turn 1 NaN\n").starts_with("s.txt:1:8: expected a finite number"));
-        assert!(error("move inf 0 0\n").starts_with("s.txt:1:6: expected a finite number"));
-        // The bound `walk --move` has: a longer step cannot travel in f32.
-        assert!(error("move 1e31 0 0\n").starts_with("s.txt:1:6: expected a finite number"));
-        assert!(error("wait -1\n").starts_with("s.txt:1:6: expected frames"));
-        assert!(error("wait 99999999\n").starts_with("s.txt:1:6: expected frames"));
-        assert!(error("set a 1 2 3 0 0 0 1 1\n").starts_with("s.txt:1:1: set takes 10"));
-        assert!(error("set a 1 2 3 0 x 0 1 1 1\n").contains("for rotation y"));
-        assert!(error("link a b c d\n").starts_with("s.txt:1:12: link takes 2 to 3"));
-        assert!(error("link a b 1,2\n").starts_with("s.txt:1:10: expected doorway"));
-    }
-
-    #[test]
-    fn place_and_throw_parse_and_check_the_colour() {
-        let commands = parse_str("place 1\nplace 2\nthrow\n").unwrap();
-        assert_eq!(
-            commands,
-            vec![
-                Command::Place(world::PortalColour::One),
-                Command::Place(world::PortalColour::Two),
-                Command::Throw,
-            ]
-        );
-        assert!(error("place 3\n").starts_with("s.txt:1:7: expected 1 or 2, found \"3\""));
-        assert!(error("place\n").starts_with("s.txt:1:1: place takes 1"));
-        assert!(error("throw 1\n").starts_with("s.txt:1:7: throw takes 0"));
-    }
-
-    #[test]
-    fn renderer_parses_the_names_render_takes() {
-        let commands = parse_str("renderer raster-stencil\nrenderer rt\n").unwrap();
-        assert_eq!(
-            commands,
-            vec![
-                Command::Renderer(raster::RendererKind::Raster(raster::Method::Stencil)),
-                Command::Renderer(raster::RendererKind::RayTraced),
-            ]
-        );
-        assert!(
-            error("renderer raster\n").starts_with("s.txt:1:10: "),
-            "{}",
-            error("renderer raster\n")
-        );
-        assert!(error("renderer\n").starts_with("s.txt:1:1: renderer takes 1"));
-    }
-
-    #[test]
-    fn set_and_link_parse_placements_and_mappings() {
-        let commands = parse_str("set door 1 2 3 0 90 0 1 2 1\nlink 14 15\nlink a b 0,90,0\n");
-        let commands = commands.unwrap();
-        assert_eq!(
-            commands[0],
-            Command::Set {
-                name: "door".into(),
-                placement: Placement {
-                    position: [1.0, 2.0, 3.0],
-                    rotation_deg: [0.0, 90.0, 0.0],
-                    scale: [1.0, 2.0, 1.0],
-                },
-            }
-        );
-        let link = |a: &str, b: &str, mapping| Command::Link {
-            a: a.into(),
-            b: b.into(),
-            mapping,
-        };
-        assert_eq!(commands[1], link("14", "15", LinkMapping::Doorway));
-        assert_eq!(
-            commands[2],
-            link("a", "b", LinkMapping::Euler([0.0, 90.0, 0.0]))
-        );
-    }
-}
+mod tests;
