@@ -27,6 +27,10 @@ pub enum Command {
     Ray(RayArgs),
     /// Move a body by one step through portals and print its pose as JSON.
     Walk(WalkArgs),
+    /// Check a level (and a play script) for everything a render or a
+    /// script run would refuse, without rendering or a GPU: exit 0 and a
+    /// one-line summary when all is well, 1 with every problem otherwise.
+    Check(CheckArgs),
     /// List GPU adapters, the one raygate picks, its limits and features.
     Info {
         /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else all).
@@ -219,4 +223,13 @@ pub struct WalkArgs {
     /// The body's radius in level units: walls stop its centre this far away.
     #[arg(long, value_parser = crate::query::radius, allow_negative_numbers = true)]
     pub radius: Option<f32>,
+}
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// Level file (e.g. levels/scene0.txt).
+    pub level: PathBuf,
+    /// A `play --script` file, checked against the world it will have.
+    #[arg(long)]
+    pub script: Option<PathBuf>,
 }

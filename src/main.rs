@@ -1,5 +1,6 @@
 //! raygate: real-time ray-traced portals.
 
+mod check;
 mod cli;
 mod info;
 mod output;
@@ -42,6 +43,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
         cli::Command::Render(args) => render::run(args),
         cli::Command::Ray(args) => query::run_ray(args),
         cli::Command::Walk(args) => query::run_walk(args),
+        cli::Command::Check(args) => check::run(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.

@@ -127,6 +127,14 @@ fn check_step(
             sim.add(Some(colour.name().to_string()), true);
         }
         Command::Throw if sim.armed => sim.add(None, false),
+        Command::Place(_) | Command::Throw if !sim.armed => {
+            let message = format!(
+                "warning: the portal gun is off (its models {:?} and {:?} are not beside the level): this shot will be refused",
+                world::PORTAL_MODEL,
+                world::BALL_MODEL
+            );
+            found.warnings.push(script.error(step, 0, message));
+        }
         Command::Screenshot(path) => {
             if let Err(e) = crate::output::check_target(path, "screenshot") {
                 error(1, format!("{e:#}"));
