@@ -133,3 +133,66 @@ fn raster_renders_of_the_corridor_match_render_cpu() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A wall of `n` portal quads (paired in file order) facing the default
+/// camera, with their models beside it.
+fn portal_wall(n: usize) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("portal-wall-{n}"));
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for model in ["planeforward", "cube"] {
+        let file = format!("models/{model}.obj");
+        std::fs::copy(repo.join("levels").join(&file), dir.join(&file)).unwrap();
+    }
+    let side = (n as f64).sqrt().ceil() as usize;
+    let mut text = format!("% ModelCount: {}\n% Camera: 0 0 -20 0 0 0 60\n", n + 1);
+    for i in 0..n {
+        let (x, y) = (
+            (i % side) as f64 - side as f64 / 2.0,
+            (i / side) as f64 - side as f64 / 2.0,
+        );
+        text += &format!("planeforward {x} {y} 0 0 0 0 0.4 0.4 1 portal=true\n");
+    }
+    text += "cube 0 0 5 0 0 0 1 1 1\n";
+    let level = dir.join("wall.txt");
+    std::fs::write(&level, text).unwrap();
+    level
+}
+
+/// Four hundred visible portals need a render-texture slot each: 2.8 GiB of
+/// targets at 1280x720. The frame used to be allocated and fail with an
+/// opaque validation error; it is refused with the figure and the limit
+/// before anything is made, and the same level at 320x180 renders.
+#[test]
+fn render_targets_past_the_memory_bound_are_refused_with_the_figure() {
+    let level = portal_wall(400);
+    let level = level.to_str().unwrap();
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let png = dir.join("portal-wall.png");
+    let png = png.to_str().unwrap();
+    let args = [
+        "render",
+        level,
+        "--renderer",
+        "raster-texture",
+        "--max-hops",
+        "1",
+        "-o",
+        png,
+    ];
+    let (ok, stderr) = raygate(&[&args[..], &["--width", "1280", "--height", "720"]].concat());
+    if stderr.contains("no GPU adapter") {
+        eprintln!("skipped: no adapter: {stderr}");
+        return;
+    }
+    assert!(!ok, "{stderr}");
+    let max = raster::MAX_TARGET_BYTES >> 20;
+    for want in [
+        "render targets of this 1280x720 frame (401 portal views) need ",
+        &format!("expected at most {max} MiB"),
+    ] {
+        assert!(stderr.contains(want), "no {want:?} in {stderr}");
+    }
+    let (ok, stderr) = raygate(&[&args[..], &["--width", "320", "--height", "180"]].concat());
+    assert!(ok, "{stderr}");
+}

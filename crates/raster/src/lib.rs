@@ -38,6 +38,7 @@ pub use renderer::{
     MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS, VIEW_BYTES,
     open_device,
 };
+pub use targets::MAX_TARGET_BYTES;
 
 /// The share of pixels a raster image may have more than
 /// `trace::diff::PARITY_THRESHOLD` off the traced image of the same frame
@@ -122,6 +123,17 @@ pub enum RasterError {
          each costs a pass of the scene: lower --max-hops or use --renderer rt"
     )]
     TooManyViews { max: usize, max_hops: u32 },
+    #[error(
+        "the raster render targets of this {width}x{height} frame ({views} portal views) need {mib} MiB: \
+         expected at most {max_mib} MiB; lower --max-hops or the size, or use --renderer rt"
+    )]
+    TargetMemory {
+        width: u32,
+        height: u32,
+        views: usize,
+        mib: u64,
+        max_mib: u64,
+    },
     #[error(
         "--renderer raster-stencil counts portal levels in an 8-bit stencil, so it goes at most {max} portals deep \
          (--max-hops {asked}): lower --max-hops or use --renderer raster-texture"

@@ -14,7 +14,7 @@ use crate::meshes::{DrawInstance, draw_list};
 use crate::pipelines::{Layouts, Pipelines};
 use crate::plan::{PlanOptions, View, plan};
 use crate::scene::{scene_bind_group, storage};
-use crate::targets::{Target, Targets, colour_target};
+use crate::targets::{Target, Targets, check_target_bytes, colour_target};
 use crate::{Method, RasterError, RasterOptions};
 
 /// How long a frame may take before it counts as hung.
@@ -314,6 +314,7 @@ impl RasterRenderer {
             oblique: options.oblique,
         };
         let views = plan(scene, frame, &self.draws, plan_options)?;
+        let target_bytes = check_target_bytes((frame.width, frame.height), &views, options)?;
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         self.queue
@@ -375,7 +376,7 @@ impl RasterRenderer {
         }
         let stats = RasterStats {
             views: views.len(),
-            target_bytes: targets.bytes(&views, options),
+            target_bytes,
         };
         Ok((submission, stats))
     }

@@ -119,28 +119,54 @@ impl Targets {
             }
         }
     }
+}
 
-    /// The bytes of the render targets a frame with `views` uses: colour
-    /// (half floats), depth (with stencil for that method), the output, and
-    /// one colour texture per render-texture slot.
-    pub fn bytes(&self, views: &[View], options: RasterOptions) -> u64 {
-        let pixels = u64::from(self.width) * u64::from(self.height);
-        let (depth, slots) = match options.method {
-            Method::Texture => {
-                let slots: std::collections::HashSet<_> =
-                    views.iter().skip(1).map(|v| (v.level, v.slot)).collect();
-                (4, slots.len() as u64)
-            }
-            Method::Stencil => (5, 0),
-        };
-        // Multisampled colour and depth come on top of the resolved ones.
-        let msaa = if options.samples > 1 {
-            u64::from(options.samples) * (8 + depth)
-        } else {
-            0
-        };
-        pixels * (8 + depth + 4 + slots * 8 + msaa)
+/// Most bytes of render targets one raster frame may ask for. A level with
+/// many visible portals needs a colour texture per render-texture slot,
+/// each the size of the image: past this the device runs out of memory
+/// (or takes minutes), so the frame is refused before anything is made.
+pub const MAX_TARGET_BYTES: u64 = 1 << 30;
+
+/// Refuses a frame of `size` drawing `views` whose render targets would
+/// take more than [`MAX_TARGET_BYTES`]; the bytes they take otherwise.
+pub fn check_target_bytes(
+    size: (u32, u32),
+    views: &[View],
+    options: RasterOptions,
+) -> Result<u64, crate::RasterError> {
+    let bytes = target_bytes(size, views, options);
+    if bytes > MAX_TARGET_BYTES {
+        return Err(crate::RasterError::TargetMemory {
+            width: size.0,
+            height: size.1,
+            views: views.len(),
+            mib: bytes.div_ceil(1 << 20),
+            max_mib: MAX_TARGET_BYTES >> 20,
+        });
     }
+    Ok(bytes)
+}
+
+/// The bytes of the render targets a frame of `size` with `views` uses:
+/// colour (half floats), depth (with stencil for that method), the output,
+/// and one colour texture per render-texture slot.
+pub fn target_bytes(size: (u32, u32), views: &[View], options: RasterOptions) -> u64 {
+    let pixels = u64::from(size.0) * u64::from(size.1);
+    let (depth, slots) = match options.method {
+        Method::Texture => {
+            let slots: std::collections::HashSet<_> =
+                views.iter().skip(1).map(|v| (v.level, v.slot)).collect();
+            (4, slots.len() as u64)
+        }
+        Method::Stencil => (5, 0),
+    };
+    // Multisampled colour and depth come on top of the resolved ones.
+    let msaa = if options.samples > 1 {
+        u64::from(options.samples) * (8 + depth)
+    } else {
+        0
+    };
+    pixels * (8 + depth + 4 + slots * 8 + msaa)
 }
 
 pub(crate) fn colour_target(
