@@ -74,7 +74,10 @@ pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `v` as a JSON array; a negative zero is written as 0 (adding +0 turns
+/// -0 into +0 and changes nothing else).
 fn vector(v: DVec3) -> Value {
+    let v = v + DVec3::ZERO;
     json!([v.x, v.y, v.z])
 }
 

@@ -245,3 +245,18 @@ fn a_link_too_small_to_travel_is_refused_and_a_long_walk_crosses() {
     let eye = vec3(&v["eye"]);
     assert!(eye.iter().all(|c| c.is_finite()), "{v}");
 }
+
+#[test]
+fn json_never_prints_a_negative_zero() {
+    // The corridor walk's up is (0, 1, -0) in f32 arithmetic.
+    let out = raygate(&[
+        "walk",
+        "levels/corridor.txt",
+        "--eye=0,0,2",
+        "--target=0,0,10",
+        "--move=0,0,1",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && text.contains("\"up\""), "{text}");
+    assert!(!text.contains("-0.0"), "{text}");
+}

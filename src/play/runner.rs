@@ -5,7 +5,6 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
-use scene::CameraSpec;
 use world::{Camera, World};
 
 use super::controller::turn;
@@ -67,7 +66,7 @@ impl Runner {
             Command::Pose => println!("{}", pose_json(&level_pose(camera, carried))),
             Command::Screenshot(path) => return Ok(After::Screenshot(path)),
             Command::Save(path) => {
-                world.set_camera(camera_spec(camera));
+                world.set_camera_pose(camera);
                 world.save(&path)?;
             }
             Command::Set { name, placement } => {
@@ -119,16 +118,5 @@ fn level_pose(camera: &Camera, carried: &Carried) -> LevelPose {
         up: scene::unity::to_level(up),
         scale: carried.scale,
         crossed: carried.crossed,
-    }
-}
-
-/// The camera as a level's `% Camera:` (engine coordinates, as `CameraSpec` holds).
-fn camera_spec(camera: &Camera) -> CameraSpec {
-    let (_, up) = camera.basis();
-    CameraSpec {
-        eye: camera.eye,
-        target: camera.eye + camera.forward,
-        fov_deg: camera.fov_deg,
-        up,
     }
 }

@@ -47,6 +47,23 @@ impl Camera {
         }
     }
 
+    /// This camera as a level's `% Camera:` (engine coordinates): the
+    /// target one unit ahead, the up reference where it gives the view an
+    /// orientation, else the image's up.
+    pub fn spec(&self) -> CameraSpec {
+        let target = self.eye + self.forward;
+        let up = match scene::camera::up_ok(self.eye, target, self.up) {
+            true => self.up,
+            false => self.basis().1,
+        };
+        CameraSpec {
+            eye: self.eye,
+            target,
+            fov_deg: self.fov_deg,
+            up,
+        }
+    }
+
     /// Right and up unit vectors; a camera looking along its up reference
     /// (straight up or down) keeps a defined basis by borrowing -Z.
     pub fn basis(&self) -> (DVec3, DVec3) {

@@ -76,6 +76,20 @@ impl World {
         self.level.camera = Some(spec);
     }
 
+    /// Sets the camera a saved level starts at to `camera`. The level's
+    /// own `% Camera:` is kept when it gives exactly this camera: the
+    /// target written is `eye + forward`, which reads back as a forward a
+    /// rounding away, so a level saved, loaded and saved again would
+    /// otherwise change the camera's last digits each time.
+    pub fn set_camera_pose(&mut self, camera: &Camera) {
+        let current = self.level.start_camera();
+        let spec = match Camera::from_spec(&current) == *camera {
+            true => current,
+            false => camera.spec(),
+        };
+        self.level.camera = Some(spec);
+    }
+
     /// The world point stored as (0, 0, 0) in the flat arrays.
     pub fn origin(&self) -> DVec3 {
         self.accel.origin()

@@ -206,3 +206,29 @@ fn a_non_finite_camera_is_not_saved() {
     assert_eq!(std::fs::read(dir.join("corridor.txt")).unwrap(), b"old\n");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A camera set from a pose, saved, loaded and set again from the loaded
+/// level's camera used to change in its last digits (the target written is
+/// `eye + forward`, whose forward reads back a rounding away, and the image
+/// up was written where the up reference was meant): saving twice gives
+/// the same text now.
+#[test]
+fn a_saved_camera_saved_again_is_the_same_text() {
+    use glam::DVec3;
+    let mut world = World::new(level("scene0.txt"));
+    let camera = world::Camera {
+        eye: DVec3::new(0.1, 0.7, -2.3),
+        forward: DVec3::new(0.3, -0.2, 0.9).normalize(),
+        up: DVec3::Y,
+        fov_deg: 60.0,
+    };
+    // The naive round trip drifts: why the level's own spec is kept.
+    let naive = world::Camera::from_spec(&camera.spec());
+    assert_ne!(world::Camera::from_spec(&naive.spec()), naive);
+    world.set_camera_pose(&camera);
+    let text = world.to_level_text();
+    let mut again = World::new(parse(&text));
+    let loaded = again.camera();
+    again.set_camera_pose(&loaded);
+    assert_eq!(again.to_level_text(), text);
+}
