@@ -1,5 +1,7 @@
 //! Levels and meshes: everything raygate knows about a scene before it is
-//! flattened for tracing.
+//! flattened for tracing, and the one way raygate touches files
+//! ([`files`]: regular files only, atomic writes), which every crate above
+//! reaches.
 //!
 //! Coordinates: the engine is right-handed, Y up, and a camera with no
 //! rotation looks down -Z. Level files are Unity exports (left-handed, Y up);
