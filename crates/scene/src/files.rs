@@ -53,14 +53,6 @@ fn not_regular(meta: &Metadata) -> io::Error {
     io::Error::new(io::ErrorKind::InvalidInput, message)
 }
 
-/// Reads a regular file whole, refusing anything else before opening it.
-pub fn read_regular(path: &Path) -> io::Result<Vec<u8>> {
-    if !regular_or_absent(path)? {
-        return Err(io::Error::from(io::ErrorKind::NotFound));
-    }
-    fs::read(path)
-}
-
 /// The folder a path lives in ("." for a bare file name).
 pub fn parent(path: &Path) -> &Path {
     match path.parent() {
