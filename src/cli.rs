@@ -27,6 +27,10 @@ pub enum Command {
     Ray(RayArgs),
     /// Move a body by one step through portals and print its pose as JSON.
     Walk(WalkArgs),
+    /// Check a level (and a play script) for everything a render or a
+    /// script run would refuse, without rendering or a GPU: exit 0 and a
+    /// one-line summary when all is well, 1 with every problem otherwise.
+    Check(CheckArgs),
     /// List GPU adapters, the one raygate picks, its limits and features.
     Info {
         /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else all).
@@ -55,7 +59,7 @@ impl std::str::FromStr for Vector {
         // The bound a level's camera points obey.
         let num = |p: &str| -> Result<f64, String> {
             match p.parse::<f64>() {
-                Ok(v) if v.is_finite() && v.abs() <= MAX_COORD => Ok(v),
+                Ok(v) if scene::limits::coordinate_ok(v) => Ok(v),
                 _ => Err(format!(
                     "expected a number between -{MAX_COORD:e} and {MAX_COORD:e} in {s:?}, found {p:?}"
                 )),
@@ -151,8 +155,8 @@ pub struct PlayArgs {
     /// Window height, pixels.
     #[arg(long, default_value_t = DEFAULT_SIZE.1, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
-    /// Render this many frames, then exit.
-    #[arg(long)]
+    /// Render this many frames (1 or more), then exit.
+    #[arg(long, value_parser = validate::frames, allow_negative_numbers = true)]
     pub frames: Option<u32>,
     /// Save the last presented frame as a PNG.
     #[arg(long)]
@@ -233,4 +237,13 @@ pub struct WalkArgs {
     /// The body's radius in level units: walls stop its centre this far away.
     #[arg(long, value_parser = crate::query::radius, allow_negative_numbers = true)]
     pub radius: Option<f32>,
+}
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// Level file (e.g. levels/scene0.txt).
+    pub level: PathBuf,
+    /// A `play --script` file, checked against the world it will have.
+    #[arg(long)]
+    pub script: Option<PathBuf>,
 }

@@ -1,5 +1,6 @@
 //! raygate: real-time ray-traced portals.
 
+mod check;
 mod cli;
 mod info;
 mod output;
@@ -9,18 +10,33 @@ mod preset;
 mod query;
 mod render;
 mod validate;
+mod warnings;
 
 use anyhow::Context;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
     gpu::probes::quiet_platform_probes();
+    ignore_file_size_signal();
     match run(&cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+/// A write past the file-size limit (`ulimit -f`) raises `SIGXFSZ`, whose
+/// default kills the process before the write can fail: the temporary file
+/// would stay behind and nothing be reported. Ignored, the write fails with
+/// "File too large", which is reported and cleaned up like any error.
+fn ignore_file_size_signal() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN installs no
+    // handler and runs before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
 }
 
@@ -32,6 +48,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
             None => query::run_ray(args),
         },
         cli::Command::Walk(args) => query::run_walk(args),
+        cli::Command::Check(args) => check::run(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.
@@ -42,9 +59,6 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                 Some(path) => Some(play::script::load(path)?),
                 None => None,
             };
-            for shot in play::script::screenshots(script.iter().flatten()) {
-                output::check_target(shot, "--script screenshot")?;
-            }
             let settings = trace::RenderSettings {
                 width: a.width,
                 height: a.height,

@@ -5,7 +5,7 @@
 
 use accel::Dirty;
 use glam::{DAffine3, DMat3};
-use scene::level::{f32_safe, within_world};
+use scene::level::{f32_safe, link_travels, within_world};
 use scene::{Instance, LinkMapping, Placement, PortalLink};
 
 use crate::{World, WorldError};
@@ -53,13 +53,10 @@ impl World {
         if let Some(i) = self.level.mesh_names.iter().position(|n| n == name) {
             return Ok(i);
         }
-        use scene::level::{ModelDir, ModelError, ModelSource};
+        use scene::level::{ModelDir, ModelSource};
         let mesh = ModelDir { dir }.mesh(name).map_err(|e| WorldError::Model {
             name: name.to_string(),
-            message: match e {
-                ModelError::NotFound { tried } => format!("not found (tried {})", tried.join(", ")),
-                ModelError::Mesh(e) => e.to_string(),
-            },
+            message: e.to_string(),
         })?;
         let total: usize = self.level.meshes.iter().map(|m| m.triangles.len()).sum();
         if total + mesh.triangles.len() > scene::limits::MAX_TRIANGLES {
@@ -310,8 +307,7 @@ impl World {
     }
 }
 
-/// The loader's link check: `M = X_b · R · X_a⁻¹` and its inverse survive
-/// rounding to f32.
+/// The loader's link check ([`link_travels`]) on `M = X_b · R · X_a⁻¹`.
 fn check_mapping(
     a: usize,
     b: usize,
@@ -320,7 +316,7 @@ fn check_mapping(
     rotation: DMat3,
 ) -> Result<(), WorldError> {
     let m = xb * DAffine3::from_mat3(rotation) * xa.inverse();
-    if f32_safe(m) && f32_safe(m.inverse()) {
+    if link_travels(m) {
         Ok(())
     } else {
         Err(WorldError::BadLink { a, b })

@@ -54,6 +54,8 @@ pub enum LevelErrorKind {
     NotFinite { what: String, found: String },
     #[error("unknown model {}: expected {}", quote(.model), alternatives(.tried))]
     UnknownModel { model: String, tried: Vec<String> },
+    #[error("model {}: {message}", quote(.model))]
+    ModelNotFile { model: String, message: String },
     // Shown inline rather than as `source()` so that it is printed once.
     #[error("cannot load model {}: {error}", quote(.model))]
     Mesh { model: String, error: MeshError },
@@ -77,7 +79,8 @@ pub enum LevelErrorKind {
     #[error("placed model reaches beyond ±{max:e}: expected a smaller position or scale")]
     BeyondWorld { max: f64 },
     #[error(
-        "link between {a} and {b} over- or underflows: expected portals of less different scale"
+        "link between {a} and {b} over- or underflows: expected portals whose sizes differ by a factor of at most {:e}",
+        crate::limits::MAX_TRAVEL_SCALE
     )]
     BadLink { a: String, b: String },
     #[error("the level's models have more than {max} triangles together: expected fewer")]
