@@ -1,6 +1,6 @@
-//! The shipped kernel against the naive one of issue 11
+//! The shipped kernel against the naive one
 //! (`examples/naive_kernel.wgsl`) on the same adapter and rays: the bunny
-//! alone (issue 11's view) and scene0 from its start camera, 1280×720, one
+//! alone (the bunny view of `examples/support/view.rs`) and scene0 from its start camera, 1280×720, one
 //! primary ray per pixel. Frames interleaved, medians of
 //! `RAYGATE_BENCH_RUNS` (5). Times are dispatch times: GPU timestamps on a
 //! real GPU, submit to finished wait on a CPU adapter.
@@ -63,7 +63,7 @@ fn main() {
     targets(&ctx, runs);
 }
 
-/// Issue 11's targets for a real GPU: scene0 at 1920×1080 with 8 hops in
+/// The targets for a real GPU: scene0 at 1920×1080 with 8 hops in
 /// frames per second, and the bunny's primary rays in Grays/s.
 fn targets(ctx: &gpu::GpuContext, runs: usize) {
     println!("| target | shipped ms | result |");

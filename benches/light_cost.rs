@@ -1,4 +1,4 @@
-//! What each lighting feature of issue 8 costs, on both tracers in one run:
+//! What each lighting feature costs, on both tracers in one run:
 //! shadows off (the seed's lighting), shadows with light hops 0, 1, 2 and
 //! 4, a mirror, and one diffuse bounce, each frame rendered by the kernel
 //! with the lean pipeline its scene and frame pick and by the CPU

@@ -1,5 +1,5 @@
 //! Renders N frames of one view with one kernel and prints the median
-//! dispatch time: the callgrind probe of issue 11.
+//! dispatch time: the kernel's callgrind probe.
 //!
 //! `cargo run --release --example kernel_probe -- KERNEL VIEW WIDTH HEIGHT N`
 //! with KERNEL `shipped` or `naive` and VIEW `bunny` or `scene0`; KERNEL

@@ -1,7 +1,7 @@
 //! Writes the dark room (levels/dark-room.txt) with 1 to 4 portal
 //! pairs between its rooms at `% LightHops:` 0, 1 and 2, for measuring how
 //! the cost of light through portals grows with the number of pairs
-//! (issue 8; BENCHMARKS.md section 15b). Every extra pair is a smaller
+//! (BENCHMARKS.md section 15b). Every extra pair is a smaller
 //! quad on the same two walls as the level's own, beside it, so light from
 //! the lamp reaches the dark room through each.
 //!

@@ -1,4 +1,4 @@
-// The naive kernel of issue 11: the yardstick the shipped kernel is
+// The naive kernel: the yardstick the shipped kernel is
 // measured against. One level (world-space triangles), obvhs' BVH2 nodes
 // as they are (32 bytes), both children tested per step and the nearer
 // taken first, triangles as three vec4 in leaf order, flat shading. One

@@ -39,6 +39,14 @@ pub enum Command {
     },
 }
 
+/// `play --script`'s help: every command the parser takes.
+fn script_help() -> String {
+    format!(
+        "Replay commands from FILE, one per frame, instead of the keyboard and mouse; exits at its end. Commands: {}",
+        crate::play::script::usages()
+    )
+}
+
 /// The image and window size when no `--width`/`--height` is given.
 pub const DEFAULT_SIZE: (u32, u32) = (1280, 720);
 
@@ -166,10 +174,9 @@ pub struct PlayArgs {
     /// Portals a ray may pass through before it gets the terminal colour.
     #[arg(long, default_value_t = 16, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: u32,
-    /// Replay commands from FILE, one per frame (turn YAW PITCH, move F R U,
-    /// wait N, pose, screenshot PATH, save PATH, quit), instead of the
-    /// keyboard and mouse; exits at its end.
-    #[arg(long)]
+    /// Replay commands from FILE, one per frame, instead of the keyboard and
+    /// mouse; exits at its end (the commands: `play::script::COMMANDS`).
+    #[arg(long, help = script_help())]
     pub script: Option<PathBuf>,
     /// Trace at this fraction of the window's size, then upscale (bilinear),
     /// as `render --scale`; a fixed scale turns dynamic resolution off.
@@ -247,3 +254,7 @@ pub struct CheckArgs {
     #[arg(long)]
     pub script: Option<PathBuf>,
 }
+
+#[cfg(test)]
+#[path = "cli_docs_tests.rs"]
+mod docs_tests;

@@ -1,4 +1,4 @@
-//! Diffuse bounces (issue 8, `% Bounces:`): a furnace-style closed room
+//! Diffuse bounces (`% Bounces:`): a furnace-style closed room
 //! converges to its analytic value and never exceeds it, bounces spend no
 //! portal hops, and more samples per pixel converge (`render --samples`).
 

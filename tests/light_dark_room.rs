@@ -1,4 +1,4 @@
-//! Light through portals (issue 8): `levels/dark-room.txt`, a lamp in one
+//! Light through portals: `levels/dark-room.txt`, a lamp in one
 //! closed room and a portal pair into a second closed room with no light.
 //! The second room's floor is lit exactly where the segment from the floor
 //! point to the lamp's virtual image (`V = M · lamp`, computed here from

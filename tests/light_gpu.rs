@@ -1,4 +1,4 @@
-//! The kernel against the CPU reference on issue 8's scenes, with the
+//! The kernel against the CPU reference on the lighting scenes, with the
 //! lighting features on: shadows from a point light and from an area light
 //! (stratified over the pixel's samples), mirrors (full and half), and
 //! diffuse bounces (a furnace room and a lit room with a divider).
@@ -122,7 +122,7 @@ fn bounces_match_the_reference() {
     assert_parity("lit room", lit_room, [2.0, 0.5, 0.5], [0.0, 0.0, 0.0], 4);
 }
 
-/// A scene and frame that use none of issue 8's features get a pipeline
+/// A scene and frame that use none of the lighting features get a pipeline
 /// without them; each feature turns its own switch on, picked from the
 /// scene (mirrors), the frame (shadows, bounces) or both (light hops), and
 /// the lean image equals the all-features one.

@@ -1,4 +1,4 @@
-//! Mirrors in the hop loop (issue 8): the image in a flat mirror equals the
+//! Mirrors in the hop loop: the image in a flat mirror equals the
 //! render of the scene without it from the camera reflected through the
 //! mirror's plane (which is the mirrored scene seen from the camera, itself
 //! mirrored), and facing mirrors end in the terminal colour at the hop

@@ -1,4 +1,4 @@
-//! Shadows on the CPU reference (issue 8): an occluder between a point
+//! Shadows on the CPU reference: an occluder between a point
 //! light and the floor darkens exactly the region the geometry predicts,
 //! area lights give a penumbra, and `% Shadows: off` is the seed's image
 //! bit for bit.

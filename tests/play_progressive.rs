@@ -1,4 +1,4 @@
-//! Progressive refinement in `raygate play` (issue 8): while the view is
+//! Progressive refinement in `raygate play`: while the view is
 //! still, each ray-traced frame adds the next sample of the stratified set
 //! of `--max-samples N`, so after N still frames the window shows what
 //! `render --samples N` gives at that pose, within the parity tolerance

@@ -1,5 +1,5 @@
 //! `raygate render --quality exact` traces indirect light in a lit level
-//! (issue 8): on the dark room it differs from `balanced` by the light the
+//! (diffuse bounces): on the dark room it differs from `balanced` by the light the
 //! bounces carry, it is the render of the level with `% Bounces:` raised
 //! and the preset's samples given explicitly, `--samples` still overrides
 //! it, and a level's own higher `% Bounces:` is kept. (The raster

@@ -1,4 +1,4 @@
-//! `raygate ray` follows mirrors as the tracer does (issue 8): a ray that
+//! `raygate ray` follows mirrors as the tracer does: a ray that
 //! hits a `mirror=R` instance continues reflected, the segment reports the
 //! reflectance, and the mirror hop counts against `--max-hops` like a
 //! portal hop.

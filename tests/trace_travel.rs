@@ -1,4 +1,4 @@
-//! Travel through portals (CLARIFICATIONS.md point 9): a step is one segment;
+//! Travel through portals under the ray rules: a step is one segment;
 //! a crossing maps the rest of it by the link's `M`, so a step's end is
 //! `M · (eye + move)` (composed once per crossing), computed here in f64 from
 //! the level itself, independently of the flat scene the traveller reads.

@@ -1,5 +1,5 @@
 //! Primary rays, raygate's CPU tracer against its anchors in one run: the
-//! Stanford bunny alone (issue 11's view), scene0 and the large level,
+//! Stanford bunny alone (the bench's bunny view), scene0 and the large level,
 //! 1280×720, one ray per pixel, 2 threads for every tracer. Anchors: obvhs' own BVH2 and CWBVH
 //! traversal of the same rays and, with `--features embree`, Embree 3's
 //! `rtcIntersect1` per ray and its ray streams. Every tracer gets the same

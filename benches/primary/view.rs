@@ -1,5 +1,5 @@
 //! The views the primary-ray bench traces: the Stanford bunny alone at the
-//! origin (issue 11's view), scene0 and the large level from their own
+//! origin (the eye 1.6 × its box's half-diagonal in front of it), scene0 and the large level from their own
 //! cameras.
 
 use accel::FlatScene;
@@ -61,7 +61,7 @@ fn with_rays(view: shared::View) -> View {
         name: view.name,
         flat: view.world.flat().clone(),
         // The seed's lighting (no shadow rays): the anchors trace primary
-        // rays only, and issue 11's "shading included" meant that shading.
+        // rays only, and "shading included" means that shading.
         frame: trace::light::seed_lighting(&view.frame),
         rays,
         world_triangles: view.world_triangles,

@@ -1,4 +1,4 @@
-//! Error against samples with diffuse bounces (issue 8): the dark room with
+//! Error against samples with diffuse bounces: the dark room with
 //! `% Bounces: 2` on the CPU reference tracer at 1, 4, 16, 64 and 256
 //! samples per pixel against a high-sample render of the same frame, RMS
 //! error and mean FLIP, and the slope of log error against log samples

@@ -1,4 +1,4 @@
-//! The views the kernel probes and benches trace: issue 11's bunny view
+//! The views the kernel probes and benches trace: the bunny view
 //! (the Stanford bunny alone at the origin, the eye 1.6 × its box's
 //! half-diagonal in front of the box centre on +Z, 45° vertical field of
 //! view), scene0 and the large level from their start cameras.

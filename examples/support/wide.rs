@@ -1,4 +1,4 @@
-//! The wide-node probe of issue 11: the naive kernel's BVH2 collapsed into
+//! The wide-node probe: the naive kernel's BVH2 collapsed into
 //! a BVH4 (four child boxes per node, stored by axis), walked by a WGSL
 //! loop that tests all four boxes of a node at once (112 bytes a node).
 //! `RAYGATE_NAIVE_WIDE=4` switches the naive kernel to it, so it is timed

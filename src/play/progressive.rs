@@ -1,4 +1,4 @@
-//! Progressive refinement of the ray-traced window (issue 8).
+//! Progressive refinement of the ray-traced window.
 //!
 //! While nothing the traced image depends on changes, each frame of the
 //! `rt` renderer traces the next sample of every pixel, sample `k` of the

@@ -103,9 +103,33 @@ impl fmt::Display for ScriptError {
 
 impl std::error::Error for ScriptError {}
 
-/// The commands a script may use, for error messages.
-const COMMANDS: &str = "turn YAW PITCH, move F R U, wait N, pose, screenshot PATH, save PATH, \
-     set NAME px py pz rx ry rz sx sy sz, link A B [doorway|window|rx,ry,rz], place 1|2, throw, renderer rt|raster-texture|raster-stencil or quit";
+/// Every command a script may use: its name, its least and most argument
+/// counts and its usage. The parser, its error messages, `play --help`
+/// and docs/cli.md (checked by a test) all read this table.
+pub const COMMANDS: [(&str, usize, usize, &str); 12] = [
+    ("turn", 2, 2, "turn YAW PITCH"),
+    ("move", 3, 3, "move F R U"),
+    ("wait", 1, 1, "wait N"),
+    ("pose", 0, 0, "pose"),
+    ("screenshot", 1, 1, "screenshot PATH"),
+    ("save", 1, 1, "save PATH"),
+    ("set", 10, 10, "set NAME px py pz rx ry rz sx sy sz"),
+    ("link", 2, 3, "link A B [doorway|window|rx,ry,rz]"),
+    ("place", 1, 1, "place 1|2"),
+    ("throw", 0, 0, "throw"),
+    (
+        "renderer",
+        1,
+        1,
+        "renderer rt|raster-texture|raster-stencil",
+    ),
+    ("quit", 0, 0, "quit"),
+];
+
+/// The commands' usages in one line, for messages and `--help`.
+pub fn usages() -> String {
+    COMMANDS.map(|c| c.3).join(", ")
+}
 /// The most frames one `wait` may ask for.
 const MAX_WAIT: u32 = 1_000_000;
 
@@ -157,17 +181,9 @@ pub fn parse_steps(text: &str, file: &Path) -> Result<Vec<Step>, ScriptError> {
             message,
         };
         let args = &tokens[1..];
-        let (least, most) = match name {
-            "turn" => (2, 2),
-            "move" => (3, 3),
-            "wait" | "screenshot" | "save" | "place" | "renderer" => (1, 1),
-            "pose" | "quit" | "throw" => (0, 0),
-            "set" => (10, 10),
-            "link" => (2, 3),
-            _ => {
-                let message = format!("unknown command {name:?}; expected {COMMANDS}");
-                return Err(error(name_column, message));
-            }
+        let Some(&(_, least, most, _)) = COMMANDS.iter().find(|c| c.0 == name) else {
+            let message = format!("unknown command {name:?}; expected one of {}", usages());
+            return Err(error(name_column, message));
         };
         if !(least..=most).contains(&args.len()) {
             let column = args.get(most).map_or(name_column, |a| a.0);

@@ -46,6 +46,9 @@ impl FrameStats {
         self.presents = Some((first, presented_at));
 
         let stats = renderer.poll_stats();
+        // Counts describe one traced frame, not a period: kept as soon as
+        // they arrive.
+        self.figures.counted = stats.map(Counted::from);
         let since = *self.title_since.get_or_insert(now);
         self.title_frames += 1;
         let elapsed = now.duration_since(since);
@@ -70,7 +73,7 @@ impl FrameStats {
         self.figures = Figures {
             frame_ms: ms,
             mrays_per_s: mrays,
-            counted: stats.map(Counted::from),
+            counted: self.figures.counted,
             kernel_ms: tracing.and_then(|s| s.gpu_ms),
             ..Figures::default()
         };

@@ -219,7 +219,8 @@ fn default_light_and_camera_are_outside_a_closed_model() {
 
 #[test]
 fn default_light_of_scene0_is_unchanged() {
-    // scene0's light was already in open space (CLARIFICATIONS point 4).
+    // scene0's light was already in open space: the centre of its bounds
+    // at the top lies on the divider's end cap, and the default moves on.
     let level = Level::load(&models().join("../scene0.txt")).unwrap();
     let p = scene::unity::point([-3.5, 1.2, 7.0]);
     assert!(

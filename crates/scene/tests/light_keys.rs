@@ -1,4 +1,4 @@
-//! The lighting keys of issue 8: `% Light:`'s radius, `% Shadows:`,
+//! The lighting keys: `% Light:`'s radius, `% Shadows:`,
 //! `% LightHops:`, `% Bounces:` and `mirror=`, their defaults and every
 //! error they can give.
 

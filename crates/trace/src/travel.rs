@@ -1,5 +1,7 @@
 //! Travel: a body moved by a displacement in one step follows that segment
-//! through portals under the ray rules (CLARIFICATIONS.md point 9), sharing
+//! through portals under the ray rules (a crossing maps the rest of the
+//! segment by the link's `M`; the exit portal is ignored until the body has
+//! left it), sharing
 //! the tracer's hop loop ([`crate::portal::follow`]). Walls stop it a radius
 //! short of their plane and it slides along them.
 //!

@@ -1,4 +1,5 @@
-//! `save` writes the lighting keys of issue 8 back: a level using every one
+//! `save` writes the lighting keys (light radius, shadows, light hops,
+//! bounces, mirrors) back: a level using every one
 //! loads again to the same values, and a fixed point.
 
 mod common;
