@@ -23,10 +23,11 @@ fn every_flag_of_every_command_is_documented() {
             missing.push(format!("the command {name}"));
         }
         for arg in command.get_arguments() {
-            if let Some(long) = arg.get_long() {
-                if long != "help" && !docs.contains(&format!("--{long}")) {
-                    missing.push(format!("{name} --{long}"));
-                }
+            if let Some(long) = arg.get_long()
+                && long != "help"
+                && !docs.contains(&format!("--{long}"))
+            {
+                missing.push(format!("{name} --{long}"));
             }
         }
     }
