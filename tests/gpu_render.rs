@@ -201,25 +201,19 @@ fn frame_for(level: &Level, accel: &SceneAccel, width: u32, height: u32) -> Fram
     world::frame(level, &camera, &settings, accel.origin())
 }
 
-/// Pixels with a channel more than 2/255 apart.
-fn differing(a: &RgbaImage, b: &RgbaImage) -> usize {
-    assert_eq!(a.dimensions(), b.dimensions());
-    a.pixels()
-        .zip(b.pixels())
-        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2))
-        .count()
-}
-
-/// The parity tolerance: at most 0.1% of pixels differ by more than 2/255.
+/// The project's parity rule (`trace::diff`): at most 0.1% of pixels
+/// differ by more than 2/255.
 fn assert_parity(gpu: &RgbaImage, cpu: &RgbaImage, what: &str) {
-    let bad = differing(gpu, cpu);
-    let allowed = (gpu.width() * gpu.height()) as usize / 1000;
-    if bad > allowed {
+    let d = trace::diff::diff(gpu, cpu, trace::diff::PARITY_THRESHOLD);
+    if !d.within(trace::diff::PARITY_FRACTION) {
         let dir = std::env::temp_dir();
         let _ = gpu.save(dir.join(format!("raygate-{what}-gpu.png")));
         let _ = cpu.save(dir.join(format!("raygate-{what}-cpu.png")));
         panic!(
-            "{what}: {bad} pixels differ by more than 2/255 (allowed {allowed}); images in {}",
+            "{what}: {} of {} pixels differ by more than {}/255; images in {}",
+            d.differing,
+            d.pixels,
+            trace::diff::PARITY_THRESHOLD,
             dir.display()
         );
     }

@@ -63,16 +63,14 @@ fn assert_parity(shot: &Path, reference: &Path, log: &str) {
     let b = image::open(reference).expect("reference PNG").to_rgba8();
     assert_eq!(a.dimensions(), (WIDTH, HEIGHT), "screenshot size:\n{log}");
     assert_eq!(b.dimensions(), (WIDTH, HEIGHT), "reference size");
-    let bad = a
-        .pixels()
-        .zip(b.pixels())
-        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2))
-        .count();
-    let allowed = (WIDTH * HEIGHT) as usize / 1000;
+    // The project's one parity rule (`trace::diff`).
+    let d = trace::diff::diff(&a, &b, trace::diff::PARITY_THRESHOLD);
     assert!(
-        bad <= allowed,
-        "{bad} of {} pixels differ by more than 2/255 (allowed {allowed}); see {} and {}\n{log}",
-        WIDTH * HEIGHT,
+        d.within(trace::diff::PARITY_FRACTION),
+        "{} of {} pixels differ by more than {}/255; see {} and {}\n{log}",
+        d.differing,
+        d.pixels,
+        trace::diff::PARITY_THRESHOLD,
         shot.display(),
         reference.display()
     );

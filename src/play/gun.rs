@@ -18,6 +18,26 @@ pub struct Gun {
     pub message: Option<String>,
 }
 
+/// What a shot at the crosshair would do now, for the crosshair's colour.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Aim {
+    /// Portal 1 would be placed.
+    Placeable,
+    /// It would be refused, for this reason.
+    Refused(String),
+}
+
+/// What a shot of portal 1 from the camera's centre would do, by the
+/// gun's own rules without placing anything; `None` while the gun is off.
+pub fn aim(world: &World, camera: &Camera, hops: u32) -> Option<Aim> {
+    let (eye, dir) = level_ray(camera);
+    match world.aim_portal(PortalColour::One, eye, dir, hops) {
+        Ok(_) => Some(Aim::Placeable),
+        Err(world::Refusal::NoModel) => None,
+        Err(refusal) => Some(Aim::Refused(refusal.to_string())),
+    }
+}
+
 /// The key that throws a ball.
 pub const THROW_KEY: winit::keyboard::KeyCode = winit::keyboard::KeyCode::KeyT;
 

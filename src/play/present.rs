@@ -72,6 +72,7 @@ impl App {
             hops: self.hops.clone(),
             rasterised: self.renderer != raster::RendererKind::RayTraced,
             mode: self.controller.describe().to_owned(),
+            aim: super::gun::aim(&self.world, &self.camera, self.max_hops),
             spp: (self.renderer == raster::RendererKind::RayTraced).then(|| self.progressive.spp()),
             ..self.stats.figures.clone()
         };

@@ -17,8 +17,9 @@ pub const NO_LINK: u32 = u32::MAX;
 /// An instance index that names no instance: a miss, nothing to skip, an
 /// unused light-path entry (`NO_INSTANCE` in `wgsl/layout.wgsl`).
 pub const NO_INSTANCE: u32 = u32::MAX;
-/// At most this many point lights (the uniform holds a fixed array).
-pub const MAX_LIGHTS: usize = 4;
+/// At most this many point lights: the frame holds a fixed array, and a
+/// level loader refuses more (one home: the level's rule).
+pub use scene::level::MAX_LIGHTS;
 
 /// The most samples per pixel either tracer takes (`Frame::samples_per_pixel`).
 /// 2^16: sample indices and counts stay exact in f32 (below 2^24), the

@@ -6,8 +6,8 @@ use wgpu::{CompareFunction as Cmp, StencilOperation as Op};
 /// The high-range colour of every view (the tracer keeps f32 until the
 /// final clamp; half floats keep the 8-bit result exact).
 pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// What `render` returns, as the kernel's output.
-pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// What `render` returns: the kernel's output format.
+pub use gpu::OUTPUT_FORMAT;
 /// Reversed float depth for the render-texture method.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// The stencil method's depth-stencil: float depth needs this format's

@@ -16,6 +16,7 @@ use trace::NO_INSTANCE;
 use trace::travel::{Pose, TravelRules, travel};
 
 use crate::World;
+use crate::walk::GRAVITY;
 
 /// The ball's model (radius 1, scaled to [`BALL_RADIUS`]).
 pub const BALL_MODEL: &str = "sphere";
@@ -23,8 +24,6 @@ pub const BALL_MODEL: &str = "sphere";
 pub const BALL_RADIUS: f64 = 0.1;
 /// Launch speed along the view, level units per second.
 pub const THROW_SPEED: f64 = 8.0;
-/// Level units per second squared, along level −Y.
-pub const GRAVITY: f64 = 9.81;
 /// One physics step, seconds: a world step is one frame of a script.
 pub const STEP_SECONDS: f64 = 1.0 / 60.0;
 /// A ball starts this far ahead of the eye (in one travel step, so a wall

@@ -32,7 +32,7 @@ pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: 
         right: f32x3(right * half_height * aspect),
         height: settings.height,
         up: f32x3(up * half_height),
-        light_count: level.lights.len().min(MAX_LIGHTS) as u32,
+        light_count: light_count(level),
         fog_colour: level.fog.colour.to_array(),
         fog_per_hop: level.fog.per_hop,
         terminal_colour: level.terminal.to_array(),
@@ -47,4 +47,15 @@ pub fn frame(level: &Level, camera: &Camera, settings: &RenderSettings, origin: 
         _pad: 0,
         lights,
     }
+}
+
+/// The level's light count: never past [`MAX_LIGHTS`], which every loader
+/// refuses; a level built by hand with more is a bug, not a smaller image.
+fn light_count(level: &Level) -> u32 {
+    assert!(
+        level.lights.len() <= MAX_LIGHTS,
+        "a level holds at most {MAX_LIGHTS} lights, this one {}",
+        level.lights.len()
+    );
+    level.lights.len() as u32
 }

@@ -17,9 +17,7 @@ mod save;
 pub mod walk;
 mod world;
 
-pub use ball::{
-    BALL_MODEL, BALL_RADIUS, Ball, GRAVITY, LAUNCH_DISTANCE, STEP_SECONDS, THROW_SPEED,
-};
+pub use ball::{BALL_MODEL, BALL_RADIUS, Ball, LAUNCH_DISTANCE, STEP_SECONDS, THROW_SPEED};
 pub use camera::Camera;
 pub use error::WorldError;
 pub use frame::frame;
@@ -28,4 +26,5 @@ pub use gun::{
     rim_of, unity_euler_deg,
 };
 pub use save::level_text;
+pub use walk::GRAVITY;
 pub use world::World;

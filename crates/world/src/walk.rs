@@ -22,8 +22,8 @@ use trace::traverse::{Hit, NO_INSTANCE, Ray};
 
 use crate::{Camera, World};
 
-/// Gravity, level units per second squared (levels are in metres, as
-/// Unity's are).
+/// Gravity for walking bodies and balls, level units per second squared
+/// along level −Y (levels are in metres, as Unity's are).
 pub const GRAVITY: f64 = 9.81;
 /// How far the eye stands above the floor, level units at scale 1.
 pub const EYE_HEIGHT: f64 = 1.0;

@@ -395,3 +395,39 @@ fn rays_into_the_portal_hit_it_before_the_wall_even_grazing() {
     }
     assert_eq!(rays, 16);
 }
+
+/// The crosshair's question, asked before the click: `aim_portal` answers
+/// what `shoot_portal` would do from the same shot, and changes nothing.
+#[test]
+fn aiming_tells_what_a_shot_would_do_without_placing_it() {
+    let mut world = room();
+    let eye = DVec3::new(0.0, 1.5, 0.0);
+    let shots = [
+        (DVec3::new(-6.0, 2.0, 0.5), true),  // the left wall
+        (DVec3::new(0.0, 1.0, 2.0), false),  // the pedestal: too small
+        (DVec3::new(0.0, 100.0, 0.0), true), // the ceiling
+        (DVec3::new(6.0, 2.0, 0.5), true),   // the right wall
+    ];
+    for (at, placeable) in shots {
+        let before = world.level().instances.len();
+        let aimed = world.aim_portal(ONE, eye, at - eye, HOPS);
+        assert_eq!(
+            world.level().instances.len(),
+            before,
+            "aiming placed something"
+        );
+        assert_eq!(aimed.is_ok(), placeable, "aim at {at}: {:?}", aimed.err());
+        let shot = world.shoot_portal(ONE, eye, at - eye, HOPS);
+        assert_eq!(shot.is_ok(), aimed.is_ok(), "aim and shot disagree at {at}");
+        if let (Ok((aim, _)), Ok(placed)) = (aimed, shot) {
+            assert_close(aim.centre, placed.centre, 1e-12);
+        }
+    }
+    // Aiming at the gun's own portal is refused like the shot.
+    let placed = world.gun_portal(ONE).expect("portal 1");
+    let centre = corners(&world, placed).iter().sum::<DVec3>() / 4.0;
+    assert!(matches!(
+        world.aim_portal(TWO, eye, centre - eye, HOPS),
+        Err(Refusal::Portal)
+    ));
+}

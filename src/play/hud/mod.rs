@@ -104,6 +104,9 @@ impl Hud {
         let input = self.state.take_egui_input(window);
         let (help, message, error) = (self.help, self.message.clone(), self.level_error.clone());
         let output = self.ctx.run_ui(input, |ui| {
+            if let Some(aim) = &figures.aim {
+                panel::crosshair(ui, aim);
+            }
             let ctx = ui.ctx().clone();
             egui::Window::new("raygate")
                 .default_pos([8.0, 8.0])

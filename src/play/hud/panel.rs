@@ -28,6 +28,8 @@ pub struct Figures {
     pub rasterised: bool,
     /// `fly` or `walk`, and whether gravity is on.
     pub mode: String,
+    /// What a shot at the crosshair would do (`None`: the gun is off).
+    pub aim: Option<crate::play::gun::Aim>,
     /// Samples a pixel in the traced image and the cap it refines to
     /// (`None` for a raster renderer).
     pub spp: Option<(u32, u32)>,
@@ -178,4 +180,32 @@ pub fn help(ui: &mut Ui) {
             ui.end_row();
         }
     });
+}
+
+/// The crosshair at the view's centre (where the gun shoots): white where
+/// a shot would place a portal, red with the reason where it would be
+/// refused.
+pub fn crosshair(ui: &Ui, aim: &crate::play::gun::Aim) {
+    use crate::play::gun::Aim;
+    let centre = ui.max_rect().center();
+    let (colour, reason) = match aim {
+        Aim::Placeable => (Color32::WHITE, None),
+        Aim::Refused(why) => (Color32::from_rgb(255, 70, 60), Some(why)),
+    };
+    let painter = ui.painter();
+    let stroke = egui::Stroke::new(2.0, colour);
+    for (dx, dy) in [(1.0, 0.0), (0.0, 1.0)] {
+        let d = egui::vec2(dx, dy);
+        painter.line_segment([centre - d * 9.0, centre - d * 3.0], stroke);
+        painter.line_segment([centre + d * 3.0, centre + d * 9.0], stroke);
+    }
+    if let Some(why) = reason {
+        painter.text(
+            centre + egui::vec2(0.0, 14.0),
+            egui::Align2::CENTER_TOP,
+            why,
+            egui::FontId::proportional(13.0),
+            colour,
+        );
+    }
 }
