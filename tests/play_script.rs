@@ -100,6 +100,15 @@ fn scripted_walk_through_the_right_sphere_matches_walk_and_render() {
     let poses = stdout_json_lines(&out);
     let log = played(out);
     assert_eq!(poses.len(), 2, "two pose lines:\n{log}");
+    // Each file the script writes is named as it is written.
+    for (what, path) in [("screenshot", &shot), ("saved", &saved)] {
+        let line = format!("→ {}", path.display());
+        assert!(
+            log.lines().any(|l| l.contains(what) && l.ends_with(&line)),
+            "no {what} line for {}:\n{log}",
+            path.display()
+        );
+    }
     let turned = vec3(&poses[0]["forward"]);
     assert!(
         (turned[0] - 1.0).abs() < 1e-9 && turned[2].abs() < 1e-9,

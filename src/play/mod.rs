@@ -329,8 +329,10 @@ impl App {
         if !self.render_and_present()? {
             return Ok(());
         }
-        if let Some(path) = self.pending_shot.take() {
-            self.save_shown(&path)?;
+        if let Some(path) = self.pending_shot.take()
+            && let Some((w, h)) = self.save_shown(&path)?
+        {
+            eprintln!("raygate play: screenshot {w}x{h} → {}", path.display());
         }
         let scale = self.scale();
         let Some(gfx) = self.gfx.as_mut() else {

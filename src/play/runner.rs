@@ -68,6 +68,7 @@ impl Runner {
             Command::Save(path) => {
                 world.set_camera_pose(camera);
                 world.save(&path)?;
+                eprintln!("raygate play: saved → {}", path.display());
             }
             Command::Set { name, placement } => {
                 let index = instance(world, &name)?;
