@@ -192,7 +192,9 @@ pub fn crosshair(ui: &Ui, aim: &crate::play::gun::Aim) {
         Aim::Placeable => (Color32::WHITE, None),
         Aim::Refused(why) => (Color32::from_rgb(255, 70, 60), Some(why)),
     };
-    let painter = ui.painter();
+    // Above the HUD's windows: the centre may lie under one.
+    let layer = egui::LayerId::new(egui::Order::Foreground, egui::Id::unique("crosshair"));
+    let painter = ui.ctx().layer_painter(layer);
     let stroke = egui::Stroke::new(2.0, colour);
     for (dx, dy) in [(1.0, 0.0), (0.0, 1.0)] {
         let d = egui::vec2(dx, dy);
