@@ -1,9 +1,17 @@
 //! The CPU reference tracer. It reads exactly the [`accel::FlatScene`] arrays
 //! the GPU uploads and implements the WGSL kernel's semantics formula for
-//! formula (`wgsl/` mirrors these modules one to one), so it is the oracle
+//! formula, so it is the oracle
 //! the GPU is tested against and the engine's ray-query API: [`query`] (where
 //! a ray goes) and [`travel`] (where a body moved by one step ends up) follow
 //! the tracer's own hop loop, [`portal::follow`].
+//!
+//! Where each module's WGSL twin lives: [`camera`] ↔ `camera.wgsl`,
+//! [`intersect`] ↔ `intersect.wgsl`, [`traverse`] and [`packet`] ↔
+//! `traverse.wgsl` (packets have none: the kernel traces one ray per
+//! invocation), [`shade`] and [`rim`] ↔ `shade.wgsl`, [`light`] and
+//! [`bounce`] ↔ `light.wgsl`, [`portal`] ↔ `portal.wgsl`, [`render`] ↔
+//! `main.wgsl`. [`query`], [`travel`], [`diff`] and [`limits`] are the
+//! host's alone.
 
 pub mod bounce;
 pub mod camera;
