@@ -30,6 +30,10 @@ pub enum Command {
     /// Convert a level between the text format and glTF (`.glb`, `.gltf`),
     /// either way; the extensions choose.
     Convert(ConvertArgs),
+    /// Check a level (and a play script) for everything a render or a
+    /// script run would refuse, without rendering or a GPU: exit 0 and a
+    /// one-line summary when all is well, 1 with every problem otherwise.
+    Check(CheckArgs),
     /// List GPU adapters, the one raygate picks, its limits and features.
     Info {
         /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else all).
@@ -37,6 +41,17 @@ pub enum Command {
         backend: Option<String>,
     },
 }
+
+/// `play --script`'s help: every command the parser takes.
+fn script_help() -> String {
+    format!(
+        "Replay commands from FILE, one per frame, instead of the keyboard and mouse; exits at its end. Commands: {}",
+        crate::play::script::usages()
+    )
+}
+
+/// The image and window size when no `--width`/`--height` is given.
+pub const DEFAULT_SIZE: (u32, u32) = (1280, 720);
 
 /// A vector `x,y,z`. Values starting with a minus sign also work as
 /// `--eye=-3.5,0,2` (or `--eye -3.5,0,2`).
@@ -55,7 +70,7 @@ impl std::str::FromStr for Vector {
         // The bound a level's camera points obey.
         let num = |p: &str| -> Result<f64, String> {
             match p.parse::<f64>() {
-                Ok(v) if v.is_finite() && v.abs() <= MAX_COORD => Ok(v),
+                Ok(v) if scene::limits::coordinate_ok(v) => Ok(v),
                 _ => Err(format!(
                     "expected a number between -{MAX_COORD:e} and {MAX_COORD:e} in {s:?}, found {p:?}"
                 )),
@@ -71,10 +86,10 @@ impl std::str::FromStr for Vector {
 #[derive(Args, Debug, Clone)]
 pub struct ViewArgs {
     /// Image width, pixels.
-    #[arg(long, default_value_t = 1280, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.0, value_parser = validate::side, allow_negative_numbers = true)]
     pub width: u32,
     /// Image height, pixels.
-    #[arg(long, default_value_t = 720, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.1, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
     /// Camera position in the level's own coordinates, e.g. `--eye=-3.5,0,2`.
     #[arg(long, allow_hyphen_values = true)]
@@ -146,13 +161,13 @@ pub enum Quality {
 pub struct PlayArgs {
     pub level: PathBuf,
     /// Window width, pixels.
-    #[arg(long, default_value_t = 1280, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.0, value_parser = validate::side, allow_negative_numbers = true)]
     pub width: u32,
     /// Window height, pixels.
-    #[arg(long, default_value_t = 720, value_parser = validate::side, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SIZE.1, value_parser = validate::side, allow_negative_numbers = true)]
     pub height: u32,
-    /// Render this many frames, then exit.
-    #[arg(long)]
+    /// Render this many frames (1 or more), then exit.
+    #[arg(long, value_parser = validate::frames, allow_negative_numbers = true)]
     pub frames: Option<u32>,
     /// Save the last presented frame as a PNG.
     #[arg(long)]
@@ -162,10 +177,9 @@ pub struct PlayArgs {
     /// Portals a ray may pass through before it gets the terminal colour.
     #[arg(long, default_value_t = 16, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: u32,
-    /// Replay commands from FILE, one per frame (turn YAW PITCH, move F R U,
-    /// wait N, pose, screenshot PATH, save PATH, quit), instead of the
-    /// keyboard and mouse; exits at its end.
-    #[arg(long)]
+    /// Replay commands from FILE, one per frame, instead of the keyboard and
+    /// mouse; exits at its end (the commands: `play::script::COMMANDS`).
+    #[arg(long, help = script_help())]
     pub script: Option<PathBuf>,
     /// Trace at this fraction of the window's size, then upscale (bilinear),
     /// as `render --scale`; a fixed scale turns dynamic resolution off.
@@ -203,11 +217,22 @@ pub struct RayArgs {
     /// Level file (e.g. levels/scene0.txt, or glTF: a .glb or .gltf).
     pub level: PathBuf,
     /// Ray origin, level coordinates, e.g. `--eye=-3.5,0,2`.
-    #[arg(long, allow_hyphen_values = true)]
-    pub eye: Vector,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pixel")]
+    pub eye: Option<Vector>,
     /// Ray direction, level coordinates, non-zero, e.g. `--dir=0,0,-1`.
-    #[arg(long, allow_hyphen_values = true, value_parser = crate::query::direction)]
-    pub dir: Vector,
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::query::direction,
+          required_unless_present = "pixel")]
+    pub dir: Option<Vector>,
+    /// Instead of `--eye`/`--dir`: the ray of pixel X,Y (from the top left)
+    /// of `render`'s image of the level camera's view, e.g. `--pixel 640,360`.
+    #[arg(long, value_parser = crate::pixel::parse, conflicts_with_all = ["eye", "dir"])]
+    pub pixel: Option<(u32, u32)>,
+    /// With `--pixel`: the image's width, as `render --width` [default: 1280].
+    #[arg(long, value_parser = validate::side, allow_negative_numbers = true, requires = "pixel")]
+    pub width: Option<u32>,
+    /// With `--pixel`: the image's height, as `render --height` [default: 720].
+    #[arg(long, value_parser = validate::side, allow_negative_numbers = true, requires = "pixel")]
+    pub height: Option<u32>,
     /// Portals and mirrors the ray may pass through (each is one hop).
     #[arg(long, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: Option<u32>,
@@ -233,3 +258,16 @@ pub struct WalkArgs {
     #[arg(long, value_parser = crate::query::radius, allow_negative_numbers = true)]
     pub radius: Option<f32>,
 }
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// Level file (e.g. levels/scene0.txt).
+    pub level: PathBuf,
+    /// A `play --script` file, checked against the world it will have.
+    #[arg(long)]
+    pub script: Option<PathBuf>,
+}
+
+#[cfg(test)]
+#[path = "cli_docs_tests.rs"]
+mod docs_tests;

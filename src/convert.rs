@@ -27,7 +27,7 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
         } else {
             gltf::to_gltf(&level)?.into_bytes()
         };
-        output::save_bytes(&bytes, out)?;
+        save(&bytes, out)?;
     } else {
         let models = out.parent().unwrap_or(Path::new("")).join("models");
         let (text, new_models) = text_level(&level, &models)?;
@@ -36,9 +36,9 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
                 .with_context(|| format!("cannot create {}", models.display()))?;
         }
         for (path, mesh) in &new_models {
-            output::save_bytes(scene::mesh::obj_text(mesh).as_bytes(), path)?;
+            save(scene::mesh::obj_text(mesh).as_bytes(), path)?;
         }
-        output::save_bytes(text.as_bytes(), out)?;
+        save(text.as_bytes(), out)?;
     }
     eprintln!(
         "raygate convert: wrote {} ({} instances, {} meshes)",
@@ -49,7 +49,7 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Only the formats `convert` writes, into an existing folder.
+/// Only the formats `convert` writes, where a file can be written.
 fn check_target(out: &Path) -> anyhow::Result<()> {
     let ext = out
         .extension()
@@ -60,17 +60,13 @@ fn check_target(out: &Path) -> anyhow::Result<()> {
         "-o {}: expected a level file ending in .txt, .glb or .gltf",
         out.display()
     );
-    let dir = match out.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    anyhow::ensure!(
-        dir.is_dir(),
-        "-o {}: expected an existing folder, found no folder {}",
-        out.display(),
-        dir.display()
-    );
-    Ok(())
+    output::check_writable(out, "-o")
+}
+
+/// Writes `bytes` to `path` atomically.
+fn save(bytes: &[u8], path: &Path) -> anyhow::Result<()> {
+    scene::files::write_bytes_atomic(path, bytes)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// The level as text, and the models it needs that `models` lacks. A mesh

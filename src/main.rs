@@ -1,9 +1,11 @@
 //! raygate: real-time ray-traced portals.
 
+mod check;
 mod cli;
 mod convert;
 mod info;
 mod output;
+mod pixel;
 mod play;
 mod preset;
 mod query;
@@ -15,6 +17,8 @@ use anyhow::Context;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    gpu::probes::quiet_platform_probes();
+    ignore_file_size_signal();
     warnings::install();
     match run(&cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -25,12 +29,29 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// A write past the file-size limit (`ulimit -f`) raises `SIGXFSZ`, whose
+/// default kills the process before the write can fail: the temporary file
+/// would stay behind and nothing be reported. Ignored, the write fails with
+/// "File too large", which is reported and cleaned up like any error.
+fn ignore_file_size_signal() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN installs no
+    // handler and runs before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
+}
+
 fn run(cli: &cli::Cli) -> anyhow::Result<()> {
     match &cli.command {
         cli::Command::Render(args) => render::run(args),
-        cli::Command::Ray(args) => query::run_ray(args),
+        cli::Command::Ray(args) => match args.pixel {
+            Some(pixel) => pixel::run(args, pixel),
+            None => query::run_ray(args),
+        },
         cli::Command::Walk(args) => query::run_walk(args),
         cli::Command::Convert(args) => convert::run(args),
+        cli::Command::Check(args) => check::run(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.
@@ -41,9 +62,6 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                 Some(path) => Some(play::script::load(path)?),
                 None => None,
             };
-            for shot in play::script::screenshots(script.iter().flatten()) {
-                output::check_target(shot, "--script screenshot")?;
-            }
             let settings = trace::RenderSettings {
                 width: a.width,
                 height: a.height,

@@ -107,9 +107,11 @@ impl Rendered {
         if self.rays == 0 {
             return "rasterised, no rays traced".into();
         }
+        let (w, h) = self.image.dimensions();
         format!(
-            "{:.2} Mrays/s, {} portal pixels",
+            "{:.2} Mrays/s, {:.2} rays/pixel, {} portal pixels",
             self.rays as f64 / self.ms / 1e3,
+            self.rays as f64 / (f64::from(w) * f64::from(h)).max(1.0),
             self.portal_pixels
         )
     }
@@ -242,18 +244,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let (scene, times) = (world.flat(), world.accel().times);
     let merged = world.accel().merged_trees();
 
-    if let raster::RendererKind::Raster(_) = args.renderer {
-        let missing = trace::light::features_beyond_the_seed(scene, &frame);
-        if !missing.is_empty() {
-            // Never a silently different image: a raster renderer has the
-            // seed's lighting, so say what it leaves out.
-            eprintln!(
-                "warning: the {} does not trace {}: this image leaves it out; --renderer rt renders it",
-                args.renderer.name(),
-                missing.join(", ")
-            );
-        }
-    }
+    crate::warnings::empty_models(world.level());
+    crate::warnings::raster_lighting(
+        args.renderer,
+        &trace::light::features_beyond_the_seed(scene, &frame),
+        "this image leaves it out; --renderer rt renders it",
+    );
     let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
         (_, raster::RendererKind::Raster(method)) => {
             let options = raster::RasterOptions {

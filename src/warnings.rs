@@ -1,8 +1,36 @@
-//! The level loaders' warnings on stderr: what a file asked for that
-//! raygate refused or changed (a glTF texture, spot light or point
-//! primitive; degenerate triangles dropped) is never silent. Only the
-//! `scene` crate's records are shown: the GPU libraries log their own
-//! chatter through the same facade.
+//! What a run does not refuse but a person must be told, said the same way
+//! wherever it arises: never a silently different image. The level
+//! loaders' own warnings (a glTF texture, spot light or point primitive
+//! refused; degenerate triangles dropped) come through the `log` facade;
+//! [`install`] shows the `scene` crate's on stderr (the GPU libraries log
+//! their own chatter through the same facade, which stays unshown).
+
+use scene::Level;
+
+/// Warns of every model whose triangles were all degenerate: its
+/// instances draw nothing (a level of such models renders black).
+pub fn empty_models(level: &Level) {
+    for (name, mesh) in level.mesh_names.iter().zip(&level.meshes) {
+        if mesh.triangles.is_empty() {
+            eprintln!(
+                "warning: model {name:?} has no triangle that is not degenerate: its instances draw nothing"
+            );
+        }
+    }
+}
+
+/// Warns that `renderer` (a raster one) leaves out `missing` (from
+/// `trace::light::features_beyond_the_seed`): the raster renderers shade
+/// with the seed's lighting. `remedy` says how to get it traced.
+pub fn raster_lighting(renderer: raster::RendererKind, missing: &[&str], remedy: &str) {
+    if matches!(renderer, raster::RendererKind::Raster(_)) && !missing.is_empty() {
+        eprintln!(
+            "warning: the {} does not trace {}: {remedy}",
+            renderer.name(),
+            missing.join(", ")
+        );
+    }
+}
 
 struct Stderr;
 

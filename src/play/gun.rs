@@ -18,6 +18,26 @@ pub struct Gun {
     pub message: Option<String>,
 }
 
+/// What a shot at the crosshair would do now, for the crosshair's colour.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Aim {
+    /// Portal 1 would be placed.
+    Placeable,
+    /// It would be refused, for this reason.
+    Refused(String),
+}
+
+/// What a shot of portal 1 from the camera's centre would do, by the
+/// gun's own rules without placing anything; `None` while the gun is off.
+pub fn aim(world: &World, camera: &Camera, hops: u32) -> Option<Aim> {
+    let (eye, dir) = level_ray(camera);
+    match world.aim_portal(PortalColour::One, eye, dir, hops) {
+        Ok(_) => Some(Aim::Placeable),
+        Err(world::Refusal::NoModel) => None,
+        Err(refusal) => Some(Aim::Refused(refusal.to_string())),
+    }
+}
+
 /// The key that throws a ball.
 pub const THROW_KEY: winit::keyboard::KeyCode = winit::keyboard::KeyCode::KeyT;
 
@@ -71,13 +91,37 @@ impl super::App {
             MouseButton::Right => PortalColour::Two,
             _ => return,
         };
-        let hops = self.opts.max_hops;
+        let hops = self.max_hops;
         self.gun.place(&mut self.world, &self.camera, colour, hops);
     }
 
     /// [`THROW_KEY`] pressed.
     pub(super) fn on_throw(&mut self) {
-        let hops = self.opts.max_hops;
+        let hops = self.max_hops;
         self.gun.throw(&mut self.world, &self.camera, hops);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The window has one hop limit, the HUD's (`App::max_hops`, which
+    /// starts at `--max-hops`): clicks, throws, balls, scripts and frames
+    /// all follow it. A click and the balls used to read the command
+    /// line's value, so after the HUD changed it a scripted `place` and a
+    /// click shot through different numbers of portals. `--max-hops` is
+    /// read once, where the window starts.
+    #[test]
+    fn the_window_reads_the_command_line_hop_limit_once() {
+        let sources = [
+            include_str!("mod.rs"),
+            include_str!("gun.rs"),
+            include_str!("runner.rs"),
+            include_str!("controller.rs"),
+            include_str!("present.rs"),
+            include_str!("events.rs"),
+        ];
+        let needle = ["opts", ".max_hops"].concat();
+        let reads: usize = sources.iter().map(|s| s.matches(&needle).count()).sum();
+        assert_eq!(reads, 1, "{needle} read {reads} times");
     }
 }

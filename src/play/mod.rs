@@ -33,6 +33,7 @@ mod hops;
 mod hud;
 mod keys;
 mod motion;
+pub mod precheck;
 mod present;
 pub mod progressive;
 mod reload;
@@ -73,7 +74,7 @@ pub struct PlayOptions {
     pub backend: Option<String>,
     pub max_hops: u32,
     /// Commands replayed one per frame instead of keyboard and mouse.
-    pub script: Option<Vec<script::Command>>,
+    pub script: Option<script::Script>,
     pub resolution: Resolution,
     /// The renderer the window starts with (R switches).
     pub renderer: raster::RendererKind,
@@ -82,6 +83,9 @@ pub struct PlayOptions {
 }
 
 /// Runs the window until Esc, close, or `--frames` frames.
+/// What the window does about lighting a raster renderer leaves out.
+pub const RASTER_REMEDY: &str = "the window leaves it out until R selects rt";
+
 pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let level = Level::load(&opts.level)
         .with_context(|| format!("cannot load {}", opts.level.display()))?;
@@ -92,15 +96,15 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let camera = world.camera();
     let mut world = prepared(world, &camera);
     let first = world.frame(&camera, &trace::RenderSettings::default())?;
-    let missing = trace::light::features_beyond_the_seed(world.flat(), &first);
-    if matches!(opts.renderer, raster::RendererKind::Raster(_)) && !missing.is_empty() {
-        // Say what the window leaves out: the raster renderers shade with
-        // the seed's lighting (R switches to the ray tracer, which has it).
-        eprintln!(
-            "warning: the {} does not trace {}: the window leaves it out until R selects rt",
-            opts.renderer.name(),
-            missing.join(", ")
-        );
+    crate::warnings::empty_models(world.level());
+    crate::warnings::raster_lighting(
+        opts.renderer,
+        &trace::light::features_beyond_the_seed(world.flat(), &first),
+        RASTER_REMEDY,
+    );
+    // Before any window or display is needed.
+    if let Some(script) = &opts.script {
+        precheck::enforce(script, &world)?;
     }
     let speed = (size * 0.15).max(0.5);
     let reloader = match reload::Reloader::watch(&opts.level) {
@@ -122,10 +126,8 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         )
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let runner = opts.script.take().map(Runner::new);
-    if let Some(runner) = &runner {
-        runner.check(&world)?;
-    }
+    let runner = opts.script.take().map(|s| Runner::new(s.commands()));
+    // The window's one hop limit (the HUD's) starts here.
     let opts_max_hops = opts.max_hops;
     let progressive = Progressive::new(opts.max_samples);
     let first_renderer = opts.renderer;
@@ -198,7 +200,8 @@ struct App {
     script_minimised: bool,
     /// The portal gun's last message (the HUD's slot).
     gun: gun::Gun,
-    /// The HUD's hop limit (starts at `--max-hops`).
+    /// The window's one hop limit, the HUD's (starts at `--max-hops`):
+    /// frames, travel, the gun, balls and scripts all follow it.
     max_hops: u32,
     /// The HUD's mapping toggle: off renders with a hop limit of 0.
     mapping: bool,
@@ -313,18 +316,23 @@ impl App {
             match runner.step(world, &mut self.camera, &mut self.carried, gun, max_hops)? {
                 After::Render => {}
                 After::Screenshot(path) => self.pending_shot = Some(path),
-                After::Switch(kind) => self.set_renderer(kind)?,
+                After::Switch(kind) => {
+                    self.set_renderer(kind)?;
+                    self.warn_lighting(kind);
+                }
                 After::Quit => return self.finish(event_loop),
             }
         } else {
             self.update_camera(dt);
         }
-        self.world.step_balls(self.opts.max_hops);
+        self.world.step_balls(self.max_hops);
         if !self.render_and_present()? {
             return Ok(());
         }
-        if let Some(path) = self.pending_shot.take() {
-            self.save_shown(&path)?;
+        if let Some(path) = self.pending_shot.take()
+            && let Some((w, h)) = self.save_shown(&path)?
+        {
+            eprintln!("raygate play: screenshot {w}x{h} → {}", path.display());
         }
         let scale = self.scale();
         let Some(gfx) = self.gfx.as_mut() else {

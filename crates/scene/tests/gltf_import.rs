@@ -255,6 +255,7 @@ fn extras_make_portals_links_tints_and_mirrors() {
     d.json["scenes"][0]["extras"] = json!({
         "ambient": 0.3, "fog": [0.1, 0.2, 0.3, 0.5], "terminal": "1,0,0", "shadows": false,
         "light_hops": 1, "bounces": 2, "portal_size": [1.5, 2.5],
+        "portal_rim": "1,0,0 0,0,1",
     });
     let level = d.load().unwrap();
     assert_eq!(level.instances[1].mirror, 0.75);
@@ -266,6 +267,7 @@ fn extras_make_portals_links_tints_and_mirrors() {
     assert!(!level.shadows);
     assert_eq!((level.light_hops, level.bounces), (1, 2));
     assert_eq!(level.portal_size, Some([1.5, 2.5]));
+    assert_eq!(level.portal_rim, Some([Vec3::X, Vec3::Z]));
 }
 
 #[test]

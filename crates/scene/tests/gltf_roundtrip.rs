@@ -86,6 +86,7 @@ fn same_level(a: &Level, b: &Level, what: &str) {
         "{what}"
     );
     assert_eq!(a.portal_size, b.portal_size, "{what}");
+    assert_eq!(a.portal_rim, b.portal_rim, "{what}");
     match (&a.camera, &b.camera) {
         (None, None) => {}
         (Some(c), Some(d)) => {

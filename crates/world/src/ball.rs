@@ -16,6 +16,7 @@ use trace::NO_INSTANCE;
 use trace::travel::{Pose, TravelRules, travel};
 
 use crate::World;
+use crate::walk::GRAVITY;
 
 /// The ball's model (radius 1, scaled to [`BALL_RADIUS`]).
 pub const BALL_MODEL: &str = "sphere";
@@ -23,8 +24,6 @@ pub const BALL_MODEL: &str = "sphere";
 pub const BALL_RADIUS: f64 = 0.1;
 /// Launch speed along the view, level units per second.
 pub const THROW_SPEED: f64 = 8.0;
-/// Level units per second squared, along level −Y.
-pub const GRAVITY: f64 = 9.81;
 /// One physics step, seconds: a world step is one frame of a script.
 pub const STEP_SECONDS: f64 = 1.0 / 60.0;
 /// A ball starts this far ahead of the eye (in one travel step, so a wall
@@ -173,7 +172,8 @@ impl World {
         // probe one radius longer finds the surface the ball itself
         // reaches this step, and stops it a radius short of it.
         let reach = rules.radius * pose.scale;
-        let probe = engine_step * (1.0 + reach / engine_step.length().max(f32::MIN_POSITIVE));
+        let length = (engine_step.as_dvec3().length() as f32).max(f32::MIN_POSITIVE);
+        let probe = engine_step * (1.0 + reach / length);
         let landed = travel(self.flat(), &frame, pose, probe, &rules);
         let moved = if landed.contacts > 0 {
             landed

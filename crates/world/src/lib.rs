@@ -18,15 +18,14 @@ mod save_gltf;
 pub mod walk;
 mod world;
 
-pub use ball::{
-    BALL_MODEL, BALL_RADIUS, Ball, GRAVITY, LAUNCH_DISTANCE, STEP_SECONDS, THROW_SPEED,
-};
+pub use ball::{BALL_MODEL, BALL_RADIUS, Ball, LAUNCH_DISTANCE, STEP_SECONDS, THROW_SPEED};
 pub use camera::Camera;
 pub use error::WorldError;
 pub use frame::frame;
 pub use gun::{
-    DEFAULT_PORTAL_SIZE, PORTAL_MODEL, Placed, PortalColour, Refusal, SURFACE_OFFSET,
-    unity_euler_deg,
+    DEFAULT_PORTAL_SIZE, PORTAL_MODEL, Placed, PortalColour, RIM_FRACTION, Refusal, SURFACE_OFFSET,
+    rim_of, unity_euler_deg,
 };
 pub use save::level_text;
+pub use walk::GRAVITY;
 pub use world::World;

@@ -25,19 +25,7 @@ impl World {
             scene::gltf::to_gltf(&self.level).map(String::into_bytes)
         }
         .map_err(|e| write_error(e.to_string()))?;
-        // Beside the target, then renamed over it: a failed write leaves
-        // the old file as it was.
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let temp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-        let result = std::fs::write(&temp, &bytes).and_then(|()| std::fs::rename(&temp, path));
-        if let Err(e) = result {
-            let _ = std::fs::remove_file(&temp);
-            return Err(write_error(e.to_string()));
-        }
-        Ok(())
+        scene::files::write_bytes_atomic(path, &bytes).map_err(|e| write_error(e.to_string()))
     }
 }
 

@@ -39,13 +39,15 @@ impl World {
     /// ([`accel::Merge`]); the first edit of an instance undoes merges.
     pub fn with_merge(level: Level, quality: BuildQuality, merge: Merge) -> World {
         let accel = SceneAccel::build_with(&level, quality, merge);
-        World {
+        let mut world = World {
             level,
             accel,
             reorigin_distance: 0.0,
             dirty: Dirty::NONE,
             balls: Vec::new(),
-        }
+        };
+        world.apply_rims();
+        world
     }
 
     pub fn load(path: &Path) -> Result<World, LevelError> {
@@ -73,6 +75,20 @@ impl World {
 
     /// Sets the camera a saved level starts at.
     pub fn set_camera(&mut self, spec: CameraSpec) {
+        self.level.camera = Some(spec);
+    }
+
+    /// Sets the camera a saved level starts at to `camera`. The level's
+    /// own `% Camera:` is kept when it gives exactly this camera: the
+    /// target written is `eye + forward`, which reads back as a forward a
+    /// rounding away, so a level saved, loaded and saved again would
+    /// otherwise change the camera's last digits each time.
+    pub fn set_camera_pose(&mut self, camera: &Camera) {
+        let current = self.level.start_camera();
+        let spec = match Camera::from_spec(&current) == *camera {
+            true => current,
+            false => camera.spec(),
+        };
         self.level.camera = Some(spec);
     }
 

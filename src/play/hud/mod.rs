@@ -11,7 +11,7 @@ use winit::window::Window;
 mod fonts;
 mod panel;
 
-pub use panel::{Controls, Figures, spp_line};
+pub use panel::{Controls, Counted, Figures, spp_line};
 
 /// How long a message stays up.
 pub const MESSAGE_TIME: Duration = Duration::from_secs(4);
@@ -104,6 +104,9 @@ impl Hud {
         let input = self.state.take_egui_input(window);
         let (help, message, error) = (self.help, self.message.clone(), self.level_error.clone());
         let output = self.ctx.run_ui(input, |ui| {
+            if let Some(aim) = &figures.aim {
+                panel::crosshair(ui, aim);
+            }
             let ctx = ui.ctx().clone();
             egui::Window::new("raygate")
                 .default_pos([8.0, 8.0])

@@ -12,11 +12,10 @@ pub struct Figures {
     /// Mean frame time over the last stats period, ms.
     pub frame_ms: f64,
     pub mrays_per_s: f64,
-    /// Rays the kernel traced per traced pixel.
-    pub rays_per_pixel: f64,
+    /// The latest traced frame's counts, of that frame's own size.
+    pub counted: Option<Counted>,
     /// The CPU probe's hops histogram of the frame (`hops.rs`).
     pub hops: crate::play::hops::Histogram,
-    pub portal_pixels: u64,
     /// Kernel time by GPU timestamps, where the adapter has them.
     pub kernel_ms: Option<f64>,
     pub traced: (u32, u32),
@@ -29,9 +28,50 @@ pub struct Figures {
     pub rasterised: bool,
     /// `fly` or `walk`, and whether gravity is on.
     pub mode: String,
+    /// What a shot at the crosshair would do (`None`: the gun is off).
+    pub aim: Option<crate::play::gun::Aim>,
     /// Samples a pixel in the traced image and the cap it refines to
     /// (`None` for a raster renderer).
     pub spp: Option<(u32, u32)>,
+}
+
+/// One traced frame's counts, per its own traced pixels: the counters
+/// reach the window frames after they were traced, when the traced size
+/// may have changed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Counted {
+    pub rays: u64,
+    /// Pixels whose sample of that frame passed a portal or a mirror.
+    pub portal_pixels: u64,
+    pub traced: (u32, u32),
+}
+
+impl From<gpu::StatsSnapshot> for Counted {
+    fn from(s: gpu::StatsSnapshot) -> Counted {
+        Counted {
+            rays: s.rays,
+            portal_pixels: s.portal_pixels,
+            traced: s.traced,
+        }
+    }
+}
+
+impl Counted {
+    pub fn rays_per_pixel(&self) -> f64 {
+        let (w, h) = self.traced;
+        self.rays as f64 / (f64::from(w) * f64::from(h)).max(1.0)
+    }
+
+    /// The HUD's line, also the exit line's: `render`'s summary of the
+    /// same view at `traced` pixels counts the same portal pixels.
+    pub fn line(&self) -> String {
+        let (w, h) = self.traced;
+        format!(
+            "portal pixels {} of {w}x{h}, rays/pixel {:.2}",
+            self.portal_pixels,
+            self.rays_per_pixel()
+        )
+    }
 }
 
 /// What the HUD's controls change.
@@ -60,8 +100,9 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         if let Some(k) = f.kernel_ms {
             ui.monospace(format!("kernel {k:.1} ms"));
         }
-        ui.monospace(format!("portal pixels {}", f.portal_pixels));
-        ui.monospace(format!("rays/pixel {:.2}", f.rays_per_pixel));
+        if let Some(counted) = &f.counted {
+            ui.monospace(counted.line());
+        }
     }
     if let Some(spp) = f.spp {
         ui.monospace(spp_line(spp));
@@ -139,4 +180,34 @@ pub fn help(ui: &mut Ui) {
             ui.end_row();
         }
     });
+}
+
+/// The crosshair at the view's centre (where the gun shoots): white where
+/// a shot would place a portal, red with the reason where it would be
+/// refused.
+pub fn crosshair(ui: &Ui, aim: &crate::play::gun::Aim) {
+    use crate::play::gun::Aim;
+    let centre = ui.max_rect().center();
+    let (colour, reason) = match aim {
+        Aim::Placeable => (Color32::WHITE, None),
+        Aim::Refused(why) => (Color32::from_rgb(255, 70, 60), Some(why)),
+    };
+    // Above the HUD's windows: the centre may lie under one.
+    let layer = egui::LayerId::new(egui::Order::Foreground, egui::Id::unique("crosshair"));
+    let painter = ui.ctx().layer_painter(layer);
+    let stroke = egui::Stroke::new(2.0, colour);
+    for (dx, dy) in [(1.0, 0.0), (0.0, 1.0)] {
+        let d = egui::vec2(dx, dy);
+        painter.line_segment([centre - d * 9.0, centre - d * 3.0], stroke);
+        painter.line_segment([centre + d * 3.0, centre + d * 9.0], stroke);
+    }
+    if let Some(why) = reason {
+        painter.text(
+            centre + egui::vec2(0.0, 14.0),
+            egui::Align2::CENTER_TOP,
+            why,
+            egui::FontId::proportional(13.0),
+            colour,
+        );
+    }
 }

@@ -29,7 +29,10 @@ pub struct Folder<'a> {
 impl ResourceSource for Folder<'_> {
     fn read(&mut self, uri: &str, max: u64) -> Result<Vec<u8>, String> {
         let path = self.dir.join(uri);
-        let file = std::fs::File::open(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let shown = |e: std::io::Error| format!("{}: {e}", path.display());
+        // Before opening: a FIFO would block the open, a device never end.
+        crate::files::regular_or_absent(&path).map_err(shown)?;
+        let file = std::fs::File::open(&path).map_err(shown)?;
         let mut bytes = Vec::new();
         file.take(max)
             .read_to_end(&mut bytes)

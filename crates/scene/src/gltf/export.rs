@@ -246,6 +246,7 @@ fn scene_extras(level: &Level) -> Value {
     if let Some(size) = level.portal_size {
         extras["portal_size"] = json!(size);
     }
+    extras["portal_rim"] = json!(crate::level::portal_rim_text(level.portal_rim));
     extras
 }
 

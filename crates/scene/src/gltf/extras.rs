@@ -93,7 +93,7 @@ pub(super) fn node(node: &At, who: &str, file: &str) -> Result<NodeExtras, GltfE
 }
 
 /// The text format's `% Key:` for each scene extras key.
-const SCENE_KEYS: [(&str, &str); 7] = [
+const SCENE_KEYS: [(&str, &str); 8] = [
     ("ambient", "Ambient"),
     ("fog", "Fog"),
     ("terminal", "Terminal"),
@@ -101,6 +101,7 @@ const SCENE_KEYS: [(&str, &str); 7] = [
     ("light_hops", "LightHops"),
     ("bounces", "Bounces"),
     ("portal_size", "PortalSize"),
+    ("portal_rim", "PortalRim"),
 ];
 
 /// The scene's extras as `% Key: value` lines, each with its JSON path.
@@ -124,7 +125,13 @@ pub(super) fn scene(scene: &At, file: &str) -> Result<Vec<(String, String)>, Glt
             continue;
         };
         let value = match at.value {
-            Value::Bool(b) if text_key == "Shadows" => if *b { "on" } else { "off" }.to_string(),
+            Value::Bool(b) if matches!(text_key, "Shadows" | "PortalRim") => {
+                if *b { "on" } else { "off" }.to_string()
+            }
+            // `r,g,b r,g,b`: its commas and its one space are the key's own.
+            Value::String(s) if text_key == "PortalRim" => {
+                s.split_whitespace().collect::<Vec<_>>().join(" ")
+            }
             Value::Number(n) if text_key == "Shadows" && n.as_f64() == Some(1.0) => "on".into(),
             Value::Number(n) if text_key == "Shadows" && n.as_f64() == Some(0.0) => "off".into(),
             v => words(v, " ").ok_or_else(|| bad(&at, "a number, numbers, or text"))?,
