@@ -2,6 +2,7 @@
 
 mod check;
 mod cli;
+mod convert;
 mod info;
 mod output;
 mod pixel;
@@ -18,6 +19,7 @@ use clap::Parser;
 fn main() -> std::process::ExitCode {
     gpu::probes::quiet_platform_probes();
     ignore_file_size_signal();
+    warnings::install();
     match run(&cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {
@@ -49,6 +51,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
         },
         cli::Command::Walk(args) => query::run_walk(args),
         cli::Command::Check(args) => check::run(args),
+        cli::Command::Convert(args) => convert::run(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.

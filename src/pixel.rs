@@ -56,6 +56,7 @@ pub fn run(args: &RayArgs, (x, y): (u32, u32)) -> anyhow::Result<()> {
     let ray = trace::camera::primary_ray(&frame, x, y, 0);
     let coords = LevelCoords {
         origin: world.origin(),
+        frame: world.level().frame,
     };
     let (eye, dir) = (
         coords.point_to_level(ray.origin),

@@ -1,5 +1,6 @@
 //! What a run does not refuse but a person must be told, said the same way
-//! wherever it arises: never a silently different image.
+//! wherever it arises: never a silently different image. The level
+//! loaders' own warnings come through the `log` facade ([`install`]).
 
 use scene::Level;
 
@@ -25,5 +26,34 @@ pub fn raster_lighting(renderer: raster::RendererKind, missing: &[&str], remedy:
             renderer.name(),
             missing.join(", ")
         );
+    }
+}
+
+/// The level loaders' warnings (a glTF texture, spot light or point
+/// primitive refused; degenerate triangles dropped) reach stderr through
+/// this logger. Only the `scene` crate's records are shown: the GPU
+/// libraries log their own chatter through the same facade.
+struct Stderr;
+
+impl log::Log for Stderr {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Warn && metadata.target().starts_with("scene")
+    }
+
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            eprintln!("warning: {}", record.args());
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+static STDERR: Stderr = Stderr;
+
+/// Installs the stderr logger once; a second call does nothing.
+pub fn install() {
+    if log::set_logger(&STDERR).is_ok() {
+        log::set_max_level(log::LevelFilter::Warn);
     }
 }

@@ -187,6 +187,7 @@ fn tiny_level(with_portals: bool) -> Level {
         light_hops: 0,
         bounces: 0,
         portal_rim: None,
+        frame: scene::LevelFrame::Unity,
     }
 }
 

@@ -35,6 +35,7 @@ fn step(level: &Level, eye: [f64; 3], scale: f32, dz: f64) -> Moved {
     let frame = world::frame(level, &camera, &RenderSettings::default(), accel.origin());
     let coords = LevelCoords {
         origin: accel.origin(),
+        frame: level.frame,
     };
     let start = Pose {
         scale,

@@ -5,6 +5,7 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
+use scene::{LinkMapping, Placement};
 use world::{Camera, World};
 
 use super::controller::turn;
@@ -63,21 +64,31 @@ impl Runner {
                 *camera = travel_camera(world, camera, carried, displacement, max_hops);
             }
             Command::Wait(n) => self.waiting = n.saturating_sub(1),
-            Command::Pose => println!("{}", pose_json(&level_pose(camera, carried))),
+            Command::Pose => {
+                let pose = level_pose(camera, carried, world.level().frame);
+                println!("{}", pose_json(&pose));
+            }
             Command::Screenshot(path) => return Ok(After::Screenshot(path)),
             Command::Save(path) => {
                 world.set_camera_pose(camera);
-                world.save(&path)?;
+                world.save_level(&path)?;
                 eprintln!("raygate play: saved → {}", path.display());
             }
             Command::Set { name, placement } => {
                 let index = instance(world, &name)?;
+                let placement = stored_placement(world.level().frame, placement);
                 world
                     .move_instance(index, placement)
                     .map_err(|e| anyhow::anyhow!("set {name}: {e}"))?;
             }
             Command::Link { a, b, mapping } => {
                 let (ia, ib) = (instance(world, &a)?, instance(world, &b)?);
+                let mapping = match mapping {
+                    LinkMapping::Euler(deg) => {
+                        LinkMapping::Euler(world.level().frame.to_unity_euler(deg))
+                    }
+                    other => other,
+                };
                 world
                     .link(ia, ib, mapping)
                     .map_err(|e| anyhow::anyhow!("link {a} {b}: {e}"))?;
@@ -110,13 +121,25 @@ fn instance(world: &World, name: &str) -> anyhow::Result<usize> {
     }
 }
 
+/// A script's placement (level coordinates) as the Unity placement an
+/// instance stores.
+fn stored_placement(frame: scene::LevelFrame, p: Placement) -> Placement {
+    let [position, rotation_deg, scale] =
+        frame.to_unity_placement([p.position, p.rotation_deg, p.scale]);
+    Placement {
+        position,
+        rotation_deg,
+        scale,
+    }
+}
+
 /// The camera's pose in level coordinates, with the traveller's scale.
-fn level_pose(camera: &Camera, carried: &Carried) -> LevelPose {
+fn level_pose(camera: &Camera, carried: &Carried, frame: scene::LevelFrame) -> LevelPose {
     let (_, up) = camera.basis();
     LevelPose {
-        eye: scene::unity::to_level(camera.eye),
-        forward: scene::unity::to_level(camera.forward),
-        up: scene::unity::to_level(up),
+        eye: frame.to_level(camera.eye),
+        forward: frame.to_level(camera.forward),
+        up: frame.to_level(up),
         scale: carried.scale,
         crossed: carried.crossed,
     }

@@ -22,6 +22,7 @@ pub use error::{LevelError, LevelErrorKind};
 pub use instance::{TRANSFORM_FIELDS, within_world};
 pub use keys::{MAX_LIGHTS, PORTAL_SIZE_RANGE};
 pub use links::{f32_safe, link_travels};
+pub use load::read_capped;
 pub use models::{ModelDir, ModelError, ModelSource};
 pub use rim::{DEFAULT_PORTAL_RIM, portal_rim_text};
 
@@ -62,6 +63,9 @@ pub struct Level {
     /// `% PortalRim:`: the colours of the portal gun's two portals' rims,
     /// first and second (default [`DEFAULT_PORTAL_RIM`]); `None` is off.
     pub portal_rim: Option<[Vec3; 2]>,
+    /// The coordinates the level's file, and every interface that shows
+    /// or takes its points, speak.
+    pub frame: crate::LevelFrame,
 }
 
 /// `% LightHops:` when the level does not say.
@@ -186,7 +190,8 @@ pub struct CameraSpec {
 
 impl Level {
     /// Parses a level file and loads the models it names from the
-    /// `models/` folder beside it.
+    /// `models/` folder beside it; a `.gltf` or `.glb` file is read as
+    /// glTF ([`crate::gltf`]).
     pub fn load(path: &std::path::Path) -> Result<Level, LevelError> {
         load::load(path)
     }
