@@ -27,13 +27,13 @@ pub enum Command {
     Ray(RayArgs),
     /// Move a body by one step through portals and print its pose as JSON.
     Walk(WalkArgs),
-    /// Convert a level between the text format and glTF (`.glb`, `.gltf`),
-    /// either way; the extensions choose.
-    Convert(ConvertArgs),
     /// Check a level (and a play script) for everything a render or a
     /// script run would refuse, without rendering or a GPU: exit 0 and a
     /// one-line summary when all is well, 1 with every problem otherwise.
     Check(CheckArgs),
+    /// Convert a level between the text format and glTF (`.glb`, `.gltf`),
+    /// either way; the extensions choose.
+    Convert(ConvertArgs),
     /// List GPU adapters, the one raygate picks, its limits and features.
     Info {
         /// vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else all).

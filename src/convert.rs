@@ -27,7 +27,7 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
         } else {
             gltf::to_gltf(&level)?.into_bytes()
         };
-        save(&bytes, out)?;
+        output::save_bytes(&bytes, out)?;
     } else {
         let models = out.parent().unwrap_or(Path::new("")).join("models");
         let (text, new_models) = text_level(&level, &models)?;
@@ -36,9 +36,9 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
                 .with_context(|| format!("cannot create {}", models.display()))?;
         }
         for (path, mesh) in &new_models {
-            save(scene::mesh::obj_text(mesh).as_bytes(), path)?;
+            output::save_bytes(scene::mesh::obj_text(mesh).as_bytes(), path)?;
         }
-        save(text.as_bytes(), out)?;
+        output::save_bytes(text.as_bytes(), out)?;
     }
     eprintln!(
         "raygate convert: wrote {} ({} instances, {} meshes)",
@@ -61,12 +61,6 @@ fn check_target(out: &Path) -> anyhow::Result<()> {
         out.display()
     );
     output::check_writable(out, "-o")
-}
-
-/// Writes `bytes` to `path` atomically.
-fn save(bytes: &[u8], path: &Path) -> anyhow::Result<()> {
-    scene::files::write_bytes_atomic(path, bytes)
-        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// The level as text, and the models it needs that `models` lacks. A mesh

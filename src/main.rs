@@ -50,8 +50,8 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
             None => query::run_ray(args),
         },
         cli::Command::Walk(args) => query::run_walk(args),
-        cli::Command::Convert(args) => convert::run(args),
         cli::Command::Check(args) => check::run(args),
+        cli::Command::Convert(args) => convert::run(args),
         cli::Command::Info { backend } => info::run(backend.clone()),
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.

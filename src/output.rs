@@ -1,5 +1,5 @@
-//! Images on disk: a target checked before any work, and a write that
-//! either completes or leaves nothing behind
+//! Images (and converted levels) on disk: a target checked before any
+//! work, and a write that either completes or leaves nothing behind
 //! ([`scene::files::write_atomic`]).
 
 use std::fs;
@@ -69,6 +69,15 @@ pub fn at_size(image: RgbaImage, size: (u32, u32)) -> RgbaImage {
 pub fn save_png(image: &RgbaImage, path: &Path) -> anyhow::Result<()> {
     write_atomic(path, |file| encode_png(image, file))
         .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Writes `bytes` to `path` atomically, as [`save_png`] writes an image.
+pub fn save_bytes(bytes: &[u8], path: &Path) -> anyhow::Result<()> {
+    write_atomic(path, |mut file| {
+        file.write_all(bytes)?;
+        Ok(file)
+    })
+    .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Encodes `image` as a PNG into `sink`, buffered, and returns the sink

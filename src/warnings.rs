@@ -1,9 +1,6 @@
 //! What a run does not refuse but a person must be told, said the same way
 //! wherever it arises: never a silently different image. The level
-//! loaders' own warnings (a glTF texture, spot light or point primitive
-//! refused; degenerate triangles dropped) come through the `log` facade;
-//! [`install`] shows the `scene` crate's on stderr (the GPU libraries log
-//! their own chatter through the same facade, which stays unshown).
+//! loaders' own warnings come through the `log` facade ([`install`]).
 
 use scene::Level;
 
@@ -32,6 +29,10 @@ pub fn raster_lighting(renderer: raster::RendererKind, missing: &[&str], remedy:
     }
 }
 
+/// The level loaders' warnings (a glTF texture, spot light or point
+/// primitive refused; degenerate triangles dropped) reach stderr through
+/// this logger. Only the `scene` crate's records are shown: the GPU
+/// libraries log their own chatter through the same facade.
 struct Stderr;
 
 impl log::Log for Stderr {
