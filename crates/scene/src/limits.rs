@@ -70,6 +70,10 @@ pub fn travel_scale_ok(scale: f64) -> bool {
 /// shading sums finite in `f32`.
 pub const MAX_LIGHT_COLOUR: f64 = 1e6;
 
+/// Most point lights a level may have: both tracers shade with a fixed
+/// array of this many (`accel::layout::Frame::lights`).
+pub const MAX_LIGHTS: usize = 4;
+
 /// Most portals a light path may pass (`% LightHops:`). Each hop multiplies
 /// the light paths a shading point traces by up to the number of directed
 /// links less one, so the bound is small.

@@ -9,8 +9,7 @@ use super::{CameraSpec, Fog, LinkMapping, PointLight};
 use crate::limits::{MAX_BOUNCES, MAX_COORD, MAX_LIGHT_COLOUR, MAX_LIGHT_HOPS, quote};
 use crate::unity;
 
-/// The tracer shades with at most this many point lights.
-pub const MAX_LIGHTS: usize = 4;
+pub use crate::limits::MAX_LIGHTS;
 
 /// The range of each side of `% PortalSize: w h`, level units: small
 /// enough to stay far within f32's range once placed, large enough to be
