@@ -200,6 +200,15 @@ pub struct PlayArgs {
     /// --script or --screenshot, whose images compare with `render`'s.
     #[arg(long, value_parser = validate::samples, allow_negative_numbers = true)]
     pub max_samples: Option<u32>,
+    /// Trace on the CPU reference tracer, uploading its frames to the
+    /// window (the default on a CPU adapter such as lavapipe), as `render
+    /// --cpu`.
+    #[arg(long, conflicts_with = "gpu")]
+    pub cpu: bool,
+    /// Trace with the GPU kernel, even on a CPU adapter (the default on a
+    /// GPU), as `render --gpu`.
+    #[arg(long)]
+    pub gpu: bool,
 }
 
 #[derive(Args, Debug)]

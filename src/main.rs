@@ -10,6 +10,7 @@ mod play;
 mod preset;
 mod query;
 mod render;
+mod tracer;
 mod validate;
 mod warnings;
 
@@ -89,6 +90,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                     script.is_some() || a.screenshot.is_some(),
                 ),
                 script,
+                forced: (a.cpu, a.gpu),
             })
         }
     }

@@ -197,18 +197,11 @@ fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
     }
 }
 
-/// `--cpu` or `--gpu` if given (clap refuses both), else the tracer the
-/// best adapter calls for (`gpu::adapter`): found by enumerating adapters,
-/// no device is opened for the choice.
+/// `--cpu` or `--gpu` if given, else the tracer the best adapter calls
+/// for: found by enumerating adapters, no device is opened for the choice.
 fn choose_tracer(args: &RenderArgs) -> anyhow::Result<TracerChoice> {
-    let forced = |tracer, flag: &str| TracerChoice {
-        tracer,
-        why: flag.to_string(),
-    };
-    Ok(match (args.cpu, args.gpu) {
-        (true, _) => forced(Tracer::Cpu, "--cpu"),
-        (_, true) => forced(Tracer::Kernel, "--gpu"),
-        _ => gpu::adapter::default_tracer(gpu::adapter::best_adapter(args.backend.as_deref()))?,
+    crate::tracer::choose((args.cpu, args.gpu), || {
+        gpu::adapter::best_adapter(args.backend.as_deref())
     })
 }
 
@@ -268,11 +261,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     eprintln!(
         "{}: {} ({}): {}x{} traced at {}x{} on the {} in {:.1} ms ({}); load {:.1} ms, BVH {:.1} ms + {:.2} ms{} -> {}",
         args.level.display(),
-        match choice.as_ref().map(|c| c.tracer) {
-            Some(Tracer::Cpu) => "cpu tracer",
-            Some(Tracer::Kernel) => "gpu kernel",
-            None => args.renderer.name(),
-        },
+        choice
+            .as_ref()
+            .map_or(args.renderer.name(), |c| crate::tracer::name(c.tracer)),
         choice.as_ref().map_or("--renderer", |c| c.why.as_str()),
         width,
         height,

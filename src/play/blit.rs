@@ -1,10 +1,9 @@
-//! The present pass: a fullscreen triangle copies the kernel's storage
-//! texture onto the surface, texel for texel at the same size, upscaled
-//! bilinearly when the kernel traced fewer pixels (play's `--scale` and
+//! The present pass: a fullscreen triangle copies the traced (or
+//! rasterised) texture onto the surface, texel for texel at the same size,
+//! upscaled bilinearly when fewer pixels were traced (play's `--scale` and
 //! dynamic resolution), onto a non-sRGB surface where there is one, else
 //! the shader decodes so the displayed bytes still equal the PNG's.
 
-use gpu::Renderer;
 use gpu::wgpu;
 
 /// The blit shader (`wgsl/blit.wgsl`).
@@ -32,10 +31,11 @@ pub fn pick_format(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureForm
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Generation {
     Kernel(u64),
+    Cpu(u64),
     Raster(u64),
 }
 
-/// The texture the blit shows: the kernel's output or a raster renderer's.
+/// The texture the blit shows: a tracer's output or a raster renderer's.
 pub struct Source<'a> {
     pub view: &'a wgpu::TextureView,
     pub generation: Generation,
@@ -44,7 +44,7 @@ pub struct Source<'a> {
 }
 
 impl<'a> Source<'a> {
-    pub fn kernel(renderer: &'a Renderer) -> Source<'a> {
+    pub fn kernel(renderer: &'a gpu::Renderer) -> Source<'a> {
         Source {
             view: renderer.output_view(),
             generation: Generation::Kernel(renderer.output_generation()),
@@ -81,7 +81,7 @@ impl Blit {
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
         srgb_target: bool,
-        renderer: &Renderer,
+        source: Source,
     ) -> Blit {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("blit"),
@@ -127,12 +127,12 @@ impl Blit {
             view_formats: &[],
         });
         let pipeline = pipeline(device, &module, &layout, format, srgb_target);
-        let group = bind_group(device, &layout, renderer.output_view(), &ratio);
+        let group = bind_group(device, &layout, source.view, &ratio);
         Blit {
             pipeline,
             layout,
             group,
-            generation: Generation::Kernel(renderer.output_generation()),
+            generation: source.generation,
             ratio,
             // Written before the first frame by `refresh`.
             ratio_now: [0.0, 0.0],

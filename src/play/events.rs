@@ -20,7 +20,8 @@ impl ApplicationHandler for App {
             return;
         }
         let size = (self.opts.width, self.opts.height);
-        match gfx::init(event_loop, &self.world, size, self.opts.backend.as_deref()) {
+        let tracer = (self.opts.backend.as_deref(), self.opts.forced);
+        match gfx::init(event_loop, &self.world, size, tracer) {
             Ok(Some(gfx)) => {
                 gfx.window.request_redraw();
                 self.gfx = Some(gfx);

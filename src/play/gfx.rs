@@ -1,11 +1,12 @@
-//! The window's GPU side: surface, device, renderer and blit, created once
-//! the event loop resumes and reconfigured on resize.
+//! The window's GPU side: surface, device, the tracer's frames and blit,
+//! created once the event loop resumes and reconfigured on resize. The
+//! device serves the surface, blit and HUD whichever tracer draws.
 
 use std::sync::Arc;
 
 use anyhow::Context as _;
 use gpu::wgpu;
-use gpu::{GpuContext, GpuError, KernelOptions, Renderer};
+use gpu::{GpuContext, GpuError};
 use winit::dpi::PhysicalSize;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
@@ -13,6 +14,7 @@ use world::World;
 
 use super::blit::{Blit, pick_format};
 use super::dynres;
+use super::frames::FrameSource;
 use super::hud::Hud;
 
 /// Fields drop in declaration order: GPU objects, then the surface, then
@@ -20,7 +22,10 @@ use super::hud::Hud;
 /// after its device or window).
 pub struct Gfx {
     pub hud: Hud,
-    pub renderer: Renderer,
+    /// The ray tracer's frames (the kernel or the CPU tracer).
+    pub tracer: FrameSource,
+    /// `cpu tracer (why)`: the tracer and why, for the HUD and the title.
+    pub tracer_line: String,
     /// The raster renderer, made on the first switch to a raster method.
     pub raster: Option<raster::RasterRenderer>,
     pub blit: Blit,
@@ -32,13 +37,14 @@ pub struct Gfx {
     pub minimised: bool,
 }
 
-/// Opens the window and its GPU objects; `None` (with a message printed)
-/// when there is no adapter.
+/// Opens the window and its GPU objects, the tracer picked by `forced`
+/// (`--cpu`, `--gpu`) or else by the window's adapter as `render` picks;
+/// `None` (with a message printed) when there is no adapter.
 pub fn init(
     event_loop: &ActiveEventLoop,
     world: &World,
     (w, h): (u32, u32),
-    backend: Option<&str>,
+    (backend, forced): (Option<&str>, (bool, bool)),
 ) -> anyhow::Result<Option<Gfx>> {
     let attrs = Window::default_attributes()
         .with_title(format!("raygate - {}", world.level().name))
@@ -79,15 +85,13 @@ pub fn init(
     if !minimised {
         surface.configure(&ctx.device, &config);
     }
-    let renderer = Renderer::new(
-        &ctx,
-        world.flat(),
-        KernelOptions::ALL,
-        config.width,
-        config.height,
-    )?;
-    let blit = Blit::new(&ctx.device, format, srgb_target, &renderer);
+    let choice = crate::tracer::choose(forced, || Ok(ctx.info.clone()))?;
+    let size = (config.width, config.height);
+    let tracer = FrameSource::new(choice.tracer, &ctx, world.flat(), size)?;
+    let blit = Blit::new(&ctx.device, format, srgb_target, tracer.source());
     let hud = Hud::new(&window, &ctx.device, format);
+    let tracer_line = crate::tracer::line(&choice);
+    window.set_title(&format!("raygate - {} - {tracer_line}", world.level().name));
     eprintln!(
         "raygate play: {} on {} ({:?} surface{}){}",
         world.level().name,
@@ -104,9 +108,12 @@ pub fn init(
             ""
         }
     );
+    // Tests and the window bench read which tracer draws, and why.
+    eprintln!("raygate play: {}: {tracer_line}", world.level().name);
     Ok(Some(Gfx {
         hud,
-        renderer,
+        tracer,
+        tracer_line,
         raster: None,
         blit,
         surface,
@@ -123,7 +130,7 @@ impl Gfx {
         (self.config.width, self.config.height)
     }
 
-    /// Reconfigures for a window of `size`, the kernel tracing it at `scale`.
+    /// Reconfigures for a window of `size`, traced at `scale`.
     pub fn resize(&mut self, size: PhysicalSize<u32>, scale: f64) -> anyhow::Result<()> {
         if size.width == 0 || size.height == 0 {
             self.minimised = true;
@@ -132,8 +139,8 @@ impl Gfx {
         // The storage texture first: it checks the size against the
         // device limits, so an impossible size is an error, not a
         // misconfigured surface.
-        let (w, h) = dynres::traced_size((size.width, size.height), scale);
-        self.renderer.resize(w, h)?;
+        let traced = dynres::traced_size((size.width, size.height), scale);
+        self.tracer.resize(&self.ctx, traced)?;
         self.minimised = false;
         self.config.width = size.width;
         self.config.height = size.height;

@@ -1,8 +1,9 @@
 //! Test hooks of `raygate play`, set through the environment so that they
 //! stay out of the command line: a scripted series of window sizes
-//! (`RAYGATE_PLAY_SIZES`) and a periodic resident-memory report
-//! (`RAYGATE_PLAY_MEMORY_EVERY`). `scripts/soak` and the window tests drive
-//! them.
+//! (`RAYGATE_PLAY_SIZES`), a periodic resident-memory report
+//! (`RAYGATE_PLAY_MEMORY_EVERY`) and a line per frame
+//! (`RAYGATE_PLAY_FRAME_LOG`). `scripts/soak`, the window tests and the
+//! window bench drive them.
 
 use std::collections::VecDeque;
 use std::time::Instant;
@@ -125,6 +126,12 @@ impl MemoryReport {
         eprintln!("raygate play: frame {frames}, resident {resident}{ms}");
         self.since = Some((frames, now));
     }
+}
+
+/// `RAYGATE_PLAY_FRAME_LOG=1`: whether to print each presented frame's
+/// period (from the previous frame's start to this one's) and traced scale.
+pub fn frame_log() -> bool {
+    std::env::var_os("RAYGATE_PLAY_FRAME_LOG").is_some_and(|v| v == "1")
 }
 
 /// VmRSS from `/proc/self/status` (Linux only).

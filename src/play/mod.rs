@@ -1,7 +1,9 @@
-//! `raygate play LEVEL`: the kernel live in a window.
+//! `raygate play LEVEL`: the ray tracer live in a window.
 //!
-//! Each frame the compute kernel writes the renderer's storage texture, a
-//! fullscreen triangle copies it onto the surface (upscaling when fewer
+//! Each frame the tracer `render` would pick (the kernel on a GPU, the CPU
+//! tracer on a CPU adapter; `--gpu`/`--cpu` force one: [`frames`]) writes
+//! the window's output texture, a fullscreen triangle copies it onto the
+//! surface (upscaling when fewer
 //! pixels were traced: `--scale`, or dynamic resolution holding
 //! `--target-ms`), and the HUD is drawn over the surface image only, so
 //! screenshots never carry it. Fly or walk (F) through portals: motion is
@@ -24,8 +26,10 @@ use world::{Camera, World};
 
 mod blit;
 mod controller;
+mod cpu_frames;
 pub mod dynres;
 mod events;
+mod frames;
 mod gfx;
 mod gun;
 mod hooks;
@@ -80,6 +84,8 @@ pub struct PlayOptions {
     pub renderer: raster::RendererKind,
     /// Samples a pixel the still ray-traced image refines to.
     pub max_samples: u32,
+    /// `--cpu`, `--gpu`: the tracer, else the adapter's default.
+    pub forced: (bool, bool),
 }
 
 /// Runs the window until Esc, close, or `--frames` frames.
@@ -147,6 +153,7 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         finished: false,
         resize_script: hooks::resize_script()?,
         memory: hooks::MemoryReport::from_env()?,
+        frame_log: hooks::frame_log(),
         script_minimised: false,
         gun: gun::Gun::default(),
         max_hops: opts_max_hops,
@@ -195,6 +202,8 @@ struct App {
     resize_script: std::collections::VecDeque<(u32, u32)>,
     /// Test hook (`RAYGATE_PLAY_MEMORY_EVERY`).
     memory: hooks::MemoryReport,
+    /// Bench hook (`RAYGATE_PLAY_FRAME_LOG`).
+    frame_log: bool,
     /// The script made the window "minimised" (zero size); the next tick
     /// restores it.
     script_minimised: bool,
@@ -338,12 +347,17 @@ impl App {
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(());
         };
-        let name = &self.world.level().name;
+        let name = format!("{} - {}", self.world.level().name, gfx.tracer_line);
         let spp =
             (self.renderer == raster::RendererKind::RayTraced).then(|| self.progressive.spp());
         self.stats
-            .presented(now, &mut gfx.renderer, &gfx.window, name, (scale, spp));
+            .presented(now, &mut gfx.tracer, &gfx.window, &name, (scale, spp));
         self.memory.presented(self.stats.presented);
+        if let Some(seconds) = interval.filter(|_| self.frame_log) {
+            let frame = self.stats.presented;
+            let ms = seconds * 1e3;
+            eprintln!("raygate play: frame {frame}: {ms:.2} ms, scale {scale:.3}");
+        }
         self.next_scripted_size()?;
         if self.opts.frames.is_some_and(|n| self.stats.presented >= n) {
             self.finish(event_loop)?;

@@ -1,5 +1,5 @@
-//! One window frame: the kernel traces the camera's frame at the current
-//! scale, the blit puts it on the surface image, the HUD goes over that
+//! One window frame: the tracer (`frames`) traces the camera's frame at
+//! the current scale, the blit puts it on the surface image, the HUD goes over that
 //! image only, and the image is presented.
 
 use gpu::wgpu;
@@ -69,6 +69,7 @@ impl App {
             scale,
             target_ms: self.dynamic.as_ref().map(|d| d.target_ms()),
             renderer: renderer_line,
+            tracer: gfx.tracer_line.clone(),
             hops: self.hops.clone(),
             rasterised: self.renderer != raster::RendererKind::RayTraced,
             mode: self.controller.describe().to_owned(),
@@ -78,7 +79,7 @@ impl App {
         };
         self.draw_hud(gfx, (&mut encoder, &view, window), &figures);
         gfx.ctx.queue.submit([encoder.finish()]);
-        gfx.renderer.after_submit();
+        gfx.tracer.after_submit();
         gfx.window.pre_present_notify();
         gfx.ctx.queue.present(texture);
         if suboptimal {
@@ -98,10 +99,10 @@ impl App {
             width,
             height,
             max_hops: if self.mapping { self.max_hops } else { 0 },
-            // The set the kernel refines through, a sample a frame (one
+            // The set the tracer refines through, a sample a frame (one
             // where the sums would not fit the device); a raster renderer
             // reads the count as MSAA and draws one.
-            samples_per_pixel: match traced && gfx.renderer.can_accumulate(width, height) {
+            samples_per_pixel: match traced && gfx.tracer.can_accumulate(width, height) {
                 true => self.progressive.cap(),
                 false => 1,
             },
@@ -125,7 +126,7 @@ impl App {
         let sample = self.progressive.window_frame(WindowFrame {
             renderer: self.renderer,
             frame,
-            output: gfx.renderer.output_generation(),
+            output: gfx.tracer.output_generation(),
             dirty,
             fresh,
         });
@@ -133,7 +134,7 @@ impl App {
             self.hops = hops::probe(self.world.flat(), frame);
         }
         let renderers = switch::Renderers {
-            kernel: &mut gfx.renderer,
+            tracer: &mut gfx.tracer,
             raster: &mut gfx.raster,
             ctx: &gfx.ctx,
         };

@@ -1,10 +1,10 @@
 //! Frame statistics: the window title and the HUD's figures (frame time,
 //! Mrays/s, kernel time, scale, samples per pixel, twice a second) and the
-//! mean frame time printed at exit.
+//! frame times printed at exit.
 
 use std::time::{Duration, Instant};
 
-use gpu::Renderer;
+use super::frames::FrameSource;
 use winit::window::Window;
 
 use super::hud::{Counted, Figures, spp_line};
@@ -28,12 +28,13 @@ pub struct FrameStats {
 }
 
 impl FrameStats {
-    /// Records one presented frame (begun at `now`) and refreshes the title
-    /// when its period has passed.
+    /// Records one presented frame (begun at `now`) and refreshes the title,
+    /// which names the level and the tracer (`name`), when its period has
+    /// passed.
     pub fn presented(
         &mut self,
         now: Instant,
-        renderer: &mut Renderer,
+        renderer: &mut FrameSource,
         window: &Window,
         name: &str,
         (scale, spp): (f64, Option<(u32, u32)>),

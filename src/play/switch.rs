@@ -12,6 +12,7 @@ use world::World;
 
 use super::App;
 use super::blit::Source;
+use super::frames::FrameSource;
 use super::gfx::Gfx;
 
 /// Why `kind` cannot draw on `device` at `max_hops`, or `None` when it can.
@@ -77,9 +78,9 @@ impl App {
     }
 }
 
-/// Draws `frame` with `kind`: the kernel's `sample` (none: its output
-/// already holds the image) is encoded into `encoder`, a raster frame is
-/// submitted on the queue at once (before the encoder's blit). Returns
+/// Draws `frame` with `kind`: the tracer's `sample` (none: its output
+/// already holds the image) goes into its output before the encoder's
+/// blit, as does a raster frame, submitted on the queue at once. Returns
 /// what the blit shows and the HUD's renderer line.
 pub fn draw<'a>(
     renderers: Renderers<'a>,
@@ -91,10 +92,13 @@ pub fn draw<'a>(
     let adapter = renderers.ctx.adapter_description();
     let RendererKind::Raster(method) = kind else {
         if let Some(sample) = sample {
-            renderers.kernel.encode_frame(encoder, frame, sample)?;
+            let traced = (world.flat(), frame);
+            renderers
+                .tracer
+                .trace(renderers.ctx, encoder, traced, sample)?;
         }
-        let line = format!("rt (compute kernel, {adapter})");
-        return Ok((Source::kernel(renderers.kernel), line));
+        let line = renderers.tracer.line(&adapter);
+        return Ok((renderers.tracer.source(), line));
     };
     let renderer = raster_renderer(renderers.raster, renderers.ctx, world)?;
     let stats = renderer.draw(world.flat(), frame, RasterOptions::new(method))?;
@@ -122,18 +126,14 @@ pub fn prepare(
     (width, height): (u32, u32),
 ) -> anyhow::Result<()> {
     if fresh {
-        gfx.renderer = gpu::Renderer::new(
-            &gfx.ctx,
-            world.flat(),
-            gpu::KernelOptions::ALL,
-            width,
-            height,
-        )?;
+        gfx.tracer.reload(&gfx.ctx, world.flat())?;
         gfx.raster = None;
+    }
+    gfx.tracer.resize(&gfx.ctx, (width, height))?;
+    if fresh {
         return Ok(());
     }
-    gfx.renderer.resize(width, height)?;
-    gfx.renderer.update(world.flat(), dirty)?;
+    gfx.tracer.update(world.flat(), dirty)?;
     if let Some(raster) = gfx.raster.as_mut()
         && (dirty.instances || dirty.links)
     {
@@ -144,7 +144,7 @@ pub fn prepare(
 
 /// The window's renderers, borrowed apart from its blit.
 pub struct Renderers<'a> {
-    pub kernel: &'a mut gpu::Renderer,
+    pub tracer: &'a mut FrameSource,
     pub raster: &'a mut Option<RasterRenderer>,
     pub ctx: &'a gpu::GpuContext,
 }
@@ -179,6 +179,6 @@ pub fn shown_image(
             let options = RasterOptions::new(method);
             Ok(raster.render(world.flat(), frame, options)?.image)
         }
-        _ => Ok(gfx.renderer.read_output()?),
+        _ => gfx.tracer.read_output(),
     }
 }

@@ -1,5 +1,7 @@
 //! Whole images, parallel over bands of tiles.
 
+use std::ops::Range;
+
 use accel::FlatScene;
 use accel::layout::Frame;
 use glam::Vec3;
@@ -78,84 +80,189 @@ const TILE: u32 = 8;
 /// a sample are traced as one packet ([`crate::packet`]); every pixel's
 /// colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
-    let (w, h) = (frame.width, frame.height);
+    let w = frame.width;
     let lights = LightPaths::new(scene, frame);
     let fast = PixelRays::new(frame);
     let n = frame.samples_per_pixel.max(1);
-    // The pixels of the quad at (x, y) inside the image and the band, then
-    // their colours, rays traced and whether the first sample hopped: each
-    // sample's four camera rays in one packet, each pixel's samples summed
-    // in order as in `pixel_lit`.
-    let quad = |x: u32, y: u32, y_end: u32| {
+    let bands: Vec<(Vec<u8>, RenderStats)> = (0..frame.height.div_ceil(TILE))
+        .into_par_iter()
+        .map(|band| {
+            let rows = TILE.min(frame.height - band * TILE);
+            let mut sums = vec![Vec3::ZERO; (w * rows) as usize];
+            let tracer = Band {
+                scene,
+                frame,
+                lights: &lights,
+                fast: fast.as_ref(),
+            };
+            let stats = tracer.add(band * TILE, 0..n, &mut sums);
+            (mean_bytes(&sums, n), stats)
+        })
+        .collect();
+    let mut stats = RenderStats::default();
+    let mut bytes = Vec::with_capacity((w * frame.height * 4) as usize);
+    for (band, s) in bands {
+        bytes.extend_from_slice(&band);
+        stats.rays += s.rays;
+        stats.portal_pixels += s.portal_pixels;
+    }
+    let image = RgbaImage::from_raw(w, frame.height, bytes).expect("bands cover the image");
+    (image, stats)
+}
+
+/// Each pixel's sum divided by `count`, in 8 bits.
+fn mean_bytes(sums: &[Vec3], count: u32) -> Vec<u8> {
+    sums.iter()
+        .flat_map(|&sum| to_rgba8(sum / count as f32))
+        .collect()
+}
+
+/// What one band of rows is traced with.
+struct Band<'a> {
+    scene: &'a FlatScene,
+    frame: &'a Frame,
+    lights: &'a LightPaths,
+    fast: Option<&'a PixelRays>,
+}
+
+impl Band<'_> {
+    /// Adds samples `ks` of every pixel of the rows from `y0` to `sums`
+    /// (those rows, row-major), each pixel's in order, tile by tile and
+    /// quad by quad; the rays traced and the pixels whose sample `ks.start`
+    /// entered a portal.
+    fn add(&self, y0: u32, ks: Range<u32>, sums: &mut [Vec3]) -> RenderStats {
+        let w = self.frame.width;
+        let y_end = y0 + sums.len() as u32 / w;
+        let mut stats = RenderStats::default();
+        for x0 in (0..w).step_by(TILE as usize) {
+            for y in (y0..y_end).step_by(2) {
+                for x in (x0..(x0 + TILE).min(w)).step_by(2) {
+                    self.quad(x, y, y_end, ks.clone(), |(px, py), c, rays, portal| {
+                        sums[((py - y0) * w + px) as usize] += c;
+                        stats.rays += rays;
+                        stats.portal_pixels += portal as u64;
+                    });
+                }
+            }
+        }
+        stats
+    }
+
+    /// The quad at (x, y) inside the image and the band (rows below
+    /// `y_end`): for each sample of `ks`, its four camera rays in one
+    /// packet, then `add(pixel, colour, rays, entered a portal)` for each
+    /// pixel inside, samples in order.
+    #[inline(always)]
+    fn quad(
+        &self,
+        x: u32,
+        y: u32,
+        y_end: u32,
+        ks: Range<u32>,
+        mut add: impl FnMut((u32, u32), Vec3, u64, bool),
+    ) {
+        let (frame, w) = (self.frame, self.frame.width);
+        let n = frame.samples_per_pixel.max(1);
+        let first = ks.start;
         let pixels = [(x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1)];
         let inside = pixels.map(|(px, py)| px < w && py < y_end);
         // Lanes outside the image trace a copy of an inside pixel's ray.
         let lane_pixels = pixels.map(|(px, py)| (px.min(w - 1), py.min(y_end - 1)));
-        let mut colours = [(Vec3::ZERO, 0, false); 4];
-        for k in 0..n {
-            let rays = match &fast {
+        for k in ks {
+            let rays = match self.fast {
                 Some(table) => table.rays(lane_pixels),
                 None => lane_pixels.map(|(px, py)| primary_ray(frame, px, py, k)),
             };
-            let hits = packet::closest_hits(scene, &rays, frame.edge_tolerance);
-            for lane in 0..4 {
-                if !inside[lane] {
-                    continue;
-                }
+            let hits = packet::closest_hits(self.scene, &rays, frame.edge_tolerance);
+            for lane in (0..4).filter(|&lane| inside[lane]) {
                 let (px, py) = pixels[lane];
                 let sample = SampleId {
                     pixel: [px, py],
                     index: k,
                     count: n,
                 };
-                let first = Some(hits[lane]);
-                let (c, stats) =
-                    trace_sample_from(scene, frame, &lights, rays[lane], first, sample, |_| {});
-                let (sum, traced, portal) = &mut colours[lane];
-                *sum += c;
-                *traced += u64::from(stats.rays);
-                *portal |= k == 0 && stats.hops > 0;
+                let hit = Some(hits[lane]);
+                let (c, stats) = trace_sample_from(
+                    self.scene,
+                    frame,
+                    self.lights,
+                    rays[lane],
+                    hit,
+                    sample,
+                    |_| {},
+                );
+                add(
+                    pixels[lane],
+                    c,
+                    u64::from(stats.rays),
+                    k == first && stats.hops > 0,
+                );
             }
         }
-        for (sum, _, _) in &mut colours {
-            *sum /= n as f32;
-        }
-        (pixels, inside, colours)
-    };
-    let bands: Vec<(Vec<u8>, RenderStats)> = (0..h.div_ceil(TILE))
-        .into_par_iter()
-        .map(|band| {
-            let y0 = band * TILE;
-            let y_end = (y0 + TILE).min(h);
-            let mut bytes = vec![0u8; (w * (y_end - y0) * 4) as usize];
-            let mut stats = RenderStats::default();
-            for x0 in (0..w).step_by(TILE as usize) {
-                for y in (y0..y_end).step_by(2) {
-                    for x in (x0..(x0 + TILE).min(w)).step_by(2) {
-                        let (pixels, inside, colours) = quad(x, y, y_end);
-                        for k in 0..4 {
-                            if !inside[k] {
-                                continue;
-                            }
-                            let ((px, py), (c, rays, portal)) = (pixels[k], colours[k]);
-                            let at = (((py - y0) * w + px) * 4) as usize;
-                            bytes[at..at + 4].copy_from_slice(&to_rgba8(c));
-                            stats.rays += rays;
-                            stats.portal_pixels += portal as u64;
-                        }
-                    }
-                }
-            }
-            (bytes, stats)
-        })
-        .collect();
-    let mut stats = RenderStats::default();
-    let mut bytes = Vec::with_capacity((w * h * 4) as usize);
-    for (band, s) in bands {
-        bytes.extend_from_slice(&band);
-        stats.rays += s.rays;
-        stats.portal_pixels += s.portal_pixels;
     }
-    let image = RgbaImage::from_raw(w, h, bytes).expect("bands cover the image");
-    (image, stats)
+}
+
+/// A frame's samples added one at a time, as the window refines a still
+/// view: after samples `0..n` of a frame of `n`, [`Sums::image`] is
+/// [`render`]'s image of it bit for bit (each pixel's samples summed in
+/// the same order in f32, divided by the same count).
+#[derive(Clone, Debug, Default)]
+pub struct Sums {
+    width: u32,
+    height: u32,
+    sums: Vec<Vec3>,
+    /// Samples summed so far.
+    count: u32,
+}
+
+impl Sums {
+    /// Adds sample `k` of `frame`'s set to every pixel; sample 0 (or a
+    /// frame of another size) starts the sums anew. The rays it traced and
+    /// the pixels whose sample `k` entered a portal.
+    ///
+    /// # Panics
+    /// If `k` is neither 0 nor the next sample of the sums held.
+    pub fn add_sample(&mut self, scene: &FlatScene, frame: &Frame, k: u32) -> RenderStats {
+        let (w, h) = (frame.width, frame.height);
+        if k == 0 || (w, h) != (self.width, self.height) {
+            self.sums.clear();
+            self.sums.resize((w * h) as usize, Vec3::ZERO);
+            (self.width, self.height, self.count) = (w, h, 0);
+        }
+        assert_eq!(k, self.count, "sample {k} after {} summed", self.count);
+        let lights = LightPaths::new(scene, frame);
+        let fast = PixelRays::new(frame);
+        let tracer = Band {
+            scene,
+            frame,
+            lights: &lights,
+            fast: fast.as_ref(),
+        };
+        let stats = self
+            .sums
+            .par_chunks_mut((w * TILE) as usize)
+            .enumerate()
+            .map(|(band, sums)| tracer.add(band as u32 * TILE, k..k + 1, sums))
+            .reduce(RenderStats::default, |a, b| RenderStats {
+                rays: a.rays + b.rays,
+                portal_pixels: a.portal_pixels + b.portal_pixels,
+            });
+        self.count += 1;
+        stats
+    }
+
+    /// Samples summed so far.
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+
+    /// The mean of the samples so far, in 8 bits as [`render`] stores it.
+    pub fn image(&self) -> RgbaImage {
+        let bytes = self
+            .sums
+            .par_chunks((self.width * TILE).max(1) as usize)
+            .flat_map_iter(|band| mean_bytes(band, self.count.max(1)))
+            .collect();
+        RgbaImage::from_raw(self.width, self.height, bytes).expect("one sum per pixel")
+    }
 }

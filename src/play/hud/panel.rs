@@ -24,6 +24,8 @@ pub struct Figures {
     pub target_ms: Option<f64>,
     /// The renderer's name line.
     pub renderer: String,
+    /// The ray tracer and why it was picked.
+    pub tracer: String,
     /// A raster renderer drew the frame: the kernel's figures are stale.
     pub rasterised: bool,
     /// `fly` or `walk`, and whether gravity is on.
@@ -117,6 +119,7 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
         f.scale, f.traced.0, f.traced.1
     ));
     ui.monospace(format!("renderer: {}", f.renderer));
+    ui.monospace(format!("tracer: {}", f.tracer));
     ui.monospace(format!("mode: {}", f.mode));
     ui.separator();
     ui.add_enabled(
