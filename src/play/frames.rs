@@ -14,6 +14,10 @@ use image::RgbaImage;
 use super::blit::{Generation, Source};
 use super::cpu_frames::CpuFrames;
 
+#[expect(
+    clippy::large_enum_variant,
+    reason = "one per window, made once and never moved about"
+)]
 pub enum FrameSource {
     Kernel(Renderer),
     Cpu(CpuFrames),
@@ -28,13 +32,11 @@ impl FrameSource {
         (width, height): (u32, u32),
     ) -> anyhow::Result<FrameSource> {
         Ok(match tracer {
-            Tracer::Kernel => FrameSource::Kernel(Renderer::new(
-                ctx,
-                scene,
-                KernelOptions::ALL,
-                width,
-                height,
-            )?),
+            Tracer::Kernel => {
+                let options = KernelOptions::ALL;
+                let renderer = Renderer::new(ctx, scene, options, width, height)?;
+                FrameSource::Kernel(renderer)
+            }
             Tracer::Cpu => FrameSource::Cpu(CpuFrames::new(ctx, width, height)?),
         })
     }
