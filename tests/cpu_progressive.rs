@@ -79,7 +79,10 @@ fn part_of_the_set_shows_the_mean_of_its_first_samples() {
     for (x, y, p) in shown.enumerate_pixels() {
         assert_eq!(p.0, first_samples(&world, &frame, (x, y), 2), "({x}, {y})");
     }
-    assert!(shown != trace::render(world.flat(), &frame).0, "2 of 4 is not all 4");
+    assert!(
+        shown != trace::render(world.flat(), &frame).0,
+        "2 of 4 is not all 4"
+    );
 }
 
 #[test]

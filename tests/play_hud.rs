@@ -3,8 +3,9 @@
 //! start view (a portal sphere fills part of it), `play` traced at half
 //! scale and refining (each window frame one sample of the set) reports
 //! the portal pixels and rays per pixel that `render` gives for the same
-//! view at the traced size. Its counters used to count only sample 0, so
-//! the HUD read 0 portal pixels from the second frame of a refining view.
+//! view at the traced size, on the kernel (`--gpu`) and on the CPU tracer
+//! (`--cpu`). Its counters used to count only sample 0, so the HUD read 0
+//! portal pixels from the second frame of a refining view.
 //!
 //! Tolerance: a window frame's sample is jittered within the pixel and
 //! `render --samples 1` traces the pixel centre, so pixels on the portal's
@@ -65,10 +66,20 @@ fn close(a: f64, b: f64, fraction: f64) -> bool {
 }
 
 #[test]
-fn hud_counts_are_the_traced_frames_own() {
-    let s = Session::new("hud", 720);
+fn hud_counts_on_the_kernel_are_the_traced_frames_own() {
+    hud_counts_are_the_traced_frames_own("--gpu", 720);
+}
+
+#[test]
+fn hud_counts_on_the_cpu_tracer_are_the_traced_frames_own() {
+    hud_counts_are_the_traced_frames_own("--cpu", 740);
+}
+
+fn hud_counts_are_the_traced_frames_own(tracer: &str, display: u32) {
+    let s = Session::new(&format!("hud{tracer}"), display);
     let args = [
         "play", LEVEL, "--width", "192", "--height", "108", "--scale", "0.5", "--frames", "24",
+        tracer,
     ];
     let out = run_with_limit(s.command(&args), Duration::from_secs(180), "play");
     let log = played(out);

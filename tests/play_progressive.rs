@@ -2,8 +2,10 @@
 //! still, each ray-traced frame adds the next sample of the stratified set
 //! of `--max-samples N`, so after N still frames the window shows what
 //! `render --samples N` gives at that pose, within the parity tolerance
-//! (`trace::diff::PARITY_THRESHOLD` / `PARITY_FRACTION`); one frame alone
-//! does not, and a move starts over. The level is the dark room's lamp
+//! (`trace::diff::PARITY_THRESHOLD` / `PARITY_FRACTION`), on the kernel
+//! (`--gpu`) and on the CPU tracer (`--cpu`, where it equals `render
+//! --samples N --cpu` exactly); one frame alone does not, and a move
+//! starts over. The level is the dark room's lamp
 //! room with an area light, so soft shadows need the samples. The kernel's
 //! side (frames of one sample summing to the offscreen render bit for bit)
 //! needs no window; the window runs under Xvfb.
@@ -83,8 +85,9 @@ fn render(s: &Session, level: &Path, samples: u32, extra: &str) -> image::RgbaIm
     image(&out)
 }
 
-/// `play LEVEL --max-samples N --script` of `script`; the log.
-fn play(s: &Session, level: &Path, name: &str, script: &str) -> String {
+/// `play LEVEL --max-samples N --script` of `script`, `extra` flags after
+/// (`--cpu`, `--gpu` or none); the log.
+fn play(s: &Session, level: &Path, (name, extra): (&str, &str), script: &str) -> String {
     let file = s.dir.join(format!("{name}.script"));
     std::fs::write(&file, script).unwrap();
     let (w, h, n) = (SIZE.0.to_string(), SIZE.1.to_string(), N.to_string());
@@ -99,7 +102,9 @@ fn play(s: &Session, level: &Path, name: &str, script: &str) -> String {
         &h,
         "--script",
         file.to_str().unwrap(),
+        extra,
     ];
+    let args: Vec<&str> = args.into_iter().filter(|a| !a.is_empty()).collect();
     played(run_with_limit(
         s.command(&args),
         Duration::from_secs(300),
@@ -120,9 +125,8 @@ fn assert_differs(shot: &image::RgbaImage, reference: &image::RgbaImage, what: &
     assert!(!d.within(PARITY_FRACTION), "{what} should differ: {d:?}");
 }
 
-#[test]
-fn a_still_window_refines_to_render_samples_n_and_stops() {
-    let s = Session::new("progressive", 600);
+fn a_still_window_refines_to_render_samples_n_and_stops(tracer: &str, display: u32) {
+    let s = Session::new(&format!("progressive{tracer}"), display);
     let level = soft_level(&s);
     let (one, full) = (s.dir.join("one.png"), s.dir.join("full.png"));
     // Frame 1 traces sample 0; frames N + 1 .. N + 6 trace nothing more.
@@ -132,7 +136,7 @@ fn a_still_window_refines_to_render_samples_n_and_stops() {
         N + 4,
         full.display()
     );
-    let log = play(&s, &level, "still", &script);
+    let log = play(&s, &level, ("still", tracer), &script);
     assert_eq!(
         log.matches(&format!("refined to {N} samples per pixel"))
             .count(),
@@ -149,6 +153,22 @@ fn a_still_window_refines_to_render_samples_n_and_stops() {
         &log,
     );
     assert_differs(&one, &cpu, "one frame against N samples");
+    if tracer == "--cpu" {
+        assert!(
+            full == cpu,
+            "N still frames of the CPU tracer are its render\n{log}"
+        );
+    }
+}
+
+#[test]
+fn a_still_window_on_the_kernel_refines_to_render_samples_n_and_stops() {
+    a_still_window_refines_to_render_samples_n_and_stops("--gpu", 600);
+}
+
+#[test]
+fn a_still_window_on_the_cpu_tracer_refines_to_render_samples_n_and_stops() {
+    a_still_window_refines_to_render_samples_n_and_stops("--cpu", 660);
 }
 
 /// After refinement, `change` (one frame) then a screenshot (the next):
@@ -168,11 +188,11 @@ fn a_change_after_refinement_starts_over(name: &str, display: u32, change: &str)
         changed.display(),
         saved.display()
     );
-    let log = play(&s, &level, name, &script);
+    let log = play(&s, &level, (name, ""), &script);
     // Refined once, before the change; the two frames after it do not get there.
     assert_eq!(log.matches("refined to").count(), 1, "{log}");
     let script = format!("wait 1\nscreenshot {}\nquit\n", fresh.display());
-    let fresh_log = play(&s, &saved, "fresh", &script);
+    let fresh_log = play(&s, &saved, ("fresh", ""), &script);
     let changed = image(&changed);
     assert_matches(&changed, &image(&fresh), name, &fresh_log);
     assert_differs(

@@ -118,7 +118,8 @@ fn a_script_switches_renderers_mid_run() {
     let mut rest = log.as_str();
     for name in names {
         let line = match name {
-            "rt" => "drawn by rt (compute kernel".to_owned(),
+            // Either tracer: tests/play_tracer.rs holds which.
+            "rt" => "drawn by rt (".to_owned(),
             _ => format!("drawn by {name} (render pipelines"),
         };
         let at = rest

@@ -1,7 +1,8 @@
 //! `raygate play --script`: a scripted walk through scene0's right sphere
-//! portal under Xvfb. The printed pose equals `raygate walk` for the same
-//! motion; the screenshot matches `raygate render --cpu` of the level the
-//! script saved (which starts at the pose) within the parity tolerance
+//! portal under Xvfb, on the kernel (`--gpu`) and on the CPU tracer
+//! (`--cpu`). The printed pose equals `raygate walk` for the same motion;
+//! the screenshot matches `raygate render --cpu` of the level the script
+//! saved (which starts at the pose) within the parity tolerance
 //! (`trace::diff::PARITY_THRESHOLD` / `PARITY_FRACTION`). A script that does
 //! not parse fails before any window opens, naming file:line:column.
 
@@ -68,8 +69,17 @@ fn stdout_json(out: &std::process::Output) -> Value {
 }
 
 #[test]
-fn scripted_walk_through_the_right_sphere_matches_walk_and_render() {
-    let s = Session::new("script", 230);
+fn scripted_walk_on_the_kernel_matches_walk_and_render() {
+    scripted_walk_through_the_right_sphere_matches_walk_and_render("--gpu", 230);
+}
+
+#[test]
+fn scripted_walk_on_the_cpu_tracer_matches_walk_and_render() {
+    scripted_walk_through_the_right_sphere_matches_walk_and_render("--cpu", 340);
+}
+
+fn scripted_walk_through_the_right_sphere_matches_walk_and_render(tracer: &str, display: u32) {
+    let s = Session::new(&format!("script{tracer}"), display);
     let level = level_at_walk_start(&s);
     let (shot, saved, reference) = (
         s.dir.join("after.png"),
@@ -95,6 +105,7 @@ fn scripted_walk_through_the_right_sphere_matches_walk_and_render() {
         &size[0],
         "--height",
         &size[1],
+        tracer,
     ];
     let out = run_with_limit(s.command(&args), Duration::from_secs(300), "raygate play");
     let poses = stdout_json_lines(&out);

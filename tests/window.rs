@@ -1,7 +1,8 @@
 //! The real window: `raygate play` under Xvfb renders a few frames, saves
 //! the last presented one, and that screenshot matches `raygate render
 //! --cpu` (the CPU reference) of the same view within the parity
-//! tolerance: at most 0.1% of pixels differ by more than 2/255.
+//! tolerance: at most 0.1% of pixels differ by more than 2/255, on the
+//! kernel (`--gpu`) and on the CPU tracer (`--cpu`), where it is exact.
 //!
 //! Needs Xvfb (started here when DISPLAY is unset) and a GPU adapter (CI
 //! has lavapipe). Without an adapter these tests FAIL rather than skip.
@@ -76,18 +77,38 @@ fn assert_parity(shot: &Path, reference: &Path, log: &str) {
     );
 }
 
-#[test]
-fn play_screenshot_matches_the_cpu_reference() {
-    let s = Session::new("plain", 90);
+/// `play` with `tracer` (`--cpu` or `--gpu`) against the CPU reference.
+fn play_screenshot_matches_the_cpu_reference(tracer: &str, display: u32) {
+    let s = Session::new(&format!("plain{tracer}"), display);
     let (shot, reference) = (s.dir.join("play.png"), s.dir.join("render.png"));
     let size = [WIDTH.to_string(), HEIGHT.to_string()];
     let log = s.play(
         &shot,
-        &["--frames", "3", "--width", &size[0], "--height", &size[1]],
+        &[
+            "--frames", "3", "--width", &size[0], "--height", &size[1], tracer,
+        ],
         &[],
     );
     s.reference(&reference);
     assert_parity(&shot, &reference, &log);
+    if tracer == "--cpu" {
+        let a = image::open(&shot).expect("screenshot PNG").to_rgba8();
+        let b = image::open(&reference).expect("reference PNG").to_rgba8();
+        assert!(
+            a == b,
+            "the CPU tracer's window frame is its render:\n{log}"
+        );
+    }
+}
+
+#[test]
+fn play_screenshot_on_the_kernel_matches_the_cpu_reference() {
+    play_screenshot_matches_the_cpu_reference("--gpu", 90);
+}
+
+#[test]
+fn play_screenshot_on_the_cpu_tracer_is_the_cpu_reference() {
+    play_screenshot_matches_the_cpu_reference("--cpu", 110);
 }
 
 /// Real resizes and zero-size (minimised) resizes between frames recreate
