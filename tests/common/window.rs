@@ -1,7 +1,8 @@
 //! The window tests' X server and process plumbing: an Xvfb started per
 //! test (unless DISPLAY is set), `raygate` commands run against it with a
 //! time limit, and a scratch folder per test. Included by the window test
-//! files with `#[path]`, so each test binary gets its own copy.
+//! files (and the window bench) with `#[path]`, so each binary gets its
+//! own copy.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -43,33 +44,34 @@ impl Drop for Xvfb {
     }
 }
 
+/// The test screen: room for the tests' windows.
+const TEST_SCREEN: &str = "1024x768x24";
+
 /// Starts Xvfb on the first display number from `first` it can hold; a
 /// number taken meanwhile (another test or process) just moves it on.
 pub fn start_xvfb(first: u32) -> Xvfb {
+    start_xvfb_screen(first, TEST_SCREEN)
+}
+
+/// [`start_xvfb`] with a screen of `screen` (`WxHxDEPTH`).
+pub fn start_xvfb_screen(first: u32, screen: &str) -> Xvfb {
     for n in first..first + 100 {
         if Path::new(&format!("/tmp/.X{n}-lock")).exists()
             || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
         {
             continue;
         }
-        if let Some(x) = try_xvfb(n) {
+        if let Some(x) = try_xvfb(n, screen) {
             return x;
         }
     }
     panic!("could not start Xvfb on any display from :{first}");
 }
 
-fn try_xvfb(n: u32) -> Option<Xvfb> {
+fn try_xvfb(n: u32, screen: &str) -> Option<Xvfb> {
     let display = format!(":{n}");
     let child = Command::new("Xvfb")
-        .args([
-            display.as_str(),
-            "-screen",
-            "0",
-            "1024x768x24",
-            "-nolisten",
-            "tcp",
-        ])
+        .args([display.as_str(), "-screen", "0", screen, "-nolisten", "tcp"])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -169,6 +171,12 @@ impl Session {
     }
 
     pub fn new(name: &str, first_display: u32) -> Session {
+        Session::with_screen(name, first_display, TEST_SCREEN)
+    }
+
+    /// [`Session::new`] on an X screen of `screen` (`WxHxDEPTH`) where it
+    /// starts the server.
+    pub fn with_screen(name: &str, first_display: u32, screen: &str) -> Session {
         let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
             .join(format!("window-{name}-{}", std::process::id()));
         let runtime = dir.join("xdg-runtime");
@@ -179,7 +187,7 @@ impl Session {
         }
         let xvfb = match std::env::var("DISPLAY") {
             Ok(d) if !d.is_empty() => None,
-            _ => Some(start_xvfb(first_display)),
+            _ => Some(start_xvfb_screen(first_display, screen)),
         };
         let display = match &xvfb {
             Some(x) => x.display.clone(),
