@@ -40,7 +40,11 @@ struct Frame {
 /// The script: the camera swinging left and right, a turn a frame.
 fn script(frames: u32) -> String {
     let turns = (0..frames).map(|i| {
-        let sign = if (i / SWING) % 2 == 0 { 1.0 } else { -1.0 };
+        let sign = if (i / SWING).is_multiple_of(2) {
+            1.0
+        } else {
+            -1.0
+        };
         format!("turn {} 0\n", sign * TURN)
     });
     turns.collect::<String>() + "quit\n"

@@ -5,7 +5,7 @@
 //! The printed pose is on the far side; the screenshot matches
 //! `raygate render --cpu` of the level the script saved (which starts at
 //! that pose) within the parity tolerance (`trace::diff::PARITY_THRESHOLD` /
-//! `PARITY_FRACTION`).
+//! `PARITY_FRACTION`), on the kernel (`--gpu`) and the CPU tracer (`--cpu`).
 
 #![cfg(target_os = "linux")]
 
@@ -27,8 +27,17 @@ fn vec3(v: &Value) -> [f64; 3] {
 }
 
 #[test]
-fn scripted_portals_walk_through_and_match_the_saved_level() {
-    let s = Session::new("gun", 410);
+fn scripted_portals_on_the_kernel_walk_through_and_match_the_saved_level() {
+    scripted_portals_walk_through_and_match_the_saved_level("--gpu", 410);
+}
+
+#[test]
+fn scripted_portals_on_the_cpu_tracer_walk_through_and_match_the_saved_level() {
+    scripted_portals_walk_through_and_match_the_saved_level("--cpu", 420);
+}
+
+fn scripted_portals_walk_through_and_match_the_saved_level(tracer: &str, display: u32) {
+    let s = Session::new(&format!("gun{tracer}"), display);
     // The level and its models side by side in the scratch folder, so the
     // saved level finds them too.
     let level = s.dir.join("gun-room.txt");
@@ -62,6 +71,7 @@ fn scripted_portals_walk_through_and_match_the_saved_level() {
         WIDTH,
         "--height",
         HEIGHT,
+        tracer,
     ];
     let out = run_with_limit(s.command(&args), Duration::from_secs(300), "raygate play");
     let stdout = String::from_utf8_lossy(&out.stdout).to_string();

@@ -2,7 +2,7 @@
 //! window running, the test saves a broken level (reported on stderr, the
 //! last good world kept, the window goes on) and then a good one (taken).
 //! The module's own tests (src/play/reload.rs) cover debouncing and saves
-//! by rename without a window.
+//! by rename without a window. Both tracers (`--gpu`, `--cpu`).
 
 #![cfg(target_os = "linux")]
 
@@ -41,8 +41,17 @@ fn wait_for(lines: &Receiver<String>, want: &str, seen: &mut Vec<String>) -> boo
 }
 
 #[test]
-fn a_saved_level_is_reloaded_and_a_broken_one_reported_and_kept() {
-    let s = Session::new("reload", 320);
+fn a_saved_level_is_reloaded_on_the_kernel() {
+    a_saved_level_is_reloaded_and_a_broken_one_reported_and_kept("--gpu", 320);
+}
+
+#[test]
+fn a_saved_level_is_reloaded_on_the_cpu_tracer() {
+    a_saved_level_is_reloaded_and_a_broken_one_reported_and_kept("--cpu", 330);
+}
+
+fn a_saved_level_is_reloaded_and_a_broken_one_reported_and_kept(tracer: &str, display: u32) {
+    let s = Session::new(&format!("reload{tracer}"), display);
     let level = s.dir.join("level.txt");
     std::fs::write(&level, LEVEL).unwrap();
     let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
@@ -59,6 +68,7 @@ fn a_saved_level_is_reloaded_and_a_broken_one_reported_and_kept() {
         "48",
         "--height",
         "32",
+        tracer,
     ];
     let mut child = s
         .command(&args)
