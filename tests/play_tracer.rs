@@ -1,14 +1,17 @@
 //! Which tracer `raygate play` draws with: by default the one `render`
 //! picks on this machine (the CPU tracer on a CPU adapter such as lavapipe,
 //! the kernel on a GPU), named with the same reason; `--gpu` and `--cpu`
-//! force one, and both together are refused before any window opens.
+//! force one, and both together are refused before any window opens. The
+//! window's title names the tracer and why (read with `xwininfo`, from
+//! x11-utils).
 
 #![cfg(target_os = "linux")]
 
 #[path = "common/window.rs"]
 mod window;
 
-use std::time::Duration;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 use window::{Session, describe, played, run_with_limit};
 
@@ -105,4 +108,54 @@ fn cpu_and_gpu_together_are_refused_before_the_window() {
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(!run.status.success(), "{err}");
     assert!(err.contains("'--cpu' cannot be used with '--gpu'"), "{err}");
+}
+
+/// The titles of the windows on the session's display.
+fn window_names(s: &Session) -> String {
+    let out = Command::new("xwininfo")
+        .args(["-root", "-tree"])
+        .env("DISPLAY", &s.display)
+        .output()
+        .expect("xwininfo (apt-get install x11-utils) for the title test");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn the_window_title_names_the_tracer_and_why() {
+    let s = Session::new("tracer-title", 800);
+    let script = s.dir.join("wait.script");
+    std::fs::write(&script, "wait 1000000\n").unwrap();
+    let args = [
+        "play", LEVEL, "--width", "64", "--height", "36", "--cpu", "--script",
+    ];
+    let mut child = s
+        .command(&args)
+        .arg(&script)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("raygate play");
+    // The title's figures come twice a second, after the tracer's name.
+    let want = "raygate - scene0-colour - cpu tracer (--cpu) - ";
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let mut names = String::new();
+    let found = loop {
+        names = window_names(&s);
+        if names
+            .lines()
+            .any(|l| l.contains(want) && l.contains(" ms/frame"))
+        {
+            break true;
+        }
+        if Instant::now() > deadline || matches!(child.try_wait(), Ok(Some(_))) {
+            break false;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(
+        found,
+        "no window titled {want:?}... with its figures:\n{names}"
+    );
 }
