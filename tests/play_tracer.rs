@@ -138,17 +138,16 @@ fn the_window_title_names_the_tracer_and_why() {
     // The title's figures come twice a second, after the tracer's name.
     let want = "raygate - scene0-colour - cpu tracer (--cpu) - ";
     let deadline = Instant::now() + Duration::from_secs(60);
-    let mut names = String::new();
-    let found = loop {
-        names = window_names(&s);
+    let (found, names) = loop {
+        let names = window_names(&s);
         if names
             .lines()
             .any(|l| l.contains(want) && l.contains(" ms/frame"))
         {
-            break true;
+            break (true, names);
         }
         if Instant::now() > deadline || matches!(child.try_wait(), Ok(Some(_))) {
-            break false;
+            break (false, names);
         }
         std::thread::sleep(Duration::from_millis(100));
     };
