@@ -76,16 +76,18 @@ fn a_scaled_play_screenshot_matches_a_scaled_render() {
     assert!(!other.within(trace::diff::PARITY_FRACTION), "{other:?}");
 }
 
-/// The window's frames feed the controller: a target no adapter meets
-/// (1 ms) brings the scale down to its minimum in bounded steps, and frames
-/// shown in the exit line; `--script` and `--screenshot` runs without
-/// `--target-ms` stay at full scale.
+/// The window's frames feed the controller: a target no tracer meets
+/// (1 ms, in a window whose smallest traced size, 160×90, takes longer
+/// than that: the CPU tracer's frames of a 64×36 window at a quarter scale
+/// fell inside the dead band) brings the scale down to its minimum in
+/// bounded steps, and frames shown in the exit line; `--script` and
+/// `--screenshot` runs without `--target-ms` stay at full scale.
 #[test]
 fn dynamic_resolution_lowers_the_scale_towards_the_target() {
     let s = Session::new("dynres", 410);
     let run = |extra: &[&str]| {
         let args = [
-            &["play", LEVEL, "--width", "64", "--height", "36"][..],
+            &["play", LEVEL, "--width", "640", "--height", "360"][..],
             extra,
         ]
         .concat();
