@@ -207,6 +207,7 @@ fn feature_switches_follow_what_each_scene_needs() {
             mirrors: false,
             bounces: false,
             merged: false,
+            hybrid: false,
         }
     );
     let (scene0, _, _) = needs("scene0-colour.txt");

@@ -108,7 +108,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         var portal = false;
         var traced = 0u;
         for (var k = pass_range.sample_begin; k < pass_range.sample_end; k += 1u) {
-            let path = trace_path(primary_ray(x, y, k), SampleId(vec2<u32>(x, y), k, n));
+            let primary = primary_ray(x, y, k);
+            let sample = SampleId(vec2<u32>(x, y), k, n);
+            var path: Path;
+            if HYBRID && n == 1u {
+                path = trace_path_from(primary, visible_hit(x, y, primary), sample);
+            } else {
+                path = trace_path(primary, sample);
+            }
             sum += path.colour;
             rays = add_wide(rays, path.rays);
             portal = portal || (k == pass_range.portal_sample && path.hops > 0u);

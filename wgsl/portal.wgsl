@@ -30,17 +30,23 @@ fn terminal(added: vec3<f32>, weight: vec3<f32>, rays: u32, hops: u32) -> Path {
 // One sample's path: portal and mirror hops share `max_hops`; diffuse
 // bounces have their own budget and start a fresh segment (no skip).
 fn trace_path(primary: Ray, sample: SampleId) -> Path {
+    return trace_path_from(primary, closest_hit(primary, NO_INSTANCE), sample);
+}
+
+// The path of `primary` whose closest hit is already known (`first`: the
+// hybrid renderer's rasterised hit, or the traced one). Every later hit
+// is traced, at the end of each step (`continuing`).
+fn trace_path_from(primary: Ray, first: Hit, sample: SampleId) -> Path {
     var ray = primary;
+    var hit = first;
     var weight = vec3<f32>(1.0);
     var added = vec3<f32>(0.0);
     var skip = NO_INSTANCE;
-    var rays = 0u;
+    var rays = 1u;
     var hops = 0u;
     var bounces_left = select(0u, min(frame.bounces, MAX_BOUNCES), BOUNCES);
     var bounce = 0u;
     loop {
-        rays += 1u;
-        let hit = closest_hit(ray, skip);
         if hit.instance == NO_INSTANCE {
             return Path(added + weight * frame.fog_colour, rays, hops);
         }
@@ -102,6 +108,11 @@ fn trace_path(primary: Ray, sample: SampleId) -> Path {
         // The exit portal is skipped for the whole first segment.
         skip = link.exit_instance;
         hops += 1u;
+
+        continuing {
+            rays += 1u;
+            hit = closest_hit(ray, skip);
+        }
     }
     // Unreachable unless the driver broke the loop (llvmpipe's loop limiter).
     loops_cut = true;

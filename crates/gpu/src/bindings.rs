@@ -22,6 +22,11 @@ pub const TEXEL_BYTES: u64 = 16;
 /// device takes textures this wide.
 pub const TEXEL_ROW: u32 = 4096;
 
+/// The hybrid renderer's visibility buffer: per pixel the instance and the
+/// triangle (in the flat arrays) of the nearest rasterised surface, or
+/// `accel::layout::NO_INSTANCE` twice where nothing was drawn.
+pub const VISIBILITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Uint;
+
 /// The format of a [`BindingKind::ReadTexels`] array.
 pub const TEXEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
@@ -41,6 +46,8 @@ pub enum Slot {
     Stats,
     PassRange,
     Accum,
+    /// The hybrid renderer's visibility buffer ([`VISIBILITY_FORMAT`]).
+    Visibility,
 }
 
 /// How the kernel accesses a binding.
@@ -56,6 +63,8 @@ pub enum BindingKind {
     /// [`TEXEL_ROW`] to a row, read with `textureLoad`. The hot arrays are
     /// bound this way: lavapipe fetches texels with gathers where it loops
     /// over the lanes for every storage-buffer load (BENCHMARKS.md 13).
+    /// The hybrid's visibility buffer ([`VISIBILITY_FORMAT`]) is bound
+    /// the same way.
     ReadTexels,
 }
 
@@ -89,7 +98,7 @@ const fn binding(number: u32, name: &'static str, slot: Slot, kind: BindingKind)
 use BindingKind::{ReadStorage, ReadTexels, ReadWriteStorage, WriteTexture};
 
 /// Every binding of the kernel, in binding order.
-pub const BINDINGS: [Binding; 11] = [
+pub const BINDINGS: [Binding; 12] = [
     binding(0, "frame_texels", Slot::Frame, ReadTexels),
     binding(1, "nodes", Slot::Nodes, ReadTexels),
     binding(2, "light_paths", Slot::LightPaths, ReadTexels),
@@ -101,6 +110,7 @@ pub const BINDINGS: [Binding; 11] = [
     binding(8, "stats", Slot::Stats, ReadWriteStorage),
     binding(9, "pass_range", Slot::PassRange, ReadStorage),
     binding(10, "accum", Slot::Accum, ReadWriteStorage),
+    binding(11, "visibility", Slot::Visibility, ReadTexels),
 ];
 
 const fn count_kind(bindings: &[Binding], storage: bool) -> u32 {
@@ -173,8 +183,8 @@ mod tests {
     #[test]
     fn counts_split_the_table() {
         assert_eq!(
-            KERNEL_SAMPLED_TEXTURES, 7,
-            "the frame and every scene array"
+            KERNEL_SAMPLED_TEXTURES, 8,
+            "the frame, every scene array and the visibility buffer"
         );
         assert_eq!(
             (KERNEL_STORAGE_BUFFERS + KERNEL_SAMPLED_TEXTURES) as usize,

@@ -120,4 +120,16 @@ pub enum GpuError {
 
     #[error("could not read back GPU results: {0}")]
     Map(String),
+
+    /// The hybrid renderer's visibility buffer does not suit the frame.
+    #[error(
+        "the hybrid renderer rasterises one first hit per pixel: its visibility buffer is \
+         {buffer:?} for a {width}x{height} frame at {samples} samples per pixel (it takes 1)"
+    )]
+    Visibility {
+        buffer: (u32, u32),
+        width: u32,
+        height: u32,
+        samples: u32,
+    },
 }

@@ -2,7 +2,7 @@
 //! validation with naga under the capabilities of a default wgpu device.
 
 /// The kernel's source files, in the order they are concatenated.
-pub const KERNEL_FILES: [(&str, &str); 8] = [
+pub const KERNEL_FILES: [(&str, &str); 9] = [
     ("layout.wgsl", include_str!("../../../wgsl/layout.wgsl")),
     ("camera.wgsl", include_str!("../../../wgsl/camera.wgsl")),
     (
@@ -13,6 +13,7 @@ pub const KERNEL_FILES: [(&str, &str); 8] = [
     ("shade.wgsl", include_str!("../../../wgsl/shade.wgsl")),
     ("light.wgsl", include_str!("../../../wgsl/light.wgsl")),
     ("portal.wgsl", include_str!("../../../wgsl/portal.wgsl")),
+    ("hybrid.wgsl", include_str!("../../../wgsl/hybrid.wgsl")),
     ("main.wgsl", include_str!("../../../wgsl/main.wgsl")),
 ];
 
@@ -152,6 +153,7 @@ mod tests {
             "MIRRORS",
             "BOUNCES",
             "MERGED",
+            "HYBRID",
         ] {
             default_of(name);
         }

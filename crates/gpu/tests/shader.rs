@@ -10,7 +10,7 @@ fn kernel_validates_with_naga() {
 }
 
 #[test]
-fn kernel_is_the_eight_files_in_order() {
+fn kernel_is_the_nine_files_in_order() {
     let src = gpu::shader::kernel_source();
     let order: Vec<&str> = src
         .lines()
@@ -27,6 +27,7 @@ fn kernel_is_the_eight_files_in_order() {
             "shade.wgsl",
             "light.wgsl",
             "portal.wgsl",
+            "hybrid.wgsl",
             "main.wgsl"
         ]
     );

@@ -20,7 +20,11 @@
 //! - [`view`]: the tracer's camera as a projection; virtual cameras.
 //! - [`plan`]: the tree of views a frame draws.
 //! - [`shader`], `pipelines`, `renderer`, `texture`, `stencil`: the GPU side.
+//!
+//! [`HybridRenderer`] (`hybrid`) rasterises only the camera view's first
+//! hits and has the kernel trace everything after them.
 
+mod hybrid;
 pub mod meshes;
 mod pipelines;
 pub mod plan;
@@ -33,6 +37,7 @@ mod targets;
 mod texture;
 pub mod view;
 
+pub use hybrid::{HybridOutput, HybridRenderer};
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
 pub use renderer::{
     MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS, VIEW_BYTES,
@@ -54,20 +59,23 @@ pub enum Method {
     Stencil,
 }
 
-/// Which renderer draws a frame: the ray tracer or a raster method. The
-/// binary's `--renderer` flag and the window's switch name these.
+/// Which renderer draws a frame: the ray tracer, a raster method or the
+/// hybrid (rasterised first hits, traced beyond). The binary's
+/// `--renderer` flag and the window's switch name these.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum RendererKind {
     #[default]
     RayTraced,
     Raster(Method),
+    Hybrid,
 }
 
 impl RendererKind {
-    pub const ALL: [RendererKind; 3] = [
+    pub const ALL: [RendererKind; 4] = [
         RendererKind::RayTraced,
         RendererKind::Raster(Method::Texture),
         RendererKind::Raster(Method::Stencil),
+        RendererKind::Hybrid,
     ];
 
     /// The name `--renderer` takes and the HUD shows.
@@ -76,6 +84,7 @@ impl RendererKind {
             RendererKind::RayTraced => "rt",
             RendererKind::Raster(Method::Texture) => "raster-texture",
             RendererKind::Raster(Method::Stencil) => "raster-stencil",
+            RendererKind::Hybrid => "hybrid",
         }
     }
 
@@ -148,6 +157,11 @@ pub enum RasterError {
         "the raster renderers draw 1 or 4 samples per pixel (MSAA), not {asked}: use --samples 1 or 4, or --renderer rt"
     )]
     Samples { asked: u32 },
+    #[error(
+        "--renderer hybrid rasterises one first hit per pixel, at its centre, so it takes \
+         --samples 1, not {asked}: use --samples 1 or --renderer rt"
+    )]
+    HybridSamples { asked: u32 },
     #[error("the raster renderer's GPU work failed while {during}: {message}")]
     Wgpu {
         during: &'static str,

@@ -95,33 +95,33 @@ impl Layouts {
 
 /// How one pipeline tests and writes depth and stencil.
 #[derive(Clone, Copy)]
-struct Depth {
-    format: wgpu::TextureFormat,
-    compare: Cmp,
-    write: bool,
+pub(crate) struct Depth {
+    pub format: wgpu::TextureFormat,
+    pub compare: Cmp,
+    pub write: bool,
     /// Stencil test `Equal` against the reference, and what a pass does.
-    stencil: Option<Op>,
+    pub stencil: Option<Op>,
 }
 
 #[derive(Clone, Copy)]
-enum Blend {
+pub(crate) enum Blend {
     Replace,
     Multiply,
     Add,
     NoColour,
 }
 
-struct Spec {
-    samples: u32,
-    label: &'static str,
-    vertex: &'static str,
-    fragment: &'static str,
-    depth: Option<Depth>,
-    blend: Blend,
-    format: wgpu::TextureFormat,
+pub(crate) struct Spec {
+    pub samples: u32,
+    pub label: &'static str,
+    pub vertex: &'static str,
+    pub fragment: &'static str,
+    pub depth: Option<Depth>,
+    pub blend: Blend,
+    pub format: wgpu::TextureFormat,
 }
 
-fn build(
+pub(crate) fn build(
     device: &wgpu::Device,
     module: &wgpu::ShaderModule,
     layout: &wgpu::PipelineLayout,

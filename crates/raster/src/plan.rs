@@ -56,6 +56,22 @@ pub fn near_distance(draws: &[DrawInstance]) -> f64 {
     1e-6 * extent.max(1e-3)
 }
 
+/// The frame's own camera view: the root of every plan, and the hybrid
+/// renderer's one rasterised view.
+pub fn root_view(frame: &Frame, draws: &[DrawInstance]) -> View {
+    let camera = Camera::from_frame(frame);
+    View {
+        level: 0,
+        camera,
+        clip_from_world: clip_from_world(&camera, near_distance(draws), None),
+        plane: None,
+        skip: NO_SKIP,
+        rect: Rect::FULL,
+        children: Vec::new(),
+        slot: 0,
+    }
+}
+
 /// Every view of the frame in pre-order (the root first; a view's children
 /// after it, each with its subtree).
 pub fn plan(
@@ -64,19 +80,8 @@ pub fn plan(
     draws: &[DrawInstance],
     options: PlanOptions,
 ) -> Result<Vec<View>, RasterError> {
-    let near = near_distance(draws);
-    let camera = Camera::from_frame(frame);
-    let mut views = vec![View {
-        level: 0,
-        camera,
-        clip_from_world: clip_from_world(&camera, near, None),
-        plane: None,
-        skip: NO_SKIP,
-        rect: Rect::FULL,
-        children: Vec::new(),
-        slot: 0,
-    }];
-    expand(scene, draws, options, near, 0, &mut views)?;
+    let mut views = vec![root_view(frame, draws)];
+    expand(scene, draws, options, near_distance(draws), 0, &mut views)?;
     Ok(views)
 }
 

@@ -158,6 +158,13 @@ fn fs_mark(v: Varyings) {
     }
 }
 
+// The hybrid renderer's visibility buffer: which triangle of which
+// instance is nearest at this pixel (gpu::bindings::VISIBILITY_FORMAT).
+@fragment
+fn fs_visibility(v: Varyings) -> @location(0) vec2<u32> {
+    return vec2<u32>(v.instance, v.triangle);
+}
+
 // A triangle over the whole target at the far depth (0: depth is reversed).
 @vertex
 fn vs_screen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {

@@ -78,17 +78,17 @@ pub fn open_device(ctx: &gpu::GpuContext) -> Result<(wgpu::Device, wgpu::Queue),
 
 pub struct RasterRenderer {
     pub(crate) device: wgpu::Device,
-    queue: wgpu::Queue,
+    pub(crate) queue: wgpu::Queue,
     adapter: String,
-    layouts: Layouts,
+    pub(crate) layouts: Layouts,
     scene_group: wgpu::BindGroup,
-    frame_buffer: wgpu::Buffer,
+    pub(crate) frame_buffer: wgpu::Buffer,
     view_buffer: wgpu::Buffer,
     view_capacity: usize,
     view_stride: u64,
     pub(crate) view_group: wgpu::BindGroup,
     pub(crate) dummy: Target,
-    module: wgpu::ShaderModule,
+    pub(crate) module: wgpu::ShaderModule,
     /// Pipelines per sample count, built on first use.
     pipelines: Vec<Pipelines>,
     resolve: wgpu::RenderPipeline,
@@ -196,7 +196,7 @@ impl RasterRenderer {
         (id as u64 * self.view_stride) as u32
     }
 
-    fn write_views(&mut self, views: &[View]) {
+    pub(crate) fn write_views(&mut self, views: &[View]) {
         if views.len() > self.view_capacity {
             let capacity = views.len().next_power_of_two();
             (self.view_buffer, self.view_group) =

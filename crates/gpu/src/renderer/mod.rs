@@ -26,6 +26,7 @@ pub mod plan;
 mod readback;
 mod results;
 mod update;
+mod visibility;
 mod window;
 
 pub use crate::bindings::OUTPUT_FORMAT;
@@ -40,6 +41,7 @@ pub use results::{PassTiming, RenderOutput, StatsSnapshot};
 use output::{Accumulator, Output};
 use pipeline::{Bindings, bind_group_layout, make_bind_group, shader_error};
 use readback::{READBACK_BYTES, STATS_BYTES, Timestamps, scoped};
+use visibility::Visibility;
 use window::AsyncStats;
 
 use crate::context::GpuContext;
@@ -81,6 +83,8 @@ pub struct Renderer {
     timestamps: Option<Timestamps>,
     output: Output,
     accumulator: Accumulator,
+    /// The hybrid renderer's first hits, when it has bound them.
+    visibility: Visibility,
     /// Bumped whenever the output texture is recreated, so holders of its
     /// view (the window's blit bind group) know to rebuild.
     output_generation: u64,
@@ -167,6 +171,7 @@ impl Renderer {
             } = FrameBuffers::new(device, &ctx.queue)?;
             let output = Output::new(device, width, height);
             let accumulator = Accumulator::new(device, 0);
+            let visibility = Visibility::new(device);
             let bind_group = make_bind_group(
                 device,
                 &bind_layout,
@@ -177,6 +182,7 @@ impl Renderer {
                     output: &output,
                     pass: &pass_buffer,
                     accumulator: &accumulator,
+                    visibility: visibility.bound(),
                 },
             );
             Ok::<_, GpuError>(Renderer {
@@ -196,6 +202,7 @@ impl Renderer {
                 timestamps: Timestamps::new(ctx),
                 output,
                 accumulator,
+                visibility,
                 output_generation: 0,
                 bind_group,
                 poison: true,
@@ -262,7 +269,11 @@ impl Renderer {
             });
         }
         self.resize(frame.width, frame.height)?;
-        let needed = KernelOptions::for_scene_and_frame(self.scene.needs, frame);
+        self.visibility.check(frame)?;
+        let needed = KernelOptions {
+            hybrid: self.visibility.is_set(),
+            ..KernelOptions::for_scene_and_frame(self.scene.needs, frame)
+        };
         self.ensure_pipeline(needed)?;
         // The frame record's size never changes: its texture was sized for it.
         self.frame_texels

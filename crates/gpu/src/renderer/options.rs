@@ -32,6 +32,9 @@ pub struct KernelOptions {
     /// kernel shades with the hit instance's record and never reads the
     /// owner.
     pub merged: bool,
+    /// `HYBRID`: the first hits come from a rasterised visibility buffer
+    /// (a renderer's choice: [`crate::Renderer::set_visibility`]).
+    pub hybrid: bool,
 }
 
 impl KernelOptions {
@@ -46,6 +49,7 @@ impl KernelOptions {
         mirrors: true,
         bounces: true,
         merged: true,
+        hybrid: false,
     };
 
     /// Nothing on: what a frame adds to its scene's needs.
@@ -59,6 +63,7 @@ impl KernelOptions {
         mirrors: false,
         bounces: false,
         merged: false,
+        hybrid: false,
     };
 
     /// What `scene` rendered with `fog_per_hop` needs: its records' needs
@@ -137,6 +142,7 @@ impl KernelOptions {
             mirrors: self.mirrors || other.mirrors,
             bounces: self.bounces || other.bounces,
             merged: self.merged || other.merged,
+            hybrid: self.hybrid || other.hybrid,
         }
     }
 
@@ -145,7 +151,7 @@ impl KernelOptions {
         self.union(needed) == self
     }
 
-    pub(super) fn constants(self) -> [(&'static str, f64); 9] {
+    pub(super) fn constants(self) -> [(&'static str, f64); 10] {
         let b = |v: bool| if v { 1.0 } else { 0.0 };
         [
             ("PORTALS", b(self.portals)),
@@ -157,6 +163,7 @@ impl KernelOptions {
             ("MIRRORS", b(self.mirrors)),
             ("BOUNCES", b(self.bounces)),
             ("MERGED", b(self.merged)),
+            ("HYBRID", b(self.hybrid)),
         ]
     }
 }

@@ -26,6 +26,7 @@ pub(super) struct Bindings<'a> {
     pub(super) output: &'a Output,
     pub(super) pass: &'a wgpu::Buffer,
     pub(super) accumulator: &'a Accumulator,
+    pub(super) visibility: &'a wgpu::TextureView,
 }
 
 impl<'a> Bindings<'a> {
@@ -45,6 +46,7 @@ impl<'a> Bindings<'a> {
             Slot::Stats => self.stats.as_entire_binding(),
             Slot::PassRange => self.pass.as_entire_binding(),
             Slot::Accum => self.accumulator.buffer.as_entire_binding(),
+            Slot::Visibility => wgpu::BindingResource::TextureView(self.visibility),
         }
     }
 }
@@ -102,7 +104,11 @@ impl Renderer {
     /// Makes the current pipeline cover `needed` (compiling one if no
     /// cached pipeline does).
     pub(super) fn ensure_pipeline(&mut self, needed: KernelOptions) -> Result<(), GpuError> {
-        let options = self.options.union(needed);
+        // The visibility buffer is bound or not: HYBRID follows `needed`.
+        let options = KernelOptions {
+            hybrid: needed.hybrid,
+            ..self.options.union(needed)
+        };
         if !self.pipelines.contains_key(&options) {
             if !self.pipelines.is_empty() {
                 log::info!(
@@ -145,6 +151,7 @@ impl Renderer {
                 output: &self.output,
                 pass: &self.pass_buffer,
                 accumulator: &self.accumulator,
+                visibility: self.visibility.bound(),
             },
         );
     }

@@ -1,0 +1,227 @@
+//! The hybrid renderer, as a game engine ships portals: the camera view is
+//! rasterised into a visibility buffer (the nearest surface's instance and
+//! triangle per pixel, `fs_visibility`), then the kernel shades every pixel
+//! from it (`HYBRID` in wgsl/hybrid.wgsl): it intersects the pixel's
+//! primary ray with that one triangle, which gives the traced hit exactly,
+//! and continues the very hop loop the tracer runs from there, so ordinary
+//! surfaces are shaded as hits are (shadow rays included) and portals and
+//! mirrors are traced onwards. Only the first visible surface is
+//! rasterised; everything after it is traced, and the image is the
+//! tracer's.
+
+use std::time::Instant;
+
+use accel::FlatScene;
+use accel::layout::{Frame, NO_INSTANCE};
+use gpu::bindings::VISIBILITY_FORMAT;
+
+use crate::RasterError;
+use crate::pipelines::{Blend, DEPTH_FORMAT, Depth, Spec, build};
+use crate::plan::root_view;
+use crate::renderer::RasterRenderer;
+
+/// The kernel on the tracer's device, and the raster pass that feeds it.
+pub struct HybridRenderer {
+    tracer: gpu::Renderer,
+    raster: RasterRenderer,
+    pipeline: wgpu::RenderPipeline,
+    targets: Option<VisibilityTargets>,
+}
+
+/// The visibility buffer and its depth, at the frame's size.
+struct VisibilityTargets {
+    size: (u32, u32),
+    ids: wgpu::TextureView,
+    depth: wgpu::TextureView,
+}
+
+/// One hybrid frame: the kernel's output (its counters count the
+/// rasterised first hit as the path's first ray) and the whole frame's
+/// wall time, raster pass included.
+pub type HybridOutput = gpu::RenderOutput;
+
+impl HybridRenderer {
+    /// Uploads `scene` for the kernel (built for `options`; the hybrid
+    /// switch is added) and for the raster pass, on `ctx`'s device.
+    pub fn new(
+        ctx: &gpu::GpuContext,
+        scene: &FlatScene,
+        options: gpu::KernelOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<HybridRenderer, RasterError> {
+        let tracer = gpu::Renderer::new(ctx, scene, options, width, height)?;
+        let raster = RasterRenderer::new(
+            ctx.device.clone(),
+            ctx.queue.clone(),
+            ctx.adapter_description(),
+            scene,
+        )?;
+        let pipeline = visibility_pipeline(&raster);
+        Ok(HybridRenderer {
+            tracer,
+            raster,
+            pipeline,
+            targets: None,
+        })
+    }
+
+    /// The kernel's renderer (its options, pass timings, the window's
+    /// output view).
+    pub fn tracer(&self) -> &gpu::Renderer {
+        &self.tracer
+    }
+
+    /// Renders `frame` and reads it back. Any GPU failure is an error and
+    /// no image comes back (the kernel's frame checks cover the raster
+    /// pass too: it runs on the same queue, before the kernel's passes).
+    pub fn render(&mut self, frame: &Frame) -> Result<HybridOutput, RasterError> {
+        let start = Instant::now();
+        self.draw_visibility(frame)?;
+        let mut out = self.tracer.render(frame)?;
+        out.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        Ok(out)
+    }
+
+    /// Takes the scene's changes (`dirty`: what the kernel re-uploads),
+    /// for both passes.
+    pub fn update(&mut self, scene: &FlatScene, dirty: accel::Dirty) -> Result<(), RasterError> {
+        self.tracer.update(scene, dirty)?;
+        self.raster.update(scene)
+    }
+
+    /// Rasterises `frame`'s camera view into the visibility buffer the
+    /// kernel reads, sized to the frame.
+    fn draw_visibility(&mut self, frame: &Frame) -> Result<(), RasterError> {
+        if frame.samples_per_pixel != 1 {
+            return Err(RasterError::HybridSamples {
+                asked: frame.samples_per_pixel,
+            });
+        }
+        let size = (frame.width, frame.height);
+        let device = self.raster.device.clone();
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        if self.targets.as_ref().is_none_or(|t| t.size != size) {
+            let t = VisibilityTargets::new(&device, size);
+            self.tracer.set_visibility(Some((t.ids.clone(), size)));
+            self.targets = Some(t);
+        }
+        let view = root_view(frame, &self.raster.draws);
+        self.raster
+            .queue
+            .write_buffer(&self.raster.frame_buffer, 0, bytemuck::bytes_of(frame));
+        self.raster.write_views(std::slice::from_ref(&view));
+        let targets = self.targets.as_ref().expect("just made");
+        let mut encoder = device.create_command_encoder(&Default::default());
+        encode(&self.raster, &self.pipeline, targets, &mut encoder);
+        self.raster.queue.submit([encoder.finish()]);
+        let v = pollster::block_on(validation.pop());
+        let o = pollster::block_on(oom.pop());
+        match v.or(o) {
+            Some(e) => Err(RasterError::Wgpu {
+                during: "rasterising the hybrid's visibility buffer",
+                message: e.to_string(),
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+impl VisibilityTargets {
+    fn new(device: &wgpu::Device, size: (u32, u32)) -> VisibilityTargets {
+        let texture = |label, format, usage| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: size.0,
+                        height: size.1,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        use wgpu::TextureUsages as U;
+        VisibilityTargets {
+            size,
+            ids: texture(
+                "hybrid visibility",
+                VISIBILITY_FORMAT,
+                U::RENDER_ATTACHMENT | U::TEXTURE_BINDING,
+            ),
+            depth: texture("hybrid depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT),
+        }
+    }
+}
+
+/// `vs_mesh` and `fs_visibility` with reversed depth: the nearest surface.
+fn visibility_pipeline(r: &RasterRenderer) -> wgpu::RenderPipeline {
+    let depth = Depth {
+        format: DEPTH_FORMAT,
+        compare: wgpu::CompareFunction::Greater,
+        write: true,
+        stencil: None,
+    };
+    let spec = Spec {
+        samples: 1,
+        label: "hybrid visibility",
+        vertex: "vs_mesh",
+        fragment: "fs_visibility",
+        depth: Some(depth),
+        blend: Blend::Replace,
+        format: VISIBILITY_FORMAT,
+    };
+    build(&r.device, &r.module, &r.layouts.pipeline, spec)
+}
+
+/// Every surface the tracers can hit, portals and mirrors alike: which
+/// kind a pixel's nearest surface is, the kernel decides.
+fn encode(
+    r: &RasterRenderer,
+    pipeline: &wgpu::RenderPipeline,
+    t: &VisibilityTargets,
+    encoder: &mut wgpu::CommandEncoder,
+) {
+    let none = f64::from(NO_INSTANCE);
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("hybrid visibility"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: &t.ids,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: none,
+                    g: none,
+                    b: 0.0,
+                    a: 0.0,
+                }),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: &t.depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(0.0),
+                store: wgpu::StoreOp::Discard,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    r.bind_common(&mut pass);
+    pass.set_bind_group(1, &r.view_group, &[r.view_offset(0)]);
+    pass.set_pipeline(pipeline);
+    for d in &r.draws {
+        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+    }
+}
