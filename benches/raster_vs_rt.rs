@@ -1,18 +1,23 @@
 //! The ray-traced portals against the two raster methods in one engine, on
 //! one adapter: frame time against recursion depth (the facing-portal
 //! corridor), against the number of portal pairs in view and against the
-//! distance to a portal; each raster image's error against the CPU
+//! distance to a portal, with the hybrid (rasterised first hits, traced
+//! beyond) beside them; each image's error against the CPU
 //! reference (share of pixels more than 2/255 off, mean FLIP); the render
 //! targets each raster method needs; writes benches/raster_vs_rt.png, a
 //! side-by-side figure (ray traced, render texture, stencil) of a flat and a
-//! sphere portal, and line plots of the three renderers' frame times
+//! sphere portal, and line plots of the renderers' frame times
 //! against distance, depth and portal pairs (benches/raster_vs_rt_distance.png,
-//! raster_vs_rt_depth.png, raster_vs_rt_pairs.png). `cargo bench --bench raster_vs_rt`.
+//! raster_vs_rt_depth.png, raster_vs_rt_pairs.png); then where the hybrid
+//! overtakes rt against the share of portal pixels (`crossover`).
+//! `cargo bench --bench raster_vs_rt`.
 //!
-//! Times are wall clock per frame including the readback for all three
-//! renderers (the raster renderers take no timestamps), median of
+//! Times are wall clock per frame including the readback for every
+//! renderer (the raster renderers take no timestamps), median of
 //! `RAYGATE_BENCH_RUNS` (default 5) frames after a warm-up frame.
 
+#[path = "raster_vs_rt/crossover.rs"]
+mod crossover;
 mod support;
 
 use accel::layout::Frame;
@@ -82,6 +87,24 @@ impl Bench {
         }
     }
 
+    /// The hybrid with the same seed lighting as [`Bench::rt`].
+    fn hybrid(&self, scene: &FlatScene, frame: &Frame, reference: &RgbaImage) -> Row {
+        let frame = &trace::light::seed_lighting(frame);
+        let options = ::gpu::KernelOptions::for_scene(scene, frame.fog_per_hop);
+        let mut r =
+            raster::HybridRenderer::new(&self.ctx, scene, options, frame.width, frame.height)
+                .unwrap();
+        let mut image = r.render(frame).unwrap().image;
+        let ms = median_ms(self.runs, || image = r.render(frame).unwrap().image);
+        Row {
+            ms,
+            off: diff(&image, reference, PARITY_THRESHOLD).differing_fraction(),
+            flip: flip_mean(reference, &image),
+            mib: 0.0,
+            views: 1,
+        }
+    }
+
     fn raster(
         &self,
         scene: &FlatScene,
@@ -112,18 +135,20 @@ impl Bench {
         }
     }
 
-    /// One table row: the three renderers on one frame; returns their
+    /// One table row: the four renderers on one frame; returns their
     /// median ms in `RENDERERS` order.
-    fn row(&self, label: &str, accel: &SceneAccel, frame: &Frame) -> [f64; 3] {
+    fn row(&self, label: &str, accel: &SceneAccel, frame: &Frame) -> [f64; 4] {
         let reference = reference(&accel.flat, frame);
         let rt = self.rt(&accel.flat, frame, &reference);
         let tex = self.raster(&accel.flat, frame, Method::Texture, true, &reference);
         let st = self.raster(&accel.flat, frame, Method::Stencil, true, &reference);
+        let hy = self.hybrid(&accel.flat, frame, &reference);
         println!(
-            "| {label} | {:.1} | {:.1} | {:.1} | {} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.1} | {:.1} |",
+            "| {label} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.1} | {:.1} |",
             rt.ms,
             tex.ms,
             st.ms,
+            hy.ms,
             tex.views,
             100.0 * rt.off,
             rt.flip,
@@ -131,24 +156,26 @@ impl Bench {
             tex.flip,
             100.0 * st.off,
             st.flip,
+            100.0 * hy.off,
+            hy.flip,
             tex.mib,
             st.mib
         );
-        [rt.ms, tex.ms, st.ms]
+        [rt.ms, tex.ms, st.ms, hy.ms]
     }
 }
 
 /// The renderers in the order `Bench::row` returns their times.
-const RENDERERS: [&str; 3] = ["rt", "raster-texture", "raster-stencil"];
+const RENDERERS: [&str; 4] = ["rt", "raster-texture", "raster-stencil", "hybrid"];
 
-/// One line per renderer of a sweep: x and the three medians.
+/// One line per renderer of a sweep: x and the four medians.
 #[derive(Default)]
 struct Sweep {
-    points: [Vec<(f64, f64)>; 3],
+    points: [Vec<(f64, f64)>; 4],
 }
 
 impl Sweep {
-    fn push(&mut self, x: f64, ms: [f64; 3]) {
+    fn push(&mut self, x: f64, ms: [f64; 4]) {
         for (line, ms) in self.points.iter_mut().zip(ms) {
             line.push((x, ms));
         }
@@ -187,9 +214,9 @@ fn plot(adapter: &str, file: &str, what: &str, x_label: &str, series: &[Series])
 
 fn header(first: &str) {
     println!(
-        "| {first} | rt ms | texture ms | stencil ms | views | rt off / FLIP | texture off / FLIP | stencil off / FLIP | texture MiB | stencil MiB |"
+        "| {first} | rt ms | texture ms | stencil ms | hybrid ms | views | rt off / FLIP | texture off / FLIP | stencil off / FLIP | hybrid off / FLIP | texture MiB | stencil MiB |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
 }
 
 fn frame_for(level: &scene::Level, accel: &SceneAccel, cam: &world::Camera, hops: u32) -> Frame {
@@ -290,6 +317,7 @@ fn main() {
 
     figure(&bench, &flat, &flat_accel, &sphere, &sphere_accel);
     behind_the_exit(&bench);
+    crossover::sweep(&bench.ctx, runs);
 }
 
 /// Frame time against max_hops in the corridor of facing portals.

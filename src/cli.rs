@@ -136,8 +136,10 @@ pub struct RenderArgs {
     /// Speed/accuracy preset; explicit flags override it.
     #[arg(long, value_enum, default_value_t = Quality::Balanced)]
     pub quality: Quality,
-    /// rt (ray traced), raster-texture (render-texture portals) or
-    /// raster-stencil (stencil portals); `--max-hops` is the depth of all.
+    /// rt (ray traced), raster-texture (render-texture portals),
+    /// raster-stencil (stencil portals) or hybrid (the camera view
+    /// rasterised, past portals and mirrors traced); `--max-hops` is the
+    /// depth of all.
     #[arg(long, value_parser = validate::renderer, default_value = "rt")]
     pub renderer: raster::RendererKind,
     /// Raster renderers: no oblique near plane at exit portals, so what
@@ -188,7 +190,7 @@ pub struct PlayArgs {
     #[arg(long, value_parser = validate::target_ms, allow_negative_numbers = true, conflicts_with = "scale")]
     pub target_ms: Option<f64>,
     /// The renderer the window starts with (R switches live): rt,
-    /// raster-texture or raster-stencil, as `render --renderer`.
+    /// raster-texture, raster-stencil or hybrid, as `render --renderer`.
     #[arg(long, value_parser = validate::renderer, default_value = "rt")]
     pub renderer: raster::RendererKind,
     /// While nothing moves, the ray-traced image adds a sample a frame up

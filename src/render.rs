@@ -176,6 +176,34 @@ fn render_raster(
     })
 }
 
+/// `--renderer hybrid`: the camera view rasterised, everything past its
+/// first hits traced by the kernel (crates/raster's hybrid).
+fn render_hybrid(
+    scene: &FlatScene,
+    frame: &accel::layout::Frame,
+    backend: Option<&str>,
+) -> anyhow::Result<Rendered> {
+    let ctx = gpu::GpuContext::new(backend)?;
+    let options = gpu::KernelOptions::for_scene_and_frame(
+        gpu::KernelOptions::for_scene(scene, frame.fog_per_hop),
+        frame,
+    );
+    let mut renderer =
+        raster::HybridRenderer::new(&ctx, scene, options, frame.width, frame.height)?;
+    let out = renderer.render(frame)?;
+    Ok(Rendered {
+        image: out.image,
+        rays: out.rays,
+        portal_pixels: out.portal_pixels,
+        ms: out.wall_ms,
+        device: format!(
+            "GPU hybrid ({}; visibility raster + {} kernel passes; wall time with readback)",
+            ctx.adapter_description(),
+            out.passes.len()
+        ),
+    })
+}
+
 fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
     let t = Instant::now();
     let (image, stats) = trace::render(scene, frame);
@@ -217,7 +245,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     )?;
     // A raster renderer needs no tracer; the rest pick one before the level is read.
     let choice = match args.renderer {
-        raster::RendererKind::Raster(_) => None,
+        raster::RendererKind::Raster(_) | raster::RendererKind::Hybrid => None,
         _ => Some(choose_tracer(args)?),
     };
     let t0 = Instant::now();
@@ -241,6 +269,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         &trace::light::features_beyond_the_seed(scene, &frame),
         "this image leaves it out; --renderer rt renders it",
     );
+    crate::warnings::curved_portals(args.renderer, world.level(), scene, &frame);
     let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
         (_, raster::RendererKind::Raster(method)) => {
             let options = raster::RasterOptions {
@@ -250,6 +279,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             };
             render_raster(scene, &frame, args.backend.as_deref(), options)?
         }
+        (_, raster::RendererKind::Hybrid) => render_hybrid(scene, &frame, args.backend.as_deref())?,
         (Some(Tracer::Cpu), _) => render_cpu(scene, &frame),
         _ => render_gpu(scene, &frame, args.backend.as_deref())?,
     };

@@ -47,8 +47,10 @@ pub fn renderer(s: &str) -> Result<raster::RendererKind, String> {
 }
 
 /// What `render` refuses to combine with a raster renderer: the CPU
-/// reference (the raster renderers need a GPU), a sample count MSAA does
-/// not offer (`raster::SAMPLE_COUNTS`), and `--no-oblique` without one.
+/// reference (the raster renderers and the hybrid need a GPU), a sample
+/// count MSAA does not offer (`raster::SAMPLE_COUNTS`), more than one
+/// sample for the hybrid (one rasterised first hit per pixel), and
+/// `--no-oblique` without a raster method.
 pub fn renderer_flags(
     renderer: raster::RendererKind,
     cpu: bool,
@@ -62,6 +64,13 @@ pub fn renderer_flags(
             renderer.name()
         );
     }
+    let hybrid = renderer == raster::RendererKind::Hybrid;
+    if hybrid && samples != 1 {
+        anyhow::bail!(
+            "--renderer hybrid rasterises one first hit per pixel, at its centre, but {samples} samples were asked for \
+             (--samples or --quality exact): use --samples 1, or --renderer rt"
+        );
+    }
     if raster && !raster::SAMPLE_COUNTS.contains(&samples) {
         anyhow::bail!(
             "--renderer {} draws 1 or 4 samples per pixel (MSAA), but {samples} were asked for (--samples or --quality exact): \
@@ -69,9 +78,9 @@ pub fn renderer_flags(
             renderer.name()
         );
     }
-    if !raster && no_oblique {
+    if (!raster || hybrid) && no_oblique {
         anyhow::bail!(
-            "--no-oblique turns off the raster renderers' oblique near plane; the ray tracer has none: \
+            "--no-oblique turns off the raster renderers' oblique near plane; the ray tracer and the hybrid have none: \
              add --renderer raster-texture or raster-stencil, or drop --no-oblique"
         );
     }

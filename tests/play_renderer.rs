@@ -90,7 +90,7 @@ fn play_with_a_raster_renderer_matches_render_with_it() {
 fn a_script_switches_renderers_mid_run() {
     let s = Session::new("renderer-script", 460);
     let level = s.level_copy(LEVEL);
-    let names = ["rt", "raster-texture", "raster-stencil", "rt"];
+    let names = ["rt", "raster-texture", "raster-stencil", "hybrid", "rt"];
     let shots: Vec<PathBuf> = (0..names.len())
         .map(|i| s.dir.join(format!("shot{i}.png")))
         .collect();
@@ -102,9 +102,9 @@ fn a_script_switches_renderers_mid_run() {
     let file = s.dir.join("switch.txt");
     std::fs::write(&file, script).unwrap();
     let log = play(&s, &level, &["--script", file.to_str().unwrap()]);
-    let references: Vec<_> = names[..3].iter().map(|n| render(&s, &level, n)).collect();
+    let references: Vec<_> = names[..4].iter().map(|n| render(&s, &level, n)).collect();
     for (i, name) in names.iter().enumerate() {
-        let reference = &references[i % 3];
+        let reference = &references[i % 4];
         assert_matches(&image(&shots[i]), reference, name, &log);
     }
     // A scripted switch warns as --renderer does of the lighting a raster
@@ -119,6 +119,7 @@ fn a_script_switches_renderers_mid_run() {
     for name in names {
         let line = match name {
             "rt" => "drawn by rt (compute kernel".to_owned(),
+            "hybrid" => "drawn by hybrid (visibility raster + compute kernel".to_owned(),
             _ => format!("drawn by {name} (render pipelines"),
         };
         let at = rest

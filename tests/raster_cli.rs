@@ -43,7 +43,7 @@ fn bad_renderer_values_and_combinations_are_refused_before_the_level_is_read() {
         &["render", MISSING, "--renderer", "raster"],
         &[
             "--renderer",
-            "rt, raster-texture, raster-stencil",
+            "rt, raster-texture, raster-stencil, hybrid",
             "\"raster\"",
         ],
     );
@@ -72,6 +72,18 @@ fn bad_renderer_values_and_combinations_are_refused_before_the_level_is_read() {
             "exact",
         ],
         &["1 or 4 samples per pixel", "16 were asked"],
+    );
+    refused(
+        &["render", MISSING, "--renderer", "hybrid", "--samples", "4"],
+        &["--renderer hybrid", "one first hit per pixel", "4 samples"],
+    );
+    refused(
+        &["render", MISSING, "--renderer", "hybrid", "--cpu"],
+        &["--cpu", "hybrid"],
+    );
+    refused(
+        &["render", MISSING, "--renderer", "hybrid", "--no-oblique"],
+        &["--no-oblique", "hybrid"],
     );
     refused(
         &["render", MISSING, "--no-oblique"],
@@ -195,4 +207,70 @@ fn render_targets_past_the_memory_bound_are_refused_with_the_figure() {
     }
     let (ok, stderr) = raygate(&[&args[..], &["--width", "320", "--height", "180"]].concat());
     assert!(ok, "{stderr}");
+}
+
+/// A raster renderer names each curved portal in view with the share of
+/// the image it covers (its view cannot be clipped at a curved exit); flat
+/// portals draw right and get no such line, nor does the hybrid, whose
+/// image is the tracer's.
+#[test]
+fn curved_portals_in_a_raster_image_are_named_with_their_share() {
+    let dir = std::env::temp_dir().join(format!("raygate-curved-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out.png").to_string_lossy().into_owned();
+    let size = ["--width", "96", "--height", "54"];
+    let run = |level: &str, renderer: &str| {
+        let args = [
+            &["render", level, "--renderer", renderer, "-o", &out][..],
+            &size[..],
+        ]
+        .concat();
+        let (ok, err) = raygate(&args);
+        assert!(ok, "{level} {renderer}: {err}");
+        err
+    };
+    let err = run("levels/scene0-colour.txt", "raster-texture");
+    let line = err
+        .lines()
+        .find(|l| l.contains("curved portal \"right\" covers"))
+        .unwrap_or_else(|| panic!("no warning for the sphere portal in view: {err}"));
+    let share: f64 = line
+        .split(" covers ")
+        .nth(1)
+        .and_then(|rest| rest.split('%').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no share in {line:?}"));
+    assert!(share > 0.0 && share < 100.0, "{line}");
+    assert!(line.contains("--renderer rt or hybrid"), "{line}");
+    for (level, renderer) in [
+        ("levels/corridor.txt", "raster-stencil"),
+        ("levels/scene0-colour.txt", "hybrid"),
+    ] {
+        let err = run(level, renderer);
+        assert!(!err.contains("curved portal"), "{level} {renderer}: {err}");
+    }
+}
+
+/// `render --renderer hybrid` gives the CPU reference's image of a level
+/// with sphere portals, shadows and light through portals.
+#[test]
+fn render_hybrid_matches_render_cpu() {
+    let dir = std::env::temp_dir().join(format!("raygate-hybrid-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let size = ["--width", "96", "--height", "54"];
+    let mut images = Vec::new();
+    for flags in [&["--cpu"][..], &["--renderer", "hybrid"][..]] {
+        let out = dir.join(format!("{}.png", flags.len()));
+        let out = out.to_string_lossy().into_owned();
+        let args = [
+            &["render", "levels/scene0-colour.txt", "-o", &out][..],
+            flags,
+            &size[..],
+        ]
+        .concat();
+        let (ok, err) = raygate(&args);
+        assert!(ok, "{flags:?}: {err}");
+        images.push(common::load_png(std::path::Path::new(&out)));
+    }
+    assert!(trace::diff::matches(&images[1], &images[0]));
 }

@@ -51,8 +51,9 @@ fn nearer(best: Hit, ids: vec2<u32>, ray: Ray) -> Hit {
 // doubt: a neighbour's triangle takes the ray nearer (the tracer may take
 // it, or may never test it: its boxes decide), none takes it although one
 // was drawn, or the nearest takes it by an edge. So the image never
-// depends on which triangle rasterisation picked.
-fn visible_hit(x: u32, y: u32, ray: Ray) -> Hit {
+// depends on which triangle rasterisation picked. A pixel in doubt is
+// left to the hop loop's own trace (unknown): one copy of the traversal.
+fn visible_hit(x: u32, y: u32, ray: Ray) -> FirstHit {
     let own = ids_at(x, y);
     let hit = nearer(no_hit(ray.t_max), own, ray);
     var doubt = false;
@@ -71,8 +72,6 @@ fn visible_hit(x: u32, y: u32, ray: Ray) -> Hit {
     }
     let missed = hit.instance == NO_INSTANCE;
     let by_edge = min(min(hit.u, hit.v), 1.0 - hit.u - hit.v) <= SHARED_EDGE_BAND;
-    if doubt || (missed && drawn) || (!missed && by_edge) {
-        return closest_hit(ray, NO_INSTANCE);
-    }
-    return hit;
+    let traced = doubt || (missed && drawn) || (!missed && by_edge);
+    return FirstHit(hit, !traced);
 }

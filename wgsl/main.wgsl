@@ -110,12 +110,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         for (var k = pass_range.sample_begin; k < pass_range.sample_end; k += 1u) {
             let primary = primary_ray(x, y, k);
             let sample = SampleId(vec2<u32>(x, y), k, n);
-            var path: Path;
+            var first = FirstHit(no_hit(primary.t_max), false);
             if HYBRID && n == 1u {
-                path = trace_path_from(primary, visible_hit(x, y, primary), sample);
-            } else {
-                path = trace_path(primary, sample);
+                first = visible_hit(x, y, primary);
             }
+            let path = trace_path_from(primary, first, sample);
             sum += path.colour;
             rays = add_wide(rays, path.rays);
             portal = portal || (k == pass_range.portal_sample && path.hops > 0u);

@@ -27,26 +27,40 @@ fn terminal(added: vec3<f32>, weight: vec3<f32>, rays: u32, hops: u32) -> Path {
     return Path(added + weight * frame.terminal_colour, rays, hops);
 }
 
+// The primary ray's closest hit where the caller knows it (the hybrid
+// renderer's rasterised hit); otherwise the hop loop traces it.
+struct FirstHit {
+    hit: Hit,
+    known: bool,
+}
+
 // One sample's path: portal and mirror hops share `max_hops`; diffuse
 // bounces have their own budget and start a fresh segment (no skip).
 fn trace_path(primary: Ray, sample: SampleId) -> Path {
-    return trace_path_from(primary, closest_hit(primary, NO_INSTANCE), sample);
+    return trace_path_from(primary, FirstHit(no_hit(primary.t_max), false), sample);
 }
 
-// The path of `primary` whose closest hit is already known (`first`: the
-// hybrid renderer's rasterised hit, or the traced one). Every later hit
-// is traced, at the end of each step (`continuing`).
-fn trace_path_from(primary: Ray, first: Hit, sample: SampleId) -> Path {
+// `trace_path` with the primary ray's closest hit perhaps known. The loop
+// keeps its one call of closest_hit (every inlined copy of the traversal
+// costs on CPU adapters, which run both sides of a branch), skipped on the
+// first step where the hit is known; `rays` counts the traced rays only.
+fn trace_path_from(primary: Ray, first: FirstHit, sample: SampleId) -> Path {
     var ray = primary;
-    var hit = first;
+    var hit = first.hit;
+    var known = first.known;
     var weight = vec3<f32>(1.0);
     var added = vec3<f32>(0.0);
     var skip = NO_INSTANCE;
-    var rays = 1u;
+    var rays = 0u;
     var hops = 0u;
     var bounces_left = select(0u, min(frame.bounces, MAX_BOUNCES), BOUNCES);
     var bounce = 0u;
     loop {
+        if !known {
+            rays += 1u;
+            hit = closest_hit(ray, skip);
+        }
+        known = false;
         if hit.instance == NO_INSTANCE {
             return Path(added + weight * frame.fog_colour, rays, hops);
         }
@@ -108,11 +122,6 @@ fn trace_path_from(primary: Ray, first: Hit, sample: SampleId) -> Path {
         // The exit portal is skipped for the whole first segment.
         skip = link.exit_instance;
         hops += 1u;
-
-        continuing {
-            rays += 1u;
-            hit = closest_hit(ray, skip);
-        }
     }
     // Unreachable unless the driver broke the loop (llvmpipe's loop limiter).
     loops_cut = true;

@@ -23,6 +23,9 @@ pub struct Gfx {
     pub renderer: Renderer,
     /// The raster renderer, made on the first switch to a raster method.
     pub raster: Option<raster::RasterRenderer>,
+    /// The hybrid's raster pass (with `raster`), made on the first switch
+    /// to the hybrid.
+    pub visibility: Option<raster::VisibilityPass>,
     pub blit: Blit,
     pub surface: wgpu::Surface<'static>,
     pub config: wgpu::SurfaceConfiguration,
@@ -108,6 +111,7 @@ pub fn init(
         hud,
         renderer,
         raster: None,
+        visibility: None,
         blit,
         surface,
         config,

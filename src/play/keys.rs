@@ -16,7 +16,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("H", "help panel on / off"),
     (
         "R",
-        "switch renderer: rt -> raster-texture -> raster-stencil (the HUD names it)",
+        "switch renderer: rt -> raster-texture -> raster-stencil -> hybrid (the HUD names it)",
     ),
     ("F1", "HUD on / off"),
     ("Esc", "quit"),

@@ -70,7 +70,7 @@ impl App {
             target_ms: self.dynamic.as_ref().map(|d| d.target_ms()),
             renderer: renderer_line,
             hops: self.hops.clone(),
-            rasterised: self.renderer != raster::RendererKind::RayTraced,
+            rasterised: matches!(self.renderer, raster::RendererKind::Raster(_)),
             mode: self.controller.describe().to_owned(),
             aim: super::gun::aim(&self.world, &self.camera, self.max_hops),
             spp: (self.renderer == raster::RendererKind::RayTraced).then(|| self.progressive.spp()),
@@ -135,6 +135,7 @@ impl App {
         let renderers = switch::Renderers {
             kernel: &mut gfx.renderer,
             raster: &mut gfx.raster,
+            visibility: &mut gfx.visibility,
             ctx: &gfx.ctx,
         };
         let (source, renderer_line) = switch::draw(

@@ -121,7 +121,7 @@ pub const COMMANDS: [(&str, usize, usize, &str); 12] = [
         "renderer",
         1,
         1,
-        "renderer rt|raster-texture|raster-stencil",
+        "renderer rt|raster-texture|raster-stencil|hybrid",
     ),
     ("quit", 0, 0, "quit"),
 ];

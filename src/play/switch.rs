@@ -1,13 +1,15 @@
 //! The renderer switch: `--renderer`, the R key and the script's `renderer
-//! NAME` pick the ray tracer or a raster method (crates/raster) for the
-//! window. The raster renderer is made on first use, on the window's own
-//! device and queue, and kept (updated after edits) once made; the blit
-//! shows whichever output the current renderer drew.
+//! NAME` pick the ray tracer, a raster method (crates/raster) or the hybrid
+//! for the window. The raster renderer is made on first use, on the
+//! window's own device and queue, and kept (updated after edits) once made;
+//! the hybrid rasterises with it into a visibility buffer that the window's
+//! own kernel binds. The blit shows whichever output the current renderer
+//! drew.
 
 use accel::layout::Frame;
 use gpu::wgpu;
 use image::RgbaImage;
-use raster::{Method, RasterOptions, RasterRenderer, RendererKind};
+use raster::{Method, RasterOptions, RasterRenderer, RendererKind, VisibilityPass};
 use world::World;
 
 use super::App;
@@ -89,12 +91,29 @@ pub fn draw<'a>(
     encoder: &mut wgpu::CommandEncoder,
 ) -> anyhow::Result<(Source<'a>, String)> {
     let adapter = renderers.ctx.adapter_description();
-    let RendererKind::Raster(method) = kind else {
-        if let Some(sample) = sample {
-            renderers.kernel.encode_frame(encoder, frame, sample)?;
+    let method = match kind {
+        RendererKind::Raster(method) => method,
+        RendererKind::Hybrid => {
+            let raster = raster_renderer(renderers.raster, renderers.ctx, world)?;
+            let pass = renderers
+                .visibility
+                .get_or_insert_with(|| VisibilityPass::new(raster));
+            pass.draw(raster, renderers.kernel, frame)?;
+            // Every frame: the hybrid takes one sample a pixel, and redraws.
+            renderers.kernel.encode_frame(encoder, frame, 0)?;
+            let line = format!("hybrid (visibility raster + compute kernel, {adapter})");
+            return Ok((Source::kernel(renderers.kernel), line));
         }
-        let line = format!("rt (compute kernel, {adapter})");
-        return Ok((Source::kernel(renderers.kernel), line));
+        RendererKind::RayTraced => {
+            if renderers.kernel.visibility().is_some() {
+                renderers.kernel.set_visibility(None);
+            }
+            if let Some(sample) = sample {
+                renderers.kernel.encode_frame(encoder, frame, sample)?;
+            }
+            let line = format!("rt (compute kernel, {adapter})");
+            return Ok((Source::kernel(renderers.kernel), line));
+        }
     };
     let renderer = raster_renderer(renderers.raster, renderers.ctx, world)?;
     let stats = renderer.draw(world.flat(), frame, RasterOptions::new(method))?;
@@ -130,6 +149,7 @@ pub fn prepare(
             height,
         )?;
         gfx.raster = None;
+        gfx.visibility = None;
         return Ok(());
     }
     gfx.renderer.resize(width, height)?;
@@ -146,6 +166,7 @@ pub fn prepare(
 pub struct Renderers<'a> {
     pub kernel: &'a mut gpu::Renderer,
     pub raster: &'a mut Option<RasterRenderer>,
+    pub visibility: &'a mut Option<VisibilityPass>,
     pub ctx: &'a gpu::GpuContext,
 }
 

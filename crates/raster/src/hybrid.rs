@@ -17,13 +17,21 @@ use gpu::bindings::VISIBILITY_FORMAT;
 
 use crate::RasterError;
 use crate::pipelines::{Blend, DEPTH_FORMAT, Depth, Spec, build};
-use crate::plan::root_view;
+use crate::plan::{View, root_view};
 use crate::renderer::RasterRenderer;
+use crate::view::{Rect, screen_rect};
 
 /// The kernel on the tracer's device, and the raster pass that feeds it.
 pub struct HybridRenderer {
     tracer: gpu::Renderer,
     raster: RasterRenderer,
+    pass: VisibilityPass,
+}
+
+/// The raster pass of a hybrid frame: the camera view's nearest surfaces
+/// into a visibility buffer that a kernel renderer binds. A window keeps
+/// one beside its own kernel and raster renderers.
+pub struct VisibilityPass {
     pipeline: wgpu::RenderPipeline,
     targets: Option<VisibilityTargets>,
 }
@@ -57,17 +65,15 @@ impl HybridRenderer {
             ctx.adapter_description(),
             scene,
         )?;
-        let pipeline = visibility_pipeline(&raster);
+        let pass = VisibilityPass::new(&raster);
         Ok(HybridRenderer {
             tracer,
             raster,
-            pipeline,
-            targets: None,
+            pass,
         })
     }
 
-    /// The kernel's renderer (its options, pass timings, the window's
-    /// output view).
+    /// The kernel's renderer (its options and pass timings).
     pub fn tracer(&self) -> &gpu::Renderer {
         &self.tracer
     }
@@ -77,7 +83,7 @@ impl HybridRenderer {
     /// pass too: it runs on the same queue, before the kernel's passes).
     pub fn render(&mut self, frame: &Frame) -> Result<HybridOutput, RasterError> {
         let start = Instant::now();
-        self.draw_visibility(frame)?;
+        self.pass.draw(&mut self.raster, &mut self.tracer, frame)?;
         let mut out = self.tracer.render(frame)?;
         out.wall_ms = start.elapsed().as_secs_f64() * 1e3;
         Ok(out)
@@ -89,33 +95,50 @@ impl HybridRenderer {
         self.tracer.update(scene, dirty)?;
         self.raster.update(scene)
     }
+}
 
-    /// Rasterises `frame`'s camera view into the visibility buffer the
-    /// kernel reads, sized to the frame.
-    fn draw_visibility(&mut self, frame: &Frame) -> Result<(), RasterError> {
+impl VisibilityPass {
+    /// The pass for `raster`'s scene and shader (`vs_mesh`, `fs_visibility`).
+    pub fn new(raster: &RasterRenderer) -> VisibilityPass {
+        VisibilityPass {
+            pipeline: visibility_pipeline(raster),
+            targets: None,
+        }
+    }
+
+    /// Rasterises `frame`'s camera view with `raster`'s scene into the
+    /// visibility buffer and binds it to `kernel` (on the same queue), so
+    /// that the kernel's next frame of `frame` starts from it.
+    pub fn draw(
+        &mut self,
+        raster: &mut RasterRenderer,
+        kernel: &mut gpu::Renderer,
+        frame: &Frame,
+    ) -> Result<(), RasterError> {
         if frame.samples_per_pixel != 1 {
             return Err(RasterError::HybridSamples {
                 asked: frame.samples_per_pixel,
             });
         }
         let size = (frame.width, frame.height);
-        let device = self.raster.device.clone();
+        let device = raster.device.clone();
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
         if self.targets.as_ref().is_none_or(|t| t.size != size) {
-            let t = VisibilityTargets::new(&device, size);
-            self.tracer.set_visibility(Some((t.ids.clone(), size)));
-            self.targets = Some(t);
+            self.targets = Some(VisibilityTargets::new(&device, size));
         }
-        let view = root_view(frame, &self.raster.draws);
-        self.raster
-            .queue
-            .write_buffer(&self.raster.frame_buffer, 0, bytemuck::bytes_of(frame));
-        self.raster.write_views(std::slice::from_ref(&view));
         let targets = self.targets.as_ref().expect("just made");
+        if kernel.visibility() != Some((&targets.ids, size)) {
+            kernel.set_visibility(Some((targets.ids.clone(), size)));
+        }
+        let view = root_view(frame, &raster.draws);
+        raster
+            .queue
+            .write_buffer(&raster.frame_buffer, 0, bytemuck::bytes_of(frame));
+        raster.write_views(std::slice::from_ref(&view));
         let mut encoder = device.create_command_encoder(&Default::default());
-        encode(&self.raster, &self.pipeline, targets, &mut encoder);
-        self.raster.queue.submit([encoder.finish()]);
+        encode(raster, &self.pipeline, targets, &view, &mut encoder);
+        raster.queue.submit([encoder.finish()]);
         let v = pollster::block_on(validation.pop());
         let o = pollster::block_on(oom.pop());
         match v.or(o) {
@@ -181,12 +204,14 @@ fn visibility_pipeline(r: &RasterRenderer) -> wgpu::RenderPipeline {
     build(&r.device, &r.module, &r.layouts.pipeline, spec)
 }
 
-/// Every surface the tracers can hit, portals and mirrors alike: which
-/// kind a pixel's nearest surface is, the kernel decides.
+/// Every surface the tracers can hit that can show in `view`, portals and
+/// mirrors alike: which kind a pixel's nearest surface is, the kernel
+/// decides.
 fn encode(
     r: &RasterRenderer,
     pipeline: &wgpu::RenderPipeline,
     t: &VisibilityTargets,
+    view: &View,
     encoder: &mut wgpu::CommandEncoder,
 ) {
     let none = f64::from(NO_INSTANCE);
@@ -222,6 +247,8 @@ fn encode(
     pass.set_bind_group(1, &r.view_group, &[r.view_offset(0)]);
     pass.set_pipeline(pipeline);
     for d in &r.draws {
-        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+        if screen_rect(&view.clip_from_world, None, d.min, d.max, &Rect::FULL).is_some() {
+            pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+        }
     }
 }

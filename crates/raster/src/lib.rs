@@ -37,7 +37,7 @@ mod targets;
 mod texture;
 pub mod view;
 
-pub use hybrid::{HybridOutput, HybridRenderer};
+pub use hybrid::{HybridOutput, HybridRenderer, VisibilityPass};
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
 pub use renderer::{
     MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS, VIEW_BYTES,

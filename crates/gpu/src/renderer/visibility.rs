@@ -71,4 +71,9 @@ impl Renderer {
         self.visibility.set = buffer;
         self.rebind();
     }
+
+    /// The bound visibility buffer and its size, if any.
+    pub fn visibility(&self) -> Option<(&wgpu::TextureView, (u32, u32))> {
+        self.visibility.set.as_ref().map(|(v, size)| (v, *size))
+    }
 }

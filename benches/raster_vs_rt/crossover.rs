@@ -1,0 +1,122 @@
+//! Where the hybrid overtakes the tracer: both render the level's own
+//! lighting (shadow rays included, as `render` does) while the camera
+//! walks up to a portal, so the share of pixels whose first hit is a
+//! portal grows from a few percent to the whole screen. The hybrid saves
+//! the primary rays' traversal of every pixel it rasterises and pays for a
+//! raster pass of the whole scene; past the portal both trace the same.
+//! Frames of the two renderers alternate round by round, so machine noise
+//! falls on both alike.
+
+use accel::layout::Frame;
+use accel::{BuildQuality, SceneAccel};
+use trace::diff::{PARITY_THRESHOLD, diff};
+
+use crate::support::{level, median};
+use crate::{HEIGHT, WIDTH, camera, frame_for, pairs_level};
+
+/// Both renderers' medians on one frame.
+struct Timing {
+    rt_ms: f64,
+    hybrid_ms: f64,
+}
+
+/// One view: the portal share, both lightings' timings and the hybrid's
+/// error against the CPU reference with the level's lighting.
+struct Point {
+    share: f64,
+    seed: Timing,
+    lit: Timing,
+    off: f64,
+}
+
+/// Both renderers on `frame`, alternating; the portal share and the
+/// hybrid's last image.
+fn time(
+    ctx: &::gpu::GpuContext,
+    accel: &SceneAccel,
+    frame: &Frame,
+    runs: usize,
+) -> (Timing, f64, image::RgbaImage) {
+    let scene = &accel.flat;
+    let options = ::gpu::KernelOptions::for_scene_and_frame(
+        ::gpu::KernelOptions::for_scene(scene, frame.fog_per_hop),
+        frame,
+    );
+    let mut rt = ::gpu::Renderer::new(ctx, scene, options, WIDTH, HEIGHT).unwrap();
+    let mut hybrid = raster::HybridRenderer::new(ctx, scene, options, WIDTH, HEIGHT).unwrap();
+    // Warm-up: pipelines built and first dispatches compiled.
+    let traced = rt.render(frame).unwrap();
+    let mut image = hybrid.render(frame).unwrap().image;
+    let (mut rt_ms, mut hybrid_ms) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        rt_ms.push(rt.render(frame).unwrap().wall_ms);
+        let out = hybrid.render(frame).unwrap();
+        hybrid_ms.push(out.wall_ms);
+        image = out.image;
+    }
+    let timing = Timing {
+        rt_ms: median(&mut rt_ms),
+        hybrid_ms: median(&mut hybrid_ms),
+    };
+    let share = traced.portal_pixels as f64 / f64::from(WIDTH * HEIGHT);
+    (timing, share, image)
+}
+
+fn measure(ctx: &::gpu::GpuContext, accel: &SceneAccel, frame: &Frame, runs: usize) -> Point {
+    let (seed, share, _) = time(ctx, accel, &trace::light::seed_lighting(frame), runs);
+    let (lit, _, image) = time(ctx, accel, frame, runs);
+    let reference = trace::render(&accel.flat, frame).0;
+    Point {
+        share,
+        seed,
+        lit,
+        off: diff(&image, &reference, PARITY_THRESHOLD).differing_fraction(),
+    }
+}
+
+fn print(label: &str, p: &Point) {
+    let t = |t: &Timing| {
+        format!(
+            "{:.1} | {:.1} | {:.2}",
+            t.rt_ms,
+            t.hybrid_ms,
+            t.hybrid_ms / t.rt_ms
+        )
+    };
+    println!(
+        "| {label} | {:.1}% | {} | {} | {:.3}% |",
+        100.0 * p.share,
+        t(&p.seed),
+        t(&p.lit),
+        100.0 * p.off
+    );
+}
+
+/// The crossover table: a flat portal pair, scene0's sphere portal and a
+/// portal-free view of two large meshes (the raster pass at its dearest).
+pub fn sweep(ctx: &::gpu::GpuContext, runs: usize) {
+    println!("\n## Hybrid against rt by portal-pixel share (max_hops 16)\n");
+    println!(
+        "| level, distance | portal pixels | seed-lit rt ms | hybrid ms | hybrid / rt | lit rt ms | hybrid ms | hybrid / rt | hybrid off (lit) |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let flat = pairs_level(1, "");
+    let accel = SceneAccel::build(&flat, BuildQuality::default());
+    for d in [16.0, 4.0, 2.0, 1.0, 0.5] {
+        let cam = camera([0.0, 0.0, 6.0 - d], [0.0, 0.0, 6.0], 60.0);
+        let p = measure(ctx, &accel, &frame_for(&flat, &accel, &cam, 16), runs);
+        print(&format!("flat pair, {d}"), &p);
+    }
+    let sphere = level("scene0-colour.txt");
+    let accel = SceneAccel::build(&sphere, BuildQuality::default());
+    for d in [6.0, 4.0, 3.0, 2.0, 1.5, 1.2] {
+        let cam = camera([0.0, 0.02 * d, 8.49 - d], [0.0, 0.0, 8.49], 60.0);
+        let p = measure(ctx, &accel, &frame_for(&sphere, &accel, &cam, 16), runs);
+        print(&format!("scene0 sphere, {d}"), &p);
+    }
+    let meshes = level("bunny-closeup.txt");
+    let accel = SceneAccel::build(&meshes, BuildQuality::default());
+    let cam = world::Camera::from_spec(&meshes.start_camera());
+    let p = measure(ctx, &accel, &frame_for(&meshes, &accel, &cam, 16), runs);
+    print("bunny-closeup, start", &p);
+}
