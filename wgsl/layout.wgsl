@@ -152,12 +152,13 @@ fn node_at(i: u32) -> Node {
     return Node(bitcast<vec3<f32>>(lo.xyz), lo.w, bitcast<vec3<f32>>(hi.xyz), hi.w);
 }
 
+// Corner c (0-2) of triangle i: its texel 3i + c.
+fn triangle_corner(i: u32, c: u32) -> vec4<f32> {
+    return bitcast<vec4<f32>>(texel(triangles, 3u * i + c));
+}
+
 fn triangle_at(i: u32) -> Triangle {
-    return Triangle(
-        bitcast<vec4<f32>>(texel(triangles, 3u * i)),
-        bitcast<vec4<f32>>(texel(triangles, 3u * i + 1u)),
-        bitcast<vec4<f32>>(texel(triangles, 3u * i + 2u)),
-    );
+    return Triangle(triangle_corner(i, 0u), triangle_corner(i, 1u), triangle_corner(i, 2u));
 }
 
 // The instance whose record shades a hit on triangle i of `instance`'s

@@ -37,14 +37,12 @@ struct Varyings {
 fn vs_mesh(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instance: u32) -> Varyings {
     let triangle = vertex / 3u;
     let corner = vertex % 3u;
-    let tri = triangle_at(triangle);
-    var p = tri.v0.xyz;
+    // One texel per vertex, not the triangle's three.
+    let p = triangle_corner(triangle, corner).xyz;
     var uv = vec2<f32>(0.0, 0.0);
     if corner == 1u {
-        p = tri.v1.xyz;
         uv = vec2<f32>(1.0, 0.0);
     } else if corner == 2u {
-        p = tri.v2.xyz;
         uv = vec2<f32>(0.0, 1.0);
     }
     let world = transform_point(instance_at(instance).world_from_object, p);
