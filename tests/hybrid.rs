@@ -221,3 +221,27 @@ fn more_samples_are_refused() {
     let e = r.render(&four).expect_err("four samples");
     assert!(e.to_string().contains("--samples 1"), "{e}");
 }
+
+/// A lost device is an error, never an image: the raster pass and the
+/// kernel's frame share the device, and the kernel's checks see the loss.
+#[test]
+fn a_lost_device_is_an_error_not_an_image() {
+    // A context of its own: the loss is real (`Device::destroy`).
+    let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("{e}"));
+    let (accel, frame) = frame_of(LIT, [0.3, 0.5, 6.0], [0.0, 0.0, 0.0]);
+    let options = gpu::KernelOptions::for_scene_and_frame(
+        gpu::KernelOptions::for_scene(&accel.flat, 0.0),
+        &frame,
+    );
+    let mut r = raster::HybridRenderer::new(&ctx, &accel.flat, options, 160, 90)
+        .unwrap_or_else(|e| panic!("{e}"));
+    r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
+    ctx.device.destroy();
+    match r.render(&frame) {
+        Err(e) => println!("lost: {e}"),
+        Ok(out) => panic!(
+            "a lost device returned an image ({} passes)",
+            out.passes.len()
+        ),
+    }
+}

@@ -28,7 +28,9 @@ fn terminal(added: vec3<f32>, weight: vec3<f32>, rays: u32, hops: u32) -> Path {
 }
 
 // The primary ray's closest hit where the caller knows it (the hybrid
-// renderer's rasterised hit); otherwise the hop loop traces it.
+// renderer's rasterised hit); otherwise the hop loop traces it. The CPU
+// twin is trace_sample_from's `first` (its 2x2 packets trace first hits
+// ahead of the loop).
 struct FirstHit {
     hit: Hit,
     known: bool,
