@@ -206,6 +206,31 @@ fn portal_rims_match_and_their_absence_is_rejected() {
     );
 }
 
+/// Fog per hop and a tinted portal (the hop's own shading), with shadows
+/// seen through the pair.
+#[test]
+fn fog_and_tint_through_a_portal_match_the_tracer() {
+    let text = format!(
+        "% Fog: 0.2 0.25 0.4 0.1\n% Link: a b doorway\n{LIT}\
+         planeforward 0 0 3 0 0 0 1 1 1 portal=true name=a tint=0.3\n\
+         planeforward 5 0 -2 0 20 0 1 1 1 portal=true name=b\n"
+    );
+    let (accel, frame) = frame_of(&text, [0.3, 0.2, 0.0], [0.0, 0.0, 3.0]);
+    assert!(frame.fog_per_hop > 0.0);
+    assert_parity("fog and tint", &accel.flat, &frame);
+}
+
+/// Diffuse bounces start from the rasterised hit as from the traced one.
+#[test]
+fn bounces_match_the_tracer() {
+    let text = format!(
+        "% Bounces: 3\n{LIT}planeforward 0 0 0 0 0 0 3 2 1 albedo=0.5,0.5,0.5 mirror=0.5\n"
+    );
+    let (accel, frame) = frame_of(&text, [0.3, 0.5, 6.0], [0.0, 0.0, 0.0]);
+    assert!(frame.bounces > 0);
+    assert_parity("bounces", &accel.flat, &frame);
+}
+
 /// One sample per pixel: the raster has one first hit per pixel centre.
 #[test]
 fn more_samples_are_refused() {
