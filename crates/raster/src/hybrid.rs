@@ -43,9 +43,10 @@ struct VisibilityTargets {
     depth: wgpu::TextureView,
 }
 
-/// One hybrid frame: the kernel's output (its counters count the
-/// rasterised first hit as the path's first ray) and the whole frame's
-/// wall time, raster pass included.
+/// One hybrid frame: the kernel's output and the whole frame's wall time,
+/// raster pass included. Its ray counter counts traced rays only (not the
+/// rasterised first hits), and its `gpu_ms` times the kernel's passes, not
+/// the raster pass.
 pub type HybridOutput = gpu::RenderOutput;
 
 impl HybridRenderer {
