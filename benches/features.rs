@@ -18,8 +18,12 @@ fn continue_through(m: array<vec4<f32>, 3>, point: vec3<f32>, dir: vec3<f32>) ->
     let t_min = frame.t_min_absolute + frame.t_min_relative * max_abs_component(origin);
     return Ray(origin, normalize(transform_vector(m, dir)), t_min, F32_MAX);
 }
-fn trace_path(primary: Ray, sample: SampleId) -> Path {
-    let hit = closest_hit(primary, NO_INSTANCE);
+struct FirstHit { hit: Hit, known: bool, }
+fn trace_path_from(primary: Ray, first: FirstHit, sample: SampleId) -> Path {
+    var hit = first.hit;
+    if !first.known {
+        hit = closest_hit(primary, NO_INSTANCE);
+    }
     if hit.instance == NO_INSTANCE {
         return Path(frame.fog_colour, 1u, 0u);
     }

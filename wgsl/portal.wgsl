@@ -36,16 +36,12 @@ struct FirstHit {
     known: bool,
 }
 
-// One sample's path: portal and mirror hops share `max_hops`; diffuse
-// bounces have their own budget and start a fresh segment (no skip).
-fn trace_path(primary: Ray, sample: SampleId) -> Path {
-    return trace_path_from(primary, FirstHit(no_hit(primary.t_max), false), sample);
-}
-
-// `trace_path` with the primary ray's closest hit perhaps known. The loop
-// keeps its one call of closest_hit (every inlined copy of the traversal
-// costs on CPU adapters, which run both sides of a branch), skipped on the
-// first step where the hit is known; `rays` counts the traced rays only.
+// One sample's path, its primary ray's closest hit perhaps known: portal
+// and mirror hops share `max_hops`; diffuse bounces have their own budget
+// and start a fresh segment (no skip). The loop keeps its one call of
+// closest_hit (every inlined copy of the traversal costs on CPU adapters,
+// which run both sides of a branch), skipped on the first step where the
+// hit is known; `rays` counts the traced rays only.
 fn trace_path_from(primary: Ray, first: FirstHit, sample: SampleId) -> Path {
     var ray = primary;
     var hit = first.hit;
