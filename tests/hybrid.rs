@@ -29,6 +29,11 @@ fn ctx() -> MutexGuard<'static, gpu::GpuContext> {
 /// One hybrid frame of `scene`, with the kernel built for what the scene
 /// and frame need; asserts that the kernel did start from the raster.
 fn hybrid(scene: &FlatScene, frame: &Frame) -> RgbaImage {
+    hybrid_and_proxies(scene, frame).0
+}
+
+/// [`hybrid`] and how many dense meshes stood in as their boxes.
+fn hybrid_and_proxies(scene: &FlatScene, frame: &Frame) -> (RgbaImage, usize) {
     let ctx = ctx();
     let options = gpu::KernelOptions::for_scene_and_frame(
         gpu::KernelOptions::for_scene(scene, frame.fog_per_hop),
@@ -41,7 +46,7 @@ fn hybrid(scene: &FlatScene, frame: &Frame) -> RgbaImage {
         r.tracer().options().hybrid,
         "the kernel traced its first hits"
     );
-    out.image
+    (out.image, r.proxied())
 }
 
 /// The share of pixels over the parity threshold, printed.
@@ -69,8 +74,10 @@ fn traced(scene: &FlatScene, frame: &Frame) -> RgbaImage {
     r.render(frame).unwrap_or_else(|e| panic!("{e}")).image
 }
 
-fn assert_parity(name: &str, scene: &FlatScene, frame: &Frame) {
-    let image = hybrid(scene, frame);
+/// Asserts the hybrid's image matches the CPU reference; returns how many
+/// meshes it drew as boxes.
+fn assert_parity(name: &str, scene: &FlatScene, frame: &Frame) -> usize {
+    let (image, proxied) = hybrid_and_proxies(scene, frame);
     let reference = trace::render(scene, frame).0;
     off(&format!("{name} (rt)"), &traced(scene, frame), &reference);
     let fraction = off(name, &image, &reference);
@@ -80,6 +87,7 @@ fn assert_parity(name: &str, scene: &FlatScene, frame: &Frame) {
         100.0 * fraction,
         100.0 * PARITY_FRACTION
     );
+    proxied
 }
 
 /// Every `levels/*.txt` from its own camera at 160x90: scene0's sphere
@@ -101,7 +109,13 @@ fn every_shipped_level_matches_the_tracer() {
             .frame(&cam, &settings(160, 90))
             .unwrap_or_else(|e| panic!("{e}"));
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        assert_parity(&name, world.flat(), &frame);
+        let proxied = assert_parity(&name, world.flat(), &frame);
+        println!("{name}: {proxied} dense meshes drawn as their boxes");
+        // The close-up's meshes have more triangles than pixels: their
+        // pixels are traced behind their boxes, and still match.
+        if name == "bunny-closeup.txt" {
+            assert!(proxied > 0, "no proxy in the close-up");
+        }
     }
 }
 

@@ -53,8 +53,13 @@ fn nearer(best: Hit, ids: vec2<u32>, ray: Ray) -> Hit {
 // was drawn, or the nearest takes it by an edge. So the image never
 // depends on which triangle rasterisation picked. A pixel in doubt is
 // left to the hop loop's own trace (unknown): one copy of the traversal.
+// So is one where a dense mesh's box was nearest (TRACE_FIRST_HIT), and
+// one beside it.
 fn visible_hit(x: u32, y: u32, ray: Ray) -> FirstHit {
     let own = ids_at(x, y);
+    if own.x == TRACE_FIRST_HIT {
+        return FirstHit(no_hit(ray.t_max), false);
+    }
     let hit = nearer(no_hit(ray.t_max), own, ray);
     var doubt = false;
     var drawn = own.x != NO_INSTANCE;
@@ -65,7 +70,9 @@ fn visible_hit(x: u32, y: u32, ray: Ray) -> FirstHit {
             continue;
         }
         let ids = ids_at(u32(p.x), u32(p.y));
-        if any(ids != own) {
+        if ids.x == TRACE_FIRST_HIT {
+            doubt = true;
+        } else if any(ids != own) {
             doubt = doubt || nearer(hit, ids, ray).t < hit.t;
             drawn = drawn || ids.x != NO_INSTANCE;
         }

@@ -4,6 +4,9 @@
 
 const NO_LINK: u32 = 0xffffffffu;
 const NO_INSTANCE: u32 = 0xffffffffu;
+// An instance id in the hybrid's visibility buffer: the pixel's first hit
+// is to be traced (a dense mesh stood in for by its box).
+const TRACE_FIRST_HIT: u32 = 0xfffffffeu;
 const MAX_LIGHTS: u32 = 4u;
 const MAX_BOUNCES: u32 = 16u;
 const MAX_LIGHT_HOPS: u32 = 8u;

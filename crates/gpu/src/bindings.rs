@@ -27,6 +27,11 @@ pub const TEXEL_ROW: u32 = 4096;
 /// `accel::layout::NO_INSTANCE` twice where nothing was drawn.
 pub const VISIBILITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Uint;
 
+/// A [`VISIBILITY_FORMAT`] instance id meaning "trace this pixel's first
+/// hit": drawn where a mesh too dense to rasterise cheaply stands in as
+/// its box (`TRACE_FIRST_HIT` in wgsl/layout.wgsl).
+pub const TRACE_FIRST_HIT: u32 = 0xffff_fffe;
+
 /// The format of a [`BindingKind::ReadTexels`] array.
 pub const TEXEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 

@@ -168,6 +168,7 @@ mod tests {
             ("MAX_LIGHT_HOPS", accel::layout::MAX_LIGHT_HOPS as u32),
             ("TEXEL_ROW", crate::bindings::TEXEL_ROW),
             ("MAX_LIGHTS", accel::layout::MAX_LIGHTS as u32),
+            ("TRACE_FIRST_HIT", crate::bindings::TRACE_FIRST_HIT),
         ] {
             let (_, c) = module
                 .constants

@@ -17,7 +17,8 @@ use gpu::bindings::VISIBILITY_FORMAT;
 
 use crate::RasterError;
 use crate::pipelines::{Blend, DEPTH_FORMAT, Depth, Spec, build};
-use crate::plan::{View, root_view};
+use crate::plan::{View, near_distance, root_view};
+use crate::proxy::{Proxies, proxy_box};
 use crate::renderer::RasterRenderer;
 use crate::view::{Rect, screen_rect};
 
@@ -33,6 +34,9 @@ pub struct HybridRenderer {
 /// one beside its own kernel and raster renderers.
 pub struct VisibilityPass {
     pipeline: wgpu::RenderPipeline,
+    proxies: Proxies,
+    /// Meshes the last frame drew as their boxes.
+    proxied: usize,
     targets: Option<VisibilityTargets>,
 }
 
@@ -79,6 +83,12 @@ impl HybridRenderer {
         &self.tracer
     }
 
+    /// How many meshes the last frame drew as their boxes, their pixels
+    /// traced (`crate::proxy`).
+    pub fn proxied(&self) -> usize {
+        self.pass.proxied
+    }
+
     /// Renders `frame` and reads it back. Any GPU failure is an error and
     /// no image comes back (the kernel's frame checks cover the raster
     /// pass too: it runs on the same queue, before the kernel's passes).
@@ -103,6 +113,8 @@ impl VisibilityPass {
     pub fn new(raster: &RasterRenderer) -> VisibilityPass {
         VisibilityPass {
             pipeline: visibility_pipeline(raster),
+            proxies: Proxies::new(raster),
+            proxied: 0,
             targets: None,
         }
     }
@@ -137,8 +149,21 @@ impl VisibilityPass {
             .queue
             .write_buffer(&raster.frame_buffer, 0, bytemuck::bytes_of(frame));
         raster.write_views(std::slice::from_ref(&view));
+        let near = near_distance(&raster.draws);
+        let boxes: Vec<Option<[glam::DVec3; 2]>> = raster
+            .draws
+            .iter()
+            .map(|d| proxy_box(d, &view, size, near))
+            .collect();
+        let drawn: Vec<[glam::DVec3; 2]> = boxes.iter().flatten().copied().collect();
+        self.proxies.write(raster, &drawn);
+        self.proxied = drawn.len();
         let mut encoder = device.create_command_encoder(&Default::default());
-        encode(raster, &self.pipeline, targets, &view, &mut encoder);
+        let meshes = Meshes {
+            view: &view,
+            proxied: &boxes,
+        };
+        encode(raster, self, meshes, &mut encoder);
         raster.queue.submit([encoder.finish()]);
         let v = pollster::block_on(validation.pop());
         let o = pollster::block_on(oom.pop());
@@ -205,16 +230,17 @@ fn visibility_pipeline(r: &RasterRenderer) -> wgpu::RenderPipeline {
     build(&r.device, &r.module, &r.layouts.pipeline, spec)
 }
 
-/// Every surface the tracers can hit that can show in `view`, portals and
-/// mirrors alike: which kind a pixel's nearest surface is, the kernel
-/// decides.
-fn encode(
-    r: &RasterRenderer,
-    pipeline: &wgpu::RenderPipeline,
-    t: &VisibilityTargets,
-    view: &View,
-    encoder: &mut wgpu::CommandEncoder,
-) {
+/// What a frame's pass draws: the view, and which draws stand in as boxes.
+struct Meshes<'a> {
+    view: &'a View,
+    proxied: &'a [Option<[glam::DVec3; 2]>],
+}
+
+/// Every surface the tracers can hit that can show in the view, portals
+/// and mirrors alike (which kind a pixel's nearest surface is, the kernel
+/// decides), dense meshes as their boxes.
+fn encode(r: &RasterRenderer, p: &VisibilityPass, m: Meshes, encoder: &mut wgpu::CommandEncoder) {
+    let t = p.targets.as_ref().expect("made before encoding");
     let none = f64::from(NO_INSTANCE);
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("hybrid visibility"),
@@ -246,10 +272,12 @@ fn encode(
     });
     r.bind_common(&mut pass);
     pass.set_bind_group(1, &r.view_group, &[r.view_offset(0)]);
-    pass.set_pipeline(pipeline);
-    for d in &r.draws {
-        if screen_rect(&view.clip_from_world, None, d.min, d.max, &Rect::FULL).is_some() {
+    pass.set_pipeline(&p.pipeline);
+    for (d, proxied) in r.draws.iter().zip(m.proxied) {
+        let clip = &m.view.clip_from_world;
+        if proxied.is_none() && screen_rect(clip, None, d.min, d.max, &Rect::FULL).is_some() {
             pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
         }
     }
+    p.proxies.draw(&mut pass);
 }

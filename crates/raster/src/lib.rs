@@ -28,6 +28,7 @@ mod hybrid;
 pub mod meshes;
 mod pipelines;
 pub mod plan;
+mod proxy;
 mod readback;
 mod renderer;
 mod scene;

@@ -163,6 +163,18 @@ fn fs_visibility(v: Varyings) -> @location(0) vec2<u32> {
     return vec2<u32>(v.instance, v.triangle);
 }
 
+// A dense mesh's box in the visibility buffer: the pixels where it is
+// nearest are traced (a corner in world space per vertex).
+@vertex
+fn vs_box(@location(0) world: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return view.clip_from_world * vec4<f32>(world, 1.0);
+}
+
+@fragment
+fn fs_trace_first_hit() -> @location(0) vec2<u32> {
+    return vec2<u32>(TRACE_FIRST_HIT, TRACE_FIRST_HIT);
+}
+
 // A triangle over the whole target at the far depth (0: depth is reversed).
 @vertex
 fn vs_screen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
