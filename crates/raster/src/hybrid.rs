@@ -18,7 +18,7 @@ use gpu::bindings::VISIBILITY_FORMAT;
 use crate::RasterError;
 use crate::pipelines::{Blend, DEPTH_FORMAT, Depth, Spec, build};
 use crate::plan::{View, near_distance, root_view};
-use crate::proxy::{Proxies, proxy_box};
+use crate::proxy::{Proxies, near_reach, proxy_box};
 use crate::renderer::RasterRenderer;
 use crate::view::{Rect, screen_rect};
 
@@ -149,11 +149,11 @@ impl VisibilityPass {
             .queue
             .write_buffer(&raster.frame_buffer, 0, bytemuck::bytes_of(frame));
         raster.write_views(std::slice::from_ref(&view));
-        let near = near_distance(&raster.draws);
+        let reach = near_reach(frame, near_distance(&raster.draws));
         let boxes: Vec<Option<[glam::DVec3; 2]>> = raster
             .draws
             .iter()
-            .map(|d| proxy_box(d, &view, size, near))
+            .map(|d| proxy_box(d, &view, size, reach))
             .collect();
         let drawn: Vec<[glam::DVec3; 2]> = boxes.iter().flatten().copied().collect();
         self.proxies.write(raster, &drawn);

@@ -16,6 +16,14 @@ use crate::plan::View;
 use crate::renderer::RasterRenderer;
 use crate::view::{Rect, screen_rect};
 
+/// How far from the eye the near plane's rectangle reaches: its corners
+/// are `near · (forward ± right ± up)` from the eye (`view::Camera`'s
+/// units), twice that for margin.
+pub(crate) fn near_reach(frame: &accel::layout::Frame, near: f64) -> f64 {
+    let length = |v: [f32; 3]| glam::Vec3::from(v).as_dvec3().length();
+    2.0 * near * (length(frame.forward) + length(frame.right) + length(frame.up))
+}
+
 /// A mesh is drawn as its box when it has more than this many triangles
 /// per pixel its box can cover: on llvmpipe a rasterised triangle costs
 /// about a quarter of what tracing a primary ray instead of reconstructing
@@ -51,17 +59,18 @@ pub(crate) struct Proxies {
 
 /// `d`'s box grown by [`GROWTH`], or `None` where `d` is drawn as it is:
 /// out of view (nothing to draw), sparse enough, or its box holds the eye
-/// or comes within `near` of it (a box seen from inside, or cut open by
-/// the near plane, shows its far side, behind what the mesh hides).
+/// or comes within `reach` of it, the farthest the near plane's rectangle
+/// gets from the eye (a box seen from inside, or cut open by the near
+/// plane, shows its far side, behind what the mesh hides).
 pub(crate) fn proxy_box(
     d: &DrawInstance,
     view: &View,
     size: (u32, u32),
-    near: f64,
+    reach: f64,
 ) -> Option<[DVec3; 2]> {
     let grow = DVec3::splat(GROWTH * (d.max - d.min).max_element().max(f64::MIN_POSITIVE));
     let (min, max) = (d.min - grow, d.max + grow);
-    let (eye, margin) = (view.camera.eye, grow + DVec3::splat(2.0 * near));
+    let (eye, margin) = (view.camera.eye, grow + DVec3::splat(reach));
     if eye.cmpge(min - margin).all() && eye.cmple(max + margin).all() {
         return None;
     }
