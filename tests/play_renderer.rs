@@ -90,7 +90,7 @@ fn play_with_a_raster_renderer_matches_render_with_it() {
 fn a_script_switches_renderers_mid_run() {
     let s = Session::new("renderer-script", 460);
     let level = s.level_copy(LEVEL);
-    let names = ["rt", "raster-texture", "raster-stencil", "rt"];
+    let names = ["rt", "raster-texture", "raster-stencil", "hybrid", "rt"];
     let shots: Vec<PathBuf> = (0..names.len())
         .map(|i| s.dir.join(format!("shot{i}.png")))
         .collect();
@@ -101,10 +101,11 @@ fn a_script_switches_renderers_mid_run() {
     script += "quit\n";
     let file = s.dir.join("switch.txt");
     std::fs::write(&file, script).unwrap();
-    let log = play(&s, &level, &["--script", file.to_str().unwrap()]);
-    let references: Vec<_> = names[..3].iter().map(|n| render(&s, &level, n)).collect();
+    // The hybrid rasterises for the kernel: the window traces with it.
+    let log = play(&s, &level, &["--gpu", "--script", file.to_str().unwrap()]);
+    let references: Vec<_> = names[..4].iter().map(|n| render(&s, &level, n)).collect();
     for (i, name) in names.iter().enumerate() {
-        let reference = &references[i % 3];
+        let reference = &references[i % 4];
         assert_matches(&image(&shots[i]), reference, name, &log);
     }
     // A scripted switch warns as --renderer does of the lighting a raster
@@ -120,6 +121,7 @@ fn a_script_switches_renderers_mid_run() {
         let line = match name {
             // Either tracer: tests/play_tracer.rs holds which.
             "rt" => "drawn by rt (".to_owned(),
+            "hybrid" => "drawn by hybrid (visibility raster + compute kernel".to_owned(),
             _ => format!("drawn by {name} (render pipelines"),
         };
         let at = rest
@@ -174,4 +176,25 @@ fn a_scripted_edit_shows_in_the_next_raster_frame() {
         !moved.within(raster::PARITY_FRACTION),
         "the edit does not show: {moved:?}"
     );
+}
+
+/// On the CPU tracer there is no kernel for the hybrid to continue: a
+/// script's switch to it is refused with the way out, not drawn wrong.
+#[test]
+fn the_hybrid_needs_the_kernel() {
+    let s = Session::new("renderer-hybrid-cpu", 500);
+    let level = s.level_copy(LEVEL);
+    let file = s.dir.join("hybrid.txt");
+    std::fs::write(&file, "renderer hybrid\nquit\n").unwrap();
+    let args = [
+        "play",
+        level.to_str().unwrap(),
+        "--cpu",
+        "--script",
+        file.to_str().unwrap(),
+    ];
+    let out = run_with_limit(s.command(&args), Duration::from_secs(120), "raygate play");
+    let log = describe(&out);
+    assert!(!out.status.success(), "{log}");
+    assert!(log.contains("play --gpu uses the kernel"), "{log}");
 }

@@ -27,10 +27,25 @@ fn terminal(added: vec3<f32>, weight: vec3<f32>, rays: u32, hops: u32) -> Path {
     return Path(added + weight * frame.terminal_colour, rays, hops);
 }
 
-// One sample's path: portal and mirror hops share `max_hops`; diffuse
-// bounces have their own budget and start a fresh segment (no skip).
-fn trace_path(primary: Ray, sample: SampleId) -> Path {
+// The primary ray's closest hit where the caller knows it (the hybrid
+// renderer's rasterised hit); otherwise the hop loop traces it. The CPU
+// twin is trace_sample_from's `first` (its 2x2 packets trace first hits
+// ahead of the loop).
+struct FirstHit {
+    hit: Hit,
+    known: bool,
+}
+
+// One sample's path, its primary ray's closest hit perhaps known: portal
+// and mirror hops share `max_hops`; diffuse bounces have their own budget
+// and start a fresh segment (no skip). The loop keeps its one call of
+// closest_hit (every inlined copy of the traversal costs on CPU adapters,
+// which run both sides of a branch), skipped on the first step where the
+// hit is known; `rays` counts the traced rays only.
+fn trace_path_from(primary: Ray, first: FirstHit, sample: SampleId) -> Path {
     var ray = primary;
+    var hit = first.hit;
+    var known = first.known;
     var weight = vec3<f32>(1.0);
     var added = vec3<f32>(0.0);
     var skip = NO_INSTANCE;
@@ -39,8 +54,11 @@ fn trace_path(primary: Ray, sample: SampleId) -> Path {
     var bounces_left = select(0u, min(frame.bounces, MAX_BOUNCES), BOUNCES);
     var bounce = 0u;
     loop {
-        rays += 1u;
-        let hit = closest_hit(ray, skip);
+        if !known {
+            rays += 1u;
+            hit = closest_hit(ray, skip);
+        }
+        known = false;
         if hit.instance == NO_INSTANCE {
             return Path(added + weight * frame.fog_colour, rays, hops);
         }

@@ -146,6 +146,19 @@ impl FrameSource {
         }
     }
 
+    /// The kernel, where this window traces with it (the hybrid binds its
+    /// visibility buffer there).
+    pub fn kernel_mut(&mut self) -> Option<&mut Renderer> {
+        match self {
+            FrameSource::Kernel(r) => Some(r),
+            FrameSource::Cpu(_) => None,
+        }
+    }
+
+    pub fn is_kernel(&self) -> bool {
+        matches!(self, FrameSource::Kernel(_))
+    }
+
     /// The HUD's renderer line for the ray-traced renderer.
     pub fn line(&self, adapter: &str) -> String {
         match self {

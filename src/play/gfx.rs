@@ -28,6 +28,9 @@ pub struct Gfx {
     pub tracer_line: String,
     /// The raster renderer, made on the first switch to a raster method.
     pub raster: Option<raster::RasterRenderer>,
+    /// The hybrid's raster pass (with `raster`), made on the first switch
+    /// to the hybrid.
+    pub visibility: Option<raster::VisibilityPass>,
     pub blit: Blit,
     pub surface: wgpu::Surface<'static>,
     pub config: wgpu::SurfaceConfiguration,
@@ -115,6 +118,7 @@ pub fn init(
         tracer,
         tracer_line,
         raster: None,
+        visibility: None,
         blit,
         surface,
         config,

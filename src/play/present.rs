@@ -71,7 +71,7 @@ impl App {
             renderer: renderer_line,
             tracer: gfx.tracer_line.clone(),
             hops: self.hops.clone(),
-            rasterised: self.renderer != raster::RendererKind::RayTraced,
+            rasterised: matches!(self.renderer, raster::RendererKind::Raster(_)),
             mode: self.controller.describe().to_owned(),
             aim: super::gun::aim(&self.world, &self.camera, self.max_hops),
             spp: (self.renderer == raster::RendererKind::RayTraced).then(|| self.progressive.spp()),
@@ -136,6 +136,7 @@ impl App {
         let renderers = switch::Renderers {
             tracer: &mut gfx.tracer,
             raster: &mut gfx.raster,
+            visibility: &mut gfx.visibility,
             ctx: &gfx.ctx,
         };
         let (source, renderer_line) = switch::draw(

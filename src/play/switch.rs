@@ -1,13 +1,15 @@
 //! The renderer switch: `--renderer`, the R key and the script's `renderer
-//! NAME` pick the ray tracer or a raster method (crates/raster) for the
-//! window. The raster renderer is made on first use, on the window's own
-//! device and queue, and kept (updated after edits) once made; the blit
-//! shows whichever output the current renderer drew.
+//! NAME` pick the ray tracer, a raster method (crates/raster) or the hybrid
+//! for the window. The raster renderer is made on first use, on the
+//! window's own device and queue, and kept (updated after edits) once made;
+//! the hybrid rasterises with it into a visibility buffer that the window's
+//! own kernel binds. The blit shows whichever output the current renderer
+//! drew.
 
 use accel::layout::Frame;
 use gpu::wgpu;
 use image::RgbaImage;
-use raster::{Method, RasterOptions, RasterRenderer, RendererKind};
+use raster::{Method, RasterOptions, RasterRenderer, RendererKind, VisibilityPass};
 use world::World;
 
 use super::App;
@@ -15,8 +17,19 @@ use super::blit::Source;
 use super::frames::FrameSource;
 use super::gfx::Gfx;
 
-/// Why `kind` cannot draw on `device` at `max_hops`, or `None` when it can.
-pub fn unavailable(kind: RendererKind, device: &wgpu::Device, max_hops: u32) -> Option<String> {
+/// Why the hybrid cannot draw in a window that traces on the CPU.
+const HYBRID_NEEDS_KERNEL: &str = "hybrid rasterises for the GPU kernel, and this window traces on the CPU (play --gpu uses the kernel)";
+
+/// Why `kind` cannot draw on `device` at `max_hops` in a window whose
+/// tracer is `tracer`, or `None` when it can.
+pub fn unavailable(
+    kind: RendererKind,
+    (device, tracer): (&wgpu::Device, &FrameSource),
+    max_hops: u32,
+) -> Option<String> {
+    if kind == RendererKind::Hybrid && !tracer.is_kernel() {
+        return Some(HYBRID_NEEDS_KERNEL.to_owned());
+    }
     if kind != RendererKind::Raster(Method::Stencil) {
         return None;
     }
@@ -45,7 +58,7 @@ impl App {
             return;
         };
         let mut next = self.renderer.next();
-        while let Some(why) = unavailable(next, &gfx.ctx.device, self.max_hops) {
+        while let Some(why) = unavailable(next, (&gfx.ctx.device, &gfx.tracer), self.max_hops) {
             gfx.hud.message(format!("{why}: skipped"));
             next = next.next();
         }
@@ -67,7 +80,7 @@ impl App {
     /// window cannot draw with it.
     pub(super) fn set_renderer(&mut self, kind: RendererKind) -> anyhow::Result<()> {
         if let Some(gfx) = &self.gfx
-            && let Some(why) = unavailable(kind, &gfx.ctx.device, self.max_hops)
+            && let Some(why) = unavailable(kind, (&gfx.ctx.device, &gfx.tracer), self.max_hops)
         {
             anyhow::bail!("renderer {}: {why}: use rt or raster-texture", kind.name());
         }
@@ -90,15 +103,37 @@ pub fn draw<'a>(
     encoder: &mut wgpu::CommandEncoder,
 ) -> anyhow::Result<(Source<'a>, String)> {
     let adapter = renderers.ctx.adapter_description();
-    let RendererKind::Raster(method) = kind else {
-        if let Some(sample) = sample {
-            let traced = (world.flat(), frame);
-            renderers
-                .tracer
-                .trace(renderers.ctx, encoder, traced, sample)?;
+    let method = match kind {
+        RendererKind::Raster(method) => method,
+        RendererKind::Hybrid => {
+            let Some(kernel) = renderers.tracer.kernel_mut() else {
+                anyhow::bail!("{HYBRID_NEEDS_KERNEL}");
+            };
+            let raster = raster_renderer(renderers.raster, renderers.ctx, world)?;
+            let pass = renderers
+                .visibility
+                .get_or_insert_with(|| VisibilityPass::new(raster));
+            pass.draw(raster, kernel, frame)?;
+            // Every frame: the hybrid takes one sample a pixel, and redraws.
+            kernel.encode_frame(encoder, frame, 0)?;
+            let line = format!("hybrid (visibility raster + compute kernel, {adapter})");
+            return Ok((Source::kernel(kernel), line));
         }
-        let line = renderers.tracer.line(&adapter);
-        return Ok((renderers.tracer.source(), line));
+        RendererKind::RayTraced => {
+            if let Some(kernel) = renderers.tracer.kernel_mut()
+                && kernel.visibility().is_some()
+            {
+                kernel.set_visibility(None);
+            }
+            if let Some(sample) = sample {
+                let traced = (world.flat(), frame);
+                renderers
+                    .tracer
+                    .trace(renderers.ctx, encoder, traced, sample)?;
+            }
+            let line = renderers.tracer.line(&adapter);
+            return Ok((renderers.tracer.source(), line));
+        }
     };
     let renderer = raster_renderer(renderers.raster, renderers.ctx, world)?;
     let stats = renderer.draw(world.flat(), frame, RasterOptions::new(method))?;
@@ -128,6 +163,7 @@ pub fn prepare(
     if fresh {
         gfx.tracer.reload(&gfx.ctx, world.flat())?;
         gfx.raster = None;
+        gfx.visibility = None;
     }
     gfx.tracer.resize(&gfx.ctx, (width, height))?;
     if fresh {
@@ -146,6 +182,7 @@ pub fn prepare(
 pub struct Renderers<'a> {
     pub tracer: &'a mut FrameSource,
     pub raster: &'a mut Option<RasterRenderer>,
+    pub visibility: &'a mut Option<VisibilityPass>,
     pub ctx: &'a gpu::GpuContext,
 }
 

@@ -37,14 +37,12 @@ struct Varyings {
 fn vs_mesh(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instance: u32) -> Varyings {
     let triangle = vertex / 3u;
     let corner = vertex % 3u;
-    let tri = triangle_at(triangle);
-    var p = tri.v0.xyz;
+    // One texel per vertex, not the triangle's three.
+    let p = triangle_corner(triangle, corner).xyz;
     var uv = vec2<f32>(0.0, 0.0);
     if corner == 1u {
-        p = tri.v1.xyz;
         uv = vec2<f32>(1.0, 0.0);
     } else if corner == 2u {
-        p = tri.v2.xyz;
         uv = vec2<f32>(0.0, 1.0);
     }
     let world = transform_point(instance_at(instance).world_from_object, p);
@@ -156,6 +154,25 @@ fn fs_mark(v: Varyings) {
     if on_portal_rim(v) {
         discard;
     }
+}
+
+// The hybrid renderer's visibility buffer: which triangle of which
+// instance is nearest at this pixel (gpu::bindings::VISIBILITY_FORMAT).
+@fragment
+fn fs_visibility(v: Varyings) -> @location(0) vec2<u32> {
+    return vec2<u32>(v.instance, v.triangle);
+}
+
+// A dense mesh's box in the visibility buffer: the pixels where it is
+// nearest are traced (a corner in world space per vertex).
+@vertex
+fn vs_box(@location(0) world: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return view.clip_from_world * vec4<f32>(world, 1.0);
+}
+
+@fragment
+fn fs_trace_first_hit() -> @location(0) vec2<u32> {
+    return vec2<u32>(TRACE_FIRST_HIT, TRACE_FIRST_HIT);
 }
 
 // A triangle over the whole target at the far depth (0: depth is reversed).
