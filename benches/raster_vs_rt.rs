@@ -33,8 +33,7 @@ const HEIGHT: u32 = 180;
 
 struct Bench {
     ctx: ::gpu::GpuContext,
-    device: wgpu::Device,
-    queue: wgpu::Queue,
+    on: raster::RasterDevice,
     runs: usize,
 }
 
@@ -113,13 +112,8 @@ impl Bench {
         oblique: bool,
         reference: &RgbaImage,
     ) -> Row {
-        let mut r = RasterRenderer::new(
-            self.device.clone(),
-            self.queue.clone(),
-            self.ctx.adapter_description(),
-            scene,
-        )
-        .unwrap();
+        let mut r =
+            RasterRenderer::new(self.on.clone(), self.ctx.adapter_description(), scene).unwrap();
         let options = RasterOptions {
             oblique,
             ..RasterOptions::new(method)
@@ -264,13 +258,8 @@ fn main() {
     let runs = runs(5);
     let ctx =
         ::gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("raster_vs_rt needs a GPU: {e}"));
-    let (device, queue) = raster::open_device(&ctx).unwrap();
-    let bench = Bench {
-        ctx,
-        device,
-        queue,
-        runs,
-    };
+    let on = raster::open_device(&ctx).unwrap();
+    let bench = Bench { ctx, on, runs };
     println!("# Ray-traced against raster portals\n");
     println!(
         "Machine: {}. GPU adapter: {}. {WIDTH}x{HEIGHT}, median of {runs} frames (wall clock with readback). \
@@ -439,8 +428,7 @@ fn figure(
         ];
         for method in [Method::Texture, Method::Stencil] {
             let mut r = RasterRenderer::new(
-                bench.device.clone(),
-                bench.queue.clone(),
+                bench.on.clone(),
                 bench.ctx.adapter_description(),
                 &accel.flat,
             )

@@ -167,9 +167,8 @@ fn render_raster(
     options: raster::RasterOptions,
 ) -> anyhow::Result<Rendered> {
     let ctx = gpu::GpuContext::new(backend)?;
-    let (device, queue) = raster::open_device(&ctx)?;
-    let mut renderer =
-        raster::RasterRenderer::new(device, queue, ctx.adapter_description(), scene)?;
+    let on = raster::open_device(&ctx)?;
+    let mut renderer = raster::RasterRenderer::new(on, ctx.adapter_description(), scene)?;
     let out = renderer.render(scene, frame, options)?;
     Ok(Rendered {
         image: out.image,

@@ -16,8 +16,7 @@ const RASTER_FRACTION: f64 = raster::PARITY_FRACTION;
 
 struct Raster {
     ctx: gpu::GpuContext,
-    device: wgpu::Device,
-    queue: wgpu::Queue,
+    on: raster::RasterDevice,
 }
 
 impl Raster {
@@ -25,18 +24,13 @@ impl Raster {
         let ctx = gpu::GpuContext::new(None).unwrap_or_else(|e| {
             panic!("raster tests need an adapter (they fail rather than skip): {e}")
         });
-        let (device, queue) = raster::open_device(&ctx).unwrap_or_else(|e| panic!("{e}"));
-        Raster { ctx, device, queue }
+        let on = raster::open_device(&ctx).unwrap_or_else(|e| panic!("{e}"));
+        Raster { ctx, on }
     }
 
     fn render(&self, scene: &FlatScene, frame: &Frame, options: RasterOptions) -> RgbaImage {
-        let mut r = RasterRenderer::new(
-            self.device.clone(),
-            self.queue.clone(),
-            self.ctx.adapter_description(),
-            scene,
-        )
-        .unwrap_or_else(|e| panic!("{e}"));
+        let mut r = RasterRenderer::new(self.on.clone(), self.ctx.adapter_description(), scene)
+            .unwrap_or_else(|e| panic!("{e}"));
         r.render(scene, frame, options)
             .unwrap_or_else(|e| panic!("{e}"))
             .image
@@ -272,13 +266,8 @@ fn update_takes_a_moved_instance() {
     let r = Raster::new();
     let lvl = quad_level("");
     let (mut accel, frame) = frame_of(&lvl, &quad_camera(), 120, 90, 4);
-    let mut renderer = RasterRenderer::new(
-        r.device.clone(),
-        r.queue.clone(),
-        r.ctx.adapter_description(),
-        &accel.flat,
-    )
-    .unwrap();
+    let mut renderer =
+        RasterRenderer::new(r.on.clone(), r.ctx.adapter_description(), &accel.flat).unwrap();
     let options = RasterOptions::new(Method::Stencil);
     let stats = renderer.draw(&accel.flat, &frame, options).unwrap();
     assert_eq!(stats.views, 2, "the camera and the view through a");
@@ -354,13 +343,8 @@ fn limits_are_errors() {
     let lvl = level("corridor.txt");
     let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
     let (accel, frame) = frame_of(&lvl, &cam, 32, 24, raster::MAX_STENCIL_HOPS + 1);
-    let mut renderer = RasterRenderer::new(
-        r.device.clone(),
-        r.queue.clone(),
-        r.ctx.adapter_description(),
-        &accel.flat,
-    )
-    .unwrap();
+    let mut renderer =
+        RasterRenderer::new(r.on.clone(), r.ctx.adapter_description(), &accel.flat).unwrap();
     let err = renderer
         .render(&accel.flat, &frame, RasterOptions::new(Method::Stencil))
         .unwrap_err();
@@ -416,4 +400,26 @@ fn portal_rims_match_the_tracer_in_both_methods() {
     let (_, without) = render_all(false);
     let f = report("rims left out", &without[0], &cpu);
     assert!(f > RASTER_FRACTION, "the rims went unnoticed: {f}");
+}
+
+/// The raster readback is the kernel's (`gpu::readback`), device-loss
+/// check included: a frame on a lost device is an error, never an image.
+#[test]
+fn a_lost_device_is_an_error_not_an_image() {
+    let r = Raster::new();
+    let lvl = quad_level("");
+    let (accel, frame) = frame_of(&lvl, &quad_camera(), 64, 48, 4);
+    let on = raster::open_device(&r.ctx).unwrap_or_else(|e| panic!("{e}"));
+    let mut renderer = RasterRenderer::new(on.clone(), r.ctx.adapter_description(), &accel.flat)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let options = RasterOptions::new(Method::Texture);
+    renderer
+        .render(&accel.flat, &frame, options)
+        .unwrap_or_else(|e| panic!("a frame before the loss: {e}"));
+    on.device.destroy();
+    let err = renderer
+        .render(&accel.flat, &frame, options)
+        .err()
+        .expect("no image from a lost device");
+    assert!(err.to_string().contains("lost"), "{err}");
 }

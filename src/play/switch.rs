@@ -194,8 +194,7 @@ fn raster_renderer<'a>(
 ) -> anyhow::Result<&'a mut RasterRenderer> {
     if raster.is_none() {
         let made = RasterRenderer::new(
-            ctx.device.clone(),
-            ctx.queue.clone(),
+            raster::RasterDevice::shared(ctx),
             ctx.adapter_description(),
             world.flat(),
         )?;

@@ -12,6 +12,7 @@ use wgpu::{Adapter, Backends, DeviceType, Features, Limits};
 
 pub use crate::bindings::{KERNEL_SAMPLED_TEXTURES, KERNEL_STORAGE_BUFFERS};
 use crate::error::GpuError;
+use crate::readback::DeviceLoss;
 pub use crate::requirements::unsuitable_reason;
 
 /// A device ready to run the kernel. Cloning shares the device.
@@ -22,7 +23,7 @@ pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub info: wgpu::AdapterInfo,
-    lost: Arc<Mutex<Option<String>>>,
+    lost: DeviceLoss,
     uncaptured: Arc<Mutex<Vec<String>>>,
 }
 
@@ -236,17 +237,7 @@ impl GpuContext {
             source,
         })?;
 
-        let lost = Arc::new(Mutex::new(None));
-        let lost_cb = lost.clone();
-        device.set_device_lost_callback(move |reason, message| {
-            if let Ok(mut l) = lost_cb.lock() {
-                *l = Some(if message.is_empty() {
-                    format!("{reason:?}")
-                } else {
-                    format!("{reason:?}: {message}")
-                });
-            }
-        });
+        let lost = DeviceLoss::watch(&device);
         // Errors outside an error scope are recorded, not panicked on; the
         // renderer scopes everything it does, so these are unexpected.
         let uncaptured = Arc::new(Mutex::new(Vec::new()));
@@ -281,7 +272,12 @@ impl GpuContext {
 
     /// Why the device was lost, once it has been.
     pub fn lost(&self) -> Option<String> {
-        self.lost.lock().ok().and_then(|l| l.clone())
+        self.lost.reason()
+    }
+
+    /// The watch on this device's loss, for renderers that share it.
+    pub fn loss(&self) -> &DeviceLoss {
+        &self.lost
     }
 
     /// Errors raised outside any error scope since the last call.
@@ -295,13 +291,7 @@ impl GpuContext {
     /// `Err(DeviceLost)` once the device is gone. Polls first (without
     /// blocking): wgpu reports a loss from its maintenance, not at once.
     pub fn check_alive(&self) -> Result<(), GpuError> {
-        if self.lost().is_none() {
-            let _ = self.device.poll(wgpu::PollType::Poll);
-        }
-        match self.lost() {
-            Some(reason) => Err(GpuError::DeviceLost(reason)),
-            None => Ok(()),
-        }
+        self.lost.check(&self.device)
     }
 }
 

@@ -11,6 +11,7 @@
 //! - [`bindings`]: the one table of the kernel's bindings.
 //! - [`texels`]: scene arrays as textures of their own bytes.
 //! - [`probes`]: platform probes that cannot serve kept off stderr.
+//! - [`readback`]: the map/poll/unpad readback every renderer shares.
 //! - [`renderer`]: buffers, pipeline, dispatch, readback and timing.
 
 pub mod adapter;
@@ -19,6 +20,7 @@ pub mod bindings;
 pub mod context;
 mod error;
 pub mod probes;
+pub mod readback;
 pub mod renderer;
 mod report;
 pub mod requirements;

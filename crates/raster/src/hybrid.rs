@@ -65,8 +65,7 @@ impl HybridRenderer {
     ) -> Result<HybridRenderer, RasterError> {
         let tracer = gpu::Renderer::new(ctx, scene, options, width, height)?;
         let raster = RasterRenderer::new(
-            ctx.device.clone(),
-            ctx.queue.clone(),
+            crate::RasterDevice::shared(ctx),
             ctx.adapter_description(),
             scene,
         )?;

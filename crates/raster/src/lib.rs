@@ -41,8 +41,8 @@ pub mod view;
 pub use hybrid::{HybridOutput, HybridRenderer, VisibilityPass};
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
 pub use renderer::{
-    MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS, VIEW_BYTES,
-    open_device,
+    MAX_STENCIL_HOPS, RasterDevice, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS,
+    VIEW_BYTES, open_device,
 };
 pub use targets::MAX_TARGET_BYTES;
 
@@ -168,8 +168,6 @@ pub enum RasterError {
         during: &'static str,
         message: String,
     },
-    #[error("the GPU did not finish the raster frame within {seconds} s")]
-    Timeout { seconds: f64 },
     #[error(transparent)]
     Gpu(#[from] gpu::GpuError),
 }

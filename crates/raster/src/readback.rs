@@ -1,9 +1,11 @@
-//! The 8-bit output copied into a mappable buffer and read back, every
-//! way that can fail an error.
+//! The 8-bit output copied into a mappable buffer and read back through
+//! the shared readback, every way that can fail an error.
 
 use std::time::Duration;
 
 use image::RgbaImage;
+
+use gpu::readback::DeviceLoss;
 
 use crate::RasterError;
 use crate::targets::Targets;
@@ -32,51 +34,21 @@ pub fn encode_copy(t: &Targets, encoder: &mut wgpu::CommandEncoder) {
     );
 }
 
-/// Waits for `submission` (which copied the output) and returns the image.
+/// Waits for `submission` (which copied the output) and returns the image:
+/// the readback every renderer shares (`gpu::readback`), a lost device an
+/// error like a timeout or a failed map.
 pub fn read(
-    device: &wgpu::Device,
+    (device, loss): (&wgpu::Device, &DeviceLoss),
     t: &Targets,
     submission: wgpu::SubmissionIndex,
     timeout: Duration,
 ) -> Result<RgbaImage, RasterError> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    t.readback.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
-    let polled = device.poll(wgpu::PollType::Wait {
-        submission_index: Some(submission),
-        timeout: Some(timeout),
-    });
-    let failed = |message: String| RasterError::Wgpu {
-        during: "reading the image back",
-        message,
-    };
-    match polled {
-        Ok(_) => {}
-        Err(wgpu::PollError::Timeout) => {
-            return Err(RasterError::Timeout {
-                seconds: timeout.as_secs_f64(),
-            });
-        }
-        Err(e) => return Err(failed(e.to_string())),
-    }
-    match rx.try_recv() {
-        Ok(Ok(())) => {}
-        Ok(Err(e)) => return Err(failed(e.to_string())),
-        Err(_) => return Err(failed("the map callback never ran".into())),
-    }
-    let row = t.width as usize * 4;
-    let mut pixels = Vec::with_capacity(row * t.height as usize);
-    {
-        let bytes = t
-            .readback
-            .get_mapped_range(..)
-            .map_err(|e| failed(e.to_string()))?;
-        for y in 0..t.height as usize {
-            let at = y * t.padded_row as usize;
-            pixels.extend_from_slice(&bytes[at..at + row]);
-        }
-    }
-    t.readback.unmap();
-    Ok(RgbaImage::from_raw(t.width, t.height, pixels).expect("rows cover the image"))
+    let image = gpu::readback::map_read(
+        device,
+        loss,
+        (&t.readback, Some(submission)),
+        timeout,
+        |bytes| gpu::readback::unpad(t.width, t.height, t.padded_row, bytes),
+    )?;
+    Ok(image)
 }

@@ -58,11 +58,31 @@ pub struct RasterOutput {
     pub wall_ms: f64,
 }
 
-/// A device that can run both raster methods on `ctx`'s adapter: the float
-/// depth-stencil feature where the adapter has it.
-pub fn open_device(ctx: &gpu::GpuContext) -> Result<(wgpu::Device, wgpu::Queue), RasterError> {
+/// The device a raster renderer draws on, its queue, and the watch on its
+/// loss (shared with whatever else uses the device: a device has one).
+#[derive(Clone)]
+pub struct RasterDevice {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub loss: gpu::readback::DeviceLoss,
+}
+
+impl RasterDevice {
+    /// `ctx`'s own device (a window's, the hybrid's), with its watch.
+    pub fn shared(ctx: &gpu::GpuContext) -> RasterDevice {
+        RasterDevice {
+            device: ctx.device.clone(),
+            queue: ctx.queue.clone(),
+            loss: ctx.loss().clone(),
+        }
+    }
+}
+
+/// A device of its own that can run both raster methods on `ctx`'s
+/// adapter: the float depth-stencil feature where the adapter has it.
+pub fn open_device(ctx: &gpu::GpuContext) -> Result<RasterDevice, RasterError> {
     let wanted = wgpu::Features::DEPTH32FLOAT_STENCIL8 | wgpu::Features::TIMESTAMP_QUERY;
-    pollster::block_on(ctx.adapter.request_device(&wgpu::DeviceDescriptor {
+    let (device, queue) = pollster::block_on(ctx.adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("raygate raster"),
         required_features: ctx.adapter.features() & wanted,
         required_limits: ctx.adapter.limits(),
@@ -73,12 +93,20 @@ pub fn open_device(ctx: &gpu::GpuContext) -> Result<(wgpu::Device, wgpu::Queue),
     .map_err(|e| RasterError::Wgpu {
         during: "opening the device",
         message: e.to_string(),
+    })?;
+    let loss = gpu::readback::DeviceLoss::watch(&device);
+    Ok(RasterDevice {
+        device,
+        queue,
+        loss,
     })
 }
 
 pub struct RasterRenderer {
     pub(crate) device: wgpu::Device,
     pub(crate) queue: wgpu::Queue,
+    /// The device's loss watch: a lost device is an error, not an image.
+    loss: gpu::readback::DeviceLoss,
     adapter: String,
     pub(crate) layouts: Layouts,
     scene_group: wgpu::BindGroup,
@@ -103,14 +131,21 @@ impl RasterRenderer {
     /// Uploads `scene` (the arrays the tracers read) and builds the
     /// pipelines; `adapter` names the device in errors.
     pub fn new(
-        device: wgpu::Device,
-        queue: wgpu::Queue,
+        on: RasterDevice,
         adapter: String,
         scene: &FlatScene,
     ) -> Result<RasterRenderer, RasterError> {
+        let RasterDevice {
+            device,
+            queue,
+            loss,
+        } = on;
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let renderer = Self::build(device.clone(), queue, adapter, scene);
+        let renderer = Self::build(device.clone(), queue, adapter, scene).map(|mut r| {
+            r.loss = loss;
+            r
+        });
         let v = pollster::block_on(validation.pop());
         let o = pollster::block_on(oom.pop());
         match v.or(o) {
@@ -144,6 +179,8 @@ impl RasterRenderer {
         let view_stride = (size_of::<ViewRecord>() as u64).div_ceil(align) * align;
         let (view_buffer, view_group) = Self::view_buffer(&device, &layouts, view_stride, 1);
         Ok(RasterRenderer {
+            // The caller's watch replaces this one (`new`).
+            loss: gpu::readback::DeviceLoss::default(),
             pipelines: vec![Pipelines::new(&device, &module, &layouts.pipeline, 1)],
             resolve: crate::pipelines::resolve(&device, &module, &layouts.pipeline),
             module,
@@ -227,7 +264,7 @@ impl RasterRenderer {
         let start = Instant::now();
         let (submission, stats) = self.submit(scene, frame, options, true)?;
         let t = self.targets.as_ref().expect("targets exist");
-        let image = crate::readback::read(&self.device, t, submission, TIMEOUT)?;
+        let image = crate::readback::read((&self.device, &self.loss), t, submission, TIMEOUT)?;
         Ok(RasterOutput {
             image,
             views: stats.views,

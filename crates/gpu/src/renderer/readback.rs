@@ -136,56 +136,19 @@ pub(super) fn wait(
 }
 
 /// Maps `buffer` (whose copy is in a submitted command buffer), waits for
-/// the GPU, hands its bytes to `read`, unmaps.
+/// the GPU, hands its bytes to `read`, unmaps (`crate::readback`).
 pub(super) fn map_read<T>(
     ctx: &GpuContext,
     buffer: &wgpu::Buffer,
     timeout: Duration,
     read: impl FnOnce(&[u8]) -> T,
 ) -> Result<T, GpuError> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
-    let polled = ctx.device.poll(wgpu::PollType::Wait {
-        submission_index: None,
-        timeout: Some(timeout),
-    });
-    ctx.check_alive()?;
-    match polled {
-        Ok(_) => {}
-        Err(wgpu::PollError::Timeout) => {
-            return Err(GpuError::Timeout {
-                during: "reading results back",
-                seconds: timeout.as_secs_f64(),
-            });
-        }
-        Err(e) => return Err(GpuError::Map(e.to_string())),
-    }
-    match rx.try_recv() {
-        Ok(Ok(())) => {}
-        Ok(Err(e)) => return Err(GpuError::Map(e.to_string())),
-        Err(_) => return Err(GpuError::Map("the map callback never ran".to_string())),
-    }
-    let out = {
-        let view = buffer
-            .get_mapped_range(..)
-            .map_err(|e| GpuError::Map(e.to_string()))?;
-        read(&view)
-    };
-    buffer.unmap();
-    Ok(out)
+    crate::readback::map_read(&ctx.device, ctx.loss(), (buffer, None), timeout, read)
 }
 
 /// The image in `output`'s padded readback bytes.
 pub(super) fn unpad(output: &Output, bytes: &[u8]) -> RgbaImage {
-    let row = output.width as usize * 4;
-    let mut pixels = Vec::with_capacity(row * output.height as usize);
-    for y in 0..output.height as usize {
-        let start = y * output.padded_row as usize;
-        pixels.extend_from_slice(&bytes[start..start + row]);
-    }
-    RgbaImage::from_raw(output.width, output.height, pixels).expect("rows cover the image")
+    crate::readback::unpad(output.width, output.height, output.padded_row, bytes)
 }
 
 /// `Err(Incomplete)` when some pixel still holds the poison (the kernel
