@@ -417,9 +417,8 @@ fn a_lost_device_is_an_error_not_an_image() {
         .render(&accel.flat, &frame, options)
         .unwrap_or_else(|e| panic!("a frame before the loss: {e}"));
     on.device.destroy();
-    let err = renderer
-        .render(&accel.flat, &frame, options)
-        .err()
-        .expect("no image from a lost device");
+    let Err(err) = renderer.render(&accel.flat, &frame, options) else {
+        panic!("no image from a lost device");
+    };
     assert!(err.to_string().contains("lost"), "{err}");
 }
