@@ -8,6 +8,7 @@ mod output;
 mod pixel;
 mod play;
 mod preset;
+mod progress;
 mod query;
 mod render;
 mod tracer;

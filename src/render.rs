@@ -131,7 +131,9 @@ fn render_gpu(
     // One frame: the image is the job. Its time includes whatever pipeline
     // compilation the driver defers to the first dispatch (the benches
     // time warm frames).
-    let out = renderer.render(frame)?;
+    let progress = crate::progress::Progress::new("tracing on the GPU");
+    let out =
+        renderer.render_with_progress(frame, &mut |done, total| progress.update(done, total))?;
     let longest_ms = out.longest_pass_ms();
     Ok(Rendered {
         image: out.image,
@@ -214,7 +216,10 @@ fn render_hybrid(
 
 fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
     let t = Instant::now();
-    let (image, stats) = trace::render(scene, frame);
+    let progress = crate::progress::Progress::new("tracing on the CPU");
+    let (image, stats) = trace::render::render_with_progress(scene, frame, &|done, total| {
+        progress.update(u64::from(done), u64::from(total))
+    });
     Rendered {
         image,
         rays: stats.rays,

@@ -80,11 +80,23 @@ const TILE: u32 = 8;
 /// a sample are traced as one packet ([`crate::packet`]); every pixel's
 /// colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
+    render_with_progress(scene, frame, &|_, _| {})
+}
+
+/// [`render`], calling `progress(bands done, bands)` as each band of
+/// [`TILE`] rows finishes (from whichever thread traced it).
+pub fn render_with_progress(
+    scene: &FlatScene,
+    frame: &Frame,
+    progress: &(dyn Fn(u32, u32) + Sync),
+) -> (RgbaImage, RenderStats) {
     let w = frame.width;
+    let total = frame.height.div_ceil(TILE);
+    let done = std::sync::atomic::AtomicU32::new(0);
     let lights = LightPaths::new(scene, frame);
     let fast = PixelRays::new(frame);
     let n = frame.samples_per_pixel.max(1);
-    let bands: Vec<(Vec<u8>, RenderStats)> = (0..frame.height.div_ceil(TILE))
+    let bands: Vec<(Vec<u8>, RenderStats)> = (0..total)
         .into_par_iter()
         .map(|band| {
             let rows = TILE.min(frame.height - band * TILE);
@@ -96,6 +108,8 @@ pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
                 fast: fast.as_ref(),
             };
             let stats = tracer.add(band * TILE, 0..n, &mut sums);
+            let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(finished, total);
             (mean_bytes(&sums, n), stats)
         })
         .collect();

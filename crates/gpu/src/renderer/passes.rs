@@ -24,10 +24,20 @@ impl Renderer {
     /// a timeout, a validation error, a failed map, a pixel left unwritten)
     /// is an error, and no image comes back.
     pub fn render(&mut self, frame: &Frame) -> Result<RenderOutput, GpuError> {
+        self.render_with_progress(frame, &mut |_, _| {})
+    }
+
+    /// [`Renderer::render`], calling `progress(work done, work)` (in
+    /// pixel-samples) after each pass.
+    pub fn render_with_progress(
+        &mut self,
+        frame: &Frame,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<RenderOutput, GpuError> {
         if let Some(reason) = &self.failed {
             return Err(GpuError::Unusable(reason.clone()));
         }
-        let result = self.render_passes(frame);
+        let result = self.render_passes(frame, progress);
         if let Err(e @ (GpuError::Timeout { .. } | GpuError::Incomplete { .. })) = &result {
             // A timed-out pass may still be running and writing.
             self.failed = Some(e.to_string());
@@ -35,7 +45,11 @@ impl Renderer {
         result
     }
 
-    fn render_passes(&mut self, frame: &Frame) -> Result<RenderOutput, GpuError> {
+    fn render_passes(
+        &mut self,
+        frame: &Frame,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<RenderOutput, GpuError> {
         let start = Instant::now();
         self.prepare(frame)?;
         let samples = frame.samples_per_pixel;
@@ -50,8 +64,12 @@ impl Renderer {
             self.pass_rate,
         );
         let mut passes = Vec::new();
+        let total = u64::from(frame.width) * u64::from(frame.height) * u64::from(samples.max(1));
+        let mut done = 0;
         while let Some(range) = planner.next() {
             let timing = self.run_pass(&range, passes.is_empty())?;
+            done += range.work(frame.width);
+            progress(done, total);
             planner.record(&range, timing.gpu_ms.unwrap_or(timing.wall_ms));
             passes.push(timing);
             if self.fault == Fault::LoseDeviceAfterPass(passes.len() as u32) {
