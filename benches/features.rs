@@ -33,11 +33,9 @@ fn trace_path_from(primary: Ray, first: FirstHit, sample: SampleId) -> Path {
 
 /// The kernel's text of `file` (one of `gpu::shader::KERNEL_FILES`).
 fn kernel_file(file: &str) -> &'static str {
-    ::gpu::shader::KERNEL_FILES
-        .iter()
-        .find(|(name, _)| *name == file)
+    ::gpu::shader::kernel_file(file)
         .unwrap_or_else(|| panic!("no {file} in the kernel"))
-        .1
+        .text
 }
 
 fn main() {

@@ -129,10 +129,9 @@ fn kernel_source() -> String {
     if let Ok(list) = std::env::var("RAYGATE_WGSL") {
         for item in list.split(',') {
             let (name, path) = item.split_once(':').expect("NAME:PATH");
-            let (_, text) = gpu::shader::KERNEL_FILES
-                .iter()
-                .find(|(n, _)| *n == name)
-                .unwrap_or_else(|| panic!("no kernel file {name}"));
+            let text = gpu::shader::kernel_file(name)
+                .unwrap_or_else(|| panic!("no kernel file {name}"))
+                .text;
             let new = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
             source = source.replace(text, &new);
         }

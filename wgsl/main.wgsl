@@ -63,11 +63,6 @@ fn load_frame() -> Frame {
 // A pixel's running sum while its samples span several passes (xyz; w unused).
 @group(0) @binding(10) var<storage, read_write> accum: array<vec4<f32>>;
 
-// Set where a loop that only ends by returning ended anyway: the driver
-// broke it (llvmpipe stops the loops of an invocation past a fixed count
-// of iterations), so this invocation's samples are not to be trusted.
-var<private> loops_cut: bool = false;
-
 // The workgroup shape is the host's to choose (8x8 unless set otherwise;
 // benches/workgroup.rs measures the alternatives).
 override WORKGROUP_X: u32 = 8u;

@@ -6,14 +6,6 @@ struct Path {
     hops: u32,
 }
 
-// M . point along normalize(M . dir), past a magnitude-relative offset.
-fn continue_through(m: array<vec4<f32>, 3>, point: vec3<f32>, dir: vec3<f32>) -> Ray {
-    let origin = transform_point(m, point);
-    let d = normalize(transform_vector(m, dir));
-    let t_min = frame.t_min_absolute + frame.t_min_relative * max_abs_component(origin);
-    return Ray(origin, d, t_min, F32_MAX);
-}
-
 // The ray that continues after mirror `hit`: reflected about the shading
 // normal, past the same offset as a continued portal ray.
 fn reflect_at(ray: Ray, hit: Hit) -> Ray {

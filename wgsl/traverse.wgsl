@@ -16,6 +16,12 @@
 // hit: its boxes are tested against it anyway, which costs less on
 // lavapipe than a second stack word and a pop loop.
 
+// Set where a loop that only ends by returning ended anyway: the driver
+// broke it (llvmpipe stops the loops of an invocation past a fixed count
+// of iterations), so this invocation's samples are not to be trusted. The
+// traversal and the hop loops set it; the entry point reads it.
+var<private> loops_cut: bool = false;
+
 // Entries of the traversal stack, shared by the top level and the bottom
 // level in progress; the host rejects trees whose depths add up to more.
 const STACK_SIZE: u32 = 64u;

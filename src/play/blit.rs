@@ -6,8 +6,8 @@
 
 use gpu::wgpu;
 
-/// The blit shader (`wgsl/blit.wgsl`).
-const BLIT_WGSL: &str = include_str!("../../wgsl/blit.wgsl");
+/// The blit shader, the window's own (`blit.wgsl` beside this file).
+const BLIT_WGSL: &str = include_str!("blit.wgsl");
 
 /// A surface format whose stored bytes are the shader's output: non-sRGB
 /// where offered (second value false), else an sRGB one the blit decodes

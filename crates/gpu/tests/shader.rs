@@ -9,33 +9,34 @@ fn kernel_validates_with_naga() {
     }
 }
 
+/// The composed source is the manifest's modules in its order, and the
+/// manifest is every file in wgsl/: the kernel's WGSL has one home.
 #[test]
-fn kernel_is_the_nine_files_in_order() {
+fn kernel_is_the_manifests_files_in_order() {
     let src = gpu::shader::kernel_source();
     let order: Vec<&str> = src
         .lines()
         .filter_map(|l| l.strip_prefix("// ---- wgsl/"))
         .map(|l| l.trim_end_matches(" ----"))
         .collect();
+    let manifest: Vec<&str> = gpu::shader::KERNEL_FILES.iter().map(|m| m.name).collect();
+    assert_eq!(order, manifest);
+    assert_eq!(manifest.last(), Some(&"main.wgsl"), "the entry comes last");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../wgsl");
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".wgsl"))
+        .collect();
+    files.sort();
+    let mut listed: Vec<String> = manifest.iter().map(|s| s.to_string()).collect();
+    listed.sort();
     assert_eq!(
-        order,
-        [
-            "layout.wgsl",
-            "camera.wgsl",
-            "intersect.wgsl",
-            "traverse.wgsl",
-            "shade.wgsl",
-            "light.wgsl",
-            "portal.wgsl",
-            "hybrid.wgsl",
-            "main.wgsl"
-        ]
+        files, listed,
+        "wgsl/ holds the kernel's modules and nothing else"
     );
 }
 
-/// The WGSL bindings are exactly `gpu::bindings::BINDINGS`: the same
-/// numbers, names and access, so the table that builds the bind-group
-/// layout and the bind group cannot drift from the kernel.
 #[test]
 fn kernel_bindings_are_the_binding_table() {
     use gpu::bindings::{BINDINGS, BindingKind};
@@ -123,4 +124,12 @@ fn kernel_binds_no_uniform_buffers() {
         .map(|(_, g)| g.name.clone().unwrap_or_default())
         .collect();
     assert!(uniforms.is_empty(), "uniform bindings: {uniforms:?}");
+}
+
+/// Each kernel module uses only what modules before it declare and the
+/// `from_entry` names main.wgsl provides (`gpu::shader::contract`).
+#[test]
+fn the_kernel_modules_keep_their_contracts() {
+    let errors = gpu::shader::contract::check(&gpu::shader::KERNEL_FILES);
+    assert!(errors.is_empty(), "{errors:#?}");
 }

@@ -3,9 +3,6 @@
 // shader.rs), so a drawn fragment is shaded by the very functions the
 // kernel shades a hit with: one home for the formula.
 
-// traverse.wgsl's closest_hit (unused here) sets this kernel flag.
-var<private> loops_cut: bool = false;
-
 // The frame the shading functions read (layout.wgsl leaves its binding to
 // each shader): written once per frame, read as storage.
 @group(0) @binding(0) var<storage, read> frame: Frame;

@@ -25,11 +25,7 @@ fn the_raster_shader_validates_with_the_kernels_shading_functions() {
         );
     }
     // The shading formula comes from the kernel's file, not a copy.
-    let shade = gpu::shader::KERNEL_FILES
-        .iter()
-        .find(|(name, _)| *name == "shade.wgsl")
-        .unwrap()
-        .1;
+    let shade = gpu::shader::kernel_file("shade.wgsl").unwrap().text;
     assert!(source.contains(shade));
     assert!(!raster::shader::RASTER_WGSL.contains("fn irradiance"));
     assert!(!raster::shader::RASTER_WGSL.contains("fn shading_normal"));
@@ -48,4 +44,13 @@ fn the_view_struct_matches_the_host_record() {
         panic!("View is a struct")
     };
     assert_eq!(span as usize, raster::VIEW_BYTES);
+}
+
+/// The raster shader composes kernel modules under their contracts: what
+/// they take from their entry (`frame`), raster.wgsl provides, and no
+/// stand-in declarations are needed.
+#[test]
+fn the_raster_composition_keeps_the_module_contracts() {
+    let errors = gpu::shader::contract::check(&raster::shader::modules());
+    assert!(errors.is_empty(), "{errors:#?}");
 }

@@ -9,7 +9,7 @@
 //! [`intersect`] ↔ `intersect.wgsl`, [`traverse`] and [`packet`] ↔
 //! `traverse.wgsl` (packets have none: the kernel traces one ray per
 //! invocation), [`shade`] and [`rim`] ↔ `shade.wgsl`, [`light`] and
-//! [`bounce`] ↔ `light.wgsl`, [`portal`] ↔ `portal.wgsl`, [`render`] ↔
+//! [`bounce`] ↔ `light.wgsl`, [`portal`] ↔ `portal.wgsl` and `hop.wgsl`, [`render`] ↔
 //! `main.wgsl`. [`query`], [`travel`], [`diff`] and [`limits`] are the
 //! host's alone.
 

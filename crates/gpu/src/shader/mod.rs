@@ -1,21 +1,88 @@
-//! The WGSL kernel: `wgsl/*.wgsl` concatenated in dependency order, and its
+//! The WGSL kernel: `wgsl/*.wgsl` concatenated in dependency order (the
+//! [`KERNEL_FILES`] manifest, whose contracts [`contract`] checks), and its
 //! validation with naga under the capabilities of a default wgpu device.
 
-/// The kernel's source files, in the order they are concatenated.
-pub const KERNEL_FILES: [(&str, &str); 9] = [
-    ("layout.wgsl", include_str!("../../../wgsl/layout.wgsl")),
-    ("camera.wgsl", include_str!("../../../wgsl/camera.wgsl")),
-    (
-        "intersect.wgsl",
-        include_str!("../../../wgsl/intersect.wgsl"),
+pub mod contract;
+
+/// One WGSL module of a composed shader: its file, its text, and what it
+/// takes from the entry module that composes it. Everything else it uses
+/// must be declared by a module before it; [`contract::check`] holds both
+/// rules against the text.
+#[derive(Clone, Copy, Debug)]
+pub struct Module {
+    pub name: &'static str,
+    pub text: &'static str,
+    /// Declared by the entry module, each renderer its own way: the kernel
+    /// copies `frame` from texels into a private, the raster shader binds
+    /// it as storage.
+    pub from_entry: &'static [&'static str],
+}
+
+const FRAME: &[&str] = &["frame"];
+
+/// The kernel's modules, in the order they are concatenated; the last is
+/// the entry point's.
+pub const KERNEL_FILES: [Module; 10] = [
+    module(
+        "layout.wgsl",
+        include_str!("../../../../wgsl/layout.wgsl"),
+        &[],
     ),
-    ("traverse.wgsl", include_str!("../../../wgsl/traverse.wgsl")),
-    ("shade.wgsl", include_str!("../../../wgsl/shade.wgsl")),
-    ("light.wgsl", include_str!("../../../wgsl/light.wgsl")),
-    ("portal.wgsl", include_str!("../../../wgsl/portal.wgsl")),
-    ("hybrid.wgsl", include_str!("../../../wgsl/hybrid.wgsl")),
-    ("main.wgsl", include_str!("../../../wgsl/main.wgsl")),
+    module(
+        "camera.wgsl",
+        include_str!("../../../../wgsl/camera.wgsl"),
+        FRAME,
+    ),
+    module(
+        "intersect.wgsl",
+        include_str!("../../../../wgsl/intersect.wgsl"),
+        &[],
+    ),
+    module(
+        "traverse.wgsl",
+        include_str!("../../../../wgsl/traverse.wgsl"),
+        FRAME,
+    ),
+    module("hop.wgsl", include_str!("../../../../wgsl/hop.wgsl"), FRAME),
+    module(
+        "shade.wgsl",
+        include_str!("../../../../wgsl/shade.wgsl"),
+        FRAME,
+    ),
+    module(
+        "light.wgsl",
+        include_str!("../../../../wgsl/light.wgsl"),
+        FRAME,
+    ),
+    module(
+        "portal.wgsl",
+        include_str!("../../../../wgsl/portal.wgsl"),
+        FRAME,
+    ),
+    module(
+        "hybrid.wgsl",
+        include_str!("../../../../wgsl/hybrid.wgsl"),
+        FRAME,
+    ),
+    module("main.wgsl", include_str!("../../../../wgsl/main.wgsl"), &[]),
 ];
+
+const fn module(
+    name: &'static str,
+    text: &'static str,
+    from_entry: &'static [&'static str],
+) -> Module {
+    Module {
+        name,
+        text,
+        from_entry,
+    }
+}
+
+/// The kernel module named `name`.
+pub fn kernel_file(name: &str) -> Option<&'static Module> {
+    KERNEL_FILES.iter().find(|m| m.name == name)
+}
 
 /// The compute entry point.
 pub const ENTRY_POINT: &str = "main";
@@ -32,7 +99,7 @@ pub const STACK_SIZE: u32 = accel::layout::STACK_SIZE;
 /// error locations can be traced back.
 pub fn kernel_source() -> String {
     let mut out = String::new();
-    for (name, text) in KERNEL_FILES {
+    for Module { name, text, .. } in KERNEL_FILES {
         out.push_str("// ---- wgsl/");
         out.push_str(name);
         out.push_str(" ----\n");
@@ -47,7 +114,7 @@ pub fn kernel_source() -> String {
 /// Maps a line of [`kernel_source`] (1-based) back to `file:line`.
 pub fn source_location(line: usize) -> String {
     let mut first = 1;
-    for (name, text) in KERNEL_FILES {
+    for Module { name, text, .. } in KERNEL_FILES {
         // One header line, then the file's lines.
         let lines = text.lines().count();
         if line <= first + lines {
