@@ -175,3 +175,57 @@ fn bad_rim_values_name_the_column() {
         );
     }
 }
+
+/// A rim is part of the portal's surface, so a mirror shows it: the back
+/// wall made a mirror, the camera facing it sees the front wall's portals
+/// in it, rims in their colours (magenta and cyan), on both tracers alike;
+/// with the rims off the reflection holds neither colour.
+#[test]
+fn a_mirror_shows_the_rims() {
+    let dir = scratch("mirror");
+    let mirrored = |rim: &str| -> PathBuf {
+        let level = with_rim(&dir, rim);
+        let text = std::fs::read_to_string(&level).unwrap();
+        let back = "albedo=0.8,0.8,0.3 name=back";
+        assert!(text.contains(back), "the level's back wall");
+        std::fs::write(&level, text.replace(back, &format!("{back} mirror=1"))).unwrap();
+        level
+    };
+    let render_back = |level: &Path, tracer: &str| {
+        let out = dir.join("mirror.png");
+        let args = [
+            "render",
+            level.to_str().unwrap(),
+            tracer,
+            "--eye=0,1.8,-1",
+            "--target=0,1.8,-4",
+            "--width",
+            "160",
+            "--height",
+            "90",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        let run = raygate(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        image::open(&out).unwrap().to_rgba8()
+    };
+    let coloured = mirrored("1,0,1 0,1,1");
+    let cpu = render_back(&coloured, "--cpu");
+    let (magenta, cyan) = (count_hue(&cpu, [0, 2]), count_hue(&cpu, [1, 2]));
+    assert!(
+        magenta > 10 && cyan > 10,
+        "rims in the mirror: {magenta} magenta, {cyan} cyan"
+    );
+    let gpu = render_back(&coloured, "--gpu");
+    assert!(
+        trace::diff::matches(&gpu, &cpu),
+        "the kernel's reflection of the rims"
+    );
+    let off = render_back(&mirrored("off"), "--cpu");
+    assert_eq!((count_hue(&off, [0, 2]), count_hue(&off, [1, 2])), (0, 0));
+}
