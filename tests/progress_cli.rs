@@ -1,6 +1,7 @@
 //! A render past about a second draws a progress bar on a terminal and
-//! nothing extra anywhere else. Both runs trace the same few seconds of
-//! work on the CPU tracer; the terminal is a pseudo-terminal from
+//! nothing extra anywhere else. Both runs trace the same work on the CPU
+//! tracer, several seconds on a 2-core machine (well past the bar's one
+//! second); the terminal is a pseudo-terminal from
 //! util-linux's `script`.
 
 use std::process::Command;
@@ -15,9 +16,9 @@ fn render_args(out: &std::path::Path) -> Vec<String> {
         "--samples",
         "32",
         "--width",
-        "640",
+        "960",
         "--height",
-        "360",
+        "540",
         "-o",
     ]
     .iter()
