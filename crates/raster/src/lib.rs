@@ -24,6 +24,7 @@
 //! [`HybridRenderer`] (`hybrid`) rasterises only the camera view's first
 //! hits and has the kernel trace everything after them.
 
+mod device;
 mod hybrid;
 pub mod meshes;
 mod pipelines;
@@ -38,11 +39,11 @@ mod targets;
 mod texture;
 pub mod view;
 
+pub use device::{RasterDevice, open_device};
 pub use hybrid::{HybridOutput, HybridRenderer, VisibilityPass};
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
 pub use renderer::{
-    MAX_STENCIL_HOPS, RasterDevice, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS,
-    VIEW_BYTES, open_device,
+    MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS, VIEW_BYTES,
 };
 pub use targets::MAX_TARGET_BYTES;
 
