@@ -176,12 +176,17 @@ fn render_raster(
         image: out.image,
         rays: 0,
         portal_pixels: 0,
-        ms: out.wall_ms,
+        ms: out.gpu_ms.unwrap_or(out.wall_ms),
+        // Both clocks, as for the kernel: the frame's passes by GPU
+        // timestamps where the adapter has them, and the wall time.
         device: format!(
-            "GPU raster ({}; {} views, {:.1} MiB of render targets; wall time with readback)",
+            "GPU raster ({}; {} views, {:.1} MiB of render targets; {}{:.1} ms wall with readback)",
             ctx.adapter_description(),
             out.views,
-            out.target_bytes as f64 / (1 << 20) as f64
+            out.target_bytes as f64 / (1 << 20) as f64,
+            out.gpu_ms
+                .map_or(String::new(), |g| format!("{g:.1} ms by GPU timestamps, ")),
+            out.wall_ms
         ),
     })
 }

@@ -422,3 +422,33 @@ fn a_lost_device_is_an_error_not_an_image() {
     };
     assert!(err.to_string().contains("lost"), "{err}");
 }
+
+/// A raster frame is timed as the kernel's are: by GPU timestamps around
+/// its passes (not the readback) where the device has them, never longer
+/// than the frame's wall time with its readback.
+#[test]
+fn raster_frames_carry_their_gpu_time() {
+    let r = Raster::new();
+    let lvl = quad_level("");
+    let (accel, frame) = frame_of(&lvl, &quad_camera(), 64, 48, 4);
+    let has_timestamps =
+        r.on.device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY);
+    for method in [Method::Texture, Method::Stencil] {
+        let mut renderer =
+            RasterRenderer::new(r.on.clone(), r.ctx.adapter_description(), &accel.flat)
+                .unwrap_or_else(|e| panic!("{e}"));
+        let out = renderer
+            .render(&accel.flat, &frame, RasterOptions::new(method))
+            .unwrap_or_else(|e| panic!("{e}"));
+        match out.gpu_ms {
+            Some(ms) => assert!(
+                ms > 0.0 && ms <= out.wall_ms,
+                "{method:?}: {ms} ms by timestamps, {} ms wall",
+                out.wall_ms
+            ),
+            None => assert!(!has_timestamps, "{method:?}: timestamps went unread"),
+        }
+    }
+}

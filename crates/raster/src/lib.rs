@@ -37,6 +37,7 @@ pub mod shader;
 mod stencil;
 mod targets;
 mod texture;
+mod timing;
 pub mod view;
 
 pub use device::{RasterDevice, open_device};

@@ -57,6 +57,9 @@ pub struct RasterOutput {
     pub views: usize,
     pub target_bytes: u64,
     pub wall_ms: f64,
+    /// The frame's passes by GPU timestamps, where the device has them:
+    /// timed as the kernel's dispatches are, without the readback.
+    pub gpu_ms: Option<f64>,
 }
 
 pub struct RasterRenderer {
@@ -64,6 +67,7 @@ pub struct RasterRenderer {
     pub(crate) queue: wgpu::Queue,
     /// The device's loss watch: a lost device is an error, not an image.
     loss: gpu::readback::DeviceLoss,
+    timer: Option<crate::timing::FrameTimer>,
     adapter: String,
     pub(crate) layouts: Layouts,
     scene_group: wgpu::BindGroup,
@@ -138,6 +142,7 @@ impl RasterRenderer {
         Ok(RasterRenderer {
             // The caller's watch replaces this one (`new`).
             loss: gpu::readback::DeviceLoss::default(),
+            timer: crate::timing::FrameTimer::new(&device, &queue),
             pipelines: vec![Pipelines::new(&device, &module, &layouts.pipeline, 1)],
             resolve: crate::pipelines::resolve(&device, &module, &layouts.pipeline),
             module,
@@ -221,12 +226,18 @@ impl RasterRenderer {
         let start = Instant::now();
         let (submission, stats) = self.submit(scene, frame, options, true)?;
         let t = self.targets.as_ref().expect("targets exist");
-        let image = crate::readback::read((&self.device, &self.loss), t, submission, TIMEOUT)?;
+        let on = (&self.device, &self.loss);
+        let image = crate::readback::read(on, t, submission.clone(), TIMEOUT)?;
+        let gpu_ms = match &self.timer {
+            Some(timer) => timer.read_ms(on, submission, TIMEOUT)?,
+            None => None,
+        };
         Ok(RasterOutput {
             image,
             views: stats.views,
             target_bytes: stats.target_bytes,
             wall_ms: start.elapsed().as_secs_f64() * 1e3,
+            gpu_ms,
         })
     }
 
@@ -341,6 +352,10 @@ impl RasterRenderer {
             .find(|p| p.samples == options.samples)
             .expect("just made");
         let mut encoder = self.device.create_command_encoder(&Default::default());
+        let timer = self.timer.as_ref().filter(|_| copy);
+        if let Some(timer) = timer {
+            timer.mark(&mut encoder, &targets.output_view, 0);
+        }
         match (options.method, &pipelines.stencil) {
             (Method::Texture, _) => crate::texture::encode(
                 self,
@@ -356,6 +371,10 @@ impl RasterRenderer {
             (Method::Stencil, None) => unreachable!("checked: the device has the stencil format"),
         }
         self.encode_resolve(targets, &mut encoder);
+        if let Some(timer) = timer {
+            timer.mark(&mut encoder, &targets.output_view, 1);
+            timer.resolve(&mut encoder);
+        }
         if copy {
             crate::readback::encode_copy(targets, &mut encoder);
         }
