@@ -13,8 +13,10 @@
 //! `cargo bench --bench raster_vs_rt`.
 //!
 //! Times are wall clock per frame including the readback for every
-//! renderer (the raster renderers take no timestamps), median of
-//! `RAYGATE_BENCH_RUNS` (default 5) frames after a warm-up frame.
+//! renderer, median of `RAYGATE_BENCH_RUNS` (default 5) frames after a
+//! warm-up frame: one clock for all four, although the kernel and the
+//! raster renderers now report GPU timestamps too (`gpu_ms`), because the
+//! hybrid's cover only its kernel passes.
 
 #[path = "raster_vs_rt/crossover.rs"]
 mod crossover;
