@@ -275,12 +275,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let merged = world.accel().merged_trees();
 
     crate::warnings::empty_models(world.level());
-    crate::warnings::raster_lighting(
+    crate::warnings::raster_image(
         args.renderer,
-        &trace::light::features_beyond_the_seed(scene, &frame),
+        (world.level(), scene),
+        &frame,
         "this image leaves it out; --renderer rt renders it",
     );
-    crate::warnings::curved_portals(args.renderer, world.level(), scene, &frame);
     let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
         (_, raster::RendererKind::Raster(method)) => {
             let options = raster::RasterOptions {

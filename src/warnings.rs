@@ -18,11 +18,28 @@ pub fn empty_models(level: &Level) {
     }
 }
 
-/// Warns that `renderer` (a raster one) leaves out `missing` (from
-/// `trace::light::features_beyond_the_seed`): the raster renderers shade
-/// with the seed's lighting. `remedy` says how to get it traced.
-pub fn raster_lighting(renderer: raster::RendererKind, missing: &[&str], remedy: &str) {
-    if matches!(renderer, raster::RendererKind::Raster(_)) && !missing.is_empty() {
+/// Everything a raster `renderer` draws otherwise than the tracer in
+/// `frame` of `scene`: the lighting it leaves out and the curved portals it
+/// cannot clip. `remedy` says how to get it traced. `render`, the window's
+/// start and a script's switch all warn through here.
+pub fn raster_image(
+    renderer: raster::RendererKind,
+    (level, scene): (&Level, &FlatScene),
+    frame: &Frame,
+    remedy: &str,
+) {
+    if !matches!(renderer, raster::RendererKind::Raster(_)) {
+        return;
+    }
+    let missing = trace::light::features_beyond_the_seed(scene, frame);
+    raster_lighting(renderer, &missing, remedy);
+    curved_portals(renderer, level, scene, frame);
+}
+
+/// Warns that `renderer` (a raster one) leaves out `missing`: the raster
+/// renderers shade with the seed's lighting.
+fn raster_lighting(renderer: raster::RendererKind, missing: &[&str], remedy: &str) {
+    if !missing.is_empty() {
         eprintln!(
             "warning: the {} does not trace {}: {remedy}",
             renderer.name(),
@@ -36,15 +53,7 @@ pub fn raster_lighting(renderer: raster::RendererKind, missing: &[&str], remedy:
 /// pixels cover: no near plane can clip at a curved exit, so what stands
 /// between the virtual camera and the exit shows in the portal. The share
 /// is counted from the tracer's primary rays on a grid of at most 160×90.
-pub fn curved_portals(
-    renderer: raster::RendererKind,
-    level: &Level,
-    scene: &FlatScene,
-    frame: &Frame,
-) {
-    if !matches!(renderer, raster::RendererKind::Raster(_)) {
-        return;
-    }
+fn curved_portals(renderer: raster::RendererKind, level: &Level, scene: &FlatScene, frame: &Frame) {
     let curved: Vec<u32> = raster::meshes::draw_list(scene)
         .into_iter()
         .filter(|d| d.portal && d.plane.is_none())
@@ -83,7 +92,7 @@ pub fn curved_portals(
         };
         eprintln!(
             "warning: curved portal {name} covers {:.1}% of this image, and the {} cannot clip its view at a curved exit: \
-             what stands between the virtual camera and the exit shows in it; --renderer rt or hybrid traces it",
+             what stands between the virtual camera and the exit shows in it; rt and hybrid trace it",
             100.0 * count as f64 / samples as f64,
             renderer.name()
         );

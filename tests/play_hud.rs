@@ -14,6 +14,8 @@
 
 #![cfg(target_os = "linux")]
 
+#[path = "common/summary.rs"]
+mod summary;
 #[path = "common/window.rs"]
 mod window;
 
@@ -44,20 +46,9 @@ fn hud_counts(log: &str) -> (u64, u32, u32, f64) {
 
 /// `(portal pixels, rays per pixel)` from `render`'s summary.
 fn render_counts(summary: &str) -> (u64, f64) {
-    let number_before = |what: &str| -> f64 {
-        let at = summary
-            .find(what)
-            .unwrap_or_else(|| panic!("no {what:?} in {summary}"));
-        summary[..at]
-            .split([' ', '(', ','])
-            .rfind(|w| !w.is_empty())
-            .unwrap()
-            .parse()
-            .unwrap()
-    };
     (
-        number_before(" portal pixels") as u64,
-        number_before(" rays/pixel"),
+        summary::figure(summary, " portal pixels") as u64,
+        summary::figure(summary, " rays/pixel"),
     )
 }
 

@@ -8,6 +8,9 @@
 //! origin moves by an ulp in the level-coordinate round trip and crosses
 //! the outline.
 
+#[path = "common/summary.rs"]
+mod summary;
+
 use std::process::{Command, Output};
 
 use serde_json::Value;
@@ -74,15 +77,7 @@ fn render_portal_pixels(level: &str, (w, h): (u32, u32)) -> u64 {
     let _ = std::fs::remove_file(&png);
     let text =
         String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
-    let at = text
-        .find(" portal pixels")
-        .expect("render's summary counts portal pixels");
-    text[..at]
-        .rsplit([' ', ','])
-        .find(|w| !w.is_empty())
-        .unwrap()
-        .parse()
-        .unwrap()
+    summary::figure(&text, " portal pixels") as u64
 }
 
 /// The level's pixels whose `--pixel` path hops first, and `render`'s

@@ -72,9 +72,10 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     let mut world = prepared(world, &camera);
     let first = world.frame(&camera, &trace::RenderSettings::default())?;
     crate::warnings::empty_models(world.level());
-    crate::warnings::raster_lighting(
+    crate::warnings::raster_image(
         opts.renderer,
-        &trace::light::features_beyond_the_seed(world.flat(), &first),
+        (world.level(), world.flat()),
+        &first,
         RASTER_REMEDY,
     );
     // Before any window or display is needed.
@@ -296,7 +297,7 @@ impl App {
                 After::Screenshot(path) => self.pending_shot = Some(path),
                 After::Switch(kind) => {
                     self.set_renderer(kind)?;
-                    self.warn_lighting(kind);
+                    self.warn_raster(kind);
                 }
                 After::Quit => return self.finish(event_loop),
             }

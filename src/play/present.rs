@@ -73,7 +73,13 @@ impl App {
             hops: self.hops.clone(),
             rasterised: matches!(self.renderer, raster::RendererKind::Raster(_)),
             mode: self.controller.describe().to_owned(),
-            aim: super::gun::aim(&self.world, &self.camera, self.max_hops),
+            // The crosshair's question costs a ray query: asked only while
+            // the HUD that shows the answer is up.
+            aim: gfx
+                .hud
+                .visible
+                .then(|| super::gun::aim(&self.world, &self.camera, self.max_hops))
+                .flatten(),
             spp: (self.renderer == raster::RendererKind::RayTraced).then(|| self.progressive.spp()),
             ..self.stats.figures.clone()
         };

@@ -66,14 +66,14 @@ impl App {
         eprintln!("raygate play: renderer {}", next.name());
     }
 
-    /// The warning `--renderer` gives at start, for a script's switch to
-    /// a raster renderer in the world as it is now.
-    pub(super) fn warn_lighting(&self, kind: RendererKind) {
+    /// The warnings `--renderer` gives at start, for a script's switch to
+    /// a raster renderer in the world and view as they are now.
+    pub(super) fn warn_raster(&self, kind: RendererKind) {
         let settings = trace::RenderSettings::default();
         let origin = self.world.origin();
         let frame = world::frame(self.world.level(), &self.camera, &settings, origin);
-        let missing = trace::light::features_beyond_the_seed(self.world.flat(), &frame);
-        crate::warnings::raster_lighting(kind, &missing, super::RASTER_REMEDY);
+        let world = (self.world.level(), self.world.flat());
+        crate::warnings::raster_image(kind, world, &frame, super::RASTER_REMEDY);
     }
 
     /// The script's `renderer NAME` (and `--renderer`): an error where this

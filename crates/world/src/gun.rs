@@ -20,7 +20,7 @@ mod surface;
 
 pub use fit::unity_euler_deg;
 use fit::{portal_basis, slide};
-pub use rim::{RIM_FRACTION, rim_of};
+
 use surface::{Surface, overlap};
 
 /// The portal quad's model: a unit square in the model's XY plane centred

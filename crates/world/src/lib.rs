@@ -23,8 +23,8 @@ pub use camera::Camera;
 pub use error::WorldError;
 pub use frame::frame;
 pub use gun::{
-    DEFAULT_PORTAL_SIZE, PORTAL_MODEL, Placed, PortalColour, RIM_FRACTION, Refusal, SURFACE_OFFSET,
-    rim_of, unity_euler_deg,
+    DEFAULT_PORTAL_SIZE, PORTAL_MODEL, Placed, PortalColour, Refusal, SURFACE_OFFSET,
+    unity_euler_deg,
 };
 pub use save::level_text;
 pub use walk::GRAVITY;

@@ -11,11 +11,11 @@ use crate::World;
 /// A rim's width as a fraction of the portal's shorter side: thin enough
 /// to leave the view through it, wide enough to see at a distance, and
 /// the same look at any `% PortalSize:`.
-pub const RIM_FRACTION: f64 = 0.06;
+const RIM_FRACTION: f64 = 0.06;
 
 /// The rim colour and width (level units) of instance `index`, if it is
 /// one of the gun's portals and the level has rims on.
-pub fn rim_of(level: &Level, index: usize) -> Option<(Vec3, f32)> {
+fn rim_of(level: &Level, index: usize) -> Option<(Vec3, f32)> {
     let colours = level.portal_rim?;
     let inst = &level.instances[index];
     let colour = match inst.name.as_deref()? {
