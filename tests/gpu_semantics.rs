@@ -205,6 +205,7 @@ fn feature_switches_follow_what_each_scene_needs() {
             shadows: false,
             light_hops: false,
             mirrors: false,
+            rims: false,
             bounces: false,
             merged: false,
             hybrid: false,
@@ -221,6 +222,13 @@ fn feature_switches_follow_what_each_scene_needs() {
         corridor.portals && !corridor.smooth_normals,
         "the corridor is flat-shaded: {corridor:?}"
     );
+    // Rims belong to the gun's portals, which the world gives them: only a
+    // level with such portals asks for RIMS.
+    let rims = |name: &str| {
+        let w = world::World::new(common::level(name));
+        gpu::KernelOptions::for_scene(w.flat(), 0.0).rims
+    };
+    assert!(rims("gun-portals.txt") && !rims("scene0-colour.txt"));
     // The lean pipeline renders exactly what the full one does.
     let g = gpu();
     let cam = world::Camera::from_spec(&level.start_camera());

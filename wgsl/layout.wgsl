@@ -25,6 +25,8 @@ override SHADOWS: bool = true;
 // Shadow rays through portal chains (`% LightHops:` above 0, with portals).
 override LIGHT_HOPS: bool = true;
 override MIRRORS: bool = true;
+// Portal rims (the gun's portals, `% PortalRim:`).
+override RIMS: bool = true;
 override BOUNCES: bool = true;
 // Off when no triangle is in a merged tree: shade by the hit instance.
 override MERGED: bool = true;

@@ -19,7 +19,7 @@ fn shading_normal(hit: Hit, dir: vec3<f32>) -> vec3<f32> {
 // Whether `point` on `inst` lies on its rim: within `rim_width` level
 // units of the unit quad's edge in the object's XY plane (trace::rim).
 fn on_rim(inst: Instance, point: vec3<f32>) -> bool {
-    if inst.rim_width <= 0.0 {
+    if !RIMS || inst.rim_width <= 0.0 {
         return false;
     }
     let p = transform_point(inst.object_from_world, point);

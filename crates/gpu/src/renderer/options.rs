@@ -25,6 +25,9 @@ pub struct KernelOptions {
     pub light_hops: bool,
     /// `MIRRORS`: some instance has `mirror` above zero.
     pub mirrors: bool,
+    /// `RIMS`: some portal has a rim (`rim_width` above zero); without it
+    /// shading never tests a hit against a rim.
+    pub rims: bool,
     /// `BOUNCES`: the frame asks for diffuse bounces (a frame's choice).
     pub bounces: bool,
     /// `MERGED`: some triangle is in a merged tree and names the instance
@@ -47,6 +50,7 @@ impl KernelOptions {
         shadows: true,
         light_hops: true,
         mirrors: true,
+        rims: true,
         bounces: true,
         merged: true,
         hybrid: false,
@@ -61,6 +65,7 @@ impl KernelOptions {
         shadows: false,
         light_hops: false,
         mirrors: false,
+        rims: false,
         bounces: false,
         merged: false,
         hybrid: false,
@@ -80,6 +85,7 @@ impl KernelOptions {
             fog: fog_per_hop != 0.0,
             tint: scene.links.iter().any(|l| l.tint > 0.0),
             mirrors: scene.instances.iter().any(|i| i.mirror > 0.0),
+            rims: scene.instances.iter().any(|i| i.rim_width > 0.0),
             ..KernelOptions::NONE
         }
     }
@@ -140,6 +146,7 @@ impl KernelOptions {
             shadows: self.shadows || other.shadows,
             light_hops: self.light_hops || other.light_hops,
             mirrors: self.mirrors || other.mirrors,
+            rims: self.rims || other.rims,
             bounces: self.bounces || other.bounces,
             merged: self.merged || other.merged,
             hybrid: self.hybrid || other.hybrid,
@@ -151,7 +158,7 @@ impl KernelOptions {
         self.union(needed) == self
     }
 
-    pub(super) fn constants(self) -> [(&'static str, f64); 10] {
+    pub(super) fn constants(self) -> [(&'static str, f64); 11] {
         let b = |v: bool| if v { 1.0 } else { 0.0 };
         [
             ("PORTALS", b(self.portals)),
@@ -161,6 +168,7 @@ impl KernelOptions {
             ("SHADOWS", b(self.shadows)),
             ("LIGHT_HOPS", b(self.light_hops)),
             ("MIRRORS", b(self.mirrors)),
+            ("RIMS", b(self.rims)),
             ("BOUNCES", b(self.bounces)),
             ("MERGED", b(self.merged)),
             ("HYBRID", b(self.hybrid)),
