@@ -241,7 +241,7 @@ fn curved_portals_in_a_raster_image_are_named_with_their_share() {
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("no share in {line:?}"));
     assert!(share > 0.0 && share < 100.0, "{line}");
-    assert!(line.contains("--renderer rt or hybrid"), "{line}");
+    assert!(line.contains("rt and hybrid trace it"), "{line}");
     for (level, renderer) in [
         ("levels/corridor.txt", "raster-stencil"),
         ("levels/scene0-colour.txt", "hybrid"),
