@@ -198,3 +198,19 @@ fn the_hybrid_needs_the_kernel() {
     assert!(!out.status.success(), "{log}");
     assert!(log.contains("play --gpu uses the kernel"), "{log}");
 }
+
+/// A script's switch to a raster renderer names the curved portals in view
+/// as `render --renderer` does (the window used to warn of the lighting
+/// alone): scene0-colour's start view looks into a sphere portal.
+#[test]
+fn a_scripted_raster_switch_names_the_curved_portals_in_view() {
+    let s = Session::new("renderer-curved", 520);
+    let level = s.level_copy("levels/scene0-colour.txt");
+    let file = s.dir.join("curved.txt");
+    std::fs::write(&file, "renderer raster-texture\nquit\n").unwrap();
+    let log = play(&s, &level, &["--script", file.to_str().unwrap()]);
+    assert!(
+        log.contains("warning: curved portal \"right\" covers"),
+        "no curved-portal warning:\n{log}"
+    );
+}
