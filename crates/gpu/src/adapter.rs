@@ -11,6 +11,7 @@
 
 use wgpu::{AdapterInfo, DeviceType};
 
+#[cfg(not(target_arch = "wasm32"))]
 use crate::context::{choose, new_instance, requested_backends};
 use crate::error::GpuError;
 
@@ -40,6 +41,7 @@ pub fn is_cpu_adapter(info: &AdapterInfo) -> bool {
 
 /// The adapter `GpuContext::new(backend)` would open, by enumeration only
 /// (no device is created), or why there is none.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn best_adapter(backend: Option<&str>) -> Result<AdapterInfo, GpuError> {
     let backends = requested_backends(backend)?;
     let instance = new_instance(backends, None);

@@ -174,17 +174,42 @@ pub(crate) fn device_request(adapter: &Adapter) -> (Features, Limits) {
 
 impl GpuContext {
     /// An offscreen context on the best adapter of the requested backends.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new(backend: Option<&str>) -> Result<GpuContext, GpuError> {
+        pollster::block_on(Self::request(backend))
+    }
+
+    /// [`GpuContext::new`] as a future: a browser hands out adapters and
+    /// devices through promises, which the page must await.
+    pub async fn request(backend: Option<&str>) -> Result<GpuContext, GpuError> {
         let backends = requested_backends(backend)?;
         let instance = new_instance(backends, None);
-        let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+        let adapters = instance.enumerate_adapters(backends).await;
         let adapter = choose(adapters, backends)?;
-        Self::open(instance, adapter)
+        Self::open(instance, adapter).await
     }
 
     /// A context whose adapter can present to `window`, and the window's
     /// surface (not yet configured).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn with_window<W>(
+        backend: Option<&str>,
+        window: W,
+    ) -> Result<(GpuContext, wgpu::Surface<'static>), GpuError>
+    where
+        W: wgpu::rwh::HasWindowHandle
+            + wgpu::rwh::HasDisplayHandle
+            + std::fmt::Debug
+            + Clone
+            + Send
+            + Sync
+            + 'static,
+    {
+        pollster::block_on(Self::request_with_window(backend, window))
+    }
+
+    /// [`GpuContext::with_window`] as a future, for the browser's canvas.
+    pub async fn request_with_window<W>(
         backend: Option<&str>,
         window: W,
     ) -> Result<(GpuContext, wgpu::Surface<'static>), GpuError>
@@ -200,42 +225,43 @@ impl GpuContext {
         let backends = requested_backends(backend)?;
         let instance = new_instance(backends, Some(Box::new(window.clone())));
         // No adapter at all is the how-to-get-one error, not a surface error.
-        let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+        let adapters = instance.enumerate_adapters(backends).await;
         if adapters.is_empty() {
             return Err(GpuError::NoAdapter {
                 backends: backend_names(backends),
             });
         }
         let surface = instance.create_surface(window)?;
-        let any = !adapters.is_empty();
         let presentable: Vec<Adapter> = adapters
             .into_iter()
             .filter(|a| a.is_surface_supported(&surface))
             .collect();
-        if any && presentable.is_empty() {
+        if presentable.is_empty() {
             return Err(GpuError::NoSuitableAdapter {
                 reasons: "no adapter can present to this window".to_string(),
             });
         }
         let adapter = choose(presentable, backends)?;
-        Ok((Self::open(instance, adapter)?, surface))
+        Ok((Self::open(instance, adapter).await?, surface))
     }
 
-    fn open(instance: wgpu::Instance, adapter: Adapter) -> Result<GpuContext, GpuError> {
+    async fn open(instance: wgpu::Instance, adapter: Adapter) -> Result<GpuContext, GpuError> {
         let info = adapter.get_info();
         let (required_features, required_limits) = device_request(&adapter);
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("raygate"),
-            required_features,
-            required_limits,
-            experimental_features: wgpu::ExperimentalFeatures::disabled(),
-            memory_hints: wgpu::MemoryHints::Performance,
-            trace: wgpu::Trace::Off,
-        }))
-        .map_err(|source| GpuError::RequestDevice {
-            adapter: adapter_line(&info),
-            source,
-        })?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("raygate"),
+                required_features,
+                required_limits,
+                experimental_features: wgpu::ExperimentalFeatures::disabled(),
+                memory_hints: wgpu::MemoryHints::Performance,
+                trace: wgpu::Trace::Off,
+            })
+            .await
+            .map_err(|source| GpuError::RequestDevice {
+                adapter: adapter_line(&info),
+                source,
+            })?;
 
         let lost = DeviceLoss::watch(&device);
         // Errors outside an error scope are recorded, not panicked on; the

@@ -19,11 +19,14 @@ pub mod adapter;
 pub mod bindings;
 pub mod context;
 mod error;
+mod oneshot;
 pub mod probes;
 pub mod readback;
 pub mod renderer;
+#[cfg(not(target_arch = "wasm32"))]
 mod report;
 pub mod requirements;
+pub mod scope;
 pub mod shader;
 pub mod texels;
 
@@ -32,6 +35,7 @@ pub use error::{GpuError, NO_ADAPTER_HELP};
 pub use renderer::{
     KernelOptions, OUTPUT_FORMAT, PassRange, PassTiming, RenderOutput, Renderer, StatsSnapshot,
 };
+#[cfg(not(target_arch = "wasm32"))]
 pub use report::describe_adapters;
 
 /// Re-exported so callers (the window) use the same wgpu as this crate.

@@ -5,11 +5,13 @@
 //! sequence and for what counts as its failure.
 
 use std::sync::{Arc, Mutex};
+#[cfg(not(target_arch = "wasm32"))]
 use std::time::Duration;
 
 use image::RgbaImage;
 
 use crate::error::GpuError;
+use crate::oneshot;
 
 /// Watches a device for loss: its lost callback records why. A device has
 /// one such callback, so every renderer on it shares one watch.
@@ -55,6 +57,7 @@ impl DeviceLoss {
 /// `None`) is done, waiting at most `timeout`, hands its bytes to `read`
 /// and unmaps it. A lost device, a timeout or a failed map is an error,
 /// and `read` never sees bytes from it.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn map_read<T>(
     device: &wgpu::Device,
     loss: &DeviceLoss,
@@ -62,10 +65,8 @@ pub fn map_read<T>(
     timeout: Duration,
     read: impl FnOnce(&[u8]) -> T,
 ) -> Result<T, GpuError> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
+    let (tx, rx) = oneshot::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| tx.send(r));
     let polled = device.poll(wgpu::PollType::Wait {
         submission_index: submission,
         timeout: Some(timeout),
@@ -81,11 +82,38 @@ pub fn map_read<T>(
         }
         Err(e) => return Err(GpuError::Map(e.to_string())),
     }
-    match rx.try_recv() {
-        Ok(Ok(())) => {}
-        Ok(Err(e)) => return Err(GpuError::Map(e.to_string())),
-        Err(_) => return Err(GpuError::Map("the map callback never ran".to_string())),
-    }
+    let mapped = rx
+        .try_take()
+        .ok_or_else(|| GpuError::Map("the map callback never ran".to_string()))?;
+    read_mapped(buffer, mapped, read)
+}
+
+/// [`map_read`] for the browser, where the page's event loop runs the map
+/// and nothing may block: awaits the map instead of polling the device.
+/// The browser's own watchdog stands in for the timeout; a device it
+/// loses meanwhile is still an error.
+#[cfg(target_arch = "wasm32")]
+pub async fn map_read_async<T>(
+    device: &wgpu::Device,
+    loss: &DeviceLoss,
+    buffer: &wgpu::Buffer,
+    read: impl FnOnce(&[u8]) -> T,
+) -> Result<T, GpuError> {
+    let (tx, rx) = oneshot::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| tx.send(r));
+    let mapped = rx.await;
+    loss.check(device)?;
+    read_mapped(buffer, mapped, read)
+}
+
+/// `read` of the mapped bytes of `buffer`, then unmaps it; a failed map
+/// is an error.
+fn read_mapped<T>(
+    buffer: &wgpu::Buffer,
+    mapped: Result<(), wgpu::BufferAsyncError>,
+    read: impl FnOnce(&[u8]) -> T,
+) -> Result<T, GpuError> {
+    mapped.map_err(|e| GpuError::Map(e.to_string()))?;
     let out = {
         let view = buffer
             .get_mapped_range(..)

@@ -26,6 +26,7 @@ impl RasterDevice {
 
 /// A device of its own that can run both raster methods on `ctx`'s
 /// adapter: the float depth-stencil feature where the adapter has it.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn open_device(ctx: &gpu::GpuContext) -> Result<RasterDevice, RasterError> {
     let wanted = wgpu::Features::DEPTH32FLOAT_STENCIL8 | wgpu::Features::TIMESTAMP_QUERY;
     let (device, queue) = pollster::block_on(ctx.adapter.request_device(&wgpu::DeviceDescriptor {

@@ -9,7 +9,7 @@
 //! rasterised; everything after it is traced, and the image is the
 //! tracer's.
 
-use std::time::Instant;
+use web_time::Instant;
 
 use accel::FlatScene;
 use accel::layout::{Frame, NO_INSTANCE};
@@ -134,8 +134,7 @@ impl VisibilityPass {
         }
         let size = (frame.width, frame.height);
         let device = raster.device.clone();
-        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scopes = gpu::scope::ErrorScopes::push(&device);
         if self.targets.as_ref().is_none_or(|t| t.size != size) {
             self.targets = Some(VisibilityTargets::new(&device, size));
         }
@@ -164,9 +163,7 @@ impl VisibilityPass {
         };
         encode(raster, self, meshes, &mut encoder);
         raster.queue.submit([encoder.finish()]);
-        let v = pollster::block_on(validation.pop());
-        let o = pollster::block_on(oom.pop());
-        match v.or(o) {
+        match scopes.pop() {
             Some(e) => Err(RasterError::Wgpu {
                 during: "rasterising the hybrid's visibility buffer",
                 message: e.to_string(),

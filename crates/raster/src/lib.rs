@@ -40,7 +40,9 @@ mod texture;
 mod timing;
 pub mod view;
 
-pub use device::{RasterDevice, open_device};
+pub use device::RasterDevice;
+#[cfg(not(target_arch = "wasm32"))]
+pub use device::open_device;
 pub use hybrid::{HybridOutput, HybridRenderer, VisibilityPass};
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
 pub use renderer::{

@@ -37,6 +37,7 @@ pub fn encode_copy(t: &Targets, encoder: &mut wgpu::CommandEncoder) {
 /// Waits for `submission` (which copied the output) and returns the image:
 /// the readback every renderer shares (`gpu::readback`), a lost device an
 /// error like a timeout or a failed map.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn read(
     (device, loss): (&wgpu::Device, &DeviceLoss),
     t: &Targets,

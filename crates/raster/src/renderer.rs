@@ -3,7 +3,9 @@
 //! them), the views' buffer, the render targets, the resolve to 8 bits and
 //! the readback.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use accel::FlatScene;
 use accel::layout::Frame;
@@ -101,15 +103,12 @@ impl RasterRenderer {
             queue,
             loss,
         } = on;
-        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scopes = gpu::scope::ErrorScopes::push(&device);
         let renderer = Self::build(device.clone(), queue, adapter, scene).map(|mut r| {
             r.loss = loss;
             r
         });
-        let v = pollster::block_on(validation.pop());
-        let o = pollster::block_on(oom.pop());
-        match v.or(o) {
+        match scopes.pop() {
             Some(e) => Err(RasterError::Wgpu {
                 during: "uploading the scene and building the pipelines",
                 message: e.to_string(),
@@ -217,6 +216,7 @@ impl RasterRenderer {
 
     /// Renders `frame` of `scene` (the scene this renderer was made with,
     /// or last given to [`RasterRenderer::update`]) and reads it back.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn render(
         &mut self,
         scene: &FlatScene,
@@ -320,8 +320,7 @@ impl RasterRenderer {
         };
         let views = plan(scene, frame, &self.draws, plan_options)?;
         let target_bytes = check_target_bytes((frame.width, frame.height), &views, options)?;
-        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scopes = gpu::scope::ErrorScopes::push(&self.device);
         self.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(frame));
         self.write_views(&views);
@@ -379,9 +378,7 @@ impl RasterRenderer {
             crate::readback::encode_copy(targets, &mut encoder);
         }
         let submission = self.queue.submit([encoder.finish()]);
-        let v = pollster::block_on(validation.pop());
-        let o = pollster::block_on(oom.pop());
-        if let Some(e) = v.or(o) {
+        if let Some(e) = scopes.pop() {
             return Err(RasterError::Wgpu {
                 during: "drawing the frame",
                 message: e.to_string(),

@@ -77,6 +77,7 @@ impl FrameTimer {
 
     /// The frame's GPU time, ms, once `submission` is done; `None` where
     /// the two timestamps are not in order (some drivers wrap them).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn read_ms(
         &self,
         (device, loss): (&wgpu::Device, &DeviceLoss),

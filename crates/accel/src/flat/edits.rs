@@ -4,7 +4,7 @@
 //! good enough (`tlas`, `tlas_edit`), else rebuilds it.
 
 use std::collections::HashSet;
-use std::time::Instant;
+use web_time::Instant;
 
 use glam::{DAffine3, DMat3, Vec3A};
 

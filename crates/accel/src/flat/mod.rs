@@ -1,6 +1,8 @@
 //! The whole scene flattened: what the GPU uploads and the CPU tracer reads.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use glam::{DAffine3, DMat3, DVec3};
 use scene::Level;

@@ -17,9 +17,11 @@ use accel::FlatScene;
 use accel::layout::{Frame, MAX_SAMPLES_PER_PIXEL};
 
 mod buffers;
+mod encode;
 mod fault;
 mod options;
 mod output;
+#[cfg(not(target_arch = "wasm32"))]
 mod passes;
 mod pipeline;
 pub mod plan;

@@ -85,12 +85,8 @@ pub(super) fn scoped<T>(
     during: &'static str,
     f: impl FnOnce() -> T,
 ) -> Result<T, GpuError> {
-    let oom = ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-    let validation = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let result = f();
-    let v = pollster::block_on(validation.pop());
-    let o = pollster::block_on(oom.pop());
-    match v.or(o) {
+    let (result, error) = crate::scope::scoped(&ctx.device, f);
+    match error {
         Some(e) => {
             ctx.check_alive()?;
             Err(GpuError::Wgpu {
@@ -102,6 +98,7 @@ pub(super) fn scoped<T>(
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// Blocks until `submission` has finished, at most `timeout`.
 pub(super) fn wait(
     ctx: &GpuContext,
@@ -135,6 +132,7 @@ pub(super) fn wait(
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// Maps `buffer` (whose copy is in a submitted command buffer), waits for
 /// the GPU, hands its bytes to `read`, unmaps (`crate::readback`).
 pub(super) fn map_read<T>(
