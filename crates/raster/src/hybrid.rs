@@ -91,6 +91,7 @@ impl HybridRenderer {
     /// Renders `frame` and reads it back. Any GPU failure is an error and
     /// no image comes back (the kernel's frame checks cover the raster
     /// pass too: it runs on the same queue, before the kernel's passes).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn render(&mut self, frame: &Frame) -> Result<HybridOutput, RasterError> {
         let start = Instant::now();
         self.pass.draw(&mut self.raster, &mut self.tracer, frame)?;

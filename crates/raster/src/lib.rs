@@ -23,6 +23,10 @@
 //!
 //! [`HybridRenderer`] (`hybrid`) rasterises only the camera view's first
 //! hits and has the kernel trace everything after them.
+// In a browser nothing may block, so the offscreen renders (submit, wait,
+// read back) are native only; the browser draws to a window and reads
+// back nothing, which leaves their helpers unused there.
+#![cfg_attr(target_arch = "wasm32", allow(dead_code, unused_imports))]
 
 mod device;
 mod hybrid;
