@@ -10,7 +10,7 @@ use scene::Level;
 use world::World;
 
 use crate::cli::CheckArgs;
-use crate::play::{precheck, script};
+use play::{precheck, script};
 
 pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     let mut errors: Vec<String> = Vec::new();
@@ -61,7 +61,7 @@ fn checked_world(level: Level, path: &Path, errors: &mut Vec<String>) -> World {
     if let Err(e) = world.frame(&camera, &trace::RenderSettings::default()) {
         errors.push(format!("{}: {e:#}", path.display()));
     }
-    crate::warnings::empty_models(world.level());
+    play::warnings::empty_models(world.level());
     let models = scene::files::parent(path).join("models");
     // Without them the window runs without the gun; a script's shots warn.
     let _ = world.arm_gun(&models);

@@ -46,7 +46,7 @@ pub enum Command {
 fn script_help() -> String {
     format!(
         "Replay commands from FILE, one per frame, instead of the keyboard and mouse; exits at its end. Commands: {}",
-        crate::play::script::usages()
+        play::script::usages()
     )
 }
 

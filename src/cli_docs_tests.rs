@@ -5,7 +5,7 @@
 use clap::CommandFactory;
 
 use super::Cli;
-use crate::play::script::COMMANDS;
+use play::script::COMMANDS;
 
 fn docs() -> String {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md");
@@ -60,10 +60,10 @@ fn the_table_is_the_parser() {
             .chain(std::iter::repeat_n("1", least))
             .collect::<Vec<_>>()
             .join(" ");
-        if let Err(e) = crate::play::script::parse(&line, std::path::Path::new("s.txt")) {
+        if let Err(e) = play::script::parse(&line, std::path::Path::new("s.txt")) {
             assert!(!e.to_string().contains("unknown command"), "{line}: {e}");
         }
     }
-    let e = crate::play::script::parse("fly 1", std::path::Path::new("s.txt")).unwrap_err();
+    let e = play::script::parse("fly 1", std::path::Path::new("s.txt")).unwrap_err();
     assert!(e.to_string().contains("unknown command"), "{e}");
 }

@@ -12,7 +12,7 @@ use anyhow::Context;
 use scene::{Level, Mesh, gltf};
 
 use crate::cli::ConvertArgs;
-use crate::output;
+use play::output;
 
 pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
     let out = &args.output;

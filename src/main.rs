@@ -4,16 +4,12 @@ mod check;
 mod cli;
 mod convert;
 mod info;
-mod output;
 mod pixel;
-mod play;
 mod preset;
 mod progress;
 mod query;
 mod render;
-mod tracer;
 mod validate;
-mod warnings;
 
 use anyhow::Context;
 use clap::Parser;
@@ -21,7 +17,7 @@ use clap::Parser;
 fn main() -> std::process::ExitCode {
     gpu::probes::quiet_platform_probes();
     ignore_file_size_signal();
-    warnings::install();
+    play::warnings::install();
     match run(&cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {
@@ -58,7 +54,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
         cli::Command::Play(a) => {
             // Before the window opens, not after the frames.
             if let Some(path) = &a.screenshot {
-                output::check_target(path, "--screenshot")?;
+                play::output::check_target(path, "--screenshot")?;
             }
             let script = match &a.script {
                 Some(path) => Some(play::script::load(path)?),

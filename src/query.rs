@@ -3,6 +3,7 @@
 
 use accel::layout::Frame;
 use glam::DVec3;
+use play::pose::{LevelPose, pose_json, vector_json as vector};
 use serde_json::{Value, json};
 use trace::RenderSettings;
 use trace::query::{InstanceNames, LevelCoords, RayPath, query};
@@ -83,13 +84,6 @@ pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `v` as a JSON array; a negative zero is written as 0 (adding +0 turns
-/// -0 into +0 and changes nothing else).
-fn vector(v: DVec3) -> Value {
-    let v = v + DVec3::ZERO;
-    json!([v.x, v.y, v.z])
-}
-
 /// The `ray` command's JSON for a path.
 pub fn path_json(path: &RayPath, names: &InstanceNames) -> Value {
     let segments: Vec<Value> = path
@@ -150,25 +144,4 @@ pub fn run_walk(args: &WalkArgs) -> anyhow::Result<()> {
     });
     println!("{out}");
     Ok(())
-}
-
-/// A traveller's pose in level coordinates, as `walk` and `play`'s `pose` print it.
-pub struct LevelPose {
-    pub eye: DVec3,
-    pub forward: DVec3,
-    pub up: DVec3,
-    pub scale: f64,
-    /// Portals crossed by the last step.
-    pub crossed: u32,
-}
-
-/// The `walk` JSON: `{"eye","forward","up","scale","crossed"}`.
-pub fn pose_json(pose: &LevelPose) -> Value {
-    json!({
-        "eye": vector(pose.eye),
-        "forward": vector(pose.forward),
-        "up": vector(pose.up),
-        "scale": pose.scale,
-        "crossed": pose.crossed,
-    })
 }

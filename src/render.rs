@@ -14,9 +14,9 @@ use trace::RenderSettings;
 use world::{Camera, World};
 
 use crate::cli::{RenderArgs, ViewArgs};
-use crate::output;
 use crate::preset::{Preset, apply_indirect, preset};
 use crate::validate::{self, Source};
+use play::output;
 
 /// The tracer settings and the output size the view's flags ask for,
 /// every bound checked (`trace::limits`): nothing sized by them has been
@@ -237,7 +237,7 @@ fn render_cpu(scene: &FlatScene, frame: &accel::layout::Frame) -> Rendered {
 /// `--cpu` or `--gpu` if given, else the tracer the best adapter calls
 /// for: found by enumerating adapters, no device is opened for the choice.
 fn choose_tracer(args: &RenderArgs) -> anyhow::Result<TracerChoice> {
-    crate::tracer::choose((args.cpu, args.gpu), || {
+    play::tracer::choose((args.cpu, args.gpu), || {
         gpu::adapter::best_adapter(args.backend.as_deref())
     })
 }
@@ -274,8 +274,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let (scene, times) = (world.flat(), world.accel().times);
     let merged = world.accel().merged_trees();
 
-    crate::warnings::empty_models(world.level());
-    crate::warnings::raster_image(
+    play::warnings::empty_models(world.level());
+    play::warnings::raster_image(
         args.renderer,
         (world.level(), scene),
         &frame,
@@ -302,7 +302,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         args.level.display(),
         choice
             .as_ref()
-            .map_or(args.renderer.name(), |c| crate::tracer::name(c.tracer)),
+            .map_or(args.renderer.name(), |c| play::tracer::name(c.tracer)),
         choice.as_ref().map_or("--renderer", |c| c.why.as_str()),
         width,
         height,

@@ -41,10 +41,7 @@ pub fn frames(s: &str) -> Result<u32, String> {
 
 /// `--renderer`: one of [`raster::RendererKind::ALL`] by name.
 pub fn renderer(s: &str) -> Result<raster::RendererKind, String> {
-    raster::RendererKind::from_name(s).ok_or_else(|| {
-        let names: Vec<&str> = raster::RendererKind::ALL.iter().map(|k| k.name()).collect();
-        format!("expected one of {}, found {s:?}", names.join(", "))
-    })
+    raster::RendererKind::parse(s)
 }
 
 /// What `render` refuses to combine with a raster renderer: the CPU
@@ -119,12 +116,7 @@ pub fn target_ms(s: &str) -> Result<f64, String> {
     }
 }
 
-/// The size traced for an `output` image at `scale`; a side may round to
-/// 0, which `trace::limits::check` refuses.
-pub fn traced_size(output: (u32, u32), scale: f32) -> (u32, u32) {
-    let side = |n: u32| (n as f64 * scale as f64).round() as u32;
-    (side(output.0), side(output.1))
-}
+pub use trace::limits::traced_size;
 
 /// Where a camera point came from, for messages; flags speak the level's
 /// frame.

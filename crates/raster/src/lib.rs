@@ -101,6 +101,14 @@ impl RendererKind {
         RendererKind::ALL.into_iter().find(|k| k.name() == name)
     }
 
+    /// [`RendererKind::from_name`], or an error naming every renderer.
+    pub fn parse(name: &str) -> Result<RendererKind, String> {
+        RendererKind::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = RendererKind::ALL.iter().map(|k| k.name()).collect();
+            format!("expected one of {}, found {name:?}", names.join(", "))
+        })
+    }
+
     /// The next renderer in [`RendererKind::ALL`] (a window's switch key).
     pub fn next(self) -> RendererKind {
         let i = RendererKind::ALL

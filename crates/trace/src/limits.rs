@@ -163,6 +163,13 @@ pub fn check(settings: &RenderSettings, output: (u32, u32)) -> Result<(), LimitE
     Ok(())
 }
 
+/// The size traced for an `output` image at `scale`; a side may round to
+/// 0, which [`check`] refuses.
+pub fn traced_size(output: (u32, u32), scale: f32) -> (u32, u32) {
+    let side = |n: u32| (n as f64 * scale as f64).round() as u32;
+    (side(output.0), side(output.1))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

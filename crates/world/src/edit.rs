@@ -50,11 +50,20 @@ impl World {
     /// none yet. Loading one grows the bottom-level arrays, which no dirty
     /// flag covers: do it before any GPU copy of the world is made.
     pub fn model(&mut self, name: &str, dir: &std::path::Path) -> Result<usize, WorldError> {
+        self.model_from(name, &mut scene::level::ModelDir { dir })
+    }
+
+    /// [`World::model`], the mesh asked of `models` (files in memory, in a
+    /// browser) rather than a folder.
+    pub fn model_from(
+        &mut self,
+        name: &str,
+        models: &mut dyn scene::level::ModelSource,
+    ) -> Result<usize, WorldError> {
         if let Some(i) = self.level.mesh_names.iter().position(|n| n == name) {
             return Ok(i);
         }
-        use scene::level::{ModelDir, ModelSource};
-        let mesh = ModelDir { dir }.mesh(name).map_err(|e| WorldError::Model {
+        let mesh = models.mesh(name).map_err(|e| WorldError::Model {
             name: name.to_string(),
             message: e.to_string(),
         })?;

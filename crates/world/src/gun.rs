@@ -145,8 +145,16 @@ impl World {
     /// a level's `models/` folder, unless the level has them. Call it
     /// before a GPU copy of the world is made: it grows the bottom levels.
     pub fn arm_gun(&mut self, dir: &Path) -> Result<(), WorldError> {
-        self.model(PORTAL_MODEL, dir)?;
-        self.model(crate::ball::BALL_MODEL, dir)?;
+        self.arm_gun_from(&mut scene::level::ModelDir { dir })
+    }
+
+    /// [`World::arm_gun`], the models asked of `models`.
+    pub fn arm_gun_from(
+        &mut self,
+        models: &mut dyn scene::level::ModelSource,
+    ) -> Result<(), WorldError> {
+        self.model_from(PORTAL_MODEL, models)?;
+        self.model_from(crate::ball::BALL_MODEL, models)?;
         Ok(())
     }
 

@@ -154,8 +154,22 @@ pub fn load(path: &Path) -> anyhow::Result<Script> {
     })
 }
 
+/// A script's text, as [`load`] reads a file's (a page's scripts come as
+/// text); `file` names it in errors.
+pub fn from_text(text: &str, file: &Path) -> anyhow::Result<Script> {
+    if text.len() as u64 > MAX_SCRIPT_BYTES {
+        anyhow::bail!(
+            "cannot read the script {}: larger than {MAX_SCRIPT_BYTES} bytes: expected a script (short text)",
+            file.display()
+        );
+    }
+    Ok(Script {
+        file: file.to_path_buf(),
+        steps: parse_steps(text, file)?,
+    })
+}
+
 /// Parses a script: one command a line; blank lines and `#` comments are skipped.
-#[cfg(test)]
 pub fn parse(text: &str, file: &Path) -> Result<Vec<Command>, ScriptError> {
     Ok(parse_steps(text, file)?
         .into_iter()
@@ -291,7 +305,7 @@ fn command(name: &str, args: &[(usize, &str)]) -> Result<Command, (usize, String
         }
         "throw" => Command::Throw,
         "renderer" => {
-            Command::Renderer(crate::validate::renderer(args[0].1).map_err(|e| (args[0].0, e))?)
+            Command::Renderer(raster::RendererKind::parse(args[0].1).map_err(|e| (args[0].0, e))?)
         }
         "screenshot" => Command::Screenshot(PathBuf::from(args[0].1)),
         "save" => Command::Save(PathBuf::from(args[0].1)),

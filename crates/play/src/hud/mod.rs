@@ -2,7 +2,9 @@
 //! kernel's output texture, which screenshots read, never carries it.
 //! Hidden, it records nothing.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use gpu::wgpu;
 use winit::event::WindowEvent;

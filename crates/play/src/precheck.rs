@@ -182,7 +182,7 @@ mod tests {
     use super::*;
 
     fn models() -> std::path::PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models")
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels/models")
     }
 
     /// Two cubes (`a`, `b`) and a portal pair, the gun armed.

@@ -6,8 +6,6 @@
 //! HUD. Balls advance one fixed world step a frame, so scripts stay
 //! deterministic.
 
-use std::path::Path;
-
 use scene::unity;
 use winit::event::MouseButton;
 use world::{Camera, PortalColour, World};
@@ -68,12 +66,11 @@ impl Gun {
     }
 }
 
-/// Loads the gun's models from the level's `models/` folder, before any
+/// Loads the gun's models from `models` (the level's `models/` folder natively), before any
 /// GPU copy of the world exists. Without them the gun refuses every shot
 /// with a message, and play goes on.
-pub fn arm(world: &mut World, level: &Path) {
-    let models = level.parent().unwrap_or(Path::new("")).join("models");
-    if let Err(e) = world.arm_gun(&models) {
+pub fn arm(world: &mut World, mut models: Box<dyn scene::level::ModelSource + '_>) {
+    if let Err(e) = world.arm_gun_from(models.as_mut()) {
         eprintln!("raygate play: the portal gun is off: {e}");
     }
 }
@@ -113,7 +110,7 @@ mod tests {
     #[test]
     fn the_window_reads_the_command_line_hop_limit_once() {
         let sources = [
-            include_str!("mod.rs"),
+            include_str!("lib.rs"),
             include_str!("gun.rs"),
             include_str!("runner.rs"),
             include_str!("controller.rs"),

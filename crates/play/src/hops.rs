@@ -108,7 +108,9 @@ mod tests {
     use super::*;
 
     fn start_probe(level: &str) -> Histogram {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(level);
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(level);
         let mut world = world::World::new(scene::Level::load(&path).expect("the level"));
         let camera = world.camera();
         let settings = trace::RenderSettings {

@@ -9,7 +9,6 @@ use accel::{Dirty, FlatScene};
 use gpu::adapter::Tracer;
 use gpu::wgpu;
 use gpu::{GpuContext, KernelOptions, Renderer, StatsSnapshot};
-use image::RgbaImage;
 
 use super::blit::{Generation, Source};
 use super::cpu_frames::CpuFrames;
@@ -139,7 +138,8 @@ impl FrameSource {
     }
 
     /// The image last traced, without the HUD.
-    pub fn read_output(&self) -> anyhow::Result<RgbaImage> {
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn read_output(&self) -> anyhow::Result<image::RgbaImage> {
         match self {
             FrameSource::Kernel(r) => Ok(r.read_output()?),
             FrameSource::Cpu(c) => c.image(),

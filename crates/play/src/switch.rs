@@ -8,7 +8,6 @@
 
 use accel::layout::Frame;
 use gpu::wgpu;
-use image::RgbaImage;
 use raster::{Method, RasterOptions, RasterRenderer, RendererKind, VisibilityPass};
 use world::World;
 
@@ -204,12 +203,13 @@ fn raster_renderer<'a>(
 }
 
 /// The image of the frame last shown (without the HUD), at its traced size.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn shown_image(
     gfx: &mut Gfx,
     world: &World,
     kind: RendererKind,
     frame: Option<&Frame>,
-) -> anyhow::Result<RgbaImage> {
+) -> anyhow::Result<image::RgbaImage> {
     match (kind, frame, gfx.raster.as_mut()) {
         (RendererKind::Raster(method), Some(frame), Some(raster)) => {
             let options = RasterOptions::new(method);

@@ -100,9 +100,9 @@ impl DynamicScale {
 }
 
 /// The traced size for a window of `size` at `scale` (`--scale`'s rule,
-/// [`crate::validate::traced_size`]), at least one pixel a side.
+/// [`trace::limits::traced_size`]), at least one pixel a side.
 pub fn traced_size(size: (u32, u32), scale: f64) -> (u32, u32) {
-    let (w, h) = crate::validate::traced_size(size, scale as f32);
+    let (w, h) = trace::limits::traced_size(size, scale as f32);
     (w.max(1), h.max(1))
 }
 

@@ -11,7 +11,7 @@ use world::{Camera, World};
 use super::controller::turn;
 use super::motion::{Carried, travel_camera};
 use super::script::Command;
-use crate::query::{LevelPose, pose_json};
+use crate::pose::{LevelPose, pose_json};
 
 /// What the frame loop must do after a scripted step.
 #[derive(Debug, PartialEq)]
@@ -20,6 +20,8 @@ pub enum After {
     Render,
     /// Render, present, then save the frame here.
     Screenshot(PathBuf),
+    /// Render and present, and report this pose (a script's `pose`).
+    Pose(serde_json::Value),
     /// Switch to this renderer, then render and present.
     Switch(raster::RendererKind),
     /// The script is over: exit without rendering.
@@ -66,7 +68,7 @@ impl Runner {
             Command::Wait(n) => self.waiting = n.saturating_sub(1),
             Command::Pose => {
                 let pose = level_pose(camera, carried, world.level().frame);
-                println!("{}", pose_json(&pose));
+                return Ok(After::Pose(pose_json(&pose)));
             }
             Command::Screenshot(path) => return Ok(After::Screenshot(path)),
             Command::Save(path) => {
@@ -134,7 +136,11 @@ fn stored_placement(frame: scene::LevelFrame, p: Placement) -> Placement {
 }
 
 /// The camera's pose in level coordinates, with the traveller's scale.
-fn level_pose(camera: &Camera, carried: &Carried, frame: scene::LevelFrame) -> LevelPose {
+pub(crate) fn level_pose(
+    camera: &Camera,
+    carried: &Carried,
+    frame: scene::LevelFrame,
+) -> LevelPose {
     let (_, up) = camera.basis();
     LevelPose {
         eye: frame.to_level(camera.eye),

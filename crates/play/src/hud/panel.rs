@@ -15,7 +15,7 @@ pub struct Figures {
     /// The latest traced frame's counts, of that frame's own size.
     pub counted: Option<Counted>,
     /// The CPU probe's hops histogram of the frame (`hops.rs`).
-    pub hops: crate::play::hops::Histogram,
+    pub hops: crate::hops::Histogram,
     /// Kernel time by GPU timestamps, where the adapter has them.
     pub kernel_ms: Option<f64>,
     pub traced: (u32, u32),
@@ -31,7 +31,7 @@ pub struct Figures {
     /// `fly` or `walk`, and whether gravity is on.
     pub mode: String,
     /// What a shot at the crosshair would do (`None`: the gun is off).
-    pub aim: Option<crate::play::gun::Aim>,
+    pub aim: Option<crate::gun::Aim>,
     /// Samples a pixel in the traced image and the cap it refines to
     /// (`None` for a raster renderer).
     pub spp: Option<(u32, u32)>,
@@ -143,7 +143,7 @@ pub fn spp_line((samples, cap): (u32, u32)) -> String {
 
 /// The hops histogram as bars, up to the deepest bin any probe ray
 /// reached, and the hop-limit bin.
-fn hops(ui: &mut Ui, h: &crate::play::hops::Histogram) {
+fn hops(ui: &mut Ui, h: &crate::hops::Histogram) {
     let rays = h.rays();
     if rays == 0 {
         return;
@@ -188,8 +188,8 @@ pub fn help(ui: &mut Ui) {
 /// The crosshair at the view's centre (where the gun shoots): white where
 /// a shot would place a portal, red with the reason where it would be
 /// refused.
-pub fn crosshair(ui: &Ui, aim: &crate::play::gun::Aim) {
-    use crate::play::gun::Aim;
+pub fn crosshair(ui: &Ui, aim: &crate::gun::Aim) {
+    use crate::gun::Aim;
     let centre = ui.max_rect().center();
     let (colour, reason) = match aim {
         Aim::Placeable => (Color32::WHITE, None),

@@ -2,7 +2,9 @@
 //! Mrays/s, kernel time, scale, samples per pixel, twice a second) and the
 //! frame times printed at exit.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use super::frames::FrameSource;
 use winit::window::Window;
@@ -84,6 +86,7 @@ impl FrameStats {
 
     /// The exit line: frames presented and their mean period, and the
     /// HUD's per-frame counts as they stood.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn summary(&self) -> Option<String> {
         let (first, last) = self.presents?;
         if self.presented < 2 {

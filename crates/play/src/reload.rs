@@ -7,7 +7,9 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use anyhow::Context as _;
 use notify::{RecursiveMode, Watcher as _};
@@ -126,7 +128,7 @@ mod tests {
             std::env::temp_dir().join(format!("raygate-reload-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("levels/models");
+        let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels/models");
         std::os::unix::fs::symlink(models, dir.join("models")).unwrap();
         dir
     }

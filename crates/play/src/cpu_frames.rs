@@ -7,7 +7,6 @@ use accel::FlatScene;
 use accel::layout::Frame;
 use gpu::wgpu;
 use gpu::{GpuContext, StatsSnapshot};
-use image::RgbaImage;
 
 /// The window's texture of CPU-traced frames and the sums behind it.
 pub struct CpuFrames {
@@ -95,7 +94,8 @@ impl CpuFrames {
     }
 
     /// The image last uploaded.
-    pub fn image(&self) -> anyhow::Result<RgbaImage> {
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn image(&self) -> anyhow::Result<image::RgbaImage> {
         anyhow::ensure!(
             self.sums.count() > 0,
             "the CPU tracer has traced no frame yet"

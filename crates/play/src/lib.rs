@@ -1,4 +1,5 @@
-//! `raygate play LEVEL`: the ray tracer live in a window.
+//! `raygate play LEVEL`: the ray tracer live in a window, and what every
+//! front end (the command line, the browser) shares with it.
 //!
 //! Each frame the tracer `render` would pick (the kernel on a GPU, the CPU
 //! tracer on a CPU adapter; `--gpu`/`--cpu` force one: [`frames`]) writes
@@ -16,10 +17,8 @@
 //! last one.
 
 use std::path::PathBuf;
-use std::time::Instant;
+use web_time::Instant;
 
-use anyhow::Context as _;
-use scene::Level;
 use winit::dpi::PhysicalSize;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use world::{Camera, World};
@@ -34,23 +33,33 @@ mod gfx;
 mod gun;
 mod hooks;
 mod hops;
+pub mod host;
 mod hud;
 mod keys;
 mod motion;
 mod options;
+pub mod output;
+pub mod pose;
 pub mod precheck;
 mod present;
 pub mod progressive;
+#[cfg(not(target_arch = "wasm32"))]
 mod reload;
 mod runner;
+#[cfg(not(target_arch = "wasm32"))]
 mod screenshot;
 pub mod script;
 mod stats;
 mod switch;
+pub mod tracer;
+pub mod warnings;
 
 use controller::{Controller, Fly, Input};
 use dynres::DynamicScale;
 use gfx::Gfx;
+#[cfg(not(target_arch = "wasm32"))]
+pub use host::FileHost;
+pub use host::{Host, News, Offered};
 use motion::Carried;
 pub use options::{PlayOptions, Resolution};
 use progressive::Progressive;
@@ -61,40 +70,15 @@ use stats::FrameStats;
 pub const RASTER_REMEDY: &str = "the window leaves it out until R selects rt";
 
 /// Runs the window until Esc, close, or `--frames` frames.
-pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run(opts: PlayOptions) -> anyhow::Result<()> {
+    use anyhow::Context as _;
+    use scene::Level;
+
     let level = Level::load(&opts.level)
         .with_context(|| format!("cannot load {}", opts.level.display()))?;
-    let (lo, hi) = level.bounds();
-    let size = (hi - lo).length();
-    let mut world = World::new(level);
-    gun::arm(&mut world, &opts.level);
-    let camera = world.camera();
-    let mut world = prepared(world, &camera);
-    let first = world.frame(&camera, &trace::RenderSettings::default())?;
-    crate::warnings::empty_models(world.level());
-    crate::warnings::raster_image(
-        opts.renderer,
-        (world.level(), world.flat()),
-        &first,
-        RASTER_REMEDY,
-    );
-    // Before any window or display is needed.
-    if let Some(script) = &opts.script {
-        precheck::enforce(script, &world)?;
-    }
-    let speed = (size * 0.15).max(0.5);
-    let reloader = match reload::Reloader::watch(&opts.level) {
-        Ok(r) => Some(r),
-        Err(e) => {
-            eprintln!("raygate play: {e:#}; no hot reload");
-            None
-        }
-    };
-    let dynamic = match opts.resolution {
-        Resolution::Dynamic(target) => Some(DynamicScale::new(target)),
-        Resolution::Fixed(_) => None,
-    };
-
+    let host = Box::new(host::FileHost::new(&opts.level));
+    let mut app = App::new(opts, World::new(level), host)?;
     let event_loop = EventLoop::new().map_err(|e| {
         anyhow::anyhow!(
             "cannot open a window: {e} (no display? set DISPLAY or WAYLAND_DISPLAY, or run under \
@@ -102,42 +86,6 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
         )
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let runner = opts.script.take().map(|s| Runner::new(s.commands()));
-    // The window's one hop limit (the HUD's) starts here.
-    let opts_max_hops = opts.max_hops;
-    let progressive = Progressive::new(opts.max_samples);
-    let first_renderer = opts.renderer;
-    let mut app = App {
-        opts,
-        runner,
-        pending_shot: None,
-        world,
-        camera,
-        carried: Carried::default(),
-        controller: Controller::Fly(Fly { speed }),
-        gfx: None,
-        error: None,
-        input: Input::default(),
-        last_frame: None,
-        stats: FrameStats::default(),
-        finished: false,
-        resize_script: hooks::resize_script()?,
-        memory: hooks::MemoryReport::from_env()?,
-        frame_log: hooks::frame_log(),
-        script_minimised: false,
-        gun: gun::Gun::default(),
-        max_hops: opts_max_hops,
-        mapping: true,
-        swap_mapping: false,
-        reloader,
-        renderer_stale: false,
-        dynamic,
-        renderer: first_renderer,
-        shown: None,
-        drawn: None,
-        hops: hops::Histogram::default(),
-        progressive,
-    };
     event_loop
         .run_app(&mut app)
         .context("window event loop failed")?;
@@ -147,6 +95,97 @@ pub fn run(mut opts: PlayOptions) -> anyhow::Result<()> {
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
+    }
+}
+
+/// Runs the window on the page's `canvas` until the page closes; what
+/// happens reaches the page through `host`.
+#[cfg(target_arch = "wasm32")]
+pub fn run_in_browser(
+    opts: PlayOptions,
+    world: World,
+    host: Box<dyn Host>,
+    canvas: web_sys::HtmlCanvasElement,
+) -> anyhow::Result<()> {
+    use winit::platform::web::EventLoopExtWebSys as _;
+    let mut app = App::new(opts, world, host)?;
+    app.canvas = Some(canvas);
+    let event_loop =
+        EventLoop::new().map_err(|e| anyhow::anyhow!("cannot start the page's event loop: {e}"))?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    event_loop.spawn_app(app);
+    Ok(())
+}
+
+impl App {
+    /// The window's state for `world`, before any window or GPU exists:
+    /// the gun armed, warnings printed, a script checked against it.
+    fn new(
+        mut opts: PlayOptions,
+        mut world: World,
+        mut host: Box<dyn Host>,
+    ) -> anyhow::Result<App> {
+        let (lo, hi) = world.level().bounds();
+        let size = (hi - lo).length();
+        gun::arm(&mut world, host.gun_models());
+        let camera = world.camera();
+        let mut world = prepared(world, &camera);
+        let first = world.frame(&camera, &trace::RenderSettings::default())?;
+        crate::warnings::empty_models(world.level());
+        crate::warnings::raster_image(
+            opts.renderer,
+            (world.level(), world.flat()),
+            &first,
+            RASTER_REMEDY,
+        );
+        // Before any window or display is needed.
+        if let Some(script) = &opts.script {
+            precheck::enforce(script, &world)?;
+        }
+        let speed = (size * 0.15).max(0.5);
+        let dynamic = match opts.resolution {
+            Resolution::Dynamic(target) => Some(DynamicScale::new(target)),
+            Resolution::Fixed(_) => None,
+        };
+        let runner = opts.script.take().map(|s| Runner::new(s.commands()));
+        let max_hops = opts.max_hops;
+        let progressive = Progressive::new(opts.max_samples);
+        let renderer = opts.renderer;
+        Ok(App {
+            opts,
+            runner,
+            pending_shot: None,
+            world,
+            camera,
+            carried: Carried::default(),
+            controller: Controller::Fly(Fly { speed }),
+            gfx: None,
+            #[cfg(target_arch = "wasm32")]
+            canvas: None,
+            #[cfg(target_arch = "wasm32")]
+            connecting: None,
+            error: None,
+            input: Input::default(),
+            last_frame: None,
+            stats: FrameStats::default(),
+            finished: false,
+            resize_script: hooks::resize_script()?,
+            memory: hooks::MemoryReport::from_env()?,
+            frame_log: hooks::frame_log(),
+            script_minimised: false,
+            gun: gun::Gun::default(),
+            max_hops,
+            mapping: true,
+            swap_mapping: false,
+            host,
+            renderer_stale: false,
+            dynamic,
+            renderer,
+            shown: None,
+            drawn: None,
+            hops: hops::Histogram::default(),
+            progressive,
+        })
     }
 }
 
@@ -162,6 +201,12 @@ struct App {
     carried: Carried,
     controller: Controller,
     gfx: Option<Gfx>,
+    /// The page's canvas, which the window draws on.
+    #[cfg(target_arch = "wasm32")]
+    canvas: Option<web_sys::HtmlCanvasElement>,
+    /// The browser's device, on its way (adapters and devices are promises).
+    #[cfg(target_arch = "wasm32")]
+    connecting: Option<gfx::Connecting>,
     error: Option<anyhow::Error>,
     input: Input,
     last_frame: Option<Instant>,
@@ -186,7 +231,8 @@ struct App {
     mapping: bool,
     /// The HUD asked to swap every doorway link with a window link.
     swap_mapping: bool,
-    reloader: Option<reload::Reloader>,
+    /// Where the window runs: new levels come from it, news goes to it.
+    host: Box<dyn Host>,
     /// A reloaded world: the renderer must be built anew.
     renderer_stale: bool,
     dynamic: Option<DynamicScale>,
@@ -216,6 +262,7 @@ fn prepared(mut world: World, camera: &Camera) -> World {
 
 impl App {
     fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
+        self.host.tell(News::Failed(&format!("{e:#}")));
         if self.error.is_none() {
             self.error = Some(e);
         }
@@ -244,27 +291,38 @@ impl App {
         );
     }
 
-    /// Takes a reloaded level (keeping the camera) or reports why not,
-    /// keeping the last good world.
-    fn poll_reload(&mut self) {
-        let Some(result) = self.reloader.as_mut().and_then(|r| r.poll()) else {
+    /// Takes a level the host offers (a reload keeps the camera, another
+    /// level brings its own) or reports why not, keeping the last good world.
+    fn poll_level(&mut self) {
+        let Some(result) = self.host.poll_level() else {
             return;
         };
-        let path = self.opts.level.display();
         let hud = self.gfx.as_mut().map(|g| &mut g.hud);
         match result {
-            Ok(mut world) => {
-                eprintln!("raygate play: reloaded {path}");
-                gun::arm(&mut world, &self.opts.level);
+            Ok(offered) => {
+                let (mut world, message) = match offered {
+                    host::Offered::Reloaded(world) => {
+                        (world, format!("reloaded {}", self.opts.level.display()))
+                    }
+                    host::Offered::Opened(world) => {
+                        self.camera = world.camera();
+                        self.carried = Carried::default();
+                        let message = format!("opened {}", world.level().name);
+                        (world, message)
+                    }
+                };
+                eprintln!("raygate play: {message}");
+                gun::arm(&mut world, self.host.gun_models());
                 self.world = prepared(world, &self.camera);
                 self.renderer_stale = true;
                 if let Some(hud) = hud {
                     hud.level_error = None;
-                    hud.message(format!("reloaded {path}"));
+                    hud.message(message);
                 }
             }
             Err(e) => {
                 eprintln!("raygate play: {e}; keeping the last good level");
+                self.host.tell(News::LevelRefused(&e));
                 if let Some(hud) = hud {
                     hud.level_error = Some(format!("{e}\n(keeping the last good level)"));
                 }
@@ -287,13 +345,14 @@ impl App {
         // Motion takes at most a quarter second a frame: a stall is not
         // one long leap.
         let dt = interval.map_or(0.0, |s| s.min(0.25));
-        self.poll_reload();
+        self.poll_level();
         if let Some(runner) = self.runner.as_mut() {
             let max_hops = self.max_hops;
             let world = &mut self.world;
             let gun = &mut self.gun;
             match runner.step(world, &mut self.camera, &mut self.carried, gun, max_hops)? {
                 After::Render => {}
+                After::Pose(json) => self.host.tell(News::Pose(&json)),
                 After::Screenshot(path) => self.pending_shot = Some(path),
                 After::Switch(kind) => {
                     self.set_renderer(kind)?;
@@ -323,6 +382,11 @@ impl App {
         self.stats
             .presented(now, &mut gfx.tracer, &gfx.window, &name, (scale, spp));
         self.memory.presented(self.stats.presented);
+        let pose = runner::level_pose(&self.camera, &self.carried, self.world.level().frame);
+        self.host.tell(News::Presented {
+            frames: self.stats.presented,
+            pose: &pose,
+        });
         if let Some(seconds) = interval.filter(|_| self.frame_log) {
             let frame = self.stats.presented;
             let ms = seconds * 1e3;
@@ -366,11 +430,21 @@ impl App {
 
     /// Saves the frame last shown (without the HUD) at the window's size;
     /// `None` without a window.
+    #[cfg(not(target_arch = "wasm32"))]
     fn save_shown(&mut self, path: &std::path::Path) -> anyhow::Result<Option<(u32, u32)>> {
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(None);
         };
         let image = switch::shown_image(gfx, &self.world, self.renderer, self.shown.as_ref())?;
         screenshot::save(image, path, gfx.window_size()).map(Some)
+    }
+
+    /// A page has no files to save a screenshot to.
+    #[cfg(target_arch = "wasm32")]
+    fn save_shown(&mut self, path: &std::path::Path) -> anyhow::Result<Option<(u32, u32)>> {
+        anyhow::bail!(
+            "cannot save {}: a page has no files to save screenshots to",
+            path.display()
+        )
     }
 }

@@ -6,7 +6,7 @@
 //! window bench drive them.
 
 use std::collections::VecDeque;
-use std::time::Instant;
+use web_time::Instant;
 
 use anyhow::Context as _;
 

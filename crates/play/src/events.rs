@@ -2,8 +2,6 @@
 //! device events feed the HUD and the controller's input (the keys of
 //! [`super::keys::KEYS`]), each redraw renders a frame.
 
-use std::time::Duration;
-
 use winit::application::ApplicationHandler;
 use winit::event::{DeviceEvent, DeviceId, ElementState, KeyEvent, MouseButton, WindowEvent};
 use winit::event_loop::ActiveEventLoop;
@@ -19,23 +17,30 @@ impl ApplicationHandler for App {
         if self.gfx.is_some() || self.finished {
             return;
         }
-        let size = (self.opts.width, self.opts.height);
-        let tracer = (self.opts.backend.as_deref(), self.opts.forced);
-        match gfx::init(event_loop, &self.world, size, tracer) {
-            Ok(Some(gfx)) => {
-                gfx.window.request_redraw();
-                self.gfx = Some(gfx);
-                // `--renderer`: refused here where this adapter cannot draw it.
-                if let Err(e) = self.set_renderer(self.renderer) {
-                    self.fail(event_loop, e.context("--renderer"));
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let size = (self.opts.width, self.opts.height);
+            let tracer = (self.opts.backend.as_deref(), self.opts.forced);
+            match gfx::init(event_loop, &self.world, size, tracer) {
+                Ok(Some(gfx)) => self.started(event_loop, gfx),
+                // No adapter: the message is printed; a clean exit.
+                Ok(None) => {
+                    self.finished = true;
+                    event_loop.exit();
                 }
+                Err(e) => self.fail(event_loop, e),
             }
-            // No adapter: the message is printed; a clean exit.
-            Ok(None) => {
-                self.finished = true;
-                event_loop.exit();
+        }
+        #[cfg(target_arch = "wasm32")]
+        if self.connecting.is_none() {
+            let size = (self.opts.width, self.opts.height);
+            match gfx::open_window(event_loop, &self.world, size, self.canvas.take()) {
+                Ok(window) => {
+                    let backend = self.opts.backend.clone();
+                    self.connecting = Some(gfx::Connecting::start(window, backend));
+                }
+                Err(e) => self.fail(event_loop, e),
             }
-            Err(e) => self.fail(event_loop, e),
         }
     }
 
@@ -140,9 +145,11 @@ impl ApplicationHandler for App {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        #[cfg(target_arch = "wasm32")]
+        self.connected(event_loop);
         if self.script_minimised {
             self.script_minimised = false;
-            std::thread::sleep(Duration::from_millis(16));
+            idle();
             if let Some(size) = self.gfx.as_ref().map(|g| g.window.inner_size())
                 && let Err(e) = self.resize(size)
             {
@@ -154,14 +161,54 @@ impl ApplicationHandler for App {
         {
             if gfx.minimised {
                 // Nothing to draw; don't spin.
-                std::thread::sleep(Duration::from_millis(16));
+                idle();
             }
             gfx.window.request_redraw();
         }
     }
 }
 
+/// Waits a frame's time natively; a browser paces the page itself (and
+/// cannot sleep).
+fn idle() {
+    #[cfg(not(target_arch = "wasm32"))]
+    std::thread::sleep(std::time::Duration::from_millis(16));
+}
+
 impl App {
+    /// The GPU side is up: the first frame is asked for and `--renderer`
+    /// checked against what this adapter can draw.
+    fn started(&mut self, event_loop: &ActiveEventLoop, gfx: gfx::Gfx) {
+        gfx.window.request_redraw();
+        let tracer = gfx.tracer_line.clone();
+        self.gfx = Some(gfx);
+        let level = self.world.level().name.clone();
+        self.host.tell(crate::News::Started {
+            level: &level,
+            tracer: &tracer,
+        });
+        // `--renderer`: refused here where this adapter cannot draw it.
+        if let Err(e) = self.set_renderer(self.renderer) {
+            self.fail(event_loop, e.context("--renderer"));
+        }
+    }
+
+    /// Takes the browser's device once it has come.
+    #[cfg(target_arch = "wasm32")]
+    fn connected(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(result) = self.connecting.as_ref().and_then(|c| c.take()) else {
+            return;
+        };
+        let window = self.connecting.take().expect("taken from it").window;
+        let made = result
+            .map_err(anyhow::Error::from)
+            .and_then(|pair| gfx::Gfx::new(window, pair, &self.world, self.opts.forced));
+        match made {
+            Ok(gfx) => self.started(event_loop, gfx),
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
     /// The toggle keys: F fly/walk, G gravity, H help, R renderer, F1 the HUD.
     fn toggle(&mut self, key: KeyCode) {
         match key {
