@@ -135,6 +135,11 @@ fn check_step(
             );
             found.warnings.push(script.error(step, 0, message));
         }
+        Command::Screenshot(_) | Command::Save(_) if cfg!(target_arch = "wasm32") => {
+            let message =
+                "a page has no files to write: screenshot and save are the native window's";
+            error(0, message.to_string());
+        }
         Command::Screenshot(path) => {
             if let Err(e) = crate::output::check_target(path, "screenshot") {
                 error(1, format!("{e:#}"));

@@ -1,0 +1,235 @@
+//! A level from files in memory: the files a page was given (picked,
+//! dropped, or fetched from the site's shipped levels), by name. The
+//! level's models are its files `NAME.obj` or `NAME.ply` (in `models/` or
+//! not), and a glTF level's external buffers are its files by URI, so a
+//! level reads the same here as from its folder natively.
+
+use std::collections::BTreeMap;
+
+use scene::Level;
+use scene::level::{ModelError, ModelSource};
+use scene::mesh::Mesh;
+
+/// Files by name (a path relative to the level, `models/cube.obj`, or a
+/// bare file name).
+#[derive(Clone, Debug, Default)]
+pub struct Files(BTreeMap<String, Vec<u8>>);
+
+impl Files {
+    pub fn new() -> Files {
+        Files::default()
+    }
+
+    /// Adds (or replaces) `name`.
+    pub fn insert(&mut self, name: impl Into<String>, bytes: Vec<u8>) {
+        self.0.insert(name.into(), bytes);
+    }
+
+    /// Adds every file of `other`, replacing those of the same name.
+    pub fn extend(&mut self, other: Files) {
+        self.0.extend(other.0);
+    }
+
+    /// The bytes of `name`, looked up as given, then by its last component
+    /// (a dropped folder's files arrive with their folder names).
+    pub fn get(&self, name: &str) -> Option<&[u8]> {
+        if let Some(bytes) = self.0.get(name) {
+            return Some(bytes);
+        }
+        let base = |n: &str| n.rsplit('/').next().unwrap_or(n).to_string();
+        let wanted = base(name);
+        self.0
+            .iter()
+            .find(|(n, _)| base(n) == wanted)
+            .map(|(_, b)| b.as_slice())
+    }
+
+    /// Whether a file of that name is here.
+    pub fn contains(&self, name: &str) -> bool {
+        self.get(name).is_some()
+    }
+
+    /// The level `file` (one of these files): a text level or glTF, its
+    /// models and buffers from these files.
+    pub fn level(&self, file: &str) -> Result<Level, String> {
+        let bytes = self
+            .get(file)
+            .ok_or_else(|| format!("{file}: no such file among those given"))?;
+        let lower = file.to_ascii_lowercase();
+        let result = if lower.ends_with(".gltf") || lower.ends_with(".glb") {
+            scene::gltf::parse_bytes(bytes, file, &mut Buffers(self))
+        } else {
+            Level::parse_bytes(bytes, file, &mut Models(self))
+        };
+        result.map_err(|e| e.to_string())
+    }
+}
+
+/// The models a text level names, in the order it names them: what a
+/// page must fetch before [`Files::level`] can read it. Names come from a
+/// parse that answers every model with a stand-in, so a level that fails
+/// for another reason still lists what it names before the failure.
+pub fn models_named(text: &[u8], file: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut stand_in = |name: &str| -> Result<Mesh, ModelError> {
+        names.push(name.to_string());
+        Mesh::read_obj(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", name)
+            .map(|(mesh, _)| mesh)
+            .map_err(ModelError::Mesh)
+    };
+    let _ = Level::parse_bytes(text, file, &mut stand_in);
+    names
+}
+
+/// The file names a model `name` may have, in the order they are tried.
+pub fn model_file_names(name: &str) -> [String; 4] {
+    [
+        format!("models/{name}.obj"),
+        format!("models/{name}.ply"),
+        format!("{name}.obj"),
+        format!("{name}.ply"),
+    ]
+}
+
+struct Models<'a>(&'a Files);
+
+impl ModelSource for Models<'_> {
+    fn mesh(&mut self, model: &str) -> Result<Mesh, ModelError> {
+        let tried = model_file_names(model);
+        for name in &tried {
+            if let Some(bytes) = self.0.0.get(name.as_str()) {
+                return read_mesh(bytes, name);
+            }
+        }
+        // A dropped folder's models arrive under its own name.
+        for ext in ["obj", "ply"] {
+            if let Some(bytes) = self.0.get(&format!("{model}.{ext}")) {
+                return read_mesh(bytes, &format!("{model}.{ext}"));
+            }
+        }
+        Err(ModelError::NotFound {
+            tried: tried.to_vec(),
+        })
+    }
+}
+
+fn read_mesh(bytes: &[u8], name: &str) -> Result<Mesh, ModelError> {
+    let read = if name.ends_with(".ply") {
+        Mesh::read_ply(bytes, name)
+    } else {
+        Mesh::read_obj(bytes, name)
+    };
+    read.map(|(mesh, _)| mesh).map_err(ModelError::Mesh)
+}
+
+struct Buffers<'a>(&'a Files);
+
+impl scene::gltf::ResourceSource for Buffers<'_> {
+    fn read(&mut self, uri: &str, max: u64) -> Result<Vec<u8>, String> {
+        let bytes = self
+            .0
+            .get(uri)
+            .ok_or_else(|| format!("{uri} was not given"))?;
+        if bytes.len() as u64 > max {
+            return Err(format!("{uri} is larger than {max} bytes"));
+        }
+        Ok(bytes.to_vec())
+    }
+}
+
+/// Models any level may use without shipping them: the portal gun's
+/// portal and ball.
+pub fn gun_models() -> Files {
+    let mut files = Files::new();
+    files.insert(
+        "models/portalquad.obj",
+        include_bytes!("../../../levels/models/portalquad.obj").to_vec(),
+    );
+    files.insert(
+        "models/sphere.obj",
+        include_bytes!("../../../levels/models/sphere.obj").to_vec(),
+    );
+    files
+}
+
+/// A [`ModelSource`] over `files`.
+pub fn model_source(files: &Files) -> impl ModelSource + '_ {
+    Models(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped(level: &str) -> Files {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../levels");
+        let mut files = Files::new();
+        let text = std::fs::read(root.join(level)).unwrap();
+        for name in models_named(&text, level) {
+            for candidate in model_file_names(&name) {
+                if let Ok(bytes) = std::fs::read(root.join(&candidate)) {
+                    files.insert(candidate, bytes);
+                    break;
+                }
+            }
+        }
+        files.insert(level, text);
+        files
+    }
+
+    #[test]
+    fn a_level_from_memory_equals_the_level_from_its_folder() {
+        for level in ["scene0.txt", "corridor.txt", "dark-room.txt"] {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../levels")
+                .join(level);
+            let from_disk = Level::load(&path).unwrap();
+            let from_memory = shipped(level).level(level).unwrap();
+            assert_eq!(
+                from_memory.instances.len(),
+                from_disk.instances.len(),
+                "{level}"
+            );
+            assert_eq!(from_memory.meshes.len(), from_disk.meshes.len(), "{level}");
+            for (a, b) in from_memory.meshes.iter().zip(&from_disk.meshes) {
+                assert_eq!(a.triangles.len(), b.triangles.len(), "{level}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_models_a_level_names_are_listed_in_order() {
+        let text = b"cube 0 0 0 0 0 0 1 1 1\nsphere 1 0 0 0 0 0 1 1 1\ncube 2 0 0 0 0 0 1 1 1\n";
+        assert_eq!(models_named(text, "t.txt"), ["cube", "sphere"]);
+    }
+
+    #[test]
+    fn a_missing_model_and_a_bad_line_are_named() {
+        let mut files = Files::new();
+        files.insert("a.txt", b"teapot 0 0 0 0 0 0 1 1 1\n".to_vec());
+        let e = files.level("a.txt").unwrap_err();
+        assert!(
+            e.contains("teapot") && e.contains("models/teapot.obj"),
+            "{e}"
+        );
+        files.insert(
+            "models/cube.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec(),
+        );
+        files.insert("b.txt", b"cube 0 0 zero 0 0 0 1 1 1\n".to_vec());
+        let e = files.level("b.txt").unwrap_err();
+        assert!(e.starts_with("b.txt:1:"), "{e}");
+    }
+
+    #[test]
+    fn a_dropped_folders_files_are_found_by_their_own_names() {
+        let mut files = Files::new();
+        files.insert(
+            "mine/models/cube.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec(),
+        );
+        files.insert("mine/room.txt", b"cube 0 0 0 0 0 0 1 1 1\n".to_vec());
+        let level = files.level("room.txt").unwrap();
+        assert_eq!(level.instances.len(), 1);
+    }
+}
