@@ -88,6 +88,7 @@ fn run(cli: &cli::Cli) -> anyhow::Result<()> {
                 ),
                 script,
                 forced: (a.cpu, a.gpu),
+                hud: true,
             })
         }
     }

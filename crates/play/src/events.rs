@@ -178,8 +178,9 @@ fn idle() {
 impl App {
     /// The GPU side is up: the first frame is asked for and `--renderer`
     /// checked against what this adapter can draw.
-    fn started(&mut self, event_loop: &ActiveEventLoop, gfx: gfx::Gfx) {
+    fn started(&mut self, event_loop: &ActiveEventLoop, mut gfx: gfx::Gfx) {
         gfx.window.request_redraw();
+        gfx.hud.visible = self.opts.hud;
         let tracer = gfx.tracer_line.clone();
         self.gfx = Some(gfx);
         let level = self.world.level().name.clone();

@@ -36,4 +36,6 @@ pub struct PlayOptions {
     pub max_samples: u32,
     /// `--cpu`, `--gpu`: the tracer, else the adapter's default.
     pub forced: (bool, bool),
+    /// Whether the HUD shows from the start (F1 toggles it).
+    pub hud: bool,
 }

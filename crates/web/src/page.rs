@@ -91,8 +91,9 @@ pub fn model_file_names(name: &str) -> Vec<String> {
 /// The page's options: `width`, `height` (the canvas, pixels), `scale`
 /// (a fixed traced fraction, else dynamic resolution), `samples` (what
 /// the still image refines to), `max_hops`, `renderer`, `tracer` (`cpu`
-/// or `gpu`, the default here: the page exists to show the kernel) and
-/// `script` (a play script's text, replayed one command a frame).
+/// or `gpu`, the default here: the page exists to show the kernel),
+/// `hud` (false hides it until F1) and `script` (a play script's text,
+/// replayed one command a frame).
 fn play_options(level: &str, options: &Value) -> anyhow::Result<PlayOptions> {
     let uint = |key: &str, default: u32| -> anyhow::Result<u32> {
         match options.get(key) {
@@ -160,6 +161,7 @@ fn play_options(level: &str, options: &Value) -> anyhow::Result<PlayOptions> {
         script,
         renderer,
         forced: (cpu, !cpu),
+        hud: options.get("hud").and_then(Value::as_bool).unwrap_or(true),
     })
 }
 

@@ -119,6 +119,7 @@ function options() {
     renderer: params.get('renderer') ?? undefined,
     tracer: params.get('tracer') ?? undefined,
     script: params.get('script') ?? undefined,
+    hud: params.has('hud') ? params.get('hud') !== '0' : undefined,
   };
 }
 
