@@ -446,6 +446,35 @@ fn timestamps_are_reported_where_the_device_has_them() {
 }
 
 #[test]
+fn the_poison_clear_is_timed_apart_from_the_dispatches() {
+    let ctx = gpu();
+    let level = tiny_level(true);
+    let accel = SceneAccel::build(&level, BuildQuality::default());
+    let frame = frame_for(&level, &accel, 32, 32);
+    let mut renderer =
+        Renderer::new(&ctx, &accel.flat, KernelOptions::ALL, 32, 32).expect("renderer");
+    let poisoned = renderer.render(&frame).expect("render");
+    renderer.poison = false;
+    let clean = renderer.render(&frame).expect("render");
+    assert!(
+        clean.poison_gpu_ms.is_none(),
+        "no clear, yet {:?}",
+        clean.poison_gpu_ms
+    );
+    assert_eq!(clean.check_ms, 0.0, "no poison, nothing to scan for");
+    if ctx.has_timestamps() {
+        let ms = poisoned
+            .poison_gpu_ms
+            .expect("TIMESTAMP_QUERY but no clear time");
+        assert!(ms > 0.0 && ms < 60_000.0, "implausible clear time {ms} ms");
+        let dispatch = poisoned.gpu_ms.expect("TIMESTAMP_QUERY but no GPU time");
+        assert!(dispatch > 0.0, "the dispatch's own time {dispatch} ms");
+    } else {
+        assert!(poisoned.poison_gpu_ms.is_none());
+    }
+}
+
+#[test]
 fn too_deep_bvh_is_rejected_before_upload() {
     let ctx = gpu();
     let level = tiny_level(false);

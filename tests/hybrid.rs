@@ -284,3 +284,33 @@ fn a_lost_device_is_an_error_not_an_image() {
         ),
     }
 }
+
+/// A hybrid frame's GPU time covers its raster pass and the kernel's
+/// passes, timed by timestamps as `rt`'s are, with the poison clear apart.
+#[test]
+fn the_raster_pass_is_in_the_frames_gpu_time() {
+    let (accel, frame) = frame_of(LIT, [0.3, 0.5, 6.0], [0.0, 0.0, 0.0]);
+    let ctx = ctx();
+    let options = gpu::KernelOptions::for_scene_and_frame(
+        gpu::KernelOptions::for_scene(&accel.flat, 0.0),
+        &frame,
+    );
+    let mut r = raster::HybridRenderer::new(&ctx, &accel.flat, options, 160, 90)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let out = r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
+    if !ctx.has_timestamps() {
+        assert!(out.gpu_ms.is_none() && r.visibility_gpu_ms().is_none());
+        return;
+    }
+    let raster = r
+        .visibility_gpu_ms()
+        .expect("timestamps, yet no raster time");
+    let kernel: f64 = out.passes.iter().filter_map(|p| p.gpu_ms).sum();
+    let total = out.gpu_ms.expect("timestamps, yet no frame time");
+    assert!(raster > 0.0, "raster pass {raster} ms");
+    assert!(
+        (total - (raster + kernel)).abs() < 1e-9,
+        "frame {total} ms against raster {raster} + kernel {kernel}"
+    );
+    assert!(out.poison_gpu_ms.is_some(), "the clear is timed on its own");
+}

@@ -20,6 +20,7 @@ use crate::pipelines::{Blend, DEPTH_FORMAT, Depth, Spec, build};
 use crate::plan::{View, near_distance, root_view};
 use crate::proxy::{Proxies, near_reach, proxy_box};
 use crate::renderer::RasterRenderer;
+use crate::timing::FrameTimer;
 use crate::view::{Rect, screen_rect};
 
 /// The kernel on the tracer's device, and the raster pass that feeds it.
@@ -27,6 +28,8 @@ pub struct HybridRenderer {
     tracer: gpu::Renderer,
     raster: RasterRenderer,
     pass: VisibilityPass,
+    /// The last frame's raster pass by GPU timestamps.
+    visibility_gpu_ms: Option<f64>,
 }
 
 /// The raster pass of a hybrid frame: the camera view's nearest surfaces
@@ -38,6 +41,10 @@ pub struct VisibilityPass {
     /// Meshes the last frame drew as their boxes.
     proxied: usize,
     targets: Option<VisibilityTargets>,
+    /// Timestamps around the pass, where the device has them, and the
+    /// submission that last wrote them.
+    timer: Option<FrameTimer>,
+    submitted: Option<wgpu::SubmissionIndex>,
 }
 
 /// The visibility buffer and its depth, at the frame's size.
@@ -49,8 +56,10 @@ struct VisibilityTargets {
 
 /// One hybrid frame: the kernel's output and the whole frame's wall time,
 /// raster pass included. Its ray counter counts traced rays only (not the
-/// rasterised first hits), and its `gpu_ms` times the kernel's passes, not
-/// the raster pass.
+/// rasterised first hits), and its `gpu_ms` times the frame's passes, the
+/// raster pass and the kernel's (the raster pass alone:
+/// [`HybridRenderer::visibility_gpu_ms`]); the kernel's poison clear is
+/// timed apart, as `rt`'s is.
 pub type HybridOutput = gpu::RenderOutput;
 
 impl HybridRenderer {
@@ -74,6 +83,7 @@ impl HybridRenderer {
             tracer,
             raster,
             pass,
+            visibility_gpu_ms: None,
         })
     }
 
@@ -88,6 +98,12 @@ impl HybridRenderer {
         self.pass.proxied
     }
 
+    /// The last frame's raster pass by GPU timestamps, where the device has
+    /// them (included in its `gpu_ms`).
+    pub fn visibility_gpu_ms(&self) -> Option<f64> {
+        self.visibility_gpu_ms
+    }
+
     /// Renders `frame` and reads it back. Any GPU failure is an error and
     /// no image comes back (the kernel's frame checks cover the raster
     /// pass too: it runs on the same queue, before the kernel's passes).
@@ -95,6 +111,13 @@ impl HybridRenderer {
         let start = Instant::now();
         self.pass.draw(&mut self.raster, &mut self.tracer, frame)?;
         let mut out = self.tracer.render(frame)?;
+        // Read after the kernel's frame, which waited for the raster pass
+        // on the same queue, so the timestamps cost no wait of their own.
+        self.visibility_gpu_ms = self.pass.read_gpu_ms(&self.raster)?;
+        out.gpu_ms = out
+            .gpu_ms
+            .zip(self.visibility_gpu_ms)
+            .map(|(kernel, raster)| kernel + raster);
         out.wall_ms = start.elapsed().as_secs_f64() * 1e3;
         Ok(out)
     }
@@ -115,6 +138,21 @@ impl VisibilityPass {
             proxies: Proxies::new(raster),
             proxied: 0,
             targets: None,
+            timer: FrameTimer::new(&raster.device, &raster.queue),
+            submitted: None,
+        }
+    }
+
+    /// The last drawn pass's GPU time, where the device has timestamps,
+    /// once its submission is done (waits for it otherwise).
+    pub fn read_gpu_ms(&mut self, raster: &RasterRenderer) -> Result<Option<f64>, RasterError> {
+        match (&self.timer, self.submitted.take()) {
+            (Some(timer), Some(submission)) => timer.read_ms(
+                (&raster.device, &raster.loss),
+                submission,
+                std::time::Duration::from_secs(60),
+            ),
+            _ => Ok(None),
         }
     }
 
@@ -163,7 +201,10 @@ impl VisibilityPass {
             proxied: &boxes,
         };
         encode(raster, self, meshes, &mut encoder);
-        raster.queue.submit([encoder.finish()]);
+        if let Some(timer) = &self.timer {
+            timer.resolve(&mut encoder);
+        }
+        self.submitted = Some(raster.queue.submit([encoder.finish()]));
         let v = pollster::block_on(validation.pop());
         let o = pollster::block_on(oom.pop());
         match v.or(o) {
@@ -265,7 +306,7 @@ fn encode(r: &RasterRenderer, p: &VisibilityPass, m: Meshes, encoder: &mut wgpu:
             }),
             stencil_ops: None,
         }),
-        timestamp_writes: None,
+        timestamp_writes: p.timer.as_ref().map(FrameTimer::pass_writes),
         occlusion_query_set: None,
         multiview_mask: None,
     });

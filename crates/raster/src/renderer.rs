@@ -66,7 +66,7 @@ pub struct RasterRenderer {
     pub(crate) device: wgpu::Device,
     pub(crate) queue: wgpu::Queue,
     /// The device's loss watch: a lost device is an error, not an image.
-    loss: gpu::readback::DeviceLoss,
+    pub(crate) loss: gpu::readback::DeviceLoss,
     timer: Option<crate::timing::FrameTimer>,
     adapter: String,
     pub(crate) layouts: Layouts,

@@ -69,6 +69,16 @@ impl FrameTimer {
         });
     }
 
+    /// Timestamp writes for a pass that brackets a whole frame on its own
+    /// (the hybrid's one raster pass): no empty passes needed.
+    pub fn pass_writes(&self) -> wgpu::RenderPassTimestampWrites<'_> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: &self.set,
+            beginning_of_pass_write_index: Some(0),
+            end_of_pass_write_index: Some(1),
+        }
+    }
+
     /// Copies the two timestamps where [`FrameTimer::read_ms`] reads them.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.resolve_query_set(&self.set, 0..2, &self.resolve, 0);

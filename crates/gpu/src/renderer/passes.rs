@@ -11,8 +11,8 @@ use super::fault::Fault;
 use super::output::{Accumulator, check_accumulator};
 use super::plan::{PassPlanner, PassRange};
 use super::readback::{
-    PASS_SAMPLES_OFFSET, STATS_BYTES, TIMESTAMP_OFFSET, check_written, map_read, scoped, snapshot,
-    unpad, wait,
+    PASS_SAMPLES_OFFSET, POISON_QUERIES, POISON_TIMESTAMP_OFFSET, STATS_BYTES, TIMESTAMP_OFFSET,
+    check_written, map_read, scoped, snapshot, unpad, wait,
 };
 use super::{POISON, PassTiming, RenderOutput, Renderer};
 use crate::error::GpuError;
@@ -66,8 +66,10 @@ impl Renderer {
         let mut passes = Vec::new();
         let total = u64::from(frame.width) * u64::from(frame.height) * u64::from(samples.max(1));
         let mut done = 0;
+        let mut poison_gpu_ms = None;
         while let Some(range) = planner.next() {
-            let timing = self.run_pass(&range, passes.is_empty())?;
+            let (timing, poison) = self.run_pass(&range, passes.is_empty())?;
+            poison_gpu_ms = poison_gpu_ms.or(poison);
             done += range.work(frame.width);
             progress(done, total);
             planner.record(&range, timing.gpu_ms.unwrap_or(timing.wall_ms));
@@ -94,9 +96,13 @@ impl Renderer {
             self.submission_timeout,
             |b| unpad(&self.output, b),
         )?;
-        if self.poison {
+        let check_ms = if self.poison {
+            let check = Instant::now();
             check_written(&image)?;
-        }
+            check.elapsed().as_secs_f64() * 1e3
+        } else {
+            0.0
+        };
         self.ctx.check_alive()?;
         // Errors outside any scope (the queue's buffer writes) count too.
         let uncaptured = self.ctx.take_uncaptured_errors();
@@ -112,6 +118,8 @@ impl Renderer {
             rays: stats.rays,
             portal_pixels: stats.portal_pixels,
             gpu_ms,
+            poison_gpu_ms,
+            check_ms,
             wall_ms: start.elapsed().as_secs_f64() * 1e3,
             passes,
         })
@@ -149,29 +157,45 @@ impl Renderer {
     }
 
     /// Submits one pass, waits for it, and checks that it traced every
-    /// sample it was given.
-    fn run_pass(&self, range: &PassRange, first: bool) -> Result<PassTiming, GpuError> {
+    /// sample it was given; with its timing, the poison clear's GPU time
+    /// where this pass cleared.
+    fn run_pass(
+        &self,
+        range: &PassRange,
+        first: bool,
+    ) -> Result<(PassTiming, Option<f64>), GpuError> {
         let start = Instant::now();
         self.write_pass(range);
         let readback = &self.pass_readback;
+        let poisoned = first && self.poison;
         self.submit_and_wait("rendering", |encoder| {
             encoder.clear_buffer(&self.stats, PASS_SAMPLES_OFFSET, Some(4));
             self.encode_pass(encoder, range, first);
             encoder.copy_buffer_to_buffer(&self.stats, PASS_SAMPLES_OFFSET, readback, 0, 4);
             if let Some(t) = &self.timestamps {
-                encoder.resolve_query_set(&t.set, 0..2, &t.resolve, 0);
-                encoder.copy_buffer_to_buffer(&t.resolve, 0, readback, TIMESTAMP_OFFSET, 16);
+                // The poison's queries are written only when it cleared.
+                let queries = if poisoned { POISON_QUERIES.end } else { 2 };
+                encoder.resolve_query_set(&t.set, 0..queries, &t.resolve, 0);
+                let bytes = 8 * u64::from(queries);
+                encoder.copy_buffer_to_buffer(&t.resolve, 0, readback, TIMESTAMP_OFFSET, bytes);
             }
         })?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-        let (traced, gpu_ms) = map_read(&self.ctx, readback, self.submission_timeout, |b| {
-            let traced = u64::from(bytemuck::cast_slice::<u8, u32>(&b[..4])[0]);
-            let gpu_ms = self
-                .timestamps
-                .as_ref()
-                .and_then(|t| t.ms(&b[TIMESTAMP_OFFSET as usize..]));
-            (traced, gpu_ms)
-        })?;
+        let (traced, gpu_ms, poison_ms) =
+            map_read(&self.ctx, readback, self.submission_timeout, |b| {
+                let traced = u64::from(bytemuck::cast_slice::<u8, u32>(&b[..4])[0]);
+                let at = |offset: u64| {
+                    self.timestamps
+                        .as_ref()
+                        .and_then(|t| t.ms(&b[offset as usize..]))
+                };
+                let poison_ms = if poisoned {
+                    at(POISON_TIMESTAMP_OFFSET)
+                } else {
+                    None
+                };
+                (traced, at(TIMESTAMP_OFFSET), poison_ms)
+            })?;
         let rows = range.row_end.min(self.output.height) - range.row_begin;
         let expected = PassRange {
             row_end: range.row_begin + rows,
@@ -181,11 +205,12 @@ impl Renderer {
         if traced != expected {
             return Err(GpuError::SamplesDropped { traced, expected });
         }
-        Ok(PassTiming {
+        let timing = PassTiming {
             range: *range,
             gpu_ms,
             wall_ms,
-        })
+        };
+        Ok((timing, poison_ms))
     }
 
     /// Writes the pass range; it lands before the next submission.
@@ -238,7 +263,13 @@ impl Renderer {
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: None,
+                timestamp_writes: self.timestamps.as_ref().map(|t| {
+                    wgpu::RenderPassTimestampWrites {
+                        query_set: &t.set,
+                        beginning_of_pass_write_index: Some(POISON_QUERIES.start),
+                        end_of_pass_write_index: Some(POISON_QUERIES.start + 1),
+                    }
+                }),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

@@ -21,13 +21,18 @@ pub const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(60);
 
 /// Bytes of the stats buffer: `array<atomic<u32>, 4>`.
 pub(super) const STATS_BYTES: u64 = 16;
-/// Stats readbacks hold the stats, then two resolved timestamps.
-pub(super) const READBACK_BYTES: u64 = 32;
+/// Stats readbacks hold the stats, then the dispatch's two resolved
+/// timestamps, then the poison clear's two (a frame's first pass only).
+pub(super) const READBACK_BYTES: u64 = 48;
 pub(super) const TIMESTAMP_OFFSET: u64 = 16;
+pub(super) const POISON_TIMESTAMP_OFFSET: u64 = 32;
+/// Queries 0 and 1 bracket a dispatch, 2 and 3 the poison clear, which is
+/// timed apart so that a frame's GPU time is the tracing alone.
+pub(super) const POISON_QUERIES: std::ops::Range<u32> = 2..4;
 /// The stats word counting the samples the current pass traced.
 pub(super) const PASS_SAMPLES_OFFSET: u64 = 12;
 
-/// Timestamp queries around a dispatch.
+/// Timestamp queries around a dispatch and around the poison clear.
 #[derive(Debug)]
 pub(super) struct Timestamps {
     pub(super) set: wgpu::QuerySet,
@@ -42,11 +47,11 @@ impl Timestamps {
             set: device.create_query_set(&wgpu::QuerySetDescriptor {
                 label: Some("dispatch timestamps"),
                 ty: wgpu::QueryType::Timestamp,
-                count: 2,
+                count: POISON_QUERIES.end,
             }),
             resolve: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("timestamp resolve"),
-                size: 16,
+                size: 8 * u64::from(POISON_QUERIES.end),
                 usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             }),

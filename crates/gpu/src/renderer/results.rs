@@ -13,8 +13,15 @@ pub struct RenderOutput {
     /// Pixels whose first sample's primary ray entered a portal.
     pub portal_pixels: u64,
     /// Dispatch time of all passes from GPU timestamps, where the device
-    /// has them.
+    /// has them: the tracing alone, without the poison clear.
     pub gpu_ms: Option<f64>,
+    /// The poison clear before the first pass, from GPU timestamps, where
+    /// the device has them and the renderer poisons: safety work a
+    /// shipped renderer could leave out, so timed apart from `gpu_ms`.
+    pub poison_gpu_ms: Option<f64>,
+    /// Wall-clock time of the host's scan for unwritten (still poisoned)
+    /// pixels in the read-back image; zero without the poison.
+    pub check_ms: f64,
     /// Wall-clock time of the whole frame: frame uploads, passes and
     /// readback.
     pub wall_ms: f64,
