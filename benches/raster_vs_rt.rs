@@ -1,30 +1,43 @@
-//! The ray-traced portals against the two raster methods in one engine, on
-//! one adapter: frame time against recursion depth (the facing-portal
-//! corridor), against the number of portal pairs in view and against the
-//! distance to a portal, with the hybrid (rasterised first hits, traced
-//! beyond) beside them; each image's error against the CPU
-//! reference (share of pixels more than 2/255 off, mean FLIP); the render
-//! targets each raster method needs; writes benches/raster_vs_rt.png, a
-//! side-by-side figure (ray traced, render texture, stencil) of a flat and a
-//! sphere portal, and line plots of the renderers' frame times
-//! against distance, depth and portal pairs (benches/raster_vs_rt_distance.png,
-//! raster_vs_rt_depth.png, raster_vs_rt_pairs.png); then where the hybrid
-//! overtakes rt against the share of portal pixels (`crossover`).
-//! `cargo bench --bench raster_vs_rt`.
+//! The ray-traced portals against the two raster methods and the hybrid
+//! (rasterised first hits, traced beyond) in one engine, on one adapter,
+//! timed alike (`measure`): GPU time from timestamp queries around each
+//! frame's passes, the kernel's safety work (poison clear, unwritten-pixel
+//! scan) apart, wall time with the readback; warm-up frames, then
+//! `RAYGATE_BENCH_RUNS` (default 15) frames of each, the four interleaved
+//! round by round; median and p95. Each row gives the error against the
+//! converged CPU reference (share of pixels more than 2/255 off, mean
+//! FLIP) and the bytes each renderer allocated on the device (its
+//! allocator's report, around making and warming it up), the CPU tracer's
+//! arrays beside them.
 //!
-//! Times are wall clock per frame including the readback for every
-//! renderer, median of `RAYGATE_BENCH_RUNS` (default 5) frames after a
-//! warm-up frame: one clock for all four, although the kernel and the
-//! raster renderers now report GPU timestamps too (`gpu_ms`), because the
-//! hybrid's cover only its kernel passes.
+//! The sweeps (`sweeps`): recursion depth on a chain and on a branching
+//! tree, portal pairs in view, resolution, triangle count, distance to a
+//! flat and a sphere portal, MSAA against traced samples, curved portals;
+//! then where the hybrid overtakes rt by the share of portal pixels
+//! (`crossover`). Writes benches/raster_vs_rt.png (ray traced, render
+//! texture, stencil: a flat and a sphere portal) and line plots of the GPU
+//! medians against distance, depth and portal pairs
+//! (benches/raster_vs_rt_{distance,depth,pairs}.png).
+//!
+//! `cargo bench --bench raster_vs_rt`; `RAYGATE_BENCH_FULL=1` for every
+//! depth, sizes to 1920x1080 and the large level.
 
 #[path = "raster_vs_rt/crossover.rs"]
 mod crossover;
+#[path = "raster_vs_rt/levels.rs"]
+mod levels;
+#[path = "raster_vs_rt/measure.rs"]
+mod measure;
+#[path = "raster_vs_rt/report.rs"]
+mod report;
 mod support;
+#[path = "raster_vs_rt/sweeps.rs"]
+mod sweeps;
 
 use accel::layout::Frame;
 use accel::{BuildQuality, FlatScene, SceneAccel};
 use image::RgbaImage;
+use levels::{camera, frame_at, pairs_level};
 use raster::{Method, RasterOptions, RasterRenderer};
 use support::plot::{Series, lines};
 use support::*;
@@ -32,25 +45,32 @@ use trace::diff::{PARITY_THRESHOLD, diff};
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
+const SIZE: (u32, u32) = (WIDTH, HEIGHT);
 
-struct Bench {
+/// Portals a converged reference goes through: past this every portal
+/// view in the bench's levels is far below a pixel.
+const CONVERGED_HOPS: u32 = 64;
+
+pub struct Bench {
     ctx: ::gpu::GpuContext,
     on: raster::RasterDevice,
     runs: usize,
 }
 
-/// One renderer's result on one frame.
-struct Row {
-    ms: f64,
-    off: f64,
-    flip: f32,
-    mib: f64,
-    views: usize,
+/// The CPU reference with the lighting the raster renderers have
+/// (shadows, light hops and bounces off), so errors compare like with
+/// like; `samples` per pixel, and deep enough to have converged.
+fn converged(scene: &FlatScene, frame: &Frame, samples: u32) -> RgbaImage {
+    let frame = Frame {
+        max_hops: CONVERGED_HOPS,
+        samples_per_pixel: samples,
+        ..trace::light::seed_lighting(frame)
+    };
+    trace::render(scene, &frame).0
 }
 
-/// The CPU reference with the lighting the kernel and the raster renderers
-/// have (shadows, light hops and bounces off), so errors compare like with
-/// like.
+/// The reference at the frame's own depth (what a renderer going that
+/// deep should draw).
 fn reference(scene: &FlatScene, frame: &Frame) -> RgbaImage {
     trace::render(scene, &trace::light::seed_lighting(frame)).0
 }
@@ -68,128 +88,6 @@ fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> f32 {
     nv_flip::FlipPool::from_image(&err).mean()
 }
 
-impl Bench {
-    /// The kernel with the raster renderers' lighting (the seed's: no
-    /// shadow rays), so that the three draw the same image and the row
-    /// times the portals, not the kernel's extra lighting.
-    fn rt(&self, scene: &FlatScene, frame: &Frame, reference: &RgbaImage) -> Row {
-        let frame = &trace::light::seed_lighting(frame);
-        let options = ::gpu::KernelOptions::for_scene(scene, frame.fog_per_hop);
-        let mut r =
-            ::gpu::Renderer::new(&self.ctx, scene, options, frame.width, frame.height).unwrap();
-        let mut image = r.render(frame).unwrap().image;
-        let ms = median_ms(self.runs, || image = r.render(frame).unwrap().image);
-        Row {
-            ms,
-            off: diff(&image, reference, PARITY_THRESHOLD).differing_fraction(),
-            flip: flip_mean(reference, &image),
-            mib: 0.0,
-            views: 1,
-        }
-    }
-
-    /// The hybrid with the same seed lighting as [`Bench::rt`].
-    fn hybrid(&self, scene: &FlatScene, frame: &Frame, reference: &RgbaImage) -> Row {
-        let frame = &trace::light::seed_lighting(frame);
-        let options = ::gpu::KernelOptions::for_scene(scene, frame.fog_per_hop);
-        let mut r =
-            raster::HybridRenderer::new(&self.ctx, scene, options, frame.width, frame.height)
-                .unwrap();
-        let mut image = r.render(frame).unwrap().image;
-        let ms = median_ms(self.runs, || image = r.render(frame).unwrap().image);
-        Row {
-            ms,
-            off: diff(&image, reference, PARITY_THRESHOLD).differing_fraction(),
-            flip: flip_mean(reference, &image),
-            mib: 0.0,
-            views: 1,
-        }
-    }
-
-    fn raster(
-        &self,
-        scene: &FlatScene,
-        frame: &Frame,
-        method: Method,
-        oblique: bool,
-        reference: &RgbaImage,
-    ) -> Row {
-        let mut r =
-            RasterRenderer::new(self.on.clone(), self.ctx.adapter_description(), scene).unwrap();
-        let options = RasterOptions {
-            oblique,
-            ..RasterOptions::new(method)
-        };
-        let mut out = r.render(scene, frame, options).unwrap();
-        let ms = median_ms(self.runs, || out = r.render(scene, frame, options).unwrap());
-        Row {
-            ms,
-            off: diff(&out.image, reference, PARITY_THRESHOLD).differing_fraction(),
-            flip: flip_mean(reference, &out.image),
-            mib: out.target_bytes as f64 / (1u64 << 20) as f64,
-            views: out.views,
-        }
-    }
-
-    /// One table row: the four renderers on one frame; returns their
-    /// median ms in `RENDERERS` order.
-    fn row(&self, label: &str, accel: &SceneAccel, frame: &Frame) -> [f64; 4] {
-        let reference = reference(&accel.flat, frame);
-        let rt = self.rt(&accel.flat, frame, &reference);
-        let tex = self.raster(&accel.flat, frame, Method::Texture, true, &reference);
-        let st = self.raster(&accel.flat, frame, Method::Stencil, true, &reference);
-        let hy = self.hybrid(&accel.flat, frame, &reference);
-        println!(
-            "| {label} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.2}% / {:.4} | {:.1} | {:.1} |",
-            rt.ms,
-            tex.ms,
-            st.ms,
-            hy.ms,
-            tex.views,
-            100.0 * rt.off,
-            rt.flip,
-            100.0 * tex.off,
-            tex.flip,
-            100.0 * st.off,
-            st.flip,
-            100.0 * hy.off,
-            hy.flip,
-            tex.mib,
-            st.mib
-        );
-        [rt.ms, tex.ms, st.ms, hy.ms]
-    }
-}
-
-/// The renderers in the order `Bench::row` returns their times.
-const RENDERERS: [&str; 4] = ["rt", "raster-texture", "raster-stencil", "hybrid"];
-
-/// One line per renderer of a sweep: x and the four medians.
-#[derive(Default)]
-struct Sweep {
-    points: [Vec<(f64, f64)>; 4],
-}
-
-impl Sweep {
-    fn push(&mut self, x: f64, ms: [f64; 4]) {
-        for (line, ms) in self.points.iter_mut().zip(ms) {
-            line.push((x, ms));
-        }
-    }
-
-    /// The sweep's lines, each named by its renderer and `suffix`.
-    fn series(self, suffix: &str) -> Vec<Series> {
-        RENDERERS
-            .iter()
-            .zip(self.points)
-            .map(|(name, points)| Series {
-                name: format!("{name}{suffix}"),
-                points,
-            })
-            .collect()
-    }
-}
-
 fn plot(adapter: &str, file: &str, what: &str, x_label: &str, series: &[Series]) {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("benches")
@@ -197,107 +95,51 @@ fn plot(adapter: &str, file: &str, what: &str, x_label: &str, series: &[Series])
     lines(
         &path,
         &format!(
-            "ms/frame against {what} ({WIDTH}x{HEIGHT}, GPU: {})",
+            "GPU ms/frame against {what} ({WIDTH}x{HEIGHT}, GPU: {})",
             adapter.split(" (").next().unwrap_or("")
         ),
         x_label,
-        "ms / frame (median, wall clock with readback)",
+        "ms / frame (median of GPU timestamps)",
         series,
     )
     .unwrap_or_else(|e| panic!("plot {}: {e}", path.display()));
     println!("\nPlot: {}", path.display());
 }
 
-fn header(first: &str) {
-    println!(
-        "| {first} | rt ms | texture ms | stencil ms | hybrid ms | views | rt off / FLIP | texture off / FLIP | stencil off / FLIP | hybrid off / FLIP | texture MiB | stencil MiB |"
-    );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-}
-
 fn frame_for(level: &scene::Level, accel: &SceneAccel, cam: &world::Camera, hops: u32) -> Frame {
-    let s = trace::RenderSettings {
-        width: WIDTH,
-        height: HEIGHT,
-        max_hops: hops,
-        ..Default::default()
-    };
-    world::frame(level, cam, &s, accel.origin())
-}
-
-fn camera(eye: [f64; 3], target: [f64; 3], fov: f64) -> world::Camera {
-    world::Camera::look_at(scene::unity::point(eye), scene::unity::point(target), fov)
-}
-
-/// `n` flat portal pairs side by side in front of the camera; each exit
-/// looks out over its own coloured cube on a floor.
-fn pairs_level(n: usize, extra: &str) -> scene::Level {
-    let mut text = String::from("% Light: 0 4 0 1 1 1\n% Ambient: 0.15\n");
-    for i in 0..n {
-        text += &format!("% Link: a{i} b{i} doorway\n");
-    }
-    text += "planeup 0 -1.5 0 0 0 0 40 1 40 albedo=0.6,0.6,0.6\n";
-    let columns = (n as f64).sqrt().ceil() as usize;
-    for i in 0..n {
-        let (col, row) = ((i % columns) as f64, (i / columns) as f64);
-        let x = (col - (columns as f64 - 1.0) / 2.0) * 2.5;
-        let y = row * 2.2 - 0.5;
-        text += &format!("planeforward {x} {y} 6 0 0 0 1 1 1 portal=true name=a{i}\n");
-        let bx = 30.0 + 12.0 * i as f64;
-        text += &format!("planeforward {bx} 0 -20 0 0 0 1 1 1 portal=true name=b{i}\n");
-        let c = (i as f64 * 0.37) % 1.0;
-        text += &format!(
-            "cube {bx} -1 -24 0 30 0 0.5 0.5 0.5 albedo={c},0.5,{}\n",
-            1.0 - c
-        );
-    }
-    text += extra;
-    let models = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels/models");
-    scene::Level::parse(&text, "pairs", &models).unwrap_or_else(|e| panic!("{e}"))
+    frame_at(level, accel, cam, hops, SIZE)
 }
 
 fn main() {
-    let runs = runs(5);
+    let runs = runs(15);
     let ctx =
         ::gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("raster_vs_rt needs a GPU: {e}"));
     let on = raster::open_device(&ctx).unwrap();
     let bench = Bench { ctx, on, runs };
-    println!("# Ray-traced against raster portals\n");
+    println!("# Ray-traced, raster and hybrid portals\n");
     println!(
-        "Machine: {}. GPU adapter: {}. {WIDTH}x{HEIGHT}, median of {runs} frames (wall clock with readback). \
-         Error: share of pixels more than 2/255 off the CPU reference, and mean FLIP. MiB: render targets.\n",
+        "Machine: {}. GPU adapter: {}. {WIDTH}x{HEIGHT} unless a row says otherwise; {runs} frames of each \
+         renderer after a warm-up, interleaved round by round. Times: GPU ms by timestamps around the \
+         frame's passes, median / p95 (wall-clock median with readback in brackets); safety: the \
+         kernel's poison clear (GPU) plus its unwritten-pixel scan (host), median, not in its GPU time. \
+         Error: share of pixels more than 2/255 off the converged CPU reference ({CONVERGED_HOPS} hops), \
+         and mean FLIP. MiB: what each renderer allocated on the device (allocator report), and the \
+         CPU tracer's arrays and image.\n",
         machine(),
         bench.ctx.adapter_description()
     );
-
-    let depth = depth_sweep(&bench);
-    let pairs = pairs_sweep(&bench);
-    println!("\n## Distance to a portal (max_hops 16)\n");
-    header("level, distance");
-    let flat = pairs_level(1, "");
-    let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
-    let flat_distance = flat_distance_sweep(&bench, &flat, &flat_accel);
-    let sphere = level("scene0-colour.txt");
-    let sphere_accel = SceneAccel::build(&sphere, BuildQuality::default());
-    let sphere_distance = sphere_distance_sweep(&bench, &sphere, &sphere_accel);
-
     let adapter = bench.ctx.adapter_description();
-    let mut distance = flat_distance.series(", flat pair");
-    distance.extend(sphere_distance.series(", scene0 sphere"));
-    plot(
-        &adapter,
-        "raster_vs_rt_distance.png",
-        "distance to a portal (max_hops 16)",
-        "camera distance to the portal plane (level units)",
-        &distance,
-    );
+    let (chain, tree) = sweeps::depth(&bench);
+    let mut depth = chain.series(", chain");
+    depth.extend(tree.series(", tree"));
     plot(
         &adapter,
         "raster_vs_rt_depth.png",
-        "recursion depth (corridor, facing portals)",
+        "recursion depth (corridor chain, branching tree)",
         "max_hops (recursion depth)",
-        &depth.series(""),
+        &depth,
     );
+    let pairs = sweeps::pairs(&bench);
     plot(
         &adapter,
         "raster_vs_rt_pairs.png",
@@ -305,74 +147,25 @@ fn main() {
         "portal pairs in view",
         &pairs.series(""),
     );
-
+    let distance = sweeps::distance(&bench);
+    plot(
+        &adapter,
+        "raster_vs_rt_distance.png",
+        "distance to a portal (max_hops 16)",
+        "camera distance to the portal plane (level units)",
+        &distance,
+    );
+    sweeps::resolution(&bench);
+    sweeps::triangles(&bench);
+    sweeps::msaa(&bench);
+    sweeps::curved(&bench);
+    let flat = pairs_level(1, "");
+    let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
+    let sphere = level("scene0-colour.txt");
+    let sphere_accel = SceneAccel::build(&sphere, BuildQuality::default());
     figure(&bench, &flat, &flat_accel, &sphere, &sphere_accel);
     behind_the_exit(&bench);
     crossover::sweep(&bench.ctx, runs);
-}
-
-/// Frame time against max_hops in the corridor of facing portals.
-fn depth_sweep(bench: &Bench) -> Sweep {
-    println!("## Recursion depth (levels/corridor.txt, facing portals)\n");
-    header("max_hops");
-    let corridor = level("corridor.txt");
-    let accel = SceneAccel::build(&corridor, BuildQuality::default());
-    let cam = camera([0.0, 0.0, 5.0], [0.0, 0.0, 10.0], 60.0);
-    let mut depth = Sweep::default();
-    for hops in 1..=8 {
-        let ms = bench.row(
-            &hops.to_string(),
-            &accel,
-            &frame_for(&corridor, &accel, &cam, hops),
-        );
-        depth.push(hops.into(), ms);
-    }
-    depth
-}
-
-/// Frame time against the number of portal pairs in view.
-fn pairs_sweep(bench: &Bench) -> Sweep {
-    println!("\n## Portal pairs in view (max_hops 2)\n");
-    header("pairs");
-    let mut pairs = Sweep::default();
-    for n in [1, 2, 4, 8, 16] {
-        let lvl = pairs_level(n, "");
-        let accel = SceneAccel::build(&lvl, BuildQuality::default());
-        let cam = camera([0.0, 0.5, -4.0], [0.0, 0.5, 6.0], 60.0);
-        let ms = bench.row(&n.to_string(), &accel, &frame_for(&lvl, &accel, &cam, 2));
-        pairs.push(n as f64, ms);
-    }
-    pairs
-}
-
-/// Frame time against the camera's distance to a flat portal.
-fn flat_distance_sweep(bench: &Bench, flat: &scene::Level, accel: &SceneAccel) -> Sweep {
-    let mut sweep = Sweep::default();
-    for d in [8.0, 4.0, 2.0, 1.0, 0.5] {
-        let cam = camera([0.0, 0.0, 6.0 - d], [0.0, 0.0, 6.0], 60.0);
-        let ms = bench.row(
-            &format!("flat pair, {d}"),
-            accel,
-            &frame_for(flat, accel, &cam, 16),
-        );
-        sweep.push(d, ms);
-    }
-    sweep
-}
-
-/// Frame time against the camera's distance to scene0's sphere portal.
-fn sphere_distance_sweep(bench: &Bench, sphere: &scene::Level, accel: &SceneAccel) -> Sweep {
-    let mut sweep = Sweep::default();
-    for d in [6.0, 3.0, 2.0, 1.5] {
-        let cam = camera([0.0, 0.02 * d, 8.49 - d], [0.0, 0.0, 8.49], 60.0);
-        let ms = bench.row(
-            &format!("scene0 sphere, {d}"),
-            accel,
-            &frame_for(sphere, accel, &cam, 16),
-        );
-        sweep.push(d, ms);
-    }
-    sweep
 }
 
 /// Both raster methods' error, oblique near plane on and off, where a box
@@ -385,13 +178,21 @@ fn behind_the_exit(bench: &Bench) {
     let frame = frame_for(&flat, &flat_accel, &cam, 16);
     let reference = reference(&flat_accel.flat, &frame);
     println!("| method | oblique | off / FLIP |\n| --- | --- | --- |");
+    let scene = &flat_accel.flat;
     for method in [Method::Texture, Method::Stencil] {
         for oblique in [true, false] {
-            let r = bench.raster(&flat_accel.flat, &frame, method, oblique, &reference);
+            let mut r =
+                RasterRenderer::new(bench.on.clone(), bench.ctx.adapter_description(), scene)
+                    .unwrap();
+            let options = RasterOptions {
+                oblique,
+                ..RasterOptions::new(method)
+            };
+            let image = r.render(scene, &frame, options).unwrap().image;
             println!(
                 "| {method:?} | {oblique} | {:.2}% / {:.4} |",
-                100.0 * r.off,
-                r.flip
+                100.0 * diff(&image, &reference, PARITY_THRESHOLD).differing_fraction(),
+                flip_mean(&reference, &image)
             );
         }
     }

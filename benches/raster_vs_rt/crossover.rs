@@ -5,19 +5,24 @@
 //! the primary rays' traversal of every pixel it rasterises and pays for a
 //! raster pass of the whole scene; past the portal both trace the same.
 //! Frames of the two renderers alternate round by round, so machine noise
-//! falls on both alike.
+//! falls on both alike; both are timed by GPU timestamps around their
+//! frame's passes (the hybrid's raster pass included, the poison clear of
+//! either not), median and p95, the wall clock's median beside them.
 
 use accel::layout::Frame;
 use accel::{BuildQuality, SceneAccel};
 use trace::diff::{PARITY_THRESHOLD, diff};
 
-use crate::support::{level, median};
+use crate::measure::Stats;
+use crate::support::level;
 use crate::{HEIGHT, WIDTH, camera, frame_for, pairs_level};
 
-/// Both renderers' medians on one frame.
+/// Both renderers' GPU and wall times on one frame.
 struct Timing {
-    rt_ms: f64,
-    hybrid_ms: f64,
+    rt: Stats,
+    hybrid: Stats,
+    rt_wall: Stats,
+    hybrid_wall: Stats,
 }
 
 /// One view: the portal share, both lightings' timings and the hybrid's
@@ -46,17 +51,31 @@ fn time(
     let mut hybrid = raster::HybridRenderer::new(ctx, scene, options, WIDTH, HEIGHT).unwrap();
     // Warm-up: pipelines built and first dispatches compiled.
     let traced = rt.render(frame).unwrap();
+    rt.render(frame).unwrap();
+    hybrid.render(frame).unwrap();
     let mut image = hybrid.render(frame).unwrap().image;
-    let (mut rt_ms, mut hybrid_ms) = (Vec::new(), Vec::new());
-    for _ in 0..runs {
-        rt_ms.push(rt.render(frame).unwrap().wall_ms);
-        let out = hybrid.render(frame).unwrap();
-        hybrid_ms.push(out.wall_ms);
-        image = out.image;
+    let mut ms: [Vec<f64>; 4] = Default::default();
+    for round in 0..runs {
+        // Who goes first alternates too.
+        for turn in 0..2 {
+            if (round + turn) % 2 == 0 {
+                let out = rt.render(frame).unwrap();
+                ms[0].extend(out.gpu_ms);
+                ms[2].push(out.wall_ms);
+            } else {
+                let out = hybrid.render(frame).unwrap();
+                ms[1].extend(out.gpu_ms);
+                ms[3].push(out.wall_ms);
+                image = out.image;
+            }
+        }
     }
+    let stats = |v: &[f64]| Stats::of(v).expect("GPU timestamps on both renderers");
     let timing = Timing {
-        rt_ms: median(&mut rt_ms),
-        hybrid_ms: median(&mut hybrid_ms),
+        rt: stats(&ms[0]),
+        hybrid: stats(&ms[1]),
+        rt_wall: stats(&ms[2]),
+        hybrid_wall: stats(&ms[3]),
     };
     let share = traced.portal_pixels as f64 / f64::from(WIDTH * HEIGHT);
     (timing, share, image)
@@ -77,10 +96,14 @@ fn measure(ctx: &::gpu::GpuContext, accel: &SceneAccel, frame: &Frame, runs: usi
 fn print(label: &str, p: &Point) {
     let t = |t: &Timing| {
         format!(
-            "{:.1} | {:.1} | {:.2}",
-            t.rt_ms,
-            t.hybrid_ms,
-            t.hybrid_ms / t.rt_ms
+            "{:.2} / {:.2} ({:.1}) | {:.2} / {:.2} ({:.1}) | {:.2}",
+            t.rt.median,
+            t.rt.p95,
+            t.rt_wall.median,
+            t.hybrid.median,
+            t.hybrid.p95,
+            t.hybrid_wall.median,
+            t.hybrid.median / t.rt.median
         )
     };
     println!(
@@ -96,6 +119,7 @@ fn print(label: &str, p: &Point) {
 /// portal-free view of two large meshes (the raster pass at its dearest).
 pub fn sweep(ctx: &::gpu::GpuContext, runs: usize) {
     println!("\n## Hybrid against rt by portal-pixel share (max_hops 16)\n");
+    println!("GPU ms median / p95 (wall median); hybrid / rt of the GPU medians.\n");
     println!(
         "| level, distance | portal pixels | seed-lit rt ms | hybrid ms | hybrid / rt | lit rt ms | hybrid ms | hybrid / rt | hybrid off (lit) |"
     );
