@@ -17,10 +17,12 @@
 //! (`crossover`). Writes benches/raster_vs_rt.png (ray traced, render
 //! texture, stencil: a flat and a sphere portal) and line plots of the GPU
 //! medians against distance, depth and portal pairs
-//! (benches/raster_vs_rt_{distance,depth,pairs}.png).
+//! (benches/raster_vs_rt_{distance,depth,tree,pairs}.png).
 //!
-//! `cargo bench --bench raster_vs_rt`; `RAYGATE_BENCH_FULL=1` for every
-//! depth, sizes to 1920x1080 and the large level.
+//! `cargo bench --bench raster_vs_rt [-- PART]`, PART one of depth, pairs,
+//! distance, resolution, triangles, msaa, curved, figure, behind,
+//! crossover (all by default); `RAYGATE_BENCH_FULL=1` for every depth,
+//! sizes to 1920x1080 and the large level.
 
 #[path = "raster_vs_rt/crossover.rs"]
 mod crossover;
@@ -88,7 +90,8 @@ fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> f32 {
     nv_flip::FlipPool::from_image(&err).mean()
 }
 
-fn plot(adapter: &str, file: &str, what: &str, x_label: &str, series: &[Series]) {
+fn plot(bench: &Bench, file: &str, what: &str, x_label: &str, series: &[Series]) {
+    let adapter = bench.ctx.adapter_description();
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("benches")
         .join(file);
@@ -110,6 +113,9 @@ fn frame_for(level: &scene::Level, accel: &SceneAccel, cam: &world::Camera, hops
     frame_at(level, accel, cam, hops, SIZE)
 }
 
+/// A section of the bench that draws no plot.
+type Part = fn(&Bench);
+
 fn main() {
     let runs = runs(15);
     let ctx =
@@ -128,44 +134,49 @@ fn main() {
         machine(),
         bench.ctx.adapter_description()
     );
-    let adapter = bench.ctx.adapter_description();
-    let (chain, tree) = sweeps::depth(&bench);
-    let mut depth = chain.series(", chain");
-    depth.extend(tree.series(", tree"));
-    plot(
-        &adapter,
-        "raster_vs_rt_depth.png",
-        "recursion depth (corridor chain, branching tree)",
-        "max_hops (recursion depth)",
-        &depth,
-    );
-    let pairs = sweeps::pairs(&bench);
-    plot(
-        &adapter,
-        "raster_vs_rt_pairs.png",
-        "portal pairs in view (max_hops 2)",
-        "portal pairs in view",
-        &pairs.series(""),
-    );
-    let distance = sweeps::distance(&bench);
-    plot(
-        &adapter,
-        "raster_vs_rt_distance.png",
-        "distance to a portal (max_hops 16)",
-        "camera distance to the portal plane (level units)",
-        &distance,
-    );
-    sweeps::resolution(&bench);
-    sweeps::triangles(&bench);
-    sweeps::msaa(&bench);
-    sweeps::curved(&bench);
-    let flat = pairs_level(1, "");
-    let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
-    let sphere = level("scene0-colour.txt");
-    let sphere_accel = SceneAccel::build(&sphere, BuildQuality::default());
-    figure(&bench, &flat, &flat_accel, &sphere, &sphere_accel);
-    behind_the_exit(&bench);
-    crossover::sweep(&bench.ctx, runs);
+    let part: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    let wanted = |name: &str| part.as_deref().is_none_or(|p| p == name);
+    if wanted("depth") {
+        let (chain, tree) = sweeps::depth(&bench);
+        let x = "max_hops (recursion depth)";
+        let what = "recursion depth (a chain: the corridor's facing portals)";
+        plot(&bench, "raster_vs_rt_depth.png", what, x, &chain.series(""));
+        let what = "recursion depth (a branching tree: two portals in every view)";
+        plot(&bench, "raster_vs_rt_tree.png", what, x, &tree.series(""));
+    }
+    if wanted("pairs") {
+        let pairs = sweeps::pairs(&bench).series("");
+        let what = "portal pairs in view (max_hops 2)";
+        plot(
+            &bench,
+            "raster_vs_rt_pairs.png",
+            what,
+            "portal pairs in view",
+            &pairs,
+        );
+    }
+    if wanted("distance") {
+        let distance = sweeps::distance(&bench);
+        let what = "distance to a portal (max_hops 16)";
+        let x = "camera distance to the portal plane (level units)";
+        plot(&bench, "raster_vs_rt_distance.png", what, x, &distance);
+    }
+    let parts: [(&str, Part); 6] = [
+        ("resolution", sweeps::resolution),
+        ("triangles", sweeps::triangles),
+        ("msaa", sweeps::msaa),
+        ("curved", sweeps::curved),
+        ("figure", figure),
+        ("behind", behind_the_exit),
+    ];
+    for (name, run) in parts {
+        if wanted(name) {
+            run(&bench);
+        }
+    }
+    if wanted("crossover") {
+        crossover::sweep(&bench.ctx, runs);
+    }
 }
 
 /// Both raster methods' error, oblique near plane on and off, where a box
@@ -200,13 +211,11 @@ fn behind_the_exit(bench: &Bench) {
 
 /// Rows: a flat portal pair and scene0's sphere portal; columns: the
 /// kernel, render texture, stencil.
-fn figure(
-    bench: &Bench,
-    flat: &scene::Level,
-    flat_accel: &SceneAccel,
-    sphere: &scene::Level,
-    sphere_accel: &SceneAccel,
-) {
+fn figure(bench: &Bench) {
+    let flat = &pairs_level(1, "");
+    let flat_accel = &SceneAccel::build(flat, BuildQuality::default());
+    let sphere = &level("scene0-colour.txt");
+    let sphere_accel = &SceneAccel::build(sphere, BuildQuality::default());
     let views = [
         (
             flat,

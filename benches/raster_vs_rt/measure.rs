@@ -96,9 +96,9 @@ impl Samples {
 }
 
 enum Live {
-    Rt(::gpu::Renderer),
-    Raster(RasterRenderer, RasterOptions),
-    Hybrid(raster::HybridRenderer),
+    Rt(Box<::gpu::Renderer>),
+    Raster(Box<RasterRenderer>, RasterOptions),
+    Hybrid(Box<raster::HybridRenderer>),
 }
 
 /// A raster refusal in a few words: the table cell says why.
@@ -180,17 +180,17 @@ impl Bench {
                 samples: job.samples,
                 ..RasterOptions::new(method)
             };
-            Ok(Live::Raster(r, options))
+            Ok(Live::Raster(Box::new(r), options))
         };
         match which {
             0 => ::gpu::Renderer::new(&self.ctx, scene, options, w, h)
-                .map(Live::Rt)
+                .map(|r| Live::Rt(Box::new(r)))
                 .map_err(|e| e.to_string()),
             1 => raster(Method::Texture),
             2 => raster(Method::Stencil),
             _ if job.samples != 1 => Err("1 sample per pixel only".into()),
             _ => raster::HybridRenderer::new(&self.ctx, scene, options, w, h)
-                .map(Live::Hybrid)
+                .map(|r| Live::Hybrid(Box::new(r)))
                 .map_err(short),
         }
     }
