@@ -8,7 +8,7 @@ use super::Renderer;
 use super::fault::Fault;
 use super::output::{Accumulator, check_accumulator};
 use super::plan::PassRange;
-use super::readback::{STATS_BYTES, TIMESTAMP_OFFSET, scoped};
+use super::readback::{POISON_QUERIES, STATS_BYTES, TIMESTAMP_OFFSET, scoped};
 use crate::error::GpuError;
 
 impl Renderer {
@@ -77,7 +77,13 @@ impl Renderer {
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: None,
+                timestamp_writes: self.timestamps.as_ref().map(|t| {
+                    wgpu::RenderPassTimestampWrites {
+                        query_set: &t.set,
+                        beginning_of_pass_write_index: Some(POISON_QUERIES.start),
+                        end_of_pass_write_index: Some(POISON_QUERIES.start + 1),
+                    }
+                }),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
