@@ -10,7 +10,9 @@ const TRACE_FIRST_HIT: u32 = 0xfffffffeu;
 const MAX_LIGHTS: u32 = 4u;
 const MAX_BOUNCES: u32 = 16u;
 const MAX_LIGHT_HOPS: u32 = 8u;
-const F32_MAX: f32 = 3.40282347e38;
+// In hex: its exact value. A decimal that rounds to it lies past it, which
+// browsers' WGSL compilers refuse as unrepresentable.
+const F32_MAX: f32 = 0x1.fffffep+127f;
 
 // Features a scene may not need; the host turns them off so the kernel
 // carries no code the scene does not use.

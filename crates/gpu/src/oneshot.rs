@@ -50,7 +50,9 @@ impl<T> Sender<T> {
 }
 
 impl<T> Receiver<T> {
-    /// The value, if it has been sent.
+    /// The value, if it has been sent (natively, where the callback has
+    /// run once the device is polled; a browser awaits the receiver).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn try_take(&self) -> Option<T> {
         self.0.lock().ok().and_then(|mut slot| slot.value.take())
     }
@@ -73,7 +75,8 @@ impl<T> Future for Receiver<T> {
     }
 }
 
-#[cfg(test)]
+// Natively: they take the value at once and wait on a thread.
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

@@ -56,3 +56,19 @@ pub fn scoped<T>(device: &wgpu::Device, f: impl FnOnce() -> T) -> (T, Option<wgp
     let result = f();
     (result, scopes.pop())
 }
+
+/// [`scoped`] around a future, for the browser: there a scope's result is
+/// a promise, which work that awaits anyway (an offscreen frame's
+/// readbacks) can await too, so such work runs inside real scopes.
+#[cfg(target_arch = "wasm32")]
+pub async fn scoped_async<T>(
+    device: &wgpu::Device,
+    f: impl std::future::Future<Output = T>,
+) -> (T, Option<wgpu::Error>) {
+    let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let result = f.await;
+    let v = validation.pop().await;
+    let o = oom.pop().await;
+    (result, v.or(o))
+}

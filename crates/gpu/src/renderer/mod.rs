@@ -21,7 +21,6 @@ mod encode;
 mod fault;
 mod options;
 mod output;
-#[cfg(not(target_arch = "wasm32"))]
 mod passes;
 mod pipeline;
 pub mod plan;

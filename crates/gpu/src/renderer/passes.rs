@@ -1,10 +1,18 @@
 //! Offscreen frames: the passes [`PassPlanner`] hands out, each submitted
-//! and waited on (with a timeout) before the next, then one readback.
-//! Nothing is returned from a frame during which anything failed.
+//! and waited on before the next, then one readback. Nothing is returned
+//! from a frame during which anything failed.
+//!
+//! One body serves both targets. Natively every wait blocks (with a
+//! timeout), so [`Renderer::render`] runs the frame's future to its end
+//! at once. In a browser nothing may block: [`Renderer::render_async`]
+//! awaits each readback's map instead, and since the per-call error
+//! scopes are unscoped there (`crate::scope`), the whole frame runs inside
+//! scopes whose results it awaits at its end.
 
 use web_time::Instant;
 
 use accel::layout::Frame;
+#[cfg(not(target_arch = "wasm32"))]
 use image::RgbaImage;
 
 use super::fault::Fault;
@@ -22,13 +30,35 @@ impl Renderer {
     /// is resized to the frame's size if needed. Any failure (device loss,
     /// a timeout, a validation error, a failed map, a pixel left unwritten)
     /// is an error, and no image comes back.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn render(&mut self, frame: &Frame) -> Result<RenderOutput, GpuError> {
         self.render_with_progress(frame, &mut |_, _| {})
     }
 
     /// [`Renderer::render`], calling `progress(work done, work)` (in
     /// pixel-samples) after each pass.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn render_with_progress(
+        &mut self,
+        frame: &Frame,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<RenderOutput, GpuError> {
+        // Every await in the frame is ready at once natively (the waits
+        // block), so this never parks.
+        pollster::block_on(self.render_async_with_progress(frame, progress))
+    }
+
+    /// [`Renderer::render`] for the browser, where the page's event loop
+    /// must run while the GPU works: the same passes in the same order,
+    /// hence the same image bit for bit, each readback awaited. A device
+    /// lost or an error raised during the frame is an error, never an
+    /// image. Natively it is `render` itself (its awaits never wait).
+    pub async fn render_async(&mut self, frame: &Frame) -> Result<RenderOutput, GpuError> {
+        self.render_async_with_progress(frame, &mut |_, _| {}).await
+    }
+
+    /// [`Renderer::render_async`] with `render_with_progress`'s callback.
+    pub async fn render_async_with_progress(
         &mut self,
         frame: &Frame,
         progress: &mut dyn FnMut(u64, u64),
@@ -36,7 +66,7 @@ impl Renderer {
         if let Some(reason) = &self.failed {
             return Err(GpuError::Unusable(reason.clone()));
         }
-        let result = self.render_passes(frame, progress);
+        let result = self.render_scoped(frame, progress).await;
         if let Err(e @ (GpuError::Timeout { .. } | GpuError::Incomplete { .. })) = &result {
             // A timed-out pass may still be running and writing.
             self.failed = Some(e.to_string());
@@ -44,7 +74,32 @@ impl Renderer {
         result
     }
 
-    fn render_passes(
+    /// The frame inside awaited error scopes where the per-call ones are
+    /// unscoped (the browser); natively the frame itself.
+    async fn render_scoped(
+        &mut self,
+        frame: &Frame,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<RenderOutput, GpuError> {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let device = self.ctx.device.clone();
+            let (result, error) =
+                crate::scope::scoped_async(&device, self.render_passes(frame, progress)).await;
+            if let Some(e) = error {
+                self.ctx.check_alive()?;
+                return Err(GpuError::Wgpu {
+                    during: "rendering",
+                    message: e.to_string(),
+                });
+            }
+            result
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        self.render_passes(frame, progress).await
+    }
+
+    async fn render_passes(
         &mut self,
         frame: &Frame,
         progress: &mut dyn FnMut(u64, u64),
@@ -66,7 +121,7 @@ impl Renderer {
         let total = u64::from(frame.width) * u64::from(frame.height) * u64::from(samples.max(1));
         let mut done = 0;
         while let Some(range) = planner.next() {
-            let timing = self.run_pass(&range, passes.is_empty())?;
+            let timing = self.run_pass(&range, passes.is_empty()).await?;
             done += range.work(frame.width);
             progress(done, total);
             planner.record(&range, timing.gpu_ms.unwrap_or(timing.wall_ms));
@@ -86,13 +141,15 @@ impl Renderer {
             &self.stats_readback,
             self.submission_timeout,
             |b| snapshot(b, None, (frame.width, frame.height)),
-        )?;
+        )
+        .await?;
         let image = map_read(
             &self.ctx,
             &self.output.readback,
             self.submission_timeout,
             |b| unpad(&self.output, b),
-        )?;
+        )
+        .await?;
         if self.poison {
             check_written(&image)?;
         }
@@ -134,7 +191,7 @@ impl Renderer {
 
     /// Submits one pass, waits for it, and checks that it traced every
     /// sample it was given.
-    fn run_pass(&self, range: &PassRange, first: bool) -> Result<PassTiming, GpuError> {
+    async fn run_pass(&self, range: &PassRange, first: bool) -> Result<PassTiming, GpuError> {
         let start = Instant::now();
         self.write_pass(range);
         let readback = &self.pass_readback;
@@ -155,7 +212,8 @@ impl Renderer {
                 .as_ref()
                 .and_then(|t| t.ms(&b[TIMESTAMP_OFFSET as usize..]));
             (traced, gpu_ms)
-        })?;
+        })
+        .await?;
         let rows = range.row_end.min(self.output.height) - range.row_begin;
         let expected = PassRange {
             row_end: range.row_begin + rows,
@@ -174,16 +232,17 @@ impl Renderer {
 
     /// Reads back whatever the output texture holds now (the window's
     /// screenshot of the frame it last blitted).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn read_output(&self) -> Result<RgbaImage, GpuError> {
         self.ctx.check_alive()?;
         self.submit_and_wait("reading the output", |encoder| {
             self.encode_image_copy(encoder)
         })?;
-        map_read(
+        pollster::block_on(map_read(
             &self.ctx,
             &self.output.readback,
             self.submission_timeout,
             |b| unpad(&self.output, b),
-        )
+        ))
     }
 }

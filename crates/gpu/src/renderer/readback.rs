@@ -132,16 +132,39 @@ pub(super) fn wait(
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
+/// In a browser nothing may block, and nothing needs to: the map that
+/// follows a submission resolves only once the submission has finished.
+/// Only the device's loss is checked here.
+#[cfg(target_arch = "wasm32")]
+pub(super) fn wait(
+    ctx: &GpuContext,
+    _submission: wgpu::SubmissionIndex,
+    _timeout: Duration,
+    _during: &'static str,
+) -> Result<(), GpuError> {
+    ctx.check_alive()
+}
+
 /// Maps `buffer` (whose copy is in a submitted command buffer), waits for
-/// the GPU, hands its bytes to `read`, unmaps (`crate::readback`).
-pub(super) fn map_read<T>(
+/// the GPU, hands its bytes to `read`, unmaps (`crate::readback`):
+/// natively it blocks, at most `timeout`, and is ready when first polled;
+/// in a browser it awaits the map, the browser's watchdog standing in for
+/// the timeout.
+pub(super) async fn map_read<T>(
     ctx: &GpuContext,
     buffer: &wgpu::Buffer,
     timeout: Duration,
     read: impl FnOnce(&[u8]) -> T,
 ) -> Result<T, GpuError> {
-    crate::readback::map_read(&ctx.device, ctx.loss(), (buffer, None), timeout, read)
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        crate::readback::map_read(&ctx.device, ctx.loss(), (buffer, None), timeout, read)
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = timeout;
+        crate::readback::map_read_async(&ctx.device, ctx.loss(), buffer, read).await
+    }
 }
 
 /// The image in `output`'s padded readback bytes.

@@ -1,0 +1,229 @@
+//! The WGSL kernel in a real browser: levels rendered through WebGPU
+//! (`Renderer::render_async`) and read back, against the native CPU
+//! reference's images with the one parity comparator (`trace::diff`) at
+//! the native GPU tests' tolerance.
+//!
+//! The references are `raygate render LEVEL --cpu` PNGs that `scripts/web
+//! test` renders natively before building this test, at the sizes, views
+//! and sample counts of `views.txt`, into the folder `RAYGATE_WEB_REFS`
+//! names; they are compiled in, so the browser compares against the
+//! native tracer's own output, not a wasm build of it. Levels and models
+//! are compiled in too, and read through `web::files` as dropped files
+//! are.
+#![cfg(target_arch = "wasm32")]
+
+use gpu::{GpuContext, KernelOptions, Renderer};
+use image::RgbaImage;
+use scene::Level;
+use trace::RenderSettings;
+use trace::diff::{ImageDiff, PARITY_FRACTION, PARITY_THRESHOLD};
+use wasm_bindgen_test::{console_log, wasm_bindgen_test, wasm_bindgen_test_configure};
+use web::files::Files;
+use world::{Camera, World};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+/// One view of `views.txt`, the table `scripts/web` renders the
+/// references from, and its reference image.
+struct View {
+    name: &'static str,
+    level: String,
+    width: u32,
+    height: u32,
+    samples: u32,
+    reference: &'static [u8],
+}
+
+const VIEWS: &str = include_str!("views.txt");
+
+macro_rules! view {
+    ($name:literal) => {
+        view(
+            $name,
+            include_bytes!(concat!(
+                env!(
+                    "RAYGATE_WEB_REFS",
+                    "the native references' folder: run scripts/web test, which renders them"
+                ),
+                "/",
+                $name,
+                ".png"
+            )),
+        )
+    };
+}
+
+/// The line of `views.txt` that names `name`.
+fn view(name: &'static str, reference: &'static [u8]) -> View {
+    let line = VIEWS
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(name))
+        .unwrap_or_else(|| panic!("views.txt has no view {name}"));
+    let fields: Vec<&str> = line.split_whitespace().collect();
+    let number = |i: usize| -> u32 {
+        fields
+            .get(i)
+            .and_then(|f| f.parse().ok())
+            .unwrap_or_else(|| panic!("views.txt: {line:?}: field {} is not a number", i + 1))
+    };
+    View {
+        name,
+        level: fields[1].to_string(),
+        width: number(2),
+        height: number(3),
+        samples: number(4),
+        reference,
+    }
+}
+
+macro_rules! files {
+    ($($file:literal),* $(,)?) => {{
+        let mut files = Files::new();
+        $(files.insert($file, &include_bytes!(concat!("../../../levels/", $file))[..]);)*
+        files
+    }};
+}
+
+/// The levels of the views and every model they name.
+fn files() -> Files {
+    files!(
+        "scene0.txt",
+        "scene0-colour.txt",
+        "corridor.txt",
+        "dark-room.txt",
+        "models/cube.obj",
+        "models/planeback.obj",
+        "models/planeforward.obj",
+        "models/planeleft.obj",
+        "models/planeright.obj",
+        "models/planeup.obj",
+        "models/plannedown.obj",
+        "models/portalsphere.obj",
+        "models/pyramid5faces.obj",
+        "models/sphere.obj",
+    )
+}
+
+fn level(view: &View) -> Level {
+    files().level(&view.level).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `view` of `level` rendered through WebGPU as `raygate render` frames
+/// it: the level's start camera, the default settings but for the size
+/// and samples, the frame re-origined at the eye.
+async fn render(view: &View, level: Level) -> RgbaImage {
+    let ctx = GpuContext::request(None)
+        .await
+        .unwrap_or_else(|e| panic!("the browser gave no WebGPU adapter: {e}"));
+    console_log!("{}: adapter {}", view.name, ctx.adapter_description());
+    let camera = Camera::from_spec(&level.start_camera());
+    let settings = RenderSettings {
+        width: view.width,
+        height: view.height,
+        samples_per_pixel: view.samples,
+        ..RenderSettings::default()
+    };
+    let mut world = World::new(level);
+    let frame = world
+        .frame(&camera, &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let options = KernelOptions::for_scene_and_frame(
+        KernelOptions::for_scene(world.flat(), frame.fog_per_hop),
+        &frame,
+    );
+    let mut renderer = Renderer::new(&ctx, world.flat(), options, view.width, view.height)
+        .unwrap_or_else(|e| panic!("{}: {e}", view.name));
+    let out = renderer.render_async(&frame).await.unwrap_or_else(|e| {
+        // Building the renderer is unscoped in a browser: what failed
+        // there reached the uncaptured-error handler.
+        panic!(
+            "{}: {e} (raised before the frame: {:?})",
+            view.name,
+            ctx.take_uncaptured_errors()
+        )
+    });
+    console_log!(
+        "{}: {} passes, {:.1} ms wall, {} rays",
+        view.name,
+        out.passes.len(),
+        out.wall_ms,
+        out.rays
+    );
+    out.image
+}
+
+fn reference(view: &View) -> RgbaImage {
+    image::load_from_memory_with_format(view.reference, image::ImageFormat::Png)
+        .unwrap_or_else(|e| panic!("{}'s reference: {e}", view.name))
+        .to_rgba8()
+}
+
+/// The browser's image of `view` against its native reference.
+async fn compare(view: &View, level: Level) -> ImageDiff {
+    let image = render(view, level).await;
+    let reference = reference(view);
+    assert_eq!(
+        reference.dimensions(),
+        (view.width, view.height),
+        "{}: the reference was rendered at another size",
+        view.name
+    );
+    trace::diff::diff(&image, &reference, PARITY_THRESHOLD)
+}
+
+async fn assert_parity(view: &View) {
+    let d = compare(view, level(view)).await;
+    // The figure the closing summary quotes, in the runner's output.
+    console_log!(
+        "parity {}: {} of {} pixels differ by more than {PARITY_THRESHOLD}/255 (max {})",
+        view.name,
+        d.differing,
+        d.pixels,
+        d.max_delta
+    );
+    assert!(
+        d.within(PARITY_FRACTION),
+        "{}: WebGPU and the native CPU reference differ: {d:?}",
+        view.name
+    );
+}
+
+#[wasm_bindgen_test]
+async fn scene0_matches_the_native_cpu_reference() {
+    assert_parity(&view!("scene0")).await;
+}
+
+#[wasm_bindgen_test]
+async fn the_corridor_matches_the_native_cpu_reference() {
+    assert_parity(&view!("corridor")).await;
+}
+
+#[wasm_bindgen_test]
+async fn the_dark_room_matches_the_native_cpu_reference() {
+    assert_parity(&view!("dark-room")).await;
+}
+
+#[wasm_bindgen_test]
+async fn a_sphere_portal_view_matches_the_native_cpu_reference() {
+    assert_parity(&view!("sphere-portal")).await;
+}
+
+/// The comparator can fail here: the sphere view with its portals
+/// unlinked (the spheres shaded as walls) is rejected.
+#[wasm_bindgen_test]
+async fn the_comparator_rejects_the_view_without_its_portals() {
+    let sphere = view!("sphere-portal");
+    let mut unlinked = level(&sphere);
+    assert!(!unlinked.links.is_empty(), "the view should have portals");
+    unlinked.links.clear();
+    let d = compare(&sphere, unlinked).await;
+    console_log!(
+        "without portals: {} of {} pixels differ",
+        d.differing,
+        d.pixels
+    );
+    assert!(
+        !d.within(PARITY_FRACTION),
+        "a render without portals passed as the sphere-portal view: {d:?}"
+    );
+}
