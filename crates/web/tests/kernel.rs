@@ -12,14 +12,12 @@
 //! are.
 #![cfg(target_arch = "wasm32")]
 
-use gpu::{GpuContext, KernelOptions, Renderer};
+mod common;
+
 use image::RgbaImage;
 use scene::Level;
-use trace::RenderSettings;
 use trace::diff::{ImageDiff, PARITY_FRACTION, PARITY_THRESHOLD};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test, wasm_bindgen_test_configure};
-use web::files::Files;
-use world::{Camera, World};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -76,63 +74,17 @@ fn view(name: &'static str, reference: &'static [u8]) -> View {
     }
 }
 
-macro_rules! files {
-    ($($file:literal),* $(,)?) => {{
-        let mut files = Files::new();
-        $(files.insert($file, &include_bytes!(concat!("../../../levels/", $file))[..]);)*
-        files
-    }};
-}
-
-/// The levels of the views and every model they name.
-fn files() -> Files {
-    files!(
-        "scene0.txt",
-        "scene0-colour.txt",
-        "corridor.txt",
-        "dark-room.txt",
-        "models/cube.obj",
-        "models/planeback.obj",
-        "models/planeforward.obj",
-        "models/planeleft.obj",
-        "models/planeright.obj",
-        "models/planeup.obj",
-        "models/plannedown.obj",
-        "models/portalsphere.obj",
-        "models/pyramid5faces.obj",
-        "models/sphere.obj",
-    )
-}
-
 fn level(view: &View) -> Level {
-    files().level(&view.level).unwrap_or_else(|e| panic!("{e}"))
+    common::level(&view.level)
 }
 
-/// `view` of `level` rendered through WebGPU as `raygate render` frames
-/// it: the level's start camera, the default settings but for the size
-/// and samples, the frame re-origined at the eye.
+/// `view` of `level` rendered through WebGPU, framed as `raygate render`
+/// frames it.
 async fn render(view: &View, level: Level) -> RgbaImage {
-    let ctx = GpuContext::request(None)
-        .await
-        .unwrap_or_else(|e| panic!("the browser gave no WebGPU adapter: {e}"));
+    let ctx = common::context().await;
     console_log!("{}: adapter {}", view.name, ctx.adapter_description());
-    let camera = Camera::from_spec(&level.start_camera());
-    let settings = RenderSettings {
-        width: view.width,
-        height: view.height,
-        samples_per_pixel: view.samples,
-        ..RenderSettings::default()
-    };
-    let mut world = World::new(level);
-    let frame = world
-        .frame(&camera, &settings)
-        .unwrap_or_else(|e| panic!("{e}"));
-    let options = KernelOptions::for_scene_and_frame(
-        KernelOptions::for_scene(world.flat(), frame.fog_per_hop),
-        &frame,
-    );
-    let mut renderer = Renderer::new(&ctx, world.flat(), options, view.width, view.height)
-        .unwrap_or_else(|e| panic!("{}: {e}", view.name));
+    let (world, frame) = common::start_frame(level, view.width, view.height, view.samples);
+    let mut renderer = common::renderer(&ctx, &world, &frame);
     let out = renderer.render_async(&frame).await.unwrap_or_else(|e| {
         // Building the renderer is unscoped in a browser: what failed
         // there reached the uncaptured-error handler.
