@@ -14,6 +14,7 @@
 
 mod common;
 
+use gpu::{GpuError, KernelOptions, Renderer};
 use image::RgbaImage;
 use scene::Level;
 use trace::diff::{ImageDiff, PARITY_FRACTION, PARITY_THRESHOLD};
@@ -85,15 +86,10 @@ async fn render(view: &View, level: Level) -> RgbaImage {
     console_log!("{}: adapter {}", view.name, ctx.adapter_description());
     let (world, frame) = common::start_frame(level, view.width, view.height, view.samples);
     let mut renderer = common::renderer(&ctx, &world, &frame);
-    let out = renderer.render_async(&frame).await.unwrap_or_else(|e| {
-        // Building the renderer is unscoped in a browser: what failed
-        // there reached the uncaptured-error handler.
-        panic!(
-            "{}: {e} (raised before the frame: {:?})",
-            view.name,
-            ctx.take_uncaptured_errors()
-        )
-    });
+    let out = renderer
+        .render_async(&frame)
+        .await
+        .unwrap_or_else(|e| panic!("{}: {e}", view.name));
     console_log!(
         "{}: {} passes, {:.1} ms wall, {} rays",
         view.name,
@@ -177,5 +173,48 @@ async fn the_comparator_rejects_the_view_without_its_portals() {
     assert!(
         !d.within(PARITY_FRACTION),
         "a render without portals passed as the sphere-portal view: {d:?}"
+    );
+}
+
+/// What the browser refuses while the renderer is built (unscoped there)
+/// surfaces from the frame as an error naming it, never as an image: the
+/// kernel with a float literal Chromium's WGSL compiler rejects (naga
+/// accepts it).
+#[wasm_bindgen_test]
+async fn a_kernel_the_browser_refuses_is_an_error_not_an_image() {
+    let ctx = common::context().await;
+    let (world, frame) = common::start_frame(common::level("corridor.txt"), 16, 16, 1);
+    let kernel = gpu::shader::kernel_source();
+    let refused = kernel.replace("0x1.fffffep+127f", "3.40282347e38");
+    assert_ne!(kernel, refused, "the kernel's F32_MAX literal moved");
+    let err = match Renderer::with_kernel(&ctx, world.flat(), KernelOptions::ALL, 16, 16, &refused)
+    {
+        Err(e) => e,
+        Ok(mut renderer) => renderer
+            .render_async(&frame)
+            .await
+            .expect_err("a kernel that failed to compile gave an image"),
+    };
+    console_log!("refused kernel: {err}");
+    assert!(err.to_string().contains("cannot be represented"), "{err}");
+}
+
+/// A device lost before or during a frame makes the frame an error.
+#[wasm_bindgen_test]
+async fn a_lost_device_is_an_error_not_an_image() {
+    let ctx = common::context().await;
+    let (world, frame) = common::start_frame(common::level("corridor.txt"), 16, 16, 1);
+    let mut renderer = common::renderer(&ctx, &world, &frame);
+    renderer.render_async(&frame).await.expect("a first frame");
+    ctx.device.destroy();
+    let err = renderer
+        .render_async(&frame)
+        .await
+        .expect_err("a destroyed device gave an image");
+    console_log!("lost device: {err}");
+    // The loss is seen, or the map it failed is.
+    assert!(
+        matches!(err, GpuError::DeviceLost(_) | GpuError::Map(_)),
+        "{err}"
     );
 }

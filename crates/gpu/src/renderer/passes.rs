@@ -88,9 +88,14 @@ impl Renderer {
                 crate::scope::scoped_async(&device, self.render_passes(frame, progress)).await;
             if let Some(e) = error {
                 self.ctx.check_alive()?;
+                // Building the renderer is unscoped here: what failed then
+                // (a shader the browser refused) is what the frame's
+                // scopes caught the consequence of, so it comes first.
+                let mut messages = self.ctx.take_uncaptured_errors();
+                messages.push(e.to_string());
                 return Err(GpuError::Wgpu {
                     during: "rendering",
-                    message: e.to_string(),
+                    message: messages.join("; "),
                 });
             }
             result
