@@ -31,9 +31,13 @@ pub const NO_WEBGPU: &[&str] = &[
     "--window-size=1400,1000",
 ];
 
-/// The built page (`scripts/web build`).
+/// The built page (`scripts/web build`): `$RAYGATE_WEB_SITE`, else
+/// `target/web/site`.
 pub fn site() -> PathBuf {
-    let site = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web/site");
+    let site = std::env::var_os("RAYGATE_WEB_SITE").map_or_else(
+        || Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web/site"),
+        PathBuf::from,
+    );
     assert!(
         site.join("index.html").is_file() && site.join("pkg/web_bg.wasm").is_file(),
         "no built page in {}: run scripts/web build first",

@@ -21,8 +21,8 @@ impl Files {
     }
 
     /// Adds (or replaces) `name`.
-    pub fn insert(&mut self, name: impl Into<String>, bytes: Vec<u8>) {
-        self.0.insert(name.into(), bytes);
+    pub fn insert(&mut self, name: impl Into<String>, bytes: impl Into<Vec<u8>>) {
+        self.0.insert(name.into(), bytes.into());
     }
 
     /// Adds every file of `other`, replacing those of the same name.
