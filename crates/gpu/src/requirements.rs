@@ -60,3 +60,24 @@ pub fn unsuitable_reason(adapter: &Adapter) -> Option<String> {
         Some(reasons.join(", "))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::bindings::{KERNEL_SAMPLED_TEXTURES, KERNEL_STORAGE_BUFFERS, TEXEL_ROW};
+
+    /// A browser gives what WebGPU's default limits promise, and often no
+    /// more: the kernel must run within them, or pages on such adapters
+    /// would have nothing to show.
+    #[test]
+    fn the_kernel_fits_webgpus_default_limits() {
+        let defaults = wgpu::Limits::default();
+        assert!(KERNEL_STORAGE_BUFFERS <= defaults.max_storage_buffers_per_shader_stage);
+        assert!(KERNEL_SAMPLED_TEXTURES <= defaults.max_sampled_textures_per_shader_stage);
+        assert!(TEXEL_ROW <= defaults.max_texture_dimension_2d);
+        let (wx, wy) = crate::shader::WORKGROUP_SIZE;
+        assert!(wx * wy <= defaults.max_compute_invocations_per_workgroup);
+        assert!(wx <= defaults.max_compute_workgroup_size_x);
+        assert!(wy <= defaults.max_compute_workgroup_size_y);
+        assert!(defaults.max_storage_textures_per_shader_stage >= 1);
+    }
+}

@@ -146,6 +146,7 @@ impl VisibilityPass {
 
     /// The last drawn pass's GPU time, where the device has timestamps,
     /// once its submission is done (waits for it otherwise).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn read_gpu_ms(&mut self, raster: &RasterRenderer) -> Result<Option<f64>, RasterError> {
         match (&self.timer, self.submitted.take()) {
             (Some(timer), Some(submission)) => timer.read_ms(

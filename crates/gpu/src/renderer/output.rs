@@ -99,3 +99,15 @@ pub(super) fn check_accumulator(
     }
     Ok(bytes)
 }
+
+#[cfg(test)]
+mod tests {
+    /// The running sums of a full-HD window fit one storage binding of
+    /// WebGPU's default limits, so a browser refines its frames.
+    #[test]
+    fn a_full_hd_accumulator_fits_webgpus_default_binding() {
+        let defaults = wgpu::Limits::default();
+        assert!(super::check_accumulator(&defaults, 1920, 1080).is_ok());
+        assert!(super::check_accumulator(&defaults, 8192, 8192).is_err());
+    }
+}
