@@ -152,7 +152,13 @@ pub(crate) fn choose(adapters: Vec<Adapter>, backends: Backends) -> Result<Adapt
 }
 
 pub(crate) fn adapter_line(info: &wgpu::AdapterInfo) -> String {
-    let mut s = format!("{} ({:?}, {:?}", info.name, info.backend, info.device_type);
+    // A browser may keep its adapter's name to itself.
+    let name = if info.name.is_empty() {
+        "unnamed adapter"
+    } else {
+        &info.name
+    };
+    let mut s = format!("{name} ({:?}, {:?}", info.backend, info.device_type);
     if !info.driver.is_empty() {
         let _ = write!(s, ", {}", info.driver);
         if !info.driver_info.is_empty() {
