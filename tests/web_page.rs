@@ -240,3 +240,54 @@ fn a_bad_level_opened_is_named_with_its_line_and_the_last_good_one_stays() {
     assert_eq!(after["level"].as_str(), Some("scene0"), "{after}");
     assert!(after["failed"].is_null(), "{after}");
 }
+
+#[test]
+#[ignore = "needs the built page and Chromium: scripts/web test"]
+fn r_switches_the_renderer_on_the_page_as_in_the_window() {
+    let browser = Browser::start(WEBGPU);
+    browser.open(&format!(
+        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
+        url()
+    ));
+    let state = browser.wait_for("frames", Duration::from_secs(240), frames_presented(2));
+    assert_eq!(state["renderer"].as_str(), Some("rt"), "{state}");
+    browser.send_keys("#view", "r");
+    let state = browser.wait_for("the switch", Duration::from_secs(240), |s| {
+        s["renderer"].as_str() == Some("raster-texture") || !s["failed"].is_null()
+    });
+    assert!(
+        state["failed"].is_null(),
+        "the page stopped: {}",
+        state["failed"]
+    );
+    let before = state["presented"].as_u64().unwrap();
+    let after = browser.wait_for(
+        "raster frames",
+        Duration::from_secs(120),
+        frames_presented(before + 3),
+    );
+    assert!(after["failed"].is_null(), "{after}");
+}
+
+#[test]
+#[ignore = "needs the built page and Chromium: scripts/web test"]
+fn a_canvas_past_the_limits_is_refused_on_the_page() {
+    let browser = Browser::start(WEBGPU);
+    browser.open(&format!(
+        "{}/?level=scene0&width=100000&height=100000",
+        url()
+    ));
+    let deadline = std::time::Instant::now() + Duration::from_secs(120);
+    let message = loop {
+        if let Some(m) = browser.problem() {
+            break m;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no message for an impossible size"
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    assert!(message.contains("100000"), "the figure named: {message}");
+    assert_eq!(browser.state()["presented"].as_u64(), Some(0));
+}

@@ -21,8 +21,13 @@ pub enum Offered {
 pub enum News<'a> {
     /// The window's GPU is up; `tracer` names the tracer and why.
     Started { level: &'a str, tracer: &'a str },
-    /// A frame was presented; `pose` is the camera's, level coordinates.
-    Presented { frames: u32, pose: &'a LevelPose },
+    /// A frame was presented by `renderer`; `pose` is the camera's, level
+    /// coordinates.
+    Presented {
+        frames: u32,
+        pose: &'a LevelPose,
+        renderer: &'a str,
+    },
     /// A script's `pose` command.
     Pose(&'a serde_json::Value),
     /// A level offered did not load (`file:line:col …`); the last good one

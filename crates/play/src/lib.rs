@@ -386,6 +386,7 @@ impl App {
         self.host.tell(News::Presented {
             frames: self.stats.presented,
             pose: &pose,
+            renderer: self.renderer.name(),
         });
         if let Some(seconds) = interval.filter(|_| self.frame_log) {
             let frame = self.stats.presented;

@@ -4,7 +4,7 @@
 //!
 //! News reaches the page as `news(kind, json)` calls on the function it
 //! gave [`start`]: `started` `{level, tracer}`, `presented` `{frames,
-//! pose}`, `pose` (a script's `pose` command, the pose itself),
+//! pose, renderer}`, `pose` (a script's `pose` command, the pose itself),
 //! `refused` `{message}` (a level that did not load; the last good one
 //! stays) and `failed` `{message}` (the window stopped).
 
@@ -216,9 +216,17 @@ impl Host for PageHost {
             News::Started { level, tracer } => {
                 ("started", json!({ "level": level, "tracer": tracer }))
             }
-            News::Presented { frames, pose } => (
+            News::Presented {
+                frames,
+                pose,
+                renderer,
+            } => (
                 "presented",
-                json!({ "frames": frames, "pose": play::pose::pose_json(pose) }),
+                json!({
+                    "frames": frames,
+                    "pose": play::pose::pose_json(pose),
+                    "renderer": renderer,
+                }),
             ),
             News::Pose(pose) => ("pose", pose.clone()),
             News::LevelRefused(message) => ("refused", json!({ "message": message })),

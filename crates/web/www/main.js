@@ -11,7 +11,7 @@ const canvas = document.getElementById('view');
 
 // What tests read: the window's news as it arrives.
 const state = window.raygate = {
-  started: null, presented: 0, pose: null, poses: [], failed: null, refused: [], level: null,
+  started: null, presented: 0, pose: null, renderer: null, poses: [], failed: null, refused: [], level: null,
 };
 
 const NO_WEBGPU =
@@ -40,6 +40,7 @@ function onNews(kind, json) {
     case 'presented':
       state.presented = news.frames;
       state.pose = news.pose;
+      state.renderer = news.renderer;
       break;
     case 'pose':
       state.poses.push(news);
