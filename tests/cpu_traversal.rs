@@ -175,6 +175,7 @@ fn check(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) -> usize {
 /// fresh rays (no instance skipped) four at a time, in their order, so
 /// neighbouring pixels of a view share a packet and random rays do not.
 fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
+    check_wide_packets(scene, rays, edge);
     let fresh: Vec<Ray> = rays
         .iter()
         .filter(|(_, skip)| *skip == NO_INSTANCE)
@@ -190,6 +191,45 @@ fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
                 bits(plain),
                 "ray {ray:?} in a packet: {hit:?} vs {plain:?}"
             );
+        }
+    }
+}
+
+/// Packets of four groups (what the render traces) give the plain
+/// traversal's hits bit for bit, for rays that skip the same instance
+/// sixteen at a time, and answer occlusion as `is_some` of those hits for
+/// every other lane (so that idle lanes sit beside traced ones).
+fn check_wide_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
+    let mut skips: Vec<u32> = rays.iter().map(|&(_, skip)| skip).collect();
+    skips.sort_unstable();
+    skips.dedup();
+    for skip in skips {
+        let same: Vec<Ray> = rays
+            .iter()
+            .filter(|&&(_, s)| s == skip)
+            .map(|&(ray, _)| ray)
+            .collect();
+        for block in same.chunks_exact(16) {
+            let groups: [[Ray; 4]; 4] =
+                std::array::from_fn(|g| std::array::from_fn(|k| block[g * 4 + k]));
+            let (hits, _) = packet::closest_hits_in(scene, &groups, skip, edge);
+            let wanted = std::array::from_fn(|g| std::array::from_fn(|k| (g + k) % 2 == 0));
+            let blocked =
+                (skip == NO_INSTANCE).then(|| packet::occluded(scene, &groups, &wanted, edge));
+            for (g, k) in (0..4).flat_map(|g| (0..4).map(move |k| (g, k))) {
+                let ray = &groups[g][k];
+                let plain = reference::closest_hit(scene, ray, skip, edge);
+                assert_eq!(
+                    bits(hits[g][k]),
+                    bits(plain),
+                    "ray {ray:?} skipping {skip} in a wide packet: {:?} vs {plain:?}",
+                    hits[g][k]
+                );
+                if let Some(blocked) = blocked {
+                    let expected = wanted[g][k] && plain.is_some();
+                    assert_eq!(blocked[g][k], expected, "occlusion of {ray:?}");
+                }
+            }
         }
     }
 }
@@ -508,11 +548,13 @@ fn packets_break_exact_ties_as_each_ray_alone() {
         (2, 0),
         "each ray keeps its first leaf's triangle"
     );
-    for quad in [
+    // Four quads: each a packet of its own, and the four one wide packet.
+    let quads = [
         [steep, shallow, steep, shallow],
         [shallow, steep, shallow, steep],
         [shallow, shallow, shallow, steep],
-    ] {
-        check_packets(&scene, &quad.map(|r| (r, NO_INSTANCE)), 0.0);
-    }
+        [steep, steep, shallow, steep],
+    ];
+    let rays: Vec<(Ray, u32)> = quads.iter().flatten().map(|&r| (r, NO_INSTANCE)).collect();
+    check_packets(&scene, &rays, 0.0);
 }

@@ -15,6 +15,7 @@
 
 pub mod bounce;
 pub mod camera;
+mod coherent;
 pub mod diff;
 pub mod intersect;
 pub mod light;

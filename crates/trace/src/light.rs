@@ -113,24 +113,88 @@ pub fn lit(
     normal: Vec3,
     sample: SampleId,
 ) -> Vec3 {
+    lit_known(scene, frame, lights, point, normal, sample, None)
+}
+
+/// Which light paths reach one shading point, found ahead of its shading
+/// by a packet of shadow rays ([`shadow_ray`]'s rays, whose answers are
+/// [`reaches`]'s): the point and normal they were traced for, the paths
+/// answered (bit `i` for path `i`) and of those the ones that get through.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shadows {
+    pub point: Vec3,
+    pub normal: Vec3,
+    pub answered: u64,
+    pub reached: u64,
+}
+
+/// [`lit`], taking each answer `known` holds for this very point and
+/// normal instead of tracing it again.
+#[inline]
+pub(crate) fn lit_known(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    point: Vec3,
+    normal: Vec3,
+    sample: SampleId,
+    known: Option<&Shadows>,
+) -> Vec3 {
     if frame.shadows == 0 {
         return crate::shade::irradiance(frame, point, normal);
     }
+    let known = known.filter(|k| k.point == point && k.normal == normal);
     let mut sum = Vec3::splat(frame.ambient);
-    for path in &lights.paths {
+    for (i, path) in lights.paths.iter().enumerate() {
         let target = aim(path, point, sample.light_square());
         let to_light = target - point;
         let cos = normal.dot(to_light.normalize_or_zero());
+        if cos <= 0.0 {
+            continue;
+        }
+        let answer = known
+            .filter(|k| i < 64 && k.answered & (1 << i) != 0)
+            .map(|k| k.reached & (1 << i) != 0);
         // Off the surface along its normal, towards the light: a shadow ray
         // started past an offset along itself could start past the wall
         // next to an edge and let light into a corner.
         let origin = point + normal * leave_offset(frame, point);
-        if cos <= 0.0 || !reaches(scene, frame, path, origin, target) {
+        if !answer.unwrap_or_else(|| reaches(scene, frame, path, origin, target)) {
             continue;
         }
         sum += Vec3::from(path.colour) * cos;
     }
     sum
+}
+
+/// The straight shadow ray [`lit`] traces from `point` (normal `normal`)
+/// towards direct light path `path` (`hops == 0`) for `sample`: `None`
+/// where the light does not face the point or the ray is degenerate
+/// (either way the light adds nothing there). Whether anything blocks it
+/// is [`reaches`]'s answer.
+#[inline]
+pub(crate) fn shadow_ray(
+    frame: &Frame,
+    path: &LightPath,
+    point: Vec3,
+    normal: Vec3,
+    sample: SampleId,
+) -> Option<Ray> {
+    debug_assert_eq!(path.hops, 0);
+    let target = aim(path, point, sample.light_square());
+    let cos = normal.dot((target - point).normalize_or_zero());
+    let origin = point + normal * leave_offset(frame, point);
+    let offset = target - origin;
+    let distance = offset.length();
+    if cos <= 0.0 || distance.is_nan() || distance <= 0.0 {
+        return None;
+    }
+    Some(Ray {
+        origin,
+        dir: offset / distance,
+        t_min: 0.0,
+        t_max: distance,
+    })
 }
 
 /// The point of `path`'s light a shadow ray from `point` aims at: its

@@ -8,7 +8,8 @@ use accel::layout::{Frame, Link, NO_LINK};
 use glam::Vec3;
 
 use crate::bounce::{bounce_square, cosine_direction};
-use crate::light::{LightPaths, SampleId, lit};
+use crate::coherent::Known;
+use crate::light::{LightPaths, SampleId, Shadows, lit, lit_known};
 use crate::rim::on_rim;
 use crate::shade::{albedo, shading_normal, surface_lit};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
@@ -84,12 +85,12 @@ pub fn follow<V: PathVisitor>(
     max_hops: u32,
     visitor: &mut V,
 ) -> (V::Out, PathStats) {
-    follow_traced(scene, frame, ray, skip, max_hops, visitor, None)
+    let mut nothing = Known::NONE;
+    follow_traced(scene, frame, ray, skip, max_hops, visitor, &mut nothing)
 }
 
-/// [`follow`] whose first segment's closest hit the caller has traced
-/// already (`first`, for `ray` with `skip`: the render's packets); `None`
-/// traces it here.
+/// [`follow`] taking the closest hits of the segments `known` holds (the
+/// render's packets traced them ahead) instead of tracing them again.
 #[inline]
 fn follow_traced<V: PathVisitor>(
     scene: &FlatScene,
@@ -98,14 +99,14 @@ fn follow_traced<V: PathVisitor>(
     mut skip: u32,
     max_hops: u32,
     visitor: &mut V,
-    mut first: Option<Option<Hit>>,
+    known: &mut Known,
 ) -> (V::Out, PathStats) {
     let mut stats = PathStats::default();
     let max_hops = crate::limits::bounded_hops(max_hops);
     loop {
         visitor.segment(&ray, skip);
         stats.rays += 1;
-        let found = match first.take() {
+        let found = match known.segment(&ray, skip) {
             Some(traced) => traced,
             None => closest_hit(scene, &ray, skip, frame.edge_tolerance),
         };
@@ -177,6 +178,8 @@ struct Shader<'a, F> {
     fog: Vec3,
     weight: Vec3,
     added: Vec3,
+    /// Shadow rays a packet traced ahead for one shading point.
+    shadows: Option<Shadows>,
     on_segment: F,
 }
 
@@ -196,19 +199,28 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
     #[inline(always)]
     fn surface(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
         if self.bounces_left == 0 {
-            let colour = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
+            let colour = surface_lit(
+                self.scene,
+                self.frame,
+                self.lights,
+                hit,
+                ray,
+                self.sample,
+                self.shadows.as_ref(),
+            );
             return self.added + self.weight * colour;
         }
         let point = ray.origin + ray.dir * hit.t;
         let normal = shading_normal(self.scene, hit, ray.dir);
         let albedo = albedo(self.scene, hit, point);
-        let light = lit(
+        let light = lit_known(
             self.scene,
             self.frame,
             self.lights,
             point,
             normal,
             self.sample,
+            self.shadows.as_ref(),
         );
         self.added += self.weight * albedo * light;
         self.weight *= albedo;
@@ -237,7 +249,15 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
     #[inline(always)]
     fn mirror(&mut self, ray: &Ray, hit: &Hit, r: f32, next: Ray) -> Option<Ray> {
         if r < 1.0 {
-            let own = surface_lit(self.scene, self.frame, self.lights, hit, ray, self.sample);
+            let own = surface_lit(
+                self.scene,
+                self.frame,
+                self.lights,
+                hit,
+                ray,
+                self.sample,
+                self.shadows.as_ref(),
+            );
             self.added += self.weight * own * (1.0 - r);
         }
         self.weight *= r;
@@ -294,18 +314,18 @@ pub fn trace_sample(
     sample: SampleId,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
-    trace_sample_from(scene, frame, lights, ray, None, sample, on_segment)
+    trace_sample_from(scene, frame, lights, ray, Known::NONE, sample, on_segment)
 }
 
-/// [`trace_sample`] of a camera ray whose closest hit the caller may have
-/// traced already (`first`: `closest_hit(scene, &ray, NO_INSTANCE, ..)`).
+/// [`trace_sample`] of a camera ray some of whose segments and shadow rays
+/// the caller has traced already (`known`).
 #[inline]
 pub(crate) fn trace_sample_from(
     scene: &FlatScene,
     frame: &Frame,
     lights: &LightPaths,
     ray: Ray,
-    mut first: Option<Option<Hit>>,
+    mut known: Known,
     sample: SampleId,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
@@ -321,6 +341,7 @@ pub(crate) fn trace_sample_from(
         fog: Vec3::from(frame.fog_colour),
         weight: Vec3::ONE,
         added: Vec3::ZERO,
+        shadows: known.shadows,
         on_segment,
     };
     // Portal and mirror hops are not scattering events: they spend the
@@ -335,7 +356,7 @@ pub(crate) fn trace_sample_from(
             NO_INSTANCE,
             hops_left,
             &mut shader,
-            first.take(),
+            &mut known,
         );
         total.rays += stats.rays;
         total.hops += stats.hops;

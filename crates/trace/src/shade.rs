@@ -7,7 +7,7 @@ use accel::FlatScene;
 use accel::layout::Frame;
 use glam::Vec3;
 
-use crate::light::{LightPaths, SampleId, lit};
+use crate::light::{LightPaths, SampleId, Shadows, lit_known};
 use crate::rim::{on_rim, rim_colour};
 use crate::traverse::Hit;
 use crate::vec::{transform_normal, v3};
@@ -42,7 +42,8 @@ pub fn irradiance(frame: &Frame, point: Vec3, normal: Vec3) -> Vec3 {
 
 /// Shaded colour of a non-portal surface with the frame's lighting
 /// (shadows, light through portals); with shadows off it is
-/// [`surface_colour`], bit for bit.
+/// [`surface_colour`], bit for bit. `known` may hold its shadow rays'
+/// answers, traced ahead.
 #[inline(always)]
 pub fn surface_lit(
     scene: &FlatScene,
@@ -51,10 +52,11 @@ pub fn surface_lit(
     hit: &Hit,
     ray: &crate::Ray,
     sample: SampleId,
+    known: Option<&Shadows>,
 ) -> Vec3 {
     let point = ray.origin + ray.dir * hit.t;
     let normal = shading_normal(scene, hit, ray.dir);
-    let light = lit(scene, frame, lights, point, normal, sample);
+    let light = lit_known(scene, frame, lights, point, normal, sample, known);
     albedo(scene, hit, point) * light
 }
 
