@@ -175,7 +175,7 @@ fn check(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) -> usize {
 /// fresh rays (no instance skipped) four at a time, in their order, so
 /// neighbouring pixels of a view share a packet and random rays do not.
 fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
-    check_wide_packets(scene, rays, edge);
+    check_masked_packets(scene, rays, edge);
     let fresh: Vec<Ray> = rays
         .iter()
         .filter(|(_, skip)| *skip == NO_INSTANCE)
@@ -195,11 +195,12 @@ fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
     }
 }
 
-/// Packets of four groups (what the render traces) give the plain
-/// traversal's hits bit for bit, for rays that skip the same instance
-/// sixteen at a time, and answer occlusion as `is_some` of those hits for
-/// every other lane (so that idle lanes sit beside traced ones).
-fn check_wide_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
+/// Packets of rays that skip the same instance (the render's continued
+/// segments past a portal), four at a time with one lane of three left
+/// out in turn, give the plain traversal's hits bit for bit, and answer
+/// occlusion (its shadow rays) as `is_some` of those hits for the wanted
+/// lanes.
+fn check_masked_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
     let mut skips: Vec<u32> = rays.iter().map(|&(_, skip)| skip).collect();
     skips.sort_unstable();
     skips.dedup();
@@ -209,25 +210,22 @@ fn check_wide_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
             .filter(|&&(_, s)| s == skip)
             .map(|&(ray, _)| ray)
             .collect();
-        for block in same.chunks_exact(16) {
-            let groups: [[Ray; 4]; 4] =
-                std::array::from_fn(|g| std::array::from_fn(|k| block[g * 4 + k]));
-            let (hits, _) = packet::closest_hits_in(scene, &groups, skip, edge);
-            let wanted = std::array::from_fn(|g| std::array::from_fn(|k| (g + k) % 2 == 0));
-            let blocked =
-                (skip == NO_INSTANCE).then(|| packet::occluded(scene, &groups, &wanted, edge));
-            for (g, k) in (0..4).flat_map(|g| (0..4).map(move |k| (g, k))) {
-                let ray = &groups[g][k];
+        for (n, quad) in same.chunks_exact(packet::LANES).enumerate() {
+            let quad: &[Ray; packet::LANES] = quad.try_into().unwrap();
+            let wanted = std::array::from_fn(|k| k != n % 3);
+            let (hits, _) = packet::closest_hits_masked(scene, quad, wanted, skip, edge);
+            let blocked = packet::occluded(scene, quad, wanted, edge);
+            for (k, ray) in quad.iter().enumerate() {
                 let plain = reference::closest_hit(scene, ray, skip, edge);
+                let expected = if wanted[k] { plain } else { None };
                 assert_eq!(
-                    bits(hits[g][k]),
-                    bits(plain),
-                    "ray {ray:?} skipping {skip} in a wide packet: {:?} vs {plain:?}",
-                    hits[g][k]
+                    bits(hits[k]),
+                    bits(expected),
+                    "ray {ray:?} skipping {skip} in a masked packet: {:?} vs {expected:?}",
+                    hits[k]
                 );
-                if let Some(blocked) = blocked {
-                    let expected = wanted[g][k] && plain.is_some();
-                    assert_eq!(blocked[g][k], expected, "occlusion of {ray:?}");
+                if skip == NO_INSTANCE {
+                    assert_eq!(blocked[k], expected.is_some(), "occlusion of {ray:?}");
                 }
             }
         }

@@ -106,11 +106,7 @@ fn tracers<'a>(view: &'a View, anchors: &'a Anchors) -> Vec<Tracer<'a>> {
             }),
         ),
         (
-            "raygate CPU, 4×4 packets (`packet::closest_hits_in`, as `render` traces)".into(),
-            Box::new(move |rays: &[Ray]| block_hits(flat, rays, edge)),
-        ),
-        (
-            "raygate CPU, 2×2 packets (`packet::closest_hits`)".into(),
+            "raygate CPU, 2×2 packets (`packet::closest_hits`, as `render` traces)".into(),
             Box::new(move |rays: &[Ray]| packet_hits(flat, rays, edge)),
         ),
         (
@@ -225,29 +221,6 @@ fn packet_hits_counted(flat: &accel::FlatScene, rays: &[Ray], edge: f32) -> (usi
         for x in (0..side).step_by(2) {
             let at = |dx: usize, dy: usize| rays[(y + dy) * side + x + dx];
             total = add(total, count(&[at(0, 0), at(1, 0), at(0, 1), at(1, 1)]));
-        }
-    }
-    total
-}
-
-/// How many of a tile's rays hit, traced as `render` traces them: in 4×4
-/// blocks of pixels, one packet of four 2×2 quads each (a tile of another
-/// size in 2×2 packets).
-fn block_hits(flat: &accel::FlatScene, rays: &[Ray], edge: f32) -> usize {
-    let side = TILE as usize;
-    if rays.len() != side * side {
-        return packet_hits(flat, rays, edge);
-    }
-    let mut total = 0;
-    for y in (0..side).step_by(4) {
-        for x in (0..side).step_by(4) {
-            let quads: [[Ray; 4]; 4] = std::array::from_fn(|g| {
-                let (qx, qy) = (x + 2 * (g % 2), y + 2 * (g / 2));
-                let at = |dx: usize, dy: usize| rays[(qy + dy) * side + qx + dx];
-                [at(0, 0), at(1, 0), at(0, 1), at(1, 1)]
-            });
-            let (hits, _) = trace::packet::closest_hits_in(flat, &quads, NO_INSTANCE, edge);
-            total += hits.iter().flatten().filter(|h| h.is_some()).count();
         }
     }
     total

@@ -8,7 +8,7 @@ use accel::layout::{Frame, Link, NO_LINK};
 use glam::Vec3;
 
 use crate::bounce::{bounce_square, cosine_direction};
-use crate::coherent::Known;
+use crate::coherent::{Ahead, Traced};
 use crate::light::{LightPaths, SampleId, Shadows, lit, lit_known};
 use crate::rim::on_rim;
 use crate::shade::{albedo, shading_normal, surface_lit};
@@ -85,12 +85,12 @@ pub fn follow<V: PathVisitor>(
     max_hops: u32,
     visitor: &mut V,
 ) -> (V::Out, PathStats) {
-    let mut nothing = Known::NONE;
+    let mut nothing = Traced::NONE;
     follow_traced(scene, frame, ray, skip, max_hops, visitor, &mut nothing)
 }
 
-/// [`follow`] taking the closest hits of the segments `known` holds (the
-/// render's packets traced them ahead) instead of tracing them again.
+/// [`follow`] taking the closest hits of the segments the caller traced
+/// ahead (`traced`: the render's packets) instead of tracing them again.
 #[inline]
 fn follow_traced<V: PathVisitor>(
     scene: &FlatScene,
@@ -99,14 +99,14 @@ fn follow_traced<V: PathVisitor>(
     mut skip: u32,
     max_hops: u32,
     visitor: &mut V,
-    known: &mut Known,
+    traced: &mut Traced,
 ) -> (V::Out, PathStats) {
     let mut stats = PathStats::default();
     let max_hops = crate::limits::bounded_hops(max_hops);
     loop {
         visitor.segment(&ray, skip);
         stats.rays += 1;
-        let found = match known.segment(&ray, skip) {
+        let found = match traced.segment(&ray, skip) {
             Some(traced) => traced,
             None => closest_hit(scene, &ray, skip, frame.edge_tolerance),
         };
@@ -179,7 +179,7 @@ struct Shader<'a, F> {
     weight: Vec3,
     added: Vec3,
     /// Shadow rays a packet traced ahead for one shading point.
-    shadows: Option<Shadows>,
+    shadows: Option<&'a Shadows>,
     on_segment: F,
 }
 
@@ -206,7 +206,7 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
                 hit,
                 ray,
                 self.sample,
-                self.shadows.as_ref(),
+                self.shadows,
             );
             return self.added + self.weight * colour;
         }
@@ -220,7 +220,7 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
             point,
             normal,
             self.sample,
-            self.shadows.as_ref(),
+            self.shadows,
         );
         self.added += self.weight * albedo * light;
         self.weight *= albedo;
@@ -256,7 +256,7 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
                 hit,
                 ray,
                 self.sample,
-                self.shadows.as_ref(),
+                self.shadows,
             );
             self.added += self.weight * own * (1.0 - r);
         }
@@ -314,18 +314,20 @@ pub fn trace_sample(
     sample: SampleId,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
-    trace_sample_from(scene, frame, lights, ray, Known::NONE, sample, on_segment)
+    let mut nothing = Ahead::none();
+    trace_sample_from(scene, frame, lights, ray, &mut nothing, sample, on_segment)
 }
 
-/// [`trace_sample`] of a camera ray some of whose segments and shadow rays
-/// the caller has traced already (`known`).
+/// [`trace_sample`] of a camera ray part of whose path the caller may have
+/// traced already (`ahead`; its first segment is `ray` with no instance
+/// skipped).
 #[inline]
 pub(crate) fn trace_sample_from(
     scene: &FlatScene,
     frame: &Frame,
     lights: &LightPaths,
     ray: Ray,
-    mut known: Known,
+    ahead: &mut Ahead,
     sample: SampleId,
     on_segment: impl FnMut(&Ray),
 ) -> (Vec3, PathStats) {
@@ -341,7 +343,7 @@ pub(crate) fn trace_sample_from(
         fog: Vec3::from(frame.fog_colour),
         weight: Vec3::ONE,
         added: Vec3::ZERO,
-        shadows: known.shadows,
+        shadows: ahead.shadows.as_ref(),
         on_segment,
     };
     // Portal and mirror hops are not scattering events: they spend the
@@ -356,7 +358,7 @@ pub(crate) fn trace_sample_from(
             NO_INSTANCE,
             hops_left,
             &mut shader,
-            &mut known,
+            &mut ahead.segments,
         );
         total.rays += stats.rays;
         total.hops += stats.hops;

@@ -9,7 +9,7 @@ use image::RgbaImage;
 use rayon::prelude::*;
 
 use crate::camera::{PixelRays, primary_ray};
-use crate::coherent::trace_block;
+use crate::coherent::{Ahead, trace_quad};
 use crate::light::{LightPaths, SampleId};
 use crate::portal::{trace_sample, trace_sample_from};
 
@@ -75,16 +75,10 @@ pub fn pixel_lit(
 /// one tile run through nearly the same nodes, so they stay in cache.
 const TILE: u32 = 8;
 
-/// Pixels a side of the blocks whose camera rays are traced as one packet
-/// of [`GROUPS`] 2×2 quads: wide enough that a node fetched serves sixteen
-/// rays, narrow enough that a block's rays mostly take the same nodes.
-const BLOCK: u32 = 4;
-const GROUPS: usize = 4;
-
 /// The image and what it cost. Bands of [`TILE`] rows run in parallel,
-/// each tile by tile and each tile in [`BLOCK`]-wide blocks, whose camera
-/// rays of a sample are traced as one packet ([`crate::packet`]); every
-/// pixel's colour depends on that pixel alone.
+/// each tile by tile and each tile in 2×2 quads, whose four camera rays of
+/// a sample are traced as one packet, and what follows them coherently
+/// ([`crate::packet`]); every pixel's colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     render_with_progress(scene, frame, &|_, _| {})
 }
@@ -148,16 +142,16 @@ struct Band<'a> {
 impl Band<'_> {
     /// Adds samples `ks` of every pixel of the rows from `y0` to `sums`
     /// (those rows, row-major), each pixel's in order, tile by tile and
-    /// block by block; the rays traced and the pixels whose sample `ks.start`
+    /// quad by quad; the rays traced and the pixels whose sample `ks.start`
     /// entered a portal.
     fn add(&self, y0: u32, ks: Range<u32>, sums: &mut [Vec3]) -> RenderStats {
         let w = self.frame.width;
         let y_end = y0 + sums.len() as u32 / w;
         let mut stats = RenderStats::default();
         for x0 in (0..w).step_by(TILE as usize) {
-            for y in (y0..y_end).step_by(BLOCK as usize) {
-                for x in (x0..(x0 + TILE).min(w)).step_by(BLOCK as usize) {
-                    self.block(x, y, y_end, ks.clone(), |(px, py), c, rays, portal| {
+            for y in (y0..y_end).step_by(2) {
+                for x in (x0..(x0 + TILE).min(w)).step_by(2) {
+                    self.quad(x, y, y_end, ks.clone(), |(px, py), c, rays, portal| {
                         sums[((py - y0) * w + px) as usize] += c;
                         stats.rays += rays;
                         stats.portal_pixels += portal as u64;
@@ -168,12 +162,13 @@ impl Band<'_> {
         stats
     }
 
-    /// The block at (x, y) inside the image and the band (rows below
-    /// `y_end`): for each sample of `ks`, its camera rays in one packet
-    /// (2×2 quads as the packet's groups), then `add(pixel, colour, rays,
-    /// entered a portal)` for each pixel inside, samples in order.
+    /// The quad at (x, y) inside the image and the band (rows below
+    /// `y_end`): for each sample of `ks`, its four camera rays in one
+    /// packet and what follows them coherently ([`trace_quad`]), then
+    /// `add(pixel, colour, rays, entered a portal)` for each pixel inside,
+    /// samples in order.
     #[inline(always)]
-    fn block(
+    fn quad(
         &self,
         x: u32,
         y: u32,
@@ -184,42 +179,37 @@ impl Band<'_> {
         let (frame, w) = (self.frame, self.frame.width);
         let n = frame.samples_per_pixel.max(1);
         let first = ks.start;
-        let pixels: [[(u32, u32); 4]; GROUPS] = std::array::from_fn(|g| {
-            let (qx, qy) = (x + 2 * (g as u32 % 2), y + 2 * (g as u32 / 2));
-            [(qx, qy), (qx + 1, qy), (qx, qy + 1), (qx + 1, qy + 1)]
-        });
-        let inside = pixels.map(|q| q.map(|(px, py)| px < w && py < y_end));
+        let pixels = [(x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1)];
+        let inside = pixels.map(|(px, py)| px < w && py < y_end);
         // Lanes outside the image trace a copy of an inside pixel's ray.
-        let lane_pixels = pixels.map(|q| q.map(|(px, py)| (px.min(w - 1), py.min(y_end - 1))));
+        let lane_pixels = pixels.map(|(px, py)| (px.min(w - 1), py.min(y_end - 1)));
+        // Built field by field: copying a constant array of them costs a
+        // call to memcpy per lane and quad.
+        let mut ahead: [Ahead; 4] = std::array::from_fn(|_| Ahead::none());
         for k in ks {
-            let rays = lane_pixels.map(|q| match self.fast {
-                Some(table) => table.rays(q),
-                None => q.map(|(px, py)| primary_ray(frame, px, py, k)),
+            let rays = match self.fast {
+                Some(table) => table.rays(lane_pixels),
+                None => lane_pixels.map(|(px, py)| primary_ray(frame, px, py, k)),
+            };
+            let samples = pixels.map(|(px, py)| SampleId {
+                pixel: [px, py],
+                index: k,
+                count: n,
             });
-            let samples = pixels.map(|q| {
-                q.map(|(px, py)| SampleId {
-                    pixel: [px, py],
-                    index: k,
-                    count: n,
-                })
-            });
-            let known = trace_block(self.scene, frame, self.lights, &rays, &inside, &samples);
-            for (g, lane) in (0..GROUPS).flat_map(|g| (0..4).map(move |l| (g, l))) {
-                if !inside[g][lane] {
-                    continue;
-                }
+            let (scene, lights) = (self.scene, self.lights);
+            trace_quad(scene, frame, lights, &rays, inside, &samples, &mut ahead);
+            for lane in (0..4).filter(|&lane| inside[lane]) {
                 let (c, stats) = trace_sample_from(
-                    self.scene,
+                    scene,
                     frame,
-                    self.lights,
-                    rays[g][lane],
-                    known[g][lane],
-                    samples[g][lane],
+                    lights,
+                    rays[lane],
+                    &mut ahead[lane],
+                    samples[lane],
                     |_| {},
                 );
-                let (px, py) = pixels[g][lane];
                 add(
-                    (px, py),
+                    pixels[lane],
                     c,
                     u64::from(stats.rays),
                     k == first && stats.hops > 0,

@@ -1,8 +1,8 @@
-//! Coherent rays through the two-level BVH together: groups of four rays,
-//! one per SIMD lane, `G` groups to a packet (a 2×2 quad of pixels is one
-//! group, a 4×4 block four), so one node fetch serves `4·G` rays and one
-//! box test four. The render traces its camera rays, its shadow rays
-//! towards each light and its first segments through a portal so.
+//! Four coherent rays through the two-level BVH at once, one per SIMD
+//! lane: rays from one eye (or towards one light) share most of their node
+//! visits, so one box test serves four rays. The render traces its camera
+//! rays (2×2 quads of pixels), its shadow rays towards each direct light
+//! and its first segments past a portal or mirror so.
 //!
 //! Closest hits are [`closest_hit`]'s, hit for hit. The packet visits nodes
 //! in one order for all lanes, which is not each ray's own order, and the
@@ -25,18 +25,14 @@
 //! its first hit a lane's interval is its own, so it enters every box its
 //! own traversal would), so a lane simply stops at its first hit.
 
-mod lanes;
-mod walk;
+mod quad;
 
 use accel::FlatScene;
-use glam::{BVec4A, Vec4};
+use glam::BVec4A;
 
-use crate::intersect::safe_inverse;
-use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit, simd_allowed};
-use lanes::{Lanes3, Packet};
-use walk::{Best, Mask, any, hit_instance};
+use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 
-/// Rays per group (SIMD lanes).
+/// Rays per packet (SIMD lanes).
 pub const LANES: usize = 4;
 
 /// Relative distance from a lane's best `t` within which a rejected hit or
@@ -47,6 +43,7 @@ const NEAR_TIE: f32 = 1e-4;
 
 /// The closest hits of four fresh rays (no instance skipped), each exactly
 /// `closest_hit(scene, &rays[k], NO_INSTANCE, edge)`.
+#[inline]
 pub fn closest_hits(scene: &FlatScene, rays: &[Ray; LANES], edge: f32) -> [Option<Hit>; LANES] {
     closest_hits_counted(scene, rays, edge).0
 }
@@ -54,125 +51,58 @@ pub fn closest_hits(scene: &FlatScene, rays: &[Ray; LANES], edge: f32) -> [Optio
 /// [`closest_hits`] and how many of the lanes were traced again alone (a
 /// near coincidence, or a ray the SIMD formulas cannot take): the retrace
 /// share the primary bench reports.
+#[inline]
 pub fn closest_hits_counted(
     scene: &FlatScene,
     rays: &[Ray; LANES],
     edge: f32,
 ) -> ([Option<Hit>; LANES], u32) {
-    let (hits, again) = closest_hits_in(scene, &[*rays], NO_INSTANCE, edge);
-    (hits[0], again)
+    closest_hits_masked(scene, rays, [true; LANES], NO_INSTANCE, edge)
 }
 
-/// The closest hits of `G` groups of four rays that all ignore instance
-/// `skip` (`NO_INSTANCE` for fresh rays), each exactly
-/// `closest_hit(scene, ray, skip, edge)`, and how many lanes were traced
-/// again alone.
-pub fn closest_hits_in<const G: usize>(
+/// The closest hits of the wanted lanes of four rays that all ignore
+/// instance `skip` (`NO_INSTANCE` for fresh rays), each exactly
+/// `closest_hit(scene, ray, skip, edge)`, the others `None` untraced; and
+/// how many lanes were traced again alone.
+#[inline]
+pub fn closest_hits_masked(
     scene: &FlatScene,
-    rays: &[[Ray; LANES]; G],
+    rays: &[Ray; LANES],
+    wanted: [bool; LANES],
     skip: u32,
     edge: f32,
-) -> ([[Option<Hit>; LANES]; G], u32) {
-    closest_hits_masked(scene, rays, &[[true; LANES]; G], skip, edge)
-}
-
-/// [`closest_hits_in`] for the wanted lanes only; the others are not
-/// traced and answer `None`.
-pub fn closest_hits_masked<const G: usize>(
-    scene: &FlatScene,
-    rays: &[[Ray; LANES]; G],
-    wanted: &[[bool; LANES]; G],
-    skip: u32,
-    edge: f32,
-) -> ([[Option<Hit>; LANES]; G], u32) {
-    let lanes = wanted.map(|w| BVec4A::new(w[0], w[1], w[2], w[3]));
-    let best = trace(scene, rays, &lanes, skip, edge, false);
+) -> ([Option<Hit>; LANES], u32) {
+    let lanes = BVec4A::from_array(wanted);
+    let best = quad::trace(scene, rays, lanes, skip, edge, false);
+    let retrace = ((best.unsure | best.unusable) & lanes).bitmask();
     let mut hits = best.hits;
-    let mut again = 0;
-    for g in 0..G {
-        let retrace = ((best.unsure[g] | best.unusable[g]) & lanes[g]).bitmask();
-        for (k, hit) in hits[g].iter_mut().enumerate() {
-            if retrace & (1 << k) != 0 {
-                *hit = closest_hit(scene, &rays[g][k], skip, edge);
-            }
+    for (k, hit) in hits.iter_mut().enumerate() {
+        if retrace & (1 << k) != 0 {
+            *hit = closest_hit(scene, &rays[k], skip, edge);
         }
-        again += retrace.count_ones();
     }
-    (hits, again)
+    (hits, retrace.count_ones())
 }
 
-/// Whether each wanted ray of `G` groups of four (fresh rays, no instance
-/// skipped) hits anything within its interval, exactly
+/// Whether each wanted ray of four (fresh rays, no instance skipped) hits
+/// anything within its interval, exactly
 /// `closest_hit(scene, ray, NO_INSTANCE, edge).is_some()`; the lanes not
 /// wanted are not traced and answer `false`.
-pub fn occluded<const G: usize>(
+#[inline]
+pub fn occluded(
     scene: &FlatScene,
-    rays: &[[Ray; LANES]; G],
-    wanted: &[[bool; LANES]; G],
+    rays: &[Ray; LANES],
+    wanted: [bool; LANES],
     edge: f32,
-) -> [[bool; LANES]; G] {
-    let lanes = wanted.map(|w| BVec4A::new(w[0], w[1], w[2], w[3]));
-    let best = trace(scene, rays, &lanes, NO_INSTANCE, edge, true);
-    let mut out = [[false; LANES]; G];
-    for g in 0..G {
-        let retrace = (best.unusable[g] & lanes[g]).bitmask();
-        for k in 0..LANES {
-            out[g][k] = if retrace & (1 << k) != 0 {
-                closest_hit(scene, &rays[g][k], NO_INSTANCE, edge).is_some()
-            } else {
-                lanes[g].test(k) && best.hits[g][k].is_some()
-            };
+) -> [bool; LANES] {
+    let lanes = BVec4A::from_array(wanted);
+    let best = quad::trace(scene, rays, lanes, NO_INSTANCE, edge, true);
+    let retrace = (best.unusable & lanes).bitmask();
+    std::array::from_fn(|k| {
+        if retrace & (1 << k) != 0 {
+            closest_hit(scene, &rays[k], NO_INSTANCE, edge).is_some()
+        } else {
+            wanted[k] && best.hits[k].is_some()
         }
-    }
-    out
-}
-
-/// The packet walk of both levels for the lanes of `lanes`.
-#[inline(always)]
-fn trace<const G: usize>(
-    scene: &FlatScene,
-    rays: &[[Ray; LANES]; G],
-    lanes: &Mask<G>,
-    skip: u32,
-    edge: f32,
-    first_hit_ends: bool,
-) -> Best<G> {
-    let mut best = Best {
-        t_max: rays.map(|g| Vec4::from_array(g.map(|r| r.t_max))),
-        hits: [[None; LANES]; G],
-        unsure: [BVec4A::FALSE; G],
-        unusable: [BVec4A::FALSE; G],
-        first_hit_ends,
-    };
-    let mut usable = *lanes;
-    for g in 0..G {
-        for (k, ray) in rays[g].iter().enumerate() {
-            if !simd_allowed(ray.origin, ray.dir, ray) {
-                usable[g].set(k, false);
-            }
-        }
-        best.unusable[g] = lanes[g] & !usable[g];
-    }
-    if !any(&usable) {
-        return best;
-    }
-    let world = Packet {
-        origin: rays.map(|g| Lanes3::new(g.map(|r| r.origin))),
-        dir: rays.map(|g| Lanes3::new(g.map(|r| r.dir))),
-        inv_dir: rays.map(|g| Lanes3::new(g.map(|r| safe_inverse(r.dir)))),
-        t_min: rays.map(|g| Vec4::from_array(g.map(|r| r.t_min))),
-    };
-    walk::walk(
-        &scene.tlas_nodes,
-        0,
-        &world,
-        &usable,
-        &mut best,
-        |leaf, active, entry, best| {
-            if leaf.first != skip {
-                hit_instance(scene, rays, leaf.first, edge, active, entry, best)
-            }
-        },
-    );
-    best
+    })
 }

@@ -1,0 +1,348 @@
+//! One packet of four rays, one per SIMD lane, through both levels.
+
+use std::mem::MaybeUninit;
+
+use accel::FlatScene;
+use accel::layout::{Node, Triangle};
+use glam::{BVec4A, Vec3, Vec4};
+
+use crate::intersect::safe_inverse;
+use crate::traverse::{Hit, Ray, STACK_SIZE, simd_allowed};
+use crate::vec::{transform_point, transform_vector};
+
+/// Rays per packet.
+use super::LANES;
+
+/// Relative distance from a lane's best `t` within which a rejected hit or
+/// a culled box sends the lane back to its own traversal: far above the
+/// few ulps by which a box entry and a triangle's `t` can round past each
+/// other, far below the gaps between a view's surfaces.
+use super::NEAR_TIE;
+
+/// A 3-vector per lane.
+#[derive(Clone, Copy)]
+struct Lanes3 {
+    x: Vec4,
+    y: Vec4,
+    z: Vec4,
+}
+
+impl Lanes3 {
+    fn new(v: [Vec3; LANES]) -> Lanes3 {
+        Lanes3 {
+            x: Vec4::from_array(v.map(|v| v.x)),
+            y: Vec4::from_array(v.map(|v| v.y)),
+            z: Vec4::from_array(v.map(|v| v.z)),
+        }
+    }
+
+    #[inline(always)]
+    fn minus(&self, p: [f32; 3]) -> Lanes3 {
+        Lanes3 {
+            x: self.x - Vec4::splat(p[0]),
+            y: self.y - Vec4::splat(p[1]),
+            z: self.z - Vec4::splat(p[2]),
+        }
+    }
+
+    /// `self × b` for one `b` in every lane, as `intersect`'s cross.
+    #[inline(always)]
+    fn cross(&self, b: [f32; 3]) -> Lanes3 {
+        let (bx, by, bz) = (Vec4::splat(b[0]), Vec4::splat(b[1]), Vec4::splat(b[2]));
+        Lanes3 {
+            x: self.y * bz - self.z * by,
+            y: self.z * bx - self.x * bz,
+            z: self.x * by - self.y * bx,
+        }
+    }
+
+    /// `self · b` summed as glam's `dot` sums: `(x + y) + z`.
+    #[inline(always)]
+    fn dot(&self, b: &Lanes3) -> Vec4 {
+        self.x * b.x + self.y * b.y + self.z * b.z
+    }
+
+    /// `b · self` for one `b` in every lane, summed as [`Lanes3::dot`].
+    #[inline(always)]
+    fn dot_one(&self, b: [f32; 3]) -> Vec4 {
+        Vec4::splat(b[0]) * self.x + Vec4::splat(b[1]) * self.y + Vec4::splat(b[2]) * self.z
+    }
+}
+
+/// Four rays in one level's space.
+struct Packet {
+    origin: Lanes3,
+    dir: Lanes3,
+    inv_dir: Lanes3,
+    t_min: Vec4,
+}
+
+/// The lanes' progress: best `t` so far, the best hits, the lanes that met
+/// a near coincidence and those the SIMD formulas could not take.
+pub(super) struct Best {
+    pub t_max: Vec4,
+    pub hits: [Option<Hit>; LANES],
+    pub unsure: BVec4A,
+    pub unusable: BVec4A,
+    /// Whether a lane's first hit ends it (occlusion): its best `t` then
+    /// drops below every entry, so no box takes the lane again.
+    first_hit_ends: bool,
+}
+
+impl Best {
+    #[inline(always)]
+    fn near_tie(&self) -> Vec4 {
+        self.t_max * (1.0 + NEAR_TIE)
+    }
+}
+
+/// A box test in every lane: which lanes enter `node` before their best
+/// `t`, with their entry distances; lanes culled by their best `t` alone
+/// and within [`NEAR_TIE`] of it are marked unsure.
+#[inline(always)]
+fn enters(node: &Node, ray: &Packet, lanes: BVec4A, best: &mut Best) -> (BVec4A, Vec4) {
+    let axis = |min: f32, max: f32, o: Vec4, inv: Vec4| {
+        let t0 = (Vec4::splat(min) - o) * inv;
+        let t1 = (Vec4::splat(max) - o) * inv;
+        (t0.min(t1), t0.max(t1))
+    };
+    let (lx, hx) = axis(node.min[0], node.max[0], ray.origin.x, ray.inv_dir.x);
+    let (ly, hy) = axis(node.min[1], node.max[1], ray.origin.y, ray.inv_dir.y);
+    let (lz, hz) = axis(node.min[2], node.max[2], ray.origin.z, ray.inv_dir.z);
+    let near = lx.max(ly).max(lz.max(ray.t_min));
+    let far = hx.min(hy).min(hz) * crate::intersect::SLAB_ROBUST;
+    let in_slabs = near.cmple(far) & lanes;
+    let before_best = near.cmple(best.t_max);
+    best.unsure |= in_slabs & !before_best & near.cmple(best.near_tie());
+    (in_slabs & before_best, near)
+}
+
+/// A pending node: its index, the lanes that entered it, their entries.
+type Pending = (u32, BVec4A, Vec4);
+
+/// The packet's version of `traverse::walk`: both children tested per step,
+/// the lanes that entered either go on, the child the nearest lane enters
+/// first is taken first, pops drop the lanes whose best lies before the
+/// entry. `leaf` gets the lanes that reached the leaf and their entries.
+#[inline(always)]
+fn walk(
+    nodes: &[Node],
+    root: u32,
+    ray: &Packet,
+    lanes: BVec4A,
+    best: &mut Best,
+    mut leaf: impl FnMut(&Node, BVec4A, Vec4, &mut Best),
+) {
+    let (mut active, mut entry) = enters(&nodes[root as usize], ray, lanes, best);
+    if !active.any() {
+        return;
+    }
+    let mut stack = [MaybeUninit::<Pending>::uninit(); STACK_SIZE];
+    let mut depth = 0;
+    let mut index = root;
+    loop {
+        let node = &nodes[index as usize];
+        if node.count == 0 {
+            let a = node.first;
+            let pair = &nodes[a as usize..a as usize + 2];
+            let (in_a, ta) = enters(&pair[0], ray, active, best);
+            let (in_b, tb) = enters(&pair[1], ray, active, best);
+            match (in_a.any(), in_b.any()) {
+                (true, true) => {
+                    let nearest = |lanes: BVec4A, t: Vec4| {
+                        Vec4::select(lanes, t, Vec4::INFINITY).min_element()
+                    };
+                    let a_first = nearest(in_a, ta) <= nearest(in_b, tb);
+                    let (near, far) = if a_first {
+                        ((a, in_a, ta), (a + 1, in_b, tb))
+                    } else {
+                        ((a + 1, in_b, tb), (a, in_a, ta))
+                    };
+                    // Deeper than the builders allow panics, as in `walk`.
+                    stack[depth] = MaybeUninit::new(far);
+                    depth += 1;
+                    (index, active, entry) = near;
+                    continue;
+                }
+                (true, false) => {
+                    (index, active, entry) = (a, in_a, ta);
+                    continue;
+                }
+                (false, true) => {
+                    (index, active, entry) = (a + 1, in_b, tb);
+                    continue;
+                }
+                (false, false) => {}
+            }
+        } else {
+            leaf(node, active, entry, best);
+        }
+        loop {
+            if depth == 0 {
+                return;
+            }
+            depth -= 1;
+            // SAFETY: every entry below `depth` was written above.
+            let (next, lanes, t_near) = unsafe { stack[depth].assume_init() };
+            let keep = lanes & t_near.cmple(best.t_max);
+            best.unsure |= lanes & !keep & t_near.cmple(best.near_tie());
+            if keep.any() {
+                (index, active, entry) = (next, keep, t_near);
+                break;
+            }
+        }
+    }
+}
+
+/// Möller–Trumbore against one triangle in every lane, `intersect`'s
+/// formulas lane for lane: the lanes with a hit past `t_min` (whatever
+/// their best) and the hits' `t`, `u`, `v`.
+#[inline(always)]
+fn triangle(tri: &Triangle, ray: &Packet, edge: f32) -> (BVec4A, Vec4, Vec4, Vec4) {
+    let v0 = [tri.v0[0], tri.v0[1], tri.v0[2]];
+    let e1 = [tri.v1[0] - v0[0], tri.v1[1] - v0[1], tri.v1[2] - v0[2]];
+    let e2 = [tri.v2[0] - v0[0], tri.v2[1] - v0[1], tri.v2[2] - v0[2]];
+    let p = ray.dir.cross(e2);
+    let det = p.dot_one(e1);
+    let inv_det = Vec4::ONE / det;
+    let s = ray.origin.minus(v0);
+    let u = s.dot(&p) * inv_det;
+    let q = s.cross(e1);
+    let v = ray.dir.dot(&q) * inv_det;
+    let t = q.dot_one(e2) * inv_det;
+    let (lo, hi) = (Vec4::splat(-edge), Vec4::splat(1.0 + edge));
+    let hit = det.cmpne(Vec4::ZERO)
+        & u.cmpge(lo)
+        & u.cmple(hi)
+        & v.cmpge(lo)
+        & (u + v).cmple(hi)
+        & t.cmpgt(ray.t_min);
+    (hit, t, u, v)
+}
+
+/// One instance's bottom level for the lanes `lanes`, which entered its
+/// top-level leaf at `leaf_entry`.
+fn hit_instance(
+    scene: &FlatScene,
+    rays: &[Ray; LANES],
+    instance: u32,
+    edge: f32,
+    lanes: BVec4A,
+    leaf_entry: Vec4,
+    best: &mut Best,
+) {
+    let inst = &scene.instances[instance as usize];
+    let mut origin = [Vec3::ZERO; LANES];
+    let mut dir = [Vec3::ZERO; LANES];
+    let mut inv_dir = [Vec3::ZERO; LANES];
+    let mut usable = lanes;
+    for (k, ray) in rays.iter().enumerate() {
+        origin[k] = transform_point(&inst.object_from_world, ray.origin);
+        dir[k] = transform_vector(&inst.object_from_world, ray.dir);
+        inv_dir[k] = safe_inverse(dir[k]);
+        if !simd_allowed(origin[k], dir[k], ray) {
+            usable.set(k, false);
+        }
+    }
+    best.unusable |= lanes & !usable;
+    if !usable.any() {
+        return;
+    }
+    let object = Packet {
+        origin: Lanes3::new(origin),
+        dir: Lanes3::new(dir),
+        inv_dir: Lanes3::new(inv_dir),
+        t_min: Vec4::from_array(rays.map(|r| r.t_min)),
+    };
+    let triangles = &scene.triangles[..];
+    walk(
+        &scene.blas_nodes,
+        inst.blas_root,
+        &object,
+        usable,
+        best,
+        |leaf, active, entry, best| {
+            let entered = entry.max(leaf_entry);
+            let first = leaf.first as usize;
+            for (k, tri) in triangles[first..first + leaf.count as usize]
+                .iter()
+                .enumerate()
+            {
+                let (hit, t, u, v) = triangle(tri, &object, edge);
+                let hit = hit & active;
+                let closer = hit & t.cmplt(best.t_max);
+                best.unsure |=
+                    (hit & !closer & t.cmple(best.near_tie())) | (closer & t.cmplt(entered));
+                if !closer.any() {
+                    continue;
+                }
+                let ended = if best.first_hit_ends {
+                    Vec4::NEG_INFINITY
+                } else {
+                    t
+                };
+                best.t_max = Vec4::select(closer, ended, best.t_max);
+                let bits = closer.bitmask();
+                for lane in 0..LANES {
+                    if bits & (1 << lane) != 0 {
+                        best.hits[lane] = Some(Hit {
+                            t: t[lane],
+                            u: u[lane],
+                            v: v[lane],
+                            instance,
+                            triangle: leaf.first + k as u32,
+                        });
+                    }
+                }
+            }
+        },
+    );
+}
+
+/// The packet walk of both levels for the lanes of `lanes`, ignoring
+/// instance `skip`.
+pub(super) fn trace(
+    scene: &FlatScene,
+    rays: &[Ray; LANES],
+    lanes: BVec4A,
+    skip: u32,
+    edge: f32,
+    first_hit_ends: bool,
+) -> Best {
+    let mut best = Best {
+        t_max: Vec4::from_array(rays.map(|r| r.t_max)),
+        hits: [None; LANES],
+        unsure: BVec4A::FALSE,
+        unusable: BVec4A::FALSE,
+        first_hit_ends,
+    };
+    let mut usable = lanes;
+    let inv_dir = rays.map(|r| safe_inverse(r.dir));
+    for (k, ray) in rays.iter().enumerate() {
+        if !simd_allowed(ray.origin, ray.dir, ray) {
+            usable.set(k, false);
+        }
+    }
+    best.unusable = lanes & !usable;
+    if usable.any() {
+        let world = Packet {
+            origin: Lanes3::new(rays.map(|r| r.origin)),
+            dir: Lanes3::new(rays.map(|r| r.dir)),
+            inv_dir: Lanes3::new(inv_dir),
+            t_min: Vec4::from_array(rays.map(|r| r.t_min)),
+        };
+        walk(
+            &scene.tlas_nodes,
+            0,
+            &world,
+            usable,
+            &mut best,
+            |leaf, active, entry, best| {
+                if leaf.first != skip {
+                    hit_instance(scene, rays, leaf.first, edge, active, entry, best)
+                }
+            },
+        );
+    }
+    best
+}
