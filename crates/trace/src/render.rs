@@ -126,9 +126,11 @@ pub fn render_with_progress(
 
 /// Each pixel's sum divided by `count`, in 8 bits.
 fn mean_bytes(sums: &[Vec3], count: u32) -> Vec<u8> {
-    sums.iter()
-        .flat_map(|&sum| to_rgba8(sum / count as f32))
-        .collect()
+    let mut bytes = Vec::with_capacity(sums.len() * 4);
+    for &sum in sums {
+        bytes.extend_from_slice(&to_rgba8(sum / count as f32));
+    }
+    bytes
 }
 
 /// What one band of rows is traced with.

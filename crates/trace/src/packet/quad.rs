@@ -28,11 +28,19 @@ struct Lanes3 {
 }
 
 impl Lanes3 {
+    #[inline(always)]
     fn new(v: [Vec3; LANES]) -> Lanes3 {
+        Lanes3::of(|k| v[k])
+    }
+
+    /// Lane `k` from `f(k)`.
+    #[inline(always)]
+    fn of(f: impl Fn(usize) -> Vec3) -> Lanes3 {
+        let v = per_lane(f);
         Lanes3 {
-            x: Vec4::from_array(v.map(|v| v.x)),
-            y: Vec4::from_array(v.map(|v| v.y)),
-            z: Vec4::from_array(v.map(|v| v.z)),
+            x: Vec4::new(v[0].x, v[1].x, v[2].x, v[3].x),
+            y: Vec4::new(v[0].y, v[1].y, v[2].y, v[3].y),
+            z: Vec4::new(v[0].z, v[1].z, v[2].z, v[3].z),
         }
     }
 
@@ -67,6 +75,19 @@ impl Lanes3 {
     fn dot_one(&self, b: [f32; 3]) -> Vec4 {
         Vec4::splat(b[0]) * self.x + Vec4::splat(b[1]) * self.y + Vec4::splat(b[2]) * self.z
     }
+}
+
+/// `[f(0), f(1), f(2), f(3)]`, written out: `array::map` and `from_fn`
+/// are not always inlined, and the packet's setup runs once per packet.
+#[inline(always)]
+fn per_lane<T>(f: impl Fn(usize) -> T) -> [T; LANES] {
+    [f(0), f(1), f(2), f(3)]
+}
+
+/// `f(k)` in lane `k`.
+#[inline(always)]
+fn lane_values(f: impl Fn(usize) -> f32) -> Vec4 {
+    Vec4::new(f(0), f(1), f(2), f(3))
 }
 
 /// Four rays in one level's space.
@@ -252,7 +273,7 @@ fn hit_instance(
         origin: Lanes3::new(origin),
         dir: Lanes3::new(dir),
         inv_dir: Lanes3::new(inv_dir),
-        t_min: Vec4::from_array(rays.map(|r| r.t_min)),
+        t_min: lane_values(|k| rays[k].t_min),
     };
     let triangles = &scene.triangles[..];
     walk(
@@ -310,14 +331,14 @@ pub(super) fn trace(
     first_hit_ends: bool,
 ) -> Best {
     let mut best = Best {
-        t_max: Vec4::from_array(rays.map(|r| r.t_max)),
+        t_max: lane_values(|k| rays[k].t_max),
         hits: [None; LANES],
         unsure: BVec4A::FALSE,
         unusable: BVec4A::FALSE,
         first_hit_ends,
     };
     let mut usable = lanes;
-    let inv_dir = rays.map(|r| safe_inverse(r.dir));
+    let inv_dir = per_lane(|k| safe_inverse(rays[k].dir));
     for (k, ray) in rays.iter().enumerate() {
         if !simd_allowed(ray.origin, ray.dir, ray) {
             usable.set(k, false);
@@ -326,10 +347,10 @@ pub(super) fn trace(
     best.unusable = lanes & !usable;
     if usable.any() {
         let world = Packet {
-            origin: Lanes3::new(rays.map(|r| r.origin)),
-            dir: Lanes3::new(rays.map(|r| r.dir)),
+            origin: Lanes3::of(|k| rays[k].origin),
+            dir: Lanes3::of(|k| rays[k].dir),
             inv_dir: Lanes3::new(inv_dir),
-            t_min: Vec4::from_array(rays.map(|r| r.t_min)),
+            t_min: lane_values(|k| rays[k].t_min),
         };
         walk(
             &scene.tlas_nodes,
