@@ -199,8 +199,7 @@ fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
 /// segments past a portal), four at a time with one lane of three left
 /// out in turn, give the plain traversal's hits bit for bit, and answer
 /// occlusion (its shadow rays) as `is_some` of those hits for the wanted
-/// lanes, and whether a ray meets the skipped instance at all (a light
-/// chain's first portal) as the single-ray instance test.
+/// lanes.
 fn check_masked_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
     let mut skips: Vec<u32> = rays.iter().map(|&(_, skip)| skip).collect();
     skips.sort_unstable();
@@ -216,9 +215,6 @@ fn check_masked_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
             let wanted = std::array::from_fn(|k| k != n % 3);
             let (hits, _) = packet::closest_hits_masked(scene, quad, wanted, skip, edge);
             let blocked = packet::occluded(scene, quad, wanted, edge);
-            let on_instance = (skip != NO_INSTANCE)
-                .then(|| packet::hits_instance(scene, quad, wanted, skip, edge))
-                .unwrap_or_default();
             for (k, ray) in quad.iter().enumerate() {
                 let plain = reference::closest_hit(scene, ray, skip, edge);
                 let expected = if wanted[k] { plain } else { None };
@@ -230,10 +226,6 @@ fn check_masked_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
                 );
                 if skip == NO_INSTANCE {
                     assert_eq!(blocked[k], expected.is_some(), "occlusion of {ray:?}");
-                } else {
-                    let alone = trace::traverse::instance_hit(scene, ray, skip, edge);
-                    let seen = wanted[k] && alone.is_some();
-                    assert_eq!(on_instance[k], seen, "{ray:?} against instance {skip}");
                 }
             }
         }

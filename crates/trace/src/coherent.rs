@@ -183,8 +183,8 @@ fn first_hops(
     }
 }
 
-/// The shadow rays from each lane's shading point towards every light
-/// path, one packet per path.
+/// The shadow rays from each lane's shading point towards every direct
+/// light path, one packet per path.
 fn shadows(
     scene: &FlatScene,
     frame: &Frame,
@@ -211,32 +211,24 @@ fn shadows(
         });
     }
     for (i, path) in lights.paths.iter().enumerate().take(64) {
+        if path.hops != 0 {
+            continue;
+        }
         let rays: [Option<Ray>; LANES] = std::array::from_fn(|k| {
             let (point, normal) = shading[k]?;
             shadow_ray(frame, path, point, normal, samples[k])
         });
         let wanted = rays.map(|r| r.is_some());
-        let rays = rays.map(|r| r.unwrap_or(IDLE));
-        let edge = frame.edge_tolerance;
-        // Whether each lane's light gets through, where the packet decides
-        // it: a direct light's ray unblocked, or a chain's ray that cannot
-        // even reach the chain's first portal (which ends `reaches` at
-        // once); the chains that can are followed ray by ray.
-        let decided: [Option<bool>; LANES] = if path.hops == 0 {
-            let blocked = packet::occluded(scene, &rays, wanted, edge);
-            std::array::from_fn(|k| Some(wanted[k] && !blocked[k]))
-        } else {
-            let towards = rays.map(|r| Ray {
-                t_max: f32::MAX,
-                ..r
-            });
-            let seen = packet::hits_instance(scene, &towards, wanted, path.entries[0], edge);
-            std::array::from_fn(|k| (!wanted[k] || !seen[k]).then_some(false))
-        };
+        let blocked = packet::occluded(
+            scene,
+            &rays.map(|r| r.unwrap_or(IDLE)),
+            wanted,
+            frame.edge_tolerance,
+        );
         for k in 0..LANES {
-            if let (Some(s), Some(reached)) = (ahead[k].shadows.as_mut(), decided[k]) {
+            if let Some(s) = ahead[k].shadows.as_mut() {
                 s.answered |= 1 << i;
-                s.reached |= u64::from(reached) << i;
+                s.reached |= u64::from(wanted[k] && !blocked[k]) << i;
             }
         }
     }

@@ -167,12 +167,11 @@ pub(crate) fn lit_known(
     sum
 }
 
-/// The straight shadow ray [`reaches`] starts from `point` (normal
-/// `normal`) towards light path `path`'s (virtual) light for `sample`:
-/// `None` where the light does not face the point or the ray is
-/// degenerate (either way the light adds nothing there). For a direct
-/// light, whether anything blocks it is [`reaches`]'s answer; a chain's
-/// ray must first reach the chain's first portal, past its `t_max`.
+/// The straight shadow ray [`lit`] traces from `point` (normal `normal`)
+/// towards direct light path `path` (`hops == 0`) for `sample`: `None`
+/// where the light does not face the point or the ray is degenerate
+/// (either way the light adds nothing there). Whether anything blocks it
+/// is [`reaches`]'s answer.
 #[inline]
 pub(crate) fn shadow_ray(
     frame: &Frame,
@@ -181,6 +180,7 @@ pub(crate) fn shadow_ray(
     normal: Vec3,
     sample: SampleId,
 ) -> Option<Ray> {
+    debug_assert_eq!(path.hops, 0);
     let target = aim(path, point, sample.light_square());
     let cos = normal.dot((target - point).normalize_or_zero());
     let origin = point + normal * leave_offset(frame, point);

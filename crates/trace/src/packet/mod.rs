@@ -30,7 +30,7 @@ mod quad;
 use accel::FlatScene;
 use glam::BVec4A;
 
-use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit, instance_hit};
+use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 
 /// Rays per packet (SIMD lanes).
 pub const LANES: usize = 4;
@@ -101,29 +101,6 @@ pub fn occluded(
     std::array::from_fn(|k| {
         if retrace & (1 << k) != 0 {
             closest_hit(scene, &rays[k], NO_INSTANCE, edge).is_some()
-        } else {
-            wanted[k] && best.hits[k].is_some()
-        }
-    })
-}
-
-/// Whether each wanted ray of four hits instance `instance` at all,
-/// exactly `instance_hit(scene, ray, instance, edge).is_some()`; the lanes
-/// not wanted are not traced and answer `false`.
-#[inline]
-pub fn hits_instance(
-    scene: &FlatScene,
-    rays: &[Ray; LANES],
-    wanted: [bool; LANES],
-    instance: u32,
-    edge: f32,
-) -> [bool; LANES] {
-    let lanes = BVec4A::from_array(wanted);
-    let best = quad::trace_instance(scene, rays, lanes, instance, edge);
-    let retrace = (best.unusable & lanes).bitmask();
-    std::array::from_fn(|k| {
-        if retrace & (1 << k) != 0 {
-            instance_hit(scene, &rays[k], instance, edge).is_some()
         } else {
             wanted[k] && best.hits[k].is_some()
         }

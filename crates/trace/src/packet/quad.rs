@@ -320,28 +320,6 @@ fn hit_instance(
     );
 }
 
-/// The walk of instance `instance`'s bottom level alone for the lanes of
-/// `lanes`, each stopping at its first hit.
-pub(super) fn trace_instance(
-    scene: &FlatScene,
-    rays: &[Ray; LANES],
-    lanes: BVec4A,
-    instance: u32,
-    edge: f32,
-) -> Best {
-    let mut best = Best {
-        t_max: lane_values(|k| rays[k].t_max),
-        hits: [None; LANES],
-        unsure: BVec4A::FALSE,
-        unusable: BVec4A::FALSE,
-        first_hit_ends: true,
-    };
-    // No top-level box was entered: no entry to compare hits with.
-    let entry = Vec4::NEG_INFINITY;
-    hit_instance(scene, rays, instance, edge, lanes, entry, &mut best);
-    best
-}
-
 /// The packet walk of both levels for the lanes of `lanes`, ignoring
 /// instance `skip`.
 pub(super) fn trace(
