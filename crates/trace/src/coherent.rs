@@ -16,7 +16,7 @@ use crate::light::{LightPaths, SampleId, Shadows, shadow_ray};
 use crate::packet::{self, LANES};
 use crate::portal::{continue_through, reflect};
 use crate::rim::on_rim;
-use crate::shade::shading_normal;
+use crate::shade::{shading_normal, surface_lit};
 use crate::traverse::{Hit, Ray};
 
 /// A segment traced ahead: its ray, the instance it skips, its closest hit.
@@ -119,6 +119,33 @@ pub(crate) fn trace_quad(
     if shadowed {
         shadows(scene, frame, lights, &last, samples, ahead);
     }
+}
+
+/// The colour of a camera ray's path that ends on its first segment with
+/// neither a hop nor a bounce (a miss, or a plain surface in a frame
+/// without bounces), from its hit traced ahead: the hop loop's shader's
+/// own arithmetic (nothing added yet, full weight), without its setup.
+/// `None` for any other path.
+#[inline(always)]
+pub(crate) fn first_segment_colour(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    ray: &Ray,
+    ahead: &Ahead,
+    sample: SampleId,
+) -> Option<Vec3> {
+    let (added, weight) = (Vec3::ZERO, Vec3::ONE);
+    let Some(hit) = ahead.segments.first? else {
+        return Some(added + weight * Vec3::from(frame.fog_colour));
+    };
+    let inst = &scene.instances[hit.instance as usize];
+    if frame.bounces != 0 || inst.link != NO_LINK || inst.mirror > 0.0 {
+        return None;
+    }
+    let shadows = ahead.shadows.as_ref();
+    let colour = surface_lit(scene, frame, lights, &hit, ray, sample, shadows);
+    Some(added + weight * colour)
 }
 
 /// Whether the hop loop shades `hit` as a surface (neither a mirror nor a

@@ -9,7 +9,7 @@ use image::RgbaImage;
 use rayon::prelude::*;
 
 use crate::camera::{PixelRays, primary_ray};
-use crate::coherent::{Ahead, trace_quad};
+use crate::coherent::{Ahead, first_segment_colour, trace_quad};
 use crate::light::{LightPaths, SampleId};
 use crate::portal::{trace_sample, trace_sample_from};
 
@@ -201,21 +201,18 @@ impl Band<'_> {
             let (scene, lights) = (self.scene, self.lights);
             trace_quad(scene, frame, lights, &rays, inside, &samples, &mut ahead);
             for lane in (0..4).filter(|&lane| inside[lane]) {
-                let (c, stats) = trace_sample_from(
-                    scene,
-                    frame,
-                    lights,
-                    rays[lane],
-                    &mut ahead[lane],
-                    samples[lane],
-                    |_| {},
-                );
-                add(
-                    pixels[lane],
-                    c,
-                    u64::from(stats.rays),
-                    k == first && stats.hops > 0,
-                );
+                let (ray, sample) = (&rays[lane], samples[lane]);
+                let quick = first_segment_colour(scene, frame, lights, ray, &ahead[lane], sample);
+                let (c, rays, hopped) = match quick {
+                    Some(c) => (c, 1, false),
+                    None => {
+                        let ahead = &mut ahead[lane];
+                        let (c, stats) =
+                            trace_sample_from(scene, frame, lights, *ray, ahead, sample, |_| {});
+                        (c, stats.rays, stats.hops > 0)
+                    }
+                };
+                add(pixels[lane], c, u64::from(rays), k == first && hopped);
             }
         }
     }
