@@ -264,6 +264,55 @@ fn bunny_primary_rays_hit_exactly_as_before() {
     assert!(hits > 10_000, "the view must show the bunny");
 }
 
+/// Rotated, unevenly scaled instances, so that every entry of their
+/// object-from-world rows is a general float and the packets' object-space
+/// rays must round exactly as the single ray's (the summation order of
+/// each row's dot product shows in the hits' bits): a view, and rays from
+/// scattered origins towards points inside the instances' box.
+#[test]
+fn rotated_instances_hit_exactly_as_before() {
+    let text = "stanford-bunny 0.1 0.2 -0.3 17 33 -21 1.3 0.7 1.1\n\
+        cube 0.9 0.1 0.4 41 -12 67 0.3 0.45 0.2\n";
+    let level = Level::parse(text, "rotated", &levels().join("models")).unwrap();
+    let (lo, hi) = level.bounds();
+    let centre = (lo + hi) * 0.5;
+    let eye = centre + DVec3::new(0.3, 0.2, 1.0) * (0.9 * (hi - lo).length());
+    let (world, frame) = view(level, Camera::look_at(eye, centre, 45.0), 120, 80);
+    assert!(
+        world.flat().instances.len() >= 2,
+        "the instances keep their own trees"
+    );
+    let hits = check(world.flat(), &primary(&frame), frame.edge_tolerance);
+    assert!(
+        hits > 1_000,
+        "the view must show the instances: {hits} hits"
+    );
+    let root = &world.flat().tlas_nodes[0];
+    let (lo, hi) = (root.min, root.max);
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let mut point = |scale: f32| {
+        let mut at = |i: usize| {
+            let (mid, half) = ((lo[i] + hi[i]) * 0.5, (hi[i] - lo[i]) * 0.5 * scale);
+            rng.range(mid - half, mid + half)
+        };
+        Vec3::new(at(0), at(1), at(2))
+    };
+    let rays: Vec<(Ray, u32)> = (0..20_000)
+        .map(|_| {
+            let origin = point(3.0);
+            let ray = Ray {
+                origin,
+                dir: (point(0.8) - origin).normalize(),
+                t_min: 0.0,
+                t_max: f32::MAX,
+            };
+            (ray, NO_INSTANCE)
+        })
+        .collect();
+    let hits = check(world.flat(), &rays, frame.edge_tolerance);
+    assert!(hits > 5_000, "most rays aim at the instances: {hits} hits");
+}
+
 /// Collects every segment a path traces with the instance it skips.
 struct Segments(Vec<(Ray, u32)>);
 

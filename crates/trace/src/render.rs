@@ -127,6 +127,13 @@ pub fn render_with_progress(
 /// Each pixel's sum divided by `count`, in 8 bits.
 fn mean_bytes(sums: &[Vec3], count: u32) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(sums.len() * 4);
+    if count == 1 {
+        // x / 1 is x exactly (NaN too, which stores as 0 either way).
+        for &sum in sums {
+            bytes.extend_from_slice(&to_rgba8(sum));
+        }
+        return bytes;
+    }
     for &sum in sums {
         bytes.extend_from_slice(&to_rgba8(sum / count as f32));
     }

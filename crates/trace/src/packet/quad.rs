@@ -6,9 +6,7 @@ use accel::FlatScene;
 use accel::layout::{Node, Triangle};
 use glam::{BVec4A, Vec3, Vec4};
 
-use crate::intersect::safe_inverse;
-use crate::traverse::{Hit, Ray, STACK_SIZE, simd_allowed};
-use crate::vec::{transform_point, transform_vector};
+use crate::traverse::{Hit, Ray, STACK_SIZE};
 
 /// Rays per packet.
 use super::LANES;
@@ -28,11 +26,6 @@ struct Lanes3 {
 }
 
 impl Lanes3 {
-    #[inline(always)]
-    fn new(v: [Vec3; LANES]) -> Lanes3 {
-        Lanes3::of(|k| v[k])
-    }
-
     /// Lane `k` from `f(k)`.
     #[inline(always)]
     fn of(f: impl Fn(usize) -> Vec3) -> Lanes3 {
@@ -50,6 +43,30 @@ impl Lanes3 {
             x: self.x - Vec4::splat(p[0]),
             y: self.y - Vec4::splat(p[1]),
             z: self.z - Vec4::splat(p[2]),
+        }
+    }
+
+    /// Lanes whose three components are all finite (`Vec3::is_finite`).
+    #[inline(always)]
+    fn finite(&self) -> BVec4A {
+        let f = |v: Vec4| v.abs().cmplt(Vec4::INFINITY);
+        f(self.x) & f(self.y) & f(self.z)
+    }
+
+    /// `intersect::safe_inverse` in every lane: `1 / d`, with components
+    /// below `1e-30` in magnitude replaced by `±1e30` (the sign of `d`,
+    /// `+` for zeros of either sign).
+    #[inline(always)]
+    fn safe_inverse(&self) -> Lanes3 {
+        let guard = |x: Vec4| {
+            let tiny = x.abs().cmplt(Vec4::splat(1e-30));
+            let big = Vec4::select(x.cmplt(Vec4::ZERO), Vec4::splat(-1e30), Vec4::splat(1e30));
+            Vec4::select(tiny, big, Vec4::ONE / x)
+        };
+        Lanes3 {
+            x: guard(self.x),
+            y: guard(self.y),
+            z: guard(self.z),
         }
     }
 
@@ -75,6 +92,22 @@ impl Lanes3 {
     fn dot_one(&self, b: [f32; 3]) -> Vec4 {
         Vec4::splat(b[0]) * self.x + Vec4::splat(b[1]) * self.y + Vec4::splat(b[2]) * self.z
     }
+}
+
+/// `traverse::simd_allowed`'s interval half in lanes: neither `t_min` nor
+/// `t_max` is NaN.
+#[inline(always)]
+fn intervals_not_nan(rays: &[Ray; LANES]) -> BVec4A {
+    let (t_min, t_max) = (lane_values(|k| rays[k].t_min), lane_values(|k| rays[k].t_max));
+    t_min.cmpeq(t_min) & t_max.cmpeq(t_max)
+}
+
+/// `vec::transform_point`'s row `row` in lanes: glam's SSE `Vec4::dot` of
+/// the row with `(p, 1)`, which sums `(x + z) + (y + w)`.
+#[inline(always)]
+fn transform_point_lanes(row: [f32; 4], p: &Lanes3) -> Vec4 {
+    let s = |i: usize| Vec4::splat(row[i]);
+    (s(0) * p.x + s(2) * p.z) + (s(1) * p.y + s(3))
 }
 
 /// `[f(0), f(1), f(2), f(3)]`, written out: `array::map` and `from_fn`
@@ -253,26 +286,28 @@ fn hit_instance(
     best: &mut Best,
 ) {
     let inst = &scene.instances[instance as usize];
-    let mut origin = [Vec3::ZERO; LANES];
-    let mut dir = [Vec3::ZERO; LANES];
-    let mut inv_dir = [Vec3::ZERO; LANES];
-    let mut usable = lanes;
-    for (k, ray) in rays.iter().enumerate() {
-        origin[k] = transform_point(&inst.object_from_world, ray.origin);
-        dir[k] = transform_vector(&inst.object_from_world, ray.dir);
-        inv_dir[k] = safe_inverse(dir[k]);
-        if !simd_allowed(origin[k], dir[k], ray) {
-            usable.set(k, false);
-        }
-    }
+    let m = &inst.object_from_world;
+    let world_origin = Lanes3::of(|k| rays[k].origin);
+    let world_dir = Lanes3::of(|k| rays[k].dir);
+    let origin = Lanes3 {
+        x: transform_point_lanes(m[0], &world_origin),
+        y: transform_point_lanes(m[1], &world_origin),
+        z: transform_point_lanes(m[2], &world_origin),
+    };
+    let dir = Lanes3 {
+        x: world_dir.dot_one([m[0][0], m[0][1], m[0][2]]),
+        y: world_dir.dot_one([m[1][0], m[1][1], m[1][2]]),
+        z: world_dir.dot_one([m[2][0], m[2][1], m[2][2]]),
+    };
+    let usable = lanes & origin.finite() & dir.finite() & intervals_not_nan(rays);
     best.unusable |= lanes & !usable;
     if !usable.any() {
         return;
     }
     let object = Packet {
-        origin: Lanes3::new(origin),
-        dir: Lanes3::new(dir),
-        inv_dir: Lanes3::new(inv_dir),
+        origin,
+        dir,
+        inv_dir: dir.safe_inverse(),
         t_min: lane_values(|k| rays[k].t_min),
     };
     let triangles = &scene.triangles[..];
@@ -337,19 +372,14 @@ pub(super) fn trace(
         unusable: BVec4A::FALSE,
         first_hit_ends,
     };
-    let mut usable = lanes;
-    let inv_dir = per_lane(|k| safe_inverse(rays[k].dir));
-    for (k, ray) in rays.iter().enumerate() {
-        if !simd_allowed(ray.origin, ray.dir, ray) {
-            usable.set(k, false);
-        }
-    }
+    let (origin, dir) = (Lanes3::of(|k| rays[k].origin), Lanes3::of(|k| rays[k].dir));
+    let usable = lanes & origin.finite() & dir.finite() & intervals_not_nan(rays);
     best.unusable = lanes & !usable;
     if usable.any() {
         let world = Packet {
-            origin: Lanes3::of(|k| rays[k].origin),
-            dir: Lanes3::of(|k| rays[k].dir),
-            inv_dir: Lanes3::new(inv_dir),
+            origin,
+            dir,
+            inv_dir: dir.safe_inverse(),
             t_min: lane_values(|k| rays[k].t_min),
         };
         walk(
