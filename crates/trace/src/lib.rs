@@ -7,8 +7,8 @@
 //!
 //! Where each module's WGSL twin lives: [`camera`] ↔ `camera.wgsl`,
 //! [`intersect`] ↔ `intersect.wgsl`, [`traverse`] and [`packet`] ↔
-//! `traverse.wgsl` (packets have none: the kernel traces one ray per
-//! invocation), [`shade`] and [`rim`] ↔ `shade.wgsl`, [`light`] and
+//! `traverse.wgsl` (packets, and the render's use of them in `coherent`,
+//! have none: the kernel traces one ray per invocation), [`shade`] and [`rim`] ↔ `shade.wgsl`, [`light`] and
 //! [`bounce`] ↔ `light.wgsl`, [`portal`] ↔ `portal.wgsl` and `hop.wgsl`, [`render`] ↔
 //! `main.wgsl`. [`query`], [`travel`], [`diff`] and [`limits`] are the
 //! host's alone.

@@ -98,7 +98,10 @@ impl Lanes3 {
 /// `t_max` is NaN.
 #[inline(always)]
 fn intervals_not_nan(rays: &[Ray; LANES]) -> BVec4A {
-    let (t_min, t_max) = (lane_values(|k| rays[k].t_min), lane_values(|k| rays[k].t_max));
+    let (t_min, t_max) = (
+        lane_values(|k| rays[k].t_min),
+        lane_values(|k| rays[k].t_max),
+    );
     t_min.cmpeq(t_min) & t_max.cmpeq(t_max)
 }
 
