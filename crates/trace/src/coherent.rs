@@ -78,8 +78,9 @@ impl Traced {
 }
 
 /// Traces a quad's camera rays `rays` (sample `samples` of each lane) and
-/// what follows them coherently into `ahead`. The lanes of `inside` are the quad's pixels inside the image (the
-/// others are neither traced past the camera ray nor shaded).
+/// what follows them coherently into `ahead`. The lanes of `inside` are
+/// the quad's pixels inside the image (the others are neither traced past
+/// the camera ray nor shaded).
 #[inline(always)]
 pub(crate) fn trace_quad(
     scene: &FlatScene,
