@@ -5,8 +5,9 @@
 //! (`trace::render::pixel_lit`, which traces no packet), bit for bit, with
 //! the same ray and portal-pixel counts, on every shipped text level but
 //! the large one from its start camera (portals, rims, light through
-//! portals, fog), a mirror scene, an area light over several samples and
-//! bounces.
+//! portals, fog; and each with the seed's lighting, which shades its
+//! plain surfaces four at a time), a mirror scene, an area light over
+//! several samples and bounces.
 
 mod common;
 
@@ -69,6 +70,8 @@ fn shipped(name: &str, width: u32, height: u32, samples: u32) -> Exercised {
         ..settings(width, height)
     };
     let frame = world.frame(&world.camera(), &s).unwrap();
+    let seed = trace::light::seed_lighting(&frame);
+    check(&format!("{name} with the seed's lighting"), world.flat(), &seed);
     check(name, world.flat(), &frame)
 }
 
