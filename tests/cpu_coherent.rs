@@ -71,7 +71,11 @@ fn shipped(name: &str, width: u32, height: u32, samples: u32) -> Exercised {
     };
     let frame = world.frame(&world.camera(), &s).unwrap();
     let seed = trace::light::seed_lighting(&frame);
-    check(&format!("{name} with the seed's lighting"), world.flat(), &seed);
+    check(
+        &format!("{name} with the seed's lighting"),
+        world.flat(),
+        &seed,
+    );
     check(name, world.flat(), &frame)
 }
 
