@@ -175,6 +175,7 @@ fn check(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) -> usize {
 /// fresh rays (no instance skipped) four at a time, in their order, so
 /// neighbouring pixels of a view share a packet and random rays do not.
 fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
+    check_masked_packets(scene, rays, edge);
     let fresh: Vec<Ray> = rays
         .iter()
         .filter(|(_, skip)| *skip == NO_INSTANCE)
@@ -190,6 +191,43 @@ fn check_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
                 bits(plain),
                 "ray {ray:?} in a packet: {hit:?} vs {plain:?}"
             );
+        }
+    }
+}
+
+/// Packets of rays that skip the same instance (the render's continued
+/// segments past a portal), four at a time with one lane of three left
+/// out in turn, give the plain traversal's hits bit for bit, and answer
+/// occlusion (its shadow rays) as `is_some` of those hits for the wanted
+/// lanes.
+fn check_masked_packets(scene: &FlatScene, rays: &[(Ray, u32)], edge: f32) {
+    let mut skips: Vec<u32> = rays.iter().map(|&(_, skip)| skip).collect();
+    skips.sort_unstable();
+    skips.dedup();
+    for skip in skips {
+        let same: Vec<Ray> = rays
+            .iter()
+            .filter(|&&(_, s)| s == skip)
+            .map(|&(ray, _)| ray)
+            .collect();
+        for (n, quad) in same.chunks_exact(packet::LANES).enumerate() {
+            let quad: &[Ray; packet::LANES] = quad.try_into().unwrap();
+            let wanted = std::array::from_fn(|k| k != n % 3);
+            let (hits, _) = packet::closest_hits_masked(scene, quad, wanted, skip, edge);
+            let blocked = packet::occluded(scene, quad, wanted, edge);
+            for (k, ray) in quad.iter().enumerate() {
+                let plain = reference::closest_hit(scene, ray, skip, edge);
+                let expected = if wanted[k] { plain } else { None };
+                assert_eq!(
+                    bits(hits[k]),
+                    bits(expected),
+                    "ray {ray:?} skipping {skip} in a masked packet: {:?} vs {expected:?}",
+                    hits[k]
+                );
+                if skip == NO_INSTANCE {
+                    assert_eq!(blocked[k], expected.is_some(), "occlusion of {ray:?}");
+                }
+            }
         }
     }
 }
@@ -224,6 +262,55 @@ fn bunny_primary_rays_hit_exactly_as_before() {
     let hits = check(world.flat(), &primary(&frame), frame.edge_tolerance);
     println!("bunny: {hits} of {} rays hit", frame.width * frame.height);
     assert!(hits > 10_000, "the view must show the bunny");
+}
+
+/// Rotated, unevenly scaled instances, so that every entry of their
+/// object-from-world rows is a general float and the packets' object-space
+/// rays must round exactly as the single ray's (the summation order of
+/// each row's dot product shows in the hits' bits): a view, and rays from
+/// scattered origins towards points inside the instances' box.
+#[test]
+fn rotated_instances_hit_exactly_as_before() {
+    let text = "stanford-bunny 0.1 0.2 -0.3 17 33 -21 1.3 0.7 1.1\n\
+        cube 0.9 0.1 0.4 41 -12 67 0.3 0.45 0.2\n";
+    let level = Level::parse(text, "rotated", &levels().join("models")).unwrap();
+    let (lo, hi) = level.bounds();
+    let centre = (lo + hi) * 0.5;
+    let eye = centre + DVec3::new(0.3, 0.2, 1.0) * (0.9 * (hi - lo).length());
+    let (world, frame) = view(level, Camera::look_at(eye, centre, 45.0), 120, 80);
+    assert!(
+        world.flat().instances.len() >= 2,
+        "the instances keep their own trees"
+    );
+    let hits = check(world.flat(), &primary(&frame), frame.edge_tolerance);
+    assert!(
+        hits > 1_000,
+        "the view must show the instances: {hits} hits"
+    );
+    let root = &world.flat().tlas_nodes[0];
+    let (lo, hi) = (root.min, root.max);
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let mut point = |scale: f32| {
+        let mut at = |i: usize| {
+            let (mid, half) = ((lo[i] + hi[i]) * 0.5, (hi[i] - lo[i]) * 0.5 * scale);
+            rng.range(mid - half, mid + half)
+        };
+        Vec3::new(at(0), at(1), at(2))
+    };
+    let rays: Vec<(Ray, u32)> = (0..20_000)
+        .map(|_| {
+            let origin = point(3.0);
+            let ray = Ray {
+                origin,
+                dir: (point(0.8) - origin).normalize(),
+                t_min: 0.0,
+                t_max: f32::MAX,
+            };
+            (ray, NO_INSTANCE)
+        })
+        .collect();
+    let hits = check(world.flat(), &rays, frame.edge_tolerance);
+    assert!(hits > 5_000, "most rays aim at the instances: {hits} hits");
 }
 
 /// Collects every segment a path traces with the instance it skips.
@@ -508,11 +595,13 @@ fn packets_break_exact_ties_as_each_ray_alone() {
         (2, 0),
         "each ray keeps its first leaf's triangle"
     );
-    for quad in [
+    // Four quads: each a packet of its own, and the four one wide packet.
+    let quads = [
         [steep, shallow, steep, shallow],
         [shallow, steep, shallow, steep],
         [shallow, shallow, shallow, steep],
-    ] {
-        check_packets(&scene, &quad.map(|r| (r, NO_INSTANCE)), 0.0);
-    }
+        [steep, steep, shallow, steep],
+    ];
+    let rays: Vec<(Ray, u32)> = quads.iter().flatten().map(|&r| (r, NO_INSTANCE)).collect();
+    check_packets(&scene, &rays, 0.0);
 }

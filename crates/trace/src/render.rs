@@ -9,8 +9,8 @@ use image::RgbaImage;
 use rayon::prelude::*;
 
 use crate::camera::{PixelRays, primary_ray};
+use crate::coherent::{Ahead, first_segment_colour, trace_quad};
 use crate::light::{LightPaths, SampleId};
-use crate::packet;
 use crate::portal::{trace_sample, trace_sample_from};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -77,8 +77,8 @@ const TILE: u32 = 8;
 
 /// The image and what it cost. Bands of [`TILE`] rows run in parallel,
 /// each tile by tile and each tile in 2×2 quads, whose four camera rays of
-/// a sample are traced as one packet ([`crate::packet`]); every pixel's
-/// colour depends on that pixel alone.
+/// a sample are traced as one packet, and what follows them coherently
+/// ([`crate::packet`]); every pixel's colour depends on that pixel alone.
 pub fn render(scene: &FlatScene, frame: &Frame) -> (RgbaImage, RenderStats) {
     render_with_progress(scene, frame, &|_, _| {})
 }
@@ -126,9 +126,18 @@ pub fn render_with_progress(
 
 /// Each pixel's sum divided by `count`, in 8 bits.
 fn mean_bytes(sums: &[Vec3], count: u32) -> Vec<u8> {
-    sums.iter()
-        .flat_map(|&sum| to_rgba8(sum / count as f32))
-        .collect()
+    let mut bytes = Vec::with_capacity(sums.len() * 4);
+    if count == 1 {
+        // x / 1 is x exactly (NaN too, which stores as 0 either way).
+        for &sum in sums {
+            bytes.extend_from_slice(&to_rgba8(sum));
+        }
+        return bytes;
+    }
+    for &sum in sums {
+        bytes.extend_from_slice(&to_rgba8(sum / count as f32));
+    }
+    bytes
 }
 
 /// What one band of rows is traced with.
@@ -164,8 +173,9 @@ impl Band<'_> {
 
     /// The quad at (x, y) inside the image and the band (rows below
     /// `y_end`): for each sample of `ks`, its four camera rays in one
-    /// packet, then `add(pixel, colour, rays, entered a portal)` for each
-    /// pixel inside, samples in order.
+    /// packet and what follows them coherently ([`trace_quad`]), then
+    /// `add(pixel, colour, rays, entered a portal)` for each pixel inside,
+    /// samples in order.
     #[inline(always)]
     fn quad(
         &self,
@@ -182,35 +192,34 @@ impl Band<'_> {
         let inside = pixels.map(|(px, py)| px < w && py < y_end);
         // Lanes outside the image trace a copy of an inside pixel's ray.
         let lane_pixels = pixels.map(|(px, py)| (px.min(w - 1), py.min(y_end - 1)));
+        // Built field by field: copying a constant array of them costs a
+        // call to memcpy per lane and quad.
+        let mut ahead: [Ahead; 4] = std::array::from_fn(|_| Ahead::none());
         for k in ks {
             let rays = match self.fast {
                 Some(table) => table.rays(lane_pixels),
                 None => lane_pixels.map(|(px, py)| primary_ray(frame, px, py, k)),
             };
-            let hits = packet::closest_hits(self.scene, &rays, frame.edge_tolerance);
+            let samples = pixels.map(|(px, py)| SampleId {
+                pixel: [px, py],
+                index: k,
+                count: n,
+            });
+            let (scene, lights) = (self.scene, self.lights);
+            trace_quad(scene, frame, lights, &rays, inside, &samples, &mut ahead);
             for lane in (0..4).filter(|&lane| inside[lane]) {
-                let (px, py) = pixels[lane];
-                let sample = SampleId {
-                    pixel: [px, py],
-                    index: k,
-                    count: n,
+                let (ray, sample) = (&rays[lane], samples[lane]);
+                let quick = first_segment_colour(scene, frame, lights, ray, &ahead[lane], sample);
+                let (c, rays, hopped) = match quick {
+                    Some(c) => (c, 1, false),
+                    None => {
+                        let ahead = &mut ahead[lane];
+                        let (c, stats) =
+                            trace_sample_from(scene, frame, lights, *ray, ahead, sample, |_| {});
+                        (c, stats.rays, stats.hops > 0)
+                    }
                 };
-                let hit = Some(hits[lane]);
-                let (c, stats) = trace_sample_from(
-                    self.scene,
-                    frame,
-                    self.lights,
-                    rays[lane],
-                    hit,
-                    sample,
-                    |_| {},
-                );
-                add(
-                    pixels[lane],
-                    c,
-                    u64::from(stats.rays),
-                    k == first && stats.hops > 0,
-                );
+                add(pixels[lane], c, u64::from(rays), k == first && hopped);
             }
         }
     }
@@ -263,6 +272,12 @@ impl Sums {
             });
         self.count += 1;
         stats
+    }
+
+    /// Each pixel's sum of the samples so far in f32, row-major: what
+    /// [`Sums::image`] divides and rounds.
+    pub fn sums(&self) -> &[Vec3] {
+        &self.sums
     }
 
     /// Samples summed so far.
