@@ -111,6 +111,7 @@ mod tests {
     fn the_window_reads_the_command_line_hop_limit_once() {
         let sources = [
             include_str!("lib.rs"),
+            include_str!("launch.rs"),
             include_str!("gun.rs"),
             include_str!("runner.rs"),
             include_str!("controller.rs"),
