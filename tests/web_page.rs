@@ -291,3 +291,32 @@ fn a_canvas_past_the_limits_is_refused_on_the_page() {
     assert!(message.contains("100000"), "the figure named: {message}");
     assert_eq!(browser.state()["presented"].as_u64(), Some(0));
 }
+
+#[test]
+#[ignore = "needs the built page and Chromium: scripts/web test"]
+fn a_gltf_level_opened_on_the_page_replaces_the_one_shown() {
+    let browser = Browser::start(WEBGPU);
+    browser.open(&format!(
+        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
+        url()
+    ));
+    browser.wait_for("frames", Duration::from_secs(240), frames_presented(2));
+    let gltf = level_path("blender-gallery.glb");
+    browser.send_keys("#file", gltf.to_str().unwrap());
+    let expected = scene::Level::load(&gltf).unwrap().name;
+    let state = browser.wait_for("the glTF level", Duration::from_secs(240), |s| {
+        !s["failed"].is_null()
+            || s["refused"].as_array().is_some_and(|r| !r.is_empty())
+            || s["level"].as_str() == Some(expected.as_str())
+    });
+    assert!(
+        state["failed"].is_null() && state["refused"].as_array().is_some_and(Vec::is_empty),
+        "{state}"
+    );
+    let before = state["presented"].as_u64().unwrap();
+    browser.wait_for(
+        "its frames",
+        Duration::from_secs(120),
+        frames_presented(before + 2),
+    );
+}

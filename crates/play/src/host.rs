@@ -28,6 +28,8 @@ pub enum News<'a> {
         pose: &'a LevelPose,
         renderer: &'a str,
     },
+    /// The window took a level the host offered and shows it now.
+    Took { level: &'a str },
     /// A script's `pose` command.
     Pose(&'a serde_json::Value),
     /// A level offered did not load (`file:line:col …`); the last good one

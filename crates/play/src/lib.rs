@@ -197,6 +197,9 @@ impl App {
                     }
                 };
                 eprintln!("raygate play: {message}");
+                self.host.tell(News::Took {
+                    level: &world.level().name,
+                });
                 gun::arm(&mut world, self.host.gun_models());
                 self.world = prepared(world, &self.camera);
                 self.renderer_stale = true;

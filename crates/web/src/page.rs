@@ -4,7 +4,8 @@
 //!
 //! News reaches the page as `news(kind, json)` calls on the function it
 //! gave [`start`]: `started` `{level, tracer}`, `presented` `{frames,
-//! pose, renderer}`, `pose` (a script's `pose` command, the pose itself),
+//! pose, renderer}`, `level` `{level}` (a level offered is shown now),
+//! `pose` (a script's `pose` command, the pose itself),
 //! `refused` `{message}` (a level that did not load; the last good one
 //! stays) and `failed` `{message}` (the window stopped).
 
@@ -228,6 +229,7 @@ impl Host for PageHost {
                     "renderer": renderer,
                 }),
             ),
+            News::Took { level } => ("level", json!({ "level": level })),
             News::Pose(pose) => ("pose", pose.clone()),
             News::LevelRefused(message) => ("refused", json!({ "message": message })),
             News::Failed(message) => ("failed", json!({ "message": message })),

@@ -37,6 +37,10 @@ function onNews(kind, json) {
       state.level = news.level;
       say(`${news.level}: ${news.tracer}`);
       break;
+    case 'level':
+      state.level = news.level;
+      say(`${news.level}: ${state.started?.tracer ?? ''}`);
+      break;
     case 'presented':
       state.presented = news.frames;
       state.pose = news.pose;
