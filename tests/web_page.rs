@@ -320,3 +320,38 @@ fn a_gltf_level_opened_on_the_page_replaces_the_one_shown() {
         frames_presented(before + 2),
     );
 }
+
+#[test]
+#[ignore = "needs the built page and Chromium: scripts/web test"]
+fn files_dropped_on_the_page_open_as_a_level() {
+    let browser = Browser::start(WEBGPU);
+    browser.open(&format!(
+        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
+        url()
+    ));
+    browser.wait_for("frames", Duration::from_secs(240), frames_presented(2));
+    // A level naming a shipped model and one dropped with it.
+    let cube = std::fs::read_to_string(level_path("models/cube.obj")).unwrap();
+    browser.run(&format!(
+        "const files = [new File([{level:?}], 'dropped.txt'), new File([{cube:?}], 'box.obj')];
+         const data = new DataTransfer();
+         for (const f of files) data.items.add(f);
+         document.body.dispatchEvent(new DragEvent('drop', {{ dataTransfer: data, bubbles: true, cancelable: true }}));",
+        level = "% Camera: 0 0 -6 0 0 0 45\nbox 0 0 0 0 0 0 1 1 1\nsphere 2 0 0 0 0 0 1 1 1\n",
+    ));
+    let state = browser.wait_for("the dropped level", Duration::from_secs(240), |s| {
+        !s["failed"].is_null()
+            || s["refused"].as_array().is_some_and(|r| !r.is_empty())
+            || s["level"].as_str() == Some("dropped")
+    });
+    assert!(
+        state["failed"].is_null() && state["refused"].as_array().is_some_and(Vec::is_empty),
+        "{state}"
+    );
+    let before = state["presented"].as_u64().unwrap();
+    browser.wait_for(
+        "its frames",
+        Duration::from_secs(120),
+        frames_presented(before + 2),
+    );
+}
