@@ -31,13 +31,6 @@ fn trace_path_from(primary: Ray, first: FirstHit, sample: SampleId) -> Path {
 }
 ";
 
-/// The kernel's text of `file` (one of `gpu::shader::KERNEL_FILES`).
-fn kernel_file(file: &str) -> &'static str {
-    ::gpu::shader::kernel_file(file)
-        .unwrap_or_else(|| panic!("no {file} in the kernel"))
-        .text
-}
-
 fn main() {
     let runs = runs(9);
     let Some(gpu) = GpuTimer::new() else { return };
@@ -57,8 +50,8 @@ fn main() {
             ("all features on".into(), ::gpu::KernelOptions::ALL, None),
         ];
         if !lean.portals {
-            let src =
-                ::gpu::shader::kernel_source().replace(kernel_file("portal.wgsl"), NO_PORTAL_CODE);
+            let src = ::gpu::shader::kernel_source_with(&[("portal.wgsl", NO_PORTAL_CODE)])
+                .expect("portal.wgsl is a kernel module");
             variants.push(("no portal code in the source".into(), lean, Some(src)));
         }
         if !lean.fog {

@@ -30,10 +30,8 @@ fn main() {
     let mut r = match std::env::var("RAYGATE_TRAVERSE") {
         Ok(path) => {
             let traverse = std::fs::read_to_string(path).unwrap();
-            let source = gpu::shader::kernel_source().replace(
-                gpu::shader::kernel_file("traverse.wgsl").unwrap().text,
-                &traverse,
-            );
+            let source = gpu::shader::kernel_source_with(&[("traverse.wgsl", &traverse)])
+                .unwrap_or_else(|e| panic!("{e}"));
             gpu::Renderer::with_kernel(&ctx, &accel.flat, options, w, h, &source)
         }
         Err(_) => gpu::Renderer::new(&ctx, &accel.flat, options, w, h),

@@ -125,18 +125,19 @@ fn main() {
 /// The composed kernel, with files replaced for experiments:
 /// `RAYGATE_WGSL=traverse.wgsl:PATH[,main.wgsl:PATH...]`.
 fn kernel_source() -> String {
-    let mut source = gpu::shader::kernel_source();
+    let mut replaced = Vec::new();
     if let Ok(list) = std::env::var("RAYGATE_WGSL") {
         for item in list.split(',') {
             let (name, path) = item.split_once(':').expect("NAME:PATH");
-            let text = gpu::shader::kernel_file(name)
-                .unwrap_or_else(|| panic!("no kernel file {name}"))
-                .text;
-            let new = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-            source = source.replace(text, &new);
+            let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+            replaced.push((name.to_string(), text));
         }
     }
-    source
+    let replaced: Vec<(&str, &str)> = replaced
+        .iter()
+        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .collect();
+    gpu::shader::kernel_source_with(&replaced).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Boxes and triangles per ray of the naive traversal in obvhs' tree and in

@@ -98,8 +98,28 @@ pub const STACK_SIZE: u32 = accel::layout::STACK_SIZE;
 /// The whole kernel. Each file is preceded by a comment naming it so naga's
 /// error locations can be traced back.
 pub fn kernel_source() -> String {
+    kernel_source_with(&[]).expect("no module replaced")
+}
+
+/// [`kernel_source`] with the text of some modules replaced, by name
+/// (experiments and benches try other versions of one module); an unknown
+/// name is an error naming the modules there are.
+pub fn kernel_source_with(replaced: &[(&str, &str)]) -> Result<String, String> {
+    for (name, _) in replaced {
+        if kernel_file(name).is_none() {
+            let names: Vec<&str> = KERNEL_FILES.iter().map(|m| m.name).collect();
+            return Err(format!(
+                "no kernel module {name}: expected one of {}",
+                names.join(", ")
+            ));
+        }
+    }
     let mut out = String::new();
     for Module { name, text, .. } in KERNEL_FILES {
+        let text = replaced
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(text, |(_, t)| *t);
         out.push_str("// ---- wgsl/");
         out.push_str(name);
         out.push_str(" ----\n");
@@ -108,7 +128,7 @@ pub fn kernel_source() -> String {
             out.push('\n');
         }
     }
-    out
+    Ok(out)
 }
 
 /// Maps a line of [`kernel_source`] (1-based) back to `file:line`.
@@ -174,6 +194,21 @@ pub fn validate_source(source: &str) -> Result<(naga::Module, naga::valid::Modul
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_module_is_replaced_by_name_and_an_unknown_name_refused() {
+        let mine = "// another traversal\n";
+        let source = kernel_source_with(&[("traverse.wgsl", mine)]).unwrap();
+        assert!(source.contains(mine));
+        let traverse = kernel_file("traverse.wgsl").unwrap().text;
+        assert!(!source.contains(traverse));
+        assert_eq!(source.matches("// ---- wgsl/").count(), KERNEL_FILES.len());
+        let e = kernel_source_with(&[("travers.wgsl", mine)]).unwrap_err();
+        assert!(
+            e.contains("travers.wgsl") && e.contains("traverse.wgsl"),
+            "{e}"
+        );
+    }
 
     #[test]
     fn kernel_validates() {
