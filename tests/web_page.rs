@@ -355,3 +355,26 @@ fn files_dropped_on_the_page_open_as_a_level() {
         frames_presented(before + 2),
     );
 }
+
+#[test]
+#[ignore = "needs the built page and Chromium: scripts/web test"]
+fn an_unknown_level_in_the_url_names_the_shipped_ones() {
+    let browser = Browser::start(WEBGPU);
+    browser.open(&format!("{}/?level=no-such-level", url()));
+    let deadline = std::time::Instant::now() + Duration::from_secs(120);
+    let message = loop {
+        if let Some(m) = browser.problem() {
+            break m;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no message for an unknown level"
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    assert!(message.contains("no-such-level"), "{message}");
+    assert!(
+        message.contains("corridor") && message.contains("scene0"),
+        "{message}"
+    );
+}
