@@ -1,7 +1,7 @@
 //! `raygate play`'s level hot reload under Xvfb: while a script keeps the
 //! window running, the test saves a broken level (reported on stderr, the
 //! last good world kept, the window goes on) and then a good one (taken).
-//! The module's own tests (src/play/reload.rs) cover debouncing and saves
+//! The module's own tests (crates/play/src/reload.rs) cover debouncing and saves
 //! by rename without a window. Both tracers (`--gpu`, `--cpu`).
 
 #![cfg(target_os = "linux")]

@@ -2,7 +2,7 @@
 //! single dispatch of one sample per pixel, and its counters read back
 //! without blocking. Successive frames of one view add successive samples
 //! of its stratified set to the running sum in the accumulator and show
-//! the mean so far (progressive refinement, src/play/progressive.rs); the
+//! the mean so far (progressive refinement, the window's `play::progressive`); the
 //! sums run in the order an offscreen render sums them.
 
 use std::sync::Arc;
