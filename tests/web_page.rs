@@ -378,3 +378,30 @@ fn an_unknown_level_in_the_url_names_the_shipped_ones() {
         "{message}"
     );
 }
+
+#[test]
+#[ignore = "needs the built page and Chromium: scripts/web test"]
+fn a_bad_url_parameter_is_named_on_the_page() {
+    let browser = Browser::start(WEBGPU);
+    for (query, named) in [
+        ("samples=100000", "samples"),
+        ("max_hops=5000", "max_hops"),
+        ("renderer=photon", "renderer"),
+        ("scale=2", "scale"),
+    ] {
+        browser.open(&format!("{}/?level=scene0&{query}", url()));
+        let deadline = std::time::Instant::now() + Duration::from_secs(120);
+        let message = loop {
+            if let Some(m) = browser.problem() {
+                break m;
+            }
+            assert!(
+                std::time::Instant::now() < deadline,
+                "no message for {query}"
+            );
+            std::thread::sleep(Duration::from_millis(200));
+        };
+        assert!(message.contains(named), "{query}: {message}");
+        assert_eq!(browser.state()["presented"].as_u64(), Some(0), "{query}");
+    }
+}

@@ -144,7 +144,20 @@ fn play_options(level: &str, options: &Value) -> anyhow::Result<PlayOptions> {
     };
     let samples = match options.get("samples") {
         None | Some(Value::Null) => None,
-        Some(_) => Some(uint("samples", 1)?),
+        Some(v) => match uint("samples", 1)? {
+            n if trace::limits::samples_ok(n) => Some(n),
+            _ => anyhow::bail!(
+                "samples: expected {}, found {v}",
+                trace::limits::samples_rule()
+            ),
+        },
+    };
+    let max_hops = match uint("max_hops", trace::RenderSettings::default().max_hops)? {
+        n if trace::limits::hops_ok(n) => n,
+        n => anyhow::bail!(
+            "max_hops: expected {}, found {n}",
+            trace::limits::hops_rule()
+        ),
     };
     Ok(PlayOptions {
         level: PathBuf::from(level),
@@ -153,7 +166,7 @@ fn play_options(level: &str, options: &Value) -> anyhow::Result<PlayOptions> {
         frames: None,
         screenshot: None,
         backend: None,
-        max_hops: uint("max_hops", trace::RenderSettings::default().max_hops)?,
+        max_hops,
         resolution: match play::dynres::resolution(scale, None, scripted) {
             Resolution::Dynamic(ms) => Resolution::Dynamic(ms),
             fixed => fixed,
