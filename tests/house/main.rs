@@ -1,0 +1,230 @@
+//! The house rule that dependencies point down only: no import cycle, not
+//! even between two files of one crate. Each crate's module tree is read
+//! from its root, every `use` and every `crate::`/`super::`/`self::` or
+//! child-module path becomes an edge from its file to the file that
+//! defines what it names (re-exports followed), and any cycle fails the
+//! test with the edges that make it.
+//!
+//! A textual scan, not rustc: method calls on a type whose `impl` lives in
+//! another file make no edge, and neither does a name a parent only
+//! re-exports (a door, not a use).
+
+mod graph;
+mod lex;
+mod modules;
+
+use modules::Crate;
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// Cycles still standing, each the full set of files it joins and why it
+/// is left. Shrink it: a cycle that changes or goes away fails the test
+/// until its entry is updated or removed, and a cycle not listed fails it.
+const KNOWN_CYCLES: &[(&[&str], &str)] = &[
+    (
+        &[
+            "src/cli.rs",
+            "src/pixel.rs",
+            "src/preset.rs",
+            "src/query.rs",
+            "src/render.rs",
+            "src/validate.rs",
+        ],
+        "the CLI types live in cli.rs beside the parsers that need the commands",
+    ),
+    (
+        &[
+            "crates/accel/src/flat/merge.rs",
+            "crates/accel/src/flat/mod.rs",
+        ],
+        "the flattened scene and its merge step share SceneAccel",
+    ),
+    (
+        &[
+            "crates/gpu/src/renderer/mod.rs",
+            "crates/gpu/src/renderer/pipeline.rs",
+            "crates/gpu/src/renderer/readback.rs",
+            "crates/gpu/src/renderer/visibility.rs",
+            "crates/gpu/src/renderer/window.rs",
+        ],
+        "gpu::Renderer keeps its state in mod.rs and its impl in the files it imports",
+    ),
+    (
+        &[
+            "crates/play/src/gfx.rs",
+            "crates/play/src/gun.rs",
+            "crates/play/src/hud/mod.rs",
+            "crates/play/src/hud/panel.rs",
+            "crates/play/src/lib.rs",
+            "crates/play/src/runner.rs",
+            "crates/play/src/stats.rs",
+            "crates/play/src/switch.rs",
+        ],
+        "play::App keeps its state in lib.rs and its impl in the files it imports",
+    ),
+    (
+        &[
+            "crates/raster/src/renderer.rs",
+            "crates/raster/src/stencil.rs",
+            "crates/raster/src/texture.rs",
+        ],
+        "the raster renderer and its passes",
+    ),
+    (
+        &[
+            "crates/scene/src/mesh/mod.rs",
+            "crates/scene/src/mesh/obj.rs",
+            "crates/scene/src/mesh/ply.rs",
+            "crates/scene/src/mesh/ply_header.rs",
+        ],
+        "level and glTF loaders",
+    ),
+    (
+        &[
+            "crates/scene/src/gltf/accessors.rs",
+            "crates/scene/src/gltf/as_text.rs",
+            "crates/scene/src/gltf/assemble.rs",
+            "crates/scene/src/gltf/buffers.rs",
+            "crates/scene/src/gltf/container.rs",
+            "crates/scene/src/gltf/extras.rs",
+            "crates/scene/src/gltf/gathered.rs",
+            "crates/scene/src/gltf/json.rs",
+            "crates/scene/src/gltf/lights.rs",
+            "crates/scene/src/gltf/materials.rs",
+            "crates/scene/src/gltf/meshes.rs",
+            "crates/scene/src/gltf/mod.rs",
+            "crates/scene/src/gltf/nodes.rs",
+            "crates/scene/src/level/instance.rs",
+            "crates/scene/src/level/links.rs",
+            "crates/scene/src/level/load.rs",
+            "crates/scene/src/level/mod.rs",
+            "crates/scene/src/level/parse.rs",
+        ],
+        "level and glTF loaders",
+    ),
+    (
+        &[
+            "crates/trace/src/bounce.rs",
+            "crates/trace/src/light.rs",
+            "crates/trace/src/portal.rs",
+            "crates/trace/src/shade.rs",
+        ],
+        "light, portal, shade and bounce call each other",
+    ),
+    (
+        &[
+            "crates/world/src/ball.rs",
+            "crates/world/src/walk.rs",
+            "crates/world/src/world.rs",
+        ],
+        "World, balls and walking share the world and gravity",
+    ),
+];
+
+fn crates(repo: &Path) -> Vec<Crate> {
+    let mut out = vec![Crate::load(repo, "raygate", "src/main.rs")];
+    let mut dirs: Vec<_> = std::fs::read_dir(repo.join("crates"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.join("src/lib.rs").exists())
+        .collect();
+    dirs.sort();
+    for dir in dirs {
+        let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+        out.push(Crate::load(
+            repo,
+            &name,
+            &format!("crates/{name}/src/lib.rs"),
+        ));
+    }
+    out
+}
+
+/// Every cycle as its set of file names, with a report of its edges.
+fn found_cycles() -> Vec<(BTreeSet<String>, String)> {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    for krate in crates(repo) {
+        let edges = krate.edges();
+        for scc in graph::cycles(krate.files.len(), &edges) {
+            let names: BTreeSet<String> =
+                scc.iter().map(|&f| krate.files[f].name.clone()).collect();
+            let mut report = format!(
+                "{}: {}\n",
+                krate.name,
+                names.iter().cloned().collect::<Vec<_>>().join(" ↔ ")
+            );
+            for (&(a, b), (line, path)) in &edges {
+                if scc.contains(&a) && scc.contains(&b) {
+                    let (a, b) = (&krate.files[a].name, &krate.files[b].name);
+                    report += &format!("    {a}:{line} → {b} ({path})\n");
+                }
+            }
+            out.push((names, report));
+        }
+    }
+    out
+}
+
+#[test]
+fn no_file_level_import_cycles() {
+    let found = found_cycles();
+    let known: Vec<BTreeSet<String>> = KNOWN_CYCLES
+        .iter()
+        .map(|(files, _)| files.iter().map(|s| s.to_string()).collect())
+        .collect();
+    let mut problems = String::new();
+    for (names, report) in &found {
+        if !known.contains(names) {
+            problems += &format!("new cycle\n{report}");
+        }
+    }
+    for files in &known {
+        if !found.iter().any(|(names, _)| names == files) {
+            let list: Vec<_> = files.iter().cloned().collect();
+            problems += &format!(
+                "known cycle gone or changed, update KNOWN_CYCLES: {}\n",
+                list.join(" ↔ ")
+            );
+        }
+    }
+    for (_, report) in &found {
+        eprint!("{report}");
+    }
+    assert!(problems.is_empty(), "{problems}");
+}
+
+/// The scan sees what it must: a parent and child that name each other
+/// make a cycle, a re-export alone does not.
+#[test]
+fn the_scan_finds_a_planted_cycle() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("house-planted");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("src/a")).unwrap();
+    let write = |p: &str, s: &str| std::fs::write(dir.join(p), s).unwrap();
+    write("src/lib.rs", "mod a;\nmod b;\npub use a::Thing;\n");
+    write(
+        "src/a/mod.rs",
+        "mod inner;\npub struct Thing;\nfn f() { inner::g(); }\n",
+    );
+    write(
+        "src/a/inner.rs",
+        "use super::Thing;\n// crate::b::X in a comment is no edge\npub fn g() {}\n",
+    );
+    write(
+        "src/b.rs",
+        "pub struct X; fn h() -> &'static str { \"crate::a::Thing\" }\n",
+    );
+    let krate = Crate::load(&dir, "planted", "src/lib.rs");
+    let edges = krate.edges();
+    let cycles = graph::cycles(krate.files.len(), &edges);
+    let names: Vec<BTreeSet<&str>> = cycles
+        .iter()
+        .map(|c| c.iter().map(|&f| krate.files[f].name.as_str()).collect())
+        .collect();
+    assert_eq!(
+        names,
+        vec![BTreeSet::from(["src/a/inner.rs", "src/a/mod.rs"])],
+        "{edges:?}"
+    );
+}
