@@ -3,10 +3,8 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
-use glam::DVec3;
-use scene::limits::MAX_COORD;
 
-use crate::validate;
+use crate::validate::{self, Vector};
 
 #[derive(Parser, Debug)]
 #[command(name = "raygate", version, about = "Real-time ray-traced portals")]
@@ -52,33 +50,6 @@ fn script_help() -> String {
 
 /// The image and window size when no `--width`/`--height` is given.
 pub const DEFAULT_SIZE: (u32, u32) = (1280, 720);
-
-/// A vector `x,y,z`. Values starting with a minus sign also work as
-/// `--eye=-3.5,0,2` (or `--eye -3.5,0,2`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Vector(pub DVec3);
-
-impl std::str::FromStr for Vector {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-        let [x, y, z] = parts[..] else {
-            return Err(format!(
-                "expected x,y,z (three comma-separated numbers), found {s:?}"
-            ));
-        };
-        // The bound a level's camera points obey.
-        let num = |p: &str| -> Result<f64, String> {
-            match p.parse::<f64>() {
-                Ok(v) if scene::limits::coordinate_ok(v) => Ok(v),
-                _ => Err(format!(
-                    "expected a number between -{MAX_COORD:e} and {MAX_COORD:e} in {s:?}, found {p:?}"
-                )),
-            }
-        };
-        Ok(Vector(DVec3::new(num(x)?, num(y)?, num(z)?)))
-    }
-}
 
 /// Camera and quality flags of `render` (`play` takes its size and hop
 /// limit through the same parsers). Every value is checked as it is parsed
@@ -231,12 +202,12 @@ pub struct RayArgs {
     #[arg(long, allow_hyphen_values = true, required_unless_present = "pixel")]
     pub eye: Option<Vector>,
     /// Ray direction, level coordinates, non-zero, e.g. `--dir=0,0,-1`.
-    #[arg(long, allow_hyphen_values = true, value_parser = crate::query::direction,
+    #[arg(long, allow_hyphen_values = true, value_parser = validate::direction,
           required_unless_present = "pixel")]
     pub dir: Option<Vector>,
     /// Instead of `--eye`/`--dir`: the ray of pixel X,Y (from the top left)
     /// of `render`'s image of the level camera's view, e.g. `--pixel 640,360`.
-    #[arg(long, value_parser = crate::pixel::parse, conflicts_with_all = ["eye", "dir"])]
+    #[arg(long, value_parser = validate::pixel, conflicts_with_all = ["eye", "dir"])]
     pub pixel: Option<(u32, u32)>,
     /// With `--pixel`: the image's width, as `render --width` [default: 1280].
     #[arg(long, value_parser = validate::side, allow_negative_numbers = true, requires = "pixel")]
@@ -266,7 +237,7 @@ pub struct WalkArgs {
     #[arg(long, value_parser = validate::max_hops, allow_negative_numbers = true)]
     pub max_hops: Option<u32>,
     /// The body's radius in level units: walls stop its centre this far away.
-    #[arg(long, value_parser = crate::query::radius, allow_negative_numbers = true)]
+    #[arg(long, value_parser = validate::radius, allow_negative_numbers = true)]
     pub radius: Option<f32>,
 }
 

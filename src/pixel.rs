@@ -12,14 +12,6 @@ use world::World;
 use crate::cli::{RayArgs, ViewArgs};
 use crate::query::path_json;
 
-/// `--pixel X,Y`: two whole numbers.
-pub fn parse(s: &str) -> Result<(u32, u32), String> {
-    let expected = || format!("expected X,Y (two whole numbers, 0 at the top left), found {s:?}");
-    let (x, y) = s.split_once(',').ok_or_else(expected)?;
-    let whole = |p: &str| p.trim().parse::<u32>().map_err(|_| expected());
-    Ok((whole(x)?, whole(y)?))
-}
-
 pub fn run(args: &RayArgs, (x, y): (u32, u32)) -> anyhow::Result<()> {
     // `render`'s own defaults.
     let defaults = crate::cli::DEFAULT_SIZE;

@@ -11,7 +11,7 @@ use trace::travel::{Pose, TravelRules, travel};
 
 use world::World;
 
-use crate::cli::{RayArgs, Vector, WalkArgs};
+use crate::cli::{RayArgs, WalkArgs};
 
 /// The level as a world framed from `eye` along `dir` (level coordinates):
 /// the frame carries the tracer's tolerances and `max_hops`, and the flat
@@ -36,28 +36,6 @@ fn framed(
     let camera = world::Camera::look_at(eye, target, scene::camera::DEFAULT_FOV_DEG);
     let frame = world.frame(&camera, &settings)?;
     Ok((world, frame))
-}
-
-/// `--dir`: a direction must have one.
-pub fn direction(s: &str) -> Result<Vector, String> {
-    let v: Vector = s.parse()?;
-    if v.0.try_normalize().is_none() {
-        return Err(format!(
-            "expected a non-zero direction such as 0,0,1, found {s:?}"
-        ));
-    }
-    Ok(v)
-}
-
-/// What a traveller's radius must be, as an error message's "expected ...".
-pub const RADIUS_RULE: &str = "a radius in level units, 0 or more, below 1e6";
-
-/// `--radius`.
-pub fn radius(s: &str) -> Result<f32, String> {
-    match s.trim().parse::<f32>() {
-        Ok(r) if (0.0..1e6).contains(&r) => Ok(r),
-        _ => Err(format!("expected {RADIUS_RULE}, found {s:?}")),
-    }
 }
 
 pub fn run_ray(args: &RayArgs) -> anyhow::Result<()> {

@@ -7,9 +7,8 @@
 use glam::DVec3;
 use scene::LevelFrame;
 use scene::camera::{FOV_RULE, TARGET_RULE, UP_RULE, fov_ok, look_ok, up_ok};
+use scene::limits::MAX_COORD;
 use trace::limits;
-
-use crate::cli::Vector;
 
 fn whole(s: &str, ok: fn(u32) -> bool, rule: String) -> Result<u32, String> {
     match s.trim().parse::<u32>() {
@@ -42,6 +41,63 @@ pub fn frames(s: &str) -> Result<u32, String> {
 /// `--renderer`: one of [`raster::RendererKind::ALL`] by name.
 pub fn renderer(s: &str) -> Result<raster::RendererKind, String> {
     raster::RendererKind::parse(s)
+}
+
+/// A vector `x,y,z`. Values starting with a minus sign also work as
+/// `--eye=-3.5,0,2` (or `--eye -3.5,0,2`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vector(pub DVec3);
+
+impl std::str::FromStr for Vector {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        let [x, y, z] = parts[..] else {
+            return Err(format!(
+                "expected x,y,z (three comma-separated numbers), found {s:?}"
+            ));
+        };
+        // The bound a level's camera points obey.
+        let num = |p: &str| -> Result<f64, String> {
+            match p.parse::<f64>() {
+                Ok(v) if scene::limits::coordinate_ok(v) => Ok(v),
+                _ => Err(format!(
+                    "expected a number between -{MAX_COORD:e} and {MAX_COORD:e} in {s:?}, found {p:?}"
+                )),
+            }
+        };
+        Ok(Vector(DVec3::new(num(x)?, num(y)?, num(z)?)))
+    }
+}
+
+/// `--dir`: a direction must have one.
+pub fn direction(s: &str) -> Result<Vector, String> {
+    let v: Vector = s.parse()?;
+    if v.0.try_normalize().is_none() {
+        return Err(format!(
+            "expected a non-zero direction such as 0,0,1, found {s:?}"
+        ));
+    }
+    Ok(v)
+}
+
+/// What a traveller's radius must be, as an error message's "expected ...".
+pub const RADIUS_RULE: &str = "a radius in level units, 0 or more, below 1e6";
+
+/// `--radius`.
+pub fn radius(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(r) if (0.0..1e6).contains(&r) => Ok(r),
+        _ => Err(format!("expected {RADIUS_RULE}, found {s:?}")),
+    }
+}
+
+/// `--pixel X,Y`: two whole numbers.
+pub fn pixel(s: &str) -> Result<(u32, u32), String> {
+    let expected = || format!("expected X,Y (two whole numbers, 0 at the top left), found {s:?}");
+    let (x, y) = s.split_once(',').ok_or_else(expected)?;
+    let whole = |p: &str| p.trim().parse::<u32>().map_err(|_| expected());
+    Ok((whole(x)?, whole(y)?))
 }
 
 /// What `render` refuses to combine with a raster renderer: the CPU

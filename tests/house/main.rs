@@ -23,17 +23,6 @@ use std::path::Path;
 const KNOWN_CYCLES: &[(&[&str], &str)] = &[
     (
         &[
-            "src/cli.rs",
-            "src/pixel.rs",
-            "src/preset.rs",
-            "src/query.rs",
-            "src/render.rs",
-            "src/validate.rs",
-        ],
-        "the CLI types live in cli.rs beside the parsers that need the commands",
-    ),
-    (
-        &[
             "crates/accel/src/flat/merge.rs",
             "crates/accel/src/flat/mod.rs",
         ],
@@ -61,14 +50,6 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
             "crates/play/src/switch.rs",
         ],
         "play::App keeps its state in lib.rs and its impl in the files it imports",
-    ),
-    (
-        &[
-            "crates/raster/src/renderer.rs",
-            "crates/raster/src/stencil.rs",
-            "crates/raster/src/texture.rs",
-        ],
-        "the raster renderer and its passes",
     ),
     (
         &[

@@ -309,8 +309,9 @@ fn encode(r: &RasterRenderer, p: &VisibilityPass, m: Meshes, encoder: &mut wgpu:
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    r.bind_common(&mut pass);
-    pass.set_bind_group(1, &r.view_group, &[r.view_offset(0)]);
+    let inputs = r.pass_inputs();
+    inputs.bind_common(&mut pass);
+    inputs.bind_view(&mut pass, 0);
     pass.set_pipeline(&p.pipeline);
     for (d, proxied) in r.draws.iter().zip(m.proxied) {
         let clip = &m.view.clip_from_world;

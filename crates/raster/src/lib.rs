@@ -19,7 +19,8 @@
 //! - [`meshes`]: what is drawn, read off the flat arrays.
 //! - [`view`]: the tracer's camera as a projection; virtual cameras.
 //! - [`plan`]: the tree of views a frame draws.
-//! - [`shader`], `pipelines`, `renderer`, `texture`, `stencil`: the GPU side.
+//! - [`shader`], `pipelines`, `renderer`, `texture`, `stencil`: the GPU side;
+//!   `pass` is what the renderer lends its methods' encoders.
 //!
 //! [`HybridRenderer`] (`hybrid`) rasterises only the camera view's first
 //! hits and has the kernel trace everything after them.
@@ -31,6 +32,7 @@
 mod device;
 mod hybrid;
 pub mod meshes;
+mod pass;
 mod pipelines;
 pub mod plan;
 mod proxy;

@@ -14,6 +14,7 @@ use image::RgbaImage;
 
 use crate::device::RasterDevice;
 use crate::meshes::{DrawInstance, draw_list};
+use crate::pass::PassInputs;
 use crate::pipelines::{Layouts, Pipelines};
 use crate::plan::{PlanOptions, View, plan};
 use crate::scene::{scene_bind_group, storage};
@@ -77,8 +78,8 @@ pub struct RasterRenderer {
     view_buffer: wgpu::Buffer,
     view_capacity: usize,
     view_stride: u64,
-    pub(crate) view_group: wgpu::BindGroup,
-    pub(crate) dummy: Target,
+    view_group: wgpu::BindGroup,
+    dummy: Target,
     pub(crate) module: wgpu::ShaderModule,
     /// Pipelines per sample count, built on first use.
     pipelines: Vec<Pipelines>,
@@ -189,9 +190,15 @@ impl RasterRenderer {
         (buffer, group)
     }
 
-    /// The dynamic offset of view `id` in the views' buffer.
-    pub(crate) fn view_offset(&self, id: usize) -> u32 {
-        (id as u64 * self.view_stride) as u32
+    /// What the passes of a frame bind and draw.
+    pub(crate) fn pass_inputs(&self) -> PassInputs<'_> {
+        PassInputs {
+            scene: &self.scene_group,
+            placeholder: &self.dummy.group,
+            views: &self.view_group,
+            view_stride: self.view_stride,
+            draws: &self.draws,
+        }
     }
 
     pub(crate) fn write_views(&mut self, views: &[View]) {
@@ -357,7 +364,7 @@ impl RasterRenderer {
         }
         match (options.method, &pipelines.stencil) {
             (Method::Texture, _) => crate::texture::encode(
-                self,
+                &self.pass_inputs(),
                 &pipelines.texture,
                 targets,
                 &mut encoder,
@@ -365,7 +372,7 @@ impl RasterRenderer {
                 frame,
             ),
             (Method::Stencil, Some(p)) => {
-                crate::stencil::encode(self, p, targets, &mut encoder, &views, frame)
+                crate::stencil::encode(&self.pass_inputs(), p, targets, &mut encoder, &views, frame)
             }
             (Method::Stencil, None) => unreachable!("checked: the device has the stencil format"),
         }
@@ -389,12 +396,6 @@ impl RasterRenderer {
             target_bytes,
         };
         Ok((submission, stats))
-    }
-
-    /// Group 0 (the scene) and group 2 (a placeholder texture) for a pass.
-    pub(crate) fn bind_common(&self, pass: &mut wgpu::RenderPass<'_>) {
-        pass.set_bind_group(0, &self.scene_group, &[]);
-        pass.set_bind_group(2, &self.dummy.group, &[]);
     }
 
     fn encode_resolve(&self, t: &Targets, encoder: &mut wgpu::CommandEncoder) {

@@ -8,13 +8,13 @@
 
 use accel::layout::Frame;
 
+use crate::pass::PassInputs;
 use crate::pipelines::StencilPipelines;
 use crate::plan::View;
-use crate::renderer::RasterRenderer;
 use crate::targets::Targets;
 
 pub(crate) fn encode(
-    r: &RasterRenderer,
+    r: &PassInputs<'_>,
     p: &StencilPipelines,
     t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
@@ -63,7 +63,7 @@ pub(crate) fn encode(
 
 /// Sets the scissor and view of view `id`; false when it covers no pixel.
 fn enter(
-    r: &RasterRenderer,
+    r: &PassInputs<'_>,
     t: &Targets,
     pass: &mut wgpu::RenderPass<'_>,
     views: &[View],
@@ -74,12 +74,12 @@ fn enter(
         return false;
     }
     pass.set_scissor_rect(x, y, w, h);
-    pass.set_bind_group(1, &r.view_group, &[r.view_offset(id)]);
+    r.bind_view(pass, id);
     true
 }
 
 fn draw_view(
-    r: &RasterRenderer,
+    r: &PassInputs<'_>,
     p: &StencilPipelines,
     t: &Targets,
     pass: &mut wgpu::RenderPass<'_>,

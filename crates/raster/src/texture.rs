@@ -4,13 +4,13 @@
 
 use accel::layout::Frame;
 
+use crate::pass::PassInputs;
 use crate::pipelines::TexturePipelines;
 use crate::plan::View;
-use crate::renderer::RasterRenderer;
 use crate::targets::Targets;
 
 pub(crate) fn encode(
-    r: &RasterRenderer,
+    r: &PassInputs<'_>,
     p: &TexturePipelines,
     t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
@@ -21,7 +21,7 @@ pub(crate) fn encode(
 }
 
 fn encode_view(
-    r: &RasterRenderer,
+    r: &PassInputs<'_>,
     p: &TexturePipelines,
     t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
@@ -74,7 +74,7 @@ fn encode_view(
     }
     pass.set_scissor_rect(x, y, w, h);
     r.bind_common(&mut pass);
-    pass.set_bind_group(1, &r.view_group, &[r.view_offset(id)]);
+    r.bind_view(&mut pass, id);
     pass.set_pipeline(&p.surface);
     for d in r
         .draws
