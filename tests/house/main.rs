@@ -53,38 +53,6 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
     ),
     (
         &[
-            "crates/scene/src/mesh/mod.rs",
-            "crates/scene/src/mesh/obj.rs",
-            "crates/scene/src/mesh/ply.rs",
-            "crates/scene/src/mesh/ply_header.rs",
-        ],
-        "level and glTF loaders",
-    ),
-    (
-        &[
-            "crates/scene/src/gltf/accessors.rs",
-            "crates/scene/src/gltf/as_text.rs",
-            "crates/scene/src/gltf/assemble.rs",
-            "crates/scene/src/gltf/buffers.rs",
-            "crates/scene/src/gltf/container.rs",
-            "crates/scene/src/gltf/extras.rs",
-            "crates/scene/src/gltf/gathered.rs",
-            "crates/scene/src/gltf/json.rs",
-            "crates/scene/src/gltf/lights.rs",
-            "crates/scene/src/gltf/materials.rs",
-            "crates/scene/src/gltf/meshes.rs",
-            "crates/scene/src/gltf/mod.rs",
-            "crates/scene/src/gltf/nodes.rs",
-            "crates/scene/src/level/instance.rs",
-            "crates/scene/src/level/links.rs",
-            "crates/scene/src/level/load.rs",
-            "crates/scene/src/level/mod.rs",
-            "crates/scene/src/level/parse.rs",
-        ],
-        "level and glTF loaders",
-    ),
-    (
-        &[
             "crates/trace/src/bounce.rs",
             "crates/trace/src/light.rs",
             "crates/trace/src/portal.rs",

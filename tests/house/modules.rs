@@ -206,8 +206,10 @@ pub fn walk(module: &ModPath, toks: &[Token]) -> Vec<(ModPath, usize)> {
 
 /// The leaves of the `use` tree starting at the keyword `at`.
 pub fn use_tree(toks: &[Token], at: usize) -> Vec<UseLeaf> {
-    let public = at > 0 && matches!(&toks[at - 1].tok, Tok::Ident(p) if p == "pub")
-        || at > 0 && toks[at - 1].tok == Tok::Punct(')');
+    // `pub use` or `pub(crate) use`.
+    let public = at > 0
+        && (matches!(&toks[at - 1].tok, Tok::Ident(p) if p == "pub")
+            || toks[at - 1].tok == Tok::Punct(')'));
     let mut out = Vec::new();
     let mut i = at + 1;
     tree(toks, &mut i, Vec::new(), &mut out);

@@ -8,8 +8,8 @@ use std::borrow::Cow;
 
 use glam::Vec3;
 
-use super::GltfError;
 use super::buffers::view;
+use super::error::GltfError;
 use super::json::At;
 
 const FLOAT: usize = 5126;

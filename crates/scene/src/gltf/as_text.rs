@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use super::GltfError;
+use super::error::GltfError;
 use super::gathered::Gathered;
 use crate::level::LevelErrorKind;
 use crate::limits::quote;

@@ -9,9 +9,10 @@
 use std::collections::HashMap;
 
 use super::buffers::{self, ResourceSource};
+use super::error::GltfError;
 use super::gathered::{Gathered, Placed};
 use super::json::At;
-use super::{GltfError, as_text, container, extras, lights, materials, meshes, nodes};
+use super::{as_text, container, extras, lights, materials, meshes, nodes};
 use crate::level::{MAX_LIGHTS, ModelError, f32_safe, within_world};
 use crate::limits::{
     MAX_GLTF_BYTES, MAX_GLTF_JSON_BYTES, MAX_TRIANGLES, MAX_VERTICES, MAX_WORLD, quote,

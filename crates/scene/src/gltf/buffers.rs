@@ -10,7 +10,7 @@ use std::path::Path;
 
 use base64::Engine as _;
 
-use super::GltfError;
+use super::error::GltfError;
 use super::json::At;
 use crate::limits::MAX_GLTF_BYTES;
 

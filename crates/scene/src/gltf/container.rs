@@ -3,7 +3,7 @@
 //! buffer after it. Every length read from the header is checked against
 //! the bytes the file really has.
 
-use super::GltfError;
+use super::error::GltfError;
 
 const MAGIC: &[u8; 4] = b"glTF";
 const JSON_CHUNK: u32 = 0x4E4F_534A;

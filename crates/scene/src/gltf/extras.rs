@@ -7,7 +7,7 @@
 
 use serde_json::Value;
 
-use super::GltfError;
+use super::error::GltfError;
 use super::json::At;
 
 /// What a node's extras say.

@@ -4,7 +4,7 @@
 
 use serde_json::{Map, Value};
 
-use super::GltfError;
+use super::error::GltfError;
 
 /// A JSON value and where it is in the document.
 #[derive(Clone)]

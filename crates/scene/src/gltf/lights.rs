@@ -7,7 +7,7 @@
 
 use glam::{DAffine3, DVec3};
 
-use super::GltfError;
+use super::error::GltfError;
 use super::json::At;
 
 pub(super) struct Light {

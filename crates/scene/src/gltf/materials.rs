@@ -3,7 +3,7 @@
 //! dropped silently. A primitive without a material takes the text
 //! format's default albedo.
 
-use super::GltfError;
+use super::error::GltfError;
 use super::json::At;
 
 /// The `albedo=` attribute for `material`, if it sets one.

@@ -8,8 +8,8 @@ use std::borrow::Cow;
 
 use glam::Vec3;
 
-use super::GltfError;
 use super::accessors::{indices, vec3s};
+use super::error::GltfError;
 use super::json::At;
 use crate::limits::{MAX_COORD, MAX_TRIANGLES, MAX_VERTICES};
 use crate::mesh::{Mesh, finish, valid_position};

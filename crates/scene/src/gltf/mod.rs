@@ -19,6 +19,7 @@ mod as_text;
 mod assemble;
 mod buffers;
 mod container;
+mod error;
 mod export;
 mod export_mesh;
 mod extras;
@@ -31,23 +32,6 @@ mod nodes;
 
 pub use buffers::{Folder, NoFiles, ResourceSource};
 pub use export::{ExportError, to_glb, to_gltf};
-
-/// A problem at a place in a glTF document.
-#[derive(Debug)]
-pub(crate) enum GltfError {
-    At { path: String, message: String },
-}
-
-impl GltfError {
-    fn in_file(self, file: &str) -> LevelError {
-        let GltfError::At { path, message } = self;
-        LevelError::Gltf {
-            file: file.to_string(),
-            at: path,
-            message,
-        }
-    }
-}
 
 /// Whether `path` names a glTF file (`.gltf` or `.glb`, any case).
 pub fn is_gltf(path: &Path) -> bool {

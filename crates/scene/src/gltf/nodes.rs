@@ -6,7 +6,7 @@
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
-use super::GltfError;
+use super::error::GltfError;
 use super::json::At;
 use crate::level::f32_safe;
 

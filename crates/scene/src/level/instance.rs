@@ -1,15 +1,16 @@
 //! Instance lines: `model px py pz rx ry rz sx sy sz [key=value ...]`.
 
+use std::collections::HashMap;
+
 use glam::{DAffine3, Vec3};
 
 use super::error::{LevelError, LevelErrorKind as K};
+use super::finite::f32_safe;
 use super::geometry::world_box;
-use super::links::f32_safe;
-use super::models::ModelError;
-use super::parse::Parser;
+use super::models::{ModelError, ModelSource};
 use super::tokens::{Line, Tok, tokens};
 use super::{Instance, Placement};
-use crate::limits::{MAX_TRIANGLES, MAX_WORLD, quote};
+use crate::limits::{MAX_TRIANGLES, MAX_WORLD, cut, quote};
 use crate::mesh::Mesh;
 
 /// The nine numbers of an instance's placement, as messages name them
@@ -26,7 +27,44 @@ pub const TRANSFORM_FIELDS: [&str; 9] = [
     "scale z",
 ];
 
-impl Parser<'_> {
+/// The instances placed so far and the meshes they use, each model's
+/// loaded once from `models`.
+pub(super) struct Placed<'a> {
+    models: &'a mut dyn ModelSource,
+    pub meshes: Vec<Mesh>,
+    pub mesh_names: Vec<String>,
+    mesh_of: HashMap<String, usize>,
+    /// Triangles of all distinct meshes so far.
+    triangles: usize,
+    pub instances: Vec<Instance>,
+    /// `name=` to instance index.
+    pub names: HashMap<String, usize>,
+}
+
+impl<'a> Placed<'a> {
+    pub(super) fn new(models: &'a mut dyn ModelSource) -> Placed<'a> {
+        Placed {
+            models,
+            meshes: Vec::new(),
+            mesh_names: Vec::new(),
+            mesh_of: HashMap::new(),
+            triangles: 0,
+            instances: Vec::new(),
+            names: HashMap::new(),
+        }
+    }
+
+    /// `model (instance i, line n)`, or the instance's name in quotes.
+    pub(super) fn describe(&self, i: usize) -> String {
+        let inst = &self.instances[i];
+        let label = match &inst.name {
+            Some(name) => quote(name),
+            None => cut(&self.mesh_names[inst.mesh]),
+        };
+        format!("{label} (instance {i}, line {})", inst.line)
+    }
+
+    /// One instance line.
     pub(super) fn instance(&mut self, line: &Line, raw: &str) -> Result<(), LevelError> {
         let toks = tokens(raw, 0);
         let Some((&model, rest)) = toks.split_first() else {

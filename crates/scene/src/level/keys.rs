@@ -1,11 +1,14 @@
 //! `% Key: value` lines: lights, ambient, fog, terminal colour, camera,
-//! links and the model count.
+//! the model count; a link line is handed to `links`.
+
+use std::collections::HashMap;
+
+use glam::Vec3;
 
 use super::error::{LevelError, LevelErrorKind as K};
-use super::links::PendingLink;
-use super::parse::Parser;
+use super::links::Links;
 use super::tokens::{Line, Tok, tokens};
-use super::{CameraSpec, Fog, LinkMapping, PointLight};
+use super::{CameraSpec, Fog, PointLight};
 use crate::limits::{MAX_BOUNCES, MAX_COORD, MAX_LIGHT_COLOUR, MAX_LIGHT_HOPS, quote};
 use crate::unity;
 
@@ -31,8 +34,58 @@ const KEYS: [&str; 12] = [
     "PortalRim",
 ];
 
-impl<'a> Parser<'a> {
-    pub(super) fn key(&mut self, line: &Line, raw: &'a str) -> Result<(), LevelError> {
+/// What the `%` lines set, as far as the file has gone. Links are the one
+/// key kept apart ([`Links`]): they are resolved against the instances at
+/// the end.
+pub(super) struct Keys {
+    pub lights: Vec<PointLight>,
+    pub ambient: f32,
+    pub fog: Fog,
+    pub terminal: Option<Vec3>,
+    pub camera: Option<CameraSpec>,
+    pub portal_size: Option<[f64; 2]>,
+    pub shadows: bool,
+    pub light_hops: u32,
+    pub bounces: u32,
+    pub portal_rim: Option<[Vec3; 2]>,
+    /// Line and column of `% LightHops:`'s value, for the light-path cap.
+    pub light_hops_at: Option<(usize, usize)>,
+    /// Declared count, with the line and column of its value.
+    pub model_count: Option<(usize, usize, usize)>,
+    /// Line each single-use key was first given on.
+    seen: HashMap<&'static str, usize>,
+}
+
+impl Keys {
+    /// What a level that sets no key has.
+    pub(super) fn new() -> Keys {
+        Keys {
+            lights: Vec::new(),
+            ambient: 0.1,
+            fog: Fog {
+                colour: Vec3::ZERO,
+                per_hop: 0.0,
+            },
+            terminal: None,
+            camera: None,
+            portal_size: None,
+            shadows: true,
+            light_hops: super::DEFAULT_LIGHT_HOPS,
+            bounces: 0,
+            portal_rim: Some(super::rim::DEFAULT_PORTAL_RIM),
+            light_hops_at: None,
+            model_count: None,
+            seen: HashMap::new(),
+        }
+    }
+
+    /// One `% Key: value` line; a `% Link:` goes to `links`.
+    pub(super) fn key<'a>(
+        &mut self,
+        line: &Line,
+        raw: &'a str,
+        links: &mut Links<'a>,
+    ) -> Result<(), LevelError> {
         let col_of = |byte: usize| raw[..byte].chars().count() + 1;
         let after = raw.len() - raw.trim_start().len() + 1; // just past '%'
         let rest = &raw[after..];
@@ -69,7 +122,7 @@ impl<'a> Parser<'a> {
         }
         match key {
             "ModelCount" => self.model_count(line, &values),
-            "Link" => self.link(line, &values),
+            "Link" => links.line(line, &values),
             "Light" => self.light(line, key_col, &values),
             "Ambient" => {
                 line.numbers(key, &values, &["a"], 1)?;
@@ -136,31 +189,6 @@ impl<'a> Parser<'a> {
             [] => Err(line.expected(line.end, expected, "end of line".into())),
             [_, extra, ..] => Err(line.expected(extra.col, expected, quote(extra.text))),
         }
-    }
-
-    fn link(&mut self, line: &Line, values: &[Tok<'a>]) -> Result<(), LevelError> {
-        let expected = "two portals and an optional doorway, window or rx,ry,rz after Link";
-        let (a, b, mapping) = match values {
-            [a, b] => (*a, *b, None),
-            [a, b, m] => (*a, *b, Some(*m)),
-            [_, _, _, extra, ..] => {
-                return Err(line.expected(extra.col, expected, quote(extra.text)));
-            }
-            _ => return Err(line.expected(line.end, expected, "end of line".into())),
-        };
-        let mapping = match mapping {
-            None => LinkMapping::Doorway,
-            Some(m) if m.text == "doorway" => LinkMapping::Doorway,
-            Some(m) if m.text == "window" => LinkMapping::Window,
-            Some(m) => LinkMapping::Euler(link_euler(line, m)?),
-        };
-        self.links.push(PendingLink {
-            line: line.number,
-            a,
-            b,
-            mapping,
-        });
-        Ok(())
     }
 
     fn light(&mut self, line: &Line, key_col: usize, values: &[Tok]) -> Result<(), LevelError> {
@@ -252,20 +280,4 @@ fn whole(line: &Line, key: &str, values: &[Tok], max: u32) -> Result<u32, LevelE
         },
         _ => Err(one_word(line, values, &expected)),
     }
-}
-
-/// `rx,ry,rz` in degrees; each part is reported at its own column.
-fn link_euler(line: &Line, m: Tok) -> Result<[f64; 3], LevelError> {
-    let parts: Vec<&str> = m.text.split(',').collect();
-    if parts.len() != 3 {
-        let expected = "doorway, window or rx,ry,rz (degrees, Unity convention)";
-        return Err(line.expected(m.col, expected, quote(m.text)));
-    }
-    let mut deg = [0.0; 3];
-    let mut col = m.col;
-    for (i, (part, n)) in parts.iter().zip(["rx", "ry", "rz"]).enumerate() {
-        deg[i] = line.number(Tok { text: part, col }, &format!("Link rotation {n}"))?;
-        col += part.chars().count() + 1;
-    }
-    Ok(deg)
 }

@@ -4,33 +4,93 @@
 use glam::{DAffine3, DMat3};
 
 use super::error::{LevelError, LevelErrorKind as K};
-use super::parse::Parser;
-use super::tokens::Tok;
+use super::finite::link_travels;
+use super::instance::Placed;
+use super::tokens::{Line, Tok};
 use super::{LinkMapping, PortalLink};
-use crate::limits::{MAX_COORD, cut, quote, travel_scale_ok};
+use crate::limits::quote;
 
 /// A `% Link:` line, resolved once every instance is known.
-pub(super) struct PendingLink<'a> {
+struct PendingLink<'a> {
     pub line: usize,
     pub a: Tok<'a>,
     pub b: Tok<'a>,
     pub mapping: LinkMapping,
 }
 
-impl Parser<'_> {
-    /// `model (instance i, line n)`, or the instance's name in quotes.
-    pub(super) fn describe(&self, i: usize) -> String {
-        let inst = &self.instances[i];
-        let label = match &inst.name {
-            Some(name) => quote(name),
-            None => cut(&self.mesh_names[inst.mesh]),
+/// The `% Link:` lines read so far.
+pub(super) struct Links<'a> {
+    pending: Vec<PendingLink<'a>>,
+}
+
+impl<'a> Links<'a> {
+    pub(super) fn new() -> Links<'a> {
+        Links {
+            pending: Vec::new(),
+        }
+    }
+
+    /// A `% Link:` line: `a b [doorway|window|rx,ry,rz]`.
+    pub(super) fn line(&mut self, line: &Line, values: &[Tok<'a>]) -> Result<(), LevelError> {
+        let expected = "two portals and an optional doorway, window or rx,ry,rz after Link";
+        let (a, b, mapping) = match values {
+            [a, b] => (*a, *b, None),
+            [a, b, m] => (*a, *b, Some(*m)),
+            [_, _, _, extra, ..] => {
+                return Err(line.expected(extra.col, expected, quote(extra.text)));
+            }
+            _ => return Err(line.expected(line.end, expected, "end of line".into())),
         };
-        format!("{label} (instance {i}, line {})", inst.line)
+        let mapping = match mapping {
+            None => LinkMapping::Doorway,
+            Some(m) if m.text == "doorway" => LinkMapping::Doorway,
+            Some(m) if m.text == "window" => LinkMapping::Window,
+            Some(m) => LinkMapping::Euler(link_euler(line, m)?),
+        };
+        self.pending.push(PendingLink {
+            line: line.number,
+            a,
+            b,
+            mapping,
+        });
+        Ok(())
+    }
+
+    /// Explicit links first, then the seed's rule: remaining portals pair up
+    /// in file order with the doorway mapping.
+    pub(super) fn resolve(
+        &self,
+        file: &str,
+        placed: &Placed,
+    ) -> Result<Vec<PortalLink>, LevelError> {
+        Resolver { file, placed }.links(&self.pending)
+    }
+}
+
+/// The links' checks against the placed instances.
+struct Resolver<'p, 'a> {
+    file: &'p str,
+    placed: &'p Placed<'a>,
+}
+
+impl Resolver<'_, '_> {
+    fn at(&self, line: usize, column: usize, kind: K) -> LevelError {
+        LevelError::At {
+            file: self.file.to_string(),
+            line,
+            column,
+            kind,
+        }
+    }
+
+    fn describe(&self, i: usize) -> String {
+        self.placed.describe(i)
     }
 
     fn resolve(&self, line: usize, tok: Tok) -> Result<usize, LevelError> {
-        let count = self.instances.len();
+        let count = self.placed.instances.len();
         let index = self
+            .placed
             .names
             .get(tok.text)
             .copied()
@@ -45,7 +105,7 @@ impl Parser<'_> {
                 },
             ));
         };
-        if !self.instances[i].is_portal {
+        if !self.placed.instances[i].is_portal {
             return Err(self.at(
                 line,
                 tok.col,
@@ -57,12 +117,11 @@ impl Parser<'_> {
         Ok(i)
     }
 
-    /// Explicit links first, then the seed's rule: remaining portals pair up
-    /// in file order with the doorway mapping.
-    pub(super) fn resolve_links(&self) -> Result<Vec<PortalLink>, LevelError> {
-        let mut linked_on: Vec<Option<usize>> = vec![None; self.instances.len()];
+    fn links(&self, pending: &[PendingLink]) -> Result<Vec<PortalLink>, LevelError> {
+        let instances = &self.placed.instances;
+        let mut linked_on: Vec<Option<usize>> = vec![None; instances.len()];
         let mut links = Vec::new();
-        for l in &self.links {
+        for l in pending {
             let a = self.resolve(l.line, l.a)?;
             let b = self.resolve(l.line, l.b)?;
             if a == b {
@@ -90,19 +149,19 @@ impl Parser<'_> {
                 rotation,
             });
         }
-        let unlinked: Vec<usize> = (0..self.instances.len())
-            .filter(|&i| self.instances[i].is_portal && linked_on[i].is_none())
+        let unlinked: Vec<usize> = (0..instances.len())
+            .filter(|&i| instances[i].is_portal && linked_on[i].is_none())
             .collect();
         if let (true, Some(&last)) = (unlinked.len() % 2 == 1, unlinked.last()) {
             let kind = K::UnpairedPortal {
                 portal: self.describe(last),
                 unlinked: unlinked.len(),
             };
-            return Err(self.at(self.instances[last].line, 1, kind));
+            return Err(self.at(self.placed.instances[last].line, 1, kind));
         }
         for pair in unlinked.chunks_exact(2) {
             let rotation = PortalLink::doorway_rotation();
-            let line = self.instances[pair[1]].line;
+            let line = self.placed.instances[pair[1]].line;
             self.check_link(pair[0], pair[1], rotation, line, 1)?;
             links.push(PortalLink {
                 a: pair[0],
@@ -125,8 +184,8 @@ impl Parser<'_> {
         line: usize,
         column: usize,
     ) -> Result<(), LevelError> {
-        let xa = self.instances[a].world_from_object;
-        let xb = self.instances[b].world_from_object;
+        let xa = self.placed.instances[a].world_from_object;
+        let xb = self.placed.instances[b].world_from_object;
         let m = xb * DAffine3::from_mat3(rotation) * xa.inverse();
         if link_travels(m) {
             return Ok(());
@@ -139,24 +198,18 @@ impl Parser<'_> {
     }
 }
 
-/// Whether a link's mapping `m` can carry rays and bodies in `f32`: `m`
-/// and its inverse survive rounding ([`f32_safe`]) and neither scales any
-/// axis by more than [`MAX_TRAVEL_SCALE`](crate::limits::MAX_TRAVEL_SCALE) (a body crossing it stays within
-/// [`travel_scale_ok`]).
-pub fn link_travels(m: DAffine3) -> bool {
-    let inverse = m.inverse();
-    let scales_ok = |x: &DAffine3| {
-        let l = x.matrix3;
-        [l.x_axis, l.y_axis, l.z_axis]
-            .iter()
-            .all(|axis| travel_scale_ok(axis.length()))
-    };
-    f32_safe(m) && f32_safe(inverse) && scales_ok(&m) && scales_ok(&inverse)
-}
-
-/// Whether every entry of `x` is finite and within ±[`MAX_COORD`].
-pub fn f32_safe(x: DAffine3) -> bool {
-    x.to_cols_array()
-        .iter()
-        .all(|v| v.is_finite() && v.abs() <= MAX_COORD)
+/// `rx,ry,rz` in degrees; each part is reported at its own column.
+fn link_euler(line: &Line, m: Tok) -> Result<[f64; 3], LevelError> {
+    let parts: Vec<&str> = m.text.split(',').collect();
+    if parts.len() != 3 {
+        let expected = "doorway, window or rx,ry,rz (degrees, Unity convention)";
+        return Err(line.expected(m.col, expected, quote(m.text)));
+    }
+    let mut deg = [0.0; 3];
+    let mut col = m.col;
+    for (i, (part, n)) in parts.iter().zip(["rx", "ry", "rz"]).enumerate() {
+        deg[i] = line.number(Tok { text: part, col }, &format!("Link rotation {n}"))?;
+        col += part.chars().count() + 1;
+    }
+    Ok(deg)
 }

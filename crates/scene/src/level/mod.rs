@@ -5,8 +5,10 @@ use glam::{DAffine3, DMat3, DVec3, Vec3};
 
 use crate::mesh::Mesh;
 
+mod capped;
 mod defaults;
 mod error;
+mod finite;
 mod geometry;
 mod instance;
 mod keys;
@@ -17,12 +19,12 @@ mod parse;
 mod rim;
 mod tokens;
 
+pub use capped::read_capped;
 pub use defaults::{CAMERA_HEIGHT, CLEARANCE, DEFAULT_FOV_DEG, LIGHT_HEIGHT};
 pub use error::{LevelError, LevelErrorKind};
+pub use finite::{f32_safe, link_travels};
 pub use instance::{TRANSFORM_FIELDS, within_world};
 pub use keys::{MAX_LIGHTS, PORTAL_SIZE_RANGE};
-pub use links::{f32_safe, link_travels};
-pub use load::read_capped;
 pub use models::{ModelDir, ModelError, ModelSource};
 pub use rim::{DEFAULT_PORTAL_RIM, portal_rim_text};
 
@@ -186,29 +188,4 @@ pub struct CameraSpec {
     /// The image's up reference (made orthogonal to the view): +Y unless
     /// `% Camera:` gives one, e.g. for a pose rolled by a portal.
     pub up: DVec3,
-}
-
-impl Level {
-    /// Parses a level file and loads the models it names from the
-    /// `models/` folder beside it; a `.gltf` or `.glb` file is read as
-    /// glTF ([`crate::gltf`]).
-    pub fn load(path: &std::path::Path) -> Result<Level, LevelError> {
-        load::load(path)
-    }
-
-    /// Parses level text; models are looked up in `model_dir`.
-    pub fn parse(text: &str, file: &str, model_dir: &std::path::Path) -> Result<Level, LevelError> {
-        parse::parse(text.as_bytes(), file, &mut ModelDir { dir: model_dir })
-    }
-
-    /// Parses a level file's bytes, asking `models` for each model it
-    /// names; `file` is what errors call the file. A pure function of its
-    /// inputs (no file system access unless `models` does it), for fuzzing.
-    pub fn parse_bytes(
-        bytes: &[u8],
-        file: &str,
-        models: &mut dyn ModelSource,
-    ) -> Result<Level, LevelError> {
-        parse::parse(bytes, file, models)
-    }
 }

@@ -6,10 +6,10 @@ use std::io::{self, BufRead, Read};
 use glam::Vec3;
 use tobj::LoadError;
 
-use super::source::Source;
-use super::{
+use super::common::{
     Mesh, MeshError, MeshStats, check_triangles, finish, io_error, parse_error, valid_position,
 };
+use super::source::Source;
 use crate::limits::{MAX_COORD, MAX_TRIANGLES, MAX_VERTICES};
 use crate::text::LineReader;
 

@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use super::Mesh;
+use super::common::Mesh;
 
 /// The mesh as OBJ text (`v`, `vn`, `f a//a b//b c//c`).
 pub fn obj_text(mesh: &Mesh) -> String {

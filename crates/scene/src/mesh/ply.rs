@@ -10,11 +10,11 @@ use ply_rs_bw::ply::{
     ElementDef, Encoding, Property, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType,
 };
 
-use super::ply_header as header;
-use super::source::Source;
-use super::{
+use super::common::{
     Mesh, MeshError, MeshStats, check_triangles, finish, io_error, parse_error, valid_position,
 };
+use super::ply_header as header;
+use super::source::Source;
 use crate::limits::{MAX_COORD, cut};
 use crate::text::LineReader;
 

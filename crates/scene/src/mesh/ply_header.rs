@@ -5,7 +5,7 @@
 
 use ply_rs_bw::ply::{ElementDef, Encoding, Header, PropertyType, ScalarType};
 
-use super::{MeshError, parse_error};
+use super::common::{MeshError, parse_error};
 use crate::limits::{MAX_TRIANGLES, MAX_VERTICES, quote};
 
 /// Refuses a header whose counts the file cannot back. `available` is the
