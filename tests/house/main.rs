@@ -26,7 +26,7 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
             "crates/accel/src/flat/merge.rs",
             "crates/accel/src/flat/mod.rs",
         ],
-        "the flattened scene and its merge step share SceneAccel",
+        "SceneAccel is defined in flat/mod.rs, which calls merge.rs, whose impl SceneAccel adds the merge step; not split yet",
     ),
     (
         &[
@@ -36,7 +36,7 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
             "crates/gpu/src/renderer/visibility.rs",
             "crates/gpu/src/renderer/window.rs",
         ],
-        "gpu::Renderer keeps its state in mod.rs and its impl in the files it imports",
+        "gpu::Renderer keeps its fields in renderer/mod.rs and its impl in the files mod.rs imports; left to the gpu crate's owners",
     ),
     (
         &[
@@ -49,7 +49,7 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
             "crates/play/src/stats.rs",
             "crates/play/src/switch.rs",
         ],
-        "play::App keeps its state in lib.rs and its impl in the files it imports",
+        "play::App keeps its fields in lib.rs and its impl in the files lib.rs imports; left to the play crate's owners",
     ),
     (
         &[
@@ -58,7 +58,7 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
             "crates/trace/src/portal.rs",
             "crates/trace/src/shade.rs",
         ],
-        "light, portal, shade and bounce call each other",
+        "light, portal, shade and bounce call each other (SampleId, the path visitor, albedo); not split yet",
     ),
     (
         &[
@@ -66,7 +66,7 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
             "crates/world/src/walk.rs",
             "crates/world/src/world.rs",
         ],
-        "World, balls and walking share the world and gravity",
+        "World holds Balls while ball.rs and walk.rs extend World, and ball.rs reads walk's GRAVITY; not split yet",
     ),
 ];
 
