@@ -1,21 +1,4 @@
-//! Four camera rays through the two-level BVH at once, one per SIMD lane,
-//! for the render's first segments: coherent rays from one eye share most
-//! of their node visits, so one box test serves four rays.
-//!
-//! The result is [`closest_hit`]'s, hit for hit. The packet visits nodes in
-//! one order for all lanes, which is not each ray's own order, and the order
-//! decides only two things: which of two hits at exactly the same `t` wins,
-//! and (through the best `t` so far) whether a box or a pending node whose
-//! entry lies within rounding of that best `t` is culled. A box test that
-//! rounds an entry past a hit inside it can then keep or lose that hit by
-//! order alone. So every lane that meets such a near coincidence (a hit
-//! rejected within [`NEAR_TIE`] of its best, a hit accepted before the entry
-//! of the box holding it, a box or pending node culled within [`NEAR_TIE`]
-//! of the best) is traced again on its own by [`closest_hit`]; so is a lane
-//! whose ray the SIMD formulas cannot take (non-finite values). Every other
-//! lane's box and triangle tests are the scalar ones lane for lane (the same
-//! operations in the same order, no fused multiply-add), so its hit is the
-//! one its own traversal would find (`tests/cpu_traversal.rs` checks).
+//! One packet of four rays, one per SIMD lane, through both levels.
 
 use std::mem::MaybeUninit;
 
@@ -23,18 +6,16 @@ use accel::FlatScene;
 use accel::layout::{Node, Triangle};
 use glam::{BVec4A, Vec3, Vec4};
 
-use crate::intersect::safe_inverse;
-use crate::traverse::{Hit, NO_INSTANCE, Ray, STACK_SIZE, closest_hit, simd_allowed};
-use crate::vec::{transform_point, transform_vector};
+use crate::traverse::{Hit, Ray, STACK_SIZE};
 
 /// Rays per packet.
-pub const LANES: usize = 4;
+use super::LANES;
 
 /// Relative distance from a lane's best `t` within which a rejected hit or
 /// a culled box sends the lane back to its own traversal: far above the
 /// few ulps by which a box entry and a triangle's `t` can round past each
 /// other, far below the gaps between a view's surfaces.
-const NEAR_TIE: f32 = 1e-4;
+use super::NEAR_TIE;
 
 /// A 3-vector per lane.
 #[derive(Clone, Copy)]
@@ -45,11 +26,14 @@ struct Lanes3 {
 }
 
 impl Lanes3 {
-    fn new(v: [Vec3; LANES]) -> Lanes3 {
+    /// Lane `k` from `f(k)`.
+    #[inline(always)]
+    fn of(f: impl Fn(usize) -> Vec3) -> Lanes3 {
+        let v = per_lane(f);
         Lanes3 {
-            x: Vec4::from_array(v.map(|v| v.x)),
-            y: Vec4::from_array(v.map(|v| v.y)),
-            z: Vec4::from_array(v.map(|v| v.z)),
+            x: Vec4::new(v[0].x, v[1].x, v[2].x, v[3].x),
+            y: Vec4::new(v[0].y, v[1].y, v[2].y, v[3].y),
+            z: Vec4::new(v[0].z, v[1].z, v[2].z, v[3].z),
         }
     }
 
@@ -59,6 +43,30 @@ impl Lanes3 {
             x: self.x - Vec4::splat(p[0]),
             y: self.y - Vec4::splat(p[1]),
             z: self.z - Vec4::splat(p[2]),
+        }
+    }
+
+    /// Lanes whose three components are all finite (`Vec3::is_finite`).
+    #[inline(always)]
+    fn finite(&self) -> BVec4A {
+        let f = |v: Vec4| v.abs().cmplt(Vec4::INFINITY);
+        f(self.x) & f(self.y) & f(self.z)
+    }
+
+    /// `intersect::safe_inverse` in every lane: `1 / d`, with components
+    /// below `1e-30` in magnitude replaced by `±1e30` (the sign of `d`,
+    /// `+` for zeros of either sign).
+    #[inline(always)]
+    fn safe_inverse(&self) -> Lanes3 {
+        let guard = |x: Vec4| {
+            let tiny = x.abs().cmplt(Vec4::splat(1e-30));
+            let big = Vec4::select(x.cmplt(Vec4::ZERO), Vec4::splat(-1e30), Vec4::splat(1e30));
+            Vec4::select(tiny, big, Vec4::ONE / x)
+        };
+        Lanes3 {
+            x: guard(self.x),
+            y: guard(self.y),
+            z: guard(self.z),
         }
     }
 
@@ -86,6 +94,38 @@ impl Lanes3 {
     }
 }
 
+/// `traverse::simd_allowed`'s interval half in lanes: neither `t_min` nor
+/// `t_max` is NaN.
+#[inline(always)]
+fn intervals_not_nan(rays: &[Ray; LANES]) -> BVec4A {
+    let (t_min, t_max) = (
+        lane_values(|k| rays[k].t_min),
+        lane_values(|k| rays[k].t_max),
+    );
+    t_min.cmpeq(t_min) & t_max.cmpeq(t_max)
+}
+
+/// `vec::transform_point`'s row `row` in lanes: glam's SSE `Vec4::dot` of
+/// the row with `(p, 1)`, which sums `(x + z) + (y + w)`.
+#[inline(always)]
+fn transform_point_lanes(row: [f32; 4], p: &Lanes3) -> Vec4 {
+    let s = |i: usize| Vec4::splat(row[i]);
+    (s(0) * p.x + s(2) * p.z) + (s(1) * p.y + s(3))
+}
+
+/// `[f(0), f(1), f(2), f(3)]`, written out: `array::map` and `from_fn`
+/// are not always inlined, and the packet's setup runs once per packet.
+#[inline(always)]
+fn per_lane<T>(f: impl Fn(usize) -> T) -> [T; LANES] {
+    [f(0), f(1), f(2), f(3)]
+}
+
+/// `f(k)` in lane `k`.
+#[inline(always)]
+fn lane_values(f: impl Fn(usize) -> f32) -> Vec4 {
+    Vec4::new(f(0), f(1), f(2), f(3))
+}
+
 /// Four rays in one level's space.
 struct Packet {
     origin: Lanes3,
@@ -94,12 +134,16 @@ struct Packet {
     t_min: Vec4,
 }
 
-/// The lanes' progress: best `t` so far, the best hits, and which lanes
-/// must be traced again on their own.
-struct Best {
-    t_max: Vec4,
-    hits: [Option<Hit>; LANES],
-    unsure: BVec4A,
+/// The lanes' progress: best `t` so far, the best hits, the lanes that met
+/// a near coincidence and those the SIMD formulas could not take.
+pub(super) struct Best {
+    pub t_max: Vec4,
+    pub hits: [Option<Hit>; LANES],
+    pub unsure: BVec4A,
+    pub unusable: BVec4A,
+    /// Whether a lane's first hit ends it (occlusion): its best `t` then
+    /// drops below every entry, so no box takes the lane again.
+    first_hit_ends: bool,
 }
 
 impl Best {
@@ -245,27 +289,29 @@ fn hit_instance(
     best: &mut Best,
 ) {
     let inst = &scene.instances[instance as usize];
-    let mut origin = [Vec3::ZERO; LANES];
-    let mut dir = [Vec3::ZERO; LANES];
-    let mut inv_dir = [Vec3::ZERO; LANES];
-    let mut usable = lanes;
-    for (k, ray) in rays.iter().enumerate() {
-        origin[k] = transform_point(&inst.object_from_world, ray.origin);
-        dir[k] = transform_vector(&inst.object_from_world, ray.dir);
-        inv_dir[k] = safe_inverse(dir[k]);
-        if !simd_allowed(origin[k], dir[k], ray) {
-            usable.set(k, false);
-        }
-    }
-    best.unsure |= lanes & !usable;
+    let m = &inst.object_from_world;
+    let world_origin = Lanes3::of(|k| rays[k].origin);
+    let world_dir = Lanes3::of(|k| rays[k].dir);
+    let origin = Lanes3 {
+        x: transform_point_lanes(m[0], &world_origin),
+        y: transform_point_lanes(m[1], &world_origin),
+        z: transform_point_lanes(m[2], &world_origin),
+    };
+    let dir = Lanes3 {
+        x: world_dir.dot_one([m[0][0], m[0][1], m[0][2]]),
+        y: world_dir.dot_one([m[1][0], m[1][1], m[1][2]]),
+        z: world_dir.dot_one([m[2][0], m[2][1], m[2][2]]),
+    };
+    let usable = lanes & origin.finite() & dir.finite() & intervals_not_nan(rays);
+    best.unusable |= lanes & !usable;
     if !usable.any() {
         return;
     }
     let object = Packet {
-        origin: Lanes3::new(origin),
-        dir: Lanes3::new(dir),
-        inv_dir: Lanes3::new(inv_dir),
-        t_min: Vec4::from_array(rays.map(|r| r.t_min)),
+        origin,
+        dir,
+        inv_dir: dir.safe_inverse(),
+        t_min: lane_values(|k| rays[k].t_min),
     };
     let triangles = &scene.triangles[..];
     walk(
@@ -289,7 +335,12 @@ fn hit_instance(
                 if !closer.any() {
                     continue;
                 }
-                best.t_max = Vec4::select(closer, t, best.t_max);
+                let ended = if best.first_hit_ends {
+                    Vec4::NEG_INFINITY
+                } else {
+                    t
+                };
+                best.t_max = Vec4::select(closer, ended, best.t_max);
                 let bits = closer.bitmask();
                 for lane in 0..LANES {
                     if bits & (1 << lane) != 0 {
@@ -307,38 +358,32 @@ fn hit_instance(
     );
 }
 
-/// The closest hits of four fresh rays (no instance skipped), each exactly
-/// `closest_hit(scene, &rays[k], NO_INSTANCE, edge)`.
-pub fn closest_hits(scene: &FlatScene, rays: &[Ray; LANES], edge: f32) -> [Option<Hit>; LANES] {
-    closest_hits_counted(scene, rays, edge).0
-}
-
-/// [`closest_hits`] and how many of the lanes were traced again alone (a
-/// near coincidence, or a ray the SIMD formulas cannot take): the retrace
-/// share the primary bench reports.
-pub fn closest_hits_counted(
+/// The packet walk of both levels for the lanes of `lanes`, ignoring
+/// instance `skip`.
+pub(super) fn trace(
     scene: &FlatScene,
     rays: &[Ray; LANES],
+    lanes: BVec4A,
+    skip: u32,
     edge: f32,
-) -> ([Option<Hit>; LANES], u32) {
+    first_hit_ends: bool,
+) -> Best {
     let mut best = Best {
-        t_max: Vec4::from_array(rays.map(|r| r.t_max)),
+        t_max: lane_values(|k| rays[k].t_max),
         hits: [None; LANES],
         unsure: BVec4A::FALSE,
+        unusable: BVec4A::FALSE,
+        first_hit_ends,
     };
-    let mut usable = BVec4A::TRUE;
-    let inv_dir = rays.map(|r| safe_inverse(r.dir));
-    for (k, ray) in rays.iter().enumerate() {
-        if !simd_allowed(ray.origin, ray.dir, ray) {
-            usable.set(k, false);
-        }
-    }
+    let (origin, dir) = (Lanes3::of(|k| rays[k].origin), Lanes3::of(|k| rays[k].dir));
+    let usable = lanes & origin.finite() & dir.finite() & intervals_not_nan(rays);
+    best.unusable = lanes & !usable;
     if usable.any() {
         let world = Packet {
-            origin: Lanes3::new(rays.map(|r| r.origin)),
-            dir: Lanes3::new(rays.map(|r| r.dir)),
-            inv_dir: Lanes3::new(inv_dir),
-            t_min: Vec4::from_array(rays.map(|r| r.t_min)),
+            origin,
+            dir,
+            inv_dir: dir.safe_inverse(),
+            t_min: lane_values(|k| rays[k].t_min),
         };
         walk(
             &scene.tlas_nodes,
@@ -347,16 +392,11 @@ pub fn closest_hits_counted(
             usable,
             &mut best,
             |leaf, active, entry, best| {
-                hit_instance(scene, rays, leaf.first, edge, active, entry, best)
+                if leaf.first != skip {
+                    hit_instance(scene, rays, leaf.first, edge, active, entry, best)
+                }
             },
         );
     }
-    let again = (best.unsure | !usable).bitmask();
-    let mut hits = best.hits;
-    for (k, hit) in hits.iter_mut().enumerate() {
-        if again & (1 << k) != 0 {
-            *hit = closest_hit(scene, &rays[k], NO_INSTANCE, edge);
-        }
-    }
-    (hits, again.count_ones())
+    best
 }
