@@ -54,11 +54,19 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
     (
         &[
             "crates/trace/src/bounce.rs",
+            "crates/trace/src/coherent.rs",
             "crates/trace/src/light.rs",
             "crates/trace/src/portal.rs",
             "crates/trace/src/shade.rs",
         ],
-        "light, portal, shade and bounce call each other (SampleId, the path visitor, albedo); not split yet",
+        "light, portal, shade and bounce call each other (SampleId, the path visitor, albedo, the coherent walk); not split yet",
+    ),
+    (
+        &[
+            "crates/trace/src/packet/mod.rs",
+            "crates/trace/src/packet/quad.rs",
+        ],
+        "packet/mod.rs calls quad.rs, which reads mod.rs's LANES; not split yet",
     ),
     (
         &[

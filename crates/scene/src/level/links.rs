@@ -1,5 +1,6 @@
-//! `% Link:` resolution, once every instance is known (links may name
-//! instances placed further down), and the seed's pairing of the rest.
+//! `% Link:` lines, read as they come and resolved once every instance is
+//! known (links may name instances placed further down), and the seed's
+//! pairing of the rest.
 
 use glam::{DAffine3, DMat3};
 
