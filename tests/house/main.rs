@@ -63,13 +63,6 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
     ),
     (
         &[
-            "crates/trace/src/packet/mod.rs",
-            "crates/trace/src/packet/quad.rs",
-        ],
-        "packet/mod.rs calls quad.rs, which reads mod.rs's LANES; not split yet",
-    ),
-    (
-        &[
             "crates/world/src/ball.rs",
             "crates/world/src/walk.rs",
             "crates/world/src/world.rs",

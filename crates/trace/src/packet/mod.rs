@@ -32,14 +32,7 @@ use glam::BVec4A;
 
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 
-/// Rays per packet (SIMD lanes).
-pub const LANES: usize = 4;
-
-/// Relative distance from a lane's best `t` within which a rejected hit or
-/// a culled box sends the lane back to its own traversal: far above the
-/// few ulps by which a box entry and a triangle's `t` can round past each
-/// other, far below the gaps between a view's surfaces.
-const NEAR_TIE: f32 = 1e-4;
+pub use quad::LANES;
 
 /// The closest hits of four fresh rays (no instance skipped), each exactly
 /// `closest_hit(scene, &rays[k], NO_INSTANCE, edge)`.

@@ -8,14 +8,14 @@ use glam::{BVec4A, Vec3, Vec4};
 
 use crate::traverse::{Hit, Ray, STACK_SIZE};
 
-/// Rays per packet.
-use super::LANES;
+/// Rays per packet (SIMD lanes).
+pub const LANES: usize = 4;
 
 /// Relative distance from a lane's best `t` within which a rejected hit or
 /// a culled box sends the lane back to its own traversal: far above the
 /// few ulps by which a box entry and a triangle's `t` can round past each
 /// other, far below the gaps between a view's surfaces.
-use super::NEAR_TIE;
+const NEAR_TIE: f32 = 1e-4;
 
 /// A 3-vector per lane.
 #[derive(Clone, Copy)]
