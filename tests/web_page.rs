@@ -52,6 +52,16 @@ fn frames_presented(at_least: u64) -> impl Fn(&Value) -> bool {
     }
 }
 
+/// The page on scene0 at the test size, one sample a pixel, once it has
+/// shown two frames: its news then.
+fn showing_scene0(browser: &Browser) -> Value {
+    browser.open(&format!(
+        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
+        url()
+    ));
+    browser.wait_for("frames", Duration::from_secs(240), frames_presented(2))
+}
+
 /// The page's canvas after a few frames of `level`, without the HUD.
 fn page_image(browser: &Browser, level: &str) -> image::RgbaImage {
     let name = level.trim_end_matches(".txt");
@@ -185,8 +195,9 @@ fn a_scripted_sequence_ends_where_the_native_window_ends() {
             assert!((a - b).abs() < 1e-6, "{key}: page {page}, native {native}");
         }
     }
+    // The walk went through a portal, so the match covers travel too.
     assert!(
-        native["crossed"].as_u64().is_some_and(|c| c > 0) || page["eye"] != Value::Null,
+        native["crossed"].as_u64().is_some_and(|c| c > 0),
         "{native}"
     );
 }
@@ -196,17 +207,7 @@ fn a_scripted_sequence_ends_where_the_native_window_ends() {
 fn without_webgpu_the_page_says_what_to_enable() {
     let browser = Browser::start(NO_WEBGPU);
     browser.open(&format!("{}/?level=scene0", url()));
-    let deadline = std::time::Instant::now() + Duration::from_secs(60);
-    let message = loop {
-        if let Some(m) = browser.problem() {
-            break m;
-        }
-        assert!(
-            std::time::Instant::now() < deadline,
-            "no message without WebGPU"
-        );
-        std::thread::sleep(Duration::from_millis(200));
-    };
+    let message = browser.wait_for_problem("WebGPU off", Duration::from_secs(60));
     assert!(message.contains("needs WebGPU"), "{message}");
     assert!(message.contains("--enable-unsafe-webgpu"), "{message}");
 }
@@ -218,11 +219,7 @@ fn a_bad_level_opened_is_named_with_its_line_and_the_last_good_one_stays() {
     let bad = session.dir.join("broken.txt");
     std::fs::write(&bad, "cube 0 0 0 0 0 0 1 1 1\ncube 1 2 three 0 0 0 1 1 1\n").unwrap();
     let browser = Browser::start(WEBGPU);
-    browser.open(&format!(
-        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
-        url()
-    ));
-    browser.wait_for("frames", Duration::from_secs(240), frames_presented(2));
+    showing_scene0(&browser);
     browser.send_keys("#file", bad.to_str().unwrap());
     let state = browser.wait_for("the refusal", Duration::from_secs(60), |s| {
         s["refused"].as_array().is_some_and(|r| !r.is_empty())
@@ -245,11 +242,7 @@ fn a_bad_level_opened_is_named_with_its_line_and_the_last_good_one_stays() {
 #[ignore = "needs the built page and Chromium: scripts/web test"]
 fn r_switches_the_renderer_on_the_page_as_in_the_window() {
     let browser = Browser::start(WEBGPU);
-    browser.open(&format!(
-        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
-        url()
-    ));
-    let state = browser.wait_for("frames", Duration::from_secs(240), frames_presented(2));
+    let state = showing_scene0(&browser);
     assert_eq!(state["renderer"].as_str(), Some("rt"), "{state}");
     browser.send_keys("#view", "r");
     let state = browser.wait_for("the switch", Duration::from_secs(240), |s| {
@@ -277,17 +270,7 @@ fn a_canvas_past_the_limits_is_refused_on_the_page() {
         "{}/?level=scene0&width=100000&height=100000",
         url()
     ));
-    let deadline = std::time::Instant::now() + Duration::from_secs(120);
-    let message = loop {
-        if let Some(m) = browser.problem() {
-            break m;
-        }
-        assert!(
-            std::time::Instant::now() < deadline,
-            "no message for an impossible size"
-        );
-        std::thread::sleep(Duration::from_millis(200));
-    };
+    let message = browser.wait_for_problem("an impossible size", Duration::from_secs(120));
     assert!(message.contains("100000"), "the figure named: {message}");
     assert_eq!(browser.state()["presented"].as_u64(), Some(0));
 }
@@ -296,11 +279,7 @@ fn a_canvas_past_the_limits_is_refused_on_the_page() {
 #[ignore = "needs the built page and Chromium: scripts/web test"]
 fn a_gltf_level_opened_on_the_page_replaces_the_one_shown() {
     let browser = Browser::start(WEBGPU);
-    browser.open(&format!(
-        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
-        url()
-    ));
-    browser.wait_for("frames", Duration::from_secs(240), frames_presented(2));
+    showing_scene0(&browser);
     let gltf = level_path("blender-gallery.glb");
     browser.send_keys("#file", gltf.to_str().unwrap());
     let expected = scene::Level::load(&gltf).unwrap().name;
@@ -325,11 +304,7 @@ fn a_gltf_level_opened_on_the_page_replaces_the_one_shown() {
 #[ignore = "needs the built page and Chromium: scripts/web test"]
 fn files_dropped_on_the_page_open_as_a_level() {
     let browser = Browser::start(WEBGPU);
-    browser.open(&format!(
-        "{}/?level=scene0&width={WIDTH}&height={HEIGHT}&samples=1",
-        url()
-    ));
-    browser.wait_for("frames", Duration::from_secs(240), frames_presented(2));
+    showing_scene0(&browser);
     // A level naming a shipped model and one dropped with it.
     let cube = std::fs::read_to_string(level_path("models/cube.obj")).unwrap();
     browser.run(&format!(
@@ -361,17 +336,7 @@ fn files_dropped_on_the_page_open_as_a_level() {
 fn an_unknown_level_in_the_url_names_the_shipped_ones() {
     let browser = Browser::start(WEBGPU);
     browser.open(&format!("{}/?level=no-such-level", url()));
-    let deadline = std::time::Instant::now() + Duration::from_secs(120);
-    let message = loop {
-        if let Some(m) = browser.problem() {
-            break m;
-        }
-        assert!(
-            std::time::Instant::now() < deadline,
-            "no message for an unknown level"
-        );
-        std::thread::sleep(Duration::from_millis(200));
-    };
+    let message = browser.wait_for_problem("an unknown level", Duration::from_secs(120));
     assert!(message.contains("no-such-level"), "{message}");
     assert!(
         message.contains("corridor") && message.contains("scene0"),
@@ -390,17 +355,7 @@ fn a_bad_url_parameter_is_named_on_the_page() {
         ("scale=2", "scale"),
     ] {
         browser.open(&format!("{}/?level=scene0&{query}", url()));
-        let deadline = std::time::Instant::now() + Duration::from_secs(120);
-        let message = loop {
-            if let Some(m) = browser.problem() {
-                break m;
-            }
-            assert!(
-                std::time::Instant::now() < deadline,
-                "no message for {query}"
-            );
-            std::thread::sleep(Duration::from_millis(200));
-        };
+        let message = browser.wait_for_problem(query, Duration::from_secs(120));
         assert!(message.contains(named), "{query}: {message}");
         assert_eq!(browser.state()["presented"].as_u64(), Some(0), "{query}");
     }

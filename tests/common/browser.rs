@@ -270,6 +270,21 @@ impl Browser {
         .map(str::to_string)
     }
 
+    /// Waits for the page's problem message, at most `limit`.
+    pub fn wait_for_problem(&self, what: &str, limit: Duration) -> String {
+        let deadline = Instant::now() + limit;
+        loop {
+            if let Some(message) = self.problem() {
+                return message;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "no message on the page for {what}"
+            );
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    }
+
     /// Waits until `ready` holds of the page's news, at most `limit`.
     pub fn wait_for(&self, what: &str, limit: Duration, ready: impl Fn(&Value) -> bool) -> Value {
         let deadline = Instant::now() + limit;

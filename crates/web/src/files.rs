@@ -81,30 +81,21 @@ pub fn models_named(text: &[u8], file: &str) -> Vec<String> {
     names
 }
 
-/// The file names a model `name` may have, in the order they are tried.
-pub fn model_file_names(name: &str) -> [String; 4] {
-    [
-        format!("models/{name}.obj"),
-        format!("models/{name}.ply"),
-        format!("{name}.obj"),
-        format!("{name}.ply"),
-    ]
+/// Where a shipped level's model `name` may be, in the order tried.
+pub fn model_file_names(name: &str) -> [String; 2] {
+    [format!("models/{name}.obj"), format!("models/{name}.ply")]
 }
 
 struct Models<'a>(&'a Files);
 
 impl ModelSource for Models<'_> {
     fn mesh(&mut self, model: &str) -> Result<Mesh, ModelError> {
-        let tried = model_file_names(model);
+        // Looked up by base name, so `models/` or a dropped folder's own
+        // name in front changes nothing.
+        let tried = [format!("{model}.obj"), format!("{model}.ply")];
         for name in &tried {
-            if let Some(bytes) = self.0.0.get(name.as_str()) {
+            if let Some(bytes) = self.0.get(name) {
                 return read_mesh(bytes, name);
-            }
-        }
-        // A dropped folder's models arrive under its own name.
-        for ext in ["obj", "ply"] {
-            if let Some(bytes) = self.0.get(&format!("{model}.{ext}")) {
-                return read_mesh(bytes, &format!("{model}.{ext}"));
             }
         }
         Err(ModelError::NotFound {
@@ -141,13 +132,14 @@ impl scene::gltf::ResourceSource for Buffers<'_> {
 /// portal and ball.
 pub fn gun_models() -> Files {
     let mut files = Files::new();
+    // The names are the world's; the bytes are the shipped models of them.
     files.insert(
-        "models/portalquad.obj",
-        include_bytes!("../../../levels/models/portalquad.obj").to_vec(),
+        format!("{}.obj", world::PORTAL_MODEL),
+        &include_bytes!("../../../levels/models/portalquad.obj")[..],
     );
     files.insert(
-        "models/sphere.obj",
-        include_bytes!("../../../levels/models/sphere.obj").to_vec(),
+        format!("{}.obj", world::BALL_MODEL),
+        &include_bytes!("../../../levels/models/sphere.obj")[..],
     );
     files
 }
@@ -208,10 +200,7 @@ mod tests {
         let mut files = Files::new();
         files.insert("a.txt", b"teapot 0 0 0 0 0 0 1 1 1\n".to_vec());
         let e = files.level("a.txt").unwrap_err();
-        assert!(
-            e.contains("teapot") && e.contains("models/teapot.obj"),
-            "{e}"
-        );
+        assert!(e.contains("teapot.obj") && e.contains("teapot.ply"), "{e}");
         files.insert(
             "models/cube.obj",
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec(),
@@ -219,6 +208,28 @@ mod tests {
         files.insert("b.txt", b"cube 0 0 zero 0 0 0 1 1 1\n".to_vec());
         let e = files.level("b.txt").unwrap_err();
         assert!(e.starts_with("b.txt:1:"), "{e}");
+    }
+
+    #[test]
+    fn the_gun_models_arm_the_gun() {
+        let level = shipped("corridor.txt").level("corridor.txt").unwrap();
+        let mut world = world::World::new(level);
+        let gun = gun_models();
+        world.arm_gun_from(&mut model_source(&gun)).unwrap();
+        assert!(
+            world
+                .level()
+                .mesh_names
+                .iter()
+                .any(|n| n == world::PORTAL_MODEL)
+        );
+        assert!(
+            world
+                .level()
+                .mesh_names
+                .iter()
+                .any(|n| n == world::BALL_MODEL)
+        );
     }
 
     #[test]

@@ -14,7 +14,7 @@ use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::rc::Rc;
 
-use play::{Host, News, Offered, PlayOptions, Resolution};
+use play::{Host, News, Offered, PlayOptions};
 use scene::level::ModelSource;
 use serde_json::{Value, json};
 use wasm_bindgen::prelude::*;
@@ -83,7 +83,7 @@ pub fn models_named(text: &[u8], file: &str) -> Vec<String> {
     files::models_named(text, file)
 }
 
-/// The file names a model may have, in the order they are tried.
+/// Where a shipped level's model may be, in the order tried.
 #[wasm_bindgen]
 pub fn model_file_names(name: &str) -> Vec<String> {
     files::model_file_names(name).to_vec()
@@ -167,10 +167,7 @@ fn play_options(level: &str, options: &Value) -> anyhow::Result<PlayOptions> {
         screenshot: None,
         backend: None,
         max_hops,
-        resolution: match play::dynres::resolution(scale, None, scripted) {
-            Resolution::Dynamic(ms) => Resolution::Dynamic(ms),
-            fixed => fixed,
-        },
+        resolution: play::dynres::resolution(scale, None, scripted),
         max_samples: play::progressive::max_samples(samples, scripted),
         script,
         renderer,

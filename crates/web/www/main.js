@@ -67,14 +67,17 @@ async function fetchBytes(url) {
   return new Uint8Array(await response.arrayBuffer());
 }
 
+const baseName = (name) => name.split('/').pop();
 const isLevel = (name) => /\.(txt|gltf|glb)$/i.test(name);
 
 // The models `file` names that `files` lacks, fetched from the shipped ones.
 async function addShippedModels(file, files, manifest) {
   if (!/\.txt$/i.test(file)) return;
+  // Models are found by base name, as the wasm side finds them.
+  const given = new Set([...files.keys()].map(baseName));
   for (const model of raygate.models_named(files.get(file), file)) {
     const candidates = raygate.model_file_names(model);
-    if (candidates.some((c) => [...files.keys()].some((k) => k === c || k.endsWith('/' + c.split('/').pop())))) continue;
+    if (candidates.some((c) => given.has(baseName(c)))) continue;
     const shipped = candidates.find((c) => manifest.models.includes(c));
     if (shipped) files.set(shipped, await fetchBytes(`levels/${shipped}`));
   }
