@@ -3,6 +3,10 @@
 //! that used to degenerate. `cargo bench --bench bvh_build [-- SECTION...]`
 //! with sections `per-mesh`, `quality`, `extremes` (default: all).
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 mod support;
 
 use std::path::PathBuf;
@@ -43,9 +47,9 @@ fn fan(corners: usize) -> Mesh {
 /// Top-level builds of many instances (`SceneAccel::build`'s top-level
 /// time) and the bottom level of the polygon fan, Medium quality.
 fn extremes(runs: usize) {
-    println!("## Inputs that used to degenerate (Medium, median of {runs})\n");
-    println!("| input | primitives | build ms | depth |");
-    println!("|---|---|---|---|");
+    say!("## Inputs that used to degenerate (Medium, median of {runs})\n");
+    say!("| input | primitives | build ms | depth |");
+    say!("|---|---|---|---|");
     let grid = |i: usize| [3.0 * (i % 317) as f64, 0.0, 3.0 * (i / 317) as f64];
     let levels: [(&str, Level); 6] = [
         (
@@ -79,7 +83,7 @@ fn extremes(runs: usize) {
             depth = accel.flat.tlas_depth;
         }
         let n = level.instances.len();
-        println!(
+        say!(
             "| {what} (top level) | {n} | {:.2} | {depth} |",
             median(&mut times)
         );
@@ -89,20 +93,20 @@ fn extremes(runs: usize) {
     let ms = median_ms(runs, || {
         depth = MeshBvh::build(&mesh, BuildQuality::Medium).depth
     });
-    println!(
+    say!(
         "| 50,000-corner polygon fan (mesh) | {} | {ms:.2} | {depth} |",
         mesh.triangles.len()
     );
-    println!();
+    say!();
 }
 
 /// Bottom-level build time of each distinct mesh, Medium quality, against
 /// obvhs' Medium build (what accel used before) of the same triangles, the
 /// two interleaved so both see the same machine load.
 fn per_mesh(runs: usize) {
-    println!("## Bottom-level build per mesh (Medium, median of {runs})\n");
-    println!("| level | mesh | triangles | build ms | obvhs Medium ms | depth | obvhs depth |");
-    println!("|---|---|---|---|---|---|---|");
+    say!("## Bottom-level build per mesh (Medium, median of {runs})\n");
+    say!("| level | mesh | triangles | build ms | obvhs Medium ms | depth | obvhs depth |");
+    say!("|---|---|---|---|---|---|---|");
     for name in ["scene0.txt", "bunny-igea.txt"] {
         let level = level(name);
         let (mut total, mut total_obvhs) = (0.0, 0.0);
@@ -134,20 +138,21 @@ fn per_mesh(runs: usize) {
             let (ms, obvhs_ms) = (median(&mut ours), median(&mut theirs));
             total += ms;
             total_obvhs += obvhs_ms;
-            println!(
+            say!(
                 "| {name} | {model} | {} | {ms:.2} | {obvhs_ms:.2} | {depth} | {obvhs_depth} |",
                 mesh.triangles.len()
             );
         }
-        println!(
+        say!(
             "| {name} | all {} meshes | | {total:.2} | {total_obvhs:.2} | | |",
             level.meshes.len()
         );
     }
-    println!();
+    say!();
 }
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(5);
     let sections: Vec<String> = std::env::args()
         .skip(1)
@@ -167,7 +172,7 @@ fn main() {
 
 /// Each quality's build time against its frame time on three levels.
 fn quality(runs: usize) {
-    println!(
+    say!(
         "# BVH build quality (CPU reference tracer, {}; median of {runs})\n",
         machine()
     );
@@ -182,14 +187,14 @@ fn quality(runs: usize) {
             .iter()
             .map(|i| level.meshes[i.mesh].triangles.len())
             .sum();
-        println!(
+        say!(
             "## {name} ({} instances, {tris} instance triangles, {w}x{h})\n",
             level.instances.len()
         );
-        println!(
+        say!(
             "| quality | BLAS build ms | TLAS build ms | max depth | CPU frame ms | break-even vs fastest (frames) |"
         );
-        println!("|---|---|---|---|---|---|");
+        say!("|---|---|---|---|---|---|");
         let camera = Camera::from_spec(&level.start_camera());
         let settings = RenderSettings {
             width: w,
@@ -221,13 +226,13 @@ fn quality(runs: usize) {
                 Some((b0, f0)) if frame_ms < f0 => format!("{:.0}", (build - b0) / (f0 - frame_ms)),
                 Some(_) => "never (not faster)".to_string(),
             };
-            println!(
+            say!(
                 "| {q:?} | {:.2} | {:.3} | {} | {frame_ms:.1} | {break_even} |",
                 median(&mut blas),
                 median(&mut tlas),
                 accel.flat.blas_depth.max(accel.flat.tlas_depth),
             );
         }
-        println!();
+        say!();
     }
 }

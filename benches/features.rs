@@ -4,6 +4,10 @@
 //! folded away; the portal row also compares with a kernel whose source has
 //! no portal loop at all. `cargo bench --bench features`.
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 mod support;
 
 use support::gpu::{GpuTimer, interleaved_medians};
@@ -32,16 +36,17 @@ fn trace_path_from(primary: Ray, first: FirstHit, sample: SampleId) -> Path {
 ";
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(9);
     let Some(gpu) = GpuTimer::new() else { return };
-    println!("# Cost of unused kernel features\n");
-    println!(
+    say!("# Cost of unused kernel features\n");
+    say!(
         "Machine: {}. GPU adapter: {}. 640x360, median of {runs} frames (GPU timestamps).\n",
         machine(),
         gpu.adapter()
     );
-    println!("| scene | pipeline | GPU ms/frame | vs lean |");
-    println!("|---|---|---|---|");
+    say!("| scene | pipeline | GPU ms/frame | vs lean |");
+    say!("|---|---|---|---|");
     for name in ["bunny-igea.txt", "scene0-colour.txt", "corridor.txt"] {
         let (_, accel, frame) = start_view(name, 640, 360);
         let lean = ::gpu::KernelOptions::for_scene(&accel.flat, frame.fog_per_hop);
@@ -111,11 +116,11 @@ fn main() {
         let base = medians[0];
         let rows: Vec<(String, f64)> = variants.into_iter().map(|v| v.0).zip(medians).collect();
         for (what, ms) in rows {
-            println!(
+            say!(
                 "| {name} | {what} | {ms:.1} | {:+.1}% |",
                 100.0 * (ms / base - 1.0)
             );
         }
     }
-    println!();
+    say!();
 }

@@ -5,6 +5,10 @@
 //! each tested against every triangle (brute force, so only the triangle
 //! test is timed). `cargo bench --bench intersection`.
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 mod support;
 
 use std::time::Instant;
@@ -15,6 +19,7 @@ use support::*;
 use trace::intersect::{moller_trumbore, watertight};
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(7);
     let level = level("scene0.txt");
     let index = level
@@ -65,6 +70,7 @@ fn main() {
     let mut leaks = vec![0usize; tests.len()];
     // Interleaved rounds: machine drift hits every test alike.
     for _ in 0..runs {
+        progress::tick();
         for (i, (_, test)) in tests.iter().enumerate() {
             let start = Instant::now();
             let mut missed = 0;
@@ -76,19 +82,19 @@ fn main() {
             leaks[i] = missed;
         }
     }
-    println!("# Ray-triangle tests: cost and leaks\n");
-    println!(
+    say!("# Ray-triangle tests: cost and leaks\n");
+    say!(
         "Machine: {}. {} rays aimed at the vertices and edges of the flat UV sphere ({} triangles) from inside; median of {runs} rounds.\n",
         machine(),
         dirs.len(),
         tris.len()
     );
-    println!("| test | ns per ray-triangle test | relative | rays that slip through |");
-    println!("|---|---|---|---|");
+    say!("| test | ns per ray-triangle test | relative | rays that slip through |");
+    say!("|---|---|---|---|");
     let base = median(&mut times[0].clone());
     for (i, (name, _)) in tests.iter().enumerate() {
         let ns = median(&mut times[i]);
-        println!("| {name} | {ns:.2} | {:.2}× | {} |", ns / base, leaks[i]);
+        say!("| {name} | {ns:.2} | {:.2}× | {} |", ns / base, leaks[i]);
     }
-    println!();
+    say!();
 }

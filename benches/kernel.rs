@@ -6,12 +6,17 @@
 //! real GPU, submit to finished wait on a CPU adapter.
 //! `cargo bench --bench kernel` (`RAYGATE_BENCH_SIZE=WxH` for another size).
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 #[path = "../examples/support/mod.rs"]
 mod support;
 
 use support::{median, runs, size};
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs();
     let ctx = match gpu::GpuContext::new(None) {
         Ok(ctx) => ctx,
@@ -21,15 +26,15 @@ fn main() {
         }
     };
     let (w, h) = size();
-    println!("# Kernel: shipped against naive\n");
-    println!(
+    say!("# Kernel: shipped against naive\n");
+    say!(
         "Adapter: {}. {w}×{h} primary rays, median of {runs} interleaved frames.\n",
         ctx.adapter_description()
     );
-    println!(
+    say!(
         "| view | triangles | naive ms | naive Mrays/s | shipped ms | shipped Mrays/s | shipped / naive time |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    say!("|---|---|---|---|---|---|---|");
     for name in ["bunny", "scene0"] {
         let view = support::view::by_name(name, w, h).unwrap_or_else(|e| panic!("{e}"));
         // The seed's lighting (no shadow rays): the naive kernel traces
@@ -47,10 +52,11 @@ fn main() {
             a.push(naive.render().0);
             let out = shipped.render(&frame).unwrap_or_else(|e| panic!("{e}"));
             b.push(support::shipped_ms(&ctx, &out));
+            progress::tick();
         }
         let (na, sh) = (median(&mut a), median(&mut b));
         let rays = f64::from(w * h);
-        println!(
+        say!(
             "| {} | {} | {na:.2} | {:.2} | {sh:.2} | {:.2} | {:.2} |",
             view.name,
             view.world_triangles.len(),
@@ -59,15 +65,15 @@ fn main() {
             sh / na
         );
     }
-    println!();
+    say!();
     targets(&ctx, runs);
 }
 
 /// The targets for a real GPU: scene0 at 1920×1080 with 8 hops in
 /// frames per second, and the bunny's primary rays in Grays/s.
 fn targets(ctx: &gpu::GpuContext, runs: usize) {
-    println!("| target | shipped ms | result |");
-    println!("|---|---|---|");
+    say!("| target | shipped ms | result |");
+    say!("|---|---|---|");
     for (name, hops) in [("scene0", 8), ("bunny", 0)] {
         let view = support::view::with_hops(name, 1920, 1080, hops.max(1))
             .unwrap_or_else(|e| panic!("{e}"));
@@ -82,21 +88,22 @@ fn targets(ctx: &gpu::GpuContext, runs: usize) {
             let out = r.render(&frame).unwrap_or_else(|e| panic!("{e}"));
             times.push(support::shipped_ms(ctx, &out));
             rays = out.rays;
+            progress::tick();
         }
         let ms = median(&mut times);
         if hops > 0 {
-            println!(
+            say!(
                 "| {} 1920×1080, {hops} hops (target 2000 fps on an H100) | {ms:.3} | {:.1} fps |",
                 view.name,
                 1e3 / ms
             );
         } else {
-            println!(
+            say!(
                 "| {} 1920×1080 primary rays (target 2 Grays/s on an H100) | {ms:.3} | {:.3} Grays/s |",
                 view.name,
                 rays as f64 / ms / 1e6
             );
         }
     }
-    println!();
+    say!();
 }

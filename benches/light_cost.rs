@@ -5,6 +5,10 @@
 //! reference. `cargo bench --bench light_cost` (`RAYGATE_BENCH_RUNS`,
 //! default 5; `RAYGATE_BENCH_SIZE=WxH`, default 320x180).
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 mod support;
 
 use accel::layout::Frame;
@@ -53,19 +57,18 @@ fn make_a_mirror(scene: &mut accel::FlatScene) {
 }
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(5);
     let (width, height) = size_from_env("RAYGATE_BENCH_SIZE", (320, 180));
     let gpu = GpuTimer::new();
-    println!("# Cost of the lighting features\n");
-    println!(
+    say!("# Cost of the lighting features\n");
+    say!(
         "Machine: {}. GPU adapter: {}. {width}x{height}, median of {runs} frames; CPU: the reference tracer on every core.\n",
         machine(),
         gpu.as_ref().map_or("none".into(), |g| g.adapter())
     );
-    println!(
-        "| level | variant | light paths | kernel ms | × shadows off | CPU ms | × shadows off |"
-    );
-    println!("|---|---|---|---|---|---|---|");
+    say!("| level | variant | light paths | kernel ms | × shadows off | CPU ms | × shadows off |");
+    say!("|---|---|---|---|---|---|---|");
     for name in ["scene0-colour.txt", "dark-room.txt"] {
         let (_, accel, start) = start_view(name, width, height);
         let mut base = None;
@@ -86,7 +89,7 @@ fn main() {
                 (Some(ms), Some(ms0)) => format!("{ms:.1} | {:.2}×", ms / ms0),
                 _ => "– | –".into(),
             };
-            println!(
+            say!(
                 "| {name} | {variant} | {paths} | {} | {} |",
                 fmt(kernel_ms, k0),
                 fmt(Some(cpu_ms), Some(c0))

@@ -5,6 +5,10 @@
 //!
 //!   cargo bench --bench load [-- ROUNDS]
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -19,6 +23,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 fn time_ms(path: &Path) -> f64 {
+    progress::tick();
     let start = Instant::now();
     let level = Level::load(path).unwrap_or_else(|e| panic!("{e}"));
     let ms = start.elapsed().as_secs_f64() * 1e3;
@@ -27,6 +32,7 @@ fn time_ms(path: &Path) -> f64 {
 }
 
 fn main() {
+    let _bar = progress::shown();
     let rounds: usize = std::env::args()
         .skip(1)
         .find_map(|a| a.parse().ok())
@@ -55,27 +61,27 @@ fn main() {
         v.sort_by(f64::total_cmp);
     }
     let tris: usize = level.meshes.iter().map(|m| m.triangles.len()).sum();
-    println!(
+    say!(
         "large.txt: {} instances, {} meshes, {tris} triangles; .glb of {} bytes; {rounds} rounds, interleaved",
         level.instances.len(),
         level.meshes.len(),
         bytes.len()
     );
-    println!("{:<10} {:>10} {:>10}", "load", "median ms", "p95 ms");
-    println!(
+    say!("{:<10} {:>10} {:>10}", "load", "median ms", "p95 ms");
+    say!(
         "{:<10} {:>10.2} {:>10.2}",
         "text",
         percentile(&t, 0.5),
         percentile(&t, 0.95)
     );
-    println!(
+    say!(
         "{:<10} {:>10.2} {:>10.2}",
         "glb",
         percentile(&g, 0.5),
         percentile(&g, 0.95)
     );
     let ratio = percentile(&g, 0.5) / percentile(&t, 0.5);
-    println!("glb / text (medians): {ratio:.2} (at most {MAX_RATIO})");
+    say!("glb / text (medians): {ratio:.2} (at most {MAX_RATIO})");
     if ratio > MAX_RATIO {
         std::process::exit(1);
     }

@@ -6,6 +6,10 @@
 //! build's bottom-level time (one build each).
 //! `cargo bench --bench merge` (`RAYGATE_BENCH_SIZE=WxH`, default 1280×720).
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -64,6 +68,7 @@ impl Side {
             let out = k.render(&self.frame).unwrap_or_else(|e| panic!("{e}"));
             self.gpu.push(support::shipped_ms(ctx, &out));
         }
+        progress::tick();
     }
 
     /// The bottom levels' build, the merge included.
@@ -82,23 +87,24 @@ impl Side {
 }
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs();
     let ctx = gpu::GpuContext::new(None)
         .map_err(|e| eprintln!("no kernel timings: {e}"))
         .ok();
     let (w, h) = size();
-    println!("# Static instances merged against every instance its own\n");
+    say!("# Static instances merged against every instance its own\n");
     if let Some(ctx) = &ctx {
-        println!("Adapter: {}.", ctx.adapter_description());
+        say!("Adapter: {}.", ctx.adapter_description());
     }
-    println!(
+    say!(
         "{w}×{h}, median of {runs} interleaved frames; CPU render at {} threads.\n",
         rayon::current_num_threads()
     );
-    println!(
+    say!(
         "| level | top-level leaves, own / merged | bottom levels built in ms, own / merged | CPU own ms | CPU merged ms | merged / own | kernel own ms | kernel merged ms | merged / own |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    say!("|---|---|---|---|---|---|---|---|---|");
     let levels = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("levels");
     for name in ["scene0.txt", "scene0-colour.txt", "large.txt"] {
         let level = scene::Level::load(&levels.join(name)).unwrap_or_else(|e| panic!("{e}"));
@@ -123,7 +129,7 @@ fn main() {
             }
             _ => "- | - | -".into(),
         };
-        println!(
+        say!(
             "| {} | {} / {} | {:.1} / {:.1} | {co:.1} | {cm:.1} | {:.2} | {kernel} |",
             level.name,
             own.leaves(),

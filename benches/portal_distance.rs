@@ -6,6 +6,10 @@
 //! `cargo bench --bench portal_distance` (fewer frames per point with
 //! `RAYGATE_BENCH_RUNS`); writes benches/portal_distance.png.
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 mod support;
 
 use std::path::PathBuf;
@@ -55,11 +59,12 @@ const SWEEPS: [Sweep; 3] = [
 ];
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(5);
     let gpu = GpuTimer::new();
     let adapter = gpu.as_ref().map_or("none".to_string(), |g| g.adapter());
-    println!("# Portal distance sweep\n");
-    println!(
+    say!("# Portal distance sweep\n");
+    say!(
         "Machine: {}. GPU adapter: {adapter}. {WIDTH}x{HEIGHT}, max_hops 16, median of {runs} frames.\n",
         machine()
     );
@@ -68,11 +73,11 @@ fn main() {
         let started = Instant::now();
         let level = level(sweep.level);
         let mut accel = SceneAccel::build(&level, BuildQuality::default());
-        println!("## {}\n", sweep.level);
-        println!(
+        say!("## {}\n", sweep.level);
+        say!(
             "| distance | portal pixels | rays / pixel | GPU ms/frame | GPU Mrays/s | CPU ms/frame | CPU Mrays/s |"
         );
-        println!("|---|---|---|---|---|---|---|");
+        say!("|---|---|---|---|---|---|---|");
         let centre = scene::unity::point(sweep.centre);
         let away = scene::unity::point(sweep.away).normalize();
         let settings = RenderSettings {
@@ -111,14 +116,14 @@ fn main() {
                 None => "— | —".into(),
             };
             cpu_pts.push((d, cpu_ms));
-            println!(
+            say!(
                 "| {d} | {:.1}% | {:.3} | {gpu_cols} | {cpu_ms:.1} | {:.2} |",
                 100.0 * stats.portal_pixels as f64 / pixels,
                 stats.rays as f64 / pixels,
                 stats.rays as f64 / cpu_ms / 1e3
             );
         }
-        println!(
+        say!(
             "\nSweep time (load, build, every frame): {:.0} s\n",
             started.elapsed().as_secs_f64()
         );
@@ -145,7 +150,7 @@ fn main() {
         &series,
     )
     .unwrap();
-    println!("Plot: benches/portal_distance.png\n");
+    say!("Plot: benches/portal_distance.png\n");
 
     primary_throughput(gpu.as_ref(), runs);
 }
@@ -153,11 +158,11 @@ fn main() {
 /// Primary rays alone, portal-free views at 1280x720: kernel Mrays/s
 /// against obvhs' Bvh2 traversal of the same world-space rays on one core.
 fn primary_throughput(gpu: Option<&GpuTimer>, runs: usize) {
-    println!("## Primary rays, 1280x720, portal-free\n");
-    println!(
+    say!("## Primary rays, 1280x720, portal-free\n");
+    say!(
         "| view | triangles | GPU Mrays/s | CPU reference Mrays/s (all cores) | obvhs Bvh2 Mrays/s (1 thread) | GPU / obvhs |"
     );
-    println!("|---|---|---|---|---|---|");
+    say!("|---|---|---|---|---|---|");
     let level = level("bunny-igea.txt");
     let views = [
         ("bunny", 0usize, [-1.2, 0.75, -2.6], [-1.2, 0.75, 0.0]),
@@ -242,7 +247,7 @@ fn primary_throughput(gpu: Option<&GpuTimer>, runs: usize) {
             Some(g) => (format!("{g:.2}"), format!("{:.2}×", g / obvhs_mrays)),
             None => ("—".into(), "—".into()),
         };
-        println!(
+        say!(
             "| {name} ({:.0}% of rays hit it) | {} | {gpu_col} | {:.2} | {obvhs_mrays:.2} | {ratio} |",
             100.0 * hits as f64 / rays,
             mesh.triangles.len(),
@@ -250,5 +255,5 @@ fn primary_throughput(gpu: Option<&GpuTimer>, runs: usize) {
         );
         let _ = DVec3::ZERO;
     }
-    println!();
+    say!();
 }

@@ -24,6 +24,10 @@
 //! crossover (all by default); `RAYGATE_BENCH_FULL=1` for every depth,
 //! sizes to 1920x1080 and the large level.
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 #[path = "raster_vs_rt/crossover.rs"]
 mod crossover;
 #[path = "raster_vs_rt/levels.rs"]
@@ -106,7 +110,7 @@ fn plot(bench: &Bench, file: &str, what: &str, x_label: &str, series: &[Series])
         series,
     )
     .unwrap_or_else(|e| panic!("plot {}: {e}", path.display()));
-    println!("\nPlot: {}", path.display());
+    say!("\nPlot: {}", path.display());
 }
 
 fn frame_for(level: &scene::Level, accel: &SceneAccel, cam: &world::Camera, hops: u32) -> Frame {
@@ -117,13 +121,14 @@ fn frame_for(level: &scene::Level, accel: &SceneAccel, cam: &world::Camera, hops
 type Part = fn(&Bench);
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(15);
     let ctx =
         ::gpu::GpuContext::new(None).unwrap_or_else(|e| panic!("raster_vs_rt needs a GPU: {e}"));
     let on = raster::open_device(&ctx).unwrap();
     let bench = Bench { ctx, on, runs };
-    println!("# Ray-traced, raster and hybrid portals\n");
-    println!(
+    say!("# Ray-traced, raster and hybrid portals\n");
+    say!(
         "Machine: {}. GPU adapter: {}. {WIDTH}x{HEIGHT} unless a row says otherwise; {runs} frames of each \
          renderer after a warm-up, interleaved round by round. Times: GPU ms by timestamps around the \
          frame's passes, median / p95 (wall-clock median with readback in brackets); safety: the \
@@ -182,13 +187,13 @@ fn main() {
 /// Both raster methods' error, oblique near plane on and off, where a box
 /// stands between a flat exit portal and the camera that looks out of it.
 fn behind_the_exit(bench: &Bench) {
-    println!("\n## What stands behind a flat exit portal, oblique near plane off (max_hops 16)\n");
+    say!("\n## What stands behind a flat exit portal, oblique near plane off (max_hops 16)\n");
     let flat = pairs_level(1, "cube 30 0 -17.5 0 30 0 0.3 0.3 0.3 albedo=1,0,1\n");
     let flat_accel = SceneAccel::build(&flat, BuildQuality::default());
     let cam = camera([0.0, 0.0, 2.0], [0.0, 0.0, 6.0], 60.0);
     let frame = frame_for(&flat, &flat_accel, &cam, 16);
     let reference = reference(&flat_accel.flat, &frame);
-    println!("| method | oblique | off / FLIP |\n| --- | --- | --- |");
+    say!("| method | oblique | off / FLIP |\n| --- | --- | --- |");
     let scene = &flat_accel.flat;
     for method in [Method::Texture, Method::Stencil] {
         for oblique in [true, false] {
@@ -200,7 +205,7 @@ fn behind_the_exit(bench: &Bench) {
                 ..RasterOptions::new(method)
             };
             let image = r.render(scene, &frame, options).unwrap().image;
-            println!(
+            say!(
                 "| {method:?} | {oblique} | {:.2}% / {:.4} |",
                 100.0 * diff(&image, &reference, PARITY_THRESHOLD).differing_fraction(),
                 flip_mean(&reference, &image)
@@ -263,7 +268,7 @@ fn figure(bench: &Bench) {
     let path =
         std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/raster_vs_rt.png");
     out.save(&path).unwrap();
-    println!(
+    say!(
         "\nFigure: {} (columns: ray traced, render texture, stencil; rows: flat pair, scene0 sphere).",
         path.display()
     );

@@ -9,6 +9,10 @@
 //! `cargo bench --bench tradeoff`; `-- convergence` or `-- fronts` runs
 //! one part alone.
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 #[path = "tradeoff/convergence.rs"]
 mod convergence;
 mod support;
@@ -208,6 +212,7 @@ fn upscale(img: RgbaImage) -> RgbaImage {
 }
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(3);
     let part: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
     if part.as_deref() != Some("convergence") {
@@ -222,8 +227,8 @@ fn main() {
 fn fronts(runs: usize) {
     let gpu = GpuTimer::new();
     let adapter = gpu.as_ref().map_or("none".to_string(), |g| g.adapter());
-    println!("# Speed against accuracy\n");
-    println!(
+    say!("# Speed against accuracy\n");
+    say!(
         "Machine: {}. GPU adapter: {adapter}. {WIDTH}x{HEIGHT}; median of {runs} frames. Reference: CPU reference tracer, 64 hops, 16 samples per pixel.\n",
         machine()
     );
@@ -265,11 +270,9 @@ fn fronts(runs: usize) {
         )
         .0;
 
-        println!("## {name} ({file})\n");
-        println!(
-            "| knob | setting | GPU ms | CPU ms | mean FLIP | pixels > 2/255 | Pareto | preset |"
-        );
-        println!("|---|---|---|---|---|---|---|---|");
+        say!("## {name} ({file})\n");
+        say!("| knob | setting | GPU ms | CPU ms | mean FLIP | pixels > 2/255 | Pareto | preset |");
+        say!("|---|---|---|---|---|---|---|---|");
         let mut points = Vec::new();
         let mut rows = Vec::new();
         let mut renderer: Option<(BuildQuality, ::gpu::Renderer)> = None;
@@ -308,7 +311,7 @@ fn fronts(runs: usize) {
         }
         let front = pareto_front(&points);
         for (i, (st, gpu_ms, cpu_ms, flip, wrong)) in rows.iter().enumerate() {
-            println!(
+            say!(
                 "| {} | {} | {} | {cpu_ms:.1} | {flip:.4} | {:.2}% | {} | {} |",
                 st.knob,
                 st.label,
@@ -318,7 +321,7 @@ fn fronts(runs: usize) {
                 preset_of(st.label)
             );
         }
-        println!();
+        say!();
         let plot =
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("benches/tradeoff_{name}.png"));
         pareto(
@@ -331,6 +334,6 @@ fn fronts(runs: usize) {
             &front,
         )
         .unwrap();
-        println!("Plot: benches/tradeoff_{name}.png\n");
+        say!("Plot: benches/tradeoff_{name}.png\n");
     }
 }

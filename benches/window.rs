@@ -10,6 +10,10 @@
 //! `RAYGATE_BENCH_FRAMES` measured frames a run (72).
 //! `cargo bench --bench window`
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 #[path = "support/mod.rs"]
 mod support;
 #[path = "../tests/common/window.rs"]
@@ -129,7 +133,7 @@ fn row(level: &str, tracer: &str, frames: &[Frame]) {
         (f64::from(SIZE.1) * scale).round(),
     );
     let name = level.trim_start_matches("levels/").trim_end_matches(".txt");
-    println!(
+    say!(
         "| {name} | {tracer} | {} | {:.1} | {:.1} | {scale:.2} ({lo:.2}–{hi:.2}) | {w}×{h} |",
         frames.len(),
         quantile(&ms, 0.5),
@@ -138,6 +142,7 @@ fn row(level: &str, tracer: &str, frames: &[Frame]) {
 }
 
 fn main() {
+    let _bar = progress::shown();
     let rounds = support::runs(2);
     let measured = std::env::var("RAYGATE_BENCH_FRAMES")
         .ok()
@@ -152,14 +157,17 @@ fn main() {
             for (t, (name, flag)) in TRACERS.iter().enumerate() {
                 let (frames, log) = run(&s, level, flag, measured);
                 assert!(!frames.is_empty(), "no frame lines:\n{log}");
-                eprintln!("round {round}: {level} {name}: {} frames", frames.len());
+                progress::tick();
+                progress::suspend(|| {
+                    eprintln!("round {round}: {level} {name}: {} frames", frames.len())
+                });
                 adapter_line = adapter_line.or_else(|| adapter(&log));
                 results[l][t].extend(frames);
             }
         }
     }
-    println!("# Window frame time per tracer\n");
-    println!(
+    say!("# Window frame time per tracer\n");
+    say!(
         "Machine: {}. Window adapter: {}. {}×{} window, dynamic resolution \
          holding {TARGET_MS} ms, the camera turning {TURN}° a frame; {rounds} \
          interleaved rounds of {measured} frames after {WARM_UP} warm-up frames \
@@ -170,10 +178,10 @@ fn main() {
         SIZE.1,
         load()
     );
-    println!(
+    say!(
         "| level | tracer | frames | median ms | p95 ms | scale held (median, min–max) | traced at median |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    say!("|---|---|---|---|---|---|---|");
     for (l, level) in LEVELS.iter().enumerate() {
         for (t, (name, _)) in TRACERS.iter().enumerate() {
             row(level, name, &results[l][t]);

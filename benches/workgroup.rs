@@ -1,6 +1,10 @@
 //! Workgroup shape against frame time on the GPU kernel. Interleaved
 //! rounds of the same frame per shape, medians. `cargo bench --bench workgroup`.
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 mod support;
 
 use support::gpu::{GpuTimer, interleaved_medians};
@@ -12,10 +16,11 @@ use support::*;
 const SHAPES: [(u32, u32); 7] = [(8, 8), (16, 4), (32, 2), (64, 1), (16, 8), (8, 4), (16, 16)];
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(9);
     let Some(gpu) = GpuTimer::new() else { return };
-    println!("# Workgroup shape\n");
-    println!(
+    say!("# Workgroup shape\n");
+    say!(
         "Machine: {}. GPU adapter: {}. 640x360, median of {runs} interleaved rounds (GPU timestamps).\n",
         machine(),
         gpu.adapter()
@@ -24,8 +29,8 @@ fn main() {
     for (x, y) in SHAPES {
         print!(" {x}×{y} |");
     }
-    println!();
-    println!("|---|{}", "---|".repeat(SHAPES.len()));
+    say!();
+    say!("|---|{}", "---|".repeat(SHAPES.len()));
     for name in ["scene0-colour.txt", "bunny-closeup.txt", "bunny-portal.txt"] {
         let (_, accel, frame) = start_view(name, 640, 360);
         let mut renderers: Vec<::gpu::Renderer> = SHAPES
@@ -41,7 +46,7 @@ fn main() {
         for ms in medians {
             print!(" {ms:.1} ms |");
         }
-        println!();
+        say!();
     }
-    println!();
+    say!();
 }

@@ -7,6 +7,10 @@
 //! of 1,000 instances. `cargo bench --bench world_edit`; medians of
 //! `RAYGATE_BENCH_RUNS` edits (default 200).
 
+#[path = "support/progress.rs"]
+mod progress;
+use progress::say;
+
 mod support;
 
 use std::path::PathBuf;
@@ -105,18 +109,17 @@ fn edits(world: &World, cube: usize, portal: usize) -> Vec<(&'static str, Step)>
 }
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(200);
     let timer = support::gpu::GpuTimer::new();
-    println!("## World edit cost (median of {runs})\n");
-    println!("{}", machine());
+    say!("## World edit cost (median of {runs})\n");
+    say!("{}", machine());
     if let Some(t) = &timer {
-        println!("GPU: {}", t.adapter());
+        say!("GPU: {}", t.adapter());
     }
-    println!();
-    println!(
-        "| level | instances | edit | CPU ms | of which last top level ms | CPU + upload ms |"
-    );
-    println!("|---|---|---|---|---|---|");
+    say!();
+    say!("| level | instances | edit | CPU ms | of which last top level ms | CPU + upload ms |");
+    say!("|---|---|---|---|---|---|");
     // (name, level, a cube's index, a portal's index)
     let cases = [
         ("scene0", level("scene0.txt"), 1, 15),
@@ -158,7 +161,7 @@ fn main() {
                 })
             });
             let upload = upload.map_or("no GPU".into(), |ms| format!("{ms:.3}"));
-            println!("| {name} | {count} | {what} | {cpu:.3} | {tlas:.3} | {upload} |");
+            say!("| {name} | {count} | {what} | {cpu:.3} | {tlas:.3} | {upload} |");
         }
     }
 }

@@ -16,6 +16,10 @@
 //! were traced again alone. `RAYGATE_MERGE=none` builds every instance its
 //! own tree (`accel::Merge::None`).
 
+#[path = "../support/progress.rs"]
+mod progress;
+use progress::say;
+
 #[path = "../support/mod.rs"]
 mod support;
 
@@ -34,13 +38,14 @@ use view::{TILE, View};
 type Tracer<'a> = (String, Box<dyn Fn(&[Ray]) -> usize + Sync + 'a>);
 
 fn main() {
+    let _bar = progress::shown();
     let runs = runs(7);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .expect("a rayon pool");
-    println!("# Primary rays: raygate's CPU tracer and its anchors\n");
-    println!(
+    say!("# Primary rays: raygate's CPU tracer and its anchors\n");
+    say!(
         "Machine: {}. {}×{} primary rays, {TILE}×{TILE} tiles, 2 threads, median of {runs} interleaved rounds.\n",
         machine(),
         view::WIDTH,
@@ -149,6 +154,7 @@ fn time_rounds(view: &View, tracers: &[Tracer], runs: usize) -> (Vec<f64>, Vec<u
             hits[i] = view.rays.par_chunks(tile).map(tracer).sum();
             times[i + 1].push(start.elapsed().as_secs_f64() * 1e3);
         }
+        progress::tick();
     }
     (times.iter_mut().map(|t| median(t)).collect(), hits)
 }
@@ -158,7 +164,7 @@ fn time_rounds(view: &View, tracers: &[Tracer], runs: usize) -> (Vec<f64>, Vec<u
 fn print_table(view: &View, tracers: &[Tracer], ms: &[f64], hits: &[usize]) {
     let rays = view.rays.len() as f64;
     let mrays = |ms: f64| rays / ms / 1e3;
-    println!(
+    say!(
         "## {} ({} triangles instanced, {} stored, {} instances): {:.1}% of rays hit\n",
         view.name,
         view.world_triangles.len(),
@@ -166,10 +172,10 @@ fn print_table(view: &View, tracers: &[Tracer], ms: &[f64], hits: &[usize]) {
         view.flat.instances.len(),
         100.0 * hits[0] as f64 / rays
     );
-    println!("| tracer | ms per frame | Mrays/s | raygate render ÷ it | raygate packets ÷ it |");
-    println!("|---|---|---|---|---|");
+    say!("| tracer | ms per frame | Mrays/s | raygate render ÷ it | raygate packets ÷ it |");
+    say!("|---|---|---|---|---|");
     let line = |name: &str, t: f64| {
-        println!(
+        say!(
             "| {name} | {t:.1} | {:.2} | {:.2}× | {:.2}× |",
             mrays(t),
             t / ms[0],
@@ -180,13 +186,14 @@ fn print_table(view: &View, tracers: &[Tracer], ms: &[f64], hits: &[usize]) {
     for (i, (name, _)) in tracers.iter().enumerate() {
         line(name, ms[i + 1]);
         if hits[i] != hits[0] {
-            println!(
+            say!(
                 "|  ↳ {} hits where raygate has {} | | | | |",
-                hits[i], hits[0]
+                hits[i],
+                hits[0]
             );
         }
     }
-    println!(
+    say!(
         "\nShading and image assembly: {:.1} ms of the render's {:.1} ms per frame (render minus its packet traversal).\n",
         ms[0] - ms[2],
         ms[0]
@@ -266,7 +273,7 @@ fn profile_frame(view: &View, what: &str) {
                 .par_chunks(tile)
                 .map(|c| packet_hits_counted(&view.flat, c, edge))
                 .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-            println!(
+            say!(
                 "{} packets: {again} of {} lanes traced again alone ({:.2}%)",
                 view.name,
                 view.rays.len(),
@@ -276,7 +283,7 @@ fn profile_frame(view: &View, what: &str) {
         }
         _ => panic!("RAYGATE_PRIMARY_ONLY is render, traversal or packets, not {what:?}"),
     };
-    println!(
+    say!(
         "{} {what}: {hits} hits, {:.1} ms",
         view.name,
         start.elapsed().as_secs_f64() * 1e3

@@ -9,6 +9,8 @@
 //! frame's passes (the hybrid's raster pass included, the poison clear of
 //! either not), median and p95, the wall clock's median beside them.
 
+use crate::progress::say;
+
 use accel::layout::Frame;
 use accel::{BuildQuality, SceneAccel};
 use trace::diff::{PARITY_THRESHOLD, diff};
@@ -56,6 +58,7 @@ fn time(
     let mut image = hybrid.render(frame).unwrap().image;
     let mut ms: [Vec<f64>; 4] = Default::default();
     for round in 0..runs {
+        crate::progress::tick();
         // Who goes first alternates too.
         for turn in 0..2 {
             if (round + turn) % 2 == 0 {
@@ -106,7 +109,7 @@ fn print(label: &str, p: &Point) {
             t.hybrid.median / t.rt.median
         )
     };
-    println!(
+    say!(
         "| {label} | {:.1}% | {} | {} | {:.3}% |",
         100.0 * p.share,
         t(&p.seed),
@@ -118,12 +121,12 @@ fn print(label: &str, p: &Point) {
 /// The crossover table: a flat portal pair, scene0's sphere portal and a
 /// portal-free view of two large meshes (the raster pass at its dearest).
 pub fn sweep(ctx: &::gpu::GpuContext, runs: usize) {
-    println!("\n## Hybrid against rt by portal-pixel share (max_hops 16)\n");
-    println!("GPU ms median / p95 (wall median); hybrid / rt of the GPU medians.\n");
-    println!(
+    say!("\n## Hybrid against rt by portal-pixel share (max_hops 16)\n");
+    say!("GPU ms median / p95 (wall median); hybrid / rt of the GPU medians.\n");
+    say!(
         "| level, distance | portal pixels | seed-lit rt ms | hybrid ms | hybrid / rt | lit rt ms | hybrid ms | hybrid / rt | hybrid off (lit) |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    say!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let flat = pairs_level(1, "");
     let accel = SceneAccel::build(&flat, BuildQuality::default());
     for d in [16.0, 4.0, 2.0, 1.0, 0.5] {

@@ -117,6 +117,7 @@ fn kernel_safety(out: &::gpu::RenderOutput) -> Option<f64> {
 
 impl Live {
     fn render(&mut self, scene: &FlatScene, frame: &Frame) -> Result<Sample, String> {
+        crate::progress::tick();
         match self {
             Live::Rt(r) => {
                 let out = r.render(frame).map_err(|e| e.to_string())?;

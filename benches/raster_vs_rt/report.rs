@@ -1,6 +1,8 @@
 //! The four renderers' rows as Markdown tables, and the lines of a sweep's
 //! plot.
 
+use crate::progress::say;
+
 use crate::measure::{Measured, Outcome, RENDERERS, Stats};
 use crate::support::plot::Series;
 
@@ -8,12 +10,12 @@ const MIB: f64 = (1u64 << 20) as f64;
 
 /// The table's header, `first` naming the swept value.
 pub fn header(first: &str) {
-    println!(
+    say!(
         "| {first} | views | rt GPU ms | texture GPU ms | stencil GPU ms | hybrid GPU ms | \
          safety ms rt / hybrid | rt off / FLIP | texture off / FLIP | stencil off / FLIP | \
          hybrid off / FLIP | MiB rt / texture / stencil / hybrid / CPU |"
     );
-    println!("|{}", " --- |".repeat(12));
+    say!("|{}", " --- |".repeat(12));
 }
 
 /// `median / p95 (wall median)`: GPU time by timestamps, then the wall
@@ -55,7 +57,7 @@ pub fn row(label: &str, cells: &[Outcome; 4], cpu_bytes: u64) {
         _ => "-".into(),
     };
     let memory: Vec<String> = cells.iter().map(mib).collect();
-    println!(
+    say!(
         "| {label} | {views} | {} | {} / {} | {} | {} / {:.1} |",
         times.join(" | "),
         safety(&cells[0]),

@@ -4,6 +4,8 @@
 //! to 1920x1080, the 3 M-triangle large level); the default run keeps a
 //! subset, short enough to run often.
 
+use crate::progress::say;
+
 use accel::layout::Frame;
 use accel::{BuildQuality, FlatScene, SceneAccel};
 
@@ -70,7 +72,7 @@ fn depths() -> Vec<u32> {
 /// Recursion depth on a chain (the corridor of facing portals: one view
 /// per level) and on a branching tree (two portals in every view).
 pub fn depth(bench: &Bench) -> (Sweep, Sweep) {
-    println!("## Recursion depth: a chain (levels/corridor.txt, facing portals)\n");
+    say!("## Recursion depth: a chain (levels/corridor.txt, facing portals)\n");
     header("max_hops");
     let corridor = level("corridor.txt");
     let accel = SceneAccel::build(&corridor, BuildQuality::default());
@@ -81,7 +83,7 @@ pub fn depth(bench: &Bench) -> (Sweep, Sweep) {
         let cells = bench.point(&hops.to_string(), &accel.flat, &frame, 1);
         chain.push(hops.into(), &cells);
     }
-    println!("\n## Recursion depth: a branching tree (two portals in every view)\n");
+    say!("\n## Recursion depth: a branching tree (two portals in every view)\n");
     header("max_hops");
     let tree = tree_level();
     let accel = SceneAccel::build(&tree, BuildQuality::default());
@@ -96,7 +98,7 @@ pub fn depth(bench: &Bench) -> (Sweep, Sweep) {
 
 /// Frame time against the number of portal pairs in view.
 pub fn pairs(bench: &Bench) -> Sweep {
-    println!("\n## Portal pairs in view (max_hops 2)\n");
+    say!("\n## Portal pairs in view (max_hops 2)\n");
     header("pairs");
     let mut sweep = Sweep::default();
     for n in [1, 2, 4, 8, 16] {
@@ -112,7 +114,7 @@ pub fn pairs(bench: &Bench) -> Sweep {
 
 /// Frame time against the image size: scene0's sphere portal at 3 units.
 pub fn resolution(bench: &Bench) {
-    println!("\n## Resolution (scene0-colour.txt, its sphere portal at 3 units, max_hops 16)\n");
+    say!("\n## Resolution (scene0-colour.txt, its sphere portal at 3 units, max_hops 16)\n");
     header("size");
     let sphere = level("scene0-colour.txt");
     let accel = SceneAccel::build(&sphere, BuildQuality::default());
@@ -130,7 +132,7 @@ pub fn resolution(bench: &Bench) {
 /// Frame time against the scene's triangles, each level from its own
 /// camera (raster draws the whole scene in every view).
 pub fn triangles(bench: &Bench) {
-    println!("\n## Triangle count (each level's start view, max_hops 16)\n");
+    say!("\n## Triangle count (each level's start view, max_hops 16)\n");
     header("level (triangles)");
     let mut names = vec!["scene0-colour.txt", "bunny-portal.txt"];
     if full() {
@@ -150,7 +152,7 @@ pub fn triangles(bench: &Bench) {
 /// Frame time against the camera's distance to a flat portal and to
 /// scene0's sphere portal (the seed's Figure 18).
 pub fn distance(bench: &Bench) -> Vec<crate::support::plot::Series> {
-    println!("\n## Distance to a portal (max_hops 16)\n");
+    say!("\n## Distance to a portal (max_hops 16)\n");
     header("level, distance");
     let flat = pairs_level(1, "");
     let accel = SceneAccel::build(&flat, BuildQuality::default());
@@ -181,9 +183,7 @@ const REFERENCE_SAMPLES: u32 = 64;
 /// MSAA 1 and 4 against 1 and 4 samples per pixel, against a 64-sample
 /// CPU reference (the hybrid takes one sample only).
 pub fn msaa(bench: &Bench) {
-    println!(
-        "\n## Samples per pixel: MSAA 1/4 against 1/4 traced samples (reference: 64 samples)\n"
-    );
+    say!("\n## Samples per pixel: MSAA 1/4 against 1/4 traced samples (reference: 64 samples)\n");
     header("view, samples");
     let flat = pairs_level(1, "");
     let accel = SceneAccel::build(&flat, BuildQuality::default());
@@ -206,7 +206,7 @@ pub fn msaa(bench: &Bench) {
 /// Curved portals: a sphere and the bunny, whose raster views are wrong
 /// wherever something stands between the virtual eye and the exit.
 pub fn curved(bench: &Bench) {
-    println!("\n## Curved portals (max_hops 16)\n");
+    say!("\n## Curved portals (max_hops 16)\n");
     header("view");
     let (_, accel, frame) = start_view("bunny-portal.txt", WIDTH, HEIGHT);
     let frame = Frame {

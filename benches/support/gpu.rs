@@ -46,6 +46,7 @@ impl GpuTimer {
         for _ in 0..runs.max(1) {
             let out = renderer.render(frame).unwrap();
             times.push(out.gpu_ms.unwrap_or(out.wall_ms));
+            crate::progress::tick();
             last = Some(out);
         }
         let last = last.unwrap();
@@ -73,6 +74,7 @@ pub fn interleaved_medians(
         for (r, t) in renderers.iter_mut().zip(&mut times) {
             let out = r.render(frame).unwrap();
             t.push(out.gpu_ms.unwrap_or(out.wall_ms));
+            crate::progress::tick();
         }
     }
     times.iter_mut().map(|t| super::median(t)).collect()

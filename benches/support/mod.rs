@@ -42,7 +42,9 @@ pub fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
         .map(|_| {
             let t = Instant::now();
             f();
-            t.elapsed().as_secs_f64() * 1e3
+            let ms = t.elapsed().as_secs_f64() * 1e3;
+            crate::progress::tick();
+            ms
         })
         .collect();
     median(&mut times)

@@ -15,6 +15,8 @@
 //! make it larger; `RAYGATE_CONVERGENCE_BOUNCES` measures the curve at
 //! another bounce count (plotted to `tradeoff_convergence_b<N>.png`).
 
+use crate::progress::say;
+
 use std::path::PathBuf;
 
 use accel::{BuildQuality, SceneAccel};
@@ -75,12 +77,12 @@ pub fn run(runs: usize) {
     let reference = render(reference_samples);
     let reference_s = t.elapsed().as_secs_f64();
 
-    println!("## Error against samples with bounces (dark-room.txt, % Bounces: {bounces})\n");
-    println!(
+    say!("## Error against samples with bounces (dark-room.txt, % Bounces: {bounces})\n");
+    say!(
         "CPU reference tracer, {width}x{height}, 64 hops; reference: {reference_samples} samples per pixel ({reference_s:.1} s); median of {runs} renders.\n"
     );
-    println!("| samples/pixel | CPU ms | RMS error (1/255) | 1/√n from 1 sample | mean FLIP |");
-    println!("|---|---|---|---|---|");
+    say!("| samples/pixel | CPU ms | RMS error (1/255) | 1/√n from 1 sample | mean FLIP |");
+    say!("|---|---|---|---|---|");
     let (mut rms_points, mut flip_points) = (Vec::new(), Vec::new());
     for n in SAMPLES {
         let ms = median_ms(runs, || {
@@ -92,12 +94,12 @@ pub fn run(runs: usize) {
         let expected = rms_points
             .first()
             .map_or(e, |&(_, e1): &(f64, f64)| e1 / (n as f64).sqrt());
-        println!("| {n} | {ms:.1} | {e:.2} | {expected:.2} | {flip:.4} |");
+        say!("| {n} | {ms:.1} | {e:.2} | {expected:.2} | {flip:.4} |");
         rms_points.push((n as f64, e));
         flip_points.push((n as f64, flip));
     }
     let (rms_slope, flip_slope) = (log_log_slope(&rms_points), log_log_slope(&flip_points));
-    println!(
+    say!(
         "\nFitted log-log slope: RMS error {rms_slope:.3}, mean FLIP {flip_slope:.3} (1/√n: −0.5).\n"
     );
     let e1 = rms_points[0].1;
@@ -139,7 +141,7 @@ pub fn run(runs: usize) {
         ],
     )
     .unwrap();
-    println!("Plot: benches/{name}\n");
+    say!("Plot: benches/{name}\n");
     bounce_depth(|b| render_at(BOUNCE_DEPTH_SAMPLES, b), runs);
 }
 
@@ -184,12 +186,12 @@ fn bounce_depth(render: impl Fn(u32) -> RgbaImage, runs: usize) {
             .sum::<f64>()
             / (img.width() * img.height()) as f64
     };
-    println!(
+    say!(
         "Bounce depth: the same frame at {BOUNCE_DEPTH_SAMPLES} samples per pixel against {DEEPEST} bounces (mean pixel {:.1}/255).\n",
         mean(&deepest)
     );
-    println!("| bounces | CPU ms | mean light missing (1/255) | RMS difference (1/255) |");
-    println!("|---|---|---|---|");
+    say!("| bounces | CPU ms | mean light missing (1/255) | RMS difference (1/255) |");
+    say!("|---|---|---|---|");
     for b in [0, 1, 2, 4, 8, 12] {
         let ms = median_ms(runs, || {
             render(b);
@@ -202,11 +204,11 @@ fn bounce_depth(render: impl Fn(u32) -> RgbaImage, runs: usize) {
                 n += 1;
             }
         }
-        println!(
+        say!(
             "| {b} | {ms:.1} | {:.2} | {:.2} |",
             sum / n as f64,
             rms(&deepest, &image)
         );
     }
-    println!();
+    say!();
 }

@@ -31,6 +31,7 @@
 
 mod device;
 mod hybrid;
+mod layouts;
 pub mod meshes;
 mod pass;
 mod pipelines;
@@ -45,16 +46,16 @@ mod targets;
 mod texture;
 mod timing;
 pub mod view;
+mod view_buffer;
 
 pub use device::RasterDevice;
 #[cfg(not(target_arch = "wasm32"))]
 pub use device::open_device;
 pub use hybrid::{HybridOutput, HybridRenderer, VisibilityPass};
 pub use pipelines::{COLOUR_FORMAT, DEPTH_FORMAT, DEPTH_STENCIL_FORMAT, OUTPUT_FORMAT};
-pub use renderer::{
-    MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS, VIEW_BYTES,
-};
+pub use renderer::{MAX_STENCIL_HOPS, RasterOutput, RasterRenderer, RasterStats, SAMPLE_COUNTS};
 pub use targets::MAX_TARGET_BYTES;
+pub use view_buffer::VIEW_BYTES;
 
 /// The share of pixels a raster image may have more than
 /// `trace::diff::PARITY_THRESHOLD` off the traced image of the same frame

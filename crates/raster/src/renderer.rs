@@ -9,16 +9,17 @@ use web_time::Instant;
 
 use accel::FlatScene;
 use accel::layout::Frame;
-use bytemuck::{Pod, Zeroable};
 use image::RgbaImage;
 
 use crate::device::RasterDevice;
+use crate::layouts::Layouts;
 use crate::meshes::{DrawInstance, draw_list};
 use crate::pass::PassInputs;
-use crate::pipelines::{Layouts, Pipelines};
+use crate::pipelines::Pipelines;
 use crate::plan::{PlanOptions, View, plan};
 use crate::scene::{scene_bind_group, storage};
 use crate::targets::{Target, Targets, check_target_bytes, colour_target};
+use crate::view_buffer::ViewBuffer;
 use crate::{Method, RasterError, RasterOptions};
 
 /// How long a frame may take before it counts as hung.
@@ -31,15 +32,6 @@ pub const SAMPLE_COUNTS: [u32; 2] = [1, 4];
 /// The deepest the stencil method goes: its 8-bit stencil holds the level.
 pub const MAX_STENCIL_HOPS: u32 = 254;
 
-/// A view as the shader reads it (raster.wgsl's `View`).
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-struct ViewRecord {
-    clip_from_world: [f32; 16],
-    eye: [f32; 3],
-    _pad: f32,
-}
-
 /// What a frame cost.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RasterStats {
@@ -49,9 +41,6 @@ pub struct RasterStats {
     /// output targets, plus one texture per render-texture slot.
     pub target_bytes: u64,
 }
-
-/// Bytes of raster.wgsl's `View` (tests/shader.rs checks the twin).
-pub const VIEW_BYTES: usize = size_of::<ViewRecord>();
 
 /// One frame's image and what it cost.
 #[derive(Debug)]
@@ -75,10 +64,7 @@ pub struct RasterRenderer {
     pub(crate) layouts: Layouts,
     scene_group: wgpu::BindGroup,
     pub(crate) frame_buffer: wgpu::Buffer,
-    view_buffer: wgpu::Buffer,
-    view_capacity: usize,
-    view_stride: u64,
-    view_group: wgpu::BindGroup,
+    views: ViewBuffer,
     dummy: Target,
     pub(crate) module: wgpu::ShaderModule,
     /// Pipelines per sample count, built on first use.
@@ -136,9 +122,7 @@ impl RasterRenderer {
             0,
         );
         let scene_group = scene_bind_group(&device, &queue, &layouts, &frame_buffer, scene)?;
-        let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
-        let view_stride = (size_of::<ViewRecord>() as u64).div_ceil(align) * align;
-        let (view_buffer, view_group) = Self::view_buffer(&device, &layouts, view_stride, 1);
+        let views = ViewBuffer::new(&device, &layouts);
         Ok(RasterRenderer {
             // The caller's watch replaces this one (`new`).
             loss: gpu::readback::DeviceLoss::default(),
@@ -150,10 +134,7 @@ impl RasterRenderer {
             draws: draw_list(scene),
             scene_group,
             frame_buffer,
-            view_buffer,
-            view_capacity: 1,
-            view_stride,
-            view_group,
+            views,
             layouts,
             device,
             queue,
@@ -163,62 +144,20 @@ impl RasterRenderer {
         })
     }
 
-    fn view_buffer(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        stride: u64,
-        count: usize,
-    ) -> (wgpu::Buffer, wgpu::BindGroup) {
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("raster views"),
-            size: stride * count as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("raster views"),
-            layout: &layouts.view,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(size_of::<ViewRecord>() as u64),
-                }),
-            }],
-        });
-        (buffer, group)
-    }
-
     /// What the passes of a frame bind and draw.
     pub(crate) fn pass_inputs(&self) -> PassInputs<'_> {
         PassInputs {
             scene: &self.scene_group,
             placeholder: &self.dummy.group,
-            views: &self.view_group,
-            view_stride: self.view_stride,
+            views: self.views.group(),
+            view_stride: self.views.stride(),
             draws: &self.draws,
         }
     }
 
     pub(crate) fn write_views(&mut self, views: &[View]) {
-        if views.len() > self.view_capacity {
-            let capacity = views.len().next_power_of_two();
-            (self.view_buffer, self.view_group) =
-                Self::view_buffer(&self.device, &self.layouts, self.view_stride, capacity);
-            self.view_capacity = capacity;
-        }
-        let mut bytes = vec![0u8; self.view_stride as usize * views.len()];
-        for (i, v) in views.iter().enumerate() {
-            let record = ViewRecord {
-                clip_from_world: v.clip_from_world.as_mat4().to_cols_array(),
-                eye: v.camera.eye.as_vec3().to_array(),
-                _pad: 0.0,
-            };
-            let at = i * self.view_stride as usize;
-            bytes[at..at + size_of::<ViewRecord>()].copy_from_slice(bytemuck::bytes_of(&record));
-        }
-        self.queue.write_buffer(&self.view_buffer, 0, &bytes);
+        self.views
+            .write(&self.device, &self.queue, &self.layouts, views);
     }
 
     /// Renders `frame` of `scene` (the scene this renderer was made with,
@@ -331,32 +270,14 @@ impl RasterRenderer {
         self.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(frame));
         self.write_views(&views);
-        let (w, h) = (frame.width, frame.height);
-        if self
-            .targets
-            .as_ref()
-            .is_none_or(|t| (t.width, t.height) != (w, h))
-        {
-            self.targets = Some(Targets::new(&self.device, &self.layouts.texture, w, h));
-            self.output_generation += 1;
-        }
-        let targets = self.targets.as_mut().expect("just made");
-        targets.prepare(&self.device, &self.layouts.texture, options, &views);
-        if !self.pipelines.iter().any(|p| p.samples == options.samples) {
-            let p = Pipelines::new(
-                &self.device,
-                &self.module,
-                &self.layouts.pipeline,
-                options.samples,
-            );
-            self.pipelines.push(p);
-        }
-        let targets = self.targets.as_ref().expect("just made");
+        self.prepare_targets(frame, options, &views);
+        self.prepare_pipelines(options.samples);
+        let targets = self.targets.as_ref().expect("just prepared");
         let pipelines = self
             .pipelines
             .iter()
             .find(|p| p.samples == options.samples)
-            .expect("just made");
+            .expect("just prepared");
         let mut encoder = self.device.create_command_encoder(&Default::default());
         let timer = self.timer.as_ref().filter(|_| copy);
         if let Some(timer) = timer {
@@ -398,6 +319,30 @@ impl RasterRenderer {
         Ok((submission, stats))
     }
 
+    /// Render targets of the frame's size (new ones only when it changed),
+    /// with what `views` and `options` need of them.
+    fn prepare_targets(&mut self, frame: &Frame, options: RasterOptions, views: &[View]) {
+        let (w, h) = (frame.width, frame.height);
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| (t.width, t.height) != (w, h))
+        {
+            self.targets = Some(Targets::new(&self.device, &self.layouts.texture, w, h));
+            self.output_generation += 1;
+        }
+        let targets = self.targets.as_mut().expect("just made");
+        targets.prepare(&self.device, &self.layouts.texture, options, views);
+    }
+
+    /// Builds the pipelines for `samples` on its first use.
+    fn prepare_pipelines(&mut self, samples: u32) {
+        if !self.pipelines.iter().any(|p| p.samples == samples) {
+            let p = Pipelines::new(&self.device, &self.module, &self.layouts.pipeline, samples);
+            self.pipelines.push(p);
+        }
+    }
+
     fn encode_resolve(&self, t: &Targets, encoder: &mut wgpu::CommandEncoder) {
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -418,7 +363,7 @@ impl RasterRenderer {
             });
             pass.set_pipeline(&self.resolve);
             pass.set_bind_group(0, &self.scene_group, &[]);
-            pass.set_bind_group(1, &self.view_group, &[0]);
+            pass.set_bind_group(1, self.views.group(), &[0]);
             pass.set_bind_group(2, &t.colour.group, &[]);
             pass.draw(0..3, 0..1);
         }

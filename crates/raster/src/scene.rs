@@ -7,7 +7,7 @@ use gpu::texels::TexelArray;
 use wgpu::util::DeviceExt;
 
 use crate::RasterError;
-use crate::pipelines::{Layouts, SCENE_SLOTS};
+use crate::layouts::{Layouts, SCENE_SLOTS};
 
 /// A storage buffer of `bytes`, at least `min` long (bindings may not be
 /// empty).
