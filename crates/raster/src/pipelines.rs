@@ -139,20 +139,49 @@ pub struct Pipelines {
     pub stencil: Option<StencilPipelines>,
 }
 
+/// What every pipeline of one sample count is built from.
+pub(crate) struct Builder<'a> {
+    pub device: &'a wgpu::Device,
+    pub module: &'a wgpu::ShaderModule,
+    pub layout: &'a wgpu::PipelineLayout,
+    pub samples: u32,
+}
+
+impl Builder<'_> {
+    fn build(&self, spec: Spec) -> wgpu::RenderPipeline {
+        build(self.device, self.module, self.layout, spec)
+    }
+
+    /// A pipeline that draws the scene's meshes into the colour target.
+    fn mesh(
+        &self,
+        label: &'static str,
+        fragment: &'static str,
+        depth: Depth,
+        blend: Blend,
+    ) -> wgpu::RenderPipeline {
+        self.build(Spec {
+            samples: self.samples,
+            label,
+            vertex: "vs_mesh",
+            fragment,
+            depth: Some(depth),
+            blend,
+            format: COLOUR_FORMAT,
+        })
+    }
+}
+
 impl Pipelines {
-    pub fn new(
-        device: &wgpu::Device,
-        module: &wgpu::ShaderModule,
-        layout: &wgpu::PipelineLayout,
-        samples: u32,
-    ) -> Pipelines {
-        let stencil = device
+    pub fn new(b: &Builder<'_>) -> Pipelines {
+        let stencil = b
+            .device
             .features()
             .contains(wgpu::Features::DEPTH32FLOAT_STENCIL8);
         Pipelines {
-            samples,
-            texture: TexturePipelines::new(device, module, layout, samples),
-            stencil: stencil.then(|| StencilPipelines::new(device, module, layout, samples)),
+            samples: b.samples,
+            texture: TexturePipelines::new(b),
+            stencil: stencil.then(|| StencilPipelines::new(b)),
         }
     }
 }
@@ -176,71 +205,24 @@ pub struct StencilPipelines {
     pub add_close: wgpu::RenderPipeline,
 }
 
-fn mesh(
-    samples: u32,
-    label: &'static str,
-    fragment: &'static str,
-    depth: Depth,
-    blend: Blend,
-) -> Spec {
-    Spec {
-        samples,
-        label,
-        vertex: "vs_mesh",
-        fragment,
-        depth: Some(depth),
-        blend,
-        format: COLOUR_FORMAT,
-    }
-}
-
 impl TexturePipelines {
-    pub fn new(
-        device: &wgpu::Device,
-        module: &wgpu::ShaderModule,
-        layout: &wgpu::PipelineLayout,
-        samples: u32,
-    ) -> Self {
+    pub fn new(b: &Builder<'_>) -> Self {
         let depth = Depth {
             format: DEPTH_FORMAT,
             compare: Cmp::Greater,
             write: true,
             stencil: None,
         };
-        let b = |s| build(device, module, layout, s);
         TexturePipelines {
-            surface: b(mesh(
-                samples,
-                "texture surface",
-                "fs_surface",
-                depth,
-                Blend::Replace,
-            )),
-            terminal: b(mesh(
-                samples,
-                "texture terminal",
-                "fs_terminal",
-                depth,
-                Blend::Replace,
-            )),
-            portal: b(mesh(
-                samples,
-                "texture portal",
-                "fs_portal_texture",
-                depth,
-                Blend::Replace,
-            )),
+            surface: b.mesh("texture surface", "fs_surface", depth, Blend::Replace),
+            terminal: b.mesh("texture terminal", "fs_terminal", depth, Blend::Replace),
+            portal: b.mesh("texture portal", "fs_portal_texture", depth, Blend::Replace),
         }
     }
 }
 
 impl StencilPipelines {
-    pub fn new(
-        device: &wgpu::Device,
-        module: &wgpu::ShaderModule,
-        layout: &wgpu::PipelineLayout,
-        samples: u32,
-    ) -> Self {
+    pub fn new(b: &Builder<'_>) -> Self {
         let d = |compare, write, op| Depth {
             format: DEPTH_STENCIL_FORMAT,
             compare,
@@ -248,38 +230,18 @@ impl StencilPipelines {
             stencil: Some(op),
         };
         let drawn = d(Cmp::Greater, true, Op::Keep);
-        let b = |s| build(device, module, layout, s);
         StencilPipelines {
-            surface: b(mesh(
-                samples,
-                "stencil surface",
-                "fs_surface",
-                drawn,
-                Blend::Replace,
-            )),
-            terminal: b(mesh(
-                samples,
-                "stencil terminal",
-                "fs_terminal",
-                drawn,
-                Blend::Replace,
-            )),
-            rim: b(mesh(
-                samples,
-                "stencil rim",
-                "fs_rim",
-                drawn,
-                Blend::Replace,
-            )),
-            mark: b(mesh(
-                samples,
+            surface: b.mesh("stencil surface", "fs_surface", drawn, Blend::Replace),
+            terminal: b.mesh("stencil terminal", "fs_terminal", drawn, Blend::Replace),
+            rim: b.mesh("stencil rim", "fs_rim", drawn, Blend::Replace),
+            mark: b.mesh(
                 "stencil mark",
                 "fs_mark",
                 d(Cmp::Greater, false, Op::IncrementClamp),
                 Blend::NoColour,
-            )),
-            fog: b(Spec {
-                samples,
+            ),
+            fog: b.build(Spec {
+                samples: b.samples,
                 label: "stencil fog",
                 vertex: "vs_screen",
                 fragment: "fs_fog",
@@ -287,27 +249,24 @@ impl StencilPipelines {
                 blend: Blend::Replace,
                 format: COLOUR_FORMAT,
             }),
-            scale_keep: b(mesh(
-                samples,
+            scale_keep: b.mesh(
                 "stencil scale",
                 "fs_portal_scale",
                 d(Cmp::Always, true, Op::Keep),
                 Blend::Multiply,
-            )),
-            scale_close: b(mesh(
-                samples,
+            ),
+            scale_close: b.mesh(
                 "stencil scale and close",
                 "fs_portal_scale",
                 d(Cmp::Always, true, Op::DecrementClamp),
                 Blend::Multiply,
-            )),
-            add_close: b(mesh(
-                samples,
+            ),
+            add_close: b.mesh(
                 "stencil fog and close",
                 "fs_portal_add",
                 d(Cmp::Always, true, Op::DecrementClamp),
                 Blend::Add,
-            )),
+            ),
         }
     }
 }

@@ -15,7 +15,7 @@ use crate::device::RasterDevice;
 use crate::layouts::Layouts;
 use crate::meshes::{DrawInstance, draw_list};
 use crate::pass::PassInputs;
-use crate::pipelines::Pipelines;
+use crate::pipelines::{Builder, Pipelines};
 use crate::plan::{PlanOptions, View, plan};
 use crate::scene::{scene_bind_group, storage};
 use crate::targets::{Target, Targets, check_target_bytes, colour_target};
@@ -127,7 +127,12 @@ impl RasterRenderer {
             // The caller's watch replaces this one (`new`).
             loss: gpu::readback::DeviceLoss::default(),
             timer: crate::timing::FrameTimer::new(&device, &queue),
-            pipelines: vec![Pipelines::new(&device, &module, &layouts.pipeline, 1)],
+            pipelines: vec![Pipelines::new(&Builder {
+                device: &device,
+                module: &module,
+                layout: &layouts.pipeline,
+                samples: 1,
+            })],
             resolve: crate::pipelines::resolve(&device, &module, &layouts.pipeline),
             module,
             dummy: colour_target(&device, &layouts.texture, 1, 1),
@@ -338,7 +343,12 @@ impl RasterRenderer {
     /// Builds the pipelines for `samples` on its first use.
     fn prepare_pipelines(&mut self, samples: u32) {
         if !self.pipelines.iter().any(|p| p.samples == samples) {
-            let p = Pipelines::new(&self.device, &self.module, &self.layouts.pipeline, samples);
+            let p = Pipelines::new(&Builder {
+                device: &self.device,
+                module: &self.module,
+                layout: &self.layouts.pipeline,
+                samples,
+            });
             self.pipelines.push(p);
         }
     }

@@ -21,23 +21,9 @@ pub(crate) fn encode(
     views: &[View],
     frame: &Frame,
 ) {
-    let fog = frame.fog_colour.map(f64::from);
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("raster-stencil frame"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: t.msaa.as_ref().map_or(&t.colour.view, |m| &m.colour),
-            depth_slice: None,
-            resolve_target: t.msaa.as_ref().map(|_| &t.colour.view),
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color {
-                    r: fog[0],
-                    g: fog[1],
-                    b: fog[2],
-                    a: 1.0,
-                }),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
+        color_attachments: &[Some(t.fog_cleared(&t.colour.view, frame.fog_colour))],
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
             view: match &t.msaa {
                 Some(m) => m.depth_stencil.as_ref(),

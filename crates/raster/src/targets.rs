@@ -30,6 +30,26 @@ pub(crate) struct Targets {
 }
 
 impl Targets {
+    /// A view's colour attachment into `target`, cleared to the fog colour
+    /// (what a hop's view shows where it hits nothing). Under MSAA the view
+    /// is drawn multisampled and resolved into `target`.
+    pub fn fog_cleared<'a>(
+        &'a self,
+        target: &'a wgpu::TextureView,
+        fog: [f32; 3],
+    ) -> wgpu::RenderPassColorAttachment<'a> {
+        let [r, g, b] = fog.map(f64::from);
+        wgpu::RenderPassColorAttachment {
+            view: self.msaa.as_ref().map_or(target, |m| &m.colour),
+            depth_slice: None,
+            resolve_target: self.msaa.as_ref().map(|_| target),
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                store: wgpu::StoreOp::Store,
+            },
+        }
+    }
+
     pub fn new(
         device: &wgpu::Device,
         texture_layout: &wgpu::BindGroupLayout,

@@ -37,25 +37,9 @@ fn encode_view(
         0 => &t.colour.view,
         level => &t.pool[level as usize - 1][view.slot].view,
     };
-    let fog = frame.fog_colour.map(f64::from);
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("raster-texture view"),
-        // With MSAA the view is drawn multisampled and resolved into its
-        // texture.
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: t.msaa.as_ref().map_or(target, |m| &m.colour),
-            depth_slice: None,
-            resolve_target: t.msaa.as_ref().map(|_| target),
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color {
-                    r: fog[0],
-                    g: fog[1],
-                    b: fog[2],
-                    a: 1.0,
-                }),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
+        color_attachments: &[Some(t.fog_cleared(target, frame.fog_colour))],
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
             view: t.msaa.as_ref().map_or(&t.depth, |m| &m.depth),
             depth_ops: Some(wgpu::Operations {
