@@ -47,60 +47,16 @@ pub(crate) fn build(
     layout: &wgpu::PipelineLayout,
     s: Spec,
 ) -> wgpu::RenderPipeline {
-    let stencil = match s.depth.and_then(|d| d.stencil) {
-        Some(pass_op) => {
-            let face = wgpu::StencilFaceState {
-                compare: Cmp::Equal,
-                fail_op: Op::Keep,
-                depth_fail_op: Op::Keep,
-                pass_op,
-            };
-            wgpu::StencilState {
-                front: face,
-                back: face,
-                read_mask: 0xff,
-                write_mask: 0xff,
-            }
-        }
-        None => wgpu::StencilState::default(),
-    };
     let depth_stencil = s.depth.map(|d| wgpu::DepthStencilState {
         format: d.format,
         depth_write_enabled: Some(d.write),
         depth_compare: Some(d.compare),
-        stencil: stencil.clone(),
+        stencil: d
+            .stencil
+            .map_or_else(wgpu::StencilState::default, stencil_equal),
         bias: wgpu::DepthBiasState::default(),
     });
-    let (blend, write_mask) = match s.blend {
-        Blend::Replace => (None, wgpu::ColorWrites::ALL),
-        Blend::Multiply => (
-            Some(wgpu::BlendState {
-                color: wgpu::BlendComponent {
-                    src_factor: wgpu::BlendFactor::Zero,
-                    dst_factor: wgpu::BlendFactor::Src,
-                    operation: wgpu::BlendOperation::Add,
-                },
-                alpha: wgpu::BlendComponent {
-                    src_factor: wgpu::BlendFactor::Zero,
-                    dst_factor: wgpu::BlendFactor::One,
-                    operation: wgpu::BlendOperation::Add,
-                },
-            }),
-            wgpu::ColorWrites::COLOR,
-        ),
-        Blend::Add => (
-            Some(wgpu::BlendState {
-                color: wgpu::BlendComponent {
-                    src_factor: wgpu::BlendFactor::One,
-                    dst_factor: wgpu::BlendFactor::One,
-                    operation: wgpu::BlendOperation::Add,
-                },
-                alpha: wgpu::BlendComponent::REPLACE,
-            }),
-            wgpu::ColorWrites::COLOR,
-        ),
-        Blend::NoColour => (None, wgpu::ColorWrites::empty()),
-    };
+    let (blend, write_mask) = colour_writes(s.blend);
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(s.label),
         layout: Some(layout),
@@ -129,6 +85,58 @@ pub(crate) fn build(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The stencil test `Equal` against the reference on both faces, doing
+/// `pass_op` where it passes.
+fn stencil_equal(pass_op: Op) -> wgpu::StencilState {
+    let face = wgpu::StencilFaceState {
+        compare: Cmp::Equal,
+        fail_op: Op::Keep,
+        depth_fail_op: Op::Keep,
+        pass_op,
+    };
+    wgpu::StencilState {
+        front: face,
+        back: face,
+        read_mask: 0xff,
+        write_mask: 0xff,
+    }
+}
+
+/// How `blend` combines a fragment with the target, and which channels it
+/// writes.
+fn colour_writes(blend: Blend) -> (Option<wgpu::BlendState>, wgpu::ColorWrites) {
+    match blend {
+        Blend::Replace => (None, wgpu::ColorWrites::ALL),
+        Blend::Multiply => (
+            Some(wgpu::BlendState {
+                color: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::Zero,
+                    dst_factor: wgpu::BlendFactor::Src,
+                    operation: wgpu::BlendOperation::Add,
+                },
+                alpha: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::Zero,
+                    dst_factor: wgpu::BlendFactor::One,
+                    operation: wgpu::BlendOperation::Add,
+                },
+            }),
+            wgpu::ColorWrites::COLOR,
+        ),
+        Blend::Add => (
+            Some(wgpu::BlendState {
+                color: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::One,
+                    dst_factor: wgpu::BlendFactor::One,
+                    operation: wgpu::BlendOperation::Add,
+                },
+                alpha: wgpu::BlendComponent::REPLACE,
+            }),
+            wgpu::ColorWrites::COLOR,
+        ),
+        Blend::NoColour => (None, wgpu::ColorWrites::empty()),
+    }
 }
 
 /// Both methods' pipelines at one sample count (the stencil method's only

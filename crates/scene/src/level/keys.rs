@@ -56,6 +56,37 @@ pub(super) struct Keys {
     seen: HashMap<&'static str, usize>,
 }
 
+/// A `% Key: value` line's key (one of `KEYS`, any case), its column and
+/// its value tokens.
+fn split_key<'a>(
+    line: &Line,
+    raw: &'a str,
+) -> Result<(&'static str, usize, Vec<Tok<'a>>), LevelError> {
+    let col_of = |byte: usize| raw[..byte].chars().count() + 1;
+    let after = raw.len() - raw.trim_start().len() + 1; // just past '%'
+    let rest = &raw[after..];
+    let Some(colon) = rest.find(':') else {
+        let first = tokens(rest, col_of(after) - 1);
+        let found = first
+            .first()
+            .map_or("end of line".into(), |t| quote(t.text));
+        let col = first.first().map_or(line.end, |t| t.col);
+        return Err(line.expected(col, "\"% Key: value\"", found));
+    };
+    let key_text = rest[..colon].trim();
+    let key_col = col_of(after + (colon - rest[..colon].trim_start().len()));
+    let values = tokens(&rest[colon + 1..], col_of(after + colon + 1) - 1);
+    match KEYS.iter().find(|k| k.eq_ignore_ascii_case(key_text)) {
+        Some(&key) => Ok((key, key_col, values)),
+        None => Err(line.err(
+            key_col,
+            K::UnknownKey {
+                key: key_text.to_string(),
+            },
+        )),
+    }
+}
+
 impl Keys {
     /// What a level that sets no key has.
     pub(super) fn new() -> Keys {
@@ -86,28 +117,7 @@ impl Keys {
         raw: &'a str,
         links: &mut Links<'a>,
     ) -> Result<(), LevelError> {
-        let col_of = |byte: usize| raw[..byte].chars().count() + 1;
-        let after = raw.len() - raw.trim_start().len() + 1; // just past '%'
-        let rest = &raw[after..];
-        let Some(colon) = rest.find(':') else {
-            let first = tokens(rest, col_of(after) - 1);
-            let found = first
-                .first()
-                .map_or("end of line".into(), |t| quote(t.text));
-            let col = first.first().map_or(line.end, |t| t.col);
-            return Err(line.expected(col, "\"% Key: value\"", found));
-        };
-        let key_text = rest[..colon].trim();
-        let key_col = col_of(after + (colon - rest[..colon].trim_start().len()));
-        let values = tokens(&rest[colon + 1..], col_of(after + colon + 1) - 1);
-        let Some(&key) = KEYS.iter().find(|k| k.eq_ignore_ascii_case(key_text)) else {
-            return Err(line.err(
-                key_col,
-                K::UnknownKey {
-                    key: key_text.to_string(),
-                },
-            ));
-        };
+        let (key, key_col, values) = split_key(line, raw)?;
         if !matches!(key, "Link" | "Light") {
             if let Some(&first_line) = self.seen.get(key) {
                 return Err(line.err(
@@ -124,6 +134,19 @@ impl Keys {
             "ModelCount" => self.model_count(line, &values),
             "Link" => links.line(line, &values),
             "Light" => self.light(line, key_col, &values),
+            _ => self.setting(line, key, key_col, &values),
+        }
+    }
+
+    /// A key that sets one of the level's settings.
+    fn setting(
+        &mut self,
+        line: &Line,
+        key: &'static str,
+        key_col: usize,
+        values: &[Tok],
+    ) -> Result<(), LevelError> {
+        match key {
             "Ambient" => {
                 line.numbers(key, &values, &["a"], 1)?;
                 self.ambient = line.ranged(values[0], "Ambient a", (0.0, 1.0))? as f32;
