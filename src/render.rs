@@ -242,6 +242,29 @@ fn choose_tracer(args: &RenderArgs) -> anyhow::Result<TracerChoice> {
     })
 }
 
+/// The frame by the renderer the flags ask for (on `tracer`, chosen before
+/// the level was read, where they ask for rays).
+fn render_with(
+    args: &RenderArgs,
+    tracer: Option<Tracer>,
+    scene: &accel::FlatScene,
+    frame: &accel::layout::Frame,
+) -> anyhow::Result<Rendered> {
+    Ok(match (tracer, args.renderer) {
+        (_, raster::RendererKind::Raster(method)) => {
+            let options = raster::RasterOptions {
+                method,
+                oblique: !args.no_oblique,
+                samples: frame.samples_per_pixel,
+            };
+            render_raster(scene, frame, args.backend.as_deref(), options)?
+        }
+        (_, raster::RendererKind::Hybrid) => render_hybrid(scene, frame, args.backend.as_deref())?,
+        (Some(Tracer::Cpu), _) => render_cpu(scene, frame),
+        _ => render_gpu(scene, frame, args.backend.as_deref())?,
+    })
+}
+
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // What the flags alone decide fails before the level is read.
     output::check_target(&args.output, "-o")?;
@@ -281,19 +304,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         &frame,
         "this image leaves it out; --renderer rt renders it",
     );
-    let rendered = match (choice.as_ref().map(|c| c.tracer), args.renderer) {
-        (_, raster::RendererKind::Raster(method)) => {
-            let options = raster::RasterOptions {
-                method,
-                oblique: !args.no_oblique,
-                samples: settings.samples_per_pixel,
-            };
-            render_raster(scene, &frame, args.backend.as_deref(), options)?
-        }
-        (_, raster::RendererKind::Hybrid) => render_hybrid(scene, &frame, args.backend.as_deref())?,
-        (Some(Tracer::Cpu), _) => render_cpu(scene, &frame),
-        _ => render_gpu(scene, &frame, args.backend.as_deref())?,
-    };
+    let tracer = choice.as_ref().map(|c| c.tracer);
+    let rendered = render_with(args, tracer, scene, &frame)?;
     let work = rendered.work();
     let image = output::at_size(rendered.image, (width, height));
     output::save_png(&image, &args.output)?;
