@@ -49,32 +49,36 @@ impl World {
 /// the next unlinked one, and unlinked it traces as a plain surface anyway.
 pub fn level_text(level: &Level) -> String {
     let mut out = String::new();
-    // `write!` to a String cannot fail.
-    let mut line = |text: String| {
-        out.push_str(&text);
+    out.push_str("# Scene file written by raygate\n");
+    out.push_str(&format!("# Scene Name: {}\n", level.name));
+    for line in key_lines(level).into_iter().chain(instance_lines(level)) {
+        out.push_str(&line);
         out.push('\n');
-    };
-    line("# Scene file written by raygate".into());
-    line(format!("# Scene Name: {}", level.name));
-    line(format!("% ModelCount: {}", level.instances.len()));
-    line(format!("% Ambient: {}", f32_text(level.ambient)));
+    }
+    out
+}
+
+/// The level's `% Key: value` lines, in the order the loader documents.
+fn key_lines(level: &Level) -> Vec<String> {
+    let mut lines = vec![
+        format!("% ModelCount: {}", level.instances.len()),
+        format!("% Ambient: {}", f32_text(level.ambient)),
+    ];
     let fog = level.fog.colour.to_array().map(f32_text).join(" ");
-    line(format!("% Fog: {fog} {}", f32_text(level.fog.per_hop)));
+    lines.push(format!("% Fog: {fog} {}", f32_text(level.fog.per_hop)));
     let terminal = level.terminal.to_array().map(f32_text).join(" ");
-    line(format!("% Terminal: {terminal}"));
-    line(format!(
-        "% Shadows: {}",
-        if level.shadows { "on" } else { "off" }
-    ));
-    line(format!("% LightHops: {}", level.light_hops));
-    line(format!("% Bounces: {}", level.bounces));
-    line(format!(
+    lines.push(format!("% Terminal: {terminal}"));
+    let shadows = if level.shadows { "on" } else { "off" };
+    lines.push(format!("% Shadows: {shadows}"));
+    lines.push(format!("% LightHops: {}", level.light_hops));
+    lines.push(format!("% Bounces: {}", level.bounces));
+    lines.push(format!(
         "% PortalRim: {}",
         scene::level::portal_rim_text(level.portal_rim)
     ));
     for light in &level.lights {
         let colour = light.colour.to_array().map(f32_text).join(" ");
-        line(format!(
+        lines.push(format!(
             "% Light: {} {colour} {}",
             point_text(light.position),
             f32_text(light.radius)
@@ -86,7 +90,7 @@ pub fn level_text(level: &Level) -> String {
         } else {
             format!(" {}", point_text(camera.up))
         };
-        line(format!(
+        lines.push(format!(
             "% Camera: {} {} {}{up}",
             point_text(camera.eye),
             point_text(camera.target),
@@ -94,42 +98,51 @@ pub fn level_text(level: &Level) -> String {
         ));
     }
     if let Some([w, h]) = level.portal_size {
-        line(format!("% PortalSize: {w} {h}"));
+        lines.push(format!("% PortalSize: {w} {h}"));
     }
     for link in &level.links {
-        line(format!(
+        lines.push(format!(
             "% Link: {} {} {}",
             link.a,
             link.b,
             mapping_text(&link.mapping)
         ));
     }
+    lines
+}
+
+/// One line per instance: model, placement and attributes.
+fn instance_lines(level: &Level) -> impl Iterator<Item = String> + '_ {
     let linked = |i: usize| level.links.iter().any(|l| l.a == i || l.b == i);
-    for (i, instance) in level.instances.iter().enumerate() {
-        let p = &instance.placement;
-        let numbers = [p.position, p.rotation_deg, p.scale]
-            .iter()
-            .flatten()
-            .map(|v| v.to_string())
-            .collect::<Vec<_>>()
-            .join(" ");
-        let mut text = format!("{} {numbers}", level.mesh_names[instance.mesh]);
-        let albedo = instance.albedo.to_array().map(f32_text).join(",");
-        let _ = write!(
-            text,
-            " albedo={albedo} portal={} tint={}",
-            instance.is_portal && linked(i),
-            f32_text(instance.tint)
-        );
-        if instance.mirror > 0.0 {
-            let _ = write!(text, " mirror={}", f32_text(instance.mirror));
-        }
-        if let Some(name) = &instance.name {
-            let _ = write!(text, " name={name}");
-        }
-        line(text);
-    }
-    out
+    level
+        .instances
+        .iter()
+        .enumerate()
+        .map(move |(i, instance)| {
+            let p = &instance.placement;
+            let numbers = [p.position, p.rotation_deg, p.scale]
+                .iter()
+                .flatten()
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(" ");
+            let mut text = format!("{} {numbers}", level.mesh_names[instance.mesh]);
+            let albedo = instance.albedo.to_array().map(f32_text).join(",");
+            // `write!` to a String cannot fail.
+            let _ = write!(
+                text,
+                " albedo={albedo} portal={} tint={}",
+                instance.is_portal && linked(i),
+                f32_text(instance.tint)
+            );
+            if instance.mirror > 0.0 {
+                let _ = write!(text, " mirror={}", f32_text(instance.mirror));
+            }
+            if let Some(name) = &instance.name {
+                let _ = write!(text, " name={name}");
+            }
+            text
+        })
 }
 
 /// An engine point in level coordinates.
