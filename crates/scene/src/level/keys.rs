@@ -148,13 +148,13 @@ impl Keys {
     ) -> Result<(), LevelError> {
         match key {
             "Ambient" => {
-                line.numbers(key, &values, &["a"], 1)?;
+                line.numbers(key, values, &["a"], 1)?;
                 self.ambient = line.ranged(values[0], "Ambient a", (0.0, 1.0))? as f32;
                 Ok(())
             }
             "Fog" => {
-                line.numbers(key, &values, &["r", "g", "b", "per_hop"], 3)?;
-                let colour = line.colour(key, &values, 1.0)?;
+                line.numbers(key, values, &["r", "g", "b", "per_hop"], 3)?;
+                let colour = line.colour(key, values, 1.0)?;
                 let per_hop = match values.get(3) {
                     Some(t) => line.ranged(*t, "Fog per_hop", (0.0, 1.0))? as f32,
                     None => 0.0,
@@ -163,39 +163,39 @@ impl Keys {
                 Ok(())
             }
             "PortalSize" => {
-                line.numbers(key, &values, &["w", "h"], 2)?;
+                line.numbers(key, values, &["w", "h"], 2)?;
                 let w = line.ranged(values[0], "PortalSize w", PORTAL_SIZE_RANGE)?;
                 let h = line.ranged(values[1], "PortalSize h", PORTAL_SIZE_RANGE)?;
                 self.portal_size = Some([w, h]);
                 Ok(())
             }
             "Terminal" => {
-                line.numbers(key, &values, &["r", "g", "b"], 3)?;
-                self.terminal = Some(line.colour(key, &values, 1.0)?);
+                line.numbers(key, values, &["r", "g", "b"], 3)?;
+                self.terminal = Some(line.colour(key, values, 1.0)?);
                 Ok(())
             }
             "Shadows" => {
                 self.shadows = match values[..] {
                     [t] if t.text.eq_ignore_ascii_case("on") => true,
                     [t] if t.text.eq_ignore_ascii_case("off") => false,
-                    _ => return Err(one_word(line, &values, "on or off after Shadows")),
+                    _ => return Err(one_word(line, values, "on or off after Shadows")),
                 };
                 Ok(())
             }
             "LightHops" => {
-                self.light_hops = whole(line, key, &values, MAX_LIGHT_HOPS)?;
+                self.light_hops = whole(line, key, values, MAX_LIGHT_HOPS)?;
                 self.light_hops_at = Some((line.number, values[0].col));
                 Ok(())
             }
             "Bounces" => {
-                self.bounces = whole(line, key, &values, MAX_BOUNCES)?;
+                self.bounces = whole(line, key, values, MAX_BOUNCES)?;
                 Ok(())
             }
             "PortalRim" => {
-                self.portal_rim = super::rim::portal_rim(line, &values)?;
+                self.portal_rim = super::rim::portal_rim(line, values)?;
                 Ok(())
             }
-            _ => self.camera(line, key_col, &values),
+            _ => self.camera(line, key_col, values),
         }
     }
 
