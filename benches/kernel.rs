@@ -1,5 +1,5 @@
 //! The shipped kernel against the naive one
-//! (`examples/naive_kernel.wgsl`) on the same adapter and rays: the bunny
+//! (`examples/naive/`, its BVH2 walk) on the same adapter and rays: the bunny
 //! alone (the bunny view of `examples/support/view.rs`) and scene0 from its start camera, 1280×720, one
 //! primary ray per pixel. Frames interleaved, medians of
 //! `RAYGATE_BENCH_RUNS` (5). Times are dispatch times: GPU timestamps on a

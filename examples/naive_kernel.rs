@@ -1,4 +1,4 @@
-//! The naive kernel (`examples/naive_kernel.wgsl`) against the
+//! The naive kernel (`examples/naive/`, its BVH2 walk) against the
 //! shipped one on the same adapter and view, frames interleaved so machine
 //! drift hits both alike; prints each one's median and their ratio.
 //!

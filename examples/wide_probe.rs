@@ -1,16 +1,19 @@
 //! Wide nodes on this adapter, in the simplest kernel that shows them: the
 //! naive kernel over obvhs' BVH2 against the same tree collapsed into a
-//! BVH4 (`support::wide`), each from storage buffers and from texels,
-//! frames interleaved so machine drift hits all four alike. Prints each
-//! one's median and BVH4 ÷ BVH2, and checks the two trees find the same
-//! hits (all but exact ties, at most 0.1% of pixels).
+//! BVH4 (`support::wide`) and against obvhs' compressed wide BVH8 over the
+//! same triangles, each from storage buffers and from texels, frames
+//! interleaved so machine drift hits all alike. Prints each one's median
+//! and its ratio to the BVH2 walk on the same storage, and checks the trees
+//! find the same hits (all but exact ties, at most 0.1% of pixels).
 //!
 //! `cargo run --release --example wide_probe -- [bunny|scene0|large] [WIDTH HEIGHT [N]]`
 //! (default: bunny 1280 720 5).
 
 mod support;
 
-use support::naive::{NaiveKernel, Variant};
+use support::naive::{NaiveKernel, Tree, Variant};
+
+const TREES: [Tree; 3] = [Tree::Bvh2, Tree::Bvh4, Tree::CwBvh];
 
 fn main() {
     let (view, n) = support::view::from_args();
@@ -24,7 +27,7 @@ fn main() {
     let storages: &[bool] = if fits { &[false, true] } else { &[true] };
     let kernels: Vec<(Variant, NaiveKernel)> = storages
         .iter()
-        .flat_map(|&textures| [false, true].map(|wide| Variant { textures, wide }))
+        .flat_map(|&textures| TREES.map(|tree| Variant { textures, tree }))
         .map(|variant| {
             let kernel = NaiveKernel::with_tree(&ctx, &nodes, &ordered, &view.frame, variant);
             (variant, kernel)
@@ -33,8 +36,9 @@ fn main() {
     // Warm-up (the first dispatch compiles), and the hits compared.
     let images: Vec<image::RgbaImage> = kernels.iter().map(|(_, k)| k.render().1).collect();
     // Exact ties (a ray through a shared edge, within the edge tolerance)
-    // may go to either triangle as the visit order changes; anything more
-    // is a wrong walk.
+    // may go to either triangle as the visit order changes, and the
+    // compressed tree's boxes are a little larger; anything more is a
+    // wrong walk.
     let differing = images
         .iter()
         .map(|i| {
@@ -63,26 +67,34 @@ fn main() {
         view.name,
         ctx.adapter_description()
     );
+    let counts: Vec<String> = kernels[..TREES.len()]
+        .iter()
+        .map(|(v, k)| format!("{} {} nodes", v.tree.name(), k.nodes))
+        .collect();
     println!(
-        "obvhs BVH2: {} nodes; BVH4: {} nodes; {} triangles; {:.1}% hit; {differing} pixels differ (ties)",
-        kernels[0].1.nodes,
-        kernels[1].1.nodes,
+        "{}; {} triangles; {:.1}% hit; {differing} pixels differ (ties)",
+        counts.join(", "),
         ordered.len(),
         100.0 * support::naive::hits(&images[0]) as f64 / rays
     );
-    for (pair, m) in kernels.chunks(2).zip(medians.chunks(2)) {
-        let storage = if pair[0].0.textures {
+    for (set, m) in kernels.chunks(TREES.len()).zip(medians.chunks(TREES.len())) {
+        let storage = if set[0].0.textures {
             "texels"
         } else {
             "buffers"
         };
-        println!(
-            "{storage}: BVH2 {:.1} ms ({:.2} Mrays/s), BVH4 {:.1} ms ({:.2} Mrays/s); BVH4 / BVH2 = {:.2}",
-            m[0],
-            rays / m[0] / 1e3,
-            m[1],
-            rays / m[1] / 1e3,
-            m[1] / m[0]
-        );
+        let cells: Vec<String> = set
+            .iter()
+            .zip(m)
+            .map(|((v, _), ms)| {
+                format!(
+                    "{} {ms:.1} ms ({:.2} Mrays/s, {:.2}× BVH2)",
+                    v.tree.name(),
+                    rays / ms / 1e3,
+                    ms / m[0]
+                )
+            })
+            .collect();
+        println!("{storage}: {}", cells.join("; "));
     }
 }

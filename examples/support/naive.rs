@@ -1,5 +1,6 @@
-//! The host of the naive kernel (`examples/naive_kernel.wgsl`): obvhs'
-//! BVH2 over world-space triangles, uploaded once; one dispatch per frame.
+//! The host of the naive kernel (`examples/naive/`): obvhs' BVH2 over
+//! world-space triangles (or that tree made wide), uploaded once; one
+//! dispatch per frame.
 
 use accel::layout::Frame;
 use bytemuck::{Pod, Zeroable};
@@ -9,58 +10,53 @@ use gpu::texels::TexelArray;
 use gpu::wgpu;
 use wgpu::util::DeviceExt;
 
-pub const SOURCE: &str = include_str!("../naive_kernel.wgsl");
 const WORKGROUP: u32 = 8;
 
-/// The naive kernel reading nodes and triangles from textures laid out as
-/// `gpu::texels` lays out the shipped kernel's.
-fn texture_source() -> String {
-    let s = SOURCE
-        .replace(
-            "@group(0) @binding(1) var<storage, read> nodes: array<Node>;",
-            "@group(0) @binding(1) var node_texels: texture_2d<u32>;",
-        )
-        .replace(
-            "@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;",
-            "@group(0) @binding(2) var triangle_texels: texture_2d<u32>;",
-        )
-        .replace("nodes[index]", "node_at(index)")
-        .replace("nodes[a]", "node_at(a)")
-        .replace("nodes[a + 1u]", "node_at(a + 1u)")
-        .replace("nodes[0]", "node_at(0u)")
-        .replace("triangles[k]", "triangle_at(k)")
-        .replace("triangles[best]", "triangle_at(best)");
-    format!(
-        "{s}{}
-fn node_at(i: u32) -> Node {{
-    let a = texel(node_texels, 2u * i);
-    let b = texel(node_texels, 2u * i + 1u);
-    return Node(bitcast<vec3<f32>>(a.xyz), a.w, bitcast<vec3<f32>>(b.xyz), b.w);
-}}
-",
-        texel_fetch()
-    )
+/// How the naive kernel walks its tree: obvhs' BVH2 (the yardstick), the
+/// BVH2 collapsed into a BVH4, or obvhs' compressed wide BVH8.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Tree {
+    #[default]
+    Bvh2,
+    Bvh4,
+    CwBvh,
 }
 
-/// The texel fetch of `gpu::texels`' layout and `triangle_at` over the
-/// `triangle_texels` binding: what every texel variant of the naive kernel
-/// reads triangles with.
-pub fn texel_fetch() -> String {
-    format!(
-        "
-const TEXTURE_WIDTH: u32 = {TEXEL_ROW}u;
-fn texel(t: texture_2d<u32>, i: u32) -> vec4<u32> {{
-    return textureLoad(t, vec2<u32>(i & (TEXTURE_WIDTH - 1u), i / TEXTURE_WIDTH), 0);
-}}
-fn triangle_at(i: u32) -> Triangle {{
-    return Triangle(
-        bitcast<vec4<f32>>(texel(triangle_texels, 3u * i)),
-        bitcast<vec4<f32>>(texel(triangle_texels, 3u * i + 1u)),
-        bitcast<vec4<f32>>(texel(triangle_texels, 3u * i + 2u)),
+impl Tree {
+    pub fn name(self) -> &'static str {
+        match self {
+            Tree::Bvh2 => "BVH2",
+            Tree::Bvh4 => "BVH4",
+            Tree::CwBvh => "CWBVH",
+        }
+    }
+}
+
+/// The naive kernel's source for `variant`, put together from its modules:
+/// the constants it takes from the host, the common part, one storage
+/// module and one tree module. Every module states in its header what it
+/// takes from the others.
+pub fn source(variant: Variant) -> String {
+    let storage = match variant.textures {
+        true => include_str!("../naive/texels.wgsl"),
+        false => include_str!("../naive/buffers.wgsl"),
+    };
+    let tree = match variant.tree {
+        Tree::Bvh2 => include_str!("../naive/bvh2.wgsl"),
+        Tree::Bvh4 => include_str!("../naive/bvh4.wgsl"),
+        Tree::CwBvh => include_str!("../naive/cwbvh.wgsl"),
+    };
+    let host = format!(
+        "const TEXTURE_WIDTH: u32 = {TEXEL_ROW}u;\nconst LEAF_SHIFT: u32 = {}u;\n",
+        super::wide::LEAF_SHIFT
     );
-}}
-"
-    )
+    [
+        host.as_str(),
+        include_str!("../naive/common.wgsl"),
+        storage,
+        tree,
+    ]
+    .join("\n")
 }
 
 #[repr(C)]
@@ -96,7 +92,7 @@ pub struct NaiveKernel {
     width: u32,
     height: u32,
     padded_row: u32,
-    /// Nodes as stored: BVH2 nodes, or BVH4 nodes for the wide variant.
+    /// Nodes as stored: BVH2, BVH4 or CWBVH nodes, by the variant's tree.
     pub nodes: usize,
 }
 
@@ -156,18 +152,49 @@ pub struct Variant {
     /// the shipped kernel binds them), fetched with textureLoad instead of
     /// storage-buffer loads.
     pub textures: bool,
-    /// The tree collapsed into a BVH4 and walked four boxes at a time
-    /// (`super::wide`).
-    pub wide: bool,
+    pub tree: Tree,
 }
 
 impl Variant {
-    /// `RAYGATE_NAIVE_TEXTURES=1`, `RAYGATE_NAIVE_WIDE=4`.
+    /// `RAYGATE_NAIVE_TEXTURES=1`, `RAYGATE_NAIVE_WIDE=4` (BVH4) or `8`
+    /// (CWBVH).
     pub fn from_env() -> Variant {
-        let is = |name, value| std::env::var(name).as_deref() == Ok(value);
+        let wide = std::env::var("RAYGATE_NAIVE_WIDE");
         Variant {
-            textures: is("RAYGATE_NAIVE_TEXTURES", "1"),
-            wide: is("RAYGATE_NAIVE_WIDE", "4"),
+            textures: std::env::var("RAYGATE_NAIVE_TEXTURES").as_deref() == Ok("1"),
+            tree: match wide.as_deref() {
+                Ok("4") => Tree::Bvh4,
+                Ok("8") => Tree::CwBvh,
+                _ => Tree::Bvh2,
+            },
+        }
+    }
+}
+
+/// A tree as the kernel reads it: its nodes' bytes and count, and the
+/// triangles in the order its leaves name them.
+fn tree_arrays(
+    nodes: &[Node],
+    ordered: &[[[f32; 4]; 3]],
+    tree: Tree,
+) -> (Vec<u8>, usize, Vec<[[f32; 4]; 3]>) {
+    match tree {
+        Tree::Bvh2 => (
+            bytemuck::cast_slice(nodes).to_vec(),
+            nodes.len(),
+            ordered.to_vec(),
+        ),
+        Tree::Bvh4 => {
+            let wide = super::wide::collapse(nodes);
+            (
+                bytemuck::cast_slice(&wide).to_vec(),
+                wide.len(),
+                ordered.to_vec(),
+            )
+        }
+        Tree::CwBvh => {
+            let (wide, triangles) = super::wide::cwbvh(ordered);
+            (bytemuck::cast_slice(&wide).to_vec(), wide.len(), triangles)
         }
     }
 }
@@ -187,8 +214,9 @@ impl NaiveKernel {
         frame: &Frame,
         variant: Variant,
     ) -> NaiveKernel {
-        let Variant { textures, wide } = variant;
         let device = &ctx.device;
+        // A kernel the device refuses is a failed run, never an image.
+        let scopes = gpu::scope::ErrorScopes::push(device);
         let params = ViewParams {
             eye: frame.eye,
             width: frame.width,
@@ -207,13 +235,9 @@ impl NaiveKernel {
             })
         };
         let view_buffer = storage("naive view", bytemuck::bytes_of(&params));
-        let wide_nodes = wide.then(|| super::wide::collapse(nodes));
-        let (node_bytes, node_count) = match &wide_nodes {
-            Some(w) => (bytemuck::cast_slice(w), w.len()),
-            None => (bytemuck::cast_slice(nodes), nodes.len()),
-        };
-        let tri_bytes = bytemuck::cast_slice(ordered);
-        let arrays = if textures {
+        let (node_bytes, node_count, triangles) = tree_arrays(nodes, ordered, variant.tree);
+        let (node_bytes, tri_bytes) = (node_bytes.as_slice(), bytemuck::cast_slice(&triangles));
+        let arrays = if variant.textures {
             let texels = |name, bytes| {
                 TexelArray::upload(device, &ctx.queue, name, bytes)
                     .unwrap_or_else(|e| panic!("{e}"))
@@ -252,11 +276,7 @@ impl NaiveKernel {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("naive kernel"),
-            source: wgpu::ShaderSource::Wgsl(match (wide, textures) {
-                (true, _) => super::wide::source(SOURCE, textures).into(),
-                (false, true) => texture_source().into(),
-                (false, false) => SOURCE.into(),
-            }),
+            source: wgpu::ShaderSource::Wgsl(source(variant).into()),
         });
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("naive kernel"),
@@ -309,6 +329,9 @@ impl NaiveKernel {
             });
             (set, resolve, read)
         });
+        if let Some(e) = scopes.pop() {
+            panic!("the naive kernel ({variant:?}) failed to build: {e}");
+        }
         NaiveKernel {
             ctx: ctx.clone(),
             pipeline,

@@ -1,11 +1,14 @@
-//! The wide-node probe: the naive kernel's BVH2 collapsed into
-//! a BVH4 (four child boxes per node, stored by axis), walked by a WGSL
-//! loop that tests all four boxes of a node at once (112 bytes a node).
-//! `RAYGATE_NAIVE_WIDE=4` switches the naive kernel to it, so it is timed
-//! against the BVH2 walk on the same rays, adapter and triangles.
+//! The wide trees of the wide-node probe, for the naive kernel's
+//! `bvh4.wgsl` and `cwbvh.wgsl` walks: the BVH2 collapsed into a BVH4
+//! (four child boxes per node, stored by axis, 112 bytes a node), and
+//! obvhs' compressed wide BVH8 over the same triangles (80 bytes a node).
+//! `RAYGATE_NAIVE_WIDE=4` or `8` switches the naive kernel to them, so they
+//! are timed against the BVH2 walk on the same rays, adapter and triangles.
 
 use super::naive::Node;
 use bytemuck::{Pod, Zeroable};
+use glam::Vec3A;
+use obvhs::cwbvh::node::CwBvhNode;
 
 /// A BVH4 node: child `i`'s box is `(lo_x[i], lo_y[i], lo_z[i])` to
 /// `(hi_x[i], ...)`. `child[i]` is a link: `count << LEAF_SHIFT | first`
@@ -27,8 +30,9 @@ pub struct Node4 {
 }
 
 const EMPTY_SLOT: u32 = u32::MAX;
-/// Leaf counts (obvhs builds at most 8 a leaf) sit above 2^27 triangles.
-const LEAF_SHIFT: u32 = 27;
+/// Leaf counts (obvhs builds at most 8 a leaf) sit above 2^27 triangles;
+/// `bvh4.wgsl` reads it from the composer.
+pub const LEAF_SHIFT: u32 = 27;
 
 impl Node4 {
     const EMPTY: Node4 = Node4 {
@@ -97,135 +101,26 @@ fn set_child(parent: &mut Node4, slot: usize, n: &Node, link: u32) {
     parent.child[slot] = n.prim_count << LEAF_SHIFT | link;
 }
 
-/// The naive kernel's source with its BVH2 node and walk replaced by the
-/// BVH4 ones; nodes from a storage buffer, or from texels when `textures`.
-pub fn source(naive: &str, textures: bool) -> String {
-    let shared = naive
-        .split("@compute")
-        .next()
-        .expect("the naive kernel has an entry point");
-    let nodes = if textures {
-        format!(
-            "@group(0) @binding(1) var node_texels: texture_2d<u32>;
-@group(0) @binding(2) var triangle_texels: texture_2d<u32>;
-{}
-fn texel_f(t: texture_2d<u32>, i: u32) -> vec4<f32> {{
-    return bitcast<vec4<f32>>(texel(t, i));
-}}
-fn node_at(i: u32) -> Node4 {{
-    let b = 7u * i;
-    return Node4(
-        texel_f(node_texels, b), texel_f(node_texels, b + 1u),
-        texel_f(node_texels, b + 2u), texel_f(node_texels, b + 3u),
-        texel_f(node_texels, b + 4u), texel_f(node_texels, b + 5u),
-        texel(node_texels, b + 6u),
+/// obvhs' compressed wide BVH8 (its medium preset) over `ordered`, and
+/// the triangles in the order its leaves name them.
+pub fn cwbvh(ordered: &[[[f32; 4]; 3]]) -> (Vec<CwBvhNode>, Vec<[[f32; 4]; 3]>) {
+    let tris: Vec<obvhs::triangle::Triangle> = ordered
+        .iter()
+        .map(|t| obvhs::triangle::Triangle {
+            v0: Vec3A::from_slice(&t[0][..3]),
+            v1: Vec3A::from_slice(&t[1][..3]),
+            v2: Vec3A::from_slice(&t[2][..3]),
+        })
+        .collect();
+    let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
+        &tris,
+        obvhs::BvhBuildParams::medium_build(),
+        &mut Default::default(),
     );
-}}
-",
-            super::naive::texel_fetch()
-        )
-    } else {
-        "@group(0) @binding(1) var<storage, read> nodes4: array<Node4>;
-fn node_at(i: u32) -> Node4 { return nodes4[i]; }
-@group(0) @binding(2) var<storage, read> triangles_in_order: array<Triangle>;
-fn triangle_at(i: u32) -> Triangle { return triangles_in_order[i]; }
-"
-        .to_string()
-    };
-    let shared = shared
-        .replace(
-            "@group(0) @binding(1) var<storage, read> nodes: array<Node>;",
-            "",
-        )
-        .replace(
-            "@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;",
-            &nodes,
-        )
-        .replace("triangles[best]", "triangle_at(best)");
-    // Up to three pushes a level where the BVH2 made one.
-    let shared = shared.replace(
-        "const STACK_SIZE: u32 = 64u;",
-        "const STACK_SIZE: u32 = 96u;",
-    );
-    let walk = WALK.replace("LEAF_SHIFT", &format!("{LEAF_SHIFT}u"));
-    format!("{shared}{walk}")
+    let triangles = bvh
+        .primitive_indices
+        .iter()
+        .map(|&i| ordered[i as usize])
+        .collect();
+    (bvh.nodes, triangles)
 }
-
-const WALK: &str = r#"
-struct Node4 {
-    lo_x: vec4<f32>,
-    hi_x: vec4<f32>,
-    lo_y: vec4<f32>,
-    hi_y: vec4<f32>,
-    lo_z: vec4<f32>,
-    hi_z: vec4<f32>,
-    child: vec4<u32>,
-}
-
-// The four children's entry distances; F32_MAX for a miss.
-fn ray_boxes(n: Node4, o: vec3<f32>, inv: vec3<f32>, t_max: f32) -> vec4<f32> {
-    let ax = (n.lo_x - o.x) * inv.x;
-    let bx = (n.hi_x - o.x) * inv.x;
-    let ay = (n.lo_y - o.y) * inv.y;
-    let by = (n.hi_y - o.y) * inv.y;
-    let az = (n.lo_z - o.z) * inv.z;
-    let bz = (n.hi_z - o.z) * inv.z;
-    let near = max(max(min(ax, bx), max(min(ay, by), min(az, bz))), vec4<f32>(0.0));
-    let far = min(min(max(ax, bx), min(max(ay, by), max(az, bz))) * 1.0000004, vec4<f32>(t_max));
-    let used = n.child != vec4<u32>(0xffffffffu);
-    return select(vec4<f32>(F32_MAX), near, near <= far & used);
-}
-
-@compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= view.width || id.y >= view.height {
-        return;
-    }
-    let origin = view.eye;
-    let dir = primary_dir(id.xy);
-    let inv_dir = safe_inverse(dir);
-
-    var best_t = F32_MAX;
-    var best = 0xffffffffu;
-    var stack: array<u32, STACK_SIZE>;
-    var depth = 0u;
-    var link = 0u; // The root node.
-    loop {
-        let count = link >> LEAF_SHIFT;
-        if count > 0u {
-            let first = link & ((1u << LEAF_SHIFT) - 1u);
-            for (var k = first; k < first + count; k += 1u) {
-                let d = intersect(triangle_at(k), origin, dir, best_t);
-                if d < best_t {
-                    best_t = d;
-                    best = k;
-                }
-            }
-        } else {
-            let node = node_at(link);
-            let t = ray_boxes(node, origin, inv_dir, best_t);
-            // The nearest child next, the others pushed in slot order
-            // (vector compares, no sort in a private array).
-            let nearest_t = min(min(t.x, t.y), min(t.z, t.w));
-            if nearest_t < F32_MAX {
-                let nearest = select(select(select(3u, 2u, t.z == nearest_t), 1u, t.y == nearest_t), 0u, t.x == nearest_t);
-                for (var c = 0u; c < 4u; c += 1u) {
-                    if t[c] < F32_MAX && c != nearest {
-                        stack[depth] = node.child[c];
-                        depth += 1u;
-                    }
-                }
-                link = node.child[nearest];
-                continue;
-            }
-        }
-        if depth == 0u {
-            break;
-        }
-        depth -= 1u;
-        link = stack[depth];
-    }
-
-    textureStore(output, vec2<i32>(id.xy), shade(best, dir));
-}
-"#;
