@@ -30,16 +30,6 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
     ),
     (
         &[
-            "crates/gpu/src/renderer/mod.rs",
-            "crates/gpu/src/renderer/pipeline.rs",
-            "crates/gpu/src/renderer/readback.rs",
-            "crates/gpu/src/renderer/visibility.rs",
-            "crates/gpu/src/renderer/window.rs",
-        ],
-        "gpu::Renderer keeps its fields in renderer/mod.rs and its impl in the files mod.rs imports; left to the gpu crate's owners",
-    ),
-    (
-        &[
             "crates/play/src/gfx.rs",
             "crates/play/src/gun.rs",
             "crates/play/src/hud/mod.rs",

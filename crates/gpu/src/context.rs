@@ -5,9 +5,10 @@
 //! that can run the kernel the best kind wins: discrete > integrated >
 //! virtual > CPU > other, ties broken by backend (Vulkan, Metal, DX12, GL).
 
-use std::fmt::Write as _;
+use std::fmt::{Debug, Write as _};
 use std::sync::{Arc, Mutex};
 
+use wgpu::rwh::{HasDisplayHandle, HasWindowHandle};
 use wgpu::{Adapter, Backends, DeviceType, Features, Limits};
 
 pub use crate::bindings::{KERNEL_SAMPLED_TEXTURES, KERNEL_STORAGE_BUFFERS};
@@ -178,6 +179,12 @@ pub(crate) fn device_request(adapter: &Adapter) -> (Features, Limits) {
     (adapter.features() & wanted, adapter.limits())
 }
 
+/// What a surface can be made for and kept by the context: a window (or
+/// the browser's canvas) whose handles stay valid as long as it is held.
+pub trait PresentTarget: HasWindowHandle + HasDisplayHandle + Debug + Clone + Send + Sync {}
+
+impl<W: HasWindowHandle + HasDisplayHandle + Debug + Clone + Send + Sync> PresentTarget for W {}
+
 impl GpuContext {
     /// An offscreen context on the best adapter of the requested backends.
     #[cfg(not(target_arch = "wasm32"))]
@@ -198,36 +205,18 @@ impl GpuContext {
     /// A context whose adapter can present to `window`, and the window's
     /// surface (not yet configured).
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn with_window<W>(
+    pub fn with_window<W: PresentTarget + 'static>(
         backend: Option<&str>,
         window: W,
-    ) -> Result<(GpuContext, wgpu::Surface<'static>), GpuError>
-    where
-        W: wgpu::rwh::HasWindowHandle
-            + wgpu::rwh::HasDisplayHandle
-            + std::fmt::Debug
-            + Clone
-            + Send
-            + Sync
-            + 'static,
-    {
+    ) -> Result<(GpuContext, wgpu::Surface<'static>), GpuError> {
         pollster::block_on(Self::request_with_window(backend, window))
     }
 
     /// [`GpuContext::with_window`] as a future, for the browser's canvas.
-    pub async fn request_with_window<W>(
+    pub async fn request_with_window<W: PresentTarget + 'static>(
         backend: Option<&str>,
         window: W,
-    ) -> Result<(GpuContext, wgpu::Surface<'static>), GpuError>
-    where
-        W: wgpu::rwh::HasWindowHandle
-            + wgpu::rwh::HasDisplayHandle
-            + std::fmt::Debug
-            + Clone
-            + Send
-            + Sync
-            + 'static,
-    {
+    ) -> Result<(GpuContext, wgpu::Surface<'static>), GpuError> {
         let backends = requested_backends(backend)?;
         let instance = new_instance(backends, Some(Box::new(window.clone())));
         // No adapter at all is the how-to-get-one error, not a surface error.

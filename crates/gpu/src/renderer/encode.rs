@@ -3,10 +3,9 @@
 //! of the counters and the image, shared by offscreen frames and the
 //! window's.
 
-use super::POISON;
 use super::Renderer;
 use super::fault::Fault;
-use super::output::{Accumulator, check_accumulator};
+use super::output::{Accumulator, POISON, check_accumulator};
 use super::plan::PassRange;
 use super::readback::{POISON_QUERIES, STATS_BYTES, TIMESTAMP_OFFSET, scoped};
 use crate::error::GpuError;
@@ -29,9 +28,7 @@ impl Renderer {
 
     /// Writes the pass range; it lands before the next submission.
     pub(super) fn write_pass(&self, range: &PassRange) {
-        self.ctx
-            .queue
-            .write_buffer(&self.pass_buffer, 0, bytemuck::bytes_of(range));
+        self.frame.write_pass(&self.ctx.queue, range);
     }
 
     /// The dispatch of `range` (whose range is written), after the
@@ -47,19 +44,16 @@ impl Renderer {
         }
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("raygate kernel"),
-            timestamp_writes: self
-                .timestamps
-                .as_ref()
-                .map(|t| wgpu::ComputePassTimestampWrites {
+            timestamp_writes: self.readback.timestamps.as_ref().map(|t| {
+                wgpu::ComputePassTimestampWrites {
                     query_set: &t.set,
                     beginning_of_pass_write_index: Some(0),
                     end_of_pass_write_index: Some(1),
-                }),
+                }
+            }),
         });
-        pass.set_pipeline(&self.pipelines[&self.options]);
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        let (wx, wy) = self.workgroup;
-        pass.dispatch_workgroups(self.output.width.div_ceil(wx), range.rows().div_ceil(wy), 1);
+        self.kernel
+            .dispatch(&mut pass, self.output.width, range.rows());
     }
 
     /// The poison clear and the counters' reset.
@@ -77,7 +71,7 @@ impl Renderer {
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: self.timestamps.as_ref().map(|t| {
+                timestamp_writes: self.readback.timestamps.as_ref().map(|t| {
                     wgpu::RenderPassTimestampWrites {
                         query_set: &t.set,
                         beginning_of_pass_write_index: Some(POISON_QUERIES.start),
@@ -93,16 +87,16 @@ impl Renderer {
                 let words = [rays as u32, 0, (rays >> 32) as u32, 0];
                 self.ctx
                     .queue
-                    .write_buffer(&self.stats, 0, bytemuck::cast_slice(&words));
+                    .write_buffer(&self.frame.stats, 0, bytemuck::cast_slice(&words));
             }
-            _ => encoder.clear_buffer(&self.stats, 0, None),
+            _ => encoder.clear_buffer(&self.frame.stats, 0, None),
         }
     }
 
     /// Copies the stats (and resolved timestamps) into `dst`.
     pub(super) fn encode_stats_copy(&self, encoder: &mut wgpu::CommandEncoder, dst: &wgpu::Buffer) {
-        encoder.copy_buffer_to_buffer(&self.stats, 0, dst, 0, STATS_BYTES);
-        if let Some(t) = &self.timestamps {
+        encoder.copy_buffer_to_buffer(&self.frame.stats, 0, dst, 0, STATS_BYTES);
+        if let Some(t) = &self.readback.timestamps {
             encoder.resolve_query_set(&t.set, 0..2, &t.resolve, 0);
             encoder.copy_buffer_to_buffer(&t.resolve, 0, dst, TIMESTAMP_OFFSET, 16);
         }

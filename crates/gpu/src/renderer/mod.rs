@@ -11,14 +11,14 @@
 //! image (offscreen); the window instead records [`Renderer::encode_frame`]
 //! into its own encoder and samples [`Renderer::output_view`] (`window`).
 
-use std::collections::HashMap;
-
 use accel::FlatScene;
 use accel::layout::{Frame, MAX_SAMPLES_PER_PIXEL};
 
+mod async_stats;
 mod buffers;
 mod encode;
 mod fault;
+mod frame;
 mod options;
 mod output;
 mod passes;
@@ -35,53 +35,32 @@ pub use buffers::{GpuScene, check_scene, check_size};
 #[doc(hidden)]
 pub use fault::{FAULT_ENV, Fault};
 pub use options::KernelOptions;
+pub use output::{POISON, POISON_RGBA};
 pub use plan::PassRange;
 pub use readback::SUBMISSION_TIMEOUT;
 pub use results::{PassTiming, RenderOutput, StatsSnapshot};
 
+use async_stats::AsyncStats;
+use frame::FrameBuffers;
 use output::{Accumulator, Output};
-use pipeline::{Bindings, bind_group_layout, make_bind_group, shader_error};
-use readback::{READBACK_BYTES, STATS_BYTES, Timestamps, scoped};
+use pipeline::{Bindings, Kernel};
+use readback::{Readback, scoped};
 use visibility::Visibility;
-use window::AsyncStats;
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
 use crate::shader;
-use crate::texels::TexelArray;
 
-/// What the output texture holds before each frame: magenta with zero
-/// alpha. The kernel always writes alpha 1, so a pixel still equal to this
-/// after a frame was never written.
-pub const POISON: wgpu::Color = wgpu::Color {
-    r: 1.0,
-    g: 0.0,
-    b: 1.0,
-    a: 0.0,
-};
-/// [`POISON`] as the bytes a readback returns.
-pub const POISON_RGBA: [u8; 4] = [255, 0, 255, 0];
-
-/// The kernel, its pipeline(s), the scene and the output texture.
+/// The kernel, its pipeline(s), the scene and the output texture: each
+/// part owns its state, and this composes them.
 pub struct Renderer {
     ctx: GpuContext,
     scene: GpuScene,
-    bind_layout: wgpu::BindGroupLayout,
-    pipeline_layout: wgpu::PipelineLayout,
-    module: wgpu::ShaderModule,
-    /// Pipelines by the feature set they were built with; `options` is the
-    /// current one. Switching back needs no recompilation.
-    pipelines: HashMap<KernelOptions, wgpu::ComputePipeline>,
-    options: KernelOptions,
-    /// The frame record (`accel::layout::Frame`) as texels.
-    frame_texels: TexelArray,
-    pass_buffer: wgpu::Buffer,
-    stats: wgpu::Buffer,
-    stats_readback: wgpu::Buffer,
-    /// Each pass's sample count and timestamps.
-    pass_readback: wgpu::Buffer,
+    kernel: Kernel,
+    frame: FrameBuffers,
+    readback: Readback,
+    /// The window's counters.
     async_stats: AsyncStats,
-    timestamps: Option<Timestamps>,
     output: Output,
     accumulator: Accumulator,
     /// The hybrid renderer's first hits, when it has bound them.
@@ -89,18 +68,13 @@ pub struct Renderer {
     /// Bumped whenever the output texture is recreated, so holders of its
     /// view (the window's blit bind group) know to rebuild.
     output_generation: u64,
-    bind_group: wgpu::BindGroup,
     /// Clear the output to [`POISON`] before each frame (and fail an
     /// offscreen frame that leaves any of it).
     pub poison: bool,
-    /// Invocations per workgroup along x and y (`WORKGROUP_X`/`_Y`).
-    workgroup: (u32, u32),
     /// Pixel-samples per ms the last frame's passes ran at.
     pass_rate: Option<f64>,
     /// Set by a failure after which no frame can be trusted.
     failed: Option<String>,
-    /// How long one submission may take before the frame fails.
-    submission_timeout: std::time::Duration,
     fault: Fault,
 }
 
@@ -108,7 +82,7 @@ impl std::fmt::Debug for Renderer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Renderer")
             .field("adapter", &self.ctx.adapter_description())
-            .field("options", &self.options)
+            .field("options", &self.kernel.options())
             .field("size", &(self.output.width, self.output.height))
             .field("scene_bytes", &self.scene.bytes())
             .finish()
@@ -146,75 +120,40 @@ impl Renderer {
         check_size(&limits, width, height)?;
         let device = &ctx.device;
 
-        let module = scoped(ctx, "compiling the WGSL kernel", || {
-            device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("raygate kernel"),
-                source: wgpu::ShaderSource::Wgsl(kernel.into()),
-            })
-        })
-        .map_err(shader_error)?;
-
+        let module = Kernel::compile(ctx, kernel)?;
         let fault = Fault::from_env()?;
         let mut renderer = scoped(ctx, "uploading the scene", || {
             let scene_gpu = GpuScene::upload(ctx, scene)?;
-            let bind_layout = bind_group_layout(device);
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("raygate kernel layout"),
-                bind_group_layouts: &[Some(&bind_layout)],
-                immediate_size: 0,
-            });
-            let FrameBuffers {
-                frame_texels,
-                pass_buffer,
-                stats,
-                stats_readback,
-                pass_readback,
-            } = FrameBuffers::new(device, &ctx.queue)?;
+            let frame = FrameBuffers::new(device, &ctx.queue)?;
             let output = Output::new(device, width, height);
             let accumulator = Accumulator::new(device, 0);
             let visibility = Visibility::new(device);
-            let bind_group = make_bind_group(
-                device,
-                &bind_layout,
-                &Bindings {
-                    scene: &scene_gpu,
-                    frame: &frame_texels,
-                    stats: &stats,
-                    output: &output,
-                    pass: &pass_buffer,
-                    accumulator: &accumulator,
-                    visibility: visibility.bound(),
-                },
-            );
+            let bindings = Bindings {
+                scene: &scene_gpu,
+                frame: &frame,
+                output: &output,
+                accumulator: &accumulator,
+                visibility: visibility.bound(),
+            };
+            let kernel = Kernel::new(device, module, options, &bindings);
             Ok::<_, GpuError>(Renderer {
                 ctx: ctx.clone(),
                 scene: scene_gpu,
-                bind_layout,
-                pipeline_layout,
-                module,
-                pipelines: HashMap::new(),
-                options,
-                frame_texels,
-                pass_buffer,
-                stats,
-                stats_readback,
-                pass_readback,
+                kernel,
+                frame,
+                readback: Readback::new(ctx),
                 async_stats: AsyncStats::new(device),
-                timestamps: Timestamps::new(ctx),
                 output,
                 accumulator,
                 visibility,
                 output_generation: 0,
-                bind_group,
                 poison: true,
-                workgroup: shader::WORKGROUP_SIZE,
                 pass_rate: None,
                 failed: None,
-                submission_timeout: SUBMISSION_TIMEOUT,
                 fault,
             })
         })??;
-        renderer.ensure_pipeline(options)?;
+        renderer.kernel.ensure(ctx, options)?;
         Ok(renderer)
     }
 
@@ -225,12 +164,18 @@ impl Renderer {
 
     /// The feature set of the pipeline in use.
     pub fn options(&self) -> KernelOptions {
-        self.options
+        self.kernel.options()
     }
 
     /// How many distinct pipelines have been compiled so far.
     pub fn pipelines_built(&self) -> usize {
-        self.pipelines.len()
+        self.kernel.pipelines_built()
+    }
+
+    /// Changes the workgroup shape (the default is
+    /// [`shader::WORKGROUP_SIZE`]); the pipelines are rebuilt for it.
+    pub fn set_workgroup(&mut self, x: u32, y: u32) -> Result<(), GpuError> {
+        self.kernel.set_workgroup(&self.ctx, x, y)
     }
 
     /// Bytes of scene data on the GPU.
@@ -275,19 +220,45 @@ impl Renderer {
             hybrid: self.visibility.is_set(),
             ..KernelOptions::for_scene_and_frame(self.scene.needs, frame)
         };
-        self.ensure_pipeline(needed)?;
-        // The frame record's size never changes: its texture was sized for it.
-        self.frame_texels
-            .write_at(&self.ctx.queue, 0, bytemuck::bytes_of(frame));
+        self.kernel.ensure(&self.ctx, needed)?;
+        self.frame.write_frame(&self.ctx.queue, frame);
         self.scene.write_light_paths(&self.ctx, frame);
         Ok(())
+    }
+
+    /// Binds everything anew after one of the bound resources was
+    /// recreated.
+    pub(super) fn rebind(&mut self) {
+        let bindings = Bindings {
+            scene: &self.scene,
+            frame: &self.frame,
+            output: &self.output,
+            accumulator: &self.accumulator,
+            visibility: self.visibility.bound(),
+        };
+        self.kernel.rebind(&self.ctx.device, &bindings);
+    }
+
+    /// Binds a visibility buffer (a [`crate::bindings::VISIBILITY_FORMAT`]
+    /// texture of `size`, drawn before each frame on this renderer's
+    /// queue): every frame then starts each pixel's path from its
+    /// rasterised hit, and takes one sample per pixel. `None` goes back to
+    /// tracing them.
+    pub fn set_visibility(&mut self, buffer: Option<(wgpu::TextureView, (u32, u32))>) {
+        self.visibility.set(buffer);
+        self.rebind();
+    }
+
+    /// The bound visibility buffer and its size, if any.
+    pub fn visibility(&self) -> Option<(&wgpu::TextureView, (u32, u32))> {
+        self.visibility.buffer()
     }
 
     /// How long one pass (or readback) may take before the frame fails
     /// with [`GpuError::Timeout`] (default [`SUBMISSION_TIMEOUT`]). A
     /// renderer whose submission timed out refuses further frames.
     pub fn set_submission_timeout(&mut self, timeout: std::time::Duration) {
-        self.submission_timeout = timeout;
+        self.readback.timeout = timeout;
     }
 
     /// Injects a test fault (see [`FAULT_ENV`]); replaces the one the
@@ -295,46 +266,5 @@ impl Renderer {
     #[doc(hidden)]
     pub fn set_fault(&mut self, fault: Fault) {
         self.fault = fault;
-    }
-}
-
-/// The small per-frame buffers: frame, pass range, counters and their
-/// readbacks.
-struct FrameBuffers {
-    frame_texels: TexelArray,
-    pass_buffer: wgpu::Buffer,
-    stats: wgpu::Buffer,
-    stats_readback: wgpu::Buffer,
-    pass_readback: wgpu::Buffer,
-}
-
-impl FrameBuffers {
-    fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Result<FrameBuffers, GpuError> {
-        let buffer = |label, size, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        use wgpu::BufferUsages as U;
-        let frame = Frame::default();
-        let frame_texels = TexelArray::upload(device, queue, "frame", bytemuck::bytes_of(&frame))?;
-        let pass_buffer = buffer(
-            "pass range",
-            std::mem::size_of::<PassRange>() as u64,
-            U::STORAGE | U::COPY_DST,
-        );
-        let stats = buffer("stats", STATS_BYTES, U::STORAGE | U::COPY_DST | U::COPY_SRC);
-        let stats_readback = buffer("stats readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
-        let pass_readback = buffer("pass readback", READBACK_BYTES, U::MAP_READ | U::COPY_DST);
-        Ok(FrameBuffers {
-            frame_texels,
-            pass_buffer,
-            stats,
-            stats_readback,
-            pass_readback,
-        })
     }
 }

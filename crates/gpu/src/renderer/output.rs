@@ -1,6 +1,19 @@
-//! The storage texture the kernel writes, and its readback buffer.
+//! The storage texture the kernel writes, its readback buffer, the poison
+//! it holds before a frame, and the running sums of a frame's samples.
 
 use super::OUTPUT_FORMAT;
+
+/// What the output texture holds before each frame: magenta with zero
+/// alpha. The kernel always writes alpha 1, so a pixel still equal to this
+/// after a frame was never written.
+pub const POISON: wgpu::Color = wgpu::Color {
+    r: 1.0,
+    g: 0.0,
+    b: 1.0,
+    a: 0.0,
+};
+/// [`POISON`] as the bytes a readback returns.
+pub const POISON_RGBA: [u8; 4] = [255, 0, 255, 0];
 
 /// The storage texture the kernel writes and what reads it back.
 #[derive(Debug)]

@@ -19,7 +19,7 @@ use super::fault::Fault;
 use super::plan::{PassPlanner, PassRange};
 use super::readback::{
     PASS_SAMPLES_OFFSET, POISON_QUERIES, POISON_TIMESTAMP_OFFSET, STATS_BYTES, TIMESTAMP_OFFSET,
-    check_written, map_read, scoped, snapshot, unpad, wait,
+    check_written, scoped, snapshot, unpad,
 };
 use super::{PassTiming, RenderOutput, Renderer};
 use crate::error::GpuError;
@@ -119,7 +119,7 @@ impl Renderer {
             frame.width,
             frame.height,
             samples,
-            self.workgroup.1,
+            self.kernel.workgroup().1,
             self.pass_rate,
         );
         let mut passes = Vec::new();
@@ -139,24 +139,19 @@ impl Renderer {
         }
         self.pass_rate = planner.rate();
 
+        let readback = &self.readback;
         self.submit_and_wait("reading the frame back", |encoder| {
-            encoder.copy_buffer_to_buffer(&self.stats, 0, &self.stats_readback, 0, STATS_BYTES);
+            encoder.copy_buffer_to_buffer(&self.frame.stats, 0, &readback.stats, 0, STATS_BYTES);
             self.encode_image_copy(encoder);
         })?;
-        let stats = map_read(
-            &self.ctx,
-            &self.stats_readback,
-            self.submission_timeout,
-            |b| snapshot(b, None, (frame.width, frame.height)),
-        )
-        .await?;
-        let image = map_read(
-            &self.ctx,
-            &self.output.readback,
-            self.submission_timeout,
-            |b| unpad(&self.output, b),
-        )
-        .await?;
+        let stats = readback
+            .map_read(&self.ctx, &readback.stats, |b| {
+                snapshot(b, None, (frame.width, frame.height))
+            })
+            .await?;
+        let image = readback
+            .map_read(&self.ctx, &self.output.readback, |b| unpad(&self.output, b))
+            .await?;
         let check_ms = if self.poison {
             let check = Instant::now();
             check_written(&image)?;
@@ -199,7 +194,7 @@ impl Renderer {
             encode(&mut encoder);
             self.ctx.queue.submit([encoder.finish()])
         })?;
-        wait(&self.ctx, submitted, self.submission_timeout, during)
+        self.readback.wait(&self.ctx, submitted, during)
     }
 
     /// Submits one pass, waits for it, and checks that it traced every
@@ -212,13 +207,15 @@ impl Renderer {
     ) -> Result<(PassTiming, Option<f64>), GpuError> {
         let start = Instant::now();
         self.write_pass(range);
-        let readback = &self.pass_readback;
+        let readback = &self.readback.pass;
+        let timestamps = self.readback.timestamps.as_ref();
+        let stats = &self.frame.stats;
         let poisoned = first && self.poison;
         self.submit_and_wait("rendering", |encoder| {
-            encoder.clear_buffer(&self.stats, PASS_SAMPLES_OFFSET, Some(4));
+            encoder.clear_buffer(stats, PASS_SAMPLES_OFFSET, Some(4));
             self.encode_pass(encoder, range, first);
-            encoder.copy_buffer_to_buffer(&self.stats, PASS_SAMPLES_OFFSET, readback, 0, 4);
-            if let Some(t) = &self.timestamps {
+            encoder.copy_buffer_to_buffer(stats, PASS_SAMPLES_OFFSET, readback, 0, 4);
+            if let Some(t) = timestamps {
                 // The poison's queries are written only when it cleared.
                 let queries = if poisoned { POISON_QUERIES.end } else { 2 };
                 encoder.resolve_query_set(&t.set, 0..queries, &t.resolve, 0);
@@ -227,14 +224,11 @@ impl Renderer {
             }
         })?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-        let (traced, gpu_ms, poison_ms) =
-            map_read(&self.ctx, readback, self.submission_timeout, |b| {
+        let (traced, gpu_ms, poison_ms) = self
+            .readback
+            .map_read(&self.ctx, readback, |b| {
                 let traced = u64::from(bytemuck::cast_slice::<u8, u32>(&b[..4])[0]);
-                let at = |offset: u64| {
-                    self.timestamps
-                        .as_ref()
-                        .and_then(|t| t.ms(&b[offset as usize..]))
-                };
+                let at = |offset: u64| timestamps.and_then(|t| t.ms(&b[offset as usize..]));
                 let poison_ms = if poisoned {
                     at(POISON_TIMESTAMP_OFFSET)
                 } else {
@@ -268,11 +262,9 @@ impl Renderer {
         self.submit_and_wait("reading the output", |encoder| {
             self.encode_image_copy(encoder)
         })?;
-        pollster::block_on(map_read(
-            &self.ctx,
-            &self.output.readback,
-            self.submission_timeout,
-            |b| unpad(&self.output, b),
-        ))
+        pollster::block_on(
+            self.readback
+                .map_read(&self.ctx, &self.output.readback, |b| unpad(&self.output, b)),
+        )
     }
 }

@@ -6,8 +6,8 @@ use std::time::Duration;
 
 use image::RgbaImage;
 
-use super::output::Output;
-use super::{POISON_RGBA, StatsSnapshot};
+use super::output::{Output, POISON_RGBA};
+use super::results::StatsSnapshot;
 use crate::context::GpuContext;
 use crate::error::GpuError;
 
@@ -31,6 +31,59 @@ pub(super) const POISON_TIMESTAMP_OFFSET: u64 = 32;
 pub(super) const POISON_QUERIES: std::ops::Range<u32> = 2..4;
 /// The stats word counting the samples the current pass traced.
 pub(super) const PASS_SAMPLES_OFFSET: u64 = 12;
+
+/// An offscreen frame's staging buffers and timestamp queries, and how
+/// long any one wait on the GPU may take.
+#[derive(Debug)]
+pub(super) struct Readback {
+    /// The frame's counters, copied after its last pass.
+    pub(super) stats: wgpu::Buffer,
+    /// Each pass's sample count and timestamps.
+    pub(super) pass: wgpu::Buffer,
+    pub(super) timestamps: Option<Timestamps>,
+    /// How long one submission may take before the frame fails.
+    pub(super) timeout: Duration,
+}
+
+impl Readback {
+    pub(super) fn new(ctx: &GpuContext) -> Readback {
+        let buffer = |label| {
+            ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: READBACK_BYTES,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        Readback {
+            stats: buffer("stats readback"),
+            pass: buffer("pass readback"),
+            timestamps: Timestamps::new(ctx),
+            timeout: SUBMISSION_TIMEOUT,
+        }
+    }
+
+    /// Blocks until `submission` has finished, at most the timeout (in a
+    /// browser only checks the device: see [`wait`]).
+    pub(super) fn wait(
+        &self,
+        ctx: &GpuContext,
+        submission: wgpu::SubmissionIndex,
+        during: &'static str,
+    ) -> Result<(), GpuError> {
+        wait(ctx, submission, self.timeout, during)
+    }
+
+    /// [`map_read`] with the timeout.
+    pub(super) async fn map_read<T>(
+        &self,
+        ctx: &GpuContext,
+        buffer: &wgpu::Buffer,
+        read: impl FnOnce(&[u8]) -> T,
+    ) -> Result<T, GpuError> {
+        map_read(ctx, buffer, self.timeout, read).await
+    }
+}
 
 /// Timestamp queries around a dispatch and around the poison clear.
 #[derive(Debug)]
@@ -105,7 +158,7 @@ pub(super) fn scoped<T>(
 
 #[cfg(not(target_arch = "wasm32"))]
 /// Blocks until `submission` has finished, at most `timeout`.
-pub(super) fn wait(
+fn wait(
     ctx: &GpuContext,
     submission: wgpu::SubmissionIndex,
     timeout: Duration,
@@ -141,7 +194,7 @@ pub(super) fn wait(
 /// follows a submission resolves only once the submission has finished.
 /// Only the device's loss is checked here.
 #[cfg(target_arch = "wasm32")]
-pub(super) fn wait(
+fn wait(
     ctx: &GpuContext,
     _submission: wgpu::SubmissionIndex,
     _timeout: Duration,
@@ -155,7 +208,7 @@ pub(super) fn wait(
 /// natively it blocks, at most `timeout`, and is ready when first polled;
 /// in a browser it awaits the map, the browser's watchdog standing in for
 /// the timeout.
-pub(super) async fn map_read<T>(
+async fn map_read<T>(
     ctx: &GpuContext,
     buffer: &wgpu::Buffer,
     timeout: Duration,

@@ -24,12 +24,7 @@ impl Renderer {
                 .instances
                 .rewrite(&self.ctx.device, &self.ctx.queue, &bytes)
         })??;
-        if grew {
-            self.rebind();
-        }
-        // An edit may have made an instance a mirror, or moved a portal.
-        self.scene.needs = self.scene.needs.with_records_of(scene);
-        self.scene.light_links = accel::LightLinks::of(scene);
+        self.records_rewritten(scene, grew);
         Ok(())
     }
 
@@ -45,12 +40,19 @@ impl Renderer {
             let b = self.scene.instances.rewrite(device, queue, &bytes)?;
             Ok::<_, GpuError>(a || b)
         })??;
+        self.records_rewritten(scene, grew);
+        Ok(())
+    }
+
+    /// After the instance records (and maybe the links) were rewritten:
+    /// rebinds if an array grew, and follows what the records now need.
+    fn records_rewritten(&mut self, scene: &FlatScene, grew: bool) {
         if grew {
             self.rebind();
         }
+        // An edit may have made an instance a mirror, or moved a portal.
         self.scene.needs = self.scene.needs.with_records_of(scene);
         self.scene.light_links = accel::LightLinks::of(scene);
-        Ok(())
     }
 
     /// Rewrites the top-level nodes: in place while they fit the slots

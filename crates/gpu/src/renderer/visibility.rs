@@ -4,7 +4,6 @@
 
 use accel::layout::Frame;
 
-use super::Renderer;
 use crate::bindings::VISIBILITY_FORMAT;
 use crate::error::GpuError;
 
@@ -36,6 +35,17 @@ impl Visibility {
         }
     }
 
+    /// Binds `buffer` (and its size), or goes back to the placeholder.
+    pub(super) fn set(&mut self, buffer: Option<(wgpu::TextureView, (u32, u32))>) {
+        self.set = buffer;
+    }
+
+    /// The bound buffer and its size, if any.
+    pub(super) fn buffer(&self) -> Option<(&wgpu::TextureView, (u32, u32))> {
+        self.set.as_ref().map(|(v, size)| (v, *size))
+    }
+
+    /// What the kernel binds: the buffer, else the placeholder.
     pub(super) fn bound(&self) -> &wgpu::TextureView {
         self.set.as_ref().map_or(&self.placeholder, |(v, _)| v)
     }
@@ -59,21 +69,5 @@ impl Visibility {
             }
             _ => Ok(()),
         }
-    }
-}
-
-impl Renderer {
-    /// Binds a visibility buffer (a [`VISIBILITY_FORMAT`] texture of
-    /// `size`, drawn before each frame on this renderer's queue): every
-    /// frame then starts each pixel's path from its rasterised hit, and
-    /// takes one sample per pixel. `None` goes back to tracing them.
-    pub fn set_visibility(&mut self, buffer: Option<(wgpu::TextureView, (u32, u32))>) {
-        self.visibility.set = buffer;
-        self.rebind();
-    }
-
-    /// The bound visibility buffer and its size, if any.
-    pub fn visibility(&self) -> Option<(&wgpu::TextureView, (u32, u32))> {
-        self.visibility.set.as_ref().map(|(v, size)| (v, *size))
     }
 }

@@ -5,49 +5,11 @@
 //! the mean so far (progressive refinement, the window's `play::progressive`); the
 //! sums run in the order an offscreen render sums them.
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicU8, Ordering};
-
 use super::output::check_accumulator;
 use super::plan::PassRange;
-use super::readback::{READBACK_BYTES, snapshot};
 use super::{Renderer, StatsSnapshot};
 use crate::error::GpuError;
 use accel::layout::Frame;
-
-const IDLE: u8 = 0;
-const ENCODED: u8 = 1;
-const MAPPING: u8 = 2;
-const MAPPED: u8 = 3;
-const FAILED: u8 = 4;
-
-/// Non-blocking stats readback for the window: a copy is recorded only
-/// while the buffer is idle, mapped after submit, read when ready.
-#[derive(Debug)]
-pub(super) struct AsyncStats {
-    buffer: wgpu::Buffer,
-    state: Arc<AtomicU8>,
-    /// The traced size of the frame whose counters the buffer holds or
-    /// will hold.
-    copied_from: (u32, u32),
-    latest: Option<StatsSnapshot>,
-}
-
-impl AsyncStats {
-    pub(super) fn new(device: &wgpu::Device) -> AsyncStats {
-        AsyncStats {
-            buffer: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("stats readback (window)"),
-                size: READBACK_BYTES,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
-            state: Arc::new(AtomicU8::new(IDLE)),
-            copied_from: (0, 0),
-            latest: None,
-        }
-    }
-}
 
 impl Renderer {
     /// Records sample `sample` of `frame`'s set (of
@@ -88,11 +50,8 @@ impl Renderer {
         };
         self.write_pass(&whole);
         self.encode_pass(encoder, &whole, true);
-        let state = &self.async_stats.state;
-        if state.load(Ordering::Acquire) == IDLE {
-            self.encode_stats_copy(encoder, &self.async_stats.buffer);
-            state.store(ENCODED, Ordering::Release);
-            self.async_stats.copied_from = (frame.width, frame.height);
+        if self.async_stats.claim((frame.width, frame.height)) {
+            self.encode_stats_copy(encoder, self.async_stats.buffer());
         }
         Ok(())
     }
@@ -105,43 +64,12 @@ impl Renderer {
 
     /// Starts mapping the counters [`Renderer::encode_frame`] copied.
     pub fn after_submit(&mut self) {
-        let state = self.async_stats.state.clone();
-        if state.load(Ordering::Acquire) != ENCODED {
-            return;
-        }
-        state.store(MAPPING, Ordering::Release);
-        self.async_stats
-            .buffer
-            .map_async(wgpu::MapMode::Read, .., move |r| {
-                state.store(if r.is_ok() { MAPPED } else { FAILED }, Ordering::Release);
-            });
+        self.async_stats.after_submit();
     }
 
     /// The most recent counters that have arrived (never blocks).
     pub fn poll_stats(&mut self) -> Option<StatsSnapshot> {
         let _ = self.ctx.device.poll(wgpu::PollType::Poll);
-        let state = self.async_stats.state.load(Ordering::Acquire);
-        if state == MAPPED {
-            let snapshot = self
-                .async_stats
-                .buffer
-                .get_mapped_range(..)
-                .ok()
-                .map(|view| {
-                    snapshot(
-                        &view,
-                        self.timestamps.as_ref(),
-                        self.async_stats.copied_from,
-                    )
-                });
-            self.async_stats.buffer.unmap();
-            if snapshot.is_some() {
-                self.async_stats.latest = snapshot;
-            }
-            self.async_stats.state.store(IDLE, Ordering::Release);
-        } else if state == FAILED {
-            self.async_stats.state.store(IDLE, Ordering::Release);
-        }
-        self.async_stats.latest
+        self.async_stats.poll(self.readback.timestamps.as_ref())
     }
 }

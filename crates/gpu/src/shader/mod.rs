@@ -131,6 +131,15 @@ pub fn kernel_source_with(replaced: &[(&str, &str)]) -> Result<String, String> {
     Ok(out)
 }
 
+/// naga's `report` of an error at `location` in [`kernel_source`],
+/// prefixed with the file and line it is in.
+fn located(location: Option<naga::SourceLocation>, report: String) -> String {
+    let at = location
+        .map(|l| format!("{}: ", source_location(l.line_number as usize)))
+        .unwrap_or_default();
+    format!("{at}{report}")
+}
+
 /// Maps a line of [`kernel_source`] (1-based) back to `file:line`.
 pub fn source_location(line: usize) -> String {
     let mut first = 1;
@@ -167,25 +176,17 @@ pub fn validate() -> Result<naga::Module, String> {
 /// [`validate`] on any WGSL text; also returns the module info.
 pub fn validate_source(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
     let module = naga::front::wgsl::parse_str(source).map_err(|e| {
-        let located = e
-            .location(source)
-            .map(|l| format!("{}: ", source_location(l.line_number as usize)))
-            .unwrap_or_default();
-        format!(
-            "{located}{}",
-            e.emit_to_string_with_path(source, "kernel.wgsl")
+        located(
+            e.location(source),
+            e.emit_to_string_with_path(source, "kernel.wgsl"),
         )
     })?;
     let mut validator =
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), default_capabilities());
     let info = validator.validate(&module).map_err(|e| {
-        let located = e
-            .location(source)
-            .map(|l| format!("{}: ", source_location(l.line_number as usize)))
-            .unwrap_or_default();
-        format!(
-            "{located}{}",
-            e.emit_to_string_with_path(source, "kernel.wgsl")
+        located(
+            e.location(source),
+            e.emit_to_string_with_path(source, "kernel.wgsl"),
         )
     })?;
     Ok((module, info))
