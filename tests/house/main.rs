@@ -40,19 +40,6 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
     ),
     (
         &[
-            "crates/play/src/gfx.rs",
-            "crates/play/src/gun.rs",
-            "crates/play/src/hud/mod.rs",
-            "crates/play/src/hud/panel.rs",
-            "crates/play/src/lib.rs",
-            "crates/play/src/runner.rs",
-            "crates/play/src/stats.rs",
-            "crates/play/src/switch.rs",
-        ],
-        "play::App keeps its fields in lib.rs and its impl in the files lib.rs imports; left to the play crate's owners",
-    ),
-    (
-        &[
             "crates/trace/src/bounce.rs",
             "crates/trace/src/coherent.rs",
             "crates/trace/src/light.rs",

@@ -1,255 +1,158 @@
-//! The window's event handling: resume opens the GPU side, window and
-//! device events feed the HUD and the controller's input (the keys of
-//! [`super::keys::KEYS`]), each redraw renders a frame.
+//! The window's events read: window and device events feed the input the
+//! controller moves by (keys held, the mouse's look), and what else they
+//! ask for (the keys of [`super::keys::KEYS`], clicks, resizes, redraws)
+//! comes back as an [`Action`] for the app to carry out.
 
-use winit::application::ApplicationHandler;
-use winit::event::{DeviceEvent, DeviceId, ElementState, KeyEvent, MouseButton, WindowEvent};
-use winit::event_loop::ActiveEventLoop;
+use winit::dpi::PhysicalSize;
+use winit::event::{DeviceEvent, ElementState, KeyEvent, MouseButton, WindowEvent};
 use winit::keyboard::{KeyCode, PhysicalKey};
-use winit::window::WindowId;
 
-use winit::window::CursorGrabMode;
+use crate::controller::Input;
+use crate::gun::THROW_KEY;
 
-use super::{App, Controller, gfx};
+/// What a window event asks of the app beyond the input it feeds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    /// Close or Esc: the window ends.
+    Close,
+    Resized(PhysicalSize<u32>),
+    Redraw,
+    /// [`THROW_KEY`]: a ball along the view.
+    Throw,
+    /// A mouse button for the gun.
+    Click(MouseButton),
+    /// Capture the cursor (true) or free it: Tab, or focus lost.
+    Capture(bool),
+    /// A toggle key: F fly/walk, G gravity, H help, R renderer, F1 the HUD.
+    Toggle(KeyCode),
+}
 
-impl ApplicationHandler for App {
-    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.gfx.is_some() || self.finished {
-            return;
+/// Feeds `event` to `input`; the action it asks for, if any.
+pub fn window_event(event: &WindowEvent, input: &mut Input) -> Option<Action> {
+    match *event {
+        WindowEvent::CloseRequested => Some(Action::Close),
+        WindowEvent::Resized(size) => Some(Action::Resized(size)),
+        WindowEvent::RedrawRequested => Some(Action::Redraw),
+        WindowEvent::KeyboardInput {
+            event:
+                KeyEvent {
+                    physical_key: PhysicalKey::Code(code),
+                    state,
+                    repeat,
+                    ..
+                },
+            ..
+        } => key(code, state, repeat, input),
+        WindowEvent::Focused(false) => {
+            input.held.clear();
+            input.looking = false;
+            input.captured.then_some(Action::Capture(false))
         }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let size = (self.opts.width, self.opts.height);
-            let tracer = (self.opts.backend.as_deref(), self.opts.forced);
-            match gfx::init(event_loop, &self.world, size, tracer) {
-                Ok(Some(gfx)) => self.started(event_loop, gfx),
-                // No adapter: the message is printed; a clean exit.
-                Ok(None) => {
-                    self.finished = true;
-                    event_loop.exit();
-                }
-                Err(e) => self.fail(event_loop, e),
-            }
+        WindowEvent::MouseInput {
+            button,
+            state: ElementState::Pressed,
+            ..
+        } if button != MouseButton::Left || input.captured => Some(Action::Click(button)),
+        WindowEvent::MouseInput {
+            button: MouseButton::Left,
+            state,
+            ..
+        } => {
+            input.looking = state == ElementState::Pressed;
+            None
         }
-        #[cfg(target_arch = "wasm32")]
-        if self.connecting.is_none() {
-            let size = (self.opts.width, self.opts.height);
-            match gfx::open_window(event_loop, &self.world, size, self.canvas.take()) {
-                Ok(window) => {
-                    let backend = self.opts.backend.clone();
-                    self.connecting = Some(gfx::Connecting::start(window, backend));
-                }
-                Err(e) => self.fail(event_loop, e),
-            }
-        }
-    }
-
-    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        if self.finished {
-            return;
-        }
-        if let Some(gfx) = self.gfx.as_mut()
-            && gfx.hud.on_event(&gfx.window, &event)
-        {
-            // A click or scroll on the HUD is the HUD's.
-            return;
-        }
-        match event {
-            WindowEvent::CloseRequested => {
-                self.finished = true;
-                event_loop.exit();
-            }
-            WindowEvent::Resized(size) => {
-                if let Err(e) = self.resize(size) {
-                    self.fail(event_loop, e);
-                }
-            }
-            WindowEvent::RedrawRequested => {
-                if let Err(e) = self.redraw(event_loop) {
-                    self.fail(event_loop, e);
-                }
-            }
-            WindowEvent::KeyboardInput {
-                event:
-                    KeyEvent {
-                        physical_key: PhysicalKey::Code(code),
-                        state,
-                        repeat,
-                        ..
-                    },
-                ..
-            } => match (code, state) {
-                (KeyCode::Escape, ElementState::Pressed) => {
-                    self.finished = true;
-                    event_loop.exit();
-                }
-                (super::gun::THROW_KEY, ElementState::Pressed) if !repeat => self.on_throw(),
-                (KeyCode::Tab, ElementState::Pressed) if !repeat => {
-                    let on = !self.input.captured;
-                    self.set_capture(on);
-                }
-                (
-                    KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::KeyR | KeyCode::F1,
-                    ElementState::Pressed,
-                ) if !repeat => {
-                    self.toggle(code);
-                }
-                (code, ElementState::Pressed) => {
-                    self.input.held.insert(code);
-                }
-                (code, ElementState::Released) => {
-                    self.input.held.remove(&code);
-                }
-            },
-            WindowEvent::Focused(false) => {
-                self.input.held.clear();
-                self.input.looking = false;
-                if self.input.captured {
-                    self.set_capture(false);
-                }
-            }
-            WindowEvent::MouseInput {
-                button,
-                state: ElementState::Pressed,
-                ..
-            } if button != MouseButton::Left || self.input.captured => self.on_click(button),
-            WindowEvent::MouseInput {
-                button: MouseButton::Left,
-                state,
-                ..
-            } => {
-                self.input.looking = state == ElementState::Pressed;
-            }
-            WindowEvent::CursorMoved { position, .. } => {
-                let p = (position.x, position.y);
-                if let Some(prev) = self.input.cursor
-                    && self.input.looking
-                    && !self.input.captured
-                {
-                    self.input.look.0 += p.0 - prev.0;
-                    self.input.look.1 += p.1 - prev.1;
-                }
-                self.input.cursor = Some(p);
-            }
-            _ => {}
-        }
-    }
-
-    fn device_event(&mut self, _event_loop: &ActiveEventLoop, _id: DeviceId, event: DeviceEvent) {
-        if let DeviceEvent::MouseMotion { delta } = event
-            && self.input.captured
-        {
-            self.input.look.0 += delta.0;
-            self.input.look.1 += delta.1;
-        }
-    }
-
-    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        #[cfg(target_arch = "wasm32")]
-        self.connected(event_loop);
-        if self.script_minimised {
-            self.script_minimised = false;
-            idle();
-            if let Some(size) = self.gfx.as_ref().map(|g| g.window.inner_size())
-                && let Err(e) = self.resize(size)
+        WindowEvent::CursorMoved { position, .. } => {
+            let p = (position.x, position.y);
+            if let Some(prev) = input.cursor
+                && input.looking
+                && !input.captured
             {
-                self.fail(event_loop, e);
+                input.look.0 += p.0 - prev.0;
+                input.look.1 += p.1 - prev.1;
             }
+            input.cursor = Some(p);
+            None
         }
-        if let Some(gfx) = &self.gfx
-            && !self.finished
-        {
-            if gfx.minimised {
-                // Nothing to draw; don't spin.
-                idle();
-            }
-            gfx.window.request_redraw();
+        _ => None,
+    }
+}
+
+/// A key pressed or released: an action's key (held down, it repeats
+/// nothing but Esc), else one held for the controller.
+fn key(code: KeyCode, state: ElementState, repeat: bool, input: &mut Input) -> Option<Action> {
+    match (code, state) {
+        (KeyCode::Escape, ElementState::Pressed) => Some(Action::Close),
+        (THROW_KEY, ElementState::Pressed) if !repeat => Some(Action::Throw),
+        (KeyCode::Tab, ElementState::Pressed) if !repeat => Some(Action::Capture(!input.captured)),
+        (
+            KeyCode::KeyF | KeyCode::KeyG | KeyCode::KeyH | KeyCode::KeyR | KeyCode::F1,
+            ElementState::Pressed,
+        ) if !repeat => Some(Action::Toggle(code)),
+        (code, ElementState::Pressed) => {
+            input.held.insert(code);
+            None
+        }
+        (code, ElementState::Released) => {
+            input.held.remove(&code);
+            None
         }
     }
 }
 
-/// Waits a frame's time natively; a browser paces the page itself (and
-/// cannot sleep).
-fn idle() {
-    #[cfg(not(target_arch = "wasm32"))]
-    std::thread::sleep(std::time::Duration::from_millis(16));
+/// Mouse motion turns the view while the cursor is captured.
+pub fn device_event(event: &DeviceEvent, input: &mut Input) {
+    if let DeviceEvent::MouseMotion { delta } = *event
+        && input.captured
+    {
+        input.look.0 += delta.0;
+        input.look.1 += delta.1;
+    }
 }
 
-impl App {
-    /// The GPU side is up: the first frame is asked for and `--renderer`
-    /// checked against what this adapter can draw.
-    fn started(&mut self, event_loop: &ActiveEventLoop, mut gfx: gfx::Gfx) {
-        gfx.window.request_redraw();
-        gfx.hud.visible = self.opts.hud;
-        let tracer = gfx.tracer_line.clone();
-        self.gfx = Some(gfx);
-        let level = self.world.level().name.clone();
-        self.host.tell(crate::News::Started {
-            level: &level,
-            tracer: &tracer,
-        });
-        // `--renderer`: refused here where this adapter cannot draw it.
-        if let Err(e) = self.set_renderer(self.renderer) {
-            self.fail(event_loop, e.context("--renderer"));
-        }
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pressed(code: KeyCode, repeat: bool, input: &mut Input) -> Option<Action> {
+        key(code, ElementState::Pressed, repeat, input)
     }
 
-    /// Takes the browser's device once it has come.
-    #[cfg(target_arch = "wasm32")]
-    fn connected(&mut self, event_loop: &ActiveEventLoop) {
-        let Some(result) = self.connecting.as_ref().and_then(|c| c.take()) else {
-            return;
-        };
-        let window = self.connecting.take().expect("taken from it").window;
-        let made = result
-            .map_err(anyhow::Error::from)
-            .and_then(|pair| gfx::Gfx::new(window, pair, &self.world, self.opts.forced));
-        match made {
-            Ok(gfx) => self.started(event_loop, gfx),
-            Err(e) => self.fail(event_loop, e),
-        }
+    #[test]
+    fn action_keys_act_once_and_other_keys_are_held() {
+        let mut input = Input::default();
+        assert_eq!(pressed(THROW_KEY, false, &mut input), Some(Action::Throw));
+        assert_eq!(
+            pressed(KeyCode::Tab, false, &mut input),
+            Some(Action::Capture(true))
+        );
+        assert_eq!(
+            pressed(KeyCode::KeyR, false, &mut input),
+            Some(Action::Toggle(KeyCode::KeyR))
+        );
+        assert!(input.held.is_empty());
+        // Held down, an action key is held like any other, except Esc.
+        assert_eq!(pressed(KeyCode::KeyR, true, &mut input), None);
+        assert!(input.held.contains(&KeyCode::KeyR));
+        assert_eq!(
+            pressed(KeyCode::Escape, true, &mut input),
+            Some(Action::Close)
+        );
+        assert_eq!(pressed(KeyCode::KeyW, false, &mut input), None);
+        key(KeyCode::KeyW, ElementState::Released, false, &mut input);
+        assert!(!input.held.contains(&KeyCode::KeyW));
     }
 
-    /// The toggle keys: F fly/walk, G gravity, H help, R renderer, F1 the HUD.
-    fn toggle(&mut self, key: KeyCode) {
-        match key {
-            KeyCode::KeyF => self.controller.toggle(&mut self.camera),
-            KeyCode::KeyG => {
-                if let Controller::Walk(walk) = &mut self.controller {
-                    walk.gravity = !walk.gravity;
-                }
-            }
-            KeyCode::KeyH => {
-                if let Some(gfx) = self.gfx.as_mut() {
-                    gfx.hud.help = !gfx.hud.help;
-                    gfx.hud.visible |= gfx.hud.help;
-                }
-            }
-            KeyCode::KeyR => self.cycle_renderer(),
-            KeyCode::F1 => {
-                if let Some(gfx) = self.gfx.as_mut() {
-                    gfx.hud.visible = !gfx.hud.visible;
-                }
-            }
-            _ => {}
-        }
-    }
-
-    fn set_capture(&mut self, on: bool) {
-        let Some(gfx) = &self.gfx else { return };
-        let window = &gfx.window;
-        if on {
-            let grabbed = window
-                .set_cursor_grab(CursorGrabMode::Locked)
-                .or_else(|_| window.set_cursor_grab(CursorGrabMode::Confined));
-            if grabbed.is_err() {
-                return;
-            }
-            window.set_cursor_visible(false);
-        } else {
-            let _ = window.set_cursor_grab(CursorGrabMode::None);
-            window.set_cursor_visible(true);
-        }
-        self.input.captured = on;
+    #[test]
+    fn losing_focus_lets_go_of_keys_and_of_a_captured_cursor() {
+        let mut input = Input::default();
+        input.held.insert(KeyCode::KeyW);
+        input.looking = true;
+        assert_eq!(window_event(&WindowEvent::Focused(false), &mut input), None);
+        assert!(input.held.is_empty() && !input.looking);
+        input.captured = true;
+        assert_eq!(
+            window_event(&WindowEvent::Focused(false), &mut input),
+            Some(Action::Capture(false))
+        );
     }
 }

@@ -1,15 +1,15 @@
 //! The window's GPU side: surface, device, the tracer's frames and blit,
-//! created once the event loop resumes and reconfigured on resize. The
-//! device serves the surface, blit and HUD whichever tracer draws.
+//! created once the event loop resumes (`opening`) and reconfigured on
+//! resize. The device serves the surface, blit and HUD whichever tracer
+//! draws.
 
 use std::sync::Arc;
 
 use anyhow::Context as _;
+use gpu::GpuContext;
 use gpu::wgpu;
-use gpu::{GpuContext, GpuError};
 use winit::dpi::PhysicalSize;
-use winit::event_loop::ActiveEventLoop;
-use winit::window::Window;
+use winit::window::{CursorGrabMode, Window};
 use world::World;
 
 use super::blit::{Blit, pick_format};
@@ -38,81 +38,6 @@ pub struct Gfx {
     pub window: Arc<Window>,
     /// A zero-sized window: nothing is rendered until it comes back.
     pub minimised: bool,
-}
-
-/// Opens the window (on `canvas`, in a browser), titled for `world`.
-pub fn open_window(
-    event_loop: &ActiveEventLoop,
-    world: &World,
-    (w, h): (u32, u32),
-    #[cfg(target_arch = "wasm32")] canvas: Option<web_sys::HtmlCanvasElement>,
-) -> anyhow::Result<Arc<Window>> {
-    let attrs = Window::default_attributes()
-        .with_title(format!("raygate - {}", world.level().name))
-        .with_inner_size(PhysicalSize::new(w.max(1), h.max(1)));
-    #[cfg(target_arch = "wasm32")]
-    let attrs = {
-        use winit::platform::web::WindowAttributesExtWebSys as _;
-        attrs.with_canvas(canvas).with_prevent_default(true)
-    };
-    Ok(Arc::new(
-        event_loop
-            .create_window(attrs)
-            .context("cannot create the window")?,
-    ))
-}
-
-/// Opens the window and its GPU objects, the tracer picked by `forced`
-/// (`--cpu`, `--gpu`) or else by the window's adapter as `render` picks;
-/// `None` (with a message printed) when there is no adapter.
-#[cfg(not(target_arch = "wasm32"))]
-pub fn init(
-    event_loop: &ActiveEventLoop,
-    world: &World,
-    size: (u32, u32),
-    (backend, forced): (Option<&str>, (bool, bool)),
-) -> anyhow::Result<Option<Gfx>> {
-    let window = open_window(event_loop, world, size)?;
-    let (ctx, surface) = match GpuContext::with_window(backend, window.clone()) {
-        Ok(pair) => pair,
-        Err(e @ (GpuError::NoAdapter { .. } | GpuError::NoSuitableAdapter { .. })) => {
-            eprintln!("raygate play: {e}");
-            return Ok(None);
-        }
-        Err(e) => return Err(e.into()),
-    };
-    Gfx::new(window, (ctx, surface), world, forced).map(Some)
-}
-
-/// A browser's device on its way: adapters and devices come from
-/// promises, which resolve after the page returns to its event loop.
-#[cfg(target_arch = "wasm32")]
-pub struct Connecting {
-    pub window: Arc<Window>,
-    slot: std::rc::Rc<std::cell::RefCell<Option<Connected>>>,
-}
-
-#[cfg(target_arch = "wasm32")]
-type Connected = Result<(GpuContext, wgpu::Surface<'static>), GpuError>;
-
-#[cfg(target_arch = "wasm32")]
-impl Connecting {
-    /// Asks the browser for a device that presents to `window`.
-    pub fn start(window: Arc<Window>, backend: Option<String>) -> Connecting {
-        let slot = std::rc::Rc::new(std::cell::RefCell::new(None));
-        let (filled, target) = (slot.clone(), window.clone());
-        wasm_bindgen_futures::spawn_local(async move {
-            let result = GpuContext::request_with_window(backend.as_deref(), target.clone()).await;
-            *filled.borrow_mut() = Some(result);
-            target.request_redraw();
-        });
-        Connecting { window, slot }
-    }
-
-    /// The device and surface (or why there are none), once they came.
-    pub fn take(&self) -> Option<Connected> {
-        self.slot.borrow_mut().take()
-    }
 }
 
 impl Gfx {
@@ -184,6 +109,25 @@ impl Gfx {
             window,
             minimised,
         })
+    }
+
+    /// Locks (else confines) the cursor to the window and hides it, or
+    /// frees and shows it; false where the window refuses to hold it.
+    pub fn capture_cursor(&self, on: bool) -> bool {
+        let window = &self.window;
+        if on {
+            let grabbed = window
+                .set_cursor_grab(CursorGrabMode::Locked)
+                .or_else(|_| window.set_cursor_grab(CursorGrabMode::Confined));
+            if grabbed.is_err() {
+                return false;
+            }
+            window.set_cursor_visible(false);
+        } else {
+            let _ = window.set_cursor_grab(CursorGrabMode::None);
+            window.set_cursor_visible(true);
+        }
+        true
     }
 
     /// The surface's size, pixels.

@@ -55,6 +55,16 @@ impl Gun {
         });
     }
 
+    /// A mouse button pressed: left places portal 1, right portal 2.
+    pub fn click(&mut self, button: MouseButton, world: &mut World, camera: &Camera, hops: u32) {
+        let colour = match button {
+            MouseButton::Left => PortalColour::One,
+            MouseButton::Right => PortalColour::Two,
+            _ => return,
+        };
+        self.place(world, camera, colour, hops);
+    }
+
     /// Throws a ball along the view.
     pub fn throw(&mut self, world: &mut World, camera: &Camera, hops: u32) {
         let (eye, dir) = level_ray(camera);
@@ -80,29 +90,10 @@ fn level_ray(camera: &Camera) -> (glam::DVec3, glam::DVec3) {
     (unity::to_level(camera.eye), unity::to_level(camera.forward))
 }
 
-impl super::App {
-    /// A mouse button pressed: left places portal 1, right portal 2.
-    pub(super) fn on_click(&mut self, button: MouseButton) {
-        let colour = match button {
-            MouseButton::Left => PortalColour::One,
-            MouseButton::Right => PortalColour::Two,
-            _ => return,
-        };
-        let hops = self.max_hops;
-        self.gun.place(&mut self.world, &self.camera, colour, hops);
-    }
-
-    /// [`THROW_KEY`] pressed.
-    pub(super) fn on_throw(&mut self) {
-        let hops = self.max_hops;
-        self.gun.throw(&mut self.world, &self.camera, hops);
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    /// The window has one hop limit, the HUD's (`App::max_hops`, which
-    /// starts at `--max-hops`): clicks, throws, balls, scripts and frames
+    /// The window has one hop limit, the HUD's (`Controls::max_hops`,
+    /// which starts at `--max-hops`): clicks, throws, balls, scripts and frames
     /// all follow it. A click and the balls used to read the command
     /// line's value, so after the HUD changed it a scripted `place` and a
     /// click shot through different numbers of portals. `--max-hops` is
@@ -111,12 +102,15 @@ mod tests {
     fn the_window_reads_the_command_line_hop_limit_once() {
         let sources = [
             include_str!("lib.rs"),
+            include_str!("app.rs"),
             include_str!("launch.rs"),
             include_str!("gun.rs"),
             include_str!("runner.rs"),
             include_str!("controller.rs"),
             include_str!("present.rs"),
             include_str!("events.rs"),
+            include_str!("pilot.rs"),
+            include_str!("hud/panel.rs"),
         ];
         let needle = ["opts", ".max_hops"].concat();
         let reads: usize = sources.iter().map(|s| s.matches(&needle).count()).sum();

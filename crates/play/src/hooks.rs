@@ -16,12 +16,61 @@ const MAX_STORM: usize = 100_000;
 const STORM_MAX_WIDTH: u32 = 640;
 const STORM_MAX_HEIGHT: u32 = 400;
 
+/// The hooks one window runs with, read from the environment at its
+/// start.
+pub struct Hooks {
+    /// Sizes to resize to, one per presented frame.
+    sizes: VecDeque<(u32, u32)>,
+    /// A scripted size made the window "minimised" (zero size); the next
+    /// tick restores it.
+    minimised: bool,
+    memory: MemoryReport,
+    frame_log: bool,
+}
+
+impl Hooks {
+    pub fn from_env() -> anyhow::Result<Hooks> {
+        Ok(Hooks {
+            sizes: resize_script()?,
+            minimised: false,
+            memory: MemoryReport::from_env()?,
+            frame_log: frame_log(),
+        })
+    }
+
+    /// After the `frames`th presented frame, which began `interval`
+    /// seconds after the one before and traced at `scale`: the reports
+    /// that are due.
+    pub fn presented(&mut self, frames: u32, interval: Option<f64>, scale: f64) {
+        self.memory.presented(frames);
+        if let Some(seconds) = interval.filter(|_| self.frame_log) {
+            let ms = seconds * 1e3;
+            eprintln!("raygate play: frame {frames}: {ms:.2} ms, scale {scale:.3}");
+        }
+    }
+
+    /// The next scripted size, after a presented frame; a size with a zero
+    /// side leaves the window minimised until [`Hooks::take_minimised`].
+    pub fn next_size(&mut self) -> Option<(u32, u32)> {
+        let (w, h) = self.sizes.pop_front()?;
+        if w == 0 || h == 0 {
+            self.minimised = true;
+        }
+        Some((w, h))
+    }
+
+    /// Whether a scripted zero size is to be restored now.
+    pub fn take_minimised(&mut self) -> bool {
+        std::mem::take(&mut self.minimised)
+    }
+}
+
 /// `RAYGATE_PLAY_SIZES`: window sizes to resize to, one after each
 /// presented frame, either listed (`WxH,WxH,...`) or a reproducible random
 /// storm (`storm:COUNT:SEED`, see [`storm`]). A size with a zero side
 /// delivers the zero-size resize a minimised window reports (X11 cannot make
 /// one), restored on the next tick; other sizes are real window resizes.
-pub fn resize_script() -> anyhow::Result<VecDeque<(u32, u32)>> {
+fn resize_script() -> anyhow::Result<VecDeque<(u32, u32)>> {
     let Ok(spec) = std::env::var("RAYGATE_PLAY_SIZES") else {
         return Ok(VecDeque::new());
     };
@@ -86,13 +135,13 @@ pub fn storm(count: usize, seed: u64) -> Vec<(u32, u32)> {
 /// `RAYGATE_PLAY_MEMORY_EVERY=N`: every N presented frames, prints the frame
 /// count, the process's resident memory and the mean frame time since the
 /// previous report, for `scripts/soak`.
-pub struct MemoryReport {
+struct MemoryReport {
     every: u32,
     since: Option<(u32, Instant)>,
 }
 
 impl MemoryReport {
-    pub fn from_env() -> anyhow::Result<MemoryReport> {
+    fn from_env() -> anyhow::Result<MemoryReport> {
         let Ok(spec) = std::env::var("RAYGATE_PLAY_MEMORY_EVERY") else {
             return Ok(MemoryReport {
                 every: 0,
@@ -106,7 +155,7 @@ impl MemoryReport {
     }
 
     /// Called once per presented frame with the running count.
-    pub fn presented(&mut self, frames: u32) {
+    fn presented(&mut self, frames: u32) {
         if self.every == 0 {
             return;
         }
@@ -130,7 +179,7 @@ impl MemoryReport {
 
 /// `RAYGATE_PLAY_FRAME_LOG=1`: whether to print each presented frame's
 /// period (from the previous frame's start to this one's) and traced scale.
-pub fn frame_log() -> bool {
+fn frame_log() -> bool {
     std::env::var_os("RAYGATE_PLAY_FRAME_LOG").is_some_and(|v| v == "1")
 }
 

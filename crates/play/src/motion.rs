@@ -7,6 +7,8 @@ use trace::RenderSettings;
 use trace::travel::{Pose, TravelRules, travel};
 use world::{Camera, World};
 
+use crate::pose::LevelPose;
+
 /// What a traveller carries from one step to the next besides its camera.
 #[derive(Clone, Copy, Debug)]
 pub struct Carried {
@@ -68,5 +70,17 @@ pub fn travel_camera(
         forward: pose.forward.as_dvec3().normalize(),
         up: pose.up.as_dvec3().normalize(),
         fov_deg: camera.fov_deg,
+    }
+}
+
+/// The camera's pose in level coordinates, with the traveller's scale.
+pub fn level_pose(camera: &Camera, carried: &Carried, frame: scene::LevelFrame) -> LevelPose {
+    let (_, up) = camera.basis();
+    LevelPose {
+        eye: frame.to_level(camera.eye),
+        forward: frame.to_level(camera.forward),
+        up: frame.to_level(up),
+        scale: carried.scale,
+        crossed: carried.crossed,
     }
 }

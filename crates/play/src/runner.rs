@@ -9,9 +9,9 @@ use scene::{LinkMapping, Placement};
 use world::{Camera, World};
 
 use super::controller::turn;
-use super::motion::{Carried, travel_camera};
+use super::motion::{Carried, level_pose, travel_camera};
 use super::script::Command;
-use crate::pose::{LevelPose, pose_json};
+use crate::pose::pose_json;
 
 /// What the frame loop must do after a scripted step.
 #[derive(Debug, PartialEq)]
@@ -132,21 +132,5 @@ fn stored_placement(frame: scene::LevelFrame, p: Placement) -> Placement {
         position,
         rotation_deg,
         scale,
-    }
-}
-
-/// The camera's pose in level coordinates, with the traveller's scale.
-pub(crate) fn level_pose(
-    camera: &Camera,
-    carried: &Carried,
-    frame: scene::LevelFrame,
-) -> LevelPose {
-    let (_, up) = camera.basis();
-    LevelPose {
-        eye: frame.to_level(camera.eye),
-        forward: frame.to_level(camera.forward),
-        up: frame.to_level(up),
-        scale: carried.scale,
-        crossed: carried.crossed,
     }
 }

@@ -18,6 +18,8 @@ const TITLE_PERIOD: Duration = Duration::from_millis(500);
 pub struct FrameStats {
     /// Frames presented in all.
     pub presented: u32,
+    /// When the latest redraw began.
+    last_redraw: Option<Instant>,
     /// When the first and the latest frame were presented.
     presents: Option<(Instant, Instant)>,
     title_since: Option<Instant>,
@@ -30,6 +32,14 @@ pub struct FrameStats {
 }
 
 impl FrameStats {
+    /// A redraw begins at `now`: the seconds since the previous one began
+    /// (`None` for the first).
+    pub fn redraw_interval(&mut self, now: Instant) -> Option<f64> {
+        let interval = self.last_redraw.map(|t| (now - t).as_secs_f64());
+        self.last_redraw = Some(now);
+        interval
+    }
+
     /// Records one presented frame (begun at `now`) and refreshes the title,
     /// which names the level and the tracer (`name`), when its period has
     /// passed.

@@ -9,9 +9,8 @@
 use accel::layout::Frame;
 use gpu::wgpu;
 use raster::{Method, RasterOptions, RasterRenderer, RendererKind, VisibilityPass};
-use world::World;
+use world::{Camera, World};
 
-use super::App;
 use super::blit::Source;
 use super::frames::FrameSource;
 use super::gfx::Gfx;
@@ -49,45 +48,82 @@ pub fn unavailable(
     })
 }
 
-impl App {
+/// What the window does about lighting a raster renderer leaves out.
+pub const RASTER_REMEDY: &str = "the window leaves it out until R selects rt";
+
+/// The renderer drawing the window's frames, and the one that drew the
+/// last.
+pub struct Switch {
+    kind: RendererKind,
+    drawn: Option<RendererKind>,
+}
+
+impl Switch {
+    /// Starts with `kind` (`--renderer`), checked by [`Switch::set`] once
+    /// the window's device is up.
+    pub fn new(kind: RendererKind) -> Switch {
+        Switch { kind, drawn: None }
+    }
+
+    pub fn kind(&self) -> RendererKind {
+        self.kind
+    }
+
+    /// Whether the ray tracer draws (the image refines, the kernel's
+    /// figures are current).
+    pub fn ray_traced(&self) -> bool {
+        self.kind == RendererKind::RayTraced
+    }
+
     /// R: the next renderer this window can draw with, skipping (with a
     /// HUD message) one it cannot.
-    pub(super) fn cycle_renderer(&mut self) {
-        let Some(gfx) = self.gfx.as_mut() else {
-            return;
-        };
-        let mut next = self.renderer.next();
-        while let Some(why) = unavailable(next, (&gfx.ctx.device, &gfx.tracer), self.max_hops) {
+    pub fn cycle(&mut self, gfx: &mut Gfx, max_hops: u32) {
+        let mut next = self.kind.next();
+        while let Some(why) = unavailable(next, (&gfx.ctx.device, &gfx.tracer), max_hops) {
             gfx.hud.message(format!("{why}: skipped"));
             next = next.next();
         }
-        self.renderer = next;
+        self.kind = next;
         eprintln!("raygate play: renderer {}", next.name());
     }
 
-    /// The warnings `--renderer` gives at start, for a script's switch to
-    /// a raster renderer in the world and view as they are now.
-    pub(super) fn warn_raster(&self, kind: RendererKind) {
-        let settings = trace::RenderSettings::default();
-        let origin = self.world.origin();
-        let frame = world::frame(self.world.level(), &self.camera, &settings, origin);
-        let world = (self.world.level(), self.world.flat());
-        crate::warnings::raster_image(kind, world, &frame, super::RASTER_REMEDY);
-    }
-
     /// The script's `renderer NAME` (and `--renderer`): an error where this
-    /// window cannot draw with it.
-    pub(super) fn set_renderer(&mut self, kind: RendererKind) -> anyhow::Result<()> {
-        if let Some(gfx) = &self.gfx
-            && let Some(why) = unavailable(kind, (&gfx.ctx.device, &gfx.tracer), self.max_hops)
+    /// window (`gfx`, once up) cannot draw with it.
+    pub fn set(
+        &mut self,
+        kind: RendererKind,
+        gfx: Option<&Gfx>,
+        max_hops: u32,
+    ) -> anyhow::Result<()> {
+        if let Some(gfx) = gfx
+            && let Some(why) = unavailable(kind, (&gfx.ctx.device, &gfx.tracer), max_hops)
         {
             anyhow::bail!("renderer {}: {why}: use rt or raster-texture", kind.name());
         }
-        self.renderer = kind;
+        self.kind = kind;
         // Scripts and their tests read which renderer drew what.
         eprintln!("raygate play: renderer {}", kind.name());
         Ok(())
     }
+
+    /// A frame was drawn by the current renderer, `line` naming it.
+    pub fn drew(&mut self, line: &str) {
+        if self.drawn != Some(self.kind) {
+            // Scripts and their tests read which renderer drew from when.
+            eprintln!("raygate play: drawn by {line}");
+            self.drawn = Some(self.kind);
+        }
+    }
+}
+
+/// The warnings `--renderer` gives at start, for a script's switch to
+/// the raster renderer `kind` in the world and view as they are now.
+pub fn warn_raster(kind: RendererKind, world: &World, camera: &Camera) {
+    let settings = trace::RenderSettings::default();
+    let origin = world.origin();
+    let frame = world::frame(world.level(), camera, &settings, origin);
+    let world = (world.level(), world.flat());
+    crate::warnings::raster_image(kind, world, &frame, RASTER_REMEDY);
 }
 
 /// Draws `frame` with `kind`: the tracer's `sample` (none: its output

@@ -25,10 +25,10 @@ pub struct Hud {
     /// The whole HUD (F1).
     pub visible: bool,
     /// The help panel (H).
-    pub help: bool,
+    help: bool,
     message: Option<(String, Instant)>,
     /// The last level reload's error, until a good one.
-    pub level_error: Option<String>,
+    level_error: Option<String>,
 }
 
 /// What one HUD frame draws onto.
@@ -69,6 +69,29 @@ impl Hud {
     /// Shows `text` for [`MESSAGE_TIME`] (portal-gun refusals and the like).
     pub fn message(&mut self, text: String) {
         self.message = Some((text, Instant::now()));
+    }
+
+    /// H: the help panel, which brings the HUD up with it.
+    pub fn toggle_help(&mut self) {
+        self.help = !self.help;
+        self.visible |= self.help;
+    }
+
+    /// F1: the whole HUD.
+    pub fn toggle(&mut self) {
+        self.visible = !self.visible;
+    }
+
+    /// A level was taken: its reload error is gone, and `text` says what
+    /// came.
+    pub fn level_taken(&mut self, text: String) {
+        self.level_error = None;
+        self.message(text);
+    }
+
+    /// A level offered did not load (`error`); the last good one stays.
+    pub fn level_refused(&mut self, error: &str) {
+        self.level_error = Some(format!("{error}\n(keeping the last good level)"));
     }
 
     /// Feeds a window event to egui; true when the pointer is over the HUD

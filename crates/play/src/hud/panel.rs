@@ -76,16 +76,43 @@ impl Counted {
     }
 }
 
-/// What the HUD's controls change.
-pub struct Controls<'a> {
+/// What the HUD's controls change: the window's one hop limit (it starts
+/// at `--max-hops`; frames, travel, the gun, balls and scripts all follow
+/// it), the portal toggle and the mapping swap the player asks for.
+pub struct Controls {
     /// The hop limit while portals are on.
-    pub max_hops: &'a mut u32,
+    pub max_hops: u32,
     /// Portals map rays to their exits; off, every portal shows the
     /// terminal colour (a hop limit of 0).
-    pub mapping: &'a mut bool,
+    pub mapping: bool,
     /// Set when the player asks to swap the doorway and window mappings.
-    pub swap_mapping: &'a mut bool,
-    pub hop_range: std::ops::RangeInclusive<u32>,
+    swap_mapping: bool,
+}
+
+impl Controls {
+    /// Portals on, at `max_hops`.
+    pub fn new(max_hops: u32) -> Controls {
+        Controls {
+            max_hops,
+            mapping: true,
+            swap_mapping: false,
+        }
+    }
+
+    /// The hop limit frames render with: 0 while portals are off.
+    pub fn rendered_hops(&self) -> u32 {
+        if self.mapping { self.max_hops } else { 0 }
+    }
+
+    /// Whether the player asked to swap the mappings since the last call.
+    pub fn take_swap(&mut self) -> bool {
+        std::mem::take(&mut self.swap_mapping)
+    }
+}
+
+/// The hop limits the HUD's slider offers.
+fn hop_range() -> std::ops::RangeInclusive<u32> {
+    0..=trace::limits::MAX_HOPS.min(64)
 }
 
 pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
@@ -123,12 +150,12 @@ pub fn stats(ui: &mut Ui, f: &Figures, controls: &mut Controls) {
     ui.monospace(format!("mode: {}", f.mode));
     ui.separator();
     ui.add_enabled(
-        *controls.mapping,
-        egui::Slider::new(controls.max_hops, controls.hop_range.clone()).text("max hops"),
+        controls.mapping,
+        egui::Slider::new(&mut controls.max_hops, hop_range()).text("max hops"),
     );
-    ui.checkbox(controls.mapping, "portals (off: terminal colour)");
+    ui.checkbox(&mut controls.mapping, "portals (off: terminal colour)");
     if ui.button("mapping: doorway <-> window").clicked() {
-        *controls.swap_mapping = true;
+        controls.swap_mapping = true;
     }
 }
 
