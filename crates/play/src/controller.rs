@@ -23,6 +23,20 @@ pub struct Input {
     pub look: (f64, f64),
 }
 
+impl Input {
+    /// 1 while `pos` is held, -1 while `neg` is, 0 for both or neither.
+    fn axis(&self, pos: KeyCode, neg: KeyCode) -> f64 {
+        (self.held.contains(&pos) as i32 - self.held.contains(&neg) as i32) as f64
+    }
+
+    /// [`FAST`] while Shift is held, else 1.
+    fn speed_factor(&self) -> f64 {
+        let keys = &self.held;
+        let fast = keys.contains(&KeyCode::ShiftLeft) || keys.contains(&KeyCode::ShiftRight);
+        if fast { FAST } else { 1.0 }
+    }
+}
+
 /// Radians of turn per pixel of mouse movement.
 const LOOK_SENSITIVITY: f64 = 0.003;
 /// Pitch stays short of straight up or down, where yaw is undefined.
@@ -116,16 +130,11 @@ impl Walk {
         dt: f64,
         max_hops: u32,
     ) {
-        let keys = &input.held;
-        let axis = |pos: KeyCode, neg: KeyCode| {
-            (keys.contains(&pos) as i32 - keys.contains(&neg) as i32) as f64
-        };
-        let fast = keys.contains(&KeyCode::ShiftLeft) || keys.contains(&KeyCode::ShiftRight);
-        let distance = WALK_SPEED * dt * if fast { FAST } else { 1.0 };
+        let distance = WALK_SPEED * dt * input.speed_factor();
         let intent = WalkInput {
-            forward: axis(KeyCode::KeyW, KeyCode::KeyS) * distance,
-            right: axis(KeyCode::KeyD, KeyCode::KeyA) * distance,
-            jump: keys.contains(&KeyCode::Space),
+            forward: input.axis(KeyCode::KeyW, KeyCode::KeyS) * distance,
+            right: input.axis(KeyCode::KeyD, KeyCode::KeyA) * distance,
+            jump: input.held.contains(&KeyCode::Space),
         };
         let (dx, dy) = std::mem::take(&mut input.look);
         let mut body = Walker {
@@ -164,13 +173,9 @@ pub struct Fly {
 
 impl Fly {
     fn step(&mut self, camera: &mut Camera, input: &mut Input, dt: f64) -> Option<DVec3> {
-        let keys = &input.held;
-        let axis = |pos: KeyCode, neg: KeyCode| {
-            (keys.contains(&pos) as i32 - keys.contains(&neg) as i32) as f64
-        };
-        let forward_amount = axis(KeyCode::KeyW, KeyCode::KeyS);
-        let right_amount = axis(KeyCode::KeyD, KeyCode::KeyA);
-        let up_amount = axis(KeyCode::Space, KeyCode::KeyC);
+        let forward_amount = input.axis(KeyCode::KeyW, KeyCode::KeyS);
+        let right_amount = input.axis(KeyCode::KeyD, KeyCode::KeyA);
+        let up_amount = input.axis(KeyCode::Space, KeyCode::KeyC);
         let (dx, dy) = std::mem::take(&mut input.look);
         let moving = forward_amount != 0.0 || right_amount != 0.0 || up_amount != 0.0;
         if !moving && dx == 0.0 && dy == 0.0 {
@@ -179,8 +184,7 @@ impl Fly {
         if dx != 0.0 || dy != 0.0 {
             turn(camera, dx * LOOK_SENSITIVITY, -dy * LOOK_SENSITIVITY);
         }
-        let fast = keys.contains(&KeyCode::ShiftLeft) || keys.contains(&KeyCode::ShiftRight);
-        let step = self.speed * dt * if fast { FAST } else { 1.0 };
+        let step = self.speed * dt * input.speed_factor();
         let (right, _) = camera.basis();
         let flat_forward = DVec3::new(camera.forward.x, 0.0, camera.forward.z)
             .try_normalize()

@@ -144,13 +144,19 @@ mod tests {
         scales
     }
 
-    fn noiseless(fixed_ms: f64, full_ms: f64) -> Adapter {
+    /// An adapter of `fixed_ms + full_ms` per full frame, off by up to a
+    /// `noise` fraction drawn from `seed`.
+    fn noisy(fixed_ms: f64, full_ms: f64, noise: f64, seed: u64) -> Adapter {
         Adapter {
             fixed_ms,
             full_ms,
-            noise: 0.0,
-            seed: 1,
+            noise,
+            seed,
         }
+    }
+
+    fn noiseless(fixed_ms: f64, full_ms: f64) -> Adapter {
+        noisy(fixed_ms, full_ms, 0.0, 1)
     }
 
     #[test]
@@ -186,12 +192,7 @@ mod tests {
 
     #[test]
     fn every_step_is_bounded_and_inside_the_range() {
-        let mut adapter = Adapter {
-            fixed_ms: 3.0,
-            full_ms: 300.0,
-            noise: 0.5,
-            seed: 7,
-        };
+        let mut adapter = noisy(3.0, 300.0, 0.5, 7);
         let scales = run(&mut adapter, 33.0, 2000);
         for pair in scales.windows(2) {
             let f = pair[1] / pair[0];
@@ -207,12 +208,7 @@ mod tests {
     fn noise_inside_the_band_does_not_make_it_hunt() {
         // ±10% per frame, smoothed: after settling the scale stays within one
         // step of where it settled and changes rarely.
-        let mut adapter = Adapter {
-            fixed_ms: 4.0,
-            full_ms: 110.0,
-            noise: 0.1,
-            seed: 3,
-        };
+        let mut adapter = noisy(4.0, 110.0, 0.1, 3);
         let scales = run(&mut adapter, 33.0, 1200);
         let tail = &scales[200..];
         let (lo, hi) = tail
