@@ -15,6 +15,12 @@
 //! ([`progressive`]). Keys: [`keys::KEYS`].
 //! `--frames N` exits after N presented frames; `--screenshot` saves the
 //! last one.
+//!
+//! The app that winit drives (`app`) holds the world and composes the
+//! parts that own the rest of the window's state (the pilot's camera and
+//! input, the gun, the HUD's controls, the renderer switch, the frames,
+//! the statistics, the test hooks, the GPU side), calling down into them;
+//! none of them knows the app.
 
 mod app;
 mod blit;

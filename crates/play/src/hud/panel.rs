@@ -84,7 +84,7 @@ pub struct Controls {
     pub max_hops: u32,
     /// Portals map rays to their exits; off, every portal shows the
     /// terminal colour (a hop limit of 0).
-    pub mapping: bool,
+    mapping: bool,
     /// Set when the player asks to swap the doorway and window mappings.
     swap_mapping: bool,
 }
