@@ -2,7 +2,7 @@
 //! `levels/gun-room.txt`: a shot at the pedestal is refused with a message,
 //! portal 1 goes on the left wall, portal 2 on the right wall, a thrown
 //! ball lands, and one step walks through portal 2 and out of portal 1.
-//! The printed pose is on the far side; the screenshot matches
+//! The gun's messages reach the HUD. The printed pose is on the far side; the screenshot matches
 //! `raygate render --cpu` of the level the script saved (which starts at
 //! that pose) within the parity tolerance (`trace::diff::PARITY_THRESHOLD` /
 //! `PARITY_FRACTION`), on the kernel (`--gpu`) and the CPU tracer (`--cpu`).
@@ -79,6 +79,11 @@ fn scripted_portals_walk_through_and_match_the_saved_level(tracer: &str, display
     assert!(
         log.contains("portal 1 refused: the surface is too small"),
         "the pedestal shot was not refused:\n{log}"
+    );
+    // The gun's last word reached the HUD (it once stopped at the gun).
+    assert!(
+        log.contains("HUD message: portal 2 placed; the pair is linked"),
+        "the HUD was not given the gun's message:\n{log}"
     );
     let pose: Value = serde_json::from_str(stdout.lines().last().unwrap_or(""))
         .unwrap_or_else(|e| panic!("{e}:\n{log}"));

@@ -96,7 +96,8 @@ impl App {
     /// line.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn outcome(self) -> anyhow::Result<()> {
-        if let Some(line) = self.stats.summary() {
+        let message = self.gfx.as_ref().and_then(|g| g.hud.last_message());
+        if let Some(line) = self.stats.summary(message) {
             eprintln!("{line}");
         }
         match self.error {
@@ -219,6 +220,11 @@ impl App {
             self.pilot.step(&self.world, dt, hops);
         }
         self.world.step_balls(hops);
+        // What the gun said this frame (a click or a script's shot) shows
+        // on the HUD.
+        if let (Some(message), Some(gfx)) = (self.gun.message.take(), self.gfx.as_mut()) {
+            gfx.hud.message(message);
+        }
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(());
         };

@@ -94,10 +94,10 @@ impl FrameStats {
         self.title_frames = 0;
     }
 
-    /// The exit line: frames presented and their mean period, and the
-    /// HUD's per-frame counts as they stood.
+    /// The exit line: frames presented and their mean period, the HUD's
+    /// per-frame counts as they stood and the last message it showed.
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn summary(&self) -> Option<String> {
+    pub fn summary(&self, message: Option<&str>) -> Option<String> {
         let (first, last) = self.presents?;
         if self.presented < 2 {
             return None;
@@ -107,8 +107,9 @@ impl FrameStats {
             .figures
             .counted
             .map_or(String::new(), |c| format!("; HUD: {}", c.line()));
+        let said = message.map_or(String::new(), |m| format!("; HUD message: {m}"));
         Some(format!(
-            "raygate play: {} frames presented, {ms:.1} ms/frame, mean scale {:.2}, last {:.2}{counted}",
+            "raygate play: {} frames presented, {ms:.1} ms/frame, mean scale {:.2}, last {:.2}{counted}{said}",
             self.presented,
             self.scale_sum / self.presented as f64,
             self.last_scale

@@ -27,6 +27,9 @@ pub struct Hud {
     /// The help panel (H).
     help: bool,
     message: Option<(String, Instant)>,
+    /// The last message shown, kept after it leaves the screen for the
+    /// exit line.
+    last_message: Option<String>,
     /// The last level reload's error, until a good one.
     level_error: Option<String>,
 }
@@ -62,13 +65,20 @@ impl Hud {
             visible: true,
             help: false,
             message: None,
+            last_message: None,
             level_error: None,
         }
     }
 
     /// Shows `text` for [`MESSAGE_TIME`] (portal-gun refusals and the like).
     pub fn message(&mut self, text: String) {
+        self.last_message = Some(text.clone());
         self.message = Some((text, Instant::now()));
+    }
+
+    /// The last message the HUD was given, shown or since gone.
+    pub fn last_message(&self) -> Option<&str> {
+        self.last_message.as_deref()
     }
 
     /// H: the help panel, which brings the HUD up with it.
