@@ -129,6 +129,19 @@ impl Hud {
         if !self.visible {
             return;
         }
+        let mut output = self.lay_out(window, figures, controls);
+        let platform = std::mem::take(&mut output.platform_output);
+        self.state.handle_platform_output(window, platform);
+        self.record(target, output);
+    }
+
+    /// This frame's panels, crosshair and messages, laid out by egui.
+    fn lay_out(
+        &mut self,
+        window: &Window,
+        figures: &Figures,
+        controls: &mut Controls,
+    ) -> egui::FullOutput {
         if self
             .message
             .as_ref()
@@ -138,7 +151,7 @@ impl Hud {
         }
         let input = self.state.take_egui_input(window);
         let (help, message, error) = (self.help, self.message.clone(), self.level_error.clone());
-        let output = self.ctx.run_ui(input, |ui| {
+        self.ctx.run_ui(input, |ui| {
             if let Some(aim) = &figures.aim {
                 panel::crosshair(ui, aim);
             }
@@ -161,9 +174,11 @@ impl Hud {
                     .resizable(false)
                     .show(&ctx, panel::help);
             }
-        });
-        self.state
-            .handle_platform_output(window, output.platform_output);
+        })
+    }
+
+    /// Uploads `output`'s textures and meshes and records their pass.
+    fn record(&mut self, target: Target, output: egui::FullOutput) {
         let jobs = self.ctx.tessellate(output.shapes, output.pixels_per_point);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [target.size.0, target.size.1],
