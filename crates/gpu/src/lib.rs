@@ -20,6 +20,7 @@ pub mod bindings;
 pub mod context;
 mod error;
 mod oneshot;
+pub mod plain;
 pub mod probes;
 pub mod readback;
 pub mod renderer;

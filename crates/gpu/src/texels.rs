@@ -81,20 +81,14 @@ fn blocks(first: u64, count: u64) -> impl Iterator<Item = Block> {
 impl TexelArray {
     /// A texture of `rows` rows (checked by the caller).
     fn allocate(device: &wgpu::Device, name: &'static str, rows: u32) -> TexelArray {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(name),
-            size: wgpu::Extent3d {
-                width: TEXEL_ROW,
-                height: rows,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: TEXEL_FORMAT,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
+        let texture = crate::plain::texture_2d(
+            device,
+            name,
+            (TEXEL_ROW, rows),
+            TEXEL_FORMAT,
+            wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            1,
+        );
         let view = texture.create_view(&Default::default());
         TexelArray {
             name,

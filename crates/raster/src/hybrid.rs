@@ -219,21 +219,7 @@ impl VisibilityPass {
 impl VisibilityTargets {
     fn new(device: &wgpu::Device, size: (u32, u32)) -> VisibilityTargets {
         let texture = |label, format, usage| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width: size.0,
-                        height: size.1,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
+            gpu::plain::texture_2d(device, label, size, format, usage, 1)
                 .create_view(&Default::default())
         };
         use wgpu::TextureUsages as U;

@@ -354,28 +354,13 @@ impl RasterRenderer {
     }
 
     fn encode_resolve(&self, t: &Targets, encoder: &mut wgpu::CommandEncoder) {
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("raster resolve"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &t.output_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.resolve);
-            pass.set_bind_group(0, &self.scene_group, &[]);
-            pass.set_bind_group(1, self.views.group(), &[0]);
-            pass.set_bind_group(2, &t.colour.group, &[]);
-            pass.draw(0..3, 0..1);
-        }
+        let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
+        let mut pass =
+            gpu::plain::colour_pass(encoder, "raster resolve", &t.output_view, clear, None);
+        pass.set_pipeline(&self.resolve);
+        pass.set_bind_group(0, &self.scene_group, &[]);
+        pass.set_bind_group(1, self.views.group(), &[0]);
+        pass.set_bind_group(2, &t.colour.group, &[]);
+        pass.draw(0..3, 0..1);
     }
 }

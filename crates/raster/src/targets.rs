@@ -56,23 +56,17 @@ impl Targets {
         width: u32,
         height: u32,
     ) -> Targets {
-        let output = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("raster output"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OUTPUT_FORMAT,
-            // Sampled by a window's blit, copied for readback.
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+        // Sampled by a window's blit, copied for readback.
+        let output = gpu::plain::texture_2d(
+            device,
+            "raster output",
+            (width, height),
+            OUTPUT_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
+            1,
+        );
         let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         Targets {
@@ -195,20 +189,14 @@ pub(crate) fn colour_target(
     w: u32,
     h: u32,
 ) -> Target {
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("raster colour"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: COLOUR_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
+    let texture = gpu::plain::texture_2d(
+        device,
+        "raster colour",
+        (w, h),
+        COLOUR_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        1,
+    );
     let view = texture.create_view(&Default::default());
     let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("raster colour"),
@@ -241,20 +229,13 @@ fn attachment(
     h: u32,
     samples: u32,
 ) -> wgpu::TextureView {
-    device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: Some("raster attachment"),
-            size: wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: samples,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        })
-        .create_view(&Default::default())
+    gpu::plain::texture_2d(
+        device,
+        "raster attachment",
+        (w, h),
+        format,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+        samples,
+    )
+    .create_view(&Default::default())
 }

@@ -47,26 +47,13 @@ impl FrameTimer {
     /// An empty pass on `view` that writes timestamp `index` (0 before the
     /// frame, 1 after it).
     pub fn mark(&self, encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, index: u32) {
-        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("raster timestamp"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: Some(wgpu::RenderPassTimestampWrites {
-                query_set: &self.set,
-                beginning_of_pass_write_index: Some(index),
-                end_of_pass_write_index: None,
-            }),
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let writes = wgpu::RenderPassTimestampWrites {
+            query_set: &self.set,
+            beginning_of_pass_write_index: Some(index),
+            end_of_pass_write_index: None,
+        };
+        let load = wgpu::LoadOp::Load;
+        gpu::plain::colour_pass(encoder, "raster timestamp", view, load, Some(writes));
     }
 
     /// Timestamp writes for a pass that brackets a whole frame on its own

@@ -28,23 +28,17 @@ pub(super) struct Output {
 
 impl Output {
     pub(super) fn new(device: &wgpu::Device, width: u32, height: u32) -> Output {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("raygate output"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OUTPUT_FORMAT,
-            usage: wgpu::TextureUsages::STORAGE_BINDING
+        let texture = crate::plain::texture_2d(
+            device,
+            "raygate output",
+            (width, height),
+            OUTPUT_FORMAT,
+            wgpu::TextureUsages::STORAGE_BINDING
                 | wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+            1,
+        );
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let padded_row = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
         let readback = device.create_buffer(&wgpu::BufferDescriptor {

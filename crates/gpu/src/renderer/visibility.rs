@@ -15,20 +15,14 @@ pub(super) struct Visibility {
 
 impl Visibility {
     pub(super) fn new(device: &wgpu::Device) -> Visibility {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("raygate visibility placeholder"),
-            size: wgpu::Extent3d {
-                width: 1,
-                height: 1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: VISIBILITY_FORMAT,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
+        let texture = crate::plain::texture_2d(
+            device,
+            "raygate visibility placeholder",
+            (1, 1),
+            VISIBILITY_FORMAT,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+            1,
+        );
         Visibility {
             placeholder: texture.create_view(&Default::default()),
             set: None,

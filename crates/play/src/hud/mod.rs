@@ -199,24 +199,8 @@ impl Hud {
         );
         debug_assert!(extra.is_empty(), "the HUD has no paint callbacks");
         {
-            let mut pass = target
-                .encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("hud"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: target.view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Load,
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
+            let load = wgpu::LoadOp::Load;
+            let mut pass = gpu::plain::colour_pass(target.encoder, "hud", target.view, load, None)
                 .forget_lifetime();
             self.renderer.render(&mut pass, &jobs, &screen);
         }
