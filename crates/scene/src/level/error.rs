@@ -28,6 +28,16 @@ pub enum LevelError {
 }
 
 impl LevelError {
+    /// `kind` at `line` and `column` of `file`.
+    pub fn at(file: &str, line: usize, column: usize, kind: LevelErrorKind) -> LevelError {
+        LevelError::At {
+            file: file.to_string(),
+            line,
+            column,
+            kind,
+        }
+    }
+
     pub fn line(&self) -> Option<usize> {
         match self {
             LevelError::At { line, .. } => Some(*line),

@@ -76,12 +76,7 @@ struct Resolver<'p, 'a> {
 
 impl Resolver<'_, '_> {
     fn at(&self, line: usize, column: usize, kind: K) -> LevelError {
-        LevelError::At {
-            file: self.file.to_string(),
-            line,
-            column,
-            kind,
-        }
+        LevelError::at(self.file, line, column, kind)
     }
 
     fn describe(&self, i: usize) -> String {

@@ -59,12 +59,8 @@ fn utf8<'a>(bytes: &'a [u8], file: &str) -> Result<&'a str, LevelError> {
         // The prefix up to the bad byte is valid UTF-8 by definition.
         let good = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
         let last = good.rsplit('\n').next().unwrap_or_default();
-        LevelError::At {
-            file: file.to_string(),
-            line: good.matches('\n').count() + 1,
-            column: last.chars().count() + 1,
-            kind: K::NotUtf8,
-        }
+        let (line, column) = (good.matches('\n').count() + 1, last.chars().count() + 1);
+        LevelError::at(file, line, column, K::NotUtf8)
     })
 }
 
@@ -91,12 +87,7 @@ impl<'a> Parser<'a> {
     }
 
     fn at(&self, line: usize, column: usize, kind: K) -> LevelError {
-        LevelError::At {
-            file: self.file.to_string(),
-            line,
-            column,
-            kind,
-        }
+        LevelError::at(self.file, line, column, kind)
     }
 
     fn comment(&mut self, rest: &str) {
@@ -158,18 +149,18 @@ impl<'a> Parser<'a> {
         let paths = paths(level.light_hops);
         if paths > MAX_LIGHT_PATHS {
             let (line, column) = keys.light_hops_at.unwrap_or((1, 1));
-            return Err(LevelError::At {
-                file: self.file.to_string(),
+            return Err(LevelError::at(
+                self.file,
                 line,
                 column,
-                kind: K::TooManyLightPaths {
+                K::TooManyLightPaths {
                     hops: level.light_hops,
                     pairs: level.links.len(),
                     lights: level.lights.len(),
                     paths,
                     max: MAX_LIGHT_PATHS,
                 },
-            });
+            ));
         }
         Ok(level)
     }

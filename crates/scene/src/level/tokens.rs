@@ -49,12 +49,7 @@ pub(super) struct Line<'a> {
 
 impl Line<'_> {
     pub fn err(&self, column: usize, kind: K) -> LevelError {
-        LevelError::At {
-            file: self.file.to_string(),
-            line: self.number,
-            column,
-            kind,
-        }
+        LevelError::at(self.file, self.number, column, kind)
     }
 
     pub fn expected(
