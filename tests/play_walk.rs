@@ -44,7 +44,7 @@ fn walk(world: &World, mut body: Walker, input: WalkInput, steps: usize) -> (Wal
     let rules = WalkRules::default();
     let mut crossed = 0;
     for _ in 0..steps {
-        body = step(world, &body, input, DT, &rules);
+        body = step(world.surroundings(), &body, input, DT, &rules);
         crossed += body.crossed;
     }
     (body, crossed)
@@ -120,7 +120,7 @@ fn walking_off_a_ledge_falls_to_the_floor_below() {
     let mut airborne = Vec::new();
     // 3 units ahead: off the ledge at z = 1, still over the lower floor.
     for _ in 0..60 {
-        body = step(&world, &body, ahead(0.05), DT, &rules);
+        body = step(world.surroundings(), &body, ahead(0.05), DT, &rules);
         if !body.grounded {
             airborne.push(eye(&body).y);
         }
@@ -179,7 +179,7 @@ fn without_gravity_the_body_walks_off_a_ledge_level() {
     };
     let mut body = Walker::new(world.camera());
     for _ in 0..60 {
-        body = step(&world, &body, ahead(0.05), DT, &rules);
+        body = step(world.surroundings(), &body, ahead(0.05), DT, &rules);
     }
     let e = eye(&body);
     assert!((e - DVec3::new(0.0, 1.0, 3.0)).length() < 1e-4, "{e}");

@@ -61,14 +61,6 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
         ],
         "light, portal, shade and bounce call each other (SampleId, the path visitor, albedo, the coherent walk); not split yet",
     ),
-    (
-        &[
-            "crates/world/src/ball.rs",
-            "crates/world/src/walk.rs",
-            "crates/world/src/world.rs",
-        ],
-        "World holds Balls while ball.rs and walk.rs extend World, and ball.rs reads walk's GRAVITY; not split yet",
-    ),
 ];
 
 fn crates(repo: &Path) -> Vec<Crate> {

@@ -147,7 +147,7 @@ impl Walk {
             gravity: self.gravity,
             ..WalkRules::default()
         };
-        let body = world::walk::step(world, &body, intent, dt, &rules);
+        let body = world::walk::step(world.surroundings(), &body, intent, dt, &rules);
         *camera = body.camera;
         carried.scale = body.scale;
         carried.ignoring = body.ignoring;

@@ -1,7 +1,8 @@
 //! Thrown balls: small spheres launched from the eye, integrated under
 //! gravity in fixed steps, each step's displacement carried through
 //! portals by `trace::travel` (position, velocity and size map with the
-//! link, as a camera's forward and scale do).
+//! link, as a camera's forward and scale do). The world keeps the balls
+//! and their instances; this is their motion.
 //!
 //! The landing rule: the first step in which a ball touches any surface
 //! ends its flight: the step is probed one ball radius further than its
@@ -15,8 +16,7 @@ use scene::{Instance, Placement, unity};
 use trace::NO_INSTANCE;
 use trace::travel::{Pose, TravelRules, travel};
 
-use crate::World;
-use crate::walk::GRAVITY;
+use crate::physics::{GRAVITY, Surroundings};
 
 /// The ball's model (radius 1, scaled to [`BALL_RADIUS`]).
 pub const BALL_MODEL: &str = "sphere";
@@ -46,31 +46,18 @@ pub struct Ball {
     floor_limit: f64,
 }
 
-impl World {
-    /// The balls thrown so far, in throw order.
-    pub fn balls(&self) -> &[Ball] {
-        &self.balls
-    }
-
-    /// Throws a ball from `eye` along `dir` (level coordinates) at
-    /// [`THROW_SPEED`]; returns its instance. Needs [`World::arm_gun`].
-    pub fn throw_ball(
-        &mut self,
+impl Ball {
+    /// A ball thrown from `eye` along `dir` (level coordinates) at
+    /// [`THROW_SPEED`] and carried [`LAUNCH_DISTANCE`] ahead, and where
+    /// that leaves it; its `instance` is for the caller to set.
+    pub(crate) fn thrown(
+        place: Surroundings,
         eye: DVec3,
         dir: DVec3,
         max_hops: u32,
-    ) -> Result<usize, crate::WorldError> {
-        let mesh = self
-            .level
-            .mesh_names
-            .iter()
-            .position(|n| n == BALL_MODEL)
-            .ok_or_else(|| crate::WorldError::Model {
-                name: BALL_MODEL.into(),
-                message: "not loaded (World::arm_gun)".into(),
-            })?;
+    ) -> (Ball, DVec3) {
         let dir = dir.try_normalize().unwrap_or(DVec3::Z);
-        let (lo, hi) = self.level.bounds();
+        let (lo, hi) = place.level.bounds();
         let mut ball = Ball {
             instance: 0,
             velocity: dir * THROW_SPEED,
@@ -80,9 +67,44 @@ impl World {
             floor_limit: unity::to_level(lo).y - (hi - lo).length(),
         };
         let launch = dir * LAUNCH_DISTANCE;
-        let (position, _) = self.travel_ball(&mut ball, eye, launch, max_hops, NO_INSTANCE);
-        let placement = ball_placement(position, ball.scale);
-        ball.instance = self.add_instance(Instance {
+        let (position, _) = ball.travel(place, eye, launch, max_hops, NO_INSTANCE);
+        (ball, position)
+    }
+
+    /// One [`STEP_SECONDS`] step of a ball in flight from `start` (level
+    /// coordinates): where it ends; it comes to rest if it touched a
+    /// surface.
+    pub(crate) fn step(&mut self, place: Surroundings, start: DVec3, max_hops: u32) -> DVec3 {
+        let gravity = DVec3::new(0.0, -GRAVITY, 0.0);
+        let displacement =
+            self.velocity * STEP_SECONDS + gravity * (0.5 * STEP_SECONDS * STEP_SECONDS);
+        self.velocity += gravity * STEP_SECONDS;
+        let own = self.instance as u32;
+        let (position, touched) = self.travel(place, start, displacement, max_hops, own);
+        if touched {
+            self.resting = true;
+            self.velocity = DVec3::ZERO;
+        }
+        position
+    }
+
+    /// Whether a ball at `position` has fallen out of the level for good.
+    pub(crate) fn fallen_out(&self, position: DVec3) -> bool {
+        position.y < self.floor_limit
+    }
+
+    /// The placement of this ball's sphere at `position`.
+    pub(crate) fn placement(&self, position: DVec3) -> Placement {
+        Placement {
+            position: position.to_array(),
+            rotation_deg: [0.0; 3],
+            scale: [BALL_RADIUS * self.scale; 3],
+        }
+    }
+
+    /// The sphere instance of a ball of mesh `mesh` placed at `placement`.
+    pub(crate) fn instance_of(mesh: usize, placement: Placement) -> Instance {
+        Instance {
             mesh,
             world_from_object: placement.world_from_object(),
             placement,
@@ -92,68 +114,34 @@ impl World {
             mirror: 0.0,
             name: None,
             line: 0,
-        })?;
-        self.balls.push(ball);
-        Ok(ball.instance)
-    }
-
-    /// Advances every ball in flight by one [`STEP_SECONDS`] step.
-    pub fn step_balls(&mut self, max_hops: u32) {
-        let mut gone = Vec::new();
-        for b in 0..self.balls.len() {
-            let mut ball = self.balls[b];
-            if ball.resting {
-                continue;
-            }
-            let start = DVec3::from_array(self.level.instances[ball.instance].placement.position);
-            let gravity = DVec3::new(0.0, -GRAVITY, 0.0);
-            let displacement =
-                ball.velocity * STEP_SECONDS + gravity * (0.5 * STEP_SECONDS * STEP_SECONDS);
-            ball.velocity += gravity * STEP_SECONDS;
-            let own = ball.instance as u32;
-            let (position, touched) =
-                self.travel_ball(&mut ball, start, displacement, max_hops, own);
-            if touched {
-                ball.resting = true;
-                ball.velocity = DVec3::ZERO;
-            }
-            let placed = self.move_instance(ball.instance, ball_placement(position, ball.scale));
-            if placed.is_err() || position.y < ball.floor_limit {
-                gone.push(ball.instance);
-            }
-            self.balls[b] = ball;
-        }
-        // Highest first, so the indices still to remove stay valid.
-        for instance in gone.into_iter().rev() {
-            let _ = self.remove_instance(instance);
         }
     }
 
-    /// One travel step of `ball` from `start` by `displacement` (level
-    /// coordinates); its velocity, scale and exit portal follow the
+    /// One travel step from `start` by `displacement` (level
+    /// coordinates); the velocity, scale and exit portal follow the
     /// portals crossed. Returns where it ends and whether it touched a
     /// surface. `own` is the ball's sphere (at the step's start), skipped
     /// unless an exit portal the ball is still inside must be.
-    fn travel_ball(
-        &self,
-        ball: &mut Ball,
+    fn travel(
+        &mut self,
+        place: Surroundings,
         start: DVec3,
         displacement: DVec3,
         max_hops: u32,
         own: u32,
     ) -> (DVec3, bool) {
-        let frame = self.tolerance_frame(max_hops);
-        let origin = self.origin();
-        let speed = ball.velocity.length();
-        let heading = ball
+        let frame = place.tolerance_frame(max_hops);
+        let origin = place.origin();
+        let speed = self.velocity.length();
+        let heading = self
             .velocity
             .try_normalize()
             .or_else(|| displacement.try_normalize())
             .unwrap_or(DVec3::NEG_Y);
         let pose = Pose {
-            scale: ball.scale as f32,
-            ignoring: if ball.ignoring != NO_INSTANCE {
-                ball.ignoring
+            scale: self.scale as f32,
+            ignoring: if self.ignoring != NO_INSTANCE {
+                self.ignoring
             } else {
                 own
             },
@@ -174,32 +162,24 @@ impl World {
         let reach = rules.radius * pose.scale;
         let length = (engine_step.as_dvec3().length() as f32).max(f32::MIN_POSITIVE);
         let probe = engine_step * (1.0 + reach / length);
-        let landed = travel(self.flat(), &frame, pose, probe, &rules);
+        let landed = travel(place.flat(), &frame, pose, probe, &rules);
         let moved = if landed.contacts > 0 {
             landed
         } else {
-            travel(self.flat(), &frame, pose, engine_step, &rules)
+            travel(place.flat(), &frame, pose, engine_step, &rules)
         };
         let after = moved.pose;
         if moved.crossed > 0 {
-            let ratio = f64::from(after.scale) / ball.scale;
-            ball.velocity = unity::to_level(after.forward.as_dvec3()) * speed * ratio;
-            ball.scale = f64::from(after.scale);
+            let ratio = f64::from(after.scale) / self.scale;
+            self.velocity = unity::to_level(after.forward.as_dvec3()) * speed * ratio;
+            self.scale = f64::from(after.scale);
         }
-        ball.ignoring = if after.ignoring == own {
+        self.ignoring = if after.ignoring == own {
             NO_INSTANCE
         } else {
             after.ignoring
         };
         let position = unity::to_level(after.position.as_dvec3() + origin);
         (position, moved.contacts > 0)
-    }
-}
-
-fn ball_placement(position: DVec3, scale: f64) -> Placement {
-    Placement {
-        position: position.to_array(),
-        rotation_deg: [0.0; 3],
-        scale: [BALL_RADIUS * scale; 3],
     }
 }

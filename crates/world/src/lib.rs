@@ -13,6 +13,7 @@ mod edit;
 mod error;
 mod frame;
 mod gun;
+mod physics;
 mod save;
 mod save_gltf;
 pub mod walk;
@@ -26,6 +27,6 @@ pub use gun::{
     DEFAULT_PORTAL_SIZE, PORTAL_MODEL, Placed, PortalColour, Refusal, SURFACE_OFFSET,
     unity_euler_deg,
 };
+pub use physics::{GRAVITY, Surroundings};
 pub use save::level_text;
-pub use walk::GRAVITY;
 pub use world::World;

@@ -15,16 +15,14 @@
 
 use accel::layout::{Frame, Link};
 use glam::DVec3;
-use trace::RenderSettings;
 use trace::portal::{PathVisitor, follow};
 use trace::travel::{DEFAULT_RADIUS, Pose, TravelRules, travel};
 use trace::traverse::{Hit, NO_INSTANCE, Ray};
 
-use crate::{Camera, World};
+use crate::Camera;
+pub use crate::physics::GRAVITY;
+use crate::physics::Surroundings;
 
-/// Gravity for walking bodies and balls, level units per second squared
-/// along level −Y (levels are in metres, as Unity's are).
-pub const GRAVITY: f64 = 9.81;
 /// How far the eye stands above the floor, level units at scale 1.
 pub const EYE_HEIGHT: f64 = 1.0;
 /// The highest rise of the ground a walking body steps onto, level units
@@ -131,19 +129,19 @@ pub fn turn_on_floor(camera: &mut Camera, yaw: f64, pitch: f64, max_pitch: f64) 
 /// The body after one step of `dt` seconds: the horizontal move, then the
 /// ground under it, then gravity's fall or a jump's rise.
 pub fn step(
-    world: &World,
+    place: Surroundings,
     walker: &Walker,
     input: WalkInput,
     dt: f64,
     rules: &WalkRules,
 ) -> Walker {
-    let frame = tolerances(world, walker, rules);
+    let frame = tolerances(place, walker, rules);
     let mut body = *walker;
     body.crossed = 0;
     let (heading, right) = floor_axes(&body.camera);
     let horizontal = (heading * input.forward + right * input.right) * body.scale;
     if horizontal != DVec3::ZERO {
-        move_by(world, &frame, &mut body, horizontal, rules);
+        move_by(place, &frame, &mut body, horizontal, rules);
     }
     if !rules.gravity {
         body.vertical_speed = 0.0;
@@ -151,7 +149,7 @@ pub fn step(
         return body;
     }
     let fall_reach = (body.vertical_speed.min(0.0).abs() + GRAVITY * dt) * dt;
-    let mut below = ground(world, &frame, &body, rules, EYE_HEIGHT + fall_reach);
+    let mut below = ground(place, &frame, &body, rules, EYE_HEIGHT + fall_reach);
     let height = EYE_HEIGHT * body.scale;
     if let Some(d) = below
         && d < height - STAND_TOLERANCE * body.scale
@@ -163,10 +161,10 @@ pub fn step(
                 crossed: 0,
                 ..*walker
             };
-            below = ground(world, &frame, &body, rules, EYE_HEIGHT + fall_reach);
+            below = ground(place, &frame, &body, rules, EYE_HEIGHT + fall_reach);
         } else {
             let lift = body.camera.up * rise;
-            move_by(world, &frame, &mut body, lift, rules);
+            move_by(place, &frame, &mut body, lift, rules);
             below = Some(height);
         }
     }
@@ -178,7 +176,7 @@ pub fn step(
             return body;
         }
     }
-    fall(world, &frame, &mut body, below, dt, rules);
+    fall(place, &frame, &mut body, below, dt, rules);
     body
 }
 
@@ -186,7 +184,7 @@ pub fn step(
 /// moves along its up by the step's distance, landing `EYE_HEIGHT` above
 /// the ground `below` (path length from the eye) if it reaches it.
 fn fall(
-    world: &World,
+    place: Surroundings,
     frame: &Frame,
     body: &mut Walker,
     below: Option<f64>,
@@ -211,7 +209,7 @@ fn fall(
         return;
     }
     let displacement = body.camera.up * distance * body.scale;
-    let contacts = move_by(world, frame, body, displacement, rules);
+    let contacts = move_by(place, frame, body, displacement, rules);
     if contacts > 0 {
         // A ceiling stops a rise; something the ground ray missed stops a fall.
         body.grounded = distance < 0.0;
@@ -220,25 +218,21 @@ fn fall(
 }
 
 /// The frame whose tolerances travel and the ground ray use.
-fn tolerances(world: &World, walker: &Walker, rules: &WalkRules) -> Frame {
-    let settings = RenderSettings {
-        max_hops: rules.max_hops,
-        ..RenderSettings::default()
-    };
-    crate::frame(world.level(), &walker.camera, &settings, world.origin())
+fn tolerances(place: Surroundings, walker: &Walker, rules: &WalkRules) -> Frame {
+    place.frame(&walker.camera, rules.max_hops)
 }
 
 /// Moves the body by `displacement` (world units) through portals; its
 /// floor heading and up travel as the pose, its pitch is kept. Returns the
 /// wall contacts.
 fn move_by(
-    world: &World,
+    place: Surroundings,
     frame: &Frame,
     body: &mut Walker,
     displacement: DVec3,
     rules: &WalkRules,
 ) -> u32 {
-    let origin = world.origin();
+    let origin = place.origin();
     let camera = body.camera;
     let (heading, _) = floor_axes(&camera);
     let pitch = camera.forward.dot(camera.up).clamp(-1.0, 1.0).asin();
@@ -254,7 +248,7 @@ fn move_by(
         max_hops: rules.max_hops,
     };
     let step = displacement.as_vec3();
-    let mut moved = travel(world.flat(), frame, start, step, &travel_rules);
+    let mut moved = travel(place.flat(), frame, start, step, &travel_rules);
     // Travel stops the body a radius short of a wall its step reaches; a
     // step that ends within the radius of one (short steps, frame by frame)
     // would creep up to it. The step lengthened by the radius finds such a
@@ -265,7 +259,7 @@ fn move_by(
     if length > 0.0 {
         let reach = f64::from(rules.radius * start.scale);
         let longer = travel(
-            world.flat(),
+            place.flat(),
             frame,
             start,
             (displacement * ((length + reach) / length)).as_vec3(),
@@ -295,7 +289,7 @@ fn move_by(
 /// at most; `None` when nothing is that close. A portal past the hop limit
 /// counts as ground, as it stops a traveller.
 pub fn ground(
-    world: &World,
+    place: Surroundings,
     frame: &Frame,
     body: &Walker,
     rules: &WalkRules,
@@ -303,14 +297,14 @@ pub fn ground(
 ) -> Option<f64> {
     let reach = (reach * body.scale) as f32;
     let ray = Ray {
-        origin: (body.camera.eye - world.origin()).as_vec3(),
+        origin: (body.camera.eye - place.origin()).as_vec3(),
         dir: (-body.camera.up).as_vec3().normalize(),
         t_min: 0.0,
         t_max: reach,
     };
     let mut probe = Probe { travelled: 0.0 };
     let (end, _) = follow(
-        world.flat(),
+        place.flat(),
         frame,
         ray,
         body.ignoring,

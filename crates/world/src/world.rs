@@ -9,6 +9,8 @@ use glam::DVec3;
 use scene::{CameraSpec, Level, LevelError};
 use trace::RenderSettings;
 
+use crate::ball::{BALL_MODEL, Ball};
+use crate::physics::Surroundings;
 use crate::{Camera, WorldError};
 
 /// A level as it is now plus its acceleration data, always in step: every
@@ -22,7 +24,7 @@ pub struct World {
     reorigin_distance: f64,
     pub(crate) dirty: Dirty,
     /// Thrown balls (`ball`), each an instance of the level.
-    pub(crate) balls: Vec<crate::ball::Ball>,
+    pub(crate) balls: Vec<Ball>,
 }
 
 impl World {
@@ -135,26 +137,77 @@ impl World {
         ))
     }
 
-    /// A frame whose only use is the tracer's tolerances (`t_min_*`,
-    /// `edge_tolerance`) and `max_hops`, for queries and travel: its
-    /// camera sits at the origin.
+    /// The level and its acceleration data as walking bodies and balls
+    /// travel through them.
+    pub fn surroundings(&self) -> Surroundings<'_> {
+        Surroundings {
+            level: &self.level,
+            accel: &self.accel,
+        }
+    }
+
+    /// A frame whose only use is the tracer's tolerances and `max_hops`,
+    /// for queries and travel ([`Surroundings::tolerance_frame`]).
     pub(crate) fn tolerance_frame(&self, max_hops: u32) -> Frame {
-        let camera = Camera {
-            eye: self.origin(),
-            forward: DVec3::NEG_Z,
-            up: DVec3::Y,
-            fov_deg: scene::level::DEFAULT_FOV_DEG,
-        };
-        let settings = RenderSettings {
-            max_hops,
-            ..RenderSettings::default()
-        };
-        crate::frame(&self.level, &camera, &settings, self.origin())
+        self.surroundings().tolerance_frame(max_hops)
     }
 
     /// The flat arrays changed since the last call (edits and changes of
     /// origin): what a GPU copy must rewrite (`gpu::Renderer::update`).
     pub fn take_dirty(&mut self) -> Dirty {
         std::mem::take(&mut self.dirty)
+    }
+
+    /// The balls thrown so far, in throw order.
+    pub fn balls(&self) -> &[Ball] {
+        &self.balls
+    }
+
+    /// Throws a ball from `eye` along `dir` (level coordinates) at
+    /// [`crate::THROW_SPEED`]; returns its instance. Needs
+    /// [`World::arm_gun`].
+    pub fn throw_ball(
+        &mut self,
+        eye: DVec3,
+        dir: DVec3,
+        max_hops: u32,
+    ) -> Result<usize, WorldError> {
+        let mesh = self
+            .level
+            .mesh_names
+            .iter()
+            .position(|n| n == BALL_MODEL)
+            .ok_or_else(|| WorldError::Model {
+                name: BALL_MODEL.into(),
+                message: "not loaded (World::arm_gun)".into(),
+            })?;
+        let (mut ball, position) = Ball::thrown(self.surroundings(), eye, dir, max_hops);
+        let sphere = Ball::instance_of(mesh, ball.placement(position));
+        ball.instance = self.add_instance(sphere)?;
+        self.balls.push(ball);
+        Ok(ball.instance)
+    }
+
+    /// Advances every ball in flight by one [`crate::STEP_SECONDS`] step;
+    /// a ball that falls out of the level is removed.
+    pub fn step_balls(&mut self, max_hops: u32) {
+        let mut gone = Vec::new();
+        for b in 0..self.balls.len() {
+            let mut ball = self.balls[b];
+            if ball.resting {
+                continue;
+            }
+            let start = DVec3::from_array(self.level.instances[ball.instance].placement.position);
+            let position = ball.step(self.surroundings(), start, max_hops);
+            let placed = self.move_instance(ball.instance, ball.placement(position));
+            if placed.is_err() || ball.fallen_out(position) {
+                gone.push(ball.instance);
+            }
+            self.balls[b] = ball;
+        }
+        // Highest first, so the indices still to remove stay valid.
+        for instance in gone.into_iter().rev() {
+            let _ = self.remove_instance(instance);
+        }
     }
 }
