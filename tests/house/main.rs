@@ -23,13 +23,6 @@ use std::path::Path;
 const KNOWN_CYCLES: &[(&[&str], &str)] = &[
     (
         &[
-            "crates/accel/src/flat/merge.rs",
-            "crates/accel/src/flat/mod.rs",
-        ],
-        "SceneAccel is defined in flat/mod.rs, which calls merge.rs, whose impl SceneAccel adds the merge step; not split yet",
-    ),
-    (
-        &[
             "crates/gpu/src/renderer/mod.rs",
             "crates/gpu/src/renderer/pipeline.rs",
             "crates/gpu/src/renderer/readback.rs",

@@ -12,7 +12,7 @@ use super::SceneAccel;
 use crate::blas::{BuildQuality, MeshBvh};
 use crate::layout::{Instance, Link, NO_LINK, STACK_SIZE};
 use crate::tlas;
-use crate::transform::affine_to_rows;
+use crate::transform::{affine_to_rows, placement_key};
 
 impl SceneAccel {
     /// Moves one instance: its record, the links that touch it and the top
@@ -268,21 +268,12 @@ impl SceneAccel {
         self.flat.links = links;
     }
 
-    /// What makes two instances the same surface: the mesh and the exact
-    /// transform.
+    /// What makes two instances the same surface ([`placement_key`]).
     pub(super) fn placement(&self, instance: usize) -> (usize, [u64; 12]) {
-        let m = self.world_from_object[instance];
-        let cols = [
-            m.matrix3.x_axis,
-            m.matrix3.y_axis,
-            m.matrix3.z_axis,
-            m.translation,
-        ];
-        let mut bits = [0; 12];
-        for (k, c) in cols.iter().enumerate() {
-            bits[3 * k..3 * k + 3].copy_from_slice(&c.to_array().map(f64::to_bits));
-        }
-        (self.instance_mesh[instance], bits)
+        placement_key(
+            self.instance_mesh[instance],
+            &self.world_from_object[instance],
+        )
     }
 
     /// World bounds relative to the origin; `None` for an empty mesh.

@@ -26,7 +26,7 @@
 //!
 //! Edits that could change what merges (moving or adding anything but a
 //! portal, a mirror reflectance set, an instance removed) first undo every
-//! merge ([`SceneAccel::unmerge`]): the records go back to their own trees,
+//! merge (`SceneAccel::unmerge`): the records go back to their own trees,
 //! the merged trees are cut off the ends of the bottom-level arrays, and
 //! the top level is rebuilt, so the edited scene is exactly a build without
 //! merging. Moving a linked portal, adding a portal, links and the origin
@@ -38,9 +38,11 @@ use std::collections::{BTreeMap, HashSet};
 
 use glam::{DAffine3, DVec3, Vec3, Vec3A};
 
-use super::SceneAccel;
-use crate::blas::BuildQuality;
+use super::arrays::FlatScene;
+use crate::blas::{BuildQuality, MeshBvh};
 use crate::graft;
+use crate::tlas;
+use crate::transform::placement_key;
 
 /// Meshes with more triangles keep their own bottom level under each
 /// instance.
@@ -108,52 +110,96 @@ impl Merges {
     }
 }
 
-impl SceneAccel {
+/// What merging reads of a built scene: every mesh's own tree and each
+/// instance's mesh and placement.
+pub(crate) struct MergeInputs<'a> {
+    pub meshes: &'a [MeshBvh],
+    /// Per mesh: where its own tree starts in the bottom-level nodes.
+    pub mesh_node_offset: &'a [u32],
+    pub instance_mesh: &'a [usize],
+    pub world_from_object: &'a [DAffine3],
+    /// The world point the flat arrays are relative to.
+    pub origin: DVec3,
+}
+
+impl MergeInputs<'_> {
+    /// Instance `i`'s own tree's world bounds relative to the origin.
+    fn own_bounds(&self, i: usize) -> Option<(Vec3A, Vec3A)> {
+        let (min, max) = self.meshes[self.instance_mesh[i]].bounds?;
+        let mut relative = self.world_from_object[i];
+        relative.translation -= self.origin;
+        Some(tlas::world_bounds(
+            &relative,
+            min.as_dvec3(),
+            max.as_dvec3(),
+        ))
+    }
+}
+
+/// Each merge step changes the records of the groups' leads; what it
+/// returns are those leads, whose transforms the caller writes anew (a
+/// lead's record is placed at its group's anchor while merged). The caller
+/// rebuilds the top level.
+impl Merges {
     /// Merges the instances of `level` that may merge (module docs), in
-    /// groups of at least two; the caller rebuilds the top level.
-    pub(crate) fn merge_static(&mut self, level: &scene::Level, quality: BuildQuality) {
-        self.merges.quality = quality;
+    /// groups of at least two, appending their trees to `flat`. Expects no
+    /// merges yet (a build).
+    pub fn merge_static(
+        &mut self,
+        level: &scene::Level,
+        quality: BuildQuality,
+        inputs: &MergeInputs,
+        flat: &mut FlatScene,
+    ) -> Vec<usize> {
+        self.quality = quality;
         let mut placements = HashSet::new();
         let mut candidates = Vec::new();
         let mut budget = MERGE_MAX_TRIANGLES;
         for (i, inst) in level.instances.iter().enumerate() {
-            let first_copy = placements.insert(self.placement(i));
-            let triangles = self.meshes[inst.mesh].triangles.len();
+            let placement = placement_key(inputs.instance_mesh[i], &inputs.world_from_object[i]);
+            let first_copy = placements.insert(placement);
+            let triangles = inputs.meshes[inst.mesh].triangles.len();
             let fits = (1..=MERGE_MAX_MESH_TRIANGLES).contains(&triangles) && triangles <= budget;
             if first_copy && fits && !inst.is_portal && inst.mirror == 0.0 {
                 budget -= triangles;
                 candidates.push(i);
             }
         }
-        self.note_unmerged_sizes();
+        self.note_unmerged_sizes(flat);
         let boxes: Vec<_> = candidates
             .iter()
             .map(|&i| {
-                self.instance_world_bounds(i)
+                inputs
+                    .own_bounds(i)
                     .expect("merge candidates have triangles")
             })
             .collect();
+        let mut leads = Vec::new();
         for cluster in clusters(&boxes).into_iter().filter(|c| c.len() >= 2) {
-            self.merge_group(cluster.iter().map(|&k| candidates[k]).collect(), quality);
+            let members = cluster.iter().map(|&k| candidates[k]).collect();
+            leads.extend(self.merge_group(members, inputs, flat));
         }
+        leads
     }
 
     /// Records the bottom-level sizes the merged trees are appended after,
-    /// which [`SceneAccel::take_merges`] cuts back to.
-    fn note_unmerged_sizes(&mut self) {
-        self.merges.unmerged = (
-            self.flat.blas_nodes.len(),
-            self.flat.triangles.len(),
-            self.flat.blas_depth,
-        );
+    /// which [`Merges::take`] cuts back to.
+    fn note_unmerged_sizes(&mut self, flat: &FlatScene) {
+        self.unmerged = (flat.blas_nodes.len(), flat.triangles.len(), flat.blas_depth);
     }
 
-    /// Builds one group's world-space tree, appends it and points the
-    /// lead's record at it.
-    fn merge_group(&mut self, members: Vec<usize>, quality: BuildQuality) {
+    /// Builds one group's world-space tree, appends it to `flat` and
+    /// points the lead's record at it; the lead, unless the group has no
+    /// triangles.
+    fn merge_group(
+        &mut self,
+        members: Vec<usize>,
+        inputs: &MergeInputs,
+        flat: &mut FlatScene,
+    ) -> Option<usize> {
         let translations = members
             .iter()
-            .map(|&i| self.world_from_object[i].translation);
+            .map(|&i| inputs.world_from_object[i].translation);
         let (lo, hi) = translations.fold(
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |(lo, hi), t| (lo.min(t), hi.max(t)),
@@ -161,8 +207,8 @@ impl SceneAccel {
         let anchor = (lo + hi) * 0.5;
         let mut parts = Vec::with_capacity(members.len());
         for &i in &members {
-            let bvh = &self.meshes[self.instance_mesh[i]];
-            let w = self.world_from_object[i];
+            let bvh = &inputs.meshes[inputs.instance_mesh[i]];
+            let w = inputs.world_from_object[i];
             // Shifted first, so the anchor-relative offset is exact for a
             // member at the anchor and small for the rest.
             let placement = DAffine3 {
@@ -178,75 +224,68 @@ impl SceneAccel {
             }
             parts.push(part);
         }
-        let Some(bvh) = graft::graft(&parts, quality) else {
-            return;
-        };
-        let root = self.flat.append_mesh(&bvh);
+        let bvh = graft::graft(&parts, self.quality)?;
+        let root = flat.append_mesh(&bvh);
         let lead = members[0];
-        self.merges.groups.push(MergeGroup {
+        self.groups.push(MergeGroup {
             lead,
             members,
             anchor,
             bounds: bvh.bounds.expect("merged meshes have triangles"),
         });
-        self.flat.instances[lead].blas_root = root;
-        self.write_transforms(lead);
+        flat.instances[lead].blas_root = root;
+        Some(lead)
     }
 
-    /// Undoes every merge (module docs) and rebuilds the top level; a
-    /// no-op without merges. Returns the groups' members.
-    pub(crate) fn unmerge(&mut self) -> Vec<Vec<usize>> {
-        let members = self.take_merges();
-        if !members.is_empty() {
-            self.rebuild_tlas();
-        }
-        members
-    }
-
-    /// [`SceneAccel::unmerge`] without the top-level rebuild, for a caller
-    /// that merges again at once ([`SceneAccel::merge_again`] rebuilds it).
-    pub(crate) fn take_merges(&mut self) -> Vec<Vec<usize>> {
-        let groups = std::mem::take(&mut self.merges.groups);
+    /// Undoes every merge (module docs) in `flat`, the top level aside:
+    /// the leads' records point at their own trees again and the merged
+    /// trees are cut off. Returns the groups' members, which
+    /// [`Merges::merge_again`] takes, and the leads.
+    pub fn take(
+        &mut self,
+        inputs: &MergeInputs,
+        flat: &mut FlatScene,
+    ) -> (Vec<Vec<usize>>, Vec<usize>) {
+        let groups = std::mem::take(&mut self.groups);
         if groups.is_empty() {
-            return Vec::new();
+            return (Vec::new(), Vec::new());
         }
-        for g in &groups {
-            self.flat.instances[g.lead].blas_root =
-                self.mesh_node_offset[self.instance_mesh[g.lead]];
-            self.write_transforms(g.lead);
+        let leads: Vec<usize> = groups.iter().map(|g| g.lead).collect();
+        for &lead in &leads {
+            flat.instances[lead].blas_root = inputs.mesh_node_offset[inputs.instance_mesh[lead]];
         }
-        let (nodes, triangles, depth) = self.merges.unmerged;
-        self.flat.blas_nodes.truncate(nodes);
-        self.flat.triangles.truncate(triangles);
-        self.flat.normals.truncate(triangles);
-        self.flat.blas_depth = depth;
-        groups.into_iter().map(|g| g.members).collect()
+        let (nodes, triangles, depth) = self.unmerged;
+        flat.blas_nodes.truncate(nodes);
+        flat.triangles.truncate(triangles);
+        flat.normals.truncate(triangles);
+        flat.blas_depth = depth;
+        (groups.into_iter().map(|g| g.members).collect(), leads)
     }
 
-    /// Merges again the groups [`SceneAccel::unmerge`] returned, after the
-    /// bottom levels grew; whether there were any (the top level is then
-    /// rebuilt).
-    pub(crate) fn merge_again(&mut self, groups: Vec<Vec<usize>>) -> bool {
-        if groups.is_empty() {
-            return false;
-        }
-        self.note_unmerged_sizes();
-        for members in groups {
-            self.merge_group(members, self.merges.quality);
-        }
-        self.rebuild_tlas();
-        true
+    /// Merges again the groups [`Merges::take`] returned, after the bottom
+    /// levels grew, with the quality of the build.
+    pub fn merge_again(
+        &mut self,
+        groups: Vec<Vec<usize>>,
+        inputs: &MergeInputs,
+        flat: &mut FlatScene,
+    ) -> Vec<usize> {
+        self.note_unmerged_sizes(flat);
+        groups
+            .into_iter()
+            .filter_map(|members| self.merge_group(members, inputs, flat))
+            .collect()
     }
 
     /// How many merged trees there are and how many instances they hold.
-    pub fn merged_trees(&self) -> (usize, usize) {
-        let members = self.merges.groups.iter().map(|g| g.members.len()).sum();
-        (self.merges.groups.len(), members)
+    pub fn trees(&self) -> (usize, usize) {
+        let members = self.groups.iter().map(|g| g.members.len()).sum();
+        (self.groups.len(), members)
     }
 
     /// How many instances are merged under another's record.
     pub fn merged_instances(&self) -> usize {
-        self.merges.groups.iter().map(|g| g.members.len() - 1).sum()
+        self.groups.iter().map(|g| g.members.len() - 1).sum()
     }
 }
 

@@ -8,87 +8,16 @@ use glam::{DAffine3, DMat3, DVec3};
 use scene::Level;
 
 use crate::blas::{BuildQuality, MeshBvh};
-use crate::layout::{Instance, Link, NO_LINK, Node, Triangle, TriangleNormals};
+use crate::layout::{Instance, NO_LINK};
 use crate::tlas;
 
+mod arrays;
 mod edits;
 mod merge;
 
+pub use arrays::FlatScene;
 pub use merge::{MERGE_MAX_MESH_TRIANGLES, MERGE_MAX_TRIANGLES, Merge};
-
-/// The flattened arrays, one per GPU storage buffer.
-#[derive(Clone, Debug, Default)]
-pub struct FlatScene {
-    pub tlas_nodes: Vec<Node>,
-    pub blas_nodes: Vec<Node>,
-    pub triangles: Vec<Triangle>,
-    pub normals: Vec<TriangleNormals>,
-    pub instances: Vec<Instance>,
-    pub links: Vec<Link>,
-    /// Longest root-to-leaf path of the top level and of any bottom level:
-    /// the traversal stacks must hold this many entries.
-    pub tlas_depth: u32,
-    pub blas_depth: u32,
-}
-
-impl FlatScene {
-    /// The instance whose record shades a hit on `triangle` of `instance`'s
-    /// tree: `instance` itself unless the triangle is in a merged tree
-    /// ([`Triangle::owner`]). What ray queries report as the hit instance.
-    pub fn source_instance(&self, instance: u32, triangle: u32) -> u32 {
-        self.triangles[triangle as usize]
-            .owner()
-            .unwrap_or(instance)
-    }
-}
-
-impl FlatScene {
-    /// Whether both tracers can walk every tree with traversal stacks of
-    /// `stack_size` entries. The kernel shares one stack between the top
-    /// level and the bottom level in progress, so the depths add (the CPU
-    /// tracer, with a stack per level, needs less); this is the rule
-    /// [`SceneAccel::build`] keeps with [`STACK_SIZE`].
-    pub fn fits_stack(&self, stack_size: u32) -> bool {
-        self.tlas_depth + self.blas_depth <= stack_size
-    }
-
-    /// [`FlatScene::fits_stack`] as an error message: a guard that only a
-    /// builder bug can trip.
-    pub fn check_depth(&self, stack_size: u32) -> Result<(), String> {
-        if !self.fits_stack(stack_size) {
-            return Err(format!(
-                "the BVH is {} levels deep (top level {} plus deepest mesh {}) but the traversal stack holds {stack_size}; \
-                 the BVH builder should have kept it within the stack: please report this with the level file",
-                self.tlas_depth + self.blas_depth,
-                self.tlas_depth,
-                self.blas_depth
-            ));
-        }
-        Ok(())
-    }
-}
-
-impl FlatScene {
-    /// Appends a mesh's bottom level, its indices offset to the flat
-    /// arrays' ends; returns where its nodes start (its root).
-    fn append_mesh(&mut self, mesh: &MeshBvh) -> u32 {
-        let node_offset = self.blas_nodes.len() as u32;
-        let tri_offset = self.triangles.len() as u32;
-        self.blas_nodes.extend(mesh.nodes.iter().map(|n| Node {
-            first: n.first
-                + if n.count == 0 {
-                    node_offset
-                } else {
-                    tri_offset
-                },
-            ..*n
-        }));
-        self.triangles.extend_from_slice(&mesh.triangles);
-        self.normals.extend_from_slice(&mesh.normals);
-        self.blas_depth = self.blas_depth.max(mesh.depth);
-        node_offset
-    }
-}
+use merge::{MergeInputs, Merges};
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BuildTimes {
@@ -118,7 +47,7 @@ pub struct SceneAccel {
     /// rendering keeps f32 coordinates small far from the level origin).
     origin: DVec3,
     tlas_index: tlas::RefitIndex,
-    merges: merge::Merges,
+    merges: Merges,
     pub flat: FlatScene,
     pub times: BuildTimes,
 }
@@ -154,7 +83,7 @@ impl SceneAccel {
             tints: level.instances.iter().map(|i| i.tint).collect(),
             origin: DVec3::ZERO,
             tlas_index: tlas::RefitIndex::default(),
-            merges: merge::Merges::default(),
+            merges: Merges::default(),
             flat,
             times: BuildTimes {
                 blas: blas_time,
@@ -211,5 +140,78 @@ impl SceneAccel {
 
     pub fn world_from_object(&self, instance: usize) -> DAffine3 {
         self.world_from_object[instance]
+    }
+
+    /// How many merged trees there are and how many instances they hold.
+    pub fn merged_trees(&self) -> (usize, usize) {
+        self.merges.trees()
+    }
+
+    /// How many instances are merged under another's record.
+    pub fn merged_instances(&self) -> usize {
+        self.merges.merged_instances()
+    }
+}
+
+/// The merge step ([`merge`]) over this scene's parts: each writes the
+/// transforms of the leads whose records it changed.
+impl SceneAccel {
+    /// The merges, what they read and the arrays they change, borrowed apart.
+    fn merge_parts(&mut self) -> (&mut Merges, MergeInputs<'_>, &mut FlatScene) {
+        let inputs = MergeInputs {
+            meshes: &self.meshes,
+            mesh_node_offset: &self.mesh_node_offset,
+            instance_mesh: &self.instance_mesh,
+            world_from_object: &self.world_from_object,
+            origin: self.origin,
+        };
+        (&mut self.merges, inputs, &mut self.flat)
+    }
+
+    fn write_lead_transforms(&mut self, leads: Vec<usize>) {
+        for lead in leads {
+            self.write_transforms(lead);
+        }
+    }
+
+    /// Merges the static instances of `level` (`merge`'s module docs); the
+    /// caller rebuilds the top level.
+    fn merge_static(&mut self, level: &Level, quality: BuildQuality) {
+        let (merges, inputs, flat) = self.merge_parts();
+        let leads = merges.merge_static(level, quality, &inputs, flat);
+        self.write_lead_transforms(leads);
+    }
+
+    /// Undoes every merge and rebuilds the top level; a no-op without
+    /// merges. Returns the groups' members.
+    pub(crate) fn unmerge(&mut self) -> Vec<Vec<usize>> {
+        let members = self.take_merges();
+        if !members.is_empty() {
+            self.rebuild_tlas();
+        }
+        members
+    }
+
+    /// [`SceneAccel::unmerge`] without the top-level rebuild, for a caller
+    /// that merges again at once ([`SceneAccel::merge_again`] rebuilds it).
+    pub(crate) fn take_merges(&mut self) -> Vec<Vec<usize>> {
+        let (merges, inputs, flat) = self.merge_parts();
+        let (members, leads) = merges.take(&inputs, flat);
+        self.write_lead_transforms(leads);
+        members
+    }
+
+    /// Merges again the groups [`SceneAccel::take_merges`] returned, after
+    /// the bottom levels grew; whether there were any (the top level is
+    /// then rebuilt).
+    pub(crate) fn merge_again(&mut self, groups: Vec<Vec<usize>>) -> bool {
+        if groups.is_empty() {
+            return false;
+        }
+        let (merges, inputs, flat) = self.merge_parts();
+        let leads = merges.merge_again(groups, &inputs, flat);
+        self.write_lead_transforms(leads);
+        self.rebuild_tlas();
+        true
     }
 }
