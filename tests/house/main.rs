@@ -44,16 +44,6 @@ const KNOWN_CYCLES: &[(&[&str], &str)] = &[
         ],
         "play::App keeps its fields in lib.rs and its impl in the files lib.rs imports; left to the play crate's owners",
     ),
-    (
-        &[
-            "crates/trace/src/bounce.rs",
-            "crates/trace/src/coherent.rs",
-            "crates/trace/src/light.rs",
-            "crates/trace/src/portal.rs",
-            "crates/trace/src/shade.rs",
-        ],
-        "light, portal, shade and bounce call each other (SampleId, the path visitor, albedo, the coherent walk); not split yet",
-    ),
 ];
 
 fn crates(repo: &Path) -> Vec<Crate> {

@@ -13,7 +13,7 @@
 
 use glam::Vec3;
 
-use crate::light::{SampleId, concentric_disk};
+use crate::sample::{SampleId, concentric_disk};
 
 /// PCG's output hash of one word (O'Neill's `pcg32` permutation).
 pub fn pcg_hash(v: u32) -> u32 {

@@ -12,70 +12,13 @@ use accel::FlatScene;
 use accel::layout::{Frame, NO_LINK};
 use glam::Vec3;
 
-use crate::light::{LightPaths, SampleId, Shadows, shadow_ray};
+use crate::light::{LightPaths, SampleId, Shadows, shadow_ray, surface_lit};
 use crate::packet::{self, LANES};
-use crate::portal::{continue_through, reflect};
+use crate::path::Ahead;
+use crate::portal::{Traced, continue_through, reflect};
 use crate::rim::on_rim;
-use crate::shade::{shading_normal, surface_lit};
+use crate::shade::shading_normal;
 use crate::traverse::{Hit, Ray};
-
-/// A segment traced ahead: its ray, the instance it skips, its closest hit.
-type Segment = (Ray, u32, Option<Hit>);
-
-/// What a packet traced ahead for one path: its camera ray's closest hit,
-/// the segment past the portal or mirror that ray entered, and the shadow
-/// rays of the point it is shaded at.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Ahead {
-    pub segments: Traced,
-    pub shadows: Option<Shadows>,
-}
-
-impl Ahead {
-    /// Nothing traced ahead.
-    #[inline(always)]
-    pub fn none() -> Ahead {
-        Ahead {
-            segments: Traced {
-                first: None,
-                later: None,
-            },
-            shadows: None,
-        }
-    }
-}
-
-/// Segments traced ahead, until the path asks for them: the first one's
-/// closest hit (the caller's own ray, so it is given without a check) and
-/// a later segment's ray, the instance it skips and its closest hit.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Traced {
-    first: Option<Option<Hit>>,
-    later: Option<Segment>,
-}
-
-impl Traced {
-    pub const NONE: Traced = Traced {
-        first: None,
-        later: None,
-    };
-
-    /// The closest hit of the path's next segment, `ray` skipping `skip`,
-    /// if it was traced ahead (each answer is given once).
-    #[inline(always)]
-    pub fn segment(&mut self, ray: &Ray, skip: u32) -> Option<Option<Hit>> {
-        if let Some(hit) = self.first.take() {
-            return Some(hit);
-        }
-        match self.later {
-            Some((traced, s, hit)) if s == skip && traced == *ray => {
-                self.later = None;
-                Some(hit)
-            }
-            _ => None,
-        }
-    }
-}
 
 /// Traces a quad's camera rays `rays` (sample `samples` of each lane) and
 /// what follows them coherently into `ahead`. The lanes of `inside` are

@@ -35,34 +35,12 @@ pub use accel::LightPaths;
 use accel::layout::{Frame, LightPath, Link};
 use glam::Vec3;
 
-use crate::camera::sample_offset;
 use crate::portal::{PathVisitor, follow};
+pub use crate::sample::SampleId;
+use crate::sample::concentric_disk;
+use crate::shade::{albedo, irradiance, shading_normal};
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit, instance_hit};
 use crate::vec::{max_abs_component, transform_point};
-
-/// Which sample of which pixel a path belongs to: area lights are
-/// stratified over the pixel's samples, bounces draw from it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct SampleId {
-    pub pixel: [u32; 2],
-    pub index: u32,
-    pub count: u32,
-}
-
-impl SampleId {
-    /// The only sample of pixel (0, 0): a path traced on its own.
-    pub const SINGLE: SampleId = SampleId {
-        pixel: [0, 0],
-        index: 0,
-        count: 1,
-    };
-
-    /// The sample's point of the unit square for area lights: the same
-    /// stratified set as the pixel offsets ([`sample_offset`]).
-    pub fn light_square(&self) -> (f32, f32) {
-        sample_offset(self.index, self.count.max(1))
-    }
-}
 
 /// The frame's lighting features beyond the seed's model (shadows, light
 /// through portals, bounces, mirrors), by name: what a renderer that has
@@ -141,7 +119,7 @@ pub(crate) fn lit_known(
     known: Option<&Shadows>,
 ) -> Vec3 {
     if frame.shadows == 0 {
-        return crate::shade::irradiance(frame, point, normal);
+        return irradiance(frame, point, normal);
     }
     let known = known.filter(|k| k.point == point && k.normal == normal);
     let mut sum = Vec3::splat(frame.ambient);
@@ -165,6 +143,26 @@ pub(crate) fn lit_known(
         sum += Vec3::from(path.colour) * cos;
     }
     sum
+}
+
+/// Shaded colour of a non-portal surface with the frame's lighting
+/// (shadows, light through portals); with shadows off it is
+/// [`crate::shade::surface_colour`], bit for bit. `known` may hold its shadow rays'
+/// answers, traced ahead.
+#[inline(always)]
+pub fn surface_lit(
+    scene: &FlatScene,
+    frame: &Frame,
+    lights: &LightPaths,
+    hit: &Hit,
+    ray: &Ray,
+    sample: SampleId,
+    known: Option<&Shadows>,
+) -> Vec3 {
+    let point = ray.origin + ray.dir * hit.t;
+    let normal = shading_normal(scene, hit, ray.dir);
+    let light = lit_known(scene, frame, lights, point, normal, sample, known);
+    albedo(scene, hit, point) * light
 }
 
 /// The straight shadow ray [`lit`] traces from `point` (normal `normal`)
@@ -209,21 +207,6 @@ fn aim(path: &LightPath, point: Vec3, square: (f32, f32)) -> Vec3 {
     let (a, b) = w.any_orthonormal_pair();
     let (dx, dy) = concentric_disk(square);
     position + (a * dx + b * dy) * path.radius
-}
-
-/// Shirley–Chiu's map of the unit square onto the unit disk.
-pub fn concentric_disk((u, v): (f32, f32)) -> (f32, f32) {
-    let (x, y) = (2.0 * u - 1.0, 2.0 * v - 1.0);
-    if x == 0.0 && y == 0.0 {
-        return (0.0, 0.0);
-    }
-    let quarter = std::f32::consts::FRAC_PI_4;
-    let (r, phi) = if x.abs() > y.abs() {
-        (x, quarter * (y / x))
-    } else {
-        (y, 2.0 * quarter - quarter * (x / y))
-    };
-    (r * phi.cos(), r * phi.sin())
 }
 
 /// Whether a shadow ray from `origin` (just off the surface) towards

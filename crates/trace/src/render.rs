@@ -9,9 +9,9 @@ use image::RgbaImage;
 use rayon::prelude::*;
 
 use crate::camera::{PixelRays, primary_ray};
-use crate::coherent::{Ahead, first_segment_colour, trace_quad};
+use crate::coherent::{first_segment_colour, trace_quad};
 use crate::light::{LightPaths, SampleId};
-use crate::portal::{trace_sample, trace_sample_from};
+use crate::path::{Ahead, trace_sample, trace_sample_from};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RenderStats {

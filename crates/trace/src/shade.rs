@@ -1,13 +1,13 @@
 //! Diffuse shading (`wgsl/shade.wgsl`): albedo × Σ light colour × max(N·L, 0)
-//! plus the ambient floor. [`irradiance`] is the seed's model, without
-//! shadows; [`surface_lit`] adds what `crate::light` decides (shadows and
-//! light through portals) when the frame asks for it.
+//! plus the ambient floor, and what it reads of a hit (its shading normal
+//! and albedo). [`irradiance`] is the seed's model, without shadows;
+//! `crate::light::surface_lit` adds what `crate::light` decides (shadows
+//! and light through portals) when the frame asks for it.
 
 use accel::FlatScene;
 use accel::layout::Frame;
 use glam::Vec3;
 
-use crate::light::{LightPaths, SampleId, Shadows, lit_known};
 use crate::rim::{on_rim, rim_colour};
 use crate::traverse::Hit;
 use crate::vec::{transform_normal, v3};
@@ -38,26 +38,6 @@ pub fn irradiance(frame: &Frame, point: Vec3, normal: Vec3) -> Vec3 {
         sum += Vec3::from(light.colour) * normal.dot(to_light).max(0.0);
     }
     sum
-}
-
-/// Shaded colour of a non-portal surface with the frame's lighting
-/// (shadows, light through portals); with shadows off it is
-/// [`surface_colour`], bit for bit. `known` may hold its shadow rays'
-/// answers, traced ahead.
-#[inline(always)]
-pub fn surface_lit(
-    scene: &FlatScene,
-    frame: &Frame,
-    lights: &LightPaths,
-    hit: &Hit,
-    ray: &crate::Ray,
-    sample: SampleId,
-    known: Option<&Shadows>,
-) -> Vec3 {
-    let point = ray.origin + ray.dir * hit.t;
-    let normal = shading_normal(scene, hit, ray.dir);
-    let light = lit_known(scene, frame, lights, point, normal, sample, known);
-    albedo(scene, hit, point) * light
 }
 
 /// Shaded colour of a non-portal surface, unshadowed.
