@@ -25,6 +25,7 @@
 //! its first hit a lane's interval is its own, so it enters every box its
 //! own traversal would), so a lane simply stops at its first hit.
 
+mod lanes;
 mod quad;
 
 use accel::FlatScene;
@@ -32,7 +33,7 @@ use glam::BVec4A;
 
 use crate::traverse::{Hit, NO_INSTANCE, Ray, closest_hit};
 
-pub use quad::LANES;
+pub use lanes::LANES;
 
 /// The closest hits of four fresh rays (no instance skipped), each exactly
 /// `closest_hit(scene, &rays[k], NO_INSTANCE, edge)`.
