@@ -55,6 +55,23 @@ struct Shader<'a, F> {
     on_segment: F,
 }
 
+impl<F> Shader<'_, F> {
+    /// The colour of surface `hit` under the frame's lighting, with the
+    /// shadow rays traced ahead for it.
+    #[inline(always)]
+    fn own_colour(&self, ray: &Ray, hit: &Hit) -> Vec3 {
+        surface_lit(
+            self.scene,
+            self.frame,
+            self.lights,
+            hit,
+            ray,
+            self.sample,
+            self.shadows,
+        )
+    }
+}
+
 impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
     type Out = Vec3;
 
@@ -71,15 +88,7 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
     #[inline(always)]
     fn surface(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
         if self.bounces_left == 0 {
-            let colour = surface_lit(
-                self.scene,
-                self.frame,
-                self.lights,
-                hit,
-                ray,
-                self.sample,
-                self.shadows,
-            );
+            let colour = self.own_colour(ray, hit);
             return self.added + self.weight * colour;
         }
         let point = ray.origin + ray.dir * hit.t;
@@ -121,15 +130,7 @@ impl<F: FnMut(&Ray)> PathVisitor for Shader<'_, F> {
     #[inline(always)]
     fn mirror(&mut self, ray: &Ray, hit: &Hit, r: f32, next: Ray) -> Option<Ray> {
         if r < 1.0 {
-            let own = surface_lit(
-                self.scene,
-                self.frame,
-                self.lights,
-                hit,
-                ray,
-                self.sample,
-                self.shadows,
-            );
+            let own = self.own_colour(ray, hit);
             self.added += self.weight * own * (1.0 - r);
         }
         self.weight *= r;
