@@ -1,6 +1,6 @@
 // Direct light with shadows and diffuse bounces (crates/trace/src/light.rs,
-// crates/trace/src/bounce.rs): the same sample points, aims and hashes as
-// the CPU, so the kernel draws the CPU's numbers.
+// crates/trace/src/sample.rs, crates/trace/src/bounce.rs): the same sample
+// points, aims and hashes as the CPU, so the kernel draws the CPU's numbers.
 
 // Which sample of which pixel a path belongs to (trace::light::SampleId).
 struct SampleId {

@@ -1,4 +1,5 @@
-// The bounded portal-hop loop (crates/trace/src/portal.rs).
+// The bounded portal-hop loop and the shading along it
+// (crates/trace/src/portal.rs, crates/trace/src/path.rs).
 
 struct Path {
     colour: vec3<f32>,
