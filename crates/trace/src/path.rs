@@ -28,8 +28,13 @@ impl Ahead {
     /// Nothing traced ahead.
     #[inline(always)]
     pub fn none() -> Ahead {
+        // Field by field, not `Traced::NONE`: a constant is copied in with
+        // a call to memcpy, and the render makes one of these per lane.
         Ahead {
-            segments: Traced::NONE,
+            segments: Traced {
+                first: None,
+                later: None,
+            },
             shadows: None,
         }
     }
