@@ -20,33 +20,7 @@ use std::path::Path;
 /// Cycles still standing, each the full set of files it joins and why it
 /// is left. Shrink it: a cycle that changes or goes away fails the test
 /// until its entry is updated or removed, and a cycle not listed fails it.
-const KNOWN_CYCLES: &[(&[&str], &str)] = &[
-    (
-        &[
-            "crates/accel/src/flat/merge.rs",
-            "crates/accel/src/flat/mod.rs",
-        ],
-        "SceneAccel is defined in flat/mod.rs, which calls merge.rs, whose impl SceneAccel adds the merge step; not split yet",
-    ),
-    (
-        &[
-            "crates/trace/src/bounce.rs",
-            "crates/trace/src/coherent.rs",
-            "crates/trace/src/light.rs",
-            "crates/trace/src/portal.rs",
-            "crates/trace/src/shade.rs",
-        ],
-        "light, portal, shade and bounce call each other (SampleId, the path visitor, albedo, the coherent walk); not split yet",
-    ),
-    (
-        &[
-            "crates/world/src/ball.rs",
-            "crates/world/src/walk.rs",
-            "crates/world/src/world.rs",
-        ],
-        "World holds Balls while ball.rs and walk.rs extend World, and ball.rs reads walk's GRAVITY; not split yet",
-    ),
-];
+const KNOWN_CYCLES: &[(&[&str], &str)] = &[];
 
 fn crates(repo: &Path) -> Vec<Crate> {
     let mut out = vec![Crate::load(repo, "raygate", "src/main.rs")];
