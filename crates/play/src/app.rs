@@ -18,7 +18,7 @@ use world::World;
 use crate::events::{self, Action};
 use crate::gfx::Gfx;
 use crate::gun::Gun;
-use crate::hooks::Hooks;
+use crate::hooks::{self, Hooks};
 use crate::host::{Host, News};
 use crate::hud::Controls;
 use crate::level;
@@ -220,14 +220,13 @@ impl App {
             self.pilot.step(&self.world, dt, hops);
         }
         self.world.step_balls(hops);
-        // What the gun said this frame (a click or a script's shot) shows
-        // on the HUD.
-        if let (Some(message), Some(gfx)) = (self.gun.message.take(), self.gfx.as_mut()) {
-            gfx.hud.message(message);
-        }
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(());
         };
+        // What the gun said (a click or a script's shot) shows on the HUD.
+        if let Some(message) = self.gun.message.take() {
+            gfx.hud.message(message);
+        }
         let scene = Scene {
             world: &mut self.world,
             camera: &self.pilot.camera,
@@ -377,7 +376,7 @@ impl ApplicationHandler for App {
             self.opened(event_loop, opened);
         }
         if self.hooks.take_minimised() {
-            idle();
+            hooks::idle();
             if let Some(size) = self.gfx.as_ref().map(|g| g.window.inner_size())
                 && let Err(e) = self.resize(size)
             {
@@ -389,16 +388,9 @@ impl ApplicationHandler for App {
         {
             if gfx.minimised {
                 // Nothing to draw; don't spin.
-                idle();
+                hooks::idle();
             }
             gfx.window.request_redraw();
         }
     }
-}
-
-/// Waits a frame's time natively; a browser paces the page itself (and
-/// cannot sleep).
-fn idle() {
-    #[cfg(not(target_arch = "wasm32"))]
-    std::thread::sleep(std::time::Duration::from_millis(16));
 }

@@ -216,3 +216,10 @@ mod tests {
         }
     }
 }
+
+/// Waits a frame's time natively, while there is nothing to draw; a
+/// browser paces the page itself (and cannot sleep).
+pub fn idle() {
+    #[cfg(not(target_arch = "wasm32"))]
+    std::thread::sleep(std::time::Duration::from_millis(16));
+}

@@ -227,16 +227,7 @@ pub fn travel(
                 normal,
             } => {
                 contacts += 1;
-                let facing = -normal.dot(seg.dir);
-                let back = if facing > 0.0 {
-                    rules.radius * pose.scale / facing
-                } else {
-                    t
-                };
-                let stop = (t - back).max(0.0);
-                pose.position = seg.origin + seg.dir * stop;
-                let left = seg.dir * (seg.t_max - stop);
-                rest = left - normal * left.dot(normal);
+                rest = slide(&mut pose, &seg, t, normal, rules.radius);
             }
         }
         if rest == Vec3::ZERO {
@@ -261,6 +252,22 @@ pub fn travel(
         crossed,
         contacts,
     }
+}
+
+/// A leg along `seg` blocked at `t` by a surface facing `normal`: the body
+/// stops `radius` (scaled) short of it, and what is left of the leg slides
+/// along the surface (returned).
+fn slide(pose: &mut Pose, seg: &Ray, t: f32, normal: Vec3, radius: f32) -> Vec3 {
+    let facing = -normal.dot(seg.dir);
+    let back = if facing > 0.0 {
+        radius * pose.scale / facing
+    } else {
+        t
+    };
+    let stop = (t - back).max(0.0);
+    pose.position = seg.origin + seg.dir * stop;
+    let left = seg.dir * (seg.t_max - stop);
+    left - normal * left.dot(normal)
 }
 
 /// Whether `pose` can travel on in `f32`: a finite position within the
