@@ -190,6 +190,13 @@ fn resident_kib() -> Option<u64> {
     line.split_whitespace().nth(1)?.parse().ok()
 }
 
+/// Waits a frame's time natively, while there is nothing to draw; a
+/// browser paces the page itself (and cannot sleep).
+pub fn idle() {
+    #[cfg(not(target_arch = "wasm32"))]
+    std::thread::sleep(std::time::Duration::from_millis(16));
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -215,11 +222,4 @@ mod tests {
             assert!(resident_kib().is_some_and(|k| k > 0));
         }
     }
-}
-
-/// Waits a frame's time natively, while there is nothing to draw; a
-/// browser paces the page itself (and cannot sleep).
-pub fn idle() {
-    #[cfg(not(target_arch = "wasm32"))]
-    std::thread::sleep(std::time::Duration::from_millis(16));
 }

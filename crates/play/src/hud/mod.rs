@@ -76,7 +76,9 @@ impl Hud {
         self.message = Some((text, Instant::now()));
     }
 
-    /// The last message the HUD was given, shown or since gone.
+    /// The last message the HUD was given, shown or since gone (for the
+    /// exit line, which a page does not print).
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     pub fn last_message(&self) -> Option<&str> {
         self.last_message.as_deref()
     }
