@@ -2,7 +2,20 @@
 //! encoders of its methods (texture, stencil, the hybrid's first hits):
 //! they read it and never the renderer that calls them.
 
+use accel::layout::Frame;
+
 use crate::meshes::DrawInstance;
+use crate::plan::View;
+use crate::targets::Targets;
+
+/// One frame's drawing as a method's encoder reads it: what its passes
+/// bind and draw, the render targets, the planned views and the frame.
+pub(crate) struct FrameDraw<'a> {
+    pub(crate) inputs: PassInputs<'a>,
+    pub(crate) targets: &'a Targets,
+    pub(crate) views: &'a [View],
+    pub(crate) frame: &'a Frame,
+}
 
 pub(crate) struct PassInputs<'a> {
     /// Group 0: the scene.
@@ -20,6 +33,18 @@ impl PassInputs<'_> {
     pub(crate) fn bind_common(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_bind_group(0, self.scene, &[]);
         pass.set_bind_group(2, self.placeholder, &[]);
+    }
+
+    /// Every mesh that is not a portal, but instance `skip` (the exit a
+    /// view looks out of, which its rays never hit).
+    pub(crate) fn draw_surfaces(&self, pass: &mut wgpu::RenderPass<'_>, skip: u32) {
+        for d in self
+            .draws
+            .iter()
+            .filter(|d| !d.portal && d.instance != skip)
+        {
+            pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
+        }
     }
 
     /// Group 1 at view `id`'s record.

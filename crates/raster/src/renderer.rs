@@ -14,7 +14,7 @@ use image::RgbaImage;
 use crate::device::RasterDevice;
 use crate::layouts::Layouts;
 use crate::meshes::{DrawInstance, draw_list};
-use crate::pass::PassInputs;
+use crate::pass::{FrameDraw, PassInputs};
 use crate::pipelines::{Builder, Pipelines};
 use crate::plan::{PlanOptions, View, plan};
 use crate::scene::{scene_bind_group, storage};
@@ -288,18 +288,15 @@ impl RasterRenderer {
         if let Some(timer) = timer {
             timer.mark(&mut encoder, &targets.output_view, 0);
         }
+        let draw = FrameDraw {
+            inputs: self.pass_inputs(),
+            targets,
+            views: &views,
+            frame,
+        };
         match (options.method, &pipelines.stencil) {
-            (Method::Texture, _) => crate::texture::encode(
-                &self.pass_inputs(),
-                &pipelines.texture,
-                targets,
-                &mut encoder,
-                &views,
-                frame,
-            ),
-            (Method::Stencil, Some(p)) => {
-                crate::stencil::encode(&self.pass_inputs(), p, targets, &mut encoder, &views, frame)
-            }
+            (Method::Texture, _) => crate::texture::encode(&draw, &pipelines.texture, &mut encoder),
+            (Method::Stencil, Some(p)) => crate::stencil::encode(&draw, p, &mut encoder),
             (Method::Stencil, None) => unreachable!("checked: the device has the stencil format"),
         }
         self.encode_resolve(targets, &mut encoder);

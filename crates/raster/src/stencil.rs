@@ -6,21 +6,15 @@
 //! its view drew, its depth replaces the view's and the stencil goes back
 //! to L.
 
-use accel::layout::Frame;
-
-use crate::pass::PassInputs;
+use crate::pass::FrameDraw;
 use crate::pipelines::StencilPipelines;
-use crate::plan::View;
-use crate::targets::Targets;
 
 pub(crate) fn encode(
-    r: &PassInputs<'_>,
+    job: &FrameDraw<'_>,
     p: &StencilPipelines,
-    t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
-    views: &[View],
-    frame: &Frame,
 ) {
+    let (t, frame) = (job.targets, job.frame);
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("raster-stencil frame"),
         color_attachments: &[Some(t.fog_cleared(&t.colour.view, frame.fog_colour))],
@@ -43,50 +37,38 @@ pub(crate) fn encode(
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    r.bind_common(&mut pass);
-    draw_view(r, p, t, &mut pass, views, frame, 0);
+    job.inputs.bind_common(&mut pass);
+    draw_view(job, p, &mut pass, 0);
 }
 
 /// Sets the scissor and view of view `id`; false when it covers no pixel.
-fn enter(
-    r: &PassInputs<'_>,
-    t: &Targets,
-    pass: &mut wgpu::RenderPass<'_>,
-    views: &[View],
-    id: usize,
-) -> bool {
-    let (x, y, w, h) = views[id].rect.scissor(t.width, t.height);
+fn enter(job: &FrameDraw<'_>, pass: &mut wgpu::RenderPass<'_>, id: usize) -> bool {
+    let (x, y, w, h) = job.views[id]
+        .rect
+        .scissor(job.targets.width, job.targets.height);
     if w == 0 || h == 0 {
         return false;
     }
     pass.set_scissor_rect(x, y, w, h);
-    r.bind_view(pass, id);
+    job.inputs.bind_view(pass, id);
     true
 }
 
 fn draw_view(
-    r: &PassInputs<'_>,
+    job: &FrameDraw<'_>,
     p: &StencilPipelines,
-    t: &Targets,
     pass: &mut wgpu::RenderPass<'_>,
-    views: &[View],
-    frame: &Frame,
     id: usize,
 ) {
-    let view = &views[id];
+    let (r, frame) = (&job.inputs, job.frame);
+    let view = &job.views[id];
     let level = view.level;
-    if !enter(r, t, pass, views, id) {
+    if !enter(job, pass, id) {
         return;
     }
     pass.set_stencil_reference(level);
     pass.set_pipeline(&p.surface);
-    for d in r
-        .draws
-        .iter()
-        .filter(|d| !d.portal && d.instance != view.skip)
-    {
-        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
-    }
+    r.draw_surfaces(pass, view.skip);
     // Rims first, so that a portal's marking leaves them drawn.
     let rims = r.draws.iter().filter(|d| d.rim && d.instance != view.skip);
     pass.set_pipeline(&p.rim);
@@ -114,8 +96,8 @@ fn draw_view(
         pass.set_stencil_reference(level + 1);
         pass.set_pipeline(&p.fog);
         pass.draw(0..3, 0..1);
-        draw_view(r, p, t, pass, views, frame, child);
-        enter(r, t, pass, views, id);
+        draw_view(job, p, pass, child);
+        enter(job, pass, id);
         pass.set_stencil_reference(level + 1);
         if frame.fog_per_hop > 0.0 {
             pass.set_pipeline(&p.scale_keep);

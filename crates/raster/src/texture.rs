@@ -2,36 +2,27 @@
 //! texture, children first (deepest level first), so a portal samples a
 //! finished view of what lies beyond it at its own pixel.
 
-use accel::layout::Frame;
-
-use crate::pass::PassInputs;
+use crate::pass::FrameDraw;
 use crate::pipelines::TexturePipelines;
-use crate::plan::View;
-use crate::targets::Targets;
 
 pub(crate) fn encode(
-    r: &PassInputs<'_>,
+    job: &FrameDraw<'_>,
     p: &TexturePipelines,
-    t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
-    views: &[View],
-    frame: &Frame,
 ) {
-    encode_view(r, p, t, encoder, views, frame, 0);
+    encode_view(job, p, encoder, 0);
 }
 
 fn encode_view(
-    r: &PassInputs<'_>,
+    job: &FrameDraw<'_>,
     p: &TexturePipelines,
-    t: &Targets,
     encoder: &mut wgpu::CommandEncoder,
-    views: &[View],
-    frame: &Frame,
     id: usize,
 ) {
-    let view = &views[id];
+    let (r, t, frame) = (&job.inputs, job.targets, job.frame);
+    let view = &job.views[id];
     for &(_, child) in &view.children {
-        encode_view(r, p, t, encoder, views, frame, child);
+        encode_view(job, p, encoder, child);
     }
     let target = match view.level {
         0 => &t.colour.view,
@@ -60,13 +51,7 @@ fn encode_view(
     r.bind_common(&mut pass);
     r.bind_view(&mut pass, id);
     pass.set_pipeline(&p.surface);
-    for d in r
-        .draws
-        .iter()
-        .filter(|d| !d.portal && d.instance != view.skip)
-    {
-        pass.draw(3 * d.first..3 * d.end, d.instance..d.instance + 1);
-    }
+    r.draw_surfaces(&mut pass, view.skip);
     for (index, d) in r.draws.iter().enumerate() {
         if !d.portal || d.instance == view.skip {
             continue;
@@ -75,7 +60,7 @@ fn encode_view(
             pass.set_pipeline(&p.terminal);
         } else if let Some(&(_, child)) = view.children.iter().find(|(i, _)| *i == index) {
             pass.set_pipeline(&p.portal);
-            let slot = &t.pool[view.level as usize][views[child].slot];
+            let slot = &t.pool[view.level as usize][job.views[child].slot];
             pass.set_bind_group(2, &slot.group, &[]);
         } else {
             // Out of this view: nothing of it can show.
