@@ -19,10 +19,12 @@ use crate::measure::Stats;
 use crate::support::level;
 use crate::{HEIGHT, WIDTH, camera, frame_for, pairs_level};
 
-/// Both renderers' GPU and wall times on one frame.
+/// Both renderers' GPU and wall times on one frame, and the hybrid's
+/// raster pass alone (inside its GPU time).
 struct Timing {
     rt: Stats,
     hybrid: Stats,
+    raster_pass: Stats,
     rt_wall: Stats,
     hybrid_wall: Stats,
 }
@@ -56,7 +58,7 @@ fn time(
     rt.render(frame).unwrap();
     hybrid.render(frame).unwrap();
     let mut image = hybrid.render(frame).unwrap().image;
-    let mut ms: [Vec<f64>; 4] = Default::default();
+    let mut ms: [Vec<f64>; 5] = Default::default();
     for round in 0..runs {
         crate::progress::tick();
         // Who goes first alternates too.
@@ -69,6 +71,7 @@ fn time(
                 let out = hybrid.render(frame).unwrap();
                 ms[1].extend(out.gpu_ms);
                 ms[3].push(out.wall_ms);
+                ms[4].extend(hybrid.visibility_gpu_ms());
                 image = out.image;
             }
         }
@@ -77,6 +80,7 @@ fn time(
     let timing = Timing {
         rt: stats(&ms[0]),
         hybrid: stats(&ms[1]),
+        raster_pass: stats(&ms[4]),
         rt_wall: stats(&ms[2]),
         hybrid_wall: stats(&ms[3]),
     };
@@ -99,13 +103,14 @@ fn measure(ctx: &::gpu::GpuContext, accel: &SceneAccel, frame: &Frame, runs: usi
 fn print(label: &str, p: &Point) {
     let t = |t: &Timing| {
         format!(
-            "{:.2} / {:.2} ({:.1}) | {:.2} / {:.2} ({:.1}) | {:.2}",
+            "{:.2} / {:.2} ({:.1}) | {:.2} / {:.2} ({:.1}) | {:.2} | {:.2}",
             t.rt.median,
             t.rt.p95,
             t.rt_wall.median,
             t.hybrid.median,
             t.hybrid.p95,
             t.hybrid_wall.median,
+            t.raster_pass.median,
             t.hybrid.median / t.rt.median
         )
     };
@@ -122,11 +127,13 @@ fn print(label: &str, p: &Point) {
 /// portal-free view of two large meshes (the raster pass at its dearest).
 pub fn sweep(ctx: &::gpu::GpuContext, runs: usize) {
     say!("\n## Hybrid against rt by portal-pixel share (max_hops 16)\n");
-    say!("GPU ms median / p95 (wall median); hybrid / rt of the GPU medians.\n");
     say!(
-        "| level, distance | portal pixels | seed-lit rt ms | hybrid ms | hybrid / rt | lit rt ms | hybrid ms | hybrid / rt | hybrid off (lit) |"
+        "GPU ms median / p95 (wall median); the hybrid's raster pass alone (median, inside its GPU time); hybrid / rt of the GPU medians.\n"
     );
-    say!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    say!(
+        "| level, distance | portal pixels | seed-lit rt ms | hybrid ms | its raster pass | hybrid / rt | lit rt ms | hybrid ms | its raster pass | hybrid / rt | hybrid off (lit) |"
+    );
+    say!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let flat = pairs_level(1, "");
     let accel = SceneAccel::build(&flat, BuildQuality::default());
     for d in [16.0, 4.0, 2.0, 1.0, 0.5] {
