@@ -24,12 +24,14 @@ pub(crate) fn near_reach(frame: &accel::layout::Frame, near: f64) -> f64 {
     2.0 * near * (length(frame.forward) + length(frame.right) + length(frame.up))
 }
 
-/// A mesh is drawn as its box when it has more than this many triangles
-/// per pixel its box can cover: on llvmpipe a rasterised triangle costs
-/// about a quarter of what tracing a primary ray instead of reconstructing
-/// it does (the close-up's 338 k triangles took about 30 ms to rasterise
-/// at 320×180, its 57 600 primary rays about 25 ms to trace).
-pub const TRIANGLES_PER_TRACED_PIXEL: f64 = 4.0;
+/// A mesh is drawn as its box when it has more triangles than pixels its
+/// box can cover: the break-even measured on llvmpipe, where rasterising
+/// one of a dense mesh's triangles costs about what reconstructing one of
+/// its box's pixels saves against tracing it (`cargo bench --bench
+/// raster_vs_rt -- crossover`, the close-up's raster pass and hybrid
+/// frame with the bunny drawn and as its box). A GPU's rasteriser would
+/// move it far up.
+pub const TRIANGLES_PER_TRACED_PIXEL: f64 = 1.0;
 
 /// How much a proxy box grows, relative to its extent.
 const GROWTH: f64 = 1e-4;
