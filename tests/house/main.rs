@@ -17,11 +17,6 @@ use modules::Crate;
 use std::collections::BTreeSet;
 use std::path::Path;
 
-/// Cycles still standing, each the full set of files it joins and why it
-/// is left. Shrink it: a cycle that changes or goes away fails the test
-/// until its entry is updated or removed, and a cycle not listed fails it.
-const KNOWN_CYCLES: &[(&[&str], &str)] = &[];
-
 fn crates(repo: &Path) -> Vec<Crate> {
     let mut out = vec![Crate::load(repo, "raygate", "src/main.rs")];
     let mut dirs: Vec<_> = std::fs::read_dir(repo.join("crates"))
@@ -41,8 +36,8 @@ fn crates(repo: &Path) -> Vec<Crate> {
     out
 }
 
-/// Every cycle as its set of file names, with a report of its edges.
-fn found_cycles() -> Vec<(BTreeSet<String>, String)> {
+/// A report of every cycle: its crate, its files and the edges that make it.
+fn cycle_reports() -> Vec<String> {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
     for krate in crates(repo) {
@@ -61,7 +56,7 @@ fn found_cycles() -> Vec<(BTreeSet<String>, String)> {
                     report += &format!("    {a}:{line} → {b} ({path})\n");
                 }
             }
-            out.push((names, report));
+            out.push(report);
         }
     }
     out
@@ -69,30 +64,8 @@ fn found_cycles() -> Vec<(BTreeSet<String>, String)> {
 
 #[test]
 fn no_file_level_import_cycles() {
-    let found = found_cycles();
-    let known: Vec<BTreeSet<String>> = KNOWN_CYCLES
-        .iter()
-        .map(|(files, _)| files.iter().map(|s| s.to_string()).collect())
-        .collect();
-    let mut problems = String::new();
-    for (names, report) in &found {
-        if !known.contains(names) {
-            problems += &format!("new cycle\n{report}");
-        }
-    }
-    for files in &known {
-        if !found.iter().any(|(names, _)| names == files) {
-            let list: Vec<_> = files.iter().cloned().collect();
-            problems += &format!(
-                "known cycle gone or changed, update KNOWN_CYCLES: {}\n",
-                list.join(" ↔ ")
-            );
-        }
-    }
-    for (_, report) in &found {
-        eprint!("{report}");
-    }
-    assert!(problems.is_empty(), "{problems}");
+    let reports = cycle_reports();
+    assert!(reports.is_empty(), "import cycles:\n{}", reports.concat());
 }
 
 /// The scan sees what it must: a parent and child that name each other
