@@ -62,6 +62,26 @@ fn showing_scene0(browser: &Browser) -> Value {
     browser.wait_for("frames", Duration::from_secs(240), frames_presented(2))
 }
 
+/// Waits until the page shows level `name` (`what`, in a timeout's
+/// message), neither failed nor refused, and draws two more frames of it.
+fn replaced_by(browser: &Browser, what: &str, name: &str) {
+    let state = browser.wait_for(what, Duration::from_secs(240), |s| {
+        !s["failed"].is_null()
+            || s["refused"].as_array().is_some_and(|r| !r.is_empty())
+            || s["level"].as_str() == Some(name)
+    });
+    assert!(
+        state["failed"].is_null() && state["refused"].as_array().is_some_and(Vec::is_empty),
+        "{what}: {state}"
+    );
+    let before = state["presented"].as_u64().unwrap();
+    browser.wait_for(
+        "its frames",
+        Duration::from_secs(120),
+        frames_presented(before + 2),
+    );
+}
+
 /// The page's canvas after a few frames of `level`, without the HUD.
 fn page_image(browser: &Browser, level: &str) -> image::RgbaImage {
     let name = level.trim_end_matches(".txt");
@@ -283,21 +303,7 @@ fn a_gltf_level_opened_on_the_page_replaces_the_one_shown() {
     let gltf = level_path("blender-gallery.glb");
     browser.send_keys("#file", gltf.to_str().unwrap());
     let expected = scene::Level::load(&gltf).unwrap().name;
-    let state = browser.wait_for("the glTF level", Duration::from_secs(240), |s| {
-        !s["failed"].is_null()
-            || s["refused"].as_array().is_some_and(|r| !r.is_empty())
-            || s["level"].as_str() == Some(expected.as_str())
-    });
-    assert!(
-        state["failed"].is_null() && state["refused"].as_array().is_some_and(Vec::is_empty),
-        "{state}"
-    );
-    let before = state["presented"].as_u64().unwrap();
-    browser.wait_for(
-        "its frames",
-        Duration::from_secs(120),
-        frames_presented(before + 2),
-    );
+    replaced_by(&browser, "the glTF level", &expected);
 }
 
 #[test]
@@ -314,21 +320,7 @@ fn files_dropped_on_the_page_open_as_a_level() {
          document.body.dispatchEvent(new DragEvent('drop', {{ dataTransfer: data, bubbles: true, cancelable: true }}));",
         level = "% Camera: 0 0 -6 0 0 0 45\nbox 0 0 0 0 0 0 1 1 1\nsphere 2 0 0 0 0 0 1 1 1\n",
     ));
-    let state = browser.wait_for("the dropped level", Duration::from_secs(240), |s| {
-        !s["failed"].is_null()
-            || s["refused"].as_array().is_some_and(|r| !r.is_empty())
-            || s["level"].as_str() == Some("dropped")
-    });
-    assert!(
-        state["failed"].is_null() && state["refused"].as_array().is_some_and(Vec::is_empty),
-        "{state}"
-    );
-    let before = state["presented"].as_u64().unwrap();
-    browser.wait_for(
-        "its frames",
-        Duration::from_secs(120),
-        frames_presented(before + 2),
-    );
+    replaced_by(&browser, "the dropped level", "dropped");
 }
 
 #[test]

@@ -111,24 +111,26 @@ fn short(e: RasterError) -> String {
     }
 }
 
-fn kernel_safety(out: &::gpu::RenderOutput) -> Option<f64> {
-    out.poison_gpu_ms.map(|clear| clear + out.check_ms)
+/// A frame of the kernel, traced or hybrid: one view, and its safety
+/// work (the poison clear and the unwritten-pixel scan) timed apart.
+fn kernel_sample(out: ::gpu::RenderOutput) -> Sample {
+    Sample {
+        gpu: out.gpu_ms,
+        wall: out.wall_ms,
+        safety: out.poison_gpu_ms.map(|clear| clear + out.check_ms),
+        image: out.image,
+        views: 1,
+    }
 }
 
 impl Live {
     fn render(&mut self, scene: &FlatScene, frame: &Frame) -> Result<Sample, String> {
         crate::progress::tick();
         match self {
-            Live::Rt(r) => {
-                let out = r.render(frame).map_err(|e| e.to_string())?;
-                Ok(Sample {
-                    gpu: out.gpu_ms,
-                    wall: out.wall_ms,
-                    safety: kernel_safety(&out),
-                    image: out.image,
-                    views: 1,
-                })
-            }
+            Live::Rt(r) => r
+                .render(frame)
+                .map(kernel_sample)
+                .map_err(|e| e.to_string()),
             Live::Raster(r, options) => {
                 let out = r.render(scene, frame, *options).map_err(short)?;
                 Ok(Sample {
@@ -139,16 +141,7 @@ impl Live {
                     views: out.views,
                 })
             }
-            Live::Hybrid(r) => {
-                let out = r.render(frame).map_err(short)?;
-                Ok(Sample {
-                    gpu: out.gpu_ms,
-                    wall: out.wall_ms,
-                    safety: kernel_safety(&out),
-                    image: out.image,
-                    views: 1,
-                })
-            }
+            Live::Hybrid(r) => r.render(frame).map(kernel_sample).map_err(short),
         }
     }
 }
