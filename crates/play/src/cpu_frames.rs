@@ -16,6 +16,8 @@ pub struct CpuFrames {
     /// Bumped whenever the texture is recreated (the blit rebinds).
     generation: u64,
     sums: trace::render::Sums,
+    /// The mean's bytes, kept from frame to frame for the upload.
+    bytes: Vec<u8>,
     /// The counters of the latest traced frame.
     latest: Option<StatsSnapshot>,
 }
@@ -30,6 +32,7 @@ impl CpuFrames {
             size: (width, height),
             generation: 0,
             sums: trace::render::Sums::default(),
+            bytes: Vec::new(),
             latest: None,
         })
     }
@@ -52,11 +55,11 @@ impl CpuFrames {
     pub fn trace(&mut self, ctx: &GpuContext, scene: &FlatScene, frame: &Frame, sample: u32) {
         debug_assert_eq!((frame.width, frame.height), self.size);
         let counted = self.sums.add_sample(scene, frame, sample);
-        let image = self.sums.image();
+        self.sums.write_image(&mut self.bytes);
         let (w, h) = self.size;
         ctx.queue.write_texture(
             self.texture.as_image_copy(),
-            image.as_raw(),
+            &self.bytes,
             wgpu::TexelCopyBufferLayout {
                 offset: 0,
                 bytes_per_row: Some(4 * w),

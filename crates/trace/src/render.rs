@@ -126,18 +126,24 @@ pub fn render_with_progress(
 
 /// Each pixel's sum divided by `count`, in 8 bits.
 fn mean_bytes(sums: &[Vec3], count: u32) -> Vec<u8> {
-    let mut bytes = Vec::with_capacity(sums.len() * 4);
+    let mut bytes = vec![0u8; sums.len() * 4];
+    write_mean(sums, count, &mut bytes);
+    bytes
+}
+
+/// [`mean_bytes`] into `out`, four bytes a sum.
+fn write_mean(sums: &[Vec3], count: u32, out: &mut [u8]) {
+    let pixels = out.chunks_exact_mut(4).zip(sums);
     if count == 1 {
         // x / 1 is x exactly (NaN too, which stores as 0 either way).
-        for &sum in sums {
-            bytes.extend_from_slice(&to_rgba8(sum));
+        for (out, &sum) in pixels {
+            out.copy_from_slice(&to_rgba8(sum));
         }
-        return bytes;
+    } else {
+        for (out, &sum) in pixels {
+            out.copy_from_slice(&to_rgba8(sum / count as f32));
+        }
     }
-    for &sum in sums {
-        bytes.extend_from_slice(&to_rgba8(sum / count as f32));
-    }
-    bytes
 }
 
 /// What one band of rows is traced with.
@@ -287,11 +293,20 @@ impl Sums {
 
     /// The mean of the samples so far, in 8 bits as [`render`] stores it.
     pub fn image(&self) -> RgbaImage {
-        let bytes = self
-            .sums
-            .par_chunks((self.width * TILE).max(1) as usize)
-            .flat_map_iter(|band| mean_bytes(band, self.count.max(1)))
-            .collect();
+        let mut bytes = Vec::new();
+        self.write_image(&mut bytes);
         RgbaImage::from_raw(self.width, self.height, bytes).expect("one sum per pixel")
+    }
+
+    /// [`Sums::image`]'s RGBA bytes into `bytes`, reusing its allocation: a
+    /// window uploads one such image a frame.
+    pub fn write_image(&self, bytes: &mut Vec<u8>) {
+        bytes.resize(self.sums.len() * 4, 0);
+        let band = (self.width * TILE).max(1) as usize;
+        let count = self.count.max(1);
+        self.sums
+            .par_chunks(band)
+            .zip(bytes.par_chunks_mut(band * 4))
+            .for_each(|(sums, out)| write_mean(sums, count, out));
     }
 }
